@@ -1,0 +1,78 @@
+"""Block-sparse assembly (4x4 blocks per disc pair), scikit-fem style.
+
+``BlockPattern`` is built once per step from the entities of all terms (the diagonal plus
+the candidate contact pairs). For each term it precomputes, once, the index of every
+local 4x4 block in the BSR data array (the scatter map); assembling is then one
+``np.bincount`` per term, with no Python loop over entities. The step-fixed terms are
+summed into a base data array once per step; each contact iteration copies the base
+and adds the contact terms.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+BLOCK = 4
+
+
+class BlockPattern:
+    def __init__(self, n_discs: int, pairs: np.ndarray):
+        """Pattern with the diagonal blocks and both (i, j) and (j, i) for each pair."""
+        self.n = n_discs
+        diag = np.arange(n_discs, dtype=np.int64)
+        rows = [diag]
+        cols = [diag]
+        if pairs.size:
+            rows += [pairs[:, 0], pairs[:, 1]]
+            cols += [pairs[:, 1], pairs[:, 0]]
+        keys = np.unique(np.concatenate(rows) * n_discs + np.concatenate(cols))
+        self.keys = keys
+        self.row = keys // n_discs
+        self.col = keys % n_discs
+        self.indptr = np.zeros(n_discs + 1, dtype=np.int64)
+        np.add.at(self.indptr, self.row + 1, 1)
+        self.indptr = np.cumsum(self.indptr)
+        self.nnzb = keys.shape[0]
+        self._maps: dict[int, np.ndarray] = {}
+
+    def block_index(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Position in the data array of blocks (a, b); the blocks must be in the pattern."""
+        key = a.astype(np.int64) * self.n + b
+        pos = np.searchsorted(self.keys, key)
+        if np.any(pos >= self.nnzb) or np.any(self.keys[np.minimum(pos, self.nnzb - 1)] != key):
+            raise ValueError("block outside the sparsity pattern")
+        return pos
+
+    def scatter_map(self, discs: np.ndarray) -> np.ndarray:
+        """(n_e, k, k) block positions for entities with discs (n_e, k)."""
+        k = discs.shape[1]
+        a = np.repeat(discs[:, :, None], k, axis=2)
+        b = np.repeat(discs[:, None, :], k, axis=1)
+        return self.block_index(a.reshape(-1), b.reshape(-1)).reshape(discs.shape[0], k, k)
+
+    def zeros(self) -> np.ndarray:
+        return np.zeros((self.nnzb, BLOCK, BLOCK))
+
+    def add(self, data: np.ndarray, smap: np.ndarray, local_k: np.ndarray) -> None:
+        """Scatter local matrices (n_e, 4k, 4k) into the block data."""
+        n_e, k, _ = smap.shape
+        if n_e == 0:
+            return
+        blocks = local_k.reshape(n_e, k, BLOCK, k, BLOCK).transpose(0, 1, 3, 2, 4)
+        flat = (smap.reshape(-1, 1) * (BLOCK * BLOCK) + np.arange(BLOCK * BLOCK)).reshape(-1)
+        data.reshape(-1)[...] += np.bincount(flat, weights=blocks.reshape(-1), minlength=data.size)
+
+    def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
+        size = self.n * BLOCK
+        return sp.bsr_matrix((data, self.col, self.indptr), shape=(size, size))
+
+
+def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:
+    """Scatter local load vectors (n_e, 4k) into the global (n, 4) load."""
+    n_e, k = discs.shape
+    np.add.at(rhs, discs.reshape(-1), local_f.reshape(n_e * k, BLOCK))
+
+
+def gather(d: np.ndarray, discs: np.ndarray) -> np.ndarray:
+    """Local increments (n_e, 4k) of entities from the global (n, 4) increments."""
+    return d[discs].reshape(discs.shape[0], BLOCK * discs.shape[1])

@@ -1,0 +1,156 @@
+"""Command line: ``ddaframe run | check | terms``.
+
+Invalid input (scene or arguments) prints one line ``ddaframe: error: ...`` and exits 2,
+writing nothing; a numerical failure exits 3.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .errors import DdaError, NumericalError
+
+EXIT_INPUT = 2
+EXIT_NUMERICAL = 3
+
+
+def _load(path: str):
+    from .model import Model
+    p = Path(path)
+    return Model.from_yaml(p)
+
+
+def cmd_check(args) -> int:
+    model = _load(args.scene)
+    s = model.scene
+    print(f"ok: {args.scene}: {model.state.count} discs, {s.steps} steps of dt={s.dt:g}, "
+          f"terms: {', '.join(model.active_terms)}"
+          + (f", plugins: {', '.join(s.plugins)}" if s.plugins else ""))
+    return 0
+
+
+def cmd_terms(args) -> int:
+    from .terms import registered_terms
+    rows = []
+    for name, cls in registered_terms().items():
+        params = ", ".join(f"{k} ({v.description})" for k, v in cls.parameters.items()) or "-"
+        rows.append((name, cls.support.value, cls.phase.value, cls.origin, params))
+    w = [max(len(r[i]) for r in rows + [("name", "support", "phase", "origin", "")]) for i in range(4)]
+    print(f"{'name':<{w[0]}}  {'support':<{w[1]}}  {'phase':<{w[2]}}  {'origin':<{w[3]}}  parameters")
+    for r in rows:
+        print(f"{r[0]:<{w[0]}}  {r[1]:<{w[1]}}  {r[2]:<{w[2]}}  {r[3]:<{w[3]}}  {r[4]}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from . import output
+    model = _load(args.scene)          # everything is validated before anything is written
+    if args.steps is not None:
+        if args.steps < 0:
+            raise_input(f"--steps: must be >= 0; got {args.steps}")
+        model.steps_planned = args.steps
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise_input(f"--out: {out} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    every = model.scene.output.every
+    history = output.HistoryWriter(out / "history.csv") if model.scene.output.history else None
+    bar = _progress(model.steps_planned, args.quiet)
+    t0 = time.perf_counter()
+    try:
+        if history:
+            history.write(model)
+
+        def after_step(m):
+            if history and (m.step_count % every == 0 or m.step_count == m.steps_planned):
+                history.write(m)
+            if bar is not None:
+                bar.update(1)
+                if m.step_count % 10 == 0:
+                    bar.set_postfix(contacts=m.last_stats.closed, iters=m.last_stats.contact_iterations,
+                                    refresh=False)
+
+        model.run(callback=after_step)
+    finally:
+        wall = time.perf_counter() - t0
+        if bar is not None:
+            bar.close()
+        if history:
+            history.close()
+    if model.scene.output.final_state:
+        output.write_final_state(model, out / "final_state.csv")
+        output.write_contacts(model, out / "contacts.csv")
+    output.write_json(out / "scene.resolved.json", model.scene.raw)
+    steps = model.step_count
+    summary = {"scene": str(Path(args.scene).resolve()), "discs": model.state.count,
+               "steps": steps, "time": model.time, "wall_s": wall,
+               "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
+               "energy": model.energy()}
+    output.write_json(out / "summary.json", summary)
+    if not args.quiet:
+        per = f", {1e3 * wall / steps:.2f} ms/step" if steps else ""
+        print(f"done: {steps} steps, t = {model.time:.6g} s, {model.state.count} discs, "
+              f"wall {wall:.2f} s{per}; outputs in {out}")
+    return 0
+
+
+def _progress(total: int, quiet: bool):
+    if quiet:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, unit="step", dynamic_ncols=True, file=sys.stderr)
+
+
+class _InputError(DdaError):
+    pass
+
+
+def raise_input(msg: str):
+    raise _InputError(msg)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        print(f"ddaframe: error: {message} (see ddaframe --help)", file=sys.stderr)
+        sys.exit(EXIT_INPUT)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="ddaframe", description="DDA with elastic circular elements")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    r = sub.add_parser("run", help="run a scene and write its outputs")
+    r.add_argument("scene")
+    r.add_argument("--out", required=True, help="output directory")
+    r.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    r.add_argument("--steps", type=int, help="override the scene's number of steps")
+    r.set_defaults(func=cmd_run)
+    c = sub.add_parser("check", help="validate a scene without running it")
+    c.add_argument("scene")
+    c.set_defaults(func=cmd_check)
+    t = sub.add_parser("terms", help="list the registered terms")
+    t.set_defaults(func=cmd_terms)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except NumericalError as exc:
+        print(f"ddaframe: numerical stop: {exc}", file=sys.stderr)
+        return EXIT_NUMERICAL
+    except DdaError as exc:
+        print(f"ddaframe: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("ddaframe: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

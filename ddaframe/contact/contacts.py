@@ -1,0 +1,62 @@
+"""The contact set of one step: geometry (fixed in the step) plus state (trial/committed)
+plus the linearised normal force each iteration's normal law provides to the shear law."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .geometry import ContactGeometry
+from .state import ContactState
+
+
+@dataclass
+class Contacts:
+    geometry: ContactGeometry
+    state: ContactState
+    #: normal force at D = 0 and its tangent d(fn)/d(dn), set by the normal law's prepare()
+    normal_force0: np.ndarray = field(default=None)
+    normal_tangent: np.ndarray = field(default=None)
+    #: state changes of each contact during this step's open-close iteration
+    flips: np.ndarray = field(default=None)
+
+    #: after this many changes in one step a contact may only move towards the more
+    #: constrained state (open -> closed, slip -> stick), so the iteration terminates
+    LOCK_AFTER = 2
+
+    def __post_init__(self):
+        m = self.geometry.count
+        if self.flips is None:
+            self.flips = np.zeros(m, dtype=np.int64)
+        if self.normal_force0 is None:
+            self.normal_force0 = np.zeros(m)
+        if self.normal_tangent is None:
+            self.normal_tangent = np.zeros(m)
+
+    @property
+    def count(self) -> int:
+        return self.geometry.count
+
+    @property
+    def pairs(self) -> np.ndarray:
+        return self.geometry.pairs
+
+    @property
+    def locked(self) -> np.ndarray:
+        return self.flips >= self.LOCK_AFTER
+
+    @property
+    def closed(self) -> np.ndarray:
+        return self.state["closed"]
+
+    def normal_increment(self, d: np.ndarray) -> np.ndarray:
+        """E . d for local increments d (m, 8)."""
+        return np.einsum("mi,mi->m", self.geometry.E, d)
+
+    def shear_increment(self, d: np.ndarray) -> np.ndarray:
+        """G . d for local increments d (m, 8)."""
+        return np.einsum("mi,mi->m", self.geometry.G, d)
+
+    def trial_normal_force(self, d: np.ndarray) -> np.ndarray:
+        """Linearised normal force fn0 + kn E.d (zero for open contacts)."""
+        return np.where(self.closed, self.normal_force0 + self.normal_tangent * self.normal_increment(d), 0.0)

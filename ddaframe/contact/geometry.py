@@ -1,0 +1,67 @@
+"""Contact geometry of all candidate pairs, computed once per step and shared by every
+contact law (normal and tangential).
+
+For a pair (i, j): n = (cos a, sin a) the unit vector from centre i to centre j, L the
+centre distance, t = (-sin a, cos a).
+
+* penetration (eq. 24, corrected): dn = dn0 + E_i D_i + E_j D_j,
+  dn0 = r_i (1 + eps_i) + r_j (1 + eps_j) - L,
+  E_i = (cos a, sin a, 0, r_i / l),  E_j = (-cos a, -sin a, 0, r_j / l);
+* shear displacement of the step (eq. 27, corrected): ds = G_i D_i + G_j D_j,
+  G_i = (-sin a, cos a, l_i / l, 0),  G_j = (sin a, -cos a, l_j / l, 0),
+  with lever arms l_i = r_i (1 + eps_i) - dn0 / 2, l_j = r_j (1 + eps_j) - dn0 / 2 from
+  each centre to the contact point at the middle of the overlap, so l_i + l_j = L and a
+  rigid rotation gives ds = 0 exactly. (The paper uses r (1 + eps); the difference is
+  dn0 / 2 and its arms give ds = theta * dn0 under a rigid rotation theta.)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class ContactGeometry:
+    i: np.ndarray         # (m,) first disc
+    j: np.ndarray         # (m,) second disc, i < j
+    normal: np.ndarray    # (m, 2) unit vector from i to j
+    distance: np.ndarray  # (m,) L
+    dn0: np.ndarray       # (m,) penetration at the start of the step (> 0: overlap)
+    lever: np.ndarray     # (m, 2) l_i, l_j
+    E: np.ndarray         # (m, 8) [E_i, E_j]
+    G: np.ndarray         # (m, 8) [G_i, G_j]
+    keys: np.ndarray      # (m,) int64 pair key i * n + j (sorted)
+
+    @property
+    def count(self) -> int:
+        return int(self.i.shape[0])
+
+    @property
+    def pairs(self) -> np.ndarray:
+        return np.stack([self.i, self.j], axis=1)
+
+    def subset(self, mask: np.ndarray) -> "ContactGeometry":
+        return ContactGeometry(**{k: v[mask] for k, v in self.__dict__.items()})
+
+
+def contact_geometry(position, radius, strain, length, i, j) -> ContactGeometry:
+    """Geometry of pairs (i, j) at the current configuration (all arrays, no loops)."""
+    n_discs = radius.shape[0]
+    vec = position[j] - position[i]
+    dist = np.linalg.norm(vec, axis=1)
+    nrm = vec / dist[:, None]
+    ri, rj = radius[i] * (1.0 + strain[i]), radius[j] * (1.0 + strain[j])
+    dn0 = ri + rj - dist
+    li, lj = ri - 0.5 * dn0, rj - 0.5 * dn0
+    m = i.shape[0]
+    e = np.zeros((m, 8))
+    g = np.zeros((m, 8))
+    c, s = nrm[:, 0], nrm[:, 1]
+    e[:, 0], e[:, 1], e[:, 3] = c, s, radius[i] / length
+    e[:, 4], e[:, 5], e[:, 7] = -c, -s, radius[j] / length
+    g[:, 0], g[:, 1], g[:, 2] = -s, c, li / length
+    g[:, 4], g[:, 5], g[:, 6] = s, -c, lj / length
+    return ContactGeometry(i=i, j=j, normal=nrm, distance=dist, dn0=dn0,
+                           lever=np.stack([li, lj], axis=1), E=e, G=g,
+                           keys=i.astype(np.int64) * n_discs + j)

@@ -1,0 +1,53 @@
+"""Per-contact state with trial / commit / revert (as OpenSees materials do).
+
+The iteration writes the *trial* arrays; ``commit`` accepts them at the end of a step,
+``revert`` throws them away (e.g. when a step is cut and retried). ``carry_over`` moves
+the committed state to the candidate pairs of the next step by pair key; pairs that are
+new start from each field's initial value.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..terms.base import StateField
+
+#: fields every contact has, whatever its laws
+BASE_FIELDS = {
+    "closed": StateField("bool", False, values=(False, True), description="normal spring active"),
+    "normal_force": StateField("float64", 0.0, description="kp * dn at the end of the step"),
+    "shear_force": StateField("float64", 0.0, description="tangential force at the end of the step"),
+    "slipping": StateField("bool", False, values=(False, True), description="in slip (else stick)"),
+}
+
+
+class ContactState:
+    def __init__(self, fields: dict[str, StateField], keys: np.ndarray):
+        self.fields = {**BASE_FIELDS, **fields}
+        self.keys = keys
+        m = keys.shape[0]
+        self.committed = {k: np.full(m, f.initial, dtype=f.dtype) for k, f in self.fields.items()}
+        self.trial = {k: v.copy() for k, v in self.committed.items()}
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.trial[name]
+
+    def __setitem__(self, name: str, value) -> None:
+        self.trial[name][...] = value
+
+    def commit(self) -> None:
+        self.committed = {k: v.copy() for k, v in self.trial.items()}
+
+    def revert(self) -> None:
+        self.trial = {k: v.copy() for k, v in self.committed.items()}
+
+    def carry_over(self, new_keys: np.ndarray) -> "ContactState":
+        """State for the next step's pairs (sorted keys), keeping committed values."""
+        new = ContactState({k: f for k, f in self.fields.items() if k not in BASE_FIELDS}, new_keys)
+        if self.keys.size and new_keys.size:
+            pos = np.searchsorted(self.keys, new_keys)
+            pos = np.clip(pos, 0, self.keys.size - 1)
+            hit = self.keys[pos] == new_keys
+            for k in self.fields:
+                new.committed[k][hit] = self.committed[k][pos[hit]]
+        new.revert()
+        return new

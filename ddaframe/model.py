@@ -1,0 +1,300 @@
+"""The Model: composes the terms a scene needs and advances it in time.
+
+A step (Shi's DDA):
+1. contact stage: detection and the geometry shared by all contact laws (once per step);
+2. block pattern and scatter maps for this step's connectivity;
+3. step-fixed terms (inertia, elastic, viscosity, body force, fixed springs, point loads)
+   assembled once into a base matrix and load;
+4. open-close iteration: base + contact terms -> solve -> each contact law judges its
+   trial state; repeat until nothing changes (policy ``open_close``) or once (``paper``);
+5. commit the contact state, update positions, rotations, strains and velocities.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .assembly import BlockPattern, add_vector, gather
+from .context import StepContext
+from .contact.stage import ContactStage
+from .errors import NumericalError, SceneError
+from .integrators import make_integrator
+from .scene.built import BuiltScene
+from .solvers import make_solver
+from .state import DiscState
+from .terms import Phase, get_term, load_plugin
+
+
+@dataclass
+class StepStats:
+    contact_iterations: int = 0
+    solver_iterations: int = 0
+    residual: float = 0.0
+    candidates: int = 0
+    closed: int = 0
+    slipping: int = 0
+    converged: bool = True     # the open-close iteration settled before its cap
+
+
+@dataclass
+class ContactReport:
+    pairs: np.ndarray          # (m, 2) disc ids
+    normal_force: np.ndarray   # (m,) compression positive
+    shear_force: np.ndarray    # (m,)
+    state: np.ndarray          # (m,) "open" | "stick" | "slip"
+    penetration: np.ndarray    # (m,) dn at the end of the last step
+
+    def __len__(self) -> int:
+        return int(self.pairs.shape[0])
+
+
+class Model:
+    def __init__(self, scene: BuiltScene):
+        self.scene = scene
+        for spec in scene.plugins:
+            load_plugin(spec)
+        self.dt = float(scene.dt)
+        self.steps_planned = int(scene.steps)
+        self.integrator = make_integrator(scene.integrator)
+        self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations)
+        self.state = self._initial_state(scene)
+        self.time = 0.0
+        self.step_count = 0
+        self.work_of_loads = 0.0
+        self.last_stats = StepStats()
+        self._initial_position = self.state.position.copy()
+        self._last_d = np.zeros((self.state.count, 4))
+        self.step_terms, self.contact_terms = self._compose(scene)
+        self.contact_stage = (ContactStage(self.contact_terms, scene.contact.detection)
+                              if self.contact_terms else None)
+        if self.integrator.needs_initial_acceleration:
+            self.state.accel = self._initial_acceleration()
+
+    # construction -------------------------------------------------------------------
+    @classmethod
+    def from_yaml(cls, path) -> "Model":
+        from .scene.build import build_scene_from_file
+        return cls(build_scene_from_file(Path(path)))
+
+    @classmethod
+    def from_dict(cls, data: dict, base_dir=None) -> "Model":
+        from .scene.build import build_scene
+        source = Path(base_dir) / "<dict>" if base_dir is not None else None
+        return cls(build_scene(data, source=source))
+
+    @staticmethod
+    def _initial_state(scene: BuiltScene) -> DiscState:
+        d, mat = scene.discs, scene.materials
+        length = scene.characteristic_length or float(np.mean(d.radius))
+        rate = np.zeros((d.count, 4))
+        rate[:, :2] = d.velocity
+        rate[:, 2] = length * d.angular_velocity
+        rate[:, 3] = length * d.strain_rate
+        m = d.material
+        return DiscState(position=d.center.astype(float).copy(), radius=d.radius.astype(float).copy(),
+                         rotation=np.zeros(d.count), strain=d.strain.astype(float).copy(), rate=rate,
+                         accel=np.zeros((d.count, 4)), density=mat.density[m], young=mat.young[m],
+                         poisson=mat.poisson[m], viscosity=mat.viscosity[m], length=length,
+                         material=m.copy(), group=d.group.copy())
+
+    def _compose(self, scene: BuiltScene):
+        """Only the terms the scene needs."""
+        s = self.state
+        step_terms = [get_term("inertia")(), get_term("elastic")()]
+        if np.any(s.viscosity > 0):
+            step_terms.append(get_term("viscosity")())
+        if scene.gravity is not None and np.any(scene.gravity != 0):
+            step_terms.append(get_term("body_force")(gravity=scene.gravity))
+        fs = scene.fixed_springs
+        if fs.count:
+            step_terms.append(get_term("fixed_spring")(
+                fs.disc, s.reference_offset(fs.disc, fs.point), restoring=fs.restoring,
+                stiffness=fs.stiffness, anchor=fs.point))
+        pl = scene.point_loads
+        if pl.count:
+            step_terms.append(get_term("point_load")(
+                pl.disc, s.reference_offset(pl.disc, pl.point), force=pl.force))
+        contact_terms = []
+        c = scene.contact
+        if c is not None:
+            normal_cls = get_term(c.normal.law, "contact.normal.law")
+            if normal_cls.role != "normal":
+                raise SceneError(f"contact.normal.law: term {c.normal.law!r} is a {normal_cls.role} term; "
+                                 f"allowed: a normal contact law")
+            contact_terms.append(normal_cls(stiffness=c.normal.stiffness, **c.normal.parameters))
+            if c.shear is not None and c.shear.friction:
+                shear_cls = get_term(c.shear.law, "contact.shear.law")
+                if shear_cls.role != "shear":
+                    raise SceneError(f"contact.shear.law: term {c.shear.law!r} is a {shear_cls.role} term; "
+                                     f"allowed: a tangential contact law")
+                ks = c.shear.stiffness if c.shear.stiffness is not None else c.normal.stiffness
+                contact_terms.append(shear_cls(friction=c.shear.friction, stiffness=ks, **c.shear.parameters))
+        for t in contact_terms:
+            if t.phase is not Phase.ITERATION:
+                raise SceneError(f"contact law {t.name!r} must be an iteration-phase pair term")
+        return step_terms, contact_terms
+
+    @property
+    def active_terms(self) -> list[str]:
+        return [t.name for t in self.step_terms + self.contact_terms]
+
+    @property
+    def terms(self) -> list:
+        return self.step_terms + self.contact_terms
+
+    def term(self, name: str):
+        for t in self.terms:
+            if t.name == name:
+                return t
+        return None
+
+    def context(self, contacts=None) -> StepContext:
+        policy = self.scene.contact.detection.policy if self.scene.contact else "open_close"
+        return StepContext(self.state, self.dt, self.integrator.beta, self.integrator.gamma,
+                           contacts, policy)
+
+    # time stepping ---------------------------------------------------------------------
+    def run(self, steps: int | None = None, callback=None) -> "Model":
+        """Run the scene's steps (or ``steps``); ``callback(model)`` after every step."""
+        for _ in range(self.steps_planned if steps is None else steps):
+            self._advance()
+            if callback is not None:
+                callback(self)
+        return self
+
+    def step(self, n: int = 1) -> "Model":
+        for _ in range(n):
+            self._advance()
+        return self
+
+    def _advance(self) -> None:
+        s, n = self.state, self.state.count
+        contacts = self.contact_stage.begin_step(s, self.dt) if self.contact_stage else None
+        ctx = self.context(contacts)
+        pairs = contacts.pairs if contacts is not None else np.zeros((0, 2), dtype=np.int64)
+        pattern = BlockPattern(n, pairs)
+
+        base, rhs0 = pattern.zeros(), np.zeros((n, 4))
+        load_f = []
+        for term in self.step_terms:
+            ents = term.entities(ctx)
+            k, f = term.blocks(ctx)
+            if k is not None:
+                pattern.add(base, pattern.scatter_map(ents), k)
+            add_vector(rhs0, ents, f)
+            if term.name == "point_load":
+                load_f.append((ents, f))
+
+        stats = StepStats(candidates=len(pairs))
+        cmap = pattern.scatter_map(pairs) if len(pairs) else None
+        cap = self.scene.contact.detection.max_iterations if contacts is not None else 1
+        x0 = self._last_d.reshape(-1)
+        for it in range(1, cap + 1):
+            data, rhs = base, rhs0
+            if self.contact_terms and len(pairs):
+                data, rhs = base.copy(), rhs0.copy()
+                for term in self.contact_terms:
+                    term.prepare(ctx)
+                    k, f = term.blocks(ctx)
+                    pattern.add(data, cmap, k)
+                    add_vector(rhs, pairs, f)
+            d, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
+            d = d.reshape(n, 4)
+            x0 = d.reshape(-1)
+            stats.contact_iterations = it
+            stats.solver_iterations += info.iterations
+            stats.residual = info.residual
+            if not self.contact_terms or not len(pairs):
+                break
+            changed = self._judge(ctx, gather(d, pairs))
+            if ctx.policy == "paper" or not changed:
+                break
+        else:
+            stats.converged = False
+        if not np.all(np.isfinite(d)):
+            raise NumericalError(f"step {self.step_count + 1}: non-finite increments")
+
+        if contacts is not None:
+            dl = gather(d, pairs)
+            for term in self.contact_terms:
+                term.prepare(ctx)
+                term.commit(ctx, dl)
+            self.contact_stage.commit()
+            stats.closed = int(np.count_nonzero(contacts.closed))
+            stats.slipping = int(np.count_nonzero(contacts.state["slipping"]))
+        for ents, f in load_f:
+            self.work_of_loads += float(np.sum(f * gather(d, ents)))
+
+        v1, a1 = self.integrator.update(d, s.rate, s.accel, self.dt)
+        s.position += d[:, :2]
+        s.rotation += d[:, 2] / s.length
+        s.strain += d[:, 3] / s.length
+        s.rate, s.accel = v1, a1
+        self._last_d = d
+        self.time += self.dt
+        self.step_count += 1
+        self.last_stats = stats
+
+    def _judge(self, ctx, dl) -> bool:
+        """Re-judge every contact law's trial state; True when anything changed."""
+        changed = np.zeros(ctx.contacts.count, dtype=bool)
+        for term in self.contact_terms:
+            changed |= term.judge(ctx, dl)
+            if term.role == "normal":
+                term.prepare(ctx)
+        ctx.contacts.flips += changed
+        return bool(changed.any())
+
+    def _initial_acceleration(self) -> np.ndarray:
+        """a0 = (M S)^-1 (forces of all non-inertial terms at the initial state)."""
+        s = self.state
+        contacts = self.contact_stage.begin_step(s, self.dt) if self.contact_stage else None
+        ctx = self.context(contacts)
+        f = np.zeros((s.count, 4))
+        for term in self.step_terms:
+            if term.name != "inertia":
+                add_vector(f, term.entities(ctx), term.blocks(ctx)[1])
+        if contacts is not None and contacts.count:
+            for term in self.contact_terms:
+                term.prepare(ctx)
+                add_vector(f, contacts.pairs, term.blocks(ctx)[1])
+            self.contact_stage.revert()
+        # a0 must also include the elastic restoring force at eps0 and the contact forces;
+        # the K part vanishes at D = 0, so F alone is the force.
+        return f / s.mass_diagonal()
+
+    # results -------------------------------------------------------------------------
+    def energy(self) -> dict:
+        """Energies of the current state (units of force x length)."""
+        s = self.state
+        ctx = self.context(self.contact_stage.current if self.contact_stage else None)
+        zero = np.zeros((s.count, 4))
+        kinetic = 0.5 * float(np.sum(s.mass_diagonal() * s.rate**2))
+        strain = float(np.sum(get_term("elastic")().energy(ctx, zero)))
+        g = self.scene.gravity
+        gravity = 0.0 if g is None else -float(np.sum(s.mass * ((s.position - self._initial_position) @ g)))
+        spring = 0.0
+        fs = self.term("fixed_spring")
+        if fs is not None:
+            spring = float(np.sum(fs.energy(ctx, np.zeros((fs.count, 4)))))
+        contact = 0.0
+        if self.contact_stage and self.contact_stage.current is not None:
+            for term in self.contact_terms:
+                contact += float(np.sum(term.stored_energy(ctx)))
+        total = kinetic + strain + gravity + spring + contact - self.work_of_loads
+        return {"kinetic": kinetic, "strain": strain, "contact": contact, "gravity": gravity,
+                "spring": spring, "work": self.work_of_loads, "total": total}
+
+    @property
+    def contacts(self) -> ContactReport:
+        c = self.contact_stage.current if self.contact_stage else None
+        if c is None:
+            z = np.zeros(0)
+            return ContactReport(np.zeros((0, 2), dtype=np.int64), z, z, np.zeros(0, dtype="<U5"), z)
+        st = c.state.committed
+        state = np.where(~st["closed"], "open", np.where(st["slipping"], "slip", "stick"))
+        dl = gather(self._last_d, c.pairs)
+        return ContactReport(c.pairs.copy(), st["normal_force"].copy(), st["shear_force"].copy(),
+                             state, c.geometry.dn0 + c.normal_increment(dl))

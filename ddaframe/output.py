@@ -1,0 +1,82 @@
+"""Run outputs: a history CSV appended as the run goes, and the final state.
+
+Units follow the scene (the paper's t, m, s, kN: energies in kN m).
+"""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+HISTORY_COLUMNS = [
+    ("step", "-"), ("time", "s"), ("kinetic", "kN m"), ("strain", "kN m"), ("contact", "kN m"),
+    ("gravity", "kN m"), ("spring", "kN m"), ("work", "kN m"), ("total", "kN m"),
+    ("candidates", "-"), ("contacts", "-"), ("slipping", "-"), ("contact_iterations", "-"),
+    ("solver_iterations", "-"), ("residual", "-"),
+]
+
+
+class HistoryWriter:
+    """history.csv: one header row ``name [unit]``, one row per reported step, flushed."""
+
+    def __init__(self, path: Path):
+        self._fh = open(path, "w", newline="")
+        self._csv = csv.writer(self._fh)
+        self._csv.writerow([f"{n} [{u}]" for n, u in HISTORY_COLUMNS])
+
+    def write(self, model) -> None:
+        e, s = model.energy(), model.last_stats
+        row = {"step": model.step_count, "time": model.time, **e, "candidates": s.candidates,
+               "contacts": s.closed, "slipping": s.slipping,
+               "contact_iterations": s.contact_iterations,
+               "solver_iterations": s.solver_iterations, "residual": s.residual}
+        self._csv.writerow([_fmt(row[n]) for n, _ in HISTORY_COLUMNS])
+        self._fh.flush()
+
+    def close(self) -> None:
+        self._fh.close()
+
+
+def _fmt(v) -> str:
+    return repr(float(v)) if isinstance(v, float) else str(v)
+
+
+def write_final_state(model, path: Path) -> None:
+    """final_state.csv: one row per disc id."""
+    s = model.state
+    names = model.scene.materials.names
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["id", "x [m]", "y [m]", "radius [m]", "rotation [rad]", "strain [-]",
+                    "vx [m/s]", "vy [m/s]", "angular_velocity [rad/s]", "strain_rate [1/s]",
+                    "material", "group"])
+        vel, om, er = s.velocity, s.angular_velocity, s.strain_rate
+        for k in range(s.count):   # output only, after the run
+            w.writerow([k, repr(s.position[k, 0]), repr(s.position[k, 1]), repr(s.radius[k]),
+                        repr(s.rotation[k]), repr(s.strain[k]), repr(vel[k, 0]), repr(vel[k, 1]),
+                        repr(om[k]), repr(er[k]), names[s.material[k]], s.group[k]])
+
+
+def write_contacts(model, path: Path) -> None:
+    """contacts.csv: the contact pairs of the last step with their forces and states."""
+    c = model.contacts
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["i", "j", "state", "normal_force [kN]", "shear_force [kN]", "penetration [m]"])
+        for row in zip(c.pairs[:, 0], c.pairs[:, 1], c.state, c.normal_force, c.shear_force, c.penetration):
+            w.writerow([int(row[0]), int(row[1]), row[2], repr(float(row[3])), repr(float(row[4])),
+                        repr(float(row[5]))])
+
+
+def write_json(path: Path, data) -> None:
+    def default(o):
+        if isinstance(o, np.ndarray):
+            return o.tolist()
+        if isinstance(o, (np.floating, np.integer)):
+            return o.item()
+        if isinstance(o, Path):
+            return str(o)
+        raise TypeError(type(o))
+    Path(path).write_text(json.dumps(data, indent=2, default=default) + "\n")

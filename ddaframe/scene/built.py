@@ -1,0 +1,115 @@
+"""The resolved scene: plain arrays handed from the schema to the Model.
+
+``build_scene`` (scene/build.py) turns a validated YAML/dict scene into a
+``BuiltScene``; the Model consumes only this. Disc ids are row indices in the
+expanded list, in the order written.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Materials:
+    names: tuple[str, ...]
+    density: np.ndarray      # (nmat,) mass per unit area (unit thickness)
+    young: np.ndarray        # (nmat,)
+    poisson: np.ndarray      # (nmat,)
+    viscosity: np.ndarray    # (nmat,) eta, force per unit area per unit velocity; 0 = none
+
+
+@dataclass(frozen=True)
+class Discs:
+    center: np.ndarray            # (n, 2)
+    radius: np.ndarray            # (n,) natural radius
+    material: np.ndarray          # (n,) int index into Materials
+    group: np.ndarray             # (n,) str (numpy unicode), "" when none
+    velocity: np.ndarray          # (n, 2)
+    angular_velocity: np.ndarray  # (n,)
+    strain: np.ndarray            # (n,) initial uniform strain
+    strain_rate: np.ndarray       # (n,)
+
+    @property
+    def count(self) -> int:
+        return int(self.radius.shape[0])
+
+
+@dataclass(frozen=True)
+class LawSpec:
+    law: str                      # registry name of the term
+    stiffness: float | None       # normal: kp; shear: ks (None -> normal stiffness)
+    friction: float | None = None  # shear laws only
+    parameters: dict = field(default_factory=dict)  # law-specific extras
+
+
+@dataclass(frozen=True)
+class Detection:
+    policy: str = "open_close"            # "open_close" | "paper"
+    search_distance: float | None = None  # None -> automatic
+    max_iterations: int = 20              # open-close iteration cap
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    normal: LawSpec
+    shear: LawSpec | None
+    detection: Detection
+
+
+@dataclass(frozen=True)
+class FixedSprings:
+    disc: np.ndarray       # (k,) int
+    point: np.ndarray      # (k, 2) absolute initial coordinates of the attached point
+    stiffness: np.ndarray  # (k,)
+    restoring: np.ndarray  # (k,) bool: True acts on total displacement, False on step increment
+
+    @property
+    def count(self) -> int:
+        return int(self.disc.shape[0])
+
+
+@dataclass(frozen=True)
+class PointLoads:
+    disc: np.ndarray   # (k,) int
+    point: np.ndarray  # (k, 2) absolute initial coordinates
+    force: np.ndarray  # (k, 2)
+
+    @property
+    def count(self) -> int:
+        return int(self.disc.shape[0])
+
+
+@dataclass(frozen=True)
+class SolverSpec:
+    name: str = "direct"          # "direct" | "cg"
+    tolerance: float = 1e-10      # cg relative residual
+    max_iterations: int = 1000    # cg
+
+
+@dataclass(frozen=True)
+class OutputSpec:
+    every: int = 1                # history row every N steps
+    history: bool = True
+    final_state: bool = True
+
+
+@dataclass(frozen=True)
+class BuiltScene:
+    dt: float
+    steps: int
+    gravity: np.ndarray | None            # (2,) or None when absent or zero
+    characteristic_length: float | None
+    materials: Materials
+    discs: Discs
+    contact: ContactSpec | None           # None: no contact laws at all
+    fixed_springs: FixedSprings
+    point_loads: PointLoads
+    integrator: str = "shi"               # "shi" | "trapezoidal"
+    solver: SolverSpec = SolverSpec()
+    output: OutputSpec = OutputSpec()
+    plugins: tuple[str, ...] = ()         # module names or absolute .py paths
+    source: Path | None = None            # the YAML file, when read from one
+    raw: dict = field(default_factory=dict)  # the validated scene as a plain dict (with defaults)

@@ -1,0 +1,405 @@
+"""Pydantic models of the YAML scene.
+
+The models only check the *shape* of a scene: key names, types and ranges.
+Cross references (material names, groups, disc indices) and the expansion of
+disc generators are done afterwards by ``ddaframe.scene.build``.
+
+Units follow the paper (Koike & Mikami 2000): t, m, s, kN. Hence density is in
+t/m^3 (the paper's unit weight), Young's modulus in kN/m^2, spring stiffness in
+kN/m, force in kN, velocity in m/s.
+
+Every model is strict: unknown keys are errors, numbers must be finite, a
+bool or a string is never accepted where a number is expected (an int is
+accepted where a float is expected).
+"""
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PlainValidator,
+    Tag,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
+
+#: Error type used for the scene's own rules; its ``ctx`` may carry ``allowed``.
+RULE_ERROR = "scene_rule"
+
+
+def rule_error(message: str, allowed: str) -> PydanticCustomError:
+    """A validation error for a scene rule, with the text of what is allowed."""
+    return PydanticCustomError(RULE_ERROR, message, {"allowed": allowed})
+
+
+class StrictModel(BaseModel):
+    """Base of all scene models: strict types, no extra keys, finite numbers."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+# --------------------------------------------------------------------------- types
+
+Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
+"""A 2-vector written as a YAML list ``[x, y]`` of finite numbers."""
+
+
+def _check_parameter(value: Any) -> Any:
+    """Accept a finite number or a string as a free law parameter."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise rule_error("must be a number or a string", "finite number or string")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise rule_error("must be a finite number", "finite number or string")
+    return value
+
+
+ParameterValue = Annotated[
+    Union[float, int, str],
+    PlainValidator(_check_parameter, json_schema_input_type=Union[float, str]),
+]
+"""A law-specific parameter: a finite number or a string."""
+
+
+# --------------------------------------------------------------------------- time
+
+
+class Time(StrictModel):
+    """Time stepping: the step ``dt`` and either ``steps`` or ``end``."""
+
+    dt: float = Field(gt=0, description="Time step in s.")
+    steps: int | None = Field(
+        default=None, ge=0, description="Number of steps (give this or `end`)."
+    )
+    end: float | None = Field(
+        default=None,
+        gt=0,
+        description="End time in s (give this or `steps`); steps = round(end / dt).",
+    )
+
+    @model_validator(mode="after")
+    def _one_of_steps_or_end(self) -> "Time":
+        if (self.steps is None) == (self.end is None):
+            raise rule_error(
+                "give exactly one of 'steps' or 'end'",
+                "steps (integer >= 0) or end (number > 0, in s), not both",
+            )
+        return self
+
+
+# ---------------------------------------------------------------------- materials
+
+
+class Material(StrictModel):
+    """Elastic properties of a disc material."""
+
+    density: float = Field(gt=0, description="Density (unit weight) in t/m^3.")
+    young: float = Field(gt=0, description="Young's modulus E in kN/m^2.")
+    poisson: float = Field(gt=-1, lt=1, description="Poisson's ratio nu.")
+    viscosity: float = Field(
+        default=0.0,
+        ge=0,
+        description="Viscosity eta in kN s/m^3 (force per unit area per unit velocity); 0 = none.",
+    )
+
+
+# -------------------------------------------------------------------------- discs
+
+
+class Disc(StrictModel):
+    """One explicit disc."""
+
+    center: Vec2 = Field(description="Centre [x, y] in m.")
+    radius: float = Field(gt=0, description="Natural radius in m.")
+    material: str = Field(description="Name of a material in `materials`.")
+    velocity: Vec2 = Field(default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s.")
+    angular_velocity: float = Field(default=0.0, description="Initial angular velocity in rad/s.")
+    strain: float = Field(default=0.0, gt=-1, description="Initial uniform strain (dimensionless).")
+    strain_rate: float = Field(default=0.0, description="Initial uniform strain rate in 1/s.")
+    group: str = Field(default="", description="Group name, used to select discs; '' = none.")
+
+
+class _GeneratorBase(StrictModel):
+    """Keys shared by the disc generators."""
+
+    radius: float = Field(gt=0, description="Radius of every disc in m.")
+    material: str = Field(description="Name of a material in `materials`.")
+    group: str = Field(default="", description="Group name of every disc; '' = none.")
+    spacing: float | None = Field(
+        default=None, gt=0, description="Centre distance in m; default 2 * radius (touching)."
+    )
+    velocity: Vec2 = Field(default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s.")
+
+
+class SquareLattice(_GeneratorBase):
+    """Rows x columns of discs on a square grid, ordered row by row from the bottom."""
+
+    origin: Vec2 = Field(description="Centre [x, y] of the bottom-left disc in m.")
+    rows: int = Field(ge=1, description="Number of rows.")
+    columns: int = Field(ge=1, description="Number of columns.")
+
+
+class Hexagonal(_GeneratorBase):
+    """Hexagonal close packing, ordered row by row from the bottom, left to right.
+
+    Row k has its centres at y = origin.y + k * spacing * sqrt(3) / 2; odd rows
+    are shifted right by spacing / 2.
+    """
+
+    origin: Vec2 = Field(description="Centre [x, y] of the bottom-left disc in m.")
+    rows: int = Field(ge=1, description="Number of rows.")
+    columns: int = Field(ge=1, description="Number of discs in the even rows (row 0 is the bottom).")
+    alternate: Literal["shorter", "same"] = Field(
+        default="shorter",
+        description="Odd rows have columns - 1 discs ('shorter') or columns discs ('same').",
+    )
+
+
+class Row(_GeneratorBase):
+    """A straight row of discs."""
+
+    start: Vec2 = Field(description="Centre [x, y] of the first disc in m.")
+    count: int = Field(ge=1, description="Number of discs.")
+    direction: Vec2 = Field(
+        default=[1.0, 0.0], description="Direction [dx, dy] of the row (normalised; non-zero)."
+    )
+
+    @field_validator("direction")
+    @classmethod
+    def _non_zero(cls, value: list[float]) -> list[float]:
+        if value[0] == 0 and value[1] == 0:
+            raise rule_error("must be a non-zero vector", "[dx, dy] with dx or dy non-zero")
+        return value
+
+
+class SquareLatticeItem(StrictModel):
+    """A `discs` entry ``{square_lattice: {...}}``."""
+
+    square_lattice: SquareLattice = Field(description="Square lattice generator.")
+
+
+class HexagonalItem(StrictModel):
+    """A `discs` entry ``{hexagonal: {...}}``."""
+
+    hexagonal: Hexagonal = Field(description="Hexagonal packing generator.")
+
+
+class RowItem(StrictModel):
+    """A `discs` entry ``{row: {...}}``."""
+
+    row: Row = Field(description="Row generator.")
+
+
+#: Tag of each kind of `discs` entry -> its model. A mapping holding one of the
+#: generator keys is that generator; any other mapping is an explicit disc.
+DISC_ENTRY_MODELS: dict[str, type[StrictModel]] = {
+    "disc": Disc,
+    "square_lattice": SquareLatticeItem,
+    "hexagonal": HexagonalItem,
+    "row": RowItem,
+}
+GENERATOR_KEYS = ("square_lattice", "hexagonal", "row")
+
+
+def disc_entry_kind(value: Any) -> str | None:
+    """The tag of a `discs` entry (see ``DISC_ENTRY_MODELS``); None if not a mapping."""
+    if isinstance(value, dict):
+        for key in GENERATOR_KEYS:
+            if key in value:
+                return key
+        return "disc"
+    for tag, model in DISC_ENTRY_MODELS.items():
+        if isinstance(value, model):
+            return tag
+    return None
+
+
+DiscEntry = Annotated[
+    Union[
+        Annotated[Disc, Tag("disc")],
+        Annotated[SquareLatticeItem, Tag("square_lattice")],
+        Annotated[HexagonalItem, Tag("hexagonal")],
+        Annotated[RowItem, Tag("row")],
+    ],
+    Discriminator(
+        disc_entry_kind,
+        custom_error_type=RULE_ERROR,
+        custom_error_message="each entry of discs must be a mapping",
+        custom_error_context={
+            "allowed": "a disc {center, radius, material, ...} or one of "
+            "{square_lattice: ...}, {hexagonal: ...}, {row: ...}"
+        },
+    ),
+]
+
+
+# ------------------------------------------------------------------------ contact
+
+
+class NormalContact(StrictModel):
+    """Normal contact law."""
+
+    law: str = Field(default="normal_contact", description="Registered name of the normal contact term.")
+    stiffness: float = Field(gt=0, description="Normal contact spring stiffness kp in kN/m.")
+    parameters: dict[str, ParameterValue] = Field(
+        default_factory=dict, description="Law-specific extra parameters (numbers or strings)."
+    )
+
+
+class ShearContact(StrictModel):
+    """Shear (friction) contact law."""
+
+    law: str = Field(default="shear_contact", description="Registered name of the shear contact term.")
+    friction: float = Field(ge=0, description="Coulomb friction coefficient (tan of the friction angle).")
+    stiffness: float | None = Field(
+        default=None, gt=0, description="Shear spring stiffness ks in kN/m; default: the normal stiffness."
+    )
+    parameters: dict[str, ParameterValue] = Field(
+        default_factory=dict, description="Law-specific extra parameters (numbers or strings)."
+    )
+
+
+class ContactDetection(StrictModel):
+    """How contacts are found and their open/closed state decided."""
+
+    policy: Literal["open_close", "paper"] = Field(
+        default="open_close",
+        description="'open_close': iterate the contact states within a step; 'paper': the paper's scheme.",
+    )
+    search_distance: float | None = Field(
+        default=None, gt=0, description="Gap in m below which a pair is a contact candidate; default automatic."
+    )
+    max_iterations: int = Field(default=20, ge=1, description="Cap on open-close iterations per step.")
+
+
+class Contact(StrictModel):
+    """Contact laws between discs."""
+
+    normal: NormalContact = Field(description="Normal contact law.")
+    shear: ShearContact | None = Field(default=None, description="Shear contact law; absent = frictionless.")
+    detection: ContactDetection = Field(
+        default_factory=ContactDetection, description="Contact detection settings."
+    )
+
+
+# ----------------------------------------------------------------- springs, loads
+
+
+class FixedSpring(StrictModel):
+    """Springs tying discs to fixed points; select with exactly one of group / disc / discs."""
+
+    group: str | None = Field(default=None, description="Select every disc of this group.")
+    disc: int | None = Field(default=None, description="Select one disc by index.")
+    discs: list[int] | None = Field(default=None, min_length=1, description="Select discs by index.")
+    stiffness: float = Field(gt=0, description="Spring stiffness in kN/m.")
+    point: Vec2 | None = Field(
+        default=None,
+        description="Attached point [x, y] in m (absolute, initial); default the centre of each "
+        "selected disc. When given, exactly one disc must be selected.",
+    )
+    mode: Literal["total", "increment"] = Field(
+        default="total",
+        description="'total': restoring spring on the displacement from the initial point; "
+        "'increment': the paper's form, acting on the step increment only.",
+    )
+
+    @model_validator(mode="after")
+    def _one_selector(self) -> "FixedSpring":
+        given = [self.group is not None, self.disc is not None, self.discs is not None]
+        if sum(given) != 1:
+            raise rule_error(
+                "give exactly one of 'group', 'disc' or 'discs'",
+                "group: <name> | disc: <index> | discs: [<index>, ...]",
+            )
+        return self
+
+
+class PointLoad(StrictModel):
+    """A constant force applied to a point of a disc."""
+
+    disc: int = Field(description="Index of the loaded disc.")
+    point: Vec2 | None = Field(
+        default=None, description="Point of application [x, y] in m (absolute, initial); default the disc centre."
+    )
+    force: Vec2 = Field(description="Force [fx, fy] in kN.")
+
+
+# ------------------------------------------------------------- integrator, solver
+
+
+class Integrator(StrictModel):
+    """Time integration scheme."""
+
+    name: Literal["shi", "trapezoidal"] = Field(
+        default="shi", description="'shi' (Shi's DDA scheme) or 'trapezoidal'."
+    )
+
+
+class Solver(StrictModel):
+    """Linear solver of the step's equations."""
+
+    name: Literal["direct", "cg"] = Field(default="direct", description="'direct' or 'cg' (conjugate gradients).")
+    tolerance: float = Field(default=1e-10, gt=0, description="CG relative residual tolerance.")
+    max_iterations: int = Field(default=1000, ge=1, description="CG iteration cap.")
+
+
+class Output(StrictModel):
+    """What is recorded."""
+
+    every: int = Field(default=1, ge=1, description="Record a history row every N steps.")
+    history: bool = Field(default=True, description="Record the history.")
+    final_state: bool = Field(default=True, description="Record the final state.")
+
+
+def _name_to_mapping(value: Any) -> Any:
+    """Turn the shorthand ``integrator: shi`` into ``{name: shi}``."""
+    if isinstance(value, str):
+        return {"name": value}
+    return value
+
+
+# -------------------------------------------------------------------------- scene
+
+
+class Scene(StrictModel):
+    """A DDA scene of elastic discs (units t, m, s, kN)."""
+
+    time: Time = Field(description="Time step and duration.")
+    gravity: Vec2 | None = Field(
+        default=None, description="Gravity acceleration [gx, gy] in m/s^2; absent or [0, 0] = none."
+    )
+    characteristic_length: float | None = Field(
+        default=None, gt=0, description="Characteristic length in m used for scaling; default automatic."
+    )
+    materials: dict[str, Material] = Field(
+        min_length=1, description="Materials by name (at least one)."
+    )
+    discs: list[DiscEntry] = Field(
+        min_length=1,
+        description="Discs, in order: explicit discs or generators {square_lattice | hexagonal | row: {...}}.",
+    )
+    contact: Contact | None = Field(default=None, description="Contact laws; absent = no contact.")
+    fixed_springs: list[FixedSpring] = Field(default_factory=list, description="Springs to fixed points.")
+    point_loads: list[PointLoad] = Field(default_factory=list, description="Constant point loads.")
+    integrator: Integrator = Field(
+        default_factory=Integrator, description="Integrator: 'shi' | 'trapezoidal' or {name: ...}."
+    )
+    solver: Solver = Field(
+        default_factory=Solver, description="Linear solver: 'direct' | 'cg' or {name: ..., tolerance, max_iterations}."
+    )
+    output: Output = Field(default_factory=Output, description="Output settings.")
+    plugins: list[Annotated[str, Field(min_length=1)]] = Field(
+        default_factory=list,
+        description="Plugins to load: module names or .py file paths (relative to the scene file).",
+    )
+
+    @field_validator("integrator", "solver", mode="before")
+    @classmethod
+    def _name_shorthand(cls, value: Any) -> Any:
+        """Accept ``integrator: shi`` / ``solver: cg`` for ``{name: ...}``."""
+        return _name_to_mapping(value)

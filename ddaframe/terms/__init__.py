@@ -1,0 +1,13 @@
+"""The registry of potential-energy terms.
+
+Built-in terms are registered on import; plugins register theirs with ``@register``.
+"""
+from .base import Param, Phase, StateField, Support, Term, outer
+from .registry import (ENTRY_POINT_GROUP, get_term, load_entry_points, load_plugin, register,
+                       registered_terms)
+from . import contact_terms, disc_terms, point_terms  # noqa: F401  (registers the built-ins)
+from .contact_terms import PairTerm, ShearLaw
+
+__all__ = ["ENTRY_POINT_GROUP", "PairTerm", "Param", "Phase", "ShearLaw", "StateField",
+           "Support", "Term", "get_term", "load_entry_points", "load_plugin", "outer",
+           "register", "registered_terms"]

@@ -1,0 +1,169 @@
+"""Base class of all potential-energy terms, and the declared metadata they carry.
+
+A term owns one kind of entity (every disc, points attached to discs, or contact
+pairs) and gives, for all its entities at once:
+
+* ``entities(ctx)``: (n_e, k) disc indices of each entity (k = 1 or 2);
+* ``blocks(ctx)``: local stiffness K (n_e, 4k, 4k) (or None when K = 0) and load F (n_e, 4k);
+* ``energy(ctx, d)``: potential energy (n_e,) as a function of the local increments
+  d (n_e, 4k), quadratic within a step, so that F = -dPi/dD at D = 0, K = d2Pi/dD2.
+
+The global system is sum(K) D = sum(F) (eq. 3 of Koike & Mikami 2000).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..errors import SceneError
+
+
+class Support(str, Enum):
+    """What one entity of a term is."""
+
+    DISC = "disc"      # one entity per disc
+    POINT = "point"    # a material point attached to one disc
+    PAIR = "pair"      # a contact pair of two discs
+
+
+class Phase(str, Enum):
+    """When the term's blocks change."""
+
+    STEP = "step"            # fixed within a time step: assembled once per step
+    ITERATION = "iteration"  # contact terms: re-added at every open-close iteration
+
+
+@dataclass(frozen=True)
+class Param:
+    """A declared parameter of a term.
+
+    ``shape`` () for scalars, (2,) for vectors; ``per_entity`` parameters may be given
+    as one value or as an array with one row per entity. ``low``/``high`` bound the
+    allowed values (inclusive unless ``open_low``) and the property tests draw from
+    ``sample`` (defaults to [low, high] clipped to something finite).
+    """
+
+    description: str
+    default: Any = None
+    low: float = -np.inf
+    high: float = np.inf
+    shape: tuple = ()
+    per_entity: bool = False
+    open_low: bool = False
+    sample: tuple[float, float] | None = None
+    unit: str = ""
+
+    def sample_range(self) -> tuple[float, float]:
+        if self.sample is not None:
+            return self.sample
+        lo = self.low if np.isfinite(self.low) else -10.0
+        hi = self.high if np.isfinite(self.high) else lo + 20.0
+        return (lo, hi)
+
+
+@dataclass(frozen=True)
+class StateField:
+    """Per-contact state a contact law keeps (trial/commit/revert, carried between steps)."""
+
+    dtype: str
+    initial: float = 0
+    values: tuple | None = None            # discrete allowed values (for sampling)
+    sample: tuple[float, float] = (-1.0, 1.0)
+    description: str = ""
+
+
+class Term:
+    """Base class. Subclasses set the metadata below and implement the three methods."""
+
+    name: ClassVar[str] = ""
+    support: ClassVar[Support] = Support.DISC
+    phase: ClassVar[Phase] = Phase.STEP
+    role: ClassVar[str] = "body"           # "body", "normal" (normal contact law), "shear"
+    symmetric: ClassVar[bool] = True
+    positive_semidefinite: ClassVar[bool] = True
+    objective: ClassVar[bool] = False      # energy unchanged by a rigid motion of its discs
+    touches: ClassVar[tuple[str, ...]] = ("u", "v", "l*phi", "l*eps")
+    parameters: ClassVar[dict[str, Param]] = {}
+    state_fields: ClassVar[dict[str, StateField]] = {}
+    paper_equation: ClassVar[str] = ""
+    origin: ClassVar[str] = "builtin"
+
+    def __init__(self, **params):
+        self.params = self.resolve_parameters(params)
+
+    @classmethod
+    def resolve_parameters(cls, params: dict) -> dict:
+        unknown = sorted(set(params) - set(cls.parameters))
+        if unknown:
+            raise SceneError(
+                f"term {cls.name!r}: unknown parameter {unknown[0]!r}; allowed: "
+                f"{', '.join(sorted(cls.parameters)) or 'none'}")
+        out = {}
+        for key, spec in cls.parameters.items():
+            value = params.get(key, spec.default)
+            if value is None:
+                raise SceneError(f"term {cls.name!r}: parameter {key!r} is required ({spec.description})")
+            arr = np.asarray(value, dtype=float)
+            if not np.all(np.isfinite(arr)):
+                raise SceneError(f"term {cls.name!r}: parameter {key!r} must be finite; got {value!r}")
+            bad = arr < spec.low if not spec.open_low else arr <= spec.low
+            bad = bad | (arr > spec.high)
+            if np.any(bad):
+                rel = ">" if spec.open_low else ">="
+                raise SceneError(
+                    f"term {cls.name!r}: parameter {key!r} out of range; got {value!r}; "
+                    f"allowed: {rel} {spec.low} and <= {spec.high}")
+            out[key] = arr if (arr.ndim or spec.per_entity) else float(arr)
+        return out
+
+    # --- the three methods every term implements ---------------------------------
+    def entities(self, ctx) -> np.ndarray:
+        raise NotImplementedError
+
+    def blocks(self, ctx) -> tuple[np.ndarray | None, np.ndarray]:
+        raise NotImplementedError
+
+    def energy(self, ctx, d: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    # --- optional hooks of iteration-phase (contact) terms -------------------------
+    def prepare(self, ctx) -> None:
+        """Compute per-iteration quantities from the trial state (before blocks)."""
+
+    def judge(self, ctx, d: np.ndarray) -> np.ndarray:
+        """Update the trial state from the trial solution; return (n_e,) bool changed."""
+        return np.zeros(len(self.entities(ctx)), dtype=bool)
+
+    def commit(self, ctx, d: np.ndarray) -> None:
+        """Accept the step: update kept history from the converged increments."""
+
+    def stored_energy(self, ctx) -> np.ndarray:
+        """Energy a contact law holds after its last commit (reported by Model.energy)."""
+        return np.zeros(len(self.entities(ctx)))
+
+    # --- helpers ----------------------------------------------------------------
+    @classmethod
+    def describe(cls) -> dict:
+        return {
+            "name": cls.name,
+            "support": cls.support.value,
+            "phase": cls.phase.value,
+            "role": cls.role,
+            "symmetric": cls.symmetric,
+            "positive_semidefinite": cls.positive_semidefinite,
+            "parameters": {k: v.description for k, v in cls.parameters.items()},
+            "state": sorted(cls.state_fields),
+            "origin": cls.origin,
+            "paper_equation": cls.paper_equation,
+        }
+
+    def __repr__(self) -> str:
+        return f"<term {self.name}>"
+
+
+def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Batched outer product (n, p), (n, q) -> (n, p, q)."""
+    return a[:, :, None] * b[:, None, :]

@@ -1,0 +1,134 @@
+"""Terms carried by every disc: elastic strain, inertia, viscosity, body force."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import Param, Phase, Support, Term
+from .registry import register
+
+
+class _PerDisc(Term):
+    support = Support.DISC
+    phase = Phase.STEP
+
+    def entities(self, ctx) -> np.ndarray:
+        return np.arange(ctx.discs.count)[:, None]
+
+
+def _diag_blocks(diag: np.ndarray) -> np.ndarray:
+    n = diag.shape[0]
+    k = np.zeros((n, 4, 4))
+    idx = np.arange(4)
+    k[:, idx, idx] = diag
+    return k
+
+
+@register
+class Elastic(_PerDisc):
+    r"""Uniform elastic strain of each disc (paper eqs. 2, 7-9, corrected).
+
+    Energy (plane stress, sigma = E eps / (1 - nu), integral over r dr dtheta):
+        Pi_e = pi r^2 E / (1 - nu) * (eps0 + D4 / l)^2
+    K44 = 2 pi r^2 E / ((1 - nu) l^2),   F4 = -2 pi r^2 E eps0 / ((1 - nu) l).
+    The paper prints K44 = pi (r^2 / l) 2E/(1-nu) and F4 with a + sign; with that sign
+    the strain grows without bound.
+    """
+
+    name = "elastic"
+    objective = True
+    touches = ("l*eps",)
+    paper_equation = "7-9"
+
+    def _modulus(self, ctx):
+        s = ctx.discs
+        return np.pi * s.radius**2 * s.young / (1.0 - s.poisson)
+
+    def blocks(self, ctx):
+        c, l = self._modulus(ctx), ctx.length
+        diag = np.zeros((ctx.discs.count, 4))
+        diag[:, 3] = 2.0 * c / l**2
+        f = np.zeros((ctx.discs.count, 4))
+        f[:, 3] = -2.0 * c * ctx.discs.strain / l
+        return _diag_blocks(diag), f
+
+    def energy(self, ctx, d):
+        eps = ctx.discs.strain + d[:, 3] / ctx.length
+        return self._modulus(ctx) * eps**2
+
+
+@register
+class Inertia(_PerDisc):
+    r"""Inertia of the disc for the Newmark(beta, gamma) integrator (eqs. 5-6, 14-17).
+
+    With a1 = (D - dt V0 - dt^2 (1/2 - beta) a0) / (beta dt^2) the acceleration at the
+    end of the step and M S = M * integral of T^T T dA = M diag(pi r^2, pi r^2,
+    pi r^4/(2 l^2), pi r^4/(2 l^2)) (eq. 17):
+        Pi_i = (beta dt^2 / 2) a1^T (M S) a1          (so that dPi/dD = M S a1)
+    K = M S / (beta dt^2),  F = M S (V0 / (beta dt) + (1 - 2 beta) / (2 beta) a0).
+    The paper's scheme is beta = 1/2, gamma = 1: K = 2 M S / dt^2, F = 2 M S V0 / dt
+    (eq. 16), and a0 drops out.
+    """
+
+    name = "inertia"
+    paper_equation = "14-17"
+
+    def blocks(self, ctx):
+        m = ctx.discs.mass_diagonal()
+        b, dt = ctx.beta, ctx.dt
+        f = m * (ctx.discs.rate / (b * dt) + (1.0 - 2.0 * b) / (2.0 * b) * ctx.discs.accel)
+        return _diag_blocks(m / (b * dt * dt)), f
+
+    def energy(self, ctx, d):
+        s, b, dt = ctx.discs, ctx.beta, ctx.dt
+        a1 = (d - dt * s.rate - dt * dt * (0.5 - b) * s.accel) / (b * dt * dt)
+        return 0.5 * b * dt * dt * np.sum(s.mass_diagonal() * a1 * a1, axis=1)
+
+
+@register
+class Viscosity(_PerDisc):
+    r"""Velocity-proportional resistance of each disc (eqs. 18-20, corrected).
+
+    Force per unit area f = -(eta / dt) (u, v), eta the material's ``viscosity``:
+        Pi_v = eta / (2 dt) * integral |T D|^2 dA = eta / (2 dt) D^T S D
+    K = (eta / dt) S,  F = 0. (Eq. 19 prints a stray factor r.)
+    """
+
+    name = "viscosity"
+    paper_equation = "18-20"
+
+    def _s(self, ctx):
+        s = ctx.discs
+        return s.mass_diagonal() / s.density[:, None] * (s.viscosity / ctx.dt)[:, None]
+
+    def blocks(self, ctx):
+        return _diag_blocks(self._s(ctx)), np.zeros((ctx.discs.count, 4))
+
+    def energy(self, ctx, d):
+        return 0.5 * np.sum(self._s(ctx) * d * d, axis=1)
+
+
+@register
+class BodyForce(_PerDisc):
+    r"""Uniform body force per unit area f = M g on every disc (eqs. 12-13).
+
+    Pi_w = -integral f . u dA = -pi r^2 M g . (D1, D2)   (the rotation and strain
+    columns of T integrate to zero over the disc)
+    F = (pi r^2 M gx, pi r^2 M gy, 0, 0),  K = 0.
+    """
+
+    name = "body_force"
+    objective = False
+    touches = ("u", "v")
+    paper_equation = "12-13"
+    parameters = {"gravity": Param("acceleration vector [gx, gy]", shape=(2,),
+                                   sample=(-20.0, 20.0), unit="m/s^2")}
+
+    def blocks(self, ctx):
+        g = np.asarray(self.params["gravity"], float)
+        f = np.zeros((ctx.discs.count, 4))
+        f[:, :2] = ctx.discs.mass[:, None] * g[None, :]
+        return None, f
+
+    def energy(self, ctx, d):
+        g = np.asarray(self.params["gravity"], float)
+        return -ctx.discs.mass * (d[:, :2] @ g)

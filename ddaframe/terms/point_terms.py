@@ -1,0 +1,106 @@
+"""Terms carried by material points attached to discs: point loads and fixed springs.
+
+A point is given by its disc and its offset from the centre in the disc's reference
+configuration; its current offset follows the disc's rotation and uniform strain
+(``DiscState.attached_offset``), and T(p) of eq. (1) maps D to its displacement.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..state import displacement_matrix
+from .base import Param, Phase, Support, Term
+from .registry import register
+
+
+class _PointTerm(Term):
+    support = Support.POINT
+    phase = Phase.STEP
+
+    def __init__(self, disc, offset, **params):
+        self.disc = np.asarray(disc, dtype=np.int64).reshape(-1)
+        self.offset = np.asarray(offset, dtype=float).reshape(-1, 2)
+        super().__init__(**params)
+        for key, spec in self.parameters.items():
+            if spec.per_entity:
+                self.params[key] = np.broadcast_to(
+                    self.params[key], (self.count,) + spec.shape).astype(float)
+
+    @property
+    def count(self) -> int:
+        return int(self.disc.shape[0])
+
+    def entities(self, ctx) -> np.ndarray:
+        return self.disc[:, None]
+
+    def point(self, ctx) -> np.ndarray:
+        """Current coordinates (k, 2) of the points."""
+        s = ctx.discs
+        return s.position[self.disc] + s.attached_offset(self.disc, self.offset)
+
+    def t_matrix(self, ctx) -> np.ndarray:
+        s = ctx.discs
+        return displacement_matrix(s.attached_offset(self.disc, self.offset), s.length)
+
+
+@register
+class PointLoad(_PointTerm):
+    r"""A constant force f = (fx, fy) at a point p attached to a disc (eqs. 10-11).
+
+    Pi_f = -f . u(p) = -D^T T(p)^T f,   F = T(p)^T f,   K = 0.
+    """
+
+    name = "point_load"
+    paper_equation = "10-11"
+    parameters = {"force": Param("force [fx, fy] at the point", shape=(2,), per_entity=True,
+                                 sample=(-10.0, 10.0), unit="kN")}
+
+    def blocks(self, ctx):
+        t = self.t_matrix(ctx)
+        return None, np.einsum("kai,ka->ki", t, self.params["force"])
+
+    def energy(self, ctx, d):
+        u = np.einsum("kai,ki->ka", self.t_matrix(ctx), d)
+        return -np.sum(self.params["force"] * u, axis=1)
+
+
+@register
+class FixedSpring(_PointTerm):
+    r"""A spring of stiffness kf in x and y between a point p of a disc and a fixed anchor A
+    (eqs. 21-23).
+
+    Restoring form (default, ``mode: total``), w0 = p - A the displacement from the anchor:
+        Pi_m = kf / 2 |w0 + T(p) D|^2,   K = kf T^T T,   F = -kf T^T w0.
+    Increment form (``mode: increment``, as printed in the paper): w0 = 0, so the spring
+    resists the step's increment only and does not pull the point back.
+    """
+
+    name = "fixed_spring"
+    objective = False
+    paper_equation = "21-23"
+    parameters = {
+        "stiffness": Param("spring constant kf", low=0.0, open_low=True, per_entity=True,
+                           sample=(1.0, 1e3), unit="kN/m"),
+        "anchor": Param("fixed point A (default: the initial position of p)", shape=(2,),
+                        per_entity=True, sample=(-1.0, 1.0), unit="m"),
+    }
+
+    def __init__(self, disc, offset, restoring=True, **params):
+        super().__init__(disc, offset, **params)
+        self.restoring = np.broadcast_to(np.asarray(restoring, dtype=bool), (self.count,)).copy()
+
+    def stretch(self, ctx) -> np.ndarray:
+        """w0 (k, 2): displacement of each point from its anchor (0 for increment springs)."""
+        w = self.point(ctx) - self.params["anchor"]
+        return np.where(self.restoring[:, None], w, 0.0)
+
+    def blocks(self, ctx):
+        t = self.t_matrix(ctx)
+        kf = self.params["stiffness"]
+        k = kf[:, None, None] * np.einsum("kai,kaj->kij", t, t)
+        f = -kf[:, None] * np.einsum("kai,ka->ki", t, self.stretch(ctx))
+        return k, f
+
+    def energy(self, ctx, d):
+        w = self.stretch(ctx) + np.einsum("kai,ki->ka", self.t_matrix(ctx), d)
+        return 0.5 * self.params["stiffness"] * np.sum(w * w, axis=1)

@@ -1,0 +1,117 @@
+"""Name -> term class registry, with plugin loading.
+
+Plugins are ordinary Python modules that define ``Term`` subclasses decorated with
+``@register``. They are loaded only from places named explicitly: the entry-point
+group ``ddaframe.terms`` of installed distributions, or the scene's ``plugins:`` list
+(module names or .py file paths).
+"""
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+import sys
+from pathlib import Path
+
+from ..errors import PluginError
+from .base import Phase, Support, Term
+
+ENTRY_POINT_GROUP = "ddaframe.terms"
+
+_REGISTRY: dict[str, type[Term]] = {}
+_entry_points_loaded = False
+_current_origin: list[str] = []
+
+
+def register(cls: type[Term]) -> type[Term]:
+    """Class decorator: add a Term subclass to the registry under ``cls.name``."""
+    if not (isinstance(cls, type) and issubclass(cls, Term)):
+        raise PluginError(f"register: {cls!r} is not a subclass of ddaframe.terms.Term")
+    if not cls.name or not cls.name.isidentifier():
+        raise PluginError(f"register: term class {cls.__qualname__} needs a `name` that is an identifier; got {cls.name!r}")
+    if not isinstance(cls.support, Support) or not isinstance(cls.phase, Phase):
+        raise PluginError(f"register: term {cls.name!r} must declare support (Support) and phase (Phase)")
+    if _current_origin:
+        cls.origin = _current_origin[-1]
+    old = _REGISTRY.get(cls.name)
+    if old is not None and old is not cls and _source(old) != _source(cls):
+        raise PluginError(
+            f"term name {cls.name!r} is already registered by {old.__module__} ({old.origin}); "
+            f"{cls.__module__} cannot register it again")
+    _REGISTRY[cls.name] = cls
+    return cls
+
+
+def _source(cls) -> str:
+    try:
+        return str(Path(inspect.getfile(cls)).resolve())
+    except (TypeError, OSError):
+        return cls.__module__ + "." + cls.__qualname__
+
+
+def load_entry_points() -> None:
+    """Load every term advertised in the ``ddaframe.terms`` entry-point group (once)."""
+    global _entry_points_loaded
+    if _entry_points_loaded:
+        return
+    _entry_points_loaded = True
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        dist = getattr(ep, "dist", None)
+        origin = f"entry point {ep.name} ({dist.name if dist else ep.value})"
+        _current_origin.append(origin)
+        try:
+            obj = ep.load()
+        except Exception as exc:  # a broken plugin must not hide the others
+            raise PluginError(f"entry point {ep.name!r} = {ep.value!r}: cannot load: {exc}") from exc
+        finally:
+            _current_origin.pop()
+        if isinstance(obj, type) and issubclass(obj, Term) and obj.name not in _REGISTRY:
+            obj.origin = origin
+            register(obj)
+
+
+def load_plugin(spec: str) -> list[str]:
+    """Import a plugin module by dotted name or by .py path; return the names it registered."""
+    before = set(_REGISTRY)
+    origin = f"scene plugin {spec}"
+    _current_origin.append(origin)
+    try:
+        if spec.endswith(".py"):
+            path = Path(spec)
+            if not path.is_file():
+                raise PluginError(f"plugins: file {spec!r} does not exist")
+            mod_name = "ddaframe_plugin_" + path.stem
+            if mod_name in sys.modules and getattr(sys.modules[mod_name], "__file__", None) == str(path):
+                return []
+            loader_spec = importlib.util.spec_from_file_location(mod_name, path)
+            module = importlib.util.module_from_spec(loader_spec)
+            sys.modules[mod_name] = module
+            loader_spec.loader.exec_module(module)
+        else:
+            importlib.import_module(spec)
+    except PluginError:
+        raise
+    except Exception as exc:
+        raise PluginError(f"plugins: cannot load {spec!r}: {type(exc).__name__}: {exc}") from exc
+    finally:
+        _current_origin.pop()
+    return sorted(set(_REGISTRY) - before)
+
+
+def get_term(name: str, field: str = "law") -> type[Term]:
+    """Look a term up by name (loading entry points on first miss)."""
+    if name not in _REGISTRY:
+        load_entry_points()
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise PluginError(
+            f"{field}: unknown term {name!r}; registered: {', '.join(sorted(_REGISTRY))}") from None
+
+
+def registered_terms(include_entry_points: bool = True) -> dict[str, type[Term]]:
+    if include_entry_points:
+        load_entry_points()
+    return dict(sorted(_REGISTRY.items()))

@@ -1,0 +1,89 @@
+r"""Tangential contact law with history (Cundall & Strack 1979) and a Coulomb cap.
+
+A ddaframe plugin: it uses only the public API (``ddaframe.terms``) and is found through
+the entry-point group ``ddaframe.terms`` once installed (``pip install plugins/cundall_strack``),
+or by listing this file under ``plugins:`` in a scene.
+
+The paper's stick spring acts on the shear displacement of the current step only, so a
+constant tangential load makes the contact creep like a dashpot of ks*dt. This law keeps
+s0, the tangential displacement accumulated since the contact closed (a per-contact
+state carried from step to step), so that a stuck contact holds a static load.
+
+With ds = G_i D_i + G_j D_j the step's shear displacement (shared geometry) and fn the
+normal law's linearised force:
+
+* stick:  Pi = ks/2 (s0 + ds)^2,   K_ab = ks G_a^T G_b,   F_a = -ks s0 G_a^T;
+* slip (|ks (s0 + ds)| > mu fn):  Pi = s mu fn0 ds,  s = sgn(s0 + ds):  F_a = -s mu fn0 G_a^T,
+  K = 0 (Shi-type friction load), and on commit s0 = s mu fn / ks, the spring at the cap;
+* when the contact opens, s0 = 0.
+
+Stick -> slip when the trial spring force exceeds mu fn; slip -> stick when the sliding
+reverses (s ds <= 0).
+"""
+import numpy as np
+
+from ddaframe.terms import ShearLaw, StateField, register
+
+
+@register
+class CundallStrack(ShearLaw):
+    r"""Tangential spring on the shear displacement accumulated since the contact closed.
+
+    Stick: Pi = ks/2 (s0 + ds)^2, K_ab = ks G_a^T G_b, F_a = -ks s0 G_a^T.
+    Slip (|ks (s0 + ds)| > mu fn): Pi = s mu fn0 ds, F_a = -s mu fn0 G_a^T, K = 0;
+    on commit s0 = s mu fn / ks (Coulomb cap). s0 = 0 when the contact opens.
+    """
+
+    name = "cundall_strack"
+    paper_equation = "replaces 31-33 (stick spring with history)"
+    state_fields = {
+        **ShearLaw.state_fields,
+        "tangential_displacement": StateField(
+            "float64", 0.0, sample=(-0.01, 0.01),
+            description="s0, shear displacement accumulated since the contact closed"),
+    }
+
+    def _s0(self, c):
+        return c.state["tangential_displacement"]
+
+    def blocks(self, ctx):
+        c = ctx.contacts
+        g = c.geometry
+        stick = self._stick_mask(c)
+        slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
+        ks = self.params["stiffness"]
+        f = -((stick * ks * self._s0(c)) + slip * c.normal_force0)[:, None] * g.G
+        return self.stick_stiffness(c), f
+
+    def energy(self, ctx, d):
+        c = ctx.contacts
+        ds = c.shear_increment(d)
+        s = self._s0(c) + ds
+        stick = np.where(self._stick_mask(c), 0.5 * self.params["stiffness"] * s * s, 0.0)
+        slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"] * c.normal_force0 * ds
+        return stick + slip
+
+    def judge(self, ctx, d):
+        c = ctx.contacts
+        total = self._s0(c) + c.shear_increment(d)
+        old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
+        start = ~old_slip & ~c.locked & (self.params["stiffness"] * np.abs(total) > self.limit(c, d))
+        stop = old_slip & (old_sign * c.shear_increment(d) <= 0.0)
+        slip = c.closed & ((old_slip & ~stop) | start)
+        sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
+        c.state["slipping"] = slip
+        c.state["slip_sign"] = sign
+        return (slip != old_slip) | (slip & (sign != old_sign))
+
+    def commit(self, ctx, d):
+        c = ctx.contacts
+        ks = self.params["stiffness"]
+        cap = c.state["slip_sign"] * self.limit(c, d) / ks
+        s = np.where(self._stick_mask(c), self._s0(c) + c.shear_increment(d),
+                     np.where(self._slip_mask(c), cap, 0.0))
+        c.state["tangential_displacement"] = s
+        c.state["shear_force"] = -ks * s
+
+    def stored_energy(self, ctx):
+        s = ctx.contacts.state.committed["tangential_displacement"]
+        return 0.5 * self.params["stiffness"] * s * s

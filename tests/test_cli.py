@@ -1,0 +1,321 @@
+"""Tests of the command line (ddaframe.cli), each through a real ``python -m ddaframe`` process."""
+from __future__ import annotations
+
+import csv
+import json
+import re
+from importlib.metadata import entry_points
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import (BUILTIN_TERMS, PLUGIN_FILE, SCENES, SMALL_SCENE_YAML, run_cli, run_cli_many,
+                      small_scene, write_scene)
+from ddaframe import Model
+
+ROCKFALL = SCENES / "rockfall_case2.yaml"
+
+
+def assert_one_line_error(proc, *fragments: str) -> str:
+    """Exit 2, stderr one non-empty line ``ddaframe: error: ...`` naming every fragment."""
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].strip(), proc.stderr
+    line = lines[0]
+    assert line.startswith("ddaframe: error: "), line
+    for fragment in fragments:
+        assert fragment in line, (fragment, line)
+    return line
+
+
+# =========================================================== broken scenes -> exit 2
+
+
+def _replace(old: str, new: str):
+    """A scene edit: replace one exact piece of SMALL_SCENE_YAML (which must occur once)."""
+    def edit(text: str) -> str:
+        assert text.count(old) == 1, old
+        return text.replace(old, new)
+    return edit
+
+
+def _append(extra: str):
+    return lambda text: text + extra
+
+
+DISC1 = "- {center: [1.0, 0.0], radius: 0.5, material: rock}"
+MATERIAL = "rock: {density: 2.0, young: 1.0e+4, poisson: 0.3}"
+NORMAL = "normal: {stiffness: 1.0e+4}"
+
+#: id -> (edit of the valid scene text, fragments the error line must contain: the field
+#: path and, where the scene gives one, the offending value as ``got <value>``).
+BROKEN = {
+    "unknown-top-level-key": (_append("speed_of_light: 3.0e+8\n"),
+                              ["speed_of_light", "unknown key", "got 300000000.0"]),
+    "unknown-disc-key": (_replace(DISC1, DISC1[:-1] + ", colour: red}"),
+                         ["discs[1].colour", "unknown key", "got 'red'"]),
+    "negative-radius": (_replace(DISC1, DISC1.replace("radius: 0.5", "radius: -0.5")),
+                        ["discs[1].radius", "got -0.5"]),
+    "poisson-equal-1": (_replace(MATERIAL, MATERIAL.replace("0.3", "1.0")),
+                        ["materials.rock.poisson", "got 1.0"]),
+    "missing-material": (_replace(DISC1, DISC1.replace("material: rock", "material: granite")),
+                         ["discs[1].material", "got 'granite'"]),
+    "negative-dt": (_replace("dt: 1.0e-4", "dt: -1.0e-4"), ["time.dt", "got -0.0001"]),
+    "zero-dt": (_replace("dt: 1.0e-4", "dt: 0.0"), ["time.dt", "got 0.0"]),
+    "nan": (_replace("young: 1.0e+4", "young: .nan"), ["materials.rock.young", "got nan"]),
+    "inf": (_replace(DISC1, DISC1.replace("radius: 0.5", "radius: .inf")),
+            ["discs[1].radius", "got inf"]),
+    "string-for-number": (_replace("density: 2.0", "density: heavy"),
+                          ["materials.rock.density", "got 'heavy'"]),
+    "unknown-integrator": (_append("integrator: euler\n"), ["integrator", "'euler'"]),
+    # detected when the Model composes its terms, not by the schema
+    "unknown-normal-law": (_replace(NORMAL, "normal: {law: nope, stiffness: 1.0e+4}"),
+                           ["contact.normal.law", "'nope'"]),
+    "unknown-shear-law": (_append("  shear: {law: nope, friction: 0.5}\n"),
+                          ["contact.shear.law", "'nope'"]),
+    "shear-law-as-normal-law": (_replace(NORMAL, "normal: {law: shear_contact, stiffness: 1.0e+4}"),
+                                ["contact.normal.law", "'shear_contact'"]),
+    "missing-discs": (lambda text: text.split("discs:")[0] + "contact:" + text.split("contact:")[1],
+                      ["scene.yaml: discs", "required key is missing"]),
+    "yaml-syntax-error": (_replace("steps: 5}", "steps: 5"), ["scene.yaml: line 2", "YAML syntax error"]),
+}
+
+
+#: The unsafe tag would create MARKER (a file in the case's folder) if it were executed.
+UNSAFE_TAG = (_append('extra: !!python/object/apply:os.system ["echo hacked > MARKER"]\n'),
+              ["scene.yaml", "python/object/apply"])
+COMMANDS = ("check", "run")
+
+
+@pytest.fixture(scope="module")
+def broken_runs(tmp_path_factory):
+    """(case, command) -> (CompletedProcess, case folder), all run as one parallel batch."""
+    jobs, folders = {}, {}
+    for case, (edit, _) in {**BROKEN, "unsafe-tag": UNSAFE_TAG}.items():
+        for command in COMMANDS:
+            folder = tmp_path_factory.mktemp(f"{case}-{command}")
+            text = edit(SMALL_SCENE_YAML).replace("MARKER", str(folder / "hacked"))
+            scene = write_scene(folder, text)
+            jobs[case, command] = (["check", scene] if command == "check"
+                                   else ["run", scene, "--out", folder / "out", "--quiet"])
+            folders[case, command] = folder
+    results = run_cli_many(jobs)
+    return {key: (results[key], folders[key]) for key in jobs}
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("case", list(BROKEN))
+def test_broken_scene_exits_2_with_one_line(broken_runs, case, command):
+    proc, folder = broken_runs[case, command]
+    assert_one_line_error(proc, *BROKEN[case][1])
+    assert proc.stdout == ""
+    assert not (folder / "out").exists()     # nothing is written before the scene is valid
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_unsafe_yaml_tag_is_rejected_not_executed(broken_runs, command):
+    proc, folder = broken_runs["unsafe-tag", command]
+    assert "os.system" in (folder / "scene.yaml").read_text()
+    assert_one_line_error(proc, *UNSAFE_TAG[1])
+    assert not (folder / "hacked").exists()
+    assert proc.stdout == ""
+    assert not (folder / "out").exists()
+
+
+def test_the_small_scene_itself_is_valid(tmp_path):
+    """Guard: the broken scenes fail because of their one edit, not because the base is bad."""
+    proc = run_cli("check", write_scene(tmp_path, SMALL_SCENE_YAML))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("ok:")
+
+
+@pytest.mark.xfail(strict=True, reason="engine bug: a shear law name is not looked up when "
+                                       "friction is 0, so a misspelt name passes `check`")
+def test_unknown_shear_law_with_zero_friction_is_rejected(tmp_path):
+    scene = write_scene(tmp_path, SMALL_SCENE_YAML + "  shear: {law: nope, friction: 0.0}\n")
+    assert_one_line_error(run_cli("check", scene), "contact.shear.law", "'nope'")
+
+
+# ================================================================ bad arguments
+
+
+BAD_ARGUMENTS = {
+    "no-subcommand": [],
+    "unknown-subcommand": ["frobnicate"],
+    "run-without-out": ["run", "SCENE"],
+    "steps-not-an-integer": ["run", "SCENE", "--out", "OUT", "--steps", "three"],
+    "steps-negative": ["run", "SCENE", "--out", "OUT", "--steps", "-1"],
+    "missing-scene-file": ["check", "does_not_exist.yaml"],
+    "out-is-a-file": ["run", "SCENE", "--out", "A_FILE"],
+}
+
+
+@pytest.fixture(scope="module")
+def bad_argument_runs(tmp_path_factory):
+    jobs, folders = {}, {}
+    for case, args in BAD_ARGUMENTS.items():
+        folder = tmp_path_factory.mktemp(case)
+        (folder / "a_file").write_text("x")
+        subst = {"SCENE": write_scene(folder, SMALL_SCENE_YAML), "OUT": folder / "out",
+                 "A_FILE": folder / "a_file"}
+        jobs[case] = [subst.get(a, a) for a in args]
+        folders[case] = folder
+    results = run_cli_many(jobs)
+    return {case: (results[case], folders[case]) for case in jobs}
+
+
+@pytest.mark.parametrize("case", list(BAD_ARGUMENTS))
+def test_bad_arguments_exit_2_with_one_line(bad_argument_runs, case):
+    proc, folder = bad_argument_runs[case]
+    assert_one_line_error(proc)
+    assert proc.stdout == ""
+    assert not (folder / "out").exists()
+    assert (folder / "a_file").read_text() == "x"
+
+
+# ============================================================== run: the outputs
+
+
+def history_steps(total: int, every: int) -> list[int]:
+    """The rule of cli.cmd_run: step 0, then every step k with k % every == 0, and the last."""
+    return [0] + [k for k in range(1, total + 1) if k % every == 0 or k == total]
+
+
+def read_csv(path: Path) -> tuple[list[str], list[list[str]]]:
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], rows[1:]
+
+
+def _float(text: str) -> float:
+    """A number of the CSV. Also accepts ``np.float64(x)`` so that the bitwise comparison
+    below does not depend on the number-format bug that test_final_state_numbers_are_plain
+    (xfail) tracks."""
+    m = re.fullmatch(r"np\.float64\((.*)\)", text)
+    return float(m.group(1) if m else text)
+
+
+@pytest.fixture(scope="module")
+def rockfall_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rockfall") / "out"
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", 3, "--quiet", timeout=120)
+    return proc, out
+
+
+def test_run_rockfall_exits_0_quietly(rockfall_run):
+    proc, out = rockfall_run
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "" and proc.stderr == ""           # --quiet: no bar, no summary line
+    assert sorted(p.name for p in out.iterdir()) == [
+        "contacts.csv", "final_state.csv", "history.csv", "scene.resolved.json", "summary.json"]
+
+
+def test_run_rockfall_history_rows(rockfall_run):
+    _, out = rockfall_run
+    header, rows = read_csv(out / "history.csv")
+    assert header[:2] == ["step [-]", "time [s]"]
+    assert all(re.fullmatch(r"\w+ \[[^\]]+\]", h) for h in header), header
+    assert "kinetic [kN m]" in header and "total [kN m]" in header
+    every = Model.from_yaml(ROCKFALL).scene.output.every
+    assert every == 10
+    expected = history_steps(3, every)
+    assert expected == [0, 3]
+    assert [int(r[0]) for r in rows] == expected
+    np.testing.assert_allclose([float(r[1]) for r in rows], [k * 1e-4 for k in expected],
+                               rtol=1e-12, atol=0)
+    assert all(len(r) == len(header) for r in rows)
+
+
+def test_history_every_rule_on_a_small_scene(tmp_path):
+    data = small_scene()
+    data["output"] = {"every": 2}
+    out = tmp_path / "out"
+    proc = run_cli("run", write_scene(tmp_path, data), "--out", out, "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    _, rows = read_csv(out / "history.csv")
+    assert [int(r[0]) for r in rows] == history_steps(5, 2) == [0, 2, 4, 5]
+
+
+def test_run_rockfall_final_state_matches_the_python_api(rockfall_run):
+    _, out = rockfall_run
+    header, rows = read_csv(out / "final_state.csv")
+    assert header[:3] == ["id", "x [m]", "y [m]"]
+    assert len(rows) == 436
+    assert [int(r[0]) for r in rows] == list(range(436))
+    cli_pos = np.array([[_float(r[1]), _float(r[2])] for r in rows])
+
+    model = Model.from_yaml(ROCKFALL)
+    model.step(3)
+    # Same scene, same code path (Model.run with a callback that only records), numbers
+    # written with repr (round-trip exact): equality is expected bit for bit. atol=1e-12
+    # m (1e-11 of the 0.1 m disc size) only absorbs a platform printing fewer digits.
+    np.testing.assert_allclose(cli_pos, model.state.position, rtol=0, atol=1e-12)
+    assert np.any(cli_pos != Model.from_yaml(ROCKFALL).state.position)   # the discs moved
+
+    c_header, c_rows = read_csv(out / "contacts.csv")
+    assert c_header[:3] == ["i", "j", "state"]
+    report = model.contacts
+    assert len(c_rows) == len(report) > 0
+    np.testing.assert_array_equal([[int(r[0]), int(r[1])] for r in c_rows], report.pairs)
+    assert [r[2] for r in c_rows] == report.state.tolist()
+
+
+@pytest.mark.xfail(strict=True, reason="engine bug: output.write_final_state writes repr() of "
+                                       "numpy scalars, i.e. 'np.float64(-1.95)' with NumPy >= 2")
+def test_final_state_numbers_are_plain(rockfall_run):
+    _, out = rockfall_run
+    _, rows = read_csv(out / "final_state.csv")
+    for row in rows[:5]:
+        [float(v) for v in row[1:10]]       # x ... strain_rate are plain numbers
+
+
+def test_run_rockfall_json_outputs(rockfall_run):
+    _, out = rockfall_run
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"discs", "steps", "wall_s", "s_per_step"} <= set(summary)
+    assert summary["discs"] == 436 and summary["steps"] == 3
+    assert summary["wall_s"] > 0
+    assert summary["s_per_step"] == pytest.approx(summary["wall_s"] / 3, rel=1e-12)
+    resolved = json.loads((out / "scene.resolved.json").read_text())
+    assert resolved["time"]["dt"] == 1e-4 and resolved["output"]["every"] == 10
+    assert resolved["contact"]["shear"]["law"] == "shear_contact"
+    assert resolved["solver"]["name"] == "direct"          # defaults are filled in
+
+
+# ======================================================== check / terms / plugins
+
+
+@pytest.mark.parametrize("scene", sorted(SCENES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_check_every_bundled_scene(scene):
+    proc = run_cli("check", scene)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("ok:"), proc.stdout
+    assert proc.stderr == ""
+
+
+def test_terms_lists_builtins_and_the_entry_point_plugin():
+    assert any(ep.name == "cundall_strack" for ep in entry_points(group="ddaframe.terms")), \
+        "the cundall_strack plugin is not installed (pip install -e plugins/cundall_strack)"
+    proc = run_cli("terms")
+    assert proc.returncode == 0, proc.stderr
+    rows = {line.split()[0]: line for line in proc.stdout.splitlines()[1:] if line.strip()}
+    for name in BUILTIN_TERMS:
+        assert name in rows, name
+        assert "builtin" in rows[name]
+    assert "cundall_strack" in rows
+    assert "entry point" in rows["cundall_strack"]
+
+
+def test_check_scene_with_a_plugin_file(tmp_path):
+    data = small_scene()
+    data["contact"]["shear"] = {"law": "cundall_strack", "friction": 0.5}
+    data["plugins"] = [str(PLUGIN_FILE)]
+    proc = run_cli("check", write_scene(tmp_path, data))
+    assert proc.returncode == 0, proc.stderr
+    line = proc.stdout.strip()
+    assert line.startswith("ok:")
+    assert "cundall_strack" in line.split("terms:")[1]
+    assert str(PLUGIN_FILE) in line

@@ -1,0 +1,571 @@
+"""Tests of the scene schema, YAML loader and builder (ddaframe.scene)."""
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ddaframe.errors import SceneError
+from ddaframe.scene import build as build_module
+from ddaframe.scene.build import build_scene, build_scene_from_file
+from ddaframe.scene.loader import load_yaml
+from ddaframe.scene.schema import Scene
+
+SCENES = Path(build_module.__file__).resolve().parent.parent / "scenes"
+
+
+def base_scene() -> dict:
+    """A small valid scene: 1 explicit disc (group g) + a 2 x 3 lattice (group bed)."""
+    return {
+        "time": {"dt": 1e-4, "steps": 10},
+        "materials": {
+            "sand": {"density": 1.8, "young": 1.0e4, "poisson": 0.35},
+            "rock": {"density": 2.0, "young": 1.0e6, "poisson": 0.25, "viscosity": 0.5},
+        },
+        "discs": [
+            {"center": [0.0, 5.0], "radius": 0.5, "material": "rock", "group": "g"},
+            {"square_lattice": {"origin": [0, 0], "rows": 2, "columns": 3, "radius": 0.5,
+                                "material": "sand", "group": "bed"}},
+        ],
+        "fixed_springs": [{"group": "bed", "stiffness": 1.0e6}],
+    }
+
+
+def scene_error(data: dict) -> str:
+    """The message of the SceneError that building ``data`` raises."""
+    with pytest.raises(SceneError) as info:
+        build_scene(data)
+    return str(info.value)
+
+
+def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+# ===================================================================== generators
+
+
+def hexagonal_scene(rows: int, columns: int, **extra) -> dict:
+    data = base_scene()
+    data["fixed_springs"] = []
+    data["discs"] = [{"hexagonal": {"origin": [-1.95, 0.1], "rows": rows, "columns": columns,
+                                    "radius": 0.05, "material": "sand", **extra}}]
+    return data
+
+
+def test_hexagonal_alternating_rows_count_and_coordinates():
+    built = build_scene(hexagonal_scene(10, 40))
+    center = built.discs.center
+    assert built.discs.count == 395
+    # row 0: 40 discs from x = -1.95, spacing 2r = 0.1, at y = 0.1
+    np.testing.assert_allclose(center[:40, 0], -1.95 + 0.1 * np.arange(40), atol=1e-12)
+    np.testing.assert_allclose(center[:40, 1], 0.1)
+    # row 1: 39 discs shifted by spacing / 2, one row height higher
+    np.testing.assert_allclose(center[40:79, 0], -1.9 + 0.1 * np.arange(39), atol=1e-12)
+    np.testing.assert_allclose(center[40:79, 1], 0.1 + 0.1 * math.sqrt(3) / 2)
+    # row 2 again 40 discs at origin.x
+    np.testing.assert_allclose(center[79, :], [-1.95, 0.1 + 2 * 0.1 * math.sqrt(3) / 2])
+    # top row (k = 9, odd)
+    np.testing.assert_allclose(center[-1, :], [1.9, 0.1 + 9 * 0.1 * math.sqrt(3) / 2])
+    assert np.all(built.discs.radius == 0.05)
+
+
+def test_hexagonal_same_rows_and_spacing():
+    built = build_scene(hexagonal_scene(3, 4, alternate="same", spacing=0.2))
+    assert built.discs.count == 12
+    center = built.discs.center
+    np.testing.assert_allclose(center[4:8, 0], -1.95 + 0.1 + 0.2 * np.arange(4))
+    np.testing.assert_allclose(center[8, 1], 0.1 + 2 * 0.2 * math.sqrt(3) / 2)
+
+
+def test_square_lattice_count_order_and_spacing():
+    data = base_scene()
+    data["discs"] = [{"square_lattice": {"origin": [1.0, 2.0], "rows": 9, "columns": 40,
+                                         "radius": 0.05, "material": "sand", "group": "bed"}}]
+    built = build_scene(data)
+    assert built.discs.count == 360
+    center = built.discs.center
+    np.testing.assert_allclose(center[0], [1.0, 2.0])
+    np.testing.assert_allclose(center[1], [1.1, 2.0])        # left to right
+    np.testing.assert_allclose(center[40], [1.0, 2.1])       # then the next row up
+    np.testing.assert_allclose(center[-1], [1.0 + 39 * 0.1, 2.0 + 8 * 0.1])
+
+    data["discs"][0]["square_lattice"]["spacing"] = 0.3
+    center = build_scene(data).discs.center
+    np.testing.assert_allclose(center[41], [1.3, 2.3])
+
+
+def test_row_direction_is_normalised_and_spaced():
+    data = base_scene()
+    data["fixed_springs"] = []
+    data["discs"] = [{"row": {"start": [1.0, 1.0], "count": 4, "radius": 0.5, "material": "sand",
+                              "direction": [0.0, 3.0], "spacing": 1.5}}]
+    center = build_scene(data).discs.center
+    np.testing.assert_allclose(center, [[1, 1], [1, 2.5], [1, 4], [1, 5.5]])
+
+    data["discs"][0]["row"].pop("direction")
+    data["discs"][0]["row"].pop("spacing")
+    center = build_scene(data).discs.center
+    np.testing.assert_allclose(center[:, 0], [1, 2, 3, 4])
+
+
+def test_discs_keep_the_written_order_and_properties():
+    data = base_scene()
+    data["discs"][0].update(velocity=[1, 2], angular_velocity=3, strain=0.01, strain_rate=-0.5)
+    discs = build_scene(data).discs
+    assert discs.count == 7
+    assert discs.group.tolist() == ["g"] + ["bed"] * 6
+    assert discs.material.tolist() == [1] + [0] * 6          # rock is materials[1]
+    np.testing.assert_allclose(discs.velocity[0], [1, 2])
+    np.testing.assert_allclose(discs.velocity[1:], 0)
+    assert discs.angular_velocity[0] == 3 and discs.strain[0] == 0.01 and discs.strain_rate[0] == -0.5
+    assert discs.center.dtype == np.float64 and discs.radius.dtype == np.float64
+    assert discs.material.dtype == np.int64
+    assert discs.group.dtype.kind == "U"
+
+
+# ========================================================== defaults and shorthands
+
+
+def test_end_gives_steps():
+    data = base_scene()
+    data["time"] = {"dt": 1e-4, "end": 0.2}
+    assert build_scene(data).steps == 2000
+    data["time"] = {"dt": 0.3, "end": 1.0}
+    assert build_scene(data).steps == 3
+
+
+def test_defaults_are_filled():
+    built = build_scene(base_scene())
+    assert built.dt == 1e-4 and built.steps == 10
+    assert built.gravity is None
+    assert built.characteristic_length is None
+    assert built.contact is None
+    assert built.integrator == "shi"
+    assert built.solver.name == "direct" and built.solver.tolerance == 1e-10
+    assert built.solver.max_iterations == 1000
+    assert (built.output.every, built.output.history, built.output.final_state) == (1, True, True)
+    assert built.plugins == ()
+    assert built.source is None
+    assert built.materials.names == ("sand", "rock")
+    np.testing.assert_allclose(built.materials.viscosity, [0.0, 0.5])
+    assert built.point_loads.count == 0
+    assert built.point_loads.point.shape == (0, 2)
+    # raw: the validated scene with defaults filled
+    assert built.raw["discs"][0]["velocity"] == [0.0, 0.0]
+    assert built.raw["discs"][1]["square_lattice"]["spacing"] is None
+    assert built.raw["integrator"] == {"name": "shi"}
+    assert built.raw["output"] == {"every": 1, "history": True, "final_state": True}
+
+
+def test_contact_defaults():
+    data = base_scene()
+    data["contact"] = {"normal": {"stiffness": 1e4}, "shear": {"friction": 0.5}}
+    contact = build_scene(data).contact
+    assert contact.normal.law == "normal_contact" and contact.normal.stiffness == 1e4
+    assert contact.shear.law == "shear_contact" and contact.shear.friction == 0.5
+    assert contact.shear.stiffness is None
+    assert contact.detection.policy == "open_close"
+    assert contact.detection.search_distance is None and contact.detection.max_iterations == 20
+
+
+def test_contact_law_names_and_parameters_are_free():
+    data = base_scene()
+    data["contact"] = {"normal": {"law": "my_law", "stiffness": 1e4, "parameters": {"a": 1, "b": "x"}},
+                       "detection": {"policy": "paper", "search_distance": 0.01, "max_iterations": 5}}
+    contact = build_scene(data).contact
+    assert contact.normal.law == "my_law" and contact.normal.parameters == {"a": 1, "b": "x"}
+    assert contact.shear is None
+    assert (contact.detection.policy, contact.detection.search_distance) == ("paper", 0.01)
+
+
+@pytest.mark.parametrize("value", ["trapezoidal", {"name": "trapezoidal"}])
+def test_integrator_string_or_mapping(value):
+    data = base_scene()
+    data["integrator"] = value
+    assert build_scene(data).integrator == "trapezoidal"
+
+
+def test_solver_string_or_mapping():
+    data = base_scene()
+    data["solver"] = "cg"
+    solver = build_scene(data).solver
+    assert (solver.name, solver.tolerance, solver.max_iterations) == ("cg", 1e-10, 1000)
+    data["solver"] = {"name": "cg", "tolerance": 1e-8, "max_iterations": 50}
+    solver = build_scene(data).solver
+    assert (solver.name, solver.tolerance, solver.max_iterations) == ("cg", 1e-8, 50)
+
+
+def test_gravity_zero_or_absent_is_none():
+    data = base_scene()
+    data["gravity"] = [0, 0]
+    assert build_scene(data).gravity is None
+    data["gravity"] = [0, -9.8]
+    gravity = build_scene(data).gravity
+    assert gravity.dtype == np.float64
+    np.testing.assert_allclose(gravity, [0, -9.8])
+
+
+def test_fixed_springs_selectors_and_modes():
+    data = base_scene()
+    data["fixed_springs"] = [
+        {"group": "bed", "stiffness": 1e6},
+        {"disc": 0, "stiffness": 2.0, "point": [0.5, 5.0], "mode": "increment"},
+        {"discs": [2, 4], "stiffness": 3.0},
+    ]
+    built = build_scene(data)
+    springs = built.fixed_springs
+    assert springs.disc.tolist() == [1, 2, 3, 4, 5, 6, 0, 2, 4]
+    np.testing.assert_allclose(springs.point[:6], built.discs.center[1:7])
+    np.testing.assert_allclose(springs.point[6], [0.5, 5.0])
+    np.testing.assert_allclose(springs.point[7:], built.discs.center[[2, 4]])
+    assert springs.stiffness.tolist() == [1e6] * 6 + [2.0, 3.0, 3.0]
+    assert springs.restoring.tolist() == [True] * 6 + [False, True, True]
+    assert springs.restoring.dtype == bool and springs.disc.dtype == np.int64
+
+
+def test_point_loads_default_to_the_centre():
+    data = base_scene()
+    data["point_loads"] = [{"disc": 0, "force": [0, -1]}, {"disc": 2, "point": [1, 1], "force": [2, 0]}]
+    loads = build_scene(data).point_loads
+    assert loads.disc.tolist() == [0, 2]
+    np.testing.assert_allclose(loads.point, [[0, 5], [1, 1]])
+    np.testing.assert_allclose(loads.force, [[0, -1], [2, 0]])
+
+
+def test_plugins_paths_resolved_relative_to_scene_file(tmp_path):
+    (tmp_path / "laws").mkdir()
+    (tmp_path / "laws" / "my_law.py").write_text("# plugin\n")
+    data = base_scene()
+    data["plugins"] = ["my_package.my_law", "./laws/my_law.py"]
+    built = build_scene(data, source=tmp_path / "scene.yaml")
+    assert built.plugins == ("my_package.my_law", str((tmp_path / "laws" / "my_law.py").resolve()))
+
+    data["plugins"] = ["laws/missing.py"]
+    with pytest.raises(SceneError, match=r"plugins\[0\].*'laws/missing.py'"):
+        build_scene(data, source=tmp_path / "scene.yaml")
+
+
+def test_scene_model_fields_have_descriptions():
+    assert all(field.description for field in Scene.model_fields.values())
+    assert "t/m^3" in Scene.model_json_schema()["$defs"]["Material"]["properties"]["density"]["description"]
+
+
+# ================================================================== broken scenes
+
+
+def _set(path, value):
+    """A mutation setting data[path...] = value."""
+    def mutate(data):
+        node = data
+        for part in path[:-1]:
+            node = node[part]
+        node[path[-1]] = value
+    return mutate
+
+
+def _drop(path):
+    def mutate(data):
+        node = data
+        for part in path[:-1]:
+            node = node[part]
+        del node[path[-1]]
+    return mutate
+
+
+BROKEN = [
+    # (id, mutation, field path in the message, value repr in the message)
+    ("unknown top-level key", _set(["colour"], "red"), "colour", "'red'"),
+    ("unknown nested key", _set(["time", "stepz"], 5), "time.stepz", "5"),
+    ("unknown key in generator", _set(["discs", 1, "square_lattice", "colums"], 3),
+     "discs[1].square_lattice.colums", "3"),
+    ("negative radius", _set(["discs", 0, "radius"], -0.1), "discs[0].radius", "-0.1"),
+    ("negative generator radius", _set(["discs", 1, "square_lattice", "radius"], -0.2),
+     "discs[1].square_lattice.radius", "-0.2"),
+    ("poisson = 1", _set(["materials", "sand", "poisson"], 1.0), "materials.sand.poisson", "1.0"),
+    ("poisson = -1", _set(["materials", "sand", "poisson"], -1.0), "materials.sand.poisson", "-1.0"),
+    ("missing material", _set(["discs", 0, "material"], "granite"), "discs[0].material", "'granite'"),
+    ("missing generator material", _set(["discs", 1, "square_lattice", "material"], "clay"),
+     "discs[1].square_lattice.material", "'clay'"),
+    ("dt = 0", _set(["time", "dt"], 0.0), "time.dt", "0.0"),
+    ("dt < 0", _set(["time", "dt"], -1e-4), "time.dt", "-0.0001"),
+    ("NaN", _set(["materials", "sand", "young"], float("nan")), "materials.sand.young", "nan"),
+    ("inf", _set(["discs", 0, "center"], [0.0, float("inf")]), "discs[0].center[1]", "inf"),
+    ("bool for a number", _set(["materials", "rock", "density"], True), "materials.rock.density", "True"),
+    ("string for a number", _set(["discs", 0, "radius"], "0.5"), "discs[0].radius", "'0.5'"),
+    ("float for an int", _set(["discs", 1, "square_lattice", "rows"], 2.0),
+     "discs[1].square_lattice.rows", "2.0"),
+    ("unknown spring group", _set(["fixed_springs", 0, "group"], "lining"),
+     "fixed_springs[0].group", "'lining'"),
+    ("disc index out of range", _set(["fixed_springs", 0], {"disc": 7, "stiffness": 1.0}),
+     "fixed_springs[0].disc", "7"),
+    ("discs index out of range", _set(["fixed_springs", 0], {"discs": [0, -1], "stiffness": 1.0}),
+     "fixed_springs[0].discs[1]", "-1"),
+    ("point load out of range", _set(["point_loads"], [{"disc": 99, "force": [0, 1]}]),
+     "point_loads[0].disc", "99"),
+    ("two spring selectors", _set(["fixed_springs", 0, "disc"], 1), "fixed_springs[0]", "'disc': 1"),
+    ("point with several discs", _set(["fixed_springs", 0, "point"], [0, 0]),
+     "fixed_springs[0].point", "[0.0, 0.0]"),
+    ("both steps and end", _set(["time", "end"], 1.0), "time", "'end': 1.0"),
+    ("neither steps nor end", _drop(["time", "steps"]), "time", "{'dt': 0.0001}"),
+    ("bad integrator", _set(["integrator"], "euler"), "integrator", "'euler'"),
+    ("bad solver", _set(["solver"], {"name": "lu"}), "solver.name", "'lu'"),
+    ("zero output every", _set(["output"], {"every": 0}), "output.every", "0"),
+    ("disc entry not a mapping", _set(["discs", 0], 3), "discs[0]", "3"),
+    ("zero direction", _set(["discs", 1], {"row": {"start": [0, 0], "count": 2, "radius": 1,
+                                                   "material": "sand", "direction": [0, 0]}}),
+     "discs[1].row.direction", "[0, 0]"),
+    ("negative stiffness", _set(["fixed_springs", 0, "stiffness"], -5), "fixed_springs[0].stiffness", "-5"),
+    ("strain <= -1", _set(["discs", 0, "strain"], -1.0), "discs[0].strain", "-1.0"),
+    ("bad law parameter", _set(["contact"], {"normal": {"stiffness": 1, "parameters": {"k": [1]}}}),
+     "contact.normal.parameters.k", "[1]"),
+    ("empty discs", _set(["discs"], []), "discs", "[]"),
+    ("no materials", _set(["materials"], {}), "materials", "{}"),
+]
+
+
+@pytest.mark.parametrize("mutate, path, value", [b[1:] for b in BROKEN], ids=[b[0] for b in BROKEN])
+def test_broken_scene_names_path_and_value(mutate, path, value):
+    data = base_scene()
+    mutate(data)
+    message = scene_error(data)
+    assert "\n" not in message
+    assert message.startswith(path + ":") or message.startswith(path + " ("), message
+    assert f"got {value}" in message or value in message.split("got ", 1)[1], message
+    assert "allowed: " in message, message
+
+
+def test_missing_material_lists_the_names():
+    data = base_scene()
+    data["discs"][0]["material"] = "granite"
+    message = scene_error(data)
+    assert "'sand'" in message and "'rock'" in message
+
+
+def test_unknown_group_lists_the_groups():
+    data = base_scene()
+    data["fixed_springs"][0]["group"] = "lining"
+    message = scene_error(data)
+    assert "'bed'" in message and "'g'" in message
+
+
+def test_out_of_range_gives_the_disc_count():
+    data = base_scene()
+    data["fixed_springs"] = [{"disc": 7, "stiffness": 1.0}]
+    assert "[0, 7)" in scene_error(data)
+
+
+def test_poisson_range_is_stated():
+    data = base_scene()
+    data["materials"]["sand"]["poisson"] = 1.5
+    assert "> -1 and < 1" in scene_error(data)
+
+
+def test_several_errors_are_counted():
+    data = base_scene()
+    data["discs"][0]["radius"] = -1
+    data["time"]["dt"] = -1
+    data["colour"] = 1
+    message = scene_error(data)
+    assert "\n" not in message
+    assert message.endswith("(and 2 more errors)"), message
+
+
+def test_missing_key_is_named():
+    data = base_scene()
+    del data["discs"][0]["radius"]
+    message = scene_error(data)
+    assert message.startswith("discs[0].radius: required key is missing"), message
+
+
+def test_top_level_not_a_mapping():
+    with pytest.raises(SceneError, match="mapping"):
+        build_scene([1, 2])
+
+
+# ============================================================== YAML files, lines
+
+SCENE_YAML = """\
+time: {dt: 1.0e-4, steps: 10}
+materials:
+  sand: {density: 1.8, young: 1.0e4, poisson: 0.35}
+discs:
+  - center: [0, 0]
+    radius: 0.5
+    material: sand
+  - hexagonal:
+      origin: [0, 1]
+      rows: 2
+      columns: 3
+      radius: 0.05
+      material: sand
+"""
+
+
+def test_yaml_file_builds_and_reads_exponents_as_floats(tmp_path):
+    path = write(tmp_path, SCENE_YAML)
+    data, lines = load_yaml(path)
+    assert data["materials"]["sand"]["young"] == 1.0e4       # plain YAML 1.1 would give a string
+    assert lines[("discs", 1, "hexagonal", "radius")] == 12
+    assert lines[("discs", 0)] == 5
+    built = build_scene_from_file(path)
+    assert built.discs.count == 1 + 3 + 2
+    assert built.source == path.resolve()
+
+
+def test_line_numbers_in_errors(tmp_path):
+    path = write(tmp_path, SCENE_YAML.replace("radius: 0.05", "radius: -0.05"), "case2.yaml")
+    with pytest.raises(SceneError) as info:
+        build_scene_from_file(path)
+    assert str(info.value).startswith("case2.yaml: discs[1].hexagonal.radius (line 12): "), str(info.value)
+    assert "-0.05" in str(info.value)
+
+
+def test_line_numbers_for_reference_errors(tmp_path):
+    path = write(tmp_path, SCENE_YAML.replace("    material: sand\n  - hex", "    material: gold\n  - hex"))
+    with pytest.raises(SceneError, match=r"^scene\.yaml: discs\[0\]\.material \(line 7\): .*'gold'"):
+        build_scene_from_file(path)
+
+
+def test_line_number_of_unknown_key(tmp_path):
+    path = write(tmp_path, SCENE_YAML + "colour: red\n")
+    with pytest.raises(SceneError, match=r"^scene\.yaml: colour \(line 14\): unknown key; got 'red'"):
+        build_scene_from_file(path)
+
+
+def test_yaml_nan_and_inf_are_rejected(tmp_path):
+    path = write(tmp_path, SCENE_YAML.replace("young: 1.0e4", "young: .nan"))
+    with pytest.raises(SceneError, match=r"materials\.sand\.young \(line 3\).*got nan"):
+        build_scene_from_file(path)
+    path = write(tmp_path, SCENE_YAML.replace("radius: 0.5", "radius: .inf"))
+    with pytest.raises(SceneError, match=r"discs\[0\]\.radius \(line 6\).*got inf"):
+        build_scene_from_file(path)
+
+
+def test_yaml_bool_for_number_is_rejected(tmp_path):
+    path = write(tmp_path, SCENE_YAML.replace("steps: 10", "steps: yes"))
+    with pytest.raises(SceneError, match=r"time\.steps \(line 1\).*got True"):
+        build_scene_from_file(path)
+
+
+def test_duplicate_keys_are_errors(tmp_path):
+    path = write(tmp_path, SCENE_YAML.replace("    radius: 0.5\n", "    radius: 0.5\n    radius: 0.7\n"))
+    with pytest.raises(SceneError) as info:
+        load_yaml(path)
+    message = str(info.value)
+    assert "\n" not in message
+    assert "duplicate key 'radius'" in message and "line 7" in message and "line 6" in message
+
+    path = write(tmp_path, SCENE_YAML + "time: {dt: 1.0, steps: 1}\n")
+    with pytest.raises(SceneError, match=r"line 14: .*duplicate key 'time'"):
+        build_scene_from_file(path)
+
+
+def test_unsafe_tags_are_rejected_not_executed(tmp_path):
+    marker = tmp_path / "pwned"
+    path = write(tmp_path, f'time: !!python/object/apply:os.system ["touch {marker}"]\n')
+    with pytest.raises(SceneError) as info:
+        load_yaml(path)
+    assert "\n" not in str(info.value) and "line 1" in str(info.value)
+    assert not marker.exists()
+
+    path = write(tmp_path, "time: !!python/name:os.system\n")
+    with pytest.raises(SceneError):
+        build_scene_from_file(path)
+
+
+def test_yaml_syntax_error(tmp_path):
+    path = write(tmp_path, "time: {dt: 1.0\nmaterials: [\n")
+    with pytest.raises(SceneError) as info:
+        load_yaml(path)
+    message = str(info.value)
+    assert message.startswith("scene.yaml: line ") and "YAML syntax error" in message
+    assert "\n" not in message
+
+
+@pytest.mark.parametrize("text", ["- 1\n- 2\n", "", "just a string\n"])
+def test_top_level_must_be_a_mapping(tmp_path, text):
+    with pytest.raises(SceneError, match="^scene.yaml: .*mapping"):
+        load_yaml(write(tmp_path, text))
+
+
+def test_unreadable_file(tmp_path):
+    with pytest.raises(SceneError, match="^missing.yaml: cannot read"):
+        load_yaml(tmp_path / "missing.yaml")
+
+
+# ================================================================ bundled scenes
+
+
+@pytest.mark.parametrize("name", ["rockfall_case2.yaml", "wave_1d.yaml", "two_disc_collision.yaml"])
+def test_bundled_scenes_build(name):
+    built = build_scene_from_file(SCENES / name)
+    assert built.discs.count >= 2
+    assert built.contact is not None
+
+
+def test_rockfall_case2():
+    built = build_scene_from_file(SCENES / "rockfall_case2.yaml")
+    discs = built.discs
+    sand = np.flatnonzero(discs.group == "sand")
+    lining = np.flatnonzero(discs.group == "lining")
+    rock = np.flatnonzero(discs.group == "rock")
+    assert (len(sand), len(lining), len(rock), discs.count) == (395, 40, 1, 436)
+    center = discs.center
+    # the bed spans x in [-2, 2], the bottom sand row touches the lining
+    np.testing.assert_allclose(center[sand, 0].min() - 0.05, -2.0)
+    np.testing.assert_allclose(center[sand, 0].max() + 0.05, 2.0)
+    np.testing.assert_allclose(center[lining, 1], 0.0)
+    np.testing.assert_allclose(center[sand, 1].min() - center[lining, 1].max(), 0.1)
+    # the rock (radius 0.3, falling at 10 m/s) touches the top sand row
+    r = rock[0]
+    assert discs.radius[r] == 0.3
+    np.testing.assert_allclose(discs.velocity[r], [0, -10])
+    top = sand[np.isclose(center[sand, 1], center[sand, 1].max())]
+    gap = np.hypot(*(center[top] - center[r]).T).min() - (0.3 + 0.05)
+    assert abs(gap) < 1e-9
+    # springs: every lining disc plus the leftmost / rightmost sand disc of every row
+    springs = built.fixed_springs
+    assert np.all(springs.stiffness == 1e6)
+    edges = []
+    for y in np.unique(np.round(center[sand, 1], 9)):
+        row = sand[np.isclose(center[sand, 1], y)]
+        edges += [row[np.argmin(center[row, 0])], row[np.argmax(center[row, 0])]]
+    assert sorted(springs.disc.tolist()) == sorted(lining.tolist() + edges)
+    # materials and settings from the paper
+    names = built.materials.names
+    assert built.materials.young[names.index("lining")] == 3.0e6
+    assert built.materials.density[names.index("sand")] == 1.8
+    np.testing.assert_allclose(built.gravity, [0, -9.8])
+    assert built.contact.shear.friction == 0.5 and built.contact.shear.stiffness is None
+    assert (built.dt, built.steps, built.output.every) == (1e-4, 100, 10)
+
+
+def test_wave_1d():
+    built = build_scene_from_file(SCENES / "wave_1d.yaml")
+    assert built.discs.count == 12
+    assert built.steps == 2000 and built.gravity is None and built.contact.shear is None
+    np.testing.assert_allclose(built.discs.center[:, 0], np.arange(12.0))
+    np.testing.assert_allclose(built.discs.velocity[0], [3, 0])
+    assert built.materials.young[built.discs.material[0]] == 1e5
+
+
+def test_two_disc_collision():
+    built = build_scene_from_file(SCENES / "two_disc_collision.yaml")
+    assert built.discs.count == 2 and built.steps == 500
+    np.testing.assert_allclose(built.discs.center, [[0, 0], [1, 0]])
+    np.testing.assert_allclose(built.discs.velocity, [[1, 0], [0, 0]])
+    assert built.contact.shear is None and built.gravity is None
+
+
+def test_base_scene_copy_is_independent():
+    # guard for the helpers above: mutations must not leak between tests
+    data = base_scene()
+    other = copy.deepcopy(data)
+    data["time"]["dt"] = -1
+    assert other["time"]["dt"] == 1e-4

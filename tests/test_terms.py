@@ -1,0 +1,137 @@
+"""Registry-wide property tests: every registered term, plugins included, through the
+public harness ddaframe.testing (see its docstring for the tolerances)."""
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from ddaframe.contact.geometry import contact_geometry
+from ddaframe.state import displacement_matrix
+from ddaframe.terms import Param, Support, get_term, registered_terms
+from ddaframe.terms.disc_terms import Elastic
+from ddaframe.testing import check_term, random_discs
+
+TERMS = sorted(registered_terms())
+
+
+def test_registry_holds_builtins_and_plugin():
+    expected = {"elastic", "point_load", "body_force", "inertia", "viscosity", "fixed_spring",
+                "normal_contact", "shear_contact", "coulomb_friction", "cundall_strack"}
+    assert expected <= set(TERMS)
+    assert "entry point" in get_term("cundall_strack").origin
+
+
+@pytest.mark.parametrize("name", TERMS)
+@settings(max_examples=100, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_term_properties(name, seed):
+    check_term(get_term(name), seed)
+
+
+@pytest.mark.parametrize("name", TERMS)
+def test_term_metadata_and_docstring(name):
+    cls = get_term(name)
+    assert isinstance(cls.support, Support)
+    assert cls.__doc__ and "K" in cls.__doc__ and "F" in cls.__doc__ and "Pi" in cls.__doc__, (
+        f"{name}: the docstring must state the energy Pi, K and F")
+    for key, spec in cls.parameters.items():
+        assert isinstance(spec, Param) and spec.description
+
+
+class _WrongSignElastic(Elastic):
+    """Elastic with the paper's printed + sign of F4 (eq. 9 as printed). Pi K F."""
+    name = "wrong_sign_elastic_for_test"
+
+    def blocks(self, ctx):
+        k, f = super().blocks(ctx)
+        return k, -f
+
+
+class _WrongK44Elastic(Elastic):
+    """Elastic with the printed K44 = pi r^2/l 2E/(1-nu). Pi K F."""
+    name = "wrong_k44_elastic_for_test"
+
+    def blocks(self, ctx):
+        k, f = super().blocks(ctx)
+        k = k.copy()
+        k[:, 3, 3] *= ctx.length
+        return k, f
+
+
+@pytest.mark.parametrize("cls", [_WrongSignElastic, _WrongK44Elastic])
+def test_harness_rejects_the_printed_elastic_blocks(cls):
+    # the harness must be able to fail: the paper's printed eq. 9 does not pass it
+    with pytest.raises(AssertionError):
+        for seed in range(5):
+            check_term(cls, seed)
+
+
+def test_harness_rejects_unbalanced_contact():
+    from ddaframe.terms.contact_terms import NormalContact
+
+    class OneSided(NormalContact):
+        """Normal contact whose force acts on the first disc only. Pi K F."""
+        name = "one_sided_for_test"
+
+        def blocks(self, ctx):
+            k, f = super().blocks(ctx)
+            f = f.copy()
+            f[:, 4:] = 0.0
+            return k, f
+
+        def energy(self, ctx, d):
+            d = d.copy()
+            d[:, 4:] = 0.0
+            return super().energy(ctx, d)
+
+    with pytest.raises(AssertionError):
+        check_term(OneSided, 1)
+
+
+def test_mass_matrix_is_the_integral_of_TtT():
+    """S = integral of T^T T over the disc (eq. 17), by polar Gauss quadrature."""
+    rng = np.random.default_rng(3)
+    s = random_discs(rng, 3)
+    xg, wg = np.polynomial.legendre.leggauss(12)
+    rr = 0.5 * (xg + 1)            # on [0, 1]
+    wr = 0.5 * wg
+    th = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    for k in range(s.count):
+        r = s.radius[k]
+        R, TH = np.meshgrid(rr * r, th, indexing="ij")
+        off = np.stack([(R * np.cos(TH)).ravel(), (R * np.sin(TH)).ravel()], axis=1)
+        t = displacement_matrix(off, s.length)
+        w = (wr[:, None] * r * R * (2 * np.pi / th.size)).ravel()
+        integral = np.einsum("q,qai,qaj->ij", w, t, t)
+        expected = s.mass_diagonal()[k] / s.density[k]
+        # quadrature is exact for these polynomials (degree <= 3 in r, trig in theta)
+        np.testing.assert_allclose(integral, np.diag(expected), rtol=1e-12, atol=1e-14 * expected.max())
+
+
+def test_contact_vectors_linearise_the_geometry():
+    """E and G are the derivatives of the penetration and of the shear displacement of the
+    contact point: checked against the exact geometry of slightly moved discs."""
+    rng = np.random.default_rng(5)
+    s = random_discs(rng, 5)
+    i, j = np.arange(4), np.arange(1, 5)
+    g = contact_geometry(s.position, s.radius, s.strain, s.length, i, j)
+    d = rng.normal(0, 1, (s.count, 4))
+    for h in (1e-4, 1e-5):
+        dd = h * d
+        pos = s.position + dd[:, :2]
+        strain = s.strain + dd[:, 3] / s.length
+        g1 = contact_geometry(pos, s.radius, strain, s.length, i, j)
+        local = np.concatenate([dd[i], dd[j]], axis=1)
+        lin = np.einsum("mi,mi->m", g.E, local)
+        # second-order remainder: |dn(h) - dn0 - E.D h| = O(h^2 |D|^2 / L)
+        np.testing.assert_allclose(g1.dn0 - g.dn0, lin, rtol=0, atol=50 * h * h)
+    # shear: relative tangential displacement of the two contact points, first order
+    h = 1e-6
+    dd = h * d
+    t = np.stack([-g.normal[:, 1], g.normal[:, 0]], axis=1)
+    dphi = dd[:, 2] / s.length
+    ui = dd[i, :2] + dphi[i, None] * g.lever[:, 0, None] * t
+    uj = dd[j, :2] - dphi[j, None] * g.lever[:, 1, None] * t
+    exact = np.sum((ui - uj) * t, axis=1)
+    local = np.concatenate([dd[i], dd[j]], axis=1)
+    np.testing.assert_allclose(np.einsum("mi,mi->m", g.G, local), exact, rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(g.lever.sum(axis=1), g.distance, rtol=1e-14)
