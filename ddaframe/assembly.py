@@ -76,3 +76,21 @@ def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:
 def gather(d: np.ndarray, discs: np.ndarray) -> np.ndarray:
     """Local increments (n_e, 4k) of entities from the global (n, 4) increments."""
     return d[discs].reshape(discs.shape[0], BLOCK * discs.shape[1])
+
+
+def assemble(pattern: BlockPattern, terms, ctx, data: np.ndarray, rhs: np.ndarray,
+             smap: np.ndarray | None = None) -> list:
+    """Add every term's blocks into ``data`` and loads into ``rhs`` (n, 4).
+
+    ``smap`` is a precomputed scatter map shared by all the terms (the contact laws share
+    the step's pairs). Returns [(term, entities, F)] for callers that need the loads.
+    """
+    loads = []
+    for term in terms:
+        ents = term.entities(ctx)
+        k, f = term.blocks(ctx)
+        if k is not None:
+            pattern.add(data, pattern.scatter_map(ents) if smap is None else smap, k)
+        add_vector(rhs, ents, f)
+        loads.append((term, ents, f))
+    return loads

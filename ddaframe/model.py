@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .assembly import BlockPattern, add_vector, gather
+from .assembly import BlockPattern, add_vector, assemble, gather
 from .context import StepContext
 from .contact.stage import ContactStage
 from .errors import NumericalError, SceneError
@@ -76,7 +76,11 @@ class Model:
     @classmethod
     def from_yaml(cls, path) -> "Model":
         from .scene.build import build_scene_from_file
-        return cls(build_scene_from_file(Path(path)))
+        scene = build_scene_from_file(Path(path))
+        try:
+            return cls(scene)
+        except SceneError as exc:       # errors found while composing the terms
+            raise type(exc)(f"{Path(path).name}: {exc}") from None
 
     @classmethod
     def from_dict(cls, data: dict, base_dir=None) -> "Model":
@@ -124,8 +128,8 @@ class Model:
                 raise SceneError(f"contact.normal.law: term {c.normal.law!r} is a {normal_cls.role} term; "
                                  f"allowed: a normal contact law")
             contact_terms.append(normal_cls(stiffness=c.normal.stiffness, **c.normal.parameters))
-            if c.shear is not None and c.shear.friction:
-                shear_cls = get_term(c.shear.law, "contact.shear.law")
+            shear_cls = get_term(c.shear.law, "contact.shear.law") if c.shear is not None else None
+            if shear_cls is not None and c.shear.friction:     # friction 0: no shear term
                 if shear_cls.role != "shear":
                     raise SceneError(f"contact.shear.law: term {c.shear.law!r} is a {shear_cls.role} term; "
                                      f"allowed: a tangential contact law")
@@ -177,15 +181,8 @@ class Model:
         pattern = BlockPattern(n, pairs)
 
         base, rhs0 = pattern.zeros(), np.zeros((n, 4))
-        load_f = []
-        for term in self.step_terms:
-            ents = term.entities(ctx)
-            k, f = term.blocks(ctx)
-            if k is not None:
-                pattern.add(base, pattern.scatter_map(ents), k)
-            add_vector(rhs0, ents, f)
-            if term.name == "point_load":
-                load_f.append((ents, f))
+        loads = assemble(pattern, self.step_terms, ctx, base, rhs0)
+        load_f = [(ents, f) for term, ents, f in loads if term.name == "point_load"]
 
         stats = StepStats(candidates=len(pairs))
         cmap = pattern.scatter_map(pairs) if len(pairs) else None
@@ -197,9 +194,7 @@ class Model:
                 data, rhs = base.copy(), rhs0.copy()
                 for term in self.contact_terms:
                     term.prepare(ctx)
-                    k, f = term.blocks(ctx)
-                    pattern.add(data, cmap, k)
-                    add_vector(rhs, pairs, f)
+                assemble(pattern, self.contact_terms, ctx, data, rhs, smap=cmap)
             d, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
             d = d.reshape(n, 4)
             x0 = d.reshape(-1)
@@ -233,8 +228,8 @@ class Model:
         s.strain += d[:, 3] / s.length
         s.rate, s.accel = v1, a1
         self._last_d = d
-        self.time += self.dt
         self.step_count += 1
+        self.time = self.step_count * self.dt
         self.last_stats = stats
 
     def _judge(self, ctx, dl) -> bool:

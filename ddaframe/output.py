@@ -52,11 +52,10 @@ def write_final_state(model, path: Path) -> None:
         w.writerow(["id", "x [m]", "y [m]", "radius [m]", "rotation [rad]", "strain [-]",
                     "vx [m/s]", "vy [m/s]", "angular_velocity [rad/s]", "strain_rate [1/s]",
                     "material", "group"])
-        vel, om, er = s.velocity, s.angular_velocity, s.strain_rate
-        for k in range(s.count):   # output only, after the run
-            w.writerow([k, repr(s.position[k, 0]), repr(s.position[k, 1]), repr(s.radius[k]),
-                        repr(s.rotation[k]), repr(s.strain[k]), repr(vel[k, 0]), repr(vel[k, 1]),
-                        repr(om[k]), repr(er[k]), names[s.material[k]], s.group[k]])
+        cols = np.column_stack([s.position, s.radius, s.rotation, s.strain, s.velocity,
+                                s.angular_velocity, s.strain_rate]).tolist()   # Python floats
+        for k, row in enumerate(cols):   # output only, after the run
+            w.writerow([k, *map(repr, row), names[s.material[k]], str(s.group[k])])
 
 
 def write_contacts(model, path: Path) -> None:

@@ -131,8 +131,6 @@ def test_the_small_scene_itself_is_valid(tmp_path):
     assert proc.stdout.startswith("ok:")
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug: a shear law name is not looked up when "
-                                       "friction is 0, so a misspelt name passes `check`")
 def test_unknown_shear_law_with_zero_friction_is_rejected(tmp_path):
     scene = write_scene(tmp_path, SMALL_SCENE_YAML + "  shear: {law: nope, friction: 0.0}\n")
     assert_one_line_error(run_cli("check", scene), "contact.shear.law", "'nope'")
@@ -190,11 +188,8 @@ def read_csv(path: Path) -> tuple[list[str], list[list[str]]]:
 
 
 def _float(text: str) -> float:
-    """A number of the CSV. Also accepts ``np.float64(x)`` so that the bitwise comparison
-    below does not depend on the number-format bug that test_final_state_numbers_are_plain
-    (xfail) tracks."""
-    m = re.fullmatch(r"np\.float64\((.*)\)", text)
-    return float(m.group(1) if m else text)
+    """A number of the CSV (plain decimal, checked by test_final_state_numbers_are_plain)."""
+    return float(text)
 
 
 @pytest.fixture(scope="module")
@@ -248,9 +243,11 @@ def test_run_rockfall_final_state_matches_the_python_api(rockfall_run):
 
     model = Model.from_yaml(ROCKFALL)
     model.step(3)
-    # Same scene, same code path (Model.run with a callback that only records), numbers
-    # written with repr (round-trip exact): equality is expected bit for bit. atol=1e-12
-    # m (1e-11 of the 0.1 m disc size) only absorbs a platform printing fewer digits.
+    # Same scene, same code path: the CLI calls Model.run with a callback that only writes
+    # history rows (Model.energy reads the state, it must not change it), and the CSV holds
+    # repr() of each float, which round-trips exactly. So equality is expected bit for bit;
+    # atol=1e-12 m (1e-11 of the 0.1 m discs) only admits a writer that prints fewer digits,
+    # far below the 1e-7 m (median) to 3e-3 m (the rock) the discs move in these 3 steps.
     np.testing.assert_allclose(cli_pos, model.state.position, rtol=0, atol=1e-12)
     assert np.any(cli_pos != Model.from_yaml(ROCKFALL).state.position)   # the discs moved
 
@@ -262,8 +259,6 @@ def test_run_rockfall_final_state_matches_the_python_api(rockfall_run):
     assert [r[2] for r in c_rows] == report.state.tolist()
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug: output.write_final_state writes repr() of "
-                                       "numpy scalars, i.e. 'np.float64(-1.95)' with NumPy >= 2")
 def test_final_state_numbers_are_plain(rockfall_run):
     _, out = rockfall_run
     _, rows = read_csv(out / "final_state.csv")

@@ -374,7 +374,7 @@ class Scene(StrictModel):
         default=None, description="Gravity acceleration [gx, gy] in m/s^2; absent or [0, 0] = none."
     )
     characteristic_length: float | None = Field(
-        default=None, gt=0, description="Characteristic length in m used for scaling; default automatic."
+        default=None, gt=0, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius."
     )
     materials: dict[str, Material] = Field(
         min_length=1, description="Materials by name (at least one)."

@@ -120,15 +120,20 @@ class ShearLaw(PairTerm):
         ks = self.params["stiffness"] * self._stick_mask(c)
         return ks[:, None, None] * outer(g.G, g.G)
 
+    def spring_displacement(self, c, d) -> np.ndarray:
+        """Displacement the stick spring acts on: the step's ds (laws with history add s0)."""
+        return c.shear_increment(d)
+
     def judge(self, ctx, d):
         c = ctx.contacts
         ds = c.shear_increment(d)
+        s = self.spring_displacement(c, d)
         old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
-        start_slip = ~old_slip & (self.params["stiffness"] * np.abs(ds) > self.limit(c, d))
+        start_slip = ~old_slip & (self.params["stiffness"] * np.abs(s) > self.limit(c, d))
         stop_slip = old_slip & (old_sign * ds <= 0.0)
         start_slip &= ~c.locked         # a chattering contact stays stuck
         slip = c.closed & ((old_slip & ~stop_slip) | start_slip)
-        sign = np.where(start_slip, np.where(ds >= 0.0, 1.0, -1.0), old_sign)
+        sign = np.where(start_slip, np.where(s >= 0.0, 1.0, -1.0), old_sign)
         c.state["slipping"] = slip
         c.state["slip_sign"] = sign
         return (slip != old_slip) | (slip & (sign != old_sign))

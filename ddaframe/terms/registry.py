@@ -34,7 +34,9 @@ def register(cls: type[Term]) -> type[Term]:
     if _current_origin:
         cls.origin = _current_origin[-1]
     old = _REGISTRY.get(cls.name)
-    if old is not None and old is not cls and _source(old) != _source(cls):
+    if old is not None and old is not cls:
+        if _source(old) == _source(cls):
+            return cls          # the same file imported again (entry point and scene path)
         raise PluginError(
             f"term name {cls.name!r} is already registered by {old.__module__} ({old.origin}); "
             f"{cls.__module__} cannot register it again")

@@ -63,17 +63,9 @@ class CundallStrack(ShearLaw):
         slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"] * c.normal_force0 * ds
         return stick + slip
 
-    def judge(self, ctx, d):
-        c = ctx.contacts
-        total = self._s0(c) + c.shear_increment(d)
-        old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
-        start = ~old_slip & ~c.locked & (self.params["stiffness"] * np.abs(total) > self.limit(c, d))
-        stop = old_slip & (old_sign * c.shear_increment(d) <= 0.0)
-        slip = c.closed & ((old_slip & ~stop) | start)
-        sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
-        c.state["slipping"] = slip
-        c.state["slip_sign"] = sign
-        return (slip != old_slip) | (slip & (sign != old_sign))
+    def spring_displacement(self, c, d):
+        """The spring acts on s0 + ds (stick -> slip when ks |s0 + ds| > mu fn)."""
+        return self._s0(c) + c.shear_increment(d)
 
     def commit(self, ctx, d):
         c = ctx.contacts

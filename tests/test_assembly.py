@@ -1,0 +1,130 @@
+"""Assembly, the open-close iteration and the step solution against independent references."""
+import numpy as np
+import pytest
+
+import ddaframe.model as model_module
+from ddaframe import Model
+from ddaframe.assembly import BlockPattern, assemble, gather
+
+
+def pile_scene(policy="open_close", law="shear_contact", steps=30):
+    mat = {"density": 2.0, "young": 1e4, "poisson": 0.3}
+    return {
+        "time": {"dt": 1e-3, "steps": steps}, "gravity": [0.0, -9.8],
+        "materials": {"m": mat},
+        "discs": [{"row": {"start": [0.0, 0.0], "count": 4, "radius": 0.5, "material": "m", "group": "base"}},
+                  {"center": [0.5, 0.86], "radius": 0.5, "material": "m", "velocity": [0.3, -1.0]},
+                  {"center": [1.5, 0.87], "radius": 0.5, "material": "m", "angular_velocity": 2.0},
+                  {"center": [1.02, 1.74], "radius": 0.5, "material": "m", "strain_rate": 0.01}],
+        "contact": {"normal": {"stiffness": 1e4}, "shear": {"law": law, "friction": 0.4},
+                    "detection": {"policy": policy}},
+        "fixed_springs": [{"group": "base", "stiffness": 1e6}],
+        "point_loads": [{"disc": 6, "point": [1.2, 1.74], "force": [0.5, -0.2]}],
+    }
+
+
+def test_block_pattern_scatter_matches_dense_assembly():
+    rng = np.random.default_rng(0)
+    n = 7
+    pairs = np.array([[0, 3], [1, 2], [2, 6], [4, 5]])
+    pat = BlockPattern(n, pairs)
+    data = pat.zeros()
+    dense = np.zeros((4 * n, 4 * n))
+    for ents in (np.arange(n)[:, None], pairs, pairs[::-1]):
+        k = rng.normal(size=(len(ents), 4 * ents.shape[1], 4 * ents.shape[1]))
+        pat.add(data, pat.scatter_map(ents), k)
+        for e, ke in zip(ents, k):          # reference: a loop over entities (test only)
+            dofs = np.concatenate([4 * d + np.arange(4) for d in e])
+            dense[np.ix_(dofs, dofs)] += ke
+    np.testing.assert_allclose(pat.matrix(data).toarray(), dense, rtol=1e-14, atol=1e-14)
+    with pytest.raises(ValueError):
+        pat.scatter_map(np.array([[0, 1]]))          # (0, 1) is not in the pattern
+
+
+@pytest.mark.parametrize("law", ["shear_contact", "coulomb_friction", "cundall_strack"])
+def test_energy_gradient_equals_assembled_system(law):
+    """Sum over terms of -dPi/dD at D (central differences) = F - K D of the assembled system,
+    so the step's solution of K D = F is the stationary point of the total energy."""
+    m = Model.from_dict(pile_scene(law=law))
+    m.step(10)
+    assert m.last_stats.closed >= 3
+    s = m.state
+    contacts = m.contact_stage.begin_step(s, m.dt)
+    ctx = m.context(contacts)
+    for t in m.contact_terms:
+        t.prepare(ctx)
+    pat = BlockPattern(s.count, contacts.pairs)
+    data, rhs = pat.zeros(), np.zeros((s.count, 4))
+    assemble(pat, m.terms, ctx, data, rhs)
+    a = pat.matrix(data)
+    rng = np.random.default_rng(1)
+    d = rng.normal(0, 1e-3, (s.count, 4))
+
+    def total(dd):
+        return sum(float(np.sum(t.energy(ctx, gather(dd, t.entities(ctx))))) for t in m.terms)
+
+    h = 1e-4
+    grad = np.zeros((s.count, 4))
+    for i in range(s.count):            # test-side loop over the unknowns
+        for c in range(4):
+            e = np.zeros_like(d)
+            e[i, c] = h
+            grad[i, c] = (total(d + e) - total(d - e)) / (2 * h)
+    residual = rhs.reshape(-1) - a @ d.reshape(-1)
+    scale = np.abs(rhs).max() + np.abs(a @ d.reshape(-1)).max()
+    np.testing.assert_allclose(-grad.reshape(-1), residual, rtol=0, atol=1e-7 * scale)
+    m.contact_stage.revert()
+
+
+def test_pattern_is_built_once_per_step_and_reused_across_iterations(monkeypatch):
+    built = []
+    real = model_module.BlockPattern
+
+    class Counting(real):
+        def __init__(self, *a, **k):
+            built.append(1)
+            super().__init__(*a, **k)
+
+    monkeypatch.setattr(model_module, "BlockPattern", Counting)
+    m = Model.from_dict(pile_scene())
+    iterations = 0
+    for _ in range(20):
+        m.step()
+        iterations += m.last_stats.contact_iterations
+    assert len(built) == 20
+    assert iterations > 20, "the scene must need more than one iteration in some step"
+
+
+def test_open_close_catches_a_contact_inside_the_step_that_the_paper_policy_misses():
+    # two discs 1 mm apart closing at 20 m/s with dt = 1e-3: the gap closes within the
+    # first step. Shi's iteration inserts the spring in that step; the paper's policy
+    # only at the start of the next step, after 19 mm of unresisted overlap.
+    def scene(policy):
+        return {"time": {"dt": 1e-3, "steps": 1},
+                "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+                "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "velocity": [20.0, 0.0]},
+                          {"center": [1.001, 0.0], "radius": 0.5, "material": "m"}],
+                "contact": {"normal": {"stiffness": 1e5}, "detection": {"policy": policy}}}
+    oc = Model.from_dict(scene("open_close")).run()
+    paper = Model.from_dict(scene("paper")).run()
+    assert oc.last_stats.closed == 1 and oc.last_stats.contact_iterations == 2
+    assert paper.last_stats.candidates == 0
+    assert oc.state.velocity[1, 0] > 0.0 and paper.state.velocity[1, 0] == 0.0
+    assert oc.contacts.penetration[0] < 0.019
+
+
+@pytest.mark.parametrize("mode,moves_back", [("total", True), ("increment", False)])
+def test_fixed_spring_modes(mode, moves_back):
+    # a disc displaced 1 cm from its spring anchor, at rest: the restoring (total) spring
+    # pulls it back, the paper's increment spring does not (it only resists increments).
+    scene = {"time": {"dt": 1e-3, "steps": 200},
+             "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"}],
+             "fixed_springs": [{"disc": 0, "stiffness": 1e3, "mode": mode}]}
+    m = Model.from_dict(scene)
+    m.term("fixed_spring").params["anchor"][:] = [[-0.01, 0.0]]
+    m.run()
+    if moves_back:
+        assert m.state.position[0, 0] < -0.005
+    else:
+        assert m.state.position[0, 0] == 0.0
