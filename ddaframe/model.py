@@ -174,43 +174,16 @@ class Model:
         return self
 
     def _advance(self) -> None:
-        s, n = self.state, self.state.count
+        """One time step: contact stage, step-fixed assembly, open-close iteration, commit."""
+        s = self.state
         contacts = self.contact_stage.begin_step(s, self.dt) if self.contact_stage else None
         ctx = self.context(contacts)
         pairs = contacts.pairs if contacts is not None else np.zeros((0, 2), dtype=np.int64)
-        pattern = BlockPattern(n, pairs)
-
-        base, rhs0 = pattern.zeros(), np.zeros((n, 4))
+        pattern = BlockPattern(s.count, pairs)
+        base, rhs0 = pattern.zeros(), np.zeros((s.count, 4))
         loads = assemble(pattern, self.step_terms, ctx, base, rhs0)
-        load_f = [(ents, f) for term, ents, f in loads if term.name == "point_load"]
-
         stats = StepStats(candidates=len(pairs))
-        cmap = pattern.scatter_map(pairs) if len(pairs) else None
-        cap = self.scene.contact.detection.max_iterations if contacts is not None else 1
-        x0 = self._last_d.reshape(-1)
-        for it in range(1, cap + 1):
-            data, rhs = base, rhs0
-            if self.contact_terms and len(pairs):
-                data, rhs = base.copy(), rhs0.copy()
-                for term in self.contact_terms:
-                    term.prepare(ctx)
-                assemble(pattern, self.contact_terms, ctx, data, rhs, smap=cmap)
-            d, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
-            d = d.reshape(n, 4)
-            x0 = d.reshape(-1)
-            stats.contact_iterations = it
-            stats.solver_iterations += info.iterations
-            stats.residual = info.residual
-            if not self.contact_terms or not len(pairs):
-                break
-            changed = self._judge(ctx, gather(d, pairs))
-            if ctx.policy == "paper" or not changed:
-                break
-        else:
-            stats.converged = False
-        if not np.all(np.isfinite(d)):
-            raise NumericalError(f"step {self.step_count + 1}: non-finite increments")
-
+        d = self._iterate(ctx, pattern, base, rhs0, stats)
         if contacts is not None:
             dl = gather(d, pairs)
             for term in self.contact_terms:
@@ -219,18 +192,53 @@ class Model:
             self.contact_stage.commit()
             stats.closed = int(np.count_nonzero(contacts.closed))
             stats.slipping = int(np.count_nonzero(contacts.state["slipping"]))
-        for ents, f in load_f:
-            self.work_of_loads += float(np.sum(f * gather(d, ents)))
+        for term, ents, f in loads:
+            if term.name == "point_load":
+                self.work_of_loads += float(np.sum(f * gather(d, ents)))
+        self._update_discs(d)
+        self.last_stats = stats
 
-        v1, a1 = self.integrator.update(d, s.rate, s.accel, self.dt)
+    def _iterate(self, ctx, pattern, base, rhs0, stats: StepStats) -> np.ndarray:
+        """Solve the step, re-judging the contact states until they settle (open-close)."""
+        n = self.state.count
+        contacts = ctx.contacts
+        pairs = contacts.pairs if contacts is not None else None
+        has_contacts = bool(self.contact_terms) and pairs is not None and len(pairs) > 0
+        cmap = pattern.scatter_map(pairs) if has_contacts else None
+        cap = self.scene.contact.detection.max_iterations if has_contacts else 1
+        x0 = self._last_d.reshape(-1)
+        for it in range(1, cap + 1):
+            data, rhs = base, rhs0
+            if has_contacts:
+                data, rhs = base.copy(), rhs0.copy()
+                for term in self.contact_terms:
+                    term.prepare(ctx)
+                assemble(pattern, self.contact_terms, ctx, data, rhs, smap=cmap)
+            x0, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
+            stats.contact_iterations = it
+            stats.solver_iterations += info.iterations
+            stats.residual = info.residual
+            if not has_contacts:
+                break
+            changed = self._judge(ctx, gather(x0.reshape(n, 4), pairs))
+            if ctx.policy == "paper" or not changed:
+                break
+        else:
+            stats.converged = False
+        if not np.all(np.isfinite(x0)):
+            raise NumericalError(f"step {self.step_count + 1}: non-finite increments")
+        return x0.reshape(n, 4)
+
+    def _update_discs(self, d: np.ndarray) -> None:
+        """Accept the increments: positions, rotations, strains and Newmark velocities."""
+        s = self.state
+        s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, self.dt)
         s.position += d[:, :2]
         s.rotation += d[:, 2] / s.length
         s.strain += d[:, 3] / s.length
-        s.rate, s.accel = v1, a1
         self._last_d = d
         self.step_count += 1
         self.time = self.step_count * self.dt
-        self.last_stats = stats
 
     def _judge(self, ctx, dl) -> bool:
         """Re-judge every contact law's trial state; True when anything changed."""

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ddaframe import Model
+from ddaframe.solvers import make_solver
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,7 +66,7 @@ def main() -> None:
     for solver in solvers:
         def bundled():
             m = Model.from_yaml(ROOT / "ddaframe" / "scenes" / "rockfall_case2.yaml")
-            m.solver = __import__("ddaframe.solvers", fromlist=["make_solver"]).make_solver(solver)
+            m.solver = make_solver(solver)
             return m
         for name, make in [("rockfall_case2 (bundled)", bundled),
                            ("hexagonal packing 10,000", lambda: Model.from_dict(packing_scene(solver=solver)))]:

@@ -49,6 +49,12 @@ class Contacts:
     def closed(self) -> np.ndarray:
         return self.state["closed"]
 
+    @property
+    def compressive_force0(self) -> np.ndarray:
+        """max(fn0, 0): the start-of-step normal force of Shi-type friction loads (a contact
+        that closes during the step, dn0 < 0, carries no friction load in that step)."""
+        return np.maximum(self.normal_force0, 0.0)
+
     def normal_increment(self, d: np.ndarray) -> np.ndarray:
         """E . d for local increments d (m, 8)."""
         return np.einsum("mi,mi->m", self.geometry.E, d)

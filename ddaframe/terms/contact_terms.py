@@ -189,7 +189,9 @@ class ShearContact(ShearLaw):
 class CoulombFriction(ShearLaw):
     r"""Shi-type Coulomb friction (Shi's original DDA), coefficient mu.
 
-    Slip: a friction load of magnitude mu fn0 (fn0 = kp dn0) opposite to the sliding:
+    Slip: a friction load of magnitude mu fn0 (fn0 = max(kp dn0, 0), the normal force at
+    the start of the step; zero for a contact that closes during the step) opposite to
+    the sliding:
         Pi = s mu fn0 (G.D),  s = sgn(ds):  F_a = -s mu fn0 G_a^T,  K = 0.
     Stick (ks |ds| <= mu fn): Pi = ks/2 ds^2,  K_ab = ks G_a^T G_b,  F = 0, as in the paper.
     """
@@ -200,9 +202,9 @@ class CoulombFriction(ShearLaw):
     def blocks(self, ctx):
         c = ctx.contacts
         a = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
-        return self.stick_stiffness(c), -(a * c.normal_force0)[:, None] * c.geometry.G
+        return self.stick_stiffness(c), -(a * c.compressive_force0)[:, None] * c.geometry.G
 
     def energy(self, ctx, d):
         c = ctx.contacts
         a = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
-        return self.stick_energy(c, d) + a * c.normal_force0 * c.shear_increment(d)
+        return self.stick_energy(c, d) + a * c.compressive_force0 * c.shear_increment(d)

@@ -13,7 +13,8 @@ With ds = G_i D_i + G_j D_j the step's shear displacement (shared geometry) and 
 normal law's linearised force:
 
 * stick:  Pi = ks/2 (s0 + ds)^2,   K_ab = ks G_a^T G_b,   F_a = -ks s0 G_a^T;
-* slip (|ks (s0 + ds)| > mu fn):  Pi = s mu fn0 ds,  s = sgn(s0 + ds):  F_a = -s mu fn0 G_a^T,
+* slip (|ks (s0 + ds)| > mu fn):  Pi = s mu fn0 ds,  s = sgn(s0 + ds), fn0 = max(kp dn0, 0):
+  F_a = -s mu fn0 G_a^T,
   K = 0 (Shi-type friction load), and on commit s0 = s mu fn / ks, the spring at the cap;
 * when the contact opens, s0 = 0.
 
@@ -52,7 +53,7 @@ class CundallStrack(ShearLaw):
         stick = self._stick_mask(c)
         slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
         ks = self.params["stiffness"]
-        f = -((stick * ks * self._s0(c)) + slip * c.normal_force0)[:, None] * g.G
+        f = -((stick * ks * self._s0(c)) + slip * c.compressive_force0)[:, None] * g.G
         return self.stick_stiffness(c), f
 
     def energy(self, ctx, d):
@@ -60,7 +61,7 @@ class CundallStrack(ShearLaw):
         ds = c.shear_increment(d)
         s = self._s0(c) + ds
         stick = np.where(self._stick_mask(c), 0.5 * self.params["stiffness"] * s * s, 0.0)
-        slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"] * c.normal_force0 * ds
+        slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"] * c.compressive_force0 * ds
         return stick + slip
 
     def spring_displacement(self, c, d):
