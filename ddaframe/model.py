@@ -50,6 +50,12 @@ class ContactReport:
         return int(self.pairs.shape[0])
 
 
+def _count(name: str, value) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise SceneError(f"{name}: must be a whole number >= 0; got {value!r}")
+    return int(value)
+
+
 class Model:
     def __init__(self, scene: BuiltScene):
         self.scene = scene
@@ -129,10 +135,10 @@ class Model:
                                  f"allowed: a normal contact law")
             contact_terms.append(normal_cls(stiffness=c.normal.stiffness, **c.normal.parameters))
             shear_cls = get_term(c.shear.law, "contact.shear.law") if c.shear is not None else None
+            if shear_cls is not None and shear_cls.role != "shear":
+                raise SceneError(f"contact.shear.law: term {c.shear.law!r} is a {shear_cls.role} term; "
+                                 f"allowed: a tangential contact law")
             if shear_cls is not None and c.shear.friction:     # friction 0: no shear term
-                if shear_cls.role != "shear":
-                    raise SceneError(f"contact.shear.law: term {c.shear.law!r} is a {shear_cls.role} term; "
-                                     f"allowed: a tangential contact law")
                 ks = c.shear.stiffness if c.shear.stiffness is not None else c.normal.stiffness
                 contact_terms.append(shear_cls(friction=c.shear.friction, stiffness=ks, **c.shear.parameters))
         for t in contact_terms:
@@ -162,14 +168,16 @@ class Model:
     # time stepping ---------------------------------------------------------------------
     def run(self, steps: int | None = None, callback=None) -> "Model":
         """Run the scene's steps (or ``steps``); ``callback(model)`` after every step."""
-        for _ in range(self.steps_planned if steps is None else steps):
+        steps = self.steps_planned if steps is None else _count("steps", steps)
+        for _ in range(steps):
             self._advance()
             if callback is not None:
                 callback(self)
         return self
 
     def step(self, n: int = 1) -> "Model":
-        for _ in range(n):
+        """Advance ``n`` steps."""
+        for _ in range(_count("n", n)):
             self._advance()
         return self
 

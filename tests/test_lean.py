@@ -105,3 +105,15 @@ def test_import_does_not_pull_plotting_or_mesh_libraries():
     assert "ddaframe.model" in modules                      # the probe did import the package
     for heavy in ("matplotlib", "meshio"):
         assert not any(m == heavy or m.startswith(heavy + ".") for m in modules), heavy
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, "3", True])
+def test_step_counts_are_checked(bad):
+    from ddaframe import Model, SceneError
+    m = Model.from_dict({"time": {"dt": 1e-3, "steps": 1},
+                         "materials": {"m": {"density": 1.0, "young": 1.0, "poisson": 0.0}},
+                         "discs": [{"center": [0.0, 0.0], "radius": 1.0, "material": "m"}]})
+    with pytest.raises(SceneError, match="must be a whole number"):
+        m.step(bad)
+    with pytest.raises(SceneError, match="must be a whole number"):
+        m.run(bad)
