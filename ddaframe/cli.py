@@ -33,6 +33,10 @@ def cmd_check(args) -> int:
 
 def cmd_terms(args) -> int:
     from .terms import registered_terms
+    if args.json:
+        import json
+        print(json.dumps([cls.describe() for cls in registered_terms().values()], indent=2))
+        return 0
     rows = []
     for name, cls in registered_terms().items():
         params = ", ".join(f"{k} ({v.description})" for k, v in cls.parameters.items()) or "-"
@@ -133,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("scene")
     c.set_defaults(func=cmd_check)
     t = sub.add_parser("terms", help="list the registered terms")
+    t.add_argument("--json", action="store_true", help="full metadata of every term as JSON")
     t.set_defaults(func=cmd_terms)
     return p
 

@@ -272,8 +272,8 @@ class Model:
                 term.prepare(ctx)
                 add_vector(f, contacts.pairs, term.blocks(ctx)[1])
             self.contact_stage.revert()
-        # a0 must also include the elastic restoring force at eps0 and the contact forces;
-        # the K part vanishes at D = 0, so F alone is the force.
+        # at D = 0 the K blocks contribute nothing: the loads F of the other terms (elastic
+        # restoring force at eps0, gravity, springs, point loads, contacts) are the force
         return f / s.mass_diagonal()
 
     # results -------------------------------------------------------------------------

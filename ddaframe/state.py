@@ -64,10 +64,6 @@ class DiscState:
         s[:, 2] = s[:, 3] = np.pi * r2 * r2 / (2.0 * self.length**2)
         return s * self.density[:, None]
 
-    def copy(self) -> "DiscState":
-        kw = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in self.__dict__.items()}
-        return DiscState(**kw)
-
     # attached points -------------------------------------------------------------
     def attached_offset(self, disc: np.ndarray, reference_offset: np.ndarray) -> np.ndarray:
         """Current offset of material points given their offset in the reference state.

@@ -304,6 +304,17 @@ def test_terms_lists_builtins_and_the_entry_point_plugin():
     assert "entry point" in rows["cundall_strack"]
 
 
+def test_terms_json_gives_the_declared_metadata():
+    proc = run_cli("terms", "--json")
+    assert proc.returncode == 0, proc.stderr
+    terms = {t["name"]: t for t in json.loads(proc.stdout)}
+    assert set(BUILTIN_TERMS) | {"cundall_strack"} <= set(terms)
+    assert terms["normal_contact"]["support"] == "pair" and terms["normal_contact"]["phase"] == "iteration"
+    assert terms["shear_contact"]["positive_semidefinite"] is False
+    assert "tangential_displacement" in terms["cundall_strack"]["state"]
+    assert terms["fixed_spring"]["parameters"].keys() == {"stiffness", "anchor"}
+
+
 def test_check_scene_with_a_plugin_file(tmp_path):
     data = small_scene()
     data["contact"]["shear"] = {"law": "cundall_strack", "friction": 0.5}

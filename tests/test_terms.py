@@ -8,9 +8,13 @@ from ddaframe.contact.geometry import contact_geometry
 from ddaframe.state import displacement_matrix
 from ddaframe.terms import Param, Support, get_term, registered_terms
 from ddaframe.terms.disc_terms import Elastic
-from ddaframe.testing import check_term, random_discs
+from ddaframe.testing import check_all, check_term, random_discs
 
 TERMS = sorted(registered_terms())
+
+
+def test_check_all_runs_the_harness_on_every_registered_term():
+    assert set(TERMS) <= set(check_all(1))   # later tests may register more (plugin copies)
 
 
 def test_registry_holds_builtins_and_plugin():
