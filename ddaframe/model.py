@@ -24,7 +24,7 @@ from .integrators import make_integrator
 from .scene.built import BuiltScene
 from .solvers import make_solver
 from .state import DiscState
-from .terms import Phase, get_term, load_plugin
+from .terms import Phase, Support, get_term, load_plugin
 
 
 @dataclass
@@ -201,7 +201,7 @@ class Model:
             stats.closed = int(np.count_nonzero(contacts.closed))
             stats.slipping = int(np.count_nonzero(contacts.state["slipping"]))
         for term, ents, f in loads:
-            if term.name == "point_load":
+            if term.does_work:
                 self.work_of_loads += float(np.sum(f * gather(d, ents)))
         self._update_discs(d)
         self.last_stats = stats
@@ -281,22 +281,16 @@ class Model:
         """Energies of the current state (units of force x length)."""
         s = self.state
         ctx = self.context(self.contact_stage.current if self.contact_stage else None)
-        zero = np.zeros((s.count, 4))
+        stored = {"strain": 0.0, "contact": 0.0, "spring": 0.0}
+        for term in self.terms:
+            if term.stored_energy_key is not None and (term.support is not Support.PAIR or ctx.contacts is not None):
+                stored[term.stored_energy_key] += float(np.sum(term.stored_energy(ctx)))
         kinetic = 0.5 * float(np.sum(s.mass_diagonal() * s.rate**2))
-        strain = float(np.sum(get_term("elastic")().energy(ctx, zero)))
         g = self.scene.gravity
         gravity = 0.0 if g is None else -float(np.sum(s.mass * ((s.position - self._initial_position) @ g)))
-        spring = 0.0
-        fs = self.term("fixed_spring")
-        if fs is not None:
-            spring = float(np.sum(fs.energy(ctx, np.zeros((fs.count, 4)))))
-        contact = 0.0
-        if self.contact_stage and self.contact_stage.current is not None:
-            for term in self.contact_terms:
-                contact += float(np.sum(term.stored_energy(ctx)))
-        total = kinetic + strain + gravity + spring + contact - self.work_of_loads
-        return {"kinetic": kinetic, "strain": strain, "contact": contact, "gravity": gravity,
-                "spring": spring, "work": self.work_of_loads, "total": total}
+        total = kinetic + gravity + sum(stored.values()) - self.work_of_loads
+        return {"kinetic": kinetic, **stored, "gravity": gravity, "work": self.work_of_loads,
+                "total": total}
 
     @property
     def contacts(self) -> ContactReport:

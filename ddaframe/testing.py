@@ -108,7 +108,8 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
     rng = np.random.default_rng(seed)
     ctx = random_context(rng, cls.state_fields)
     term = random_term(cls, rng, ctx)
-    term.prepare(ctx) if cls.role == "normal" else None
+    if cls.role == "normal":
+        term.prepare(ctx)       # sets the linearised normal force the shear laws read
     ents = term.entities(ctx)
     k, f = term.blocks(ctx)
     n_e, per = ents.shape

@@ -89,6 +89,11 @@ class Term:
     parameters: ClassVar[dict[str, Param]] = {}
     state_fields: ClassVar[dict[str, StateField]] = {}
     paper_equation: ClassVar[str] = ""
+    #: bucket of Model.energy() that receives ``stored_energy`` ("strain", "spring",
+    #: "contact"), None when the term stores no energy of the state (inertia, loads)
+    stored_energy_key: ClassVar[str | None] = None
+    #: an external load: Model accumulates its work F . D step by step
+    does_work: ClassVar[bool] = False
     origin: ClassVar[str] = "builtin"
 
     def __init__(self, **params):
@@ -141,8 +146,11 @@ class Term:
         """Accept the step: update kept history from the converged increments."""
 
     def stored_energy(self, ctx) -> np.ndarray:
-        """Energy a contact law holds after its last commit (reported by Model.energy)."""
-        return np.zeros(len(self.entities(ctx)))
+        """Energy the term holds in the current state (reported by Model.energy under
+        ``stored_energy_key``): by default its energy at D = 0; contact laws, whose geometry
+        is that of the last step's start, report what their last commit left."""
+        ents = self.entities(ctx)
+        return self.energy(ctx, np.zeros((ents.shape[0], 4 * ents.shape[1])))
 
     # --- helpers ----------------------------------------------------------------
     @classmethod

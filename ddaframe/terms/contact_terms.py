@@ -24,6 +24,11 @@ class PairTerm(Term):
     support = Support.PAIR
     phase = Phase.ITERATION
     objective = True
+    stored_energy_key = "contact"
+
+    def stored_energy(self, ctx):
+        """Step-only laws keep nothing from one step to the next."""
+        return np.zeros(ctx.contacts.count)
 
     def entities(self, ctx) -> np.ndarray:
         return ctx.contacts.pairs

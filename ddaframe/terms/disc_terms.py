@@ -36,6 +36,7 @@ class Elastic(_PerDisc):
 
     name = "elastic"
     objective = True
+    stored_energy_key = "strain"
     touches = ("l*eps",)
     paper_equation = "7-9"
 

@@ -52,6 +52,7 @@ class PointLoad(_PointTerm):
 
     name = "point_load"
     paper_equation = "10-11"
+    does_work = True
     parameters = {"force": Param("force [fx, fy] at the point", shape=(2,), per_entity=True,
                                  sample=(-10.0, 10.0), unit="kN")}
 
@@ -77,6 +78,7 @@ class FixedSpring(_PointTerm):
 
     name = "fixed_spring"
     objective = False
+    stored_energy_key = "spring"
     paper_equation = "21-23"
     parameters = {
         "stiffness": Param("spring constant kf", low=0.0, open_low=True, per_entity=True,
