@@ -1,4 +1,4 @@
-"""Command line: ``ddaframe run | check | terms``.
+"""Command line: ``ddaframe run | check | terms | validate``.
 
 Invalid input (scene or arguments) prints one line ``ddaframe: error: ...`` and exits 2,
 writing nothing; a numerical failure exits 3.
@@ -100,6 +100,45 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_validate(args) -> int:
+    """Run the validation set and print one table (see docs/validation.md)."""
+    import importlib.util
+    from .validation import suite
+    cases = args.case or list(suite.CASE_NAMES)
+    for c in cases:
+        if c not in suite.CASE_NAMES:
+            raise_input(f"--case: unknown {c!r}; allowed: {', '.join(suite.CASE_NAMES)}")
+    if args.plots is not None:
+        if importlib.util.find_spec("matplotlib") is None:
+            raise_input("--plots: needs matplotlib, which is not installed; "
+                        "allowed: install it with  pip install 'ddaframe[plots]'  or drop --plots")
+        if Path(args.plots).exists() and not Path(args.plots).is_dir():
+            raise_input(f"--plots: {args.plots} exists and is not a directory")
+    if args.json is not None:
+        parent = Path(args.json).resolve().parent
+        if not parent.is_dir():
+            raise_input(f"--json: directory {parent} does not exist")
+        if Path(args.json).is_dir():
+            raise_input(f"--json: {args.json} is a directory; allowed: a file path")
+    from .validation.records import format_table
+    say = None if args.quiet else (lambda msg: print(f"running {msg}", file=sys.stderr, flush=True))
+    t0 = time.perf_counter()
+    runs = suite.run_suite(cases, quick=args.quick, progress=say)
+    wall = time.perf_counter() - t0
+    records = [r for run in runs for r in run.records]
+    print(format_table(records))
+    print(f"{len(records)} numbers from {len(cases)} cases ({'quick' if args.quick else 'full'}), "
+          f"wall {wall:.1f} s")
+    if args.json is not None:
+        from . import output
+        output.write_json(Path(args.json), [r.to_dict() for r in records])
+    if args.plots is not None:
+        from .validation import plots
+        written = plots.write_figures(runs, Path(args.plots))
+        print(f"{len(written)} figures in {args.plots}")
+    return 0
+
+
 def _progress(total: int, quiet: bool):
     if quiet:
         return None
@@ -139,6 +178,17 @@ def build_parser() -> argparse.ArgumentParser:
     t = sub.add_parser("terms", help="list the registered terms")
     t.add_argument("--json", action="store_true", help="full metadata of every term as JSON")
     t.set_defaults(func=cmd_terms)
+    v = sub.add_parser("validate", help="reproduce the paper's sections 3-4 and closed forms; "
+                                        "one table with error and run time")
+    v.add_argument("--quick", action="store_true",
+                   help="baseline of every case only (no variants); about a minute")
+    v.add_argument("--case", action="append", metavar="NAME",
+                   help="run only this case (repeatable): " + ", ".join(
+                       ("wave_1d", "sweep_spring", "sweep_velocity", "sweep_diameter", "rockfall_case1..4")))
+    v.add_argument("--json", metavar="FILE", help="write the records as a JSON list")
+    v.add_argument("--plots", metavar="DIR", help="write the figures (PNG) to this directory")
+    v.add_argument("--quiet", action="store_true", help="no progress lines")
+    v.set_defaults(func=cmd_validate)
     return p
 
 

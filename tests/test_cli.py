@@ -325,3 +325,34 @@ def test_check_scene_with_a_plugin_file(tmp_path):
     assert line.startswith("ok:")
     assert "cundall_strack" in line.split("terms:")[1]
     assert str(PLUGIN_FILE) in line
+
+
+# =========================================================== validate
+
+
+def test_validate_one_case_writes_json_records_and_figures(tmp_path):
+    out, figs = tmp_path / "v.json", tmp_path / "figs"
+    proc = run_cli("validate", "--quick", "--case", "wave_1d", "--json", out, "--plots", figs, "--quiet",
+                   timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    recs = json.loads(out.read_text())
+    assert {r["quantity"] for r in recs} >= {"c0", "c1", "c_v", "c_e", "peak_velocity_mean", "peak_strain_mean"}
+    for r in recs:
+        assert set(r) >= {"case", "quantity", "value", "reference", "source", "rel_error", "wall_s", "steps"}
+        assert r["case"] == "wave_1d" and r["steps"] == 2000 and r["wall_s"] > 0
+    c_v = next(r for r in recs if r["quantity"] == "c_v")
+    assert c_v["reference"] == 66.71 and c_v["rel_error"] == pytest.approx((c_v["value"] - 66.71) / 66.71)
+    # the printed table has one row per record
+    assert sum(1 for line in proc.stdout.splitlines() if line.startswith("wave_1d ")) == len(recs)
+    assert (figs / "fig4_wave_histories.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("args, fragments", [
+    (["--case", "rockfall_case9"], ["--case", "'rockfall_case9'", "allowed", "rockfall_case1"]),
+    (["--json", "/nonexistent-dir/x.json"], ["--json", "/nonexistent-dir", "does not exist"]),
+])
+def test_validate_bad_arguments_fail_in_one_line_and_write_nothing(tmp_path, args, fragments):
+    proc = run_cli("validate", "--quick", *args, "--plots", tmp_path / "figs", cwd=tmp_path)
+    assert_one_line_error(proc, *fragments)
+    assert not (tmp_path / "figs").exists()
+    assert proc.stdout == ""

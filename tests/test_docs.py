@@ -1,4 +1,5 @@
 """Docs that are generated from the code must match it."""
+import re
 from pathlib import Path
 
 from ddaframe.scene.reference import generate
@@ -43,3 +44,29 @@ def test_readme_python_example_runs():
         exec(compile(block, "README.md", "exec"), {})
     finally:
         os.chdir(cwd)
+
+
+def test_validation_page_is_generated_from_the_committed_json():
+    import json
+
+    from ddaframe.validation import report
+    recs = json.loads((ROOT / "docs" / "validation.json").read_text())
+    committed = (ROOT / "docs" / "validation.md").read_text()
+    assert committed == report.build(recs, "figures"), \
+        "run: python -m ddaframe.validation.report docs/validation.json docs/validation.md"
+    for name in re.findall(r"\]\(figures/([^)]+)\)", committed):
+        assert (ROOT / "docs" / "figures" / name).is_file(), name
+
+
+def test_validation_json_matches_the_code():
+    # the committed page must come from this code: its wave_1d baseline numbers are
+    # reproduced within the dt-discretisation tolerance of validation/convergence.json
+    import json
+
+    from ddaframe.validation import convergence, wave
+    recs = {(r["case"], r["quantity"], r["variant"]): r["value"]
+            for r in json.loads((ROOT / "docs" / "validation.json").read_text())}
+    study = convergence.load()["cases"]["wave_1d"]
+    r = wave.run(wave.basic_scene())
+    for q in ("c_v", "c_e", "peak_velocity_mean", "peak_strain_mean"):
+        assert abs(recs[("wave_1d", q, "baseline")] - getattr(r, q)) <= study[q]["tol"], q
