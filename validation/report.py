@@ -139,15 +139,15 @@ of centre position against those times.
 **The gap.** c0 and c1 are closed forms of the paper's eq. 34 and agree with Table 2 to
 its printed digits. The measured speeds do not: c_v = {g(c_v)} m/s against 66.71
 ({pct(L(w, "c_v", key="rel_error"))}) and c_e = {g(c_e)} against 66.42
-({pct(L(w, "c_e", key="rel_error"))}). The derived formulation bounds what it can give:
-a chain of discs with the paper's contact spring kp in series with the disc's diametral
+({pct(L(w, "c_e", key="rel_error"))}). The derived formulation sets the scale of what it can
+give: a chain of discs with the paper's contact spring kp in series with the disc's diametral
 stiffness pi E / (2 (1 - nu)) of eq. 9 has the long-wave (quasi-static) speed
 c_chain = 2r sqrt(k_eff / m) = {g(c_chain)} m/s, already {pct(L(w, "c_chain", key="rel_error"))}
 below the paper's c_v. The peak of a pulse travels at a group velocity of this dispersive
-chain, {pct(L(w, "c_v_vs_chain", key="rel_error"))} below c_chain for the basic case.
-So no choice of time step or solver setting can bring the printed formulation to
-66.7 m/s: the paper's program must have had a stiffer disc or a stiffer effective spring
-than the printed eq. 9 with kp = 1e4.
+chain, {pct(L(w, "c_v_vs_chain", key="rel_error"))} from c_chain for the basic case. The table
+below shows that no time step, integrator or contact policy brings the printed
+formulation to 66.7 m/s: the paper's program must have had a stiffer disc or a stiffer
+effective spring than the printed eq. 9 with kp = 1e4.
 
 **What moves it** (changes from the basic scene; relative change from the baseline in
 brackets):
@@ -205,7 +205,7 @@ c_v = {g(c_v)} m/s (paper 66.71), c_e = {g(c_e)} (paper 66.42), chain long-wave 
             p.append(f"With kp fixed the chain is scale-free (c_chain does not depend on d). The "
                      f"relative spread is {pct(L(case, 'spread_c_v'))[1:]} for c_v and "
                      f"{pct(L(case, 'spread_peak_strain'))[1:]} for the peak strain over d = 0.25-2 m; "
-                     f"it is the time-step error, since halving d at fixed dt doubles omega dt "
+                     f"this is consistent with the time-step error, since halving d at fixed dt doubles omega dt "
                      f"(compare the dt rows of section 1).\n")
         p.append(figure(figs, fig, f"Fig. {sec[-1]} counterpart ({case})."))
     # ---------------------------------------------------------------- rockfall
@@ -250,6 +250,15 @@ Our value (reference) for each case:
 """)
         if full:
             c1, c2 = "rockfall_case1", "rockfall_case2"
+
+            def change(case, q, v):
+                return (L(case, q, v) - L(case, q)) / abs(L(case, q))
+            bottom_err = [L(f"rockfall_case{c}", "bottom_strain_peak", key="rel_error") for c in rock_cases]
+            fr_num = max(abs(change(c, "force_ratio", v)) for c in (c1, c2)
+                         for v in ("dt=5e-5", "integrator=trapezoidal"))
+            angle_move = max(abs(L(c, "spread_angle_deg", v) - L(c, "spread_angle_deg"))
+                             for c in (c1, c2) for v in L.variants(c))
+            dt_settle = [change(c, "settlement_25ms", "dt=5e-5") for c in (c1, c2)]
             p.append(f"""**What moves it.** Cases 1 and 2 rerun with one choice changed (relative change from
 the baseline in brackets):
 
@@ -266,27 +275,33 @@ Reading the tables:
 * *Settlement.* Ours is {pct(L(c1, "settlement_25ms", key="rel_error"))} (Case 1) and
   {pct(L(c2, "settlement_25ms", key="rel_error"))} (Case 2) from the paper; the ratio between
   the packings, {g(L(c1, "settlement_25ms") / L(c2, "settlement_25ms"), 3)}, matches the
-  paper's {g(0.143 / 0.116, 3)}. The shear stiffness moves the settlement most (stiffer
-  tangential springs resist the rock pushing the sand aside); halving dt moves it by about
-  1-2 %, the friction law by less than 1 %.
-* *Bottom strain.* Ours is 23-40 % less compressive than the paper's. The lining model is
+  paper's {g(0.143 / 0.116, 3)}. The shear stiffness and friction move the settlement most
+  (stiffer tangential springs resist the rock pushing the sand aside; without friction it
+  sinks deeper); halving dt moves it by {pct(dt_settle[0])[1:]} and {pct(dt_settle[1])[1:]}, the
+  choice of friction law by less than 1 %.
+* *Bottom strain.* Ours is {pct(min(bottom_err))[1:]}-{pct(max(bottom_err))[1:]} less compressive than the paper's. The lining model is
   the largest lever: a lining of 20 discs of r = 0.1 instead of 40 of r = 0.05 changes the
   contact geometry under the sand and moves the Case 1 peak from
   {g(L(c1, "bottom_strain_peak"))} to {g(L(c1, "bottom_strain_peak", "lining 20 discs r=0.1"))}.
-  The paper does not describe its lining discs, so we keep the row that matches the sand.
+  That this lands on the paper's Case 1 number (and not on Case 2's) is no reason to adopt
+  it: the paper does not describe its lining discs, so we keep the row that matches the
+  sand and report the spread.
 * *Force ratio.* It is a ratio of two peak strains of single discs and is fragile: halving
   dt moves it by {pct((L(c2, "force_ratio", "dt=5e-5") - L(c2, "force_ratio")) / L(c2, "force_ratio"))}
   in Case 2 and {pct((L(c1, "force_ratio", "dt=5e-5") - L(c1, "force_ratio")) / L(c1, "force_ratio"))}
-  in Case 1, more than its distance from the paper. The paper's numbers (1.3-1.7) and ours
-  ({g(min(L(f"rockfall_case{c}", "force_ratio") for c in rock_cases), 3)}-{g(max(L(f"rockfall_case{c}", "force_ratio") for c in rock_cases), 3)})
-  fall in the same band, but at dt = 1e-4 the method does not resolve this quantity to
-  better than about 25 %; treat it as a range, not a number.
+  in Case 1, and the time integration alone (dt or the integrator) moves it by up to
+  {pct(fr_num)[1:]}, as much as its distance from the paper. The paper's numbers (1.31-1.66)
+  and ours ({g(min(L(f"rockfall_case{c}", "force_ratio") for c in rock_cases), 3)}-{g(max(L(f"rockfall_case{c}", "force_ratio") for c in rock_cases), 3)})
+  fall in the same band, but at dt = 1e-4 the method does not resolve this quantity
+  better than that; treat it as a range, not a number. In the hexagonal beds the impact
+  runs down the two 30 degree contact chains (Fig. 10) and the disc under the rock sits
+  between them, which is why single-disc strains there are small and sensitive.
 * *Spreading angle.* The hexagonal beds spread the strain front at
   {g(L(c2, "spread_angle_deg"), 3)} and {g(L("rockfall_case4", "spread_angle_deg"), 3) if L.has("rockfall_case4", "spread_angle_deg") else "-"}
   degrees from the vertical (paper: about 30), close to the 30 degree contact directions of
   the packing; the lattice beds narrow slightly with depth (negative angle): the impact
   travels down the two columns under the rock, one-dimensional as the paper says. No
-  variant moves the angle by more than a few degrees.
+  variant moves the angle by more than {g(angle_move, 2)} degrees.
 * *Transmitted force.* The force on the lining peaks at about twice the force on the rock
   ({g(min(L(f"rockfall_case{c}", "transmitted_ratio") for c in rock_cases), 3)}-{g(max(L(f"rockfall_case{c}", "transmitted_ratio") for c in rock_cases), 3)}),
   in line with the CERI tests; friction matters here (frictionless beds transmit less in the
