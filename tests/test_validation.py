@@ -6,7 +6,6 @@ validation/convergence.json (python -m ddaframe.validation.convergence): tol =
 |q(dt) - q(dt/2)|, what halving the paper's step changes; a change of q(dt) smaller
 than that is within the method's own discretisation error, a larger one is not.
 """
-import json
 
 import numpy as np
 import pytest

@@ -18,7 +18,6 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 
 from . import rockfall, scenes, wave
 

@@ -11,7 +11,7 @@ import argparse
 import json
 from pathlib import Path
 
-from . import convergence, records, rockfall, suite
+from . import convergence, records, rockfall
 
 ROCK_Q = ("settlement_25ms", "bottom_strain_peak", "force_ratio", "spread_angle_deg", "transmitted_ratio")
 

@@ -6,8 +6,6 @@ friction law, the shear stiffness, the lining model, dt, the integrator).
 """
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,7 +30,7 @@ CERI_RATIO = 2.0      # CERI full-scale falling-weight tests, 90 cm sand: transm
 CASE_NAMES = ("wave_1d", "sweep_spring", "sweep_velocity", "sweep_diameter",
               "rockfall_case1", "rockfall_case2", "rockfall_case3", "rockfall_case4")
 
-# variants: name -> (description, changes to the case's scene)
+# variants: name -> changes to the case's scene (dotted paths, see scenes.changed)
 _E, _NU = 1.0e4, 0.3
 WAVE_VARIANTS = {
     "dt=5e-5": {"time.dt": 5e-5, "time.end": 0.2},
@@ -51,7 +49,6 @@ ROCKFALL_VARIANTS = {
     "friction law coulomb_friction": {"contact.shear": {"law": "coulomb_friction", "friction": 0.5}},
     "frictionless": {"contact.shear": None},
     "fixed springs mode=increment": {"fixed_springs.0.mode": "increment", "fixed_springs.1.mode": "increment"},
-    "lining 20 discs r=0.1": "lining20",
 }
 
 
@@ -63,6 +60,14 @@ def _lining_20(scene: dict) -> dict:
                                                      "material": "lining", "group": "lining"}}})
     out["fixed_springs"][1]["discs"] = [i - 20 for i in scene["fixed_springs"][1]["discs"]]
     return out
+
+
+ROCKFALL_VARIANTS["lining 20 discs r=0.1"] = _lining_20    # a scene transform, not dotted changes
+
+
+def _apply(scene: dict, changes) -> dict:
+    """A variant is a dict of dotted changes or a function scene -> scene."""
+    return changes(scene) if callable(changes) else scenes.changed(scene, changes)
 
 
 @dataclass
@@ -170,7 +175,7 @@ def run_case(name: str, quick: bool = True, progress=None) -> CaseRun:
         if not quick:
             for variant, changes in WAVE_VARIANTS.items():
                 say(f"{name} [{variant}]")
-                rv = wave.run(scenes.changed(base, changes))
+                rv = wave.run(_apply(base, changes))
                 run.results[variant] = rv
                 run.records += wave_records(name, rv, variant)
     elif name.startswith("sweep_"):
@@ -188,8 +193,7 @@ def run_case(name: str, quick: bool = True, progress=None) -> CaseRun:
         if not quick and case in (1, 2):
             for variant, changes in ROCKFALL_VARIANTS.items():
                 say(f"{name} [{variant}]")
-                scene = _lining_20(base) if changes == "lining20" else scenes.changed(base, changes)
-                rv = rockfall.run(scene, case)
+                rv = rockfall.run(_apply(base, changes), case)
                 run.results[variant] = rv
                 run.records += rockfall_records(case, rv, variant)
     return run
