@@ -164,6 +164,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .validation import CASE_NAMES
     p = _Parser(prog="ddaframe", description="DDA with elastic circular elements")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="run a scene and write its outputs")
@@ -181,10 +182,9 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="reproduce the paper's sections 3-4 and closed forms; "
                                         "one table with error and run time")
     v.add_argument("--quick", action="store_true",
-                   help="baseline of every case only (no variants); about a minute")
+                   help="baseline of every case only (no variants); about 75 s on 2 cores")
     v.add_argument("--case", action="append", metavar="NAME",
-                   help="run only this case (repeatable): " + ", ".join(
-                       ("wave_1d", "sweep_spring", "sweep_velocity", "sweep_diameter", "rockfall_case1..4")))
+                   help="run only this case (repeatable): " + ", ".join(CASE_NAMES))
     v.add_argument("--json", metavar="FILE", help="write the records as a JSON list")
     v.add_argument("--plots", metavar="DIR", help="write the figures (PNG) to this directory")
     v.add_argument("--quiet", action="store_true", help="no progress lines")

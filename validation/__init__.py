@@ -4,3 +4,8 @@ Installed as ``ddaframe.validation``; run with ``ddaframe validate``. Every numb
 :class:`~ddaframe.validation.records.Record` with its reference, the reference's
 source, the relative error, and the wall time and steps of the run that produced it.
 """
+
+# The case names of ``ddaframe validate --case`` (kept here, free of imports, so that the
+# command line can list them without loading the validation code).
+CASE_NAMES = ("wave_1d", "sweep_spring", "sweep_velocity", "sweep_diameter",
+              "rockfall_case1", "rockfall_case2", "rockfall_case3", "rockfall_case4")

@@ -46,20 +46,27 @@ def case_scene(case: int) -> dict:
     return scenes.load(f"rockfall_case{case}")
 
 
-def _vertical_forces(model, first: np.ndarray, second: np.ndarray) -> float:
-    """Sum of |n_y| * normal force over closed contacts with one disc in ``first`` and the
-    other in ``second`` (boolean masks over discs)."""
+def vertical_forces(model, pairs_of: dict) -> np.ndarray:
+    """For each (first, second) pair of boolean disc masks in ``pairs_of``: the sum of
+    |n_y| * normal force over the closed contacts with one disc in each. One contact
+    report per call, shared by all the sums."""
+    out = np.zeros(len(pairs_of))
     c = model.contacts
     if len(c) == 0:
-        return 0.0
+        return out
     i, j = c.pairs[:, 0], c.pairs[:, 1]
-    sel = (first[i] & second[j]) | (first[j] & second[i])
-    if not np.any(sel):
-        return 0.0
-    p = model.state.position
-    d = p[j[sel]] - p[i[sel]]
-    ny = np.abs(d[:, 1]) / np.linalg.norm(d, axis=1)
-    return float(np.sum(np.maximum(c.normal_force[sel], 0.0) * ny))
+    d = model.state.position[j] - model.state.position[i]
+    vertical = np.maximum(c.normal_force, 0.0) * np.abs(d[:, 1]) / np.linalg.norm(d, axis=1)
+    for k, (first, second) in enumerate(pairs_of.values()):
+        sel = (first[i] & second[j]) | (first[j] & second[i])
+        out[k] = float(np.sum(vertical[sel]))
+    return out
+
+
+def under_rock(ids: np.ndarray, x: np.ndarray, x_rock: float) -> np.ndarray:
+    """The disc(s) of one row nearest the rock's x (two at equal distance: both)."""
+    dx = np.abs(x[ids] - x_rock)
+    return ids[dx <= dx.min() + 1e-9]
 
 
 @dataclass
@@ -116,9 +123,8 @@ def run(scene: dict, case: int = 0) -> RockfallResult:
     if np.count_nonzero(rock) != 1 or not np.any(sand) or not np.any(lining):
         raise ValueError("a rockfall scene needs one 'rock' disc and 'sand' and 'lining' groups")
     r_id = int(np.flatnonzero(rock)[0])
-    hist = History(model, SNAPSHOT_STEPS, on_step={
-        "rock_force": lambda m: _vertical_forces(m, rock, ~rock),
-        "lining_force": lambda m: _vertical_forces(m, lining, sand)})
+    forces = {"rock": (rock, ~rock), "lining": (lining, sand)}
+    hist = History(model, SNAPSHOT_STEPS, on_step={"forces": lambda m: vertical_forces(m, forces)})
     t0 = time.perf_counter()
     model.run(callback=hist)
     wall = time.perf_counter() - t0
@@ -132,19 +138,18 @@ def run(scene: dict, case: int = 0) -> RockfallResult:
     x_rock = pos0[r_id, 0]
     heights, column = [], []
     for ids in rows:
-        dx = np.abs(pos0[ids, 0] - x_rock)
-        under = ids[dx <= dx.min() + 1e-9]
+        under = under_rock(ids, pos0[:, 0], x_rock)
         heights.append(float(pos0[ids[0], 1] - pos0[lining, 1].max()))
         column.append(float(np.mean(peak[under])))
     heights, column = np.array(heights), np.array(column)
     mid = len(rows) // 2
     depth = heights[-1] - heights
-    bottom = rows[0][np.abs(pos0[rows[0], 0] - x_rock) <= np.abs(pos0[rows[0], 0] - x_rock).min() + 1e-9]
+    bottom = under_rock(rows[0], pos0[:, 0], x_rock)
     arrival = int(np.argmax(eps[:, bottom].mean(axis=1) <= 0.5 * column[0]))
     incident = eps[: arrival + 1].min(axis=0)
     widths = np.array([half_width(pos0[ids, 0] - x_rock, incident[ids]) for ids in rows])
     slope = np.polyfit(depth, widths, 1)[0]
-    rock_f, lining_f = hist.extra("rock_force"), hist.extra("lining_force")
+    rock_f, lining_f = hist.extra("forces").T
     return RockfallResult(
         case=case, settlement=float(pos0[r_id, 1] - hist.position[min(settle_step, len(t) - 1), r_id, 1]),
         settlement_time=float(t[min(settle_step, len(t) - 1)]), front_arrival=float(t[arrival]),

@@ -4,17 +4,15 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-import yaml
-
 from ddaframe import Model
+from ddaframe.scene.loader import load_yaml
 
 SCENES = Path(__file__).resolve().parent / "scenes"
 
 
 def load(name: str) -> dict:
     """The scene ``validation/scenes/<name>.yaml`` as a dict in the core schema."""
-    with open(SCENES / f"{name}.yaml", encoding="utf-8") as f:
-        return yaml.safe_load(f)
+    return load_yaml(SCENES / f"{name}.yaml")[0]
 
 
 def changed(scene: dict, changes: dict) -> dict:

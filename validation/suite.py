@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import rockfall, scenes, sweeps, wave
+from . import CASE_NAMES, rockfall, scenes, sweeps, wave
 from .records import Record
 
 PAPER_T2 = "paper Table 2"
@@ -27,8 +27,6 @@ PAPER_ROCKFALL = {
 }
 CERI_RATIO = 2.0      # CERI full-scale falling-weight tests, 90 cm sand: transmitted ~ 2 x impact
 
-CASE_NAMES = ("wave_1d", "sweep_spring", "sweep_velocity", "sweep_diameter",
-              "rockfall_case1", "rockfall_case2", "rockfall_case3", "rockfall_case4")
 
 # variants: name -> changes to the case's scene (dotted paths, see scenes.changed)
 _E, _NU = 1.0e4, 0.3
