@@ -1,4 +1,4 @@
-"""Command line: ``ddaframe run | check | terms | validate``.
+"""Command line: ``ddaframe run | check | terms | validate | study``.
 
 Invalid input (scene or arguments) prints one line ``ddaframe: error: ...`` and exits 2,
 writing nothing; a numerical failure exits 3.
@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import DdaError, NumericalError
+from .errors import DdaError, HealthStop, NumericalError
 
 EXIT_INPUT = 2
 EXIT_NUMERICAL = 3
@@ -63,6 +63,7 @@ def cmd_run(args) -> int:
     history = output.HistoryWriter(out / "history.csv") if model.scene.output.history else None
     bar = _progress(model.steps_planned, args.quiet)
     t0 = time.perf_counter()
+    stop = None
     try:
         if history:
             history.write(model)
@@ -76,7 +77,10 @@ def cmd_run(args) -> int:
                     bar.set_postfix(contacts=m.last_stats.closed, iters=m.last_stats.contact_iterations,
                                     refresh=False)
 
-        model.run(callback=after_step)
+        try:
+            model.run(callback=after_step)
+        except HealthStop as exc:      # the model is at the last good state: write it below
+            stop = exc
     finally:
         wall = time.perf_counter() - t0
         if bar is not None:
@@ -91,8 +95,14 @@ def cmd_run(args) -> int:
     summary = {"scene": str(Path(args.scene).resolve()), "discs": model.state.count,
                "steps": steps, "time": model.time, "wall_s": wall,
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
-               "energy": model.energy()}
+               "energy": model.energy(), "stopped": None}
+    if stop is not None:
+        summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
+                              "value": stop.value, "limit": stop.limit, "discs": list(stop.discs)}
     output.write_json(out / "summary.json", summary)
+    if stop is not None:
+        stop.args = (f"{stop}; its outputs are in {out}",)
+        raise stop
     if not args.quiet:
         per = f", {1e3 * wall / steps:.2f} ms/step" if steps else ""
         print(f"done: {steps} steps, t = {model.time:.6g} s, {model.state.count} discs, "
@@ -136,6 +146,41 @@ def cmd_validate(args) -> int:
         from .validation import plots
         written = plots.write_figures(runs, Path(args.plots))
         print(f"{len(written)} figures in {args.plots}")
+    return 0
+
+
+def cmd_study(args) -> int:
+    """Error against run time over a ladder of dt, integrators and solvers."""
+    import importlib.util
+    from . import study
+    dts = study.parse_list(args.dt, "--dt", number=True)
+    integrators = study.parse_list(args.integrator, "--integrator", study.allowed_integrators())
+    solvers = study.parse_list(args.solver, "--solver", study.SOLVERS)
+    if args.end is not None and not args.end > 0:
+        raise_input(f"--end: must be > 0; got {args.end}")
+    if args.reference_dt is not None and not args.reference_dt > 0:
+        raise_input(f"--reference-dt: must be > 0; got {args.reference_dt}")
+    if args.plot is not None and importlib.util.find_spec("matplotlib") is None:
+        raise_input("--plot: needs matplotlib, which is not installed; "
+                    "allowed: install it with  pip install 'ddaframe[plots]'  or drop --plot")
+    for opt, value in (("--json", args.json), ("--plot", args.plot)):
+        if value is not None:
+            if Path(value).is_dir():
+                raise_input(f"{opt}: {value} is a directory; allowed: a file path")
+            if not Path(value).resolve().parent.is_dir():
+                raise_input(f"{opt}: directory {Path(value).resolve().parent} does not exist")
+    study.Study(args.scene, args.end)          # validate the scene before running anything
+    say = None if args.quiet else (lambda msg: print(f"running {msg}", file=sys.stderr, flush=True))
+    result = study.run_study(args.scene, dts, integrators, solvers, end=args.end,
+                             reference_dt=args.reference_dt, progress=say)
+    print(study.format_study(result))
+    if args.json is not None:
+        from . import output
+        output.write_json(Path(args.json), result.to_dict())
+    if args.plot is not None:
+        from . import plots
+        plots.work_precision(result, Path(args.plot))
+        print(f"work-precision diagram: {args.plot}")
     return 0
 
 
@@ -189,6 +234,21 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--plots", metavar="DIR", help="write the figures (PNG) to this directory")
     v.add_argument("--quiet", action="store_true", help="no progress lines")
     v.set_defaults(func=cmd_validate)
+    st = sub.add_parser("study", help="error against run time over a ladder of time steps, "
+                                      "integrators and solvers (work-precision)")
+    st.add_argument("scene")
+    st.add_argument("--dt", required=True, help="comma-separated time steps, e.g. 1e-3,5e-4,2e-4")
+    st.add_argument("--integrator", default="shi",
+                    help="comma-separated: shi, trapezoidal, central_difference (default shi)")
+    st.add_argument("--solver", default="direct", help="comma-separated: direct, cg (default direct)")
+    st.add_argument("--end", type=float, help="simulated time in s (default: the scene's)")
+    st.add_argument("--reference-dt", type=float,
+                    help="dt of the finer reference run for probes without a closed form "
+                         "(default: smallest dt / 4)")
+    st.add_argument("--json", metavar="FILE", help="write the runs, references and orders as JSON")
+    st.add_argument("--plot", metavar="FILE", help="write the work-precision diagram (PNG)")
+    st.add_argument("--quiet", action="store_true", help="no progress lines")
+    st.set_defaults(func=cmd_study)
     return p
 
 

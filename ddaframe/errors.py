@@ -19,3 +19,22 @@ class PluginError(SceneError):
 
 class NumericalError(DdaError, RuntimeError):
     """The computation itself failed (singular system, non-finite solution)."""
+
+
+class HealthStop(NumericalError):
+    """A health monitor crossed its threshold (``scene.health``) and the run stopped.
+
+    The model is left at the last good state (the end of step ``step - 1``). Attributes:
+    ``step`` (the failed step), ``check`` (penetration_ratio, energy_growth,
+    solver_residual, displacement_ratio, iteration_cap, non_finite or solver),
+    ``value``, ``limit`` and ``discs`` (the disc ids involved).
+    """
+
+    def __init__(self, message: str, *, step: int, check: str, value: float = float("nan"),
+                 limit: float | None = None, discs=()):
+        super().__init__(message)
+        self.step = step
+        self.check = check
+        self.value = value
+        self.limit = limit
+        self.discs = tuple(int(d) for d in discs)

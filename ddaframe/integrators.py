@@ -7,6 +7,11 @@ The inertia term turns this into K and F; after the solve ``update`` gives V1 an
   stable, dissipative: a linear mode of frequency w keeps 1/(1 + (w dt)^2/2) of its
   energy each step. V1 = 2 D / dt - V0 (eq. 6, corrected).
 * ``trapezoidal``: beta = 1/4, gamma = 1/2; second order, no numerical dissipation.
+* ``central_difference``: explicit (velocity Verlet form), the baseline of explicit DEM
+  codes. Built on the same terms: the mass is the inertia term's M S, and the force at
+  the end of the step is F - K D of all the other terms with D = dt V0 + dt^2/2 a0
+  (the exact gradient of their energy, which is quadratic in D). No linear solve;
+  second order; stable only for dt < 2 / omega_max.
 """
 from __future__ import annotations
 
@@ -22,6 +27,7 @@ class Newmark:
     name: str
     beta: float
     gamma: float
+    explicit = False
 
     @property
     def needs_initial_acceleration(self) -> bool:
@@ -34,13 +40,34 @@ class Newmark:
         return v1, a1
 
 
+@dataclass(frozen=True)
+class CentralDifference:
+    """Explicit central differences: D = dt V0 + dt^2/2 a0, a1 = (F - K D) / (M S),
+    V1 = V0 + dt/2 (a0 + a1)."""
+
+    name: str = "central_difference"
+    explicit = True
+    needs_initial_acceleration = True
+    beta = 0.5          # only used if a term asks; the inertia term is not assembled
+    gamma = 0.5
+
+    @staticmethod
+    def increments(v0: np.ndarray, a0: np.ndarray, dt: float) -> np.ndarray:
+        return dt * v0 + 0.5 * dt * dt * a0
+
+    @staticmethod
+    def update(d: np.ndarray, v0: np.ndarray, a0: np.ndarray, a1: np.ndarray, dt: float):
+        return v0 + 0.5 * dt * (a0 + a1), a1
+
+
 INTEGRATORS = {
     "shi": Newmark("shi", 0.5, 1.0),
     "trapezoidal": Newmark("trapezoidal", 0.25, 0.5),
+    "central_difference": CentralDifference(),
 }
 
 
-def make_integrator(name: str) -> Newmark:
+def make_integrator(name: str):
     try:
         return INTEGRATORS[name]
     except KeyError:

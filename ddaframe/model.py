@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import health
 from .assembly import BlockPattern, add_vector, assemble, gather
 from .context import StepContext
 from .contact.stage import ContactStage
@@ -29,13 +30,42 @@ from .terms import Phase, Support, get_term, load_plugin
 
 @dataclass
 class StepStats:
+    """What one step did and what its health monitors measured (summed or maximal over
+    the sub-steps of a cut step)."""
     contact_iterations: int = 0
     solver_iterations: int = 0
-    residual: float = 0.0
+    residual: float = 0.0          # largest relative linear-solve residual
     candidates: int = 0
     closed: int = 0
     slipping: int = 0
-    converged: bool = True     # the open-close iteration settled before its cap
+    converged: bool = True         # the open-close iteration settled before its cap
+    cuts: int = 0                  # step halvings done (health.step_cuts)
+    penetration_ratio: float = 0.0     # largest pair overlap / smaller radius
+    displacement_ratio: float = 0.0    # largest |translation increment| / radius
+    energy_growth: float = 0.0     # (total - total at start) / largest energy seen; 0 if not checked
+
+
+@dataclass
+class _Snapshot:
+    position: np.ndarray
+    rotation: np.ndarray
+    strain: np.ndarray
+    rate: np.ndarray
+    accel: np.ndarray
+    time: float
+    work_of_loads: float
+    last_d: np.ndarray
+    last_dt: float
+    energy_scale: float
+    contact: tuple | None
+
+
+class _Failed(Exception):
+    """Internal: a health check failed inside a (sub-)step."""
+
+    def __init__(self, failure):
+        super().__init__(failure.what)
+        self.failure = failure
 
 
 @dataclass
@@ -71,12 +101,17 @@ class Model:
         self.work_of_loads = 0.0
         self.last_stats = StepStats()
         self._initial_position = self.state.position.copy()
-        self._last_d = np.zeros((self.state.count, 4))
+        self._last_d, self._last_dt = np.zeros((self.state.count, 4)), self.dt
         self.step_terms, self.contact_terms = self._compose(scene)
         self.contact_stage = (ContactStage(self.contact_terms, scene.contact.detection)
                               if self.contact_terms else None)
+        if self.contact_stage is not None:
+            self._initial_contacts()
         if self.integrator.needs_initial_acceleration:
             self.state.accel = self._initial_acceleration()
+        e = self.energy()
+        self._energy0 = e["total"]
+        self._energy_scale = max(health.energy_scale(e), np.finfo(float).tiny)
 
     # construction -------------------------------------------------------------------
     @classmethod
@@ -160,10 +195,10 @@ class Model:
                 return t
         return None
 
-    def context(self, contacts=None) -> StepContext:
+    def context(self, contacts=None, dt: float | None = None) -> StepContext:
         policy = self.scene.contact.detection.policy if self.scene.contact else "open_close"
-        return StepContext(self.state, self.dt, self.integrator.beta, self.integrator.gamma,
-                           contacts, policy)
+        return StepContext(self.state, self.dt if dt is None else dt, self.integrator.beta,
+                           self.integrator.gamma, contacts, policy)
 
     # time stepping ---------------------------------------------------------------------
     def run(self, steps: int | None = None, callback=None) -> "Model":
@@ -182,16 +217,48 @@ class Model:
         return self
 
     def _advance(self) -> None:
-        """One time step: contact stage, step-fixed assembly, open-close iteration, commit."""
+        """One time step; on a failed health check cut it (if allowed) or stop cleanly."""
+        start = self._snapshot()
+        stats = StepStats()
+        try:
+            self._span(self.dt, 0, stats)
+        except _Failed as failed:
+            self._restore(start)
+            raise failed.failure.stop(self.step_count + 1, self.time + self.dt, stats.cuts) from None
+        self.step_count += 1
+        self.time = self.step_count * self.dt
+        self.last_stats = stats
+
+    def _span(self, dt: float, depth: int, stats: "StepStats") -> None:
+        """Advance by dt: one step, or (after a failure, within ``health.step_cuts``) two of dt/2."""
+        snap = self._snapshot()
+        try:
+            self._substep(dt, stats)
+        except _Failed:
+            if depth >= self.scene.health.step_cuts:
+                raise
+            self._restore(snap)
+            stats.cuts += 1
+            self._span(0.5 * dt, depth + 1, stats)
+            self._span(0.5 * dt, depth + 1, stats)
+
+    def _substep(self, dt: float, stats: "StepStats") -> None:
+        """Contact stage, assembly, solve (or explicit update), checks, commit."""
         s = self.state
-        contacts = self.contact_stage.begin_step(s, self.dt) if self.contact_stage else None
-        ctx = self.context(contacts)
+        contacts = self.contact_stage.begin_step(s, dt) if self.contact_stage else None
+        ctx = self.context(contacts, dt)
         pairs = contacts.pairs if contacts is not None else np.zeros((0, 2), dtype=np.int64)
         pattern = BlockPattern(s.count, pairs)
         base, rhs0 = pattern.zeros(), np.zeros((s.count, 4))
-        loads = assemble(pattern, self.step_terms, ctx, base, rhs0)
-        stats = StepStats(candidates=len(pairs))
-        d = self._iterate(ctx, pattern, base, rhs0, stats)
+        if self.integrator.explicit:
+            d, loads, accel = self._explicit(ctx, pattern, base, rhs0, stats)
+        else:
+            loads = assemble(pattern, self.step_terms, ctx, base, rhs0)
+            d, accel = self._iterate(ctx, pattern, base, rhs0, stats), None
+        stats.candidates = len(pairs)
+        failure = health.check_increments(d, self.scene.health, s, contacts, stats)
+        if failure is not None:
+            raise _Failed(failure)
         if contacts is not None:
             dl = gather(d, pairs)
             for term in self.contact_terms:
@@ -203,8 +270,14 @@ class Model:
         for term, ents, f in loads:
             if term.does_work:
                 self.work_of_loads += float(np.sum(f * gather(d, ents)))
-        self._update_discs(d)
-        self.last_stats = stats
+        self._update_discs(d, dt, accel)
+        if self.scene.health.max_energy_growth is not None:
+            e = self.energy()
+            self._energy_scale = max(self._energy_scale, health.energy_scale(e))
+            stats.energy_growth = (e["total"] - self._energy0) / self._energy_scale
+            failure = health.check_energy(stats.energy_growth, self.scene.health, s, d)
+            if failure is not None:
+                raise _Failed(failure)
 
     def _iterate(self, ctx, pattern, base, rhs0, stats: StepStats) -> np.ndarray:
         """Solve the step, re-judging the contact states until they settle (open-close)."""
@@ -214,7 +287,7 @@ class Model:
         has_contacts = bool(self.contact_terms) and pairs is not None and len(pairs) > 0
         cmap = pattern.scatter_map(pairs) if has_contacts else None
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
-        x0 = self._last_d.reshape(-1)
+        x0 = self._last_d.reshape(-1) * (ctx.dt / self._last_dt)
         for it in range(1, cap + 1):
             data, rhs = base, rhs0
             if has_contacts:
@@ -222,31 +295,70 @@ class Model:
                 for term in self.contact_terms:
                     term.prepare(ctx)
                 assemble(pattern, self.contact_terms, ctx, data, rhs, smap=cmap)
-            x0, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
-            stats.contact_iterations = it
+            try:
+                x0, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
+            except NumericalError as exc:
+                raise _Failed(health.Failure("solver", str(exc), float("nan"), None, "")) from None
+            stats.contact_iterations += 1
             stats.solver_iterations += info.iterations
-            stats.residual = info.residual
-            if not has_contacts:
+            stats.residual = max(stats.residual, info.residual)
+            if not has_contacts or not np.all(np.isfinite(x0)):
                 break
             changed = self._judge(ctx, gather(x0.reshape(n, 4), pairs))
             if ctx.policy == "paper" or not changed:
                 break
         else:
             stats.converged = False
-        if not np.all(np.isfinite(x0)):
-            raise NumericalError(f"step {self.step_count + 1}: non-finite increments")
         return x0.reshape(n, 4)
 
-    def _update_discs(self, d: np.ndarray) -> None:
-        """Accept the increments: positions, rotations, strains and Newmark velocities."""
+    def _explicit(self, ctx, pattern, base, rhs0, stats: StepStats):
+        """Central differences: D from the start-of-step velocity and acceleration, the
+        contact states judged once on that D, a1 = (F - K D) / (M S) of the non-inertial terms."""
+        s, n = self.state, self.state.count
+        d = self.integrator.increments(s.rate, s.accel, ctx.dt)
+        terms = [t for t in self.step_terms if t.name != "inertia"]
+        loads = assemble(pattern, terms, ctx, base, rhs0)
+        contacts = ctx.contacts
+        if contacts is not None and contacts.count:
+            self._judge(ctx, gather(d, contacts.pairs))
+            for term in self.contact_terms:
+                term.prepare(ctx)
+            assemble(pattern, self.contact_terms, ctx, base, rhs0, smap=pattern.scatter_map(contacts.pairs))
+        force = rhs0.reshape(-1) - pattern.matrix(base) @ d.reshape(-1)
+        stats.contact_iterations += 1
+        return d, loads, force.reshape(n, 4) / s.mass_diagonal()
+
+    def _update_discs(self, d: np.ndarray, dt: float, accel=None) -> None:
+        """Accept the increments: positions, rotations, strains and velocities."""
         s = self.state
-        s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, self.dt)
+        if accel is None:
+            s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, dt)
+        else:
+            s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, accel, dt)
         s.position += d[:, :2]
         s.rotation += d[:, 2] / s.length
         s.strain += d[:, 3] / s.length
-        self._last_d = d
-        self.step_count += 1
-        self.time = self.step_count * self.dt
+        self._last_d, self._last_dt = d, dt
+        self.time += dt
+
+    def _snapshot(self) -> "_Snapshot":
+        s = self.state
+        stage = self.contact_stage
+        return _Snapshot(s.position.copy(), s.rotation.copy(), s.strain.copy(), s.rate.copy(),
+                         s.accel.copy(), self.time, self.work_of_loads, self._last_d, self._last_dt,
+                         self._energy_scale,
+                         (stage._state, stage.current) if stage is not None else None)
+
+    def _restore(self, snap: "_Snapshot") -> None:
+        s = self.state
+        s.position[...] = snap.position
+        s.rotation[...] = snap.rotation
+        s.strain[...] = snap.strain
+        s.rate, s.accel = snap.rate.copy(), snap.accel.copy()
+        self.time, self.work_of_loads = snap.time, snap.work_of_loads
+        self._last_d, self._last_dt, self._energy_scale = snap.last_d, snap.last_dt, snap.energy_scale
+        if snap.contact is not None:
+            self.contact_stage._state, self.contact_stage.current = snap.contact
 
     def _judge(self, ctx, dl) -> bool:
         """Re-judge every contact law's trial state; True when anything changed."""
@@ -258,10 +370,20 @@ class Model:
         ctx.contacts.flips += changed
         return bool(changed.any())
 
+    def _initial_contacts(self) -> None:
+        """Contacts of the initial state, committed with the normal force of any initial
+        overlap (so that its energy is counted from the start)."""
+        contacts = self.contact_stage.begin_step(self.state, self.dt)
+        ctx = self.context(contacts)
+        for term in self.contact_terms:
+            term.prepare(ctx)
+        contacts.state["normal_force"] = contacts.normal_force0
+        self.contact_stage.commit()
+
     def _initial_acceleration(self) -> np.ndarray:
         """a0 = (M S)^-1 (forces of all non-inertial terms at the initial state)."""
         s = self.state
-        contacts = self.contact_stage.begin_step(s, self.dt) if self.contact_stage else None
+        contacts = self.contact_stage.current if self.contact_stage else None
         ctx = self.context(contacts)
         f = np.zeros((s.count, 4))
         for term in self.step_terms:
@@ -271,7 +393,6 @@ class Model:
             for term in self.contact_terms:
                 term.prepare(ctx)
                 add_vector(f, contacts.pairs, term.blocks(ctx)[1])
-            self.contact_stage.revert()
         # at D = 0 the K blocks contribute nothing: the loads F of the other terms (elastic
         # restoring force at eps0, gravity, springs, point loads, contacts) are the force
         return f / s.mass_diagonal()

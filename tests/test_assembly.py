@@ -120,7 +120,9 @@ def test_fixed_spring_modes(mode, moves_back):
     scene = {"time": {"dt": 1e-3, "steps": 200},
              "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
              "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"}],
-             "fixed_springs": [{"disc": 0, "stiffness": 1e3, "mode": mode}]}
+             "fixed_springs": [{"disc": 0, "stiffness": 1e3, "mode": mode}],
+             # moving the anchor after construction adds energy the model cannot see
+             "health": {"max_energy_growth": None}}
     m = Model.from_dict(scene)
     m.term("fixed_spring").params["anchor"][:] = [[-0.01, 0.0]]
     m.run()

@@ -1,11 +1,11 @@
 """The validation scenes (YAML in validation/scenes/) and changes applied to them."""
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 
 from ddaframe import Model
 from ddaframe.scene.loader import load_yaml
+from ddaframe.scene.overrides import with_changes
 
 SCENES = Path(__file__).resolve().parent / "scenes"
 
@@ -16,21 +16,9 @@ def load(name: str) -> dict:
 
 
 def changed(scene: dict, changes: dict) -> dict:
-    """A deep copy of ``scene`` with ``changes`` applied; keys are dotted paths
-    ("contact.normal.stiffness", "materials.medium.young"), a value None deletes the key."""
-    out = copy.deepcopy(scene)
-    for path, value in changes.items():
-        *head, last = path.split(".")
-        node = out
-        for k in head:
-            node = node[int(k)] if isinstance(node, list) else node.setdefault(k, {})
-        if value is None:
-            node.pop(last, None)
-        elif isinstance(node, list):
-            node[int(last)] = value
-        else:
-            node[last] = value
-    return out
+    """A deep copy of ``scene`` with dotted-path ``changes`` applied (see
+    ``ddaframe.scene.overrides.with_changes``)."""
+    return with_changes(scene, changes)
 
 
 def model(scene: dict) -> Model:

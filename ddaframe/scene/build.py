@@ -36,7 +36,9 @@ from ddaframe.scene.built import (
     FixedSprings,
     LawSpec,
     Materials,
+    HealthSpec,
     OutputSpec,
+    ProbeSpec,
     PointLoads,
     SolverSpec,
 )
@@ -94,6 +96,8 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
             history=scene.output.history,
             final_state=scene.output.final_state,
         ),
+        health=HealthSpec(**scene.health.model_dump()),
+        probes=_probes(scene, discs, report),
         plugins=_plugins(scene, source, report),
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
@@ -517,6 +521,24 @@ def _contact(contact: schema.Contact | None) -> ContactSpec | None:
             max_iterations=contact.detection.max_iterations,
         ),
     )
+
+
+def _probes(scene: schema.Scene, discs: Discs, report: _Reporter) -> tuple[ProbeSpec, ...]:
+    """The probes, with their disc indices checked and their names unique."""
+    out, seen = [], set()
+    for index, probe in enumerate(scene.probes):
+        base = ("probes", index)
+        if probe.name in seen:
+            raise report.error(base + ("name",), "probe name used twice", probe.name, "a unique name")
+        seen.add(probe.name)
+        if probe.disc is not None:
+            _check_disc_index(probe.disc, base + ("disc",), discs.count, report)
+        for k, value in enumerate(probe.discs or ()):
+            _check_disc_index(value, base + ("discs", k), discs.count, report)
+        data = probe.model_dump()
+        data["discs"] = tuple(probe.discs) if probe.discs is not None else None
+        out.append(ProbeSpec(**data))
+    return tuple(out)
 
 
 def _check_disc_index(value: int, path: PathKey, count: int, report: _Reporter) -> int:

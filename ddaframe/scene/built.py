@@ -97,6 +97,32 @@ class OutputSpec:
 
 
 @dataclass(frozen=True)
+class HealthSpec:
+    """Thresholds of the health monitors (see schema.Health); None = not checked."""
+    max_penetration_ratio: float | None = 1.0
+    max_energy_growth: float | None = 0.5
+    max_solver_residual: float | None = 1e-6
+    max_displacement_ratio: float | None = None
+    stop_at_iteration_cap: bool = False
+    step_cuts: int = 0
+
+
+@dataclass(frozen=True)
+class ProbeSpec:
+    """One measured quantity (see schema.Probe); disc indices already checked."""
+    name: str
+    kind: str                         # disc | contact_duration | restitution | arrival_speed | energy_balance
+    disc: int | None = None
+    discs: tuple[int, int] | None = None
+    field: str | None = None
+    reduce: str = "final"
+    time: float | None = None
+    reference: float | None = None
+    reference_source: str = ""
+    unit: str = ""
+
+
+@dataclass(frozen=True)
 class BuiltScene:
     dt: float
     steps: int
@@ -107,9 +133,11 @@ class BuiltScene:
     contact: ContactSpec | None           # None: no contact laws at all
     fixed_springs: FixedSprings
     point_loads: PointLoads
-    integrator: str = "shi"               # "shi" | "trapezoidal"
+    integrator: str = "shi"               # "shi" | "trapezoidal" | "central_difference"
     solver: SolverSpec = SolverSpec()
     output: OutputSpec = OutputSpec()
+    health: HealthSpec = HealthSpec()
+    probes: tuple[ProbeSpec, ...] = ()
     plugins: tuple[str, ...] = ()         # module names or absolute .py paths
     source: Path | None = None            # the YAML file, when read from one
     raw: dict = field(default_factory=dict)  # the validated scene as a plain dict (with defaults)

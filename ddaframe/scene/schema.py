@@ -335,8 +335,10 @@ class PointLoad(StrictModel):
 class Integrator(StrictModel):
     """Time integration scheme."""
 
-    name: Literal["shi", "trapezoidal"] = Field(
-        default="shi", description="'shi' (Shi's DDA scheme) or 'trapezoidal'."
+    name: Literal["shi", "trapezoidal", "central_difference"] = Field(
+        default="shi",
+        description="'shi' (Shi's DDA scheme), 'trapezoidal', or 'central_difference' (explicit; "
+        "stable only for dt < 2 / omega_max).",
     )
 
 
@@ -354,6 +356,96 @@ class Output(StrictModel):
     every: int = Field(default=1, ge=1, description="Record a history row every N steps.")
     history: bool = Field(default=True, description="Record the history.")
     final_state: bool = Field(default=True, description="Record the final state.")
+
+
+class Health(StrictModel):
+    """Health monitors checked at every step; a crossed threshold stops the run (or cuts the step).
+
+    On a stop the model keeps the last good state, the CLI writes it and exits 3, and the
+    Python API raises ``ddaframe.HealthStop``.
+    """
+
+    max_penetration_ratio: float | None = Field(
+        default=1.0, gt=0,
+        description="Largest allowed overlap of a disc pair at the end of a step, as a fraction of "
+        "the smaller radius; null = not checked.",
+    )
+    max_energy_growth: float | None = Field(
+        default=0.5, gt=0,
+        description="Largest allowed growth of the total energy (kinetic + stored + gravity - work "
+        "of loads) since the start, as a fraction of the largest energy seen; null = not checked.",
+    )
+    max_solver_residual: float | None = Field(
+        default=1e-6, gt=0,
+        description="Largest allowed relative residual |K D - F| / |F| of a linear solve; null = not checked.",
+    )
+    max_displacement_ratio: float | None = Field(
+        default=None, gt=0,
+        description="Largest allowed translation increment of a disc in one step, as a fraction of "
+        "its radius (Shi's maximum displacement ratio); null = not checked.",
+    )
+    stop_at_iteration_cap: bool = Field(
+        default=False,
+        description="Treat an open-close iteration that hits contact.detection.max_iterations as a "
+        "failure (else the step is accepted and the count reported).",
+    )
+    step_cuts: int = Field(
+        default=0, ge=0, le=20,
+        description="On a failed check, retry the step as two steps of dt/2, at most this many "
+        "halvings deep; 0 = stop at the first failure.",
+    )
+
+
+class Probe(StrictModel):
+    """A quantity measured from the run, reported with its error against a reference.
+
+    kinds: 'disc' (``field`` of ``disc`` reduced by ``reduce``); 'contact_duration' (time the
+    pair ``discs`` overlaps); 'restitution' (relative normal speed of ``discs`` after over
+    before); 'arrival_speed' (distance between ``discs`` over the time between the peaks of
+    |``field``| at the two discs); 'energy_balance' (change of the total energy over the
+    largest energy seen).
+    """
+
+    name: str = Field(min_length=1, description="Name of the probe (unique).")
+    kind: Literal["disc", "contact_duration", "restitution", "arrival_speed", "energy_balance"] = Field(
+        default="disc", description="What is measured (see above)."
+    )
+    disc: int | None = Field(default=None, description="Disc index (kind 'disc').")
+    discs: list[int] | None = Field(
+        default=None, min_length=2, max_length=2,
+        description="Two disc indices (kinds 'contact_duration', 'restitution', 'arrival_speed').",
+    )
+    field: Literal["x", "y", "ux", "uy", "vx", "vy", "speed", "rotation", "angular_velocity",
+                   "strain", "strain_rate"] | None = Field(
+        default=None,
+        description="Disc field (kind 'disc'; for 'arrival_speed' the field whose |peak| is timed). "
+        "ux, uy: displacement from the start in m.",
+    )
+    reduce: Literal["final", "max", "min", "at", "mean_from", "time_of_max", "time_of_min"] = Field(
+        default="final",
+        description="How the field's history becomes one number (kind 'disc'): 'at' the value at "
+        "`time` (linear in time), 'mean_from' the mean of the samples from `time` on.",
+    )
+    time: float | None = Field(default=None, ge=0, description="Time in s for reduce 'at' and 'mean_from'.")
+    reference: float | None = Field(
+        default=None, description="Known answer (closed form or published); absent = none."
+    )
+    reference_source: str = Field(default="", description="Where the reference comes from.")
+    unit: str = Field(default="", description="Unit of the value, for reports.")
+
+    @model_validator(mode="after")
+    def _keys_for_kind(self) -> "Probe":
+        need = {"disc": ("disc", "field"), "contact_duration": ("discs",), "restitution": ("discs",),
+                "arrival_speed": ("discs", "field"), "energy_balance": ()}[self.kind]
+        for key in need:
+            if getattr(self, key) is None:
+                raise rule_error(f"kind {self.kind!r} needs '{key}'",
+                                 f"{', '.join(need)} for kind {self.kind!r}")
+        if self.reduce in ("at", "mean_from") and self.time is None:
+            raise rule_error(f"reduce {self.reduce!r} needs 'time'", f"time: <s> with reduce: {self.reduce}")
+        if self.discs is not None and self.discs[0] == self.discs[1]:
+            raise rule_error("the two discs must differ", "two different disc indices")
+        return self
 
 
 def _name_to_mapping(value: Any) -> Any:
@@ -393,6 +485,8 @@ class Scene(StrictModel):
         default_factory=Solver, description="Linear solver: 'direct' | 'cg' or {name: ..., tolerance, max_iterations}."
     )
     output: Output = Field(default_factory=Output, description="Output settings.")
+    health: Health = Field(default_factory=Health, description="Health monitors and their thresholds.")
+    probes: list[Probe] = Field(default_factory=list, description="Measured quantities (see `ddaframe study`).")
     plugins: list[Annotated[str, Field(min_length=1)]] = Field(
         default_factory=list,
         description="Plugins to load: module names or .py file paths (relative to the scene file).",

@@ -12,3 +12,20 @@ discs:
 
 contact:
   normal: {stiffness: 1.0e+4}
+
+# Closed forms (exact solution of the linear contact with the discs' uniform strain,
+# validation/closed_forms.py): part of the energy stays in the discs' breathing, hence
+# a restitution below 1 without any damping.
+probes:
+  - name: contact_duration
+    kind: contact_duration
+    discs: [0, 1]
+    reference: 0.030430100721908056
+    reference_source: "closed form: linear contact with uniform strain (validation/closed_forms.py)"
+    unit: s
+  - name: restitution
+    kind: restitution
+    discs: [0, 1]
+    reference: 0.9702532183705976
+    reference_source: "closed form: linear contact with uniform strain (validation/closed_forms.py)"
+    unit: "-"

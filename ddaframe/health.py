@@ -1,0 +1,103 @@
+"""Health monitors of a step: what is measured, and the failure a crossed threshold makes.
+
+Each check returns ``None`` or a ``Failure``; the Model then cuts the step (when the scene
+allows it, ``health.step_cuts``) or restores the last good state and raises
+``HealthStop``. Measured every step (and reported in ``StepStats``): the largest pair
+overlap over the smaller radius, the largest translation increment over the radius, the
+linear-solve residual, the open-close iteration count and, when its threshold is set, the
+energy growth.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assembly import gather
+from .errors import HealthStop
+
+
+@dataclass
+class Failure:
+    check: str                 # the monitor's name (HealthStop.check)
+    what: str                  # "penetration 1.3 x the smaller radius"
+    value: float
+    limit: float | None
+    setting: str               # the scene key of the threshold
+    discs: tuple = field(default_factory=tuple)
+
+    def stop(self, step: int, time: float, cuts: int) -> HealthStop:
+        where = ""
+        if self.discs:
+            ids = [str(d) for d in self.discs[:6]]
+            where = (" at disc " if len(self.discs) == 1 else " at discs ") + ", ".join(ids)
+            where += " ..." if len(self.discs) > 6 else ""
+        limit = f" exceeds {self.setting} = {self.limit:g}" if self.limit is not None else ""
+        tried = f" after {cuts} step cut{'s' if cuts != 1 else ''}" if cuts else ""
+        msg = (f"step {step} (t = {time:.6g} s): {self.what}{where}{limit}{tried}; "
+               f"the model is at the last good state (step {step - 1})")
+        return HealthStop(msg, step=step, check=self.check, value=self.value, limit=self.limit,
+                          discs=self.discs)
+
+
+def penetration_ratio(state, contacts, d: np.ndarray):
+    """Largest overlap (r_i + r_j)(1 + eps) - |x_j - x_i| of a candidate pair at the end of
+    the step (linearised, dn0 + E.D) over the smaller natural radius; and that pair."""
+    if contacts is None or contacts.count == 0:
+        return 0.0, ()
+    dn = contacts.geometry.dn0 + contacts.normal_increment(gather(d, contacts.pairs))
+    p = contacts.pairs
+    ratio = dn / np.minimum(state.radius[p[:, 0]], state.radius[p[:, 1]])
+    k = int(np.argmax(ratio))
+    return max(float(ratio[k]), 0.0), tuple(int(x) for x in p[k])
+
+
+def displacement_ratio(state, d: np.ndarray):
+    """Largest |(D1, D2)| / r of the step, and that disc."""
+    r = np.hypot(d[:, 0], d[:, 1]) / state.radius
+    k = int(np.argmax(r))
+    return float(r[k]), (k,)
+
+
+def check_increments(d: np.ndarray, health, state, contacts, stats):
+    """Checks on the solved increments of a step, before anything is committed."""
+    bad = ~np.all(np.isfinite(d), axis=1)
+    if bad.any():
+        return Failure("non_finite", "non-finite increments", float("nan"), None, "",
+                       tuple(np.flatnonzero(bad)))
+    if health.max_solver_residual is not None and stats.residual > health.max_solver_residual:
+        return Failure("solver_residual", f"linear-solve residual {stats.residual:.3g}", stats.residual,
+                       health.max_solver_residual, "health.max_solver_residual")
+    if health.stop_at_iteration_cap and not stats.converged:
+        flipping = np.flatnonzero(contacts.flips >= contacts.LOCK_AFTER) if contacts is not None else []
+        discs = tuple(np.unique(contacts.pairs[flipping])) if len(flipping) else ()
+        return Failure("iteration_cap", f"open-close iteration did not settle in {stats.contact_iterations} "
+                       "iterations", stats.contact_iterations, None,
+                       "contact.detection.max_iterations", discs)
+    ratio, pair = penetration_ratio(state, contacts, d)
+    stats.penetration_ratio = max(stats.penetration_ratio, ratio)
+    if health.max_penetration_ratio is not None and ratio > health.max_penetration_ratio:
+        return Failure("penetration_ratio", f"penetration {ratio:.3g} x the smaller radius", ratio,
+                       health.max_penetration_ratio, "health.max_penetration_ratio", pair)
+    ratio, disc = displacement_ratio(state, d)
+    stats.displacement_ratio = max(stats.displacement_ratio, ratio)
+    if health.max_displacement_ratio is not None and ratio > health.max_displacement_ratio:
+        return Failure("displacement_ratio", f"step displacement {ratio:.3g} x the radius", ratio,
+                       health.max_displacement_ratio, "health.max_displacement_ratio", disc)
+    return None
+
+
+def energy_scale(e: dict) -> float:
+    """Size of the energy in play: kinetic + stored + |gravity| + |work|."""
+    return (e["kinetic"] + e["strain"] + e["contact"] + e["spring"] + abs(e["gravity"])
+            + abs(e["work"]))
+
+
+def check_energy(growth: float, health, state, d: np.ndarray):
+    """Energy growth beyond the work put in; names the discs that moved most this step."""
+    if np.isfinite(growth) and (health.max_energy_growth is None or growth <= health.max_energy_growth):
+        return None
+    moved = np.argsort(-np.hypot(d[:, 0], d[:, 1]))[:3]
+    return Failure("energy_growth", f"energy grew by {growth:.3g} of the largest energy seen",
+                   growth, health.max_energy_growth, "health.max_energy_growth",
+                   tuple(int(k) for k in moved))

@@ -1,0 +1,142 @@
+"""Probes: scene-defined quantities measured from a run (``probes:`` in the scene).
+
+``ProbeRecorder`` is a step callback that keeps only the arrays its probes need (one
+row per step, all probes at once, no per-disc Python loop); ``values()`` reduces them
+to one number per probe. Kinds (see ``scene.schema.Probe``):
+
+* ``disc``: a field of one disc (x, y, ux, uy, vx, vy, speed, rotation, angular_velocity,
+  strain, strain_rate) reduced by final | max | min | at (linear in time) |
+  mean_from (mean of the samples from ``time`` on) | time_of_max | time_of_min
+  (parabola through the extreme sample and its neighbours);
+* ``contact_duration``: time the pair overlaps, overlap = r_i (1 + eps_i) + r_j (1 + eps_j)
+  - |x_j - x_i|, its zero crossings interpolated linearly;
+* ``restitution``: -(relative normal velocity at the end) / (at the start);
+* ``arrival_speed``: initial distance of the two discs over the time between the peaks
+  of |field| at each (times as for time_of_max);
+* ``energy_balance``: (total energy at the end - at the start) / largest energy seen, the
+  total being kinetic + stored + gravity - work of loads (0 for a conservative system).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .health import energy_scale
+
+FIELDS = ("x", "y", "ux", "uy", "vx", "vy", "speed", "rotation", "angular_velocity", "strain",
+          "strain_rate")
+
+
+def disc_fields(model, discs: np.ndarray) -> np.ndarray:
+    """(k, len(FIELDS)) values of the fields of the given discs."""
+    s = model.state
+    x, u = s.position[discs], s.position[discs] - model._initial_position[discs]
+    v = s.velocity[discs]
+    return np.column_stack([x[:, 0], x[:, 1], u[:, 0], u[:, 1], v[:, 0], v[:, 1],
+                            np.hypot(v[:, 0], v[:, 1]), s.rotation[discs],
+                            s.angular_velocity[discs], s.strain[discs], s.strain_rate[discs]])
+
+
+def peak_time(t: np.ndarray, y: np.ndarray) -> float:
+    """Time of the largest sample of y, refined by a parabola through it and its neighbours."""
+    k = int(np.argmax(y))
+    if 0 < k < len(y) - 1:
+        a, b, c = y[k - 1], y[k], y[k + 1]
+        den = a - 2 * b + c
+        off = 0.5 * (a - c) / den if den != 0 else 0.0
+        return float(t[k] + off * (t[k + 1] - t[k - 1]) / 2)
+    return float(t[k])
+
+
+def positive_time(t: np.ndarray, y: np.ndarray) -> float:
+    """Total time with y > 0, the crossings interpolated linearly."""
+    pos = y > 0
+    dt = np.diff(t)
+    both = pos[:-1] & pos[1:]
+    total = float(np.sum(dt[both]))
+    cross = pos[:-1] != pos[1:]
+    a, b = y[:-1][cross], y[1:][cross]
+    frac = np.where(pos[:-1][cross], a / (a - b), b / (b - a))    # share of the step that is > 0
+    return total + float(np.sum(frac * dt[cross]))
+
+
+class ProbeRecorder:
+    """Records what the scene's probes need; ``recorder(model)`` after each step."""
+
+    def __init__(self, model, probes=None):
+        self.probes = tuple(model.scene.probes if probes is None else probes)
+        discs = set()
+        for p in self.probes:
+            discs.update([p.disc] if p.disc is not None else [])
+            discs.update(p.discs or ())
+        self.discs = np.array(sorted(discs), dtype=np.int64)
+        self._col = {int(d): k for k, d in enumerate(self.discs)}
+        self.needs_energy = any(p.kind == "energy_balance" for p in self.probes)
+        self.time: list[float] = []
+        self.fields: list[np.ndarray] = []
+        self.radius: list[np.ndarray] = []
+        self.energy: list[tuple[float, float]] = []
+        self(model)
+
+    def __call__(self, model) -> None:
+        self.time.append(model.time)
+        if self.discs.size:
+            self.fields.append(disc_fields(model, self.discs))
+            self.radius.append(model.state.current_radius[self.discs])
+        if self.needs_energy:
+            e = model.energy()
+            self.energy.append((e["total"], energy_scale(e)))
+
+    def series(self, disc: int, field: str) -> tuple[np.ndarray, np.ndarray]:
+        f = np.array(self.fields)[:, self._col[int(disc)], FIELDS.index(field)]
+        return np.array(self.time), f
+
+    def values(self) -> dict[str, float]:
+        return {p.name: self.value(p) for p in self.probes}
+
+    def value(self, p) -> float:
+        t = np.array(self.time)
+        if p.kind == "energy_balance":
+            e = np.array(self.energy)
+            return float((e[-1, 0] - e[0, 0]) / max(e[:, 1].max(), np.finfo(float).tiny))
+        if p.kind == "disc":
+            _, y = self.series(p.disc, p.field)
+            return _reduce(t, y, p.reduce, p.time)
+        f, r = np.array(self.fields), np.array(self.radius)
+        i, j = self._col[p.discs[0]], self._col[p.discs[1]]
+        xi, xj = f[:, i, 0:2], f[:, j, 0:2]
+        if p.kind == "arrival_speed":
+            k = FIELDS.index(p.field)
+            ta, tb = peak_time(t, np.abs(f[:, i, k])), peak_time(t, np.abs(f[:, j, k]))
+            distance = float(np.linalg.norm(xj[0] - xi[0]))
+            return distance / (tb - ta) if tb != ta else float("inf")
+        gap = xj - xi
+        dist = np.linalg.norm(gap, axis=1)
+        if p.kind == "contact_duration":
+            return positive_time(t, r[:, i] + r[:, j] - dist)
+        if p.kind == "restitution":
+            n = gap / dist[:, None]
+            vrel = f[:, j, 4:6] - f[:, i, 4:6]
+            before, after = float(vrel[0] @ n[0]), float(vrel[-1] @ n[-1])
+            return -after / before if before != 0 else float("nan")
+        raise ValueError(f"unknown probe kind {p.kind!r}")
+
+
+def _reduce(t: np.ndarray, y: np.ndarray, how: str, at: float | None) -> float:
+    if how == "final":
+        return float(y[-1])
+    if how == "max":
+        return float(y.max())
+    if how == "min":
+        return float(y.min())
+    if how == "time_of_max":
+        return peak_time(t, y)
+    if how == "time_of_min":
+        return peak_time(t, -y)
+    if how == "mean_from":
+        keep = t >= at * (1 - 1e-12)
+        return float(y[keep].mean()) if keep.any() else float("nan")
+    if how == "at":
+        if at > t[-1] * (1 + 1e-12):
+            return float("nan")          # the run ended before the requested time
+        return float(np.interp(at, t, y))
+    raise ValueError(f"unknown reduction {how!r}")

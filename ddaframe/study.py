@@ -1,0 +1,252 @@
+"""Error against run time: a scene run over a ladder of time steps, integrators and solvers.
+
+For every setting the scene's probes (plus the energy balance) are measured and compared
+with a reference:
+
+* the probe's ``reference`` when the scene gives one (a closed form);
+* 0 for the energy balance of a conservative scene (no friction, viscosity or
+  increment-mode springs): energy conservation;
+* otherwise a finer run: ``reference_dt`` (default: the smallest dt / 4) with the
+  second-order ``trapezoidal`` integrator and the direct solver.
+
+The explicit ``central_difference`` has no linear solve; it runs once per dt, with the
+solver reported as ``none``.
+
+The error is relative (|value - reference| / |reference|) unless the reference is 0,
+where it is absolute. The observed order is the least-squares slope of log(error)
+against log(dt) over the finished runs of one integrator/solver line.
+Wall time counts the time loop only (scene set-up excluded).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import NumericalError, SceneError
+from .integrators import INTEGRATORS
+from .probes import ProbeRecorder
+from .scene.build import build_scene
+from .scene.built import ProbeSpec
+from .scene.loader import load_yaml
+from .scene.overrides import with_changes
+
+SOLVERS = ("direct", "cg")
+ENERGY_PROBE = ProbeSpec(name="energy_balance", kind="energy_balance", unit="-")
+
+
+@dataclass
+class Run:
+    integrator: str
+    solver: str
+    dt: float
+    steps: int
+    wall_s: float
+    contact_iterations: int
+    solver_iterations: int
+    cuts: int
+    stopped: str | None
+    values: dict[str, float]
+    errors: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class Reference:
+    value: float
+    source: str
+    relative: bool          # error relative to the value (False when the value is 0)
+
+
+@dataclass
+class StudyResult:
+    scene: str
+    end: float
+    probes: list[str]
+    units: dict[str, str]
+    references: dict[str, Reference]
+    runs: list[Run]
+    reference_run: Run | None
+    orders: dict[str, dict[str, float]]     # "integrator/solver" -> probe -> observed order
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def lines(self) -> dict[str, list[Run]]:
+        out: dict[str, list[Run]] = {}
+        for r in self.runs:
+            out.setdefault(f"{r.integrator}/{r.solver}", []).append(r)
+        return out
+
+
+def parse_list(text: str, name: str, allowed=None, number=False) -> list:
+    """'1e-3,5e-4' -> [0.001, 0.0005]; 'shi,trapezoidal' -> names (checked)."""
+    items = [x.strip() for x in text.split(",") if x.strip()]
+    if not items:
+        raise SceneError(f"{name}: empty list; allowed: comma-separated values")
+    if number:
+        out = []
+        for x in items:
+            try:
+                v = float(x)
+            except ValueError:
+                raise SceneError(f"{name}: {x!r} is not a number; allowed: positive numbers, "
+                                 "comma-separated") from None
+            if not (math.isfinite(v) and v > 0):
+                raise SceneError(f"{name}: {x!r} must be a finite number > 0")
+            out.append(v)
+        return sorted(set(out), reverse=True)
+    for x in items:
+        if x not in allowed:
+            raise SceneError(f"{name}: unknown {x!r}; allowed: {', '.join(allowed)}")
+    return list(dict.fromkeys(items))
+
+
+def conservative(data: dict) -> bool:
+    """No friction, no viscosity and no increment-mode (dashpot-like) springs."""
+    shear = (data.get("contact") or {}).get("shear")
+    if shear and shear.get("friction", 0):
+        return False
+    if any(m.get("viscosity", 0) for m in data["materials"].values()):
+        return False
+    return not any(s.get("mode") == "increment" for s in data.get("fixed_springs", []))
+
+
+class Study:
+    """A scene and its probes, ready to run at any setting."""
+
+    def __init__(self, scene_path, end: float | None = None):
+        self.path = Path(scene_path)
+        self.data, _ = load_yaml(self.path)
+        base = build_scene(self.data, source=self.path)        # validates the scene
+        self.end = end if end is not None else base.steps * base.dt
+        if not self.end > 0:
+            raise SceneError(f"end: the study needs a run time > 0; got {self.end!r}")
+        probes = list(base.probes)
+        if not any(p.kind == "energy_balance" for p in probes):
+            probes.append(ENERGY_PROBE)
+        self.probes = probes
+        self.conservative = conservative(self.data)
+
+    def model(self, dt: float, integrator: str, solver: str):
+        from .model import Model
+        changes = {"time": {"dt": dt, "steps": max(1, round(self.end / dt))}, "integrator": integrator}
+        if solver != "none":
+            changes["solver"] = {"name": solver}
+        data = with_changes(self.data, changes)
+        scene = build_scene(data, source=self.path)
+        return Model(scene)
+
+    def run(self, dt: float, integrator: str, solver: str) -> Run:
+        model = self.model(dt, integrator, solver)
+        rec = ProbeRecorder(model, self.probes)
+        totals = {"contact": 0, "solver": 0, "cuts": 0}
+
+        def after(m):
+            rec(m)
+            s = m.last_stats
+            totals["contact"] += s.contact_iterations
+            totals["solver"] += s.solver_iterations
+            totals["cuts"] += s.cuts
+
+        stopped = None
+        t0 = time.perf_counter()
+        try:
+            model.run(callback=after)
+        except NumericalError as exc:
+            stopped = str(exc)
+        wall = time.perf_counter() - t0
+        values = rec.values() if stopped is None else {p.name: float("nan") for p in self.probes}
+        return Run(integrator, solver, dt, model.steps_planned, wall, totals["contact"],
+                   totals["solver"], totals["cuts"], stopped, values)
+
+
+def observed_order(dts, errors) -> float:
+    """Least-squares slope of log(error) against log(dt); nan with fewer than 2 points."""
+    pts = [(d, e) for d, e in zip(dts, errors) if np.isfinite(e) and e > 0]
+    if len(pts) < 2:
+        return float("nan")
+    x, y = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=None,
+              reference_dt=None, progress=None) -> StudyResult:
+    study = Study(scene_path, end)
+    say = progress or (lambda msg: None)
+    runs = []
+    for integ in integrators:
+        explicit = INTEGRATORS[integ].explicit
+        for solver in (["none"] if explicit else solvers):   # no linear solve to choose
+            for dt in dts:
+                say(f"{integ}/{solver} dt={dt:g}")
+                runs.append(study.run(dt, integ, solver))
+    references: dict[str, Reference] = {}
+    need_finer = []
+    for p in study.probes:
+        if p.reference is not None:
+            references[p.name] = Reference(p.reference, p.reference_source or "scene: closed form",
+                                           p.reference != 0)
+        elif p.kind == "energy_balance" and study.conservative:
+            references[p.name] = Reference(0.0, "closed form: energy conservation (no dissipation in "
+                                           "the scene)", False)
+        else:
+            need_finer.append(p.name)
+    ref_run = None
+    if need_finer:
+        rdt = reference_dt if reference_dt is not None else min(dts) / 4
+        say(f"reference: trapezoidal/direct dt={rdt:g}")
+        ref_run = study.run(rdt, "trapezoidal", "direct")
+        if ref_run.stopped:
+            raise NumericalError(f"the reference run (trapezoidal, dt={rdt:g}) stopped: {ref_run.stopped}")
+        for name in need_finer:
+            v = ref_run.values[name]
+            references[name] = Reference(v, f"finer run: trapezoidal, direct, dt={rdt:g}", v != 0)
+    for r in runs:
+        for name, ref in references.items():
+            v = r.values[name]
+            err = abs(v - ref.value)
+            r.errors[name] = err / abs(ref.value) if ref.relative else err
+    result = StudyResult(str(study.path), study.end, [p.name for p in study.probes],
+                         {p.name: p.unit for p in study.probes}, references, runs, ref_run, {})
+    for line, rs in result.lines().items():
+        result.orders[line] = {name: observed_order([r.dt for r in rs], [r.errors[name] for r in rs])
+                               for name in result.probes}
+    return result
+
+
+def _g(v: float) -> str:
+    return "-" if v is None or not np.isfinite(v) else f"{v:.3g}"
+
+
+def format_study(result: StudyResult) -> str:
+    """The runs as a text table, the references and the observed orders."""
+    names = result.probes
+    head = ["integrator", "solver", "dt", "steps", "wall s", "contact it", "solver it", "cuts"]
+    head += [f"err {n}" for n in names]
+    rows = []
+    for r in result.runs:
+        row = [r.integrator, r.solver, f"{r.dt:g}", str(r.steps), f"{r.wall_s:.3f}",
+               str(r.contact_iterations), str(r.solver_iterations), str(r.cuts)]
+        row += ["stopped" if r.stopped else _g(r.errors[n]) for n in names]
+        rows.append(row)
+    w = [max(len(x) for x in col) for col in zip(head, *rows)]
+    out = ["  ".join(h.ljust(k) for h, k in zip(head, w))]
+    out += ["  ".join(c.ljust(k) for c, k in zip(row, w)) for row in rows]
+    out.append("")
+    for n in names:
+        ref = result.references[n]
+        kind = "relative" if ref.relative else "absolute"
+        out.append(f"reference {n} = {ref.value:.6g} {result.units.get(n, '')} ({ref.source}; {kind} error)")
+    for line, orders in result.orders.items():
+        out.append(f"observed order {line}: " + ", ".join(f"{n} {_g(o)}" for n, o in orders.items()))
+    for r in result.runs:
+        if r.stopped:
+            out.append(f"stopped {r.integrator}/{r.solver} dt={r.dt:g}: {r.stopped}")
+    return "\n".join(out)
+
+
+def allowed_integrators() -> tuple[str, ...]:
+    return tuple(INTEGRATORS)

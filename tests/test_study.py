@@ -1,0 +1,137 @@
+"""``ddaframe study``: observed orders of the integrators, probes, references, the CLI."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import REPO, run_cli, run_cli_many, write_scene
+from ddaframe.study import run_study
+
+#: breathing mode of a free disc (r 0.5, E 1e4, nu 0.3, density 2): eps = (rate0 / w) sin(w t)
+OMEGA = float(np.sqrt(4 * 1e4 / ((1 - 0.3) * 2.0 * 0.25)))
+PERIOD = 2 * np.pi / OMEGA
+T_PROBE = 3 * PERIOD / 8         # a multiple of every dt below: no interpolation error
+
+
+def breathing_scene() -> dict:
+    return {"time": {"dt": PERIOD / 64, "end": T_PROBE},
+            "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+            "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "strain_rate": 1e-3}],
+            "probes": [{"name": "strain", "kind": "disc", "disc": 0, "field": "strain",
+                        "reference": float(1e-3 / OMEGA * np.sin(OMEGA * T_PROBE)),
+                        "reference_source": "closed form: linear oscillator"}]}
+
+
+@pytest.fixture(scope="module")
+def breathing_study(tmp_path_factory):
+    path = write_scene(tmp_path_factory.mktemp("study"), breathing_scene())
+    dts = [PERIOD / 128, PERIOD / 256]
+    return run_study(path, dts, ["shi", "trapezoidal", "central_difference"], ["direct"])
+
+
+@pytest.mark.parametrize("integrator,order", [("shi", 1), ("trapezoidal", 2), ("central_difference", 2)])
+def test_observed_order_matches_theory(breathing_study, integrator, order):
+    # error = C h^p (1 + c1 w h + ...): the observed order between h and h/2 differs from p
+    # by O(w h) for p = 1 (the next term is one order up) and O((w h)^2) for the symmetric
+    # p = 2 schemes (their expansion has only even powers); w h = 2 pi / 128 = 0.049.
+    wh = OMEGA * PERIOD / 128
+    tol = wh if order == 1 else wh**2
+    line = "central_difference/none" if integrator == "central_difference" else f"{integrator}/direct"
+    observed = breathing_study.orders[line]["strain"]
+    assert abs(observed - order) < tol, observed
+    errors = [r.errors["strain"] for r in breathing_study.runs if r.integrator == integrator]
+    assert errors[1] < errors[0]
+
+
+def test_energy_balance_reference_and_trapezoidal_conservation(breathing_study):
+    ref = breathing_study.references["energy_balance"]
+    assert ref.value == 0.0 and not ref.relative and "energy conservation" in ref.source
+    for r in breathing_study.runs:
+        if r.integrator == "trapezoidal":
+            # the trapezoidal rule conserves the quadratic energy of a linear system exactly:
+            # round-off, ~ steps x eps
+            assert r.errors["energy_balance"] < 1e-12
+        if r.integrator == "shi":
+            # Newmark(1/2, 1) dissipates: the energy only decreases (see test_health.py)
+            assert r.values["energy_balance"] < 0
+
+
+def test_probe_without_reference_uses_a_finer_run(tmp_path):
+    scene = breathing_scene()
+    del scene["probes"][0]["reference"]
+    path = write_scene(tmp_path, scene)
+    result = run_study(path, [PERIOD / 64, PERIOD / 128], ["shi"], ["direct", "cg"])
+    ref = result.references["strain"]
+    assert ref.source == f"finer run: trapezoidal, direct, dt={PERIOD / 512:g}"
+    exact = 1e-3 / OMEGA * np.sin(OMEGA * T_PROBE)
+    # trapezoidal at dt = T/512: relative error (w dt)^2 / 12 x w t ~ 3e-4 x 2.4
+    assert abs(ref.value / exact - 1) < (OMEGA * PERIOD / 512) ** 2 / 12 * OMEGA * T_PROBE * 1.1
+    assert result.reference_run.integrator == "trapezoidal"
+    by = {(r.solver, r.dt): r for r in result.runs}
+    # cg and direct solve the same system: the same values to the cg tolerance
+    for dt in (PERIOD / 64, PERIOD / 128):
+        assert by[("cg", dt)].values["strain"] == pytest.approx(by[("direct", dt)].values["strain"], rel=1e-8)
+        assert by[("cg", dt)].solver_iterations > 0 and by[("direct", dt)].solver_iterations == 0
+
+
+def test_probe_kinds_on_the_two_disc_collision():
+    # the bundled scene's closed forms (validation/closed_forms.py) are met to the
+    # first-order error of the paper's scheme: contact duration and restitution at
+    # dt 1e-4 are within 2x of the measured dt-convergence ((validation) 0.0022, 0.0069)
+    from ddaframe.validation.closed_forms import two_disc_collision
+    duration, e = two_disc_collision(0.5, 0.5, 2.0, 2.0, 1e4, 1e4, 0.3, 0.3, 1e4, 1.0, 0.0)
+    path = REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml"
+    result = run_study(path, [2e-4, 1e-4], ["shi"], ["direct"])
+    assert result.references["contact_duration"].value == duration
+    assert result.references["restitution"].value == e
+    by = {r.dt: r for r in result.runs}
+    assert by[1e-4].errors["contact_duration"] < 2 * 0.0022
+    assert by[1e-4].errors["restitution"] < 2 * 0.0069
+    # first order: halving dt halves the error within 15 %
+    for name in ("contact_duration", "restitution"):
+        ratio = by[2e-4].errors[name] / by[1e-4].errors[name]
+        assert 1.7 < ratio < 2.3, (name, ratio)
+
+
+def test_study_cli_writes_json_and_a_work_precision_plot(tmp_path):
+    out_json, out_png = tmp_path / "s.json", tmp_path / "wp.png"
+    path = write_scene(tmp_path, breathing_scene())
+    proc = run_cli("study", path, "--dt", f"{PERIOD / 32},{PERIOD / 64}",
+                   "--integrator", "shi,central_difference", "--json", out_json, "--plot", out_png,
+                   "--quiet", timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "observed order shi/direct" in proc.stdout and "err strain" in proc.stdout
+    data = json.loads(out_json.read_text())
+    assert len(data["runs"]) == 4 and set(data["orders"]) == {"shi/direct", "central_difference/none"}
+    run = data["runs"][0]
+    for key in ("integrator", "solver", "dt", "steps", "wall_s", "contact_iterations",
+                "solver_iterations", "cuts", "stopped", "values", "errors"):
+        assert key in run
+    assert out_png.stat().st_size > 10_000
+
+
+BAD = {
+    "dt-not-a-number": (["--dt", "1e-3,abc"], ["--dt", "'abc'"]),
+    "dt-negative": (["--dt=-1e-3"], ["--dt", "'-1e-3'", "> 0"]),
+    "unknown-integrator": (["--dt", "1e-3", "--integrator", "shi,euler"], ["--integrator", "'euler'", "trapezoidal"]),
+    "unknown-solver": (["--dt", "1e-3", "--solver", "lu"], ["--solver", "'lu'", "direct, cg"]),
+    "json-dir-missing": (["--dt", "1e-3", "--json", "NOWHERE/x.json"], ["--json", "does not exist"]),
+}
+
+
+def test_study_bad_arguments_exit_2_in_one_line_and_write_nothing(tmp_path):
+    path = write_scene(tmp_path, breathing_scene())
+    jobs = {k: ["study", path, *[str(tmp_path / a) if a.startswith("NOWHERE") else a for a in args]]
+            for k, (args, _) in BAD.items()}
+    results = run_cli_many(jobs)
+    for case, (_, fragments) in BAD.items():
+        proc = results[case]
+        assert proc.returncode == 2, (case, proc.stderr)
+        lines = proc.stderr.splitlines()
+        assert len(lines) == 1 and lines[0].startswith("ddaframe: error: "), (case, proc.stderr)
+        for f in fragments:
+            assert f in lines[0], (case, f, lines[0])
+        assert proc.stdout == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.yaml"]
