@@ -2,6 +2,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 from ddaframe.scene.reference import generate
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -70,3 +72,33 @@ def test_validation_json_matches_the_code():
     r = wave.run(wave.basic_scene())
     for q in ("c_v", "c_e", "peak_velocity_mean", "peak_strain_mean"):
         assert abs(recs[("wave_1d", q, "baseline")] - getattr(r, q)) <= study[q]["tol"], q
+
+
+def test_accuracy_page_is_generated_from_the_committed_json(tmp_path):
+    import json
+
+    from ddaframe.validation import accuracy
+    data = json.loads((ROOT / "docs" / "accuracy.json").read_text())
+    out = tmp_path / "accuracy.md"
+    accuracy.write_doc(data, out)
+    committed = (ROOT / "docs" / "accuracy.md").read_text()
+    assert committed == out.read_text(), \
+        "run: python -m ddaframe.validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json"
+    for name in re.findall(r"\]\(figures/([^)]+)\)", committed):
+        assert (ROOT / "docs" / "figures" / name).is_file(), name
+
+
+def test_accuracy_json_matches_the_code():
+    # the committed study must come from this code: rerunning two of its runs (the
+    # same scene, dt and settings; the engine is deterministic) gives the same values
+    import json
+
+    from ddaframe.study import Study
+    data = json.loads((ROOT / "docs" / "accuracy.json").read_text())["two_disc_collision"]
+    study = Study(ROOT / data["scene"])
+    for run in data["runs"]:
+        if (run["integrator"], run["solver"], run["dt"]) in {("shi", "direct", 1e-4),
+                                                              ("central_difference", "none", 1e-4)}:
+            fresh = study.run(run["dt"], run["integrator"], run["solver"])
+            for name, value in run["values"].items():
+                assert fresh.values[name] == pytest.approx(value, rel=1e-9, abs=1e-15), name

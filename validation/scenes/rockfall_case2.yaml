@@ -56,3 +56,7 @@ fixed_springs:
 integrator: shi
 solver: direct
 output: {every: 10}
+
+# measured by `ddaframe study --end 0.025` (docs/accuracy.md); the paper reports 0.143 m
+probes:
+  - {name: settlement_25ms, kind: disc, disc: 435, field: uy, reduce: at, time: 0.025, unit: m}

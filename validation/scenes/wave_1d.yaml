@@ -16,3 +16,8 @@ contact:
   normal: {stiffness: 1.0e+4}
 
 output: {every: 1}
+
+# measured by `ddaframe study` (docs/accuracy.md); no closed form: a finer run is the reference
+probes:
+  - {name: wave_speed, kind: arrival_speed, discs: [2, 10], field: vx, unit: m/s}
+  - {name: peak_strain, kind: disc, disc: 6, field: strain, reduce: min, unit: "-"}

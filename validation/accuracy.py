@@ -1,0 +1,348 @@
+"""Error against run time for the four cases of docs/accuracy.md, and the page itself.
+
+    python -m ddaframe.validation.accuracy --json docs/accuracy.json --figures docs/figures
+    python -m ddaframe.validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json
+
+The first command runs the studies (about 6 minutes on 2 cores) and draws one
+work-precision diagram per case; the second writes the page from the JSON only, so
+every number in it is a measured one (a test regenerates it and compares).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from ddaframe.study import run_study
+
+HERE = Path(__file__).resolve().parent
+BUNDLED = HERE.parent / "ddaframe" / "scenes"
+LADDER = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5)
+ALL_INTEGRATORS = ("shi", "trapezoidal", "central_difference")
+
+#: name -> how the study is run and what the page says about the case
+STUDIES = {
+    "two_disc_collision": dict(
+        scene=BUNDLED / "two_disc_collision.yaml", dts=LADDER, end=None,
+        title="Two-disc collision",
+        about="Two equal discs (r 0.5 m, E 1e4, kp 1e4), head on at 1 m/s. Closed forms: the "
+              "contact duration and the restitution of the linear contact with the discs' "
+              "uniform strain (`validation/closed_forms.py`)."),
+    "sliding_disc": dict(
+        scene=HERE / "scenes" / "sliding_disc.yaml", dts=LADDER, end=None,
+        title="Disc sliding to rolling",
+        about="A disc started sliding at 1 m/s on a flat support (Coulomb friction 0.5, stick "
+              "spring 1e10). Closed forms: the rolling speed v0 q/(1+q) and spin -v/l "
+              "(q = 2 (l/r)^2, l the lever to the contact point), averaged from 0.08 s on."),
+    "wave_1d": dict(
+        scene=HERE / "scenes" / "wave_1d.yaml", dts=LADDER, end=None,
+        title="1D wave (paper section 3.1, basic case)",
+        about="Impact at 3 m/s on a row of 11 discs. No closed form for the discrete chain's "
+              "arrival speed and peak strain: the reference is a finer run."),
+    "rockfall_case2": dict(
+        scene=HERE / "scenes" / "rockfall_case2.yaml", dts=LADDER + (2e-5,), end=0.025,
+        title="Rockfall Case 2 (paper section 4): settlement at 25 ms",
+        about="436 discs: rock at 10 m/s on a hexagonal sand bed over the lining. The reference "
+              "is a finer run; the paper's 0.143 m is compared in docs/validation.md."),
+}
+
+
+def run_all(names, json_path: Path | None, figures: Path | None, progress=print) -> dict:
+    out = {}
+    for name in names:
+        spec = STUDIES[name]
+        progress(f"study {name}")
+        result = run_study(spec["scene"], list(spec["dts"]), ALL_INTEGRATORS, ("direct", "cg"),
+                           end=spec["end"], progress=lambda m: progress(f"  {m}"))
+        out[name] = result.to_dict()
+        out[name]["scene"] = _rel(out[name]["scene"])
+        if figures is not None:
+            from ddaframe import plots
+            figures.mkdir(parents=True, exist_ok=True)
+            plots.work_precision(result, figures / f"accuracy_{name}.png", title=spec["title"])
+    out = _jsonable(out)        # NaN -> null, as in the file
+    if json_path is not None:
+        json_path.write_text(json.dumps(out, indent=1) + "\n")
+    return out
+
+
+def _jsonable(o):
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _jsonable(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_jsonable(v) for v in o]
+    if isinstance(o, Path):
+        return str(o)
+    return o
+
+
+# ---------------------------------------------------------------------------- the page
+
+
+def _g(v) -> str:
+    return "-" if v is None else f"{v:.3g}"
+
+
+def _rel(path: str) -> str:
+    p = Path(path)
+    for root in (HERE.parent,):
+        try:
+            return str(p.resolve().relative_to(root))
+        except ValueError:
+            pass
+    return p.name
+
+
+def _line(r) -> str:
+    return f"{r['integrator']}/{r['solver']}"
+
+
+def probe_names(study: dict) -> list[str]:
+    """The scene's own probes (the energy balance is reported, not used to choose)."""
+    return [p for p in study["probes"] if p != "energy_balance"]
+
+
+def cheapest(study: dict, level: float):
+    """The finished run of least wall time whose probe errors are all <= level."""
+    ok = [r for r in study["runs"] if not r["stopped"]
+          and all(r["errors"][p] is not None and r["errors"][p] <= level for p in probe_names(study))]
+    return min(ok, key=lambda r: r["wall_s"]) if ok else None
+
+
+def study_section(name: str, study: dict) -> str:
+    spec = STUDIES[name]
+    names = study["probes"]
+    out = [f"## {spec['title']}", "", spec["about"], "",
+           f"Scene `{_rel(study['scene'])}`, simulated time {study['end']:g} s. "
+           f"![work-precision {name}](figures/accuracy_{name}.png)", ""]
+    out.append("| probe | reference | source | error |")
+    out.append("|---|---|---|---|")
+    for p in names:
+        ref = study["references"][p]
+        unit = study["units"].get(p) or ""
+        out.append(f"| `{p}` | {ref['value']:.6g} {unit} | {ref['source']} | "
+                   f"{'relative' if ref['relative'] else 'absolute'} |")
+    out.append("")
+    head = ["integrator/solver", "dt [s]", "steps", "wall [s]", "contact it.", "solver it."]
+    head += [f"err `{p}`" for p in names]
+    out.append("| " + " | ".join(head) + " |")
+    out.append("|" + "|".join("---" for _ in head) + "|")
+    for r in study["runs"]:
+        errs = ["stopped" if r["stopped"] else _g(r["errors"][p]) for p in names]
+        out.append(f"| {_line(r)} | {r['dt']:g} | {r['steps']} | {r['wall_s']:.3f} | "
+                   f"{r['contact_iterations']} | {r['solver_iterations']} | " + " | ".join(errs) + " |")
+    out.append("")
+    out.append("Observed order (least-squares slope of log error against log dt, finished runs):")
+    out.append("")
+    out.append("| integrator/solver | " + " | ".join(f"`{p}`" for p in names) + " |")
+    out.append("|---|" + "|".join("---" for _ in names) + "|")
+    for line, orders in study["orders"].items():
+        out.append(f"| {line} | " + " | ".join(_g(orders[p]) for p in names) + " |")
+    stops = [r for r in study["runs"] if r["stopped"]]
+    if stops:
+        out.append("")
+        out.append(f"Stopped runs ({len(stops)}), each with its health message:")
+        out.append("")
+        for r in stops:
+            out.append(f"- {_line(r)}, dt = {r['dt']:g}: {r['stopped']}")
+    out.append("")
+    out.append("Cheapest setting that reaches a given error in every probe of the case:")
+    out.append("")
+    out.append("| error at most | integrator/solver | dt [s] | wall [s] |")
+    out.append("|---|---|---|---|")
+    for level in (1e-2, 1e-3, 1e-4):
+        best = cheapest(study, level)
+        if best is None:
+            out.append(f"| {level:g} | none of the runs | - | - |")
+        else:
+            out.append(f"| {level:g} | {_line(best)} | {best['dt']:g} | {best['wall_s']:.3f} |")
+    out.append("")
+    return "\n".join(out)
+
+
+def _median(values):
+    v = sorted(x for x in values if x is not None)
+    return v[len(v) // 2] if v else None
+
+
+def _order(study: dict, integrator: str):
+    """Median observed order of the case's probes over the lines of one integrator."""
+    return _median([o for line, od in study["orders"].items() if line.startswith(integrator + "/")
+                    for p, o in od.items() if p in probe_names(study)])
+
+
+def _floor(study: dict):
+    """The error level when no line improves by 3x over the dt ladder (else None)."""
+    spans = []
+    for line in study["orders"]:
+        errs = [max(r["errors"][p] for p in probe_names(study)) for r in study["runs"]
+                if _line(r) == line and not r["stopped"]]
+        if len(errs) >= 2:
+            spans.append((errs[0] / errs[-1], errs[-1]))
+    if spans and all(ratio < 3 for ratio, _ in spans):
+        return _median([e for _, e in spans])
+    return None
+
+
+def _cg_agreement(study: dict):
+    """Largest relative difference of a probe value between cg and direct, same integrator and dt."""
+    by = {(r["integrator"], r["solver"], r["dt"]): r for r in study["runs"] if not r["stopped"]}
+    diffs = []
+    for (integ, solver, dt), r in by.items():
+        other = by.get((integ, "direct", dt))
+        if solver == "cg" and other is not None:
+            for p in probe_names(study):
+                a, b = r["values"][p], other["values"][p]
+                diffs.append(abs(a - b) / max(abs(b), 1e-300))
+    return max(diffs) if diffs else None
+
+
+def _cg_speedup(study: dict):
+    """Median wall-time ratio direct / cg over the runs of the same integrator and dt."""
+    by = {(r["integrator"], r["solver"], r["dt"]): r for r in study["runs"] if not r["stopped"]}
+    return _median([by[(i, "direct", dt)]["wall_s"] / r["wall_s"] for (i, solver, dt), r in by.items()
+                    if solver == "cg" and (i, "direct", dt) in by])
+
+
+def _largest_dt(study: dict, integrator: str, level: float):
+    """Largest dt of an integrator's finished runs with every probe error <= level."""
+    ok = [r["dt"] for r in study["runs"] if r["integrator"] == integrator and not r["stopped"]
+          and all(r["errors"][p] is not None and r["errors"][p] <= level for p in probe_names(study))]
+    return max(ok) if ok else None
+
+
+def breathing_limit(scene_path) -> float:
+    """2 / omega of the stiffest breathing mode, omega = sqrt(4 E / ((1 - nu) rho r^2))."""
+    import numpy as np
+
+    from ddaframe.scene.build import build_scene_from_file
+    sc = build_scene_from_file(scene_path)
+    m = sc.discs.material
+    omega = np.sqrt(4 * sc.materials.young[m] / ((1 - sc.materials.poisson[m]) * sc.materials.density[m]
+                                                   * sc.discs.radius**2))
+    return float(2 / omega.max())
+
+
+def _setting(run) -> str:
+    return f"{_line(run)}, dt {run['dt']:g} ({run['wall_s']:.2f} s)" if run else "not reached"
+
+
+def advice(data: dict) -> str:
+    """The recommendation, from the measured tables."""
+    out = ["## Which integrator and dt", "",
+           "| case | median observed order shi / trapezoidal / central_difference | cheapest for error <= 1e-2 | "
+           "cheapest implicit for error <= 1e-2 | cheapest for error <= 1e-3 |",
+           "|---|---|---|---|---|"]
+    for name, study in data.items():
+        implicit = dict(study, runs=[r for r in study["runs"] if r["integrator"] != "central_difference"])
+        orders = " / ".join(_g(_order(study, i)) for i in ALL_INTEGRATORS)
+        out.append(f"| {STUDIES[name]['title']} | {orders} | {_setting(cheapest(study, 1e-2))} | "
+                   f"{_setting(cheapest(implicit, 1e-2))} | {_setting(cheapest(study, 1e-3))} |")
+    out.append("")
+    for name, study in data.items():
+        floor = _floor(study)
+        if floor is not None:
+            out.append(f"- {STUDIES[name]['title']}: the error does not fall with dt (about {floor:.2g} at "
+                       "every step); it is the closed form's own model error (see the case), so the "
+                       "observed orders there mean nothing.")
+    for name, study in data.items():
+        cd = [r for r in study["runs"] if r["integrator"] == "central_difference"]
+        stopped = [r["dt"] for r in cd if r["stopped"]]
+        finished = [r["dt"] for r in cd if not r["stopped"]]
+        if stopped:
+            out.append(f"- {STUDIES[name]['title']}: `central_difference` stopped at dt >= {min(stopped):g} "
+                       f"({len(stopped)} of {len(cd)} runs; each by the energy-growth monitor, with a "
+                       "message, not NaN)" + (f" and finished at dt <= {max(finished):g}." if finished else "."))
+    impl = [(name, r) for name, s in data.items() for r in s["runs"]
+            if r["integrator"] != "central_difference" and r["stopped"]]
+    total = sum(1 for s in data.values() for r in s["runs"] if r["integrator"] != "central_difference")
+    out.append(f"- The implicit schemes finished {total - len(impl)} of their {total} runs.")
+    agree = _median([_cg_agreement(s) for s in data.values()])
+    worst = max((x for x in (_cg_agreement(s) for s in data.values()) if x is not None), default=None)
+    rock = data.get("rockfall_case2")
+    speed = _cg_speedup(rock) if rock else None
+    out.append(f"- `cg` and `direct` solve the same system: their probe values agree to {_g(worst)} "
+               f"(median case {_g(agree)}; the open-close iteration can take a different path when "
+               "the solutions differ at the solver tolerance)"
+               + (f"; on the 436-disc rockfall `cg` is {speed:.1f}x faster (median over the ladder)." if speed else "."))
+    out += ["", "What to choose, from these numbers:", ""]
+    smooth = [n for n in ("two_disc_collision", "wave_1d") if n in data]
+    for name in smooth:
+        study = data[name]
+        big = {i: _largest_dt(study, i, 1e-3) for i in ALL_INTEGRATORS}
+        finest = min(r["dt"] for r in study["runs"])
+        out.append(f"- **{STUDIES[name]['title']}** (smooth, no friction): error <= 1e-3: "
+                   + ", ".join(f"dt <= {_g(big[i])} with `{i}`" if big[i]
+                               else f"`{i}` does not reach it down to dt {finest:g}"
+                               for i in ALL_INTEGRATORS)
+                   + ". A second-order scheme is the choice; the explicit one is cheapest per step "
+                   "while dt is below its limit.")
+    if rock:
+        shi = {r["dt"]: r["errors"]["settlement_25ms"] for r in rock["runs"]
+               if _line(r) == "shi/cg" and not r["stopped"]}
+        limit = breathing_limit(STUDIES["rockfall_case2"]["scene"])
+        cd = [r for r in rock["runs"] if r["integrator"] == "central_difference"]
+        cd_stop = min((r["dt"] for r in cd if r["stopped"]), default=None)
+        cd_ok = max((r["dt"] for r in cd if not r["stopped"]), default=None)
+        out.append("- **Impact on a granular bed with friction** (the rockfall): every scheme converges "
+                   "at order below 1 (contacts open, close and slip inside steps), so the second order "
+                   f"buys little. `shi` at the paper's dt 1e-4 is {100 * shi[1e-4]:.1f} % off the settlement, at "
+                   f"2e-5 {100 * shi[2e-5]:.1f} %. `central_difference` is bounded by the stiffest breathing mode "
+                   f"(the lining discs): 2/omega = {limit:.2g} s; it stopped at dt {_g(cd_stop)} and "
+                   f"ran at dt {_g(cd_ok)}.")
+    out.append("- **Stiff contacts and springs, strong contrasts**: `shi`, which never adds energy "
+               "(docs/stability.md).")
+    out.append("")
+    return "\n".join(out)
+
+
+HEADER = """# Accuracy: error against run time
+
+Generated from `docs/accuracy.json` by
+`python -m ddaframe.validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json`;
+do not edit by hand. The runs and the figures come from
+
+    python -m ddaframe.validation.accuracy --json docs/accuracy.json --figures docs/figures
+
+(about 6 minutes on 2 cores). Each case is one `ddaframe study` (see its `--help`): for
+example the first one is
+
+    ddaframe study ddaframe/scenes/two_disc_collision.yaml --dt 1e-3,5e-4,2e-4,1e-4,5e-5 \\
+        --integrator shi,trapezoidal,central_difference --solver direct,cg --plot wp.png
+
+Errors are against the reference named in each table: a closed form where the case has
+one, otherwise a finer run (trapezoidal, direct solver, the smallest dt / 4). Wall time is
+the time loop of one run on one core of the build machine, set-up excluded; ratios between
+lines are what carries over to another machine. The energy balance is (total energy at
+the end - at the start) / largest energy seen; its reference is 0 for a scene without
+dissipation.
+"""
+
+
+def write_doc(data: dict, path: Path) -> None:
+    parts = [HEADER, advice(data)] + [study_section(n, s) for n, s in data.items()]
+    path.write_text("\n".join(parts).rstrip() + "\n")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m ddaframe.validation.accuracy")
+    ap.add_argument("--json", type=Path, help="run the studies and write their JSON here")
+    ap.add_argument("--figures", type=Path, help="write the work-precision diagrams here")
+    ap.add_argument("--case", action="append", choices=list(STUDIES), help="only this case (repeatable)")
+    ap.add_argument("--doc", type=Path, help="write the page (from --from-json or the runs)")
+    ap.add_argument("--from-json", type=Path, help="JSON of an earlier run for --doc")
+    args = ap.parse_args(argv)
+    if args.from_json is not None:
+        data = json.loads(args.from_json.read_text())
+    else:
+        data = run_all(args.case or list(STUDIES), args.json, args.figures)
+    if args.doc is not None:
+        write_doc(data, args.doc)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
