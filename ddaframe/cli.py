@@ -64,6 +64,10 @@ def cmd_run(args) -> int:
     bar = _progress(model.steps_planned, args.quiet)
     t0 = time.perf_counter()
     stop = None
+    probes = None
+    if model.scene.probes:
+        from .probes import ProbeRecorder
+        probes = ProbeRecorder(model)
     try:
         if history:
             history.write(model)
@@ -71,6 +75,8 @@ def cmd_run(args) -> int:
         def after_step(m):
             if history and (m.step_count % every == 0 or m.step_count == m.steps_planned):
                 history.write(m)
+            if probes is not None:
+                probes(m)
             if bar is not None:
                 bar.update(1)
                 if m.step_count % 10 == 0:
@@ -95,7 +101,8 @@ def cmd_run(args) -> int:
     summary = {"scene": str(Path(args.scene).resolve()), "discs": model.state.count,
                "steps": steps, "time": model.time, "wall_s": wall,
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
-               "energy": model.energy(), "stopped": None}
+               "energy": model.energy(), "stopped": None,
+               "probes": probes.values() if probes is not None else {}}
     if stop is not None:
         summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
                               "value": stop.value, "limit": stop.limit, "discs": list(stop.discs)}

@@ -347,7 +347,7 @@ class Model:
         return _Snapshot(s.position.copy(), s.rotation.copy(), s.strain.copy(), s.rate.copy(),
                          s.accel.copy(), self.time, self.work_of_loads, self._last_d, self._last_dt,
                          self._energy_scale,
-                         (stage._state, stage.current) if stage is not None else None)
+                         stage.snapshot() if stage is not None else None)
 
     def _restore(self, snap: "_Snapshot") -> None:
         s = self.state
@@ -358,7 +358,7 @@ class Model:
         self.time, self.work_of_loads = snap.time, snap.work_of_loads
         self._last_d, self._last_dt, self._energy_scale = snap.last_d, snap.last_dt, snap.energy_scale
         if snap.contact is not None:
-            self.contact_stage._state, self.contact_stage.current = snap.contact
+            self.contact_stage.restore(snap.contact)
 
     def _judge(self, ctx, dl) -> bool:
         """Re-judge every contact law's trial state; True when anything changed."""

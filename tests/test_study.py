@@ -135,3 +135,15 @@ def test_study_bad_arguments_exit_2_in_one_line_and_write_nothing(tmp_path):
             assert f in lines[0], (case, f, lines[0])
         assert proc.stdout == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.yaml"]
+
+
+def test_run_writes_the_probe_values_into_the_summary(tmp_path):
+    from ddaframe.study import Study
+    path = REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml"
+    proc = run_cli("run", path, "--out", tmp_path / "out", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    fresh = Study(path).run(1e-4, "shi", "direct").values       # the scene's own settings
+    assert set(summary["probes"]) == {"contact_duration", "restitution"}
+    for name, value in summary["probes"].items():
+        assert value == pytest.approx(fresh[name], rel=1e-12)

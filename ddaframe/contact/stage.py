@@ -55,3 +55,13 @@ class ContactStage:
 
     def revert(self) -> None:
         self.current.state.revert()
+
+    def snapshot(self) -> tuple:
+        """The committed contact state and set (commit replaces, never mutates, them)."""
+        return self._state, self.current
+
+    def restore(self, snap: tuple) -> None:
+        """Back to a ``snapshot()``: a failed step is thrown away whole."""
+        self._state, self.current = snap
+        if self.current is not None:
+            self.current.state.revert()
