@@ -4,7 +4,7 @@ Each check returns ``None`` or a ``Failure``; the Model then cuts the step (when
 allows it, ``health.step_cuts``) or restores the last good state and raises
 ``HealthStop``. Measured every step (and reported in ``StepStats``): the largest pair
 overlap over the smaller radius, the largest translation increment over the radius, the
-linear-solve residual, the open-close iteration count and, when its threshold is set, the
+linear-solve residual and backward error, the open-close iteration count and, when its threshold is set, the
 energy growth.
 """
 from __future__ import annotations
@@ -65,9 +65,9 @@ def check_increments(d: np.ndarray, health, state, contacts, stats):
     if bad.any():
         return Failure("non_finite", "non-finite increments", float("nan"), None, "",
                        tuple(np.flatnonzero(bad)))
-    if health.max_solver_residual is not None and stats.residual > health.max_solver_residual:
-        return Failure("solver_residual", f"linear-solve residual {stats.residual:.3g}", stats.residual,
-                       health.max_solver_residual, "health.max_solver_residual")
+    if health.max_backward_error is not None and stats.backward_error > health.max_backward_error:
+        return Failure("backward_error", f"linear-solve backward error {stats.backward_error:.3g}",
+                       stats.backward_error, health.max_backward_error, "health.max_backward_error")
     if health.stop_at_iteration_cap and not stats.converged:
         flipping = np.flatnonzero(contacts.flips >= contacts.LOCK_AFTER) if contacts is not None else []
         discs = tuple(np.unique(contacts.pairs[flipping])) if len(flipping) else ()

@@ -35,6 +35,7 @@ class StepStats:
     contact_iterations: int = 0
     solver_iterations: int = 0
     residual: float = 0.0          # largest relative linear-solve residual
+    backward_error: float = 0.0    # largest normwise backward error of a linear solve
     candidates: int = 0
     closed: int = 0
     slipping: int = 0
@@ -43,6 +44,22 @@ class StepStats:
     penetration_ratio: float = 0.0     # largest pair overlap / smaller radius
     displacement_ratio: float = 0.0    # largest |translation increment| / radius
     energy_growth: float = 0.0     # (total - total at start) / largest energy seen; 0 if not checked
+
+    def add_work(self, other: "StepStats") -> None:
+        """Count the iterations of an attempt (also of one that failed and was cut)."""
+        self.contact_iterations += other.contact_iterations
+        self.solver_iterations += other.solver_iterations
+
+    def merge(self, other: "StepStats") -> None:
+        """Fold in an accepted (sub-)step."""
+        self.add_work(other)
+        self.residual = max(self.residual, other.residual)
+        self.backward_error = max(self.backward_error, other.backward_error)
+        self.penetration_ratio = max(self.penetration_ratio, other.penetration_ratio)
+        self.displacement_ratio = max(self.displacement_ratio, other.displacement_ratio)
+        self.converged &= other.converged
+        self.candidates, self.closed, self.slipping = other.candidates, other.closed, other.slipping
+        self.energy_growth = other.energy_growth
 
 
 @dataclass
@@ -232,15 +249,19 @@ class Model:
     def _span(self, dt: float, depth: int, stats: "StepStats") -> None:
         """Advance by dt: one step, or (after a failure, within ``health.step_cuts``) two of dt/2."""
         snap = self._snapshot()
+        attempt = StepStats()          # health values of this attempt only
         try:
-            self._substep(dt, stats)
+            self._substep(dt, attempt)
         except _Failed:
+            stats.add_work(attempt)
             if depth >= self.scene.health.step_cuts:
                 raise
             self._restore(snap)
             stats.cuts += 1
             self._span(0.5 * dt, depth + 1, stats)
             self._span(0.5 * dt, depth + 1, stats)
+        else:
+            stats.merge(attempt)
 
     def _substep(self, dt: float, stats: "StepStats") -> None:
         """Contact stage, assembly, solve (or explicit update), checks, commit."""
@@ -302,6 +323,7 @@ class Model:
             stats.contact_iterations += 1
             stats.solver_iterations += info.iterations
             stats.residual = max(stats.residual, info.residual)
+            stats.backward_error = max(stats.backward_error, info.backward_error)
             if not has_contacts or not np.all(np.isfinite(x0)):
                 break
             changed = self._judge(ctx, gather(x0.reshape(n, 4), pairs))

@@ -13,12 +13,24 @@ from .errors import NumericalError, SceneError
 @dataclass
 class SolveInfo:
     iterations: int
-    residual: float     # ||K D - F|| / ||F||
+    residual: float         # relative residual ||K D - F|| / ||F|| (2-norms)
+    backward_error: float   # normwise backward error ||r|| / (||K|| ||D|| + ||F||) (inf-norms)
 
 
-def _residual(a, x, b) -> float:
+def _residual(a, x, b) -> tuple[float, float]:
+    """(relative residual, normwise backward error) of a solution x of a x = b.
+
+    The backward error is the smallest relative change of a and b that makes x exact
+    (Rigal-Gaches); a stable solve has it near machine epsilon whatever the condition of
+    a, while the relative residual grows with the condition.
+    """
+    r = a @ x - b
     nb = np.linalg.norm(b)
-    return float(np.linalg.norm(a @ x - b) / nb) if nb > 0 else float(np.linalg.norm(a @ x))
+    rel = float(np.linalg.norm(r) / nb) if nb > 0 else float(np.linalg.norm(r))
+    norm_a = float(abs(a).sum(axis=1).max()) if a.shape[0] else 0.0
+    den = norm_a * float(np.abs(x).max(initial=0.0)) + float(np.abs(b).max(initial=0.0))
+    back = float(np.abs(r).max(initial=0.0) / den) if den > 0 else 0.0
+    return rel, back
 
 
 class DirectSolver:
@@ -34,7 +46,7 @@ class DirectSolver:
             raise NumericalError(f"direct solve failed: {exc}") from exc
         if not np.all(np.isfinite(x)):
             raise NumericalError("direct solve gave a non-finite solution (singular system?)")
-        return x, SolveInfo(0, _residual(csc, x, b))
+        return x, SolveInfo(0, *_residual(csc, x, b))
 
 
 class CGSolver:
@@ -69,8 +81,8 @@ class CGSolver:
                             maxiter=self.max_iterations, M=m, callback=cb)
         if status != 0 or not np.all(np.isfinite(x)):
             raise NumericalError(f"cg did not converge in {self.max_iterations} iterations "
-                                 f"(residual {_residual(csr, x, b):.2e}); use solver: direct")
-        return x, SolveInfo(count[0], _residual(csr, x, b))
+                                 f"(residual {_residual(csr, x, b)[0]:.2e}); use solver: direct")
+        return x, SolveInfo(count[0], *_residual(csr, x, b))
 
 
 def make_solver(name: str, tolerance: float = 1e-10, max_iterations: int = 1000):

@@ -147,7 +147,7 @@ def test_non_finite_solution_stops_and_names_the_discs(monkeypatch):
     def broken(a, b, x0=None):
         x = np.zeros_like(b)
         x[4:8] = np.nan                   # disc 1
-        return x, type("Info", (), {"iterations": 0, "residual": 0.0})()
+        return x, type("Info", (), {"iterations": 0, "residual": 0.0, "backward_error": 0.0})()
 
     monkeypatch.setattr(m.solver, "solve", broken)
     with pytest.raises(HealthStop) as info:
@@ -158,12 +158,39 @@ def test_non_finite_solution_stops_and_names_the_discs(monkeypatch):
     np.testing.assert_array_equal(m.state.position, before)
 
 
-def test_solver_residual_threshold():
-    scene = impact(1e6, 1.0, 1e-4, 5, health={"max_solver_residual": 1e-3})
-    scene["solver"] = {"name": "cg", "tolerance": 1e-2}      # cg stops at 1e-2 relative residual
+def test_backward_error_threshold():
+    # cg stopped at a relative residual of 1e-2: its backward error |r| / (|K| |D| + |F|)
+    # is of the same order (|F| and |K| |D| are comparable here), far above 1e-6
+    scene = impact(1e6, 1.0, 1e-4, 5, health={"max_backward_error": 1e-6})
+    scene["solver"] = {"name": "cg", "tolerance": 1e-2}
     with pytest.raises(HealthStop) as info:
         Model.from_dict(scene).run()
-    assert info.value.check == "solver_residual" and info.value.value > 1e-3
+    assert info.value.check == "backward_error" and info.value.value > 1e-6
+    # the direct solve of the same system: backward error at round-off
+    scene["solver"] = {"name": "direct"}
+    m = Model.from_dict(scene).run()
+    assert m.last_stats.backward_error < 100 * np.finfo(float).eps
+
+
+def test_backward_error_does_not_stop_an_accurate_solve_of_an_ill_conditioned_system():
+    # a column of 5 discs on a fixed spring with kp = 1e16 (condition ~1e13 at dt 1e-3):
+    # the relative residual of the direct solve is ~1e-5, its backward error ~1e-17
+    discs = [{"center": [0.0, 0.1 * k], "radius": 0.05, "material": "s"} for k in range(5)]
+    discs[-1]["velocity"] = [0.0, -1.0]
+    scene = {"time": {"dt": 1e-3, "steps": 3}, "gravity": [0.0, -9.8],
+             "materials": {"s": {"density": 1.8, "young": 1e4, "poisson": 0.35}}, "discs": discs,
+             "contact": {"normal": {"stiffness": 1e16}},
+             "fixed_springs": [{"disc": 0, "stiffness": 1e16}]}
+    m = Model.from_dict(scene).run()
+    assert m.last_stats.residual > 1e-9 and m.last_stats.backward_error < 1e-14
+
+
+def test_a_cut_step_is_judged_on_its_own_sub_steps():
+    # health values of a failed attempt must not leak into the sub-steps that replace it
+    health = {"max_displacement_ratio": 1.6e-4, "step_cuts": 1}
+    m = Model.from_dict(impact(1e4, 1.5, 1e-4, 5, health=health, speed2=0.5))
+    m.step()
+    assert m.last_stats.cuts == 1 and m.last_stats.displacement_ratio <= 1.6e-4
 
 
 # --------------------------------------------------------------------------- step cuts

@@ -101,7 +101,7 @@ class HealthSpec:
     """Thresholds of the health monitors (see schema.Health); None = not checked."""
     max_penetration_ratio: float | None = 1.0
     max_energy_growth: float | None = 0.5
-    max_solver_residual: float | None = 1e-6
+    max_backward_error: float | None = 1e-6
     max_displacement_ratio: float | None = None
     stop_at_iteration_cap: bool = False
     step_cuts: int = 0

@@ -375,9 +375,11 @@ class Health(StrictModel):
         description="Largest allowed growth of the total energy (kinetic + stored + gravity - work "
         "of loads) since the start, as a fraction of the largest energy seen; null = not checked.",
     )
-    max_solver_residual: float | None = Field(
+    max_backward_error: float | None = Field(
         default=1e-6, gt=0,
-        description="Largest allowed relative residual |K D - F| / |F| of a linear solve; null = not checked.",
+        description="Largest allowed normwise backward error |K D - F| / (|K| |D| + |F|) (inf-norms) of a "
+        "linear solve; null = not checked. Unlike the relative residual it does not grow with the "
+        "condition of K; cg with `solver.tolerance` t gives at most about t.",
     )
     max_displacement_ratio: float | None = Field(
         default=None, gt=0,
