@@ -27,7 +27,8 @@ def cmd_check(args) -> int:
     s = model.scene
     print(f"ok: {args.scene}: {model.state.count} discs, {s.steps} steps of dt={s.dt:g}, "
           f"terms: {', '.join(model.active_terms)}"
-          + (f", plugins: {', '.join(s.plugins)}" if s.plugins else ""))
+          + (f", plugins: {', '.join(s.plugins)}" if s.plugins else "")
+          + (f", probes: {', '.join(p.name for p in s.probes)}" if s.probes else ""))
     return 0
 
 

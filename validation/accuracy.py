@@ -14,10 +14,12 @@ import json
 import math
 from pathlib import Path
 
+import ddaframe
 from ddaframe.study import run_study
 
 HERE = Path(__file__).resolve().parent
-BUNDLED = HERE.parent / "ddaframe" / "scenes"
+BUNDLED = Path(ddaframe.__file__).resolve().parent / "scenes"
+ROOT = HERE.parent          # the repository, when run from a checkout
 LADDER = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5)
 ALL_INTEGRATORS = ("shi", "trapezoidal", "central_difference")
 
@@ -87,13 +89,11 @@ def _g(v) -> str:
 
 
 def _rel(path: str) -> str:
-    p = Path(path)
-    for root in (HERE.parent,):
-        try:
-            return str(p.resolve().relative_to(root))
-        except ValueError:
-            pass
-    return p.name
+    p = Path(path).resolve()
+    try:
+        return str(p.relative_to(ROOT))
+    except ValueError:
+        return p.name
 
 
 def _line(r) -> str:
