@@ -238,7 +238,7 @@ class Model:
         start = self._snapshot()
         stats = StepStats()
         try:
-            self._span(self.dt, 0, stats)
+            self._span(self.dt, 0, stats, start)
         except _Failed as failed:
             self._restore(start)
             raise failed.failure.stop(self.step_count + 1, self.time + self.dt, stats.cuts) from None
@@ -246,9 +246,10 @@ class Model:
         self.time = self.step_count * self.dt
         self.last_stats = stats
 
-    def _span(self, dt: float, depth: int, stats: "StepStats") -> None:
-        """Advance by dt: one step, or (after a failure, within ``health.step_cuts``) two of dt/2."""
-        snap = self._snapshot()
+    def _span(self, dt: float, depth: int, stats: "StepStats", snap: "_Snapshot | None" = None) -> None:
+        """Advance by dt: one step, or (after a failure, within ``health.step_cuts``) two of dt/2.
+        ``snap``: the state at the start of this span, when the caller already has it."""
+        snap = self._snapshot() if snap is None else snap
         attempt = StepStats()          # health values of this attempt only
         try:
             self._substep(dt, attempt)
