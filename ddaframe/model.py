@@ -314,9 +314,7 @@ class Model:
             data, rhs = base, rhs0
             if has_contacts:
                 data, rhs = base.copy(), rhs0.copy()
-                for term in self.contact_terms:
-                    term.prepare(ctx)
-                assemble(pattern, self.contact_terms, ctx, data, rhs, smap=cmap)
+                self.add_contact_terms(ctx, pattern, data, rhs, cmap)
             try:
                 x0, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
             except NumericalError as exc:
@@ -334,6 +332,16 @@ class Model:
             stats.converged = False
         return x0.reshape(n, 4)
 
+    def add_contact_terms(self, ctx, pattern, data, rhs, smap=None, exclude=()) -> None:
+        """Add the contact laws' blocks of the current trial state (each law's ``prepare``
+        first, the normal law before the tangential ones) into ``data`` and ``rhs``.
+        ``smap``: the step's scatter map of the pairs, when already built."""
+        laws = [t for t in self.contact_terms if t.name not in exclude]
+        for term in laws:
+            term.prepare(ctx)
+        smap = pattern.scatter_map(ctx.contacts.pairs) if smap is None else smap
+        assemble(pattern, laws, ctx, data, rhs, smap=smap)
+
     def _explicit(self, ctx, pattern, base, rhs0, stats: StepStats):
         """Central differences: D from the start-of-step velocity and acceleration, the
         contact states judged once on that D, a1 = (F - K D) / (M S) of the non-inertial terms."""
@@ -344,9 +352,7 @@ class Model:
         contacts = ctx.contacts
         if contacts is not None and contacts.count:
             self._judge(ctx, gather(d, contacts.pairs))
-            for term in self.contact_terms:
-                term.prepare(ctx)
-            assemble(pattern, self.contact_terms, ctx, base, rhs0, smap=pattern.scatter_map(contacts.pairs))
+            self.add_contact_terms(ctx, pattern, base, rhs0)
         force = rhs0.reshape(-1) - pattern.matrix(base) @ d.reshape(-1)
         stats.contact_iterations += 1
         return d, loads, force.reshape(n, 4) / s.mass_diagonal()

@@ -54,10 +54,7 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
         data, rhs = pattern.zeros(), np.zeros((s.count, 4))
         assemble(pattern, [t for t in model.step_terms if t.name not in exclude], ctx, data, rhs)
         if contacts is not None and contacts.count:
-            laws = [t for t in model.contact_terms if t.name not in exclude]
-            for term in laws:
-                term.prepare(ctx)
-            assemble(pattern, laws, ctx, data, rhs, smap=pattern.scatter_map(contacts.pairs))
+            model.add_contact_terms(ctx, pattern, data, rhs, exclude=exclude)
         return pattern.matrix(data).tocsr()
     finally:
         if stage is not None:

@@ -91,7 +91,7 @@ def test_probe_kinds_on_the_two_disc_collision():
     assert by[1e-4].errors["restitution"] < 2 * 0.0069
     # first order: halving dt halves the error; the next term of the error, O(w dt) with
     # w dt ~ 0.02 here, and the measured ladder (docs/accuracy.md: ratios 1.88 and 2.00)
-    # stay well inside 2 +- 15 %
+    # stay well inside 2 +- 15 %; a second-order error would give 4, a stalled one 1
     for name in ("contact_duration", "restitution"):
         ratio = by[2e-4].errors[name] / by[1e-4].errors[name]
         assert 1.7 < ratio < 2.3, (name, ratio)

@@ -214,16 +214,10 @@ def _largest_dt(study: dict, integrator: str, level: float):
     return max(ok) if ok else None
 
 
-def breathing_limit(scene_path) -> float:
-    """2 / omega of the stiffest breathing mode, omega = sqrt(4 E / ((1 - nu) rho r^2))."""
-    import numpy as np
-
-    from ddaframe.scene.build import build_scene_from_file
-    sc = build_scene_from_file(scene_path)
-    m = sc.discs.material
-    omega = np.sqrt(4 * sc.materials.young[m] / ((1 - sc.materials.poisson[m]) * sc.materials.density[m]
-                                                   * sc.discs.radius**2))
-    return float(2 / omega.max())
+def explicit_limit(scene_path) -> float:
+    """dt_crit = 2 / omega_max of the scene's initial state (ddaframe.spectrum)."""
+    from ddaframe import Model, spectrum
+    return spectrum.critical_time_step(Model.from_yaml(scene_path))
 
 
 def _setting(run) -> str:
@@ -283,15 +277,15 @@ def advice(data: dict) -> str:
     if rock:
         shi = {r["dt"]: r["errors"]["settlement_25ms"] for r in rock["runs"]
                if _line(r) == "shi/cg" and not r["stopped"]}
-        limit = breathing_limit(STUDIES["rockfall_case2"]["scene"])
+        limit = explicit_limit(STUDIES["rockfall_case2"]["scene"])
         cd = [r for r in rock["runs"] if r["integrator"] == "central_difference"]
         cd_stop = min((r["dt"] for r in cd if r["stopped"]), default=None)
         cd_ok = max((r["dt"] for r in cd if not r["stopped"]), default=None)
         out.append("- **Impact on a granular bed with friction** (the rockfall): every scheme converges "
                    "at order below 1 (contacts open, close and slip inside steps), so the second order "
                    f"buys little. `shi` at the paper's dt 1e-4 is {100 * shi[1e-4]:.1f} % off the settlement, at "
-                   f"2e-5 {100 * shi[2e-5]:.1f} %. `central_difference` is bounded by the stiffest breathing mode "
-                   f"(the lining discs): 2/omega = {limit:.2g} s; it stopped at dt {_g(cd_stop)} and "
+                   f"2e-5 {100 * shi[2e-5]:.1f} %. `central_difference` is bounded by dt_crit = 2/omega_max "
+                   f"= {limit:.2g} s of the initial state (`ddaframe.spectrum`); it stopped at dt {_g(cd_stop)} and "
                    f"ran at dt {_g(cd_ok)}.")
     out.append("- **Stiff contacts and springs, strong contrasts**: `shi`, which never adds energy "
                "(docs/stability.md).")
