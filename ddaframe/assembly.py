@@ -43,6 +43,11 @@ class BlockPattern:
             raise ValueError("block outside the sparsity pattern")
         return pos
 
+    def diagonal_index(self) -> np.ndarray:
+        """(n,) positions of the diagonal blocks."""
+        d = np.arange(self.n, dtype=np.int64)
+        return self.block_index(d, d)
+
     def scatter_map(self, discs: np.ndarray) -> np.ndarray:
         """(n_e, k, k) block positions for entities with discs (n_e, k)."""
         k = discs.shape[1]

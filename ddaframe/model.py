@@ -1,23 +1,25 @@
 """The Model: composes the terms a scene needs and advances it in time.
 
 A step (Shi's DDA):
-1. contact stage: detection and the geometry shared by all contact laws (once per step);
-2. block pattern and scatter maps for this step's connectivity;
-3. step-fixed terms (inertia, elastic, viscosity, body force, fixed springs, point loads)
-   assembled once into a base matrix and load;
-4. open-close iteration: base + contact terms -> solve -> each contact law judges its
-   trial state; repeat until nothing changes (policy ``open_close``) or once (``paper``);
-5. commit the contact state, update positions, rotations, strains and velocities.
+1. contact stage: the candidate pairs (a Verlet list, rebuilt only when discs have moved
+   far enough, with its scatter maps) and the geometry shared by all contact laws;
+2. step-fixed terms (inertia, elastic, viscosity, body force, fixed springs, point loads)
+   assembled once into the step's base system (``system.fixed_system``);
+3. open-close iteration: base + contact laws (``system.contact_system``) -> solve -> each
+   contact law judges its trial state; repeat until nothing changes (policy
+   ``open_close``) or once (``paper``);
+4. commit the contact state, update positions, rotations, strains and velocities.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from time import perf_counter
 
 import numpy as np
 
 from . import health
-from .assembly import BlockPattern, add_vector, assemble, gather
+from .assembly import add_vector, gather
 from .context import StepContext
 from .contact.stage import ContactStage
 from .errors import NumericalError, SceneError
@@ -25,6 +27,8 @@ from .integrators import make_integrator
 from .scene.built import BuiltScene
 from .solvers import make_solver
 from .state import DiscState
+from .system import contact_system, fixed_system
+from .timing import PhaseTimes
 from .terms import Phase, Support, get_term, load_plugin
 
 
@@ -117,10 +121,11 @@ class Model:
         self.step_count = 0
         self.work_of_loads = 0.0
         self.last_stats = StepStats()
+        self.times = PhaseTimes()       # wall time per phase, summed over the steps run
         self._initial_position = self.state.position.copy()
         self._last_d, self._last_dt = np.zeros((self.state.count, 4)), self.dt
         self.step_terms, self.contact_terms = self._compose(scene)
-        self.contact_stage = (ContactStage(self.contact_terms, scene.contact.detection)
+        self.contact_stage = (ContactStage(self.contact_terms, scene.contact.detection, self.state.radius)
                               if self.contact_terms else None)
         if self.contact_stage is not None:
             self._initial_contacts()
@@ -266,23 +271,23 @@ class Model:
 
     def _substep(self, dt: float, stats: "StepStats") -> None:
         """Contact stage, assembly, solve (or explicit update), checks, commit."""
-        s = self.state
-        contacts = self.contact_stage.begin_step(s, dt) if self.contact_stage else None
+        s, times = self.state, self.times
+        t0, measured0 = perf_counter(), times.measured()
+        with times.phase("detection"):
+            contacts = self.contact_stage.begin_step(s, dt) if self.contact_stage else None
         ctx = self.context(contacts, dt)
-        pairs = contacts.pairs if contacts is not None else np.zeros((0, 2), dtype=np.int64)
-        pattern = BlockPattern(s.count, pairs)
-        base, rhs0 = pattern.zeros(), np.zeros((s.count, 4))
         if self.integrator.explicit:
-            d, loads, accel = self._explicit(ctx, pattern, base, rhs0, stats)
+            d, loads, accel = self._explicit(ctx, stats)
         else:
-            loads = assemble(pattern, self.step_terms, ctx, base, rhs0)
-            d, accel = self._iterate(ctx, pattern, base, rhs0, stats), None
-        stats.candidates = len(pairs)
+            with times.phase("assembly"):
+                base, loads = fixed_system(s.count, self.step_terms, ctx)
+            d, accel = self._iterate(ctx, base, stats), None
+        stats.candidates = contacts.count if contacts is not None else 0
         failure = health.check_increments(d, self.scene.health, s, contacts, stats)
         if failure is not None:
             raise _Failed(failure)
         if contacts is not None:
-            dl = gather(d, pairs)
+            dl = contacts.topology.gather(d)
             for term in self.contact_terms:
                 term.prepare(ctx)
                 term.commit(ctx, dl)
@@ -300,23 +305,21 @@ class Model:
             failure = health.check_energy(stats.energy_growth, self.scene.health, s, d)
             if failure is not None:
                 raise _Failed(failure)
+        times.seconds["update"] += perf_counter() - t0 - (times.measured() - measured0)
 
-    def _iterate(self, ctx, pattern, base, rhs0, stats: StepStats) -> np.ndarray:
+    def _iterate(self, ctx, base, stats: StepStats) -> np.ndarray:
         """Solve the step, re-judging the contact states until they settle (open-close)."""
         n = self.state.count
         contacts = ctx.contacts
-        pairs = contacts.pairs if contacts is not None else None
-        has_contacts = bool(self.contact_terms) and pairs is not None and len(pairs) > 0
-        cmap = pattern.scatter_map(pairs) if has_contacts else None
+        has_contacts = bool(self.contact_terms) and contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
         x0 = self._last_d.reshape(-1) * (ctx.dt / self._last_dt)
         for it in range(1, cap + 1):
-            data, rhs = base, rhs0
-            if has_contacts:
-                data, rhs = base.copy(), rhs0.copy()
-                self.add_contact_terms(ctx, pattern, data, rhs, cmap)
+            with self.times.phase("assembly"):
+                system = contact_system(base, self.contact_terms, ctx) if has_contacts else base
             try:
-                x0, info = self.solver.solve(pattern.matrix(data), rhs.reshape(-1), x0)
+                with self.times.phase("solve"):
+                    x0, info = self.solver.solve(system, system.rhs.reshape(-1), x0)
             except NumericalError as exc:
                 raise _Failed(health.Failure("solver", str(exc), float("nan"), None, "")) from None
             stats.contact_iterations += 1
@@ -325,35 +328,27 @@ class Model:
             stats.backward_error = max(stats.backward_error, info.backward_error)
             if not has_contacts or not np.all(np.isfinite(x0)):
                 break
-            changed = self._judge(ctx, gather(x0.reshape(n, 4), pairs))
+            changed = self._judge(ctx, contacts.topology.gather(x0))
             if ctx.policy == "paper" or not changed:
                 break
         else:
             stats.converged = False
         return x0.reshape(n, 4)
 
-    def add_contact_terms(self, ctx, pattern, data, rhs, smap=None, exclude=()) -> None:
-        """Add the contact laws' blocks of the current trial state (each law's ``prepare``
-        first, the normal law before the tangential ones) into ``data`` and ``rhs``.
-        ``smap``: the step's scatter map of the pairs, when already built."""
-        laws = [t for t in self.contact_terms if t.name not in exclude]
-        for term in laws:
-            term.prepare(ctx)
-        smap = pattern.scatter_map(ctx.contacts.pairs) if smap is None else smap
-        assemble(pattern, laws, ctx, data, rhs, smap=smap)
-
-    def _explicit(self, ctx, pattern, base, rhs0, stats: StepStats):
+    def _explicit(self, ctx, stats: StepStats):
         """Central differences: D from the start-of-step velocity and acceleration, the
-        contact states judged once on that D, a1 = (F - K D) / (M S) of the non-inertial terms."""
+        contact states judged once on that D, a1 = (F - K D) / (M S) of the non-inertial
+        terms; K D is applied matrix-free, no system is solved."""
         s, n = self.state, self.state.count
         d = self.integrator.increments(s.rate, s.accel, ctx.dt)
-        terms = [t for t in self.step_terms if t.name != "inertia"]
-        loads = assemble(pattern, terms, ctx, base, rhs0)
-        contacts = ctx.contacts
-        if contacts is not None and contacts.count:
-            self._judge(ctx, gather(d, contacts.pairs))
-            self.add_contact_terms(ctx, pattern, base, rhs0)
-        force = rhs0.reshape(-1) - pattern.matrix(base) @ d.reshape(-1)
+        with self.times.phase("assembly"):
+            system, loads = fixed_system(n, [t for t in self.step_terms if t.name != "inertia"], ctx)
+            contacts = ctx.contacts
+            if contacts is not None and contacts.count:
+                self._judge(ctx, contacts.topology.gather(d))
+                system = contact_system(system, self.contact_terms, ctx)
+        with self.times.phase("solve"):       # the explicit "solve": one product K D
+            force = system.rhs.reshape(-1) - system.matvec(d.reshape(-1))
         stats.contact_iterations += 1
         return d, loads, force.reshape(n, 4) / s.mass_diagonal()
 

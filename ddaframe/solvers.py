@@ -1,13 +1,32 @@
-"""Linear solvers for the assembled step system K D = F."""
+"""Linear solvers for the step system K D = F (a ``system.StepSystem``).
+
+* ``direct``: sparse LU (SuperLU) of the assembled matrix; for stiff or small systems.
+* ``cg``: conjugate gradients, matrix-free (K applied in pieces, see system.py), with a
+  Jacobi preconditioner, warm-started from the predicted increments. The inertia term
+  makes K strongly diagonally dominant at the paper's time steps, so it converges in a
+  handful of iterations.
+* ``auto`` (default): cg with at most ``AUTO_CG_ITERATIONS`` iterations when its forward
+  error bound tol * (1 + stiffness ratio) is at most ``AUTO_FORWARD_ERROR``; a stiffer
+  system (stiff contacts, large dt), or one cg does not solve in those iterations to
+  its tolerance (true residual), is solved directly.
+
+Every solve reports its iterations, relative residual and normwise backward error.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .errors import NumericalError, SceneError
+
+#: cg iteration cap of the ``auto`` solver before it falls back to a direct solve
+AUTO_CG_ITERATIONS = 100
+#: largest forward error ``auto`` accepts from cg: cg stops at a relative residual tol, so
+#: its relative error is up to tol * cond(K); with the inertia dominating the diagonal,
+#: cond(K) is about 1 + the system's stiffness ratio (see StepSystem.stiffness_ratio)
+AUTO_FORWARD_ERROR = 1e-6
 
 
 @dataclass
@@ -15,43 +34,71 @@ class SolveInfo:
     iterations: int
     residual: float         # relative residual ||K D - F|| / ||F|| (2-norms)
     backward_error: float   # normwise backward error ||r|| / (||K|| ||D|| + ||F||) (inf-norms)
+    method: str = ""        # what solved it: "direct" or "cg"
 
 
-def _residual(a, x, b) -> tuple[float, float]:
-    """(relative residual, normwise backward error) of a solution x of a x = b.
+def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float) -> tuple[float, float]:
+    """(relative residual, normwise backward error) of a solution x with residual r.
 
-    The backward error is the smallest relative change of a and b that makes x exact
+    The backward error is the smallest relative change of K and F that makes x exact
     (Rigal-Gaches); a stable solve has it near machine epsilon whatever the condition of
-    a, while the relative residual grows with the condition.
+    K, while the relative residual grows with the condition.
     """
-    r = a @ x - b
     nb = np.linalg.norm(b)
     rel = float(np.linalg.norm(r) / nb) if nb > 0 else float(np.linalg.norm(r))
-    norm_a = float(abs(a).sum(axis=1).max()) if a.shape[0] else 0.0
     den = norm_a * float(np.abs(x).max(initial=0.0)) + float(np.abs(b).max(initial=0.0))
     back = float(np.abs(r).max(initial=0.0) / den) if den > 0 else 0.0
     return rel, back
 
 
 class DirectSolver:
-    """Sparse LU (SuperLU) with a symmetric fill-reducing ordering."""
+    """Sparse LU (SuperLU) of the assembled matrix with a symmetric fill-reducing ordering."""
 
     name = "direct"
 
-    def solve(self, a: sp.bsr_matrix, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
-        csc = a.tocsc()
+    def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
+        csc = system.assembled().tocsc()
         try:
             x = spla.spsolve(csc, b, permc_spec="MMD_AT_PLUS_A")
         except RuntimeError as exc:  # singular factor
             raise NumericalError(f"direct solve failed: {exc}") from exc
         if not np.all(np.isfinite(x)):
             raise NumericalError("direct solve gave a non-finite solution (singular system?)")
-        return x, SolveInfo(0, *_residual(csc, x, b))
+        norm_a = float(abs(csc).sum(axis=1).max()) if csc.shape[0] else 0.0
+        return x, SolveInfo(0, *_measure(csc @ x - b, x, b, norm_a), method="direct")
+
+
+def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: float,
+        max_iterations: int) -> tuple[np.ndarray, int, bool]:
+    """Jacobi-preconditioned conjugate gradients from x0 until ||r|| <= tolerance ||b||.
+    Returns (x, iterations, converged)."""
+    x = np.array(x0, dtype=float, copy=True)
+    r = b - matvec(x)
+    goal = tolerance * np.linalg.norm(b)
+    if np.linalg.norm(r) <= goal:
+        return x, 0, True
+    z = inv_diag * r
+    p = z.copy()
+    rz = float(r @ z)
+    for it in range(1, max_iterations + 1):
+        q = matvec(p)
+        pq = float(p @ q)
+        if not pq > 0.0:                   # not positive definite (or NaN)
+            return x, it, False
+        alpha = rz / pq
+        x += alpha * p
+        r -= alpha * q
+        if np.linalg.norm(r) <= goal:
+            return x, it, True
+        z = inv_diag * r
+        rz, rz_old = float(r @ z), rz
+        p *= rz / rz_old
+        p += z
+    return x, max_iterations, False
 
 
 class CGSolver:
-    """Conjugate gradients with a block-Jacobi (inverted 4x4 diagonal blocks) preconditioner,
-    warm-started from the previous step's increments."""
+    """Matrix-free conjugate gradients with a Jacobi preconditioner, warm-started."""
 
     name = "cg"
 
@@ -59,35 +106,56 @@ class CGSolver:
         self.tolerance = tolerance
         self.max_iterations = max_iterations
 
-    def solve(self, a: sp.bsr_matrix, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
-        n = a.shape[0] // 4
-        bsr = a if sp.isspmatrix_bsr(a) and a.blocksize == (4, 4) else sp.bsr_matrix(a, blocksize=(4, 4))
-        rows = np.repeat(np.arange(n), np.diff(bsr.indptr))
-        on_diag = rows == bsr.indices
-        blocks = np.zeros((n, 4, 4))
-        blocks[rows[on_diag]] = bsr.data[on_diag]
-        csr = bsr.tocsr()
-        try:
-            inv = np.linalg.inv(blocks)
-        except np.linalg.LinAlgError as exc:
-            raise NumericalError("cg: a diagonal block is singular (free disc without mass?)") from exc
-        m = spla.LinearOperator(a.shape, matvec=lambda r: np.einsum("nij,nj->ni", inv, r.reshape(n, 4)).reshape(-1))
-        count = [0]
+    def attempt(self, system, b, x0, max_iterations):
+        diag = system.diagonal()
+        if np.any(diag <= 0.0) or not np.all(np.isfinite(diag)):
+            return None, 0
+        x0 = np.zeros_like(b) if x0 is None else x0
+        x, its, ok = pcg(system.matvec, b, x0, 1.0 / diag, self.tolerance, max_iterations)
+        if not ok or not np.all(np.isfinite(x)):
+            return None, its
+        r = system.matvec(x) - b
+        if np.linalg.norm(r) > self.tolerance * np.linalg.norm(b):
+            # the recursively updated residual drifted from the true one: on an
+            # ill-conditioned system cg cannot deliver the tolerance
+            return None, its
+        return (x, SolveInfo(its, *_measure(r, x, b, system.norm_inf_bound()), method="cg")), its
 
-        def cb(_):
-            count[0] += 1
+    def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
+        out, its = self.attempt(system, b, x0, self.max_iterations)
+        if out is None:
+            raise NumericalError(f"cg did not reach the relative residual {self.tolerance:g} within "
+                                 f"{self.max_iterations} iterations; use solver: direct or auto")
+        return out
 
-        x, status = spla.cg(csr, b, x0=x0, rtol=self.tolerance, atol=0.0,
-                            maxiter=self.max_iterations, M=m, callback=cb)
-        if status != 0 or not np.all(np.isfinite(x)):
-            raise NumericalError(f"cg did not converge in {self.max_iterations} iterations "
-                                 f"(residual {_residual(csr, x, b)[0]:.2e}); use solver: direct")
-        return x, SolveInfo(count[0], *_residual(csr, x, b))
+
+class AutoSolver:
+    """cg while it converges within AUTO_CG_ITERATIONS, else a direct solve."""
+
+    name = "auto"
+
+    def __init__(self, tolerance: float = 1e-10, max_iterations: int = 1000):
+        self.cg = CGSolver(tolerance, max_iterations)
+        self.direct = DirectSolver()
+        self.cap = min(max_iterations, AUTO_CG_ITERATIONS)
+
+    def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
+        its = 0
+        if self.cg.tolerance * (1.0 + system.stiffness_ratio()) <= AUTO_FORWARD_ERROR:
+            out, its = self.cg.attempt(system, b, x0, self.cap)
+            if out is not None:
+                return out
+        x, info = self.direct.solve(system, b)
+        info.iterations = its
+        return x, info
+
+
+SOLVERS = {"auto": AutoSolver, "direct": DirectSolver, "cg": CGSolver}
 
 
 def make_solver(name: str, tolerance: float = 1e-10, max_iterations: int = 1000):
     if name == "direct":
         return DirectSolver()
-    if name == "cg":
-        return CGSolver(tolerance, max_iterations)
-    raise SceneError(f"solver: unknown solver {name!r}; allowed: direct, cg")
+    if name in SOLVERS:
+        return SOLVERS[name](tolerance, max_iterations)
+    raise SceneError(f"solver: unknown solver {name!r}; allowed: {', '.join(SOLVERS)}")

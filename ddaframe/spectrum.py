@@ -20,7 +20,7 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .assembly import BlockPattern, assemble
+from .system import contact_system, fixed_system
 
 #: up to this many unknowns the estimates are dense (exact eigenvalues)
 DENSE_LIMIT = 3000
@@ -41,21 +41,18 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
     s = model.state
     dt = model.dt if dt is None else float(dt)
     stage = model.contact_stage
-    pairs = np.zeros((0, 2), dtype=np.int64)
     saved = stage.snapshot() if stage is not None else None
     try:
         contacts = None
         if stage is not None and "normal_contact" not in exclude:
             contacts = stage.begin_step(s, dt)
-            contacts.state["closed"] = True        # every candidate judged closed
-            pairs = contacts.pairs
+            # every candidate that overlaps or is within the search distance, judged closed
+            contacts.state["closed"] = -contacts.geometry.dn0 < stage.margin(s, dt)
         ctx = model.context(contacts, dt)
-        pattern = BlockPattern(s.count, pairs)
-        data, rhs = pattern.zeros(), np.zeros((s.count, 4))
-        assemble(pattern, [t for t in model.step_terms if t.name not in exclude], ctx, data, rhs)
+        system, _ = fixed_system(s.count, [t for t in model.step_terms if t.name not in exclude], ctx)
         if contacts is not None and contacts.count:
-            model.add_contact_terms(ctx, pattern, data, rhs, exclude=exclude)
-        return pattern.matrix(data).tocsr()
+            system = contact_system(system, [t for t in model.contact_terms if t.name not in exclude], ctx)
+        return system.assembled().tocsr()
     finally:
         if stage is not None:
             stage.restore(saved)

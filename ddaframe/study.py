@@ -34,7 +34,7 @@ from .scene.built import ProbeSpec
 from .scene.loader import load_yaml
 from .scene.overrides import with_changes
 
-SOLVERS = ("direct", "cg")
+SOLVERS = ("auto", "direct", "cg")
 ENERGY_PROBE = ProbeSpec(name="energy_balance", kind="energy_balance", unit="-")
 
 

@@ -28,6 +28,7 @@ import numpy as np
 from .contact.contacts import Contacts
 from .contact.geometry import contact_geometry
 from .contact.state import ContactState
+from .contact.topology import PairTopology
 from .context import StepContext
 from .state import DiscState, rigid_increment
 from .terms.base import Support, Term
@@ -70,7 +71,7 @@ def random_contacts(rng: np.random.Generator, discs: DiscState, fields: dict) ->
     closed = state["closed"]
     closed[rng.integers(0, geom.count)] = True    # at least one active contact
     kn = rng.uniform(1.0, 1e4, geom.count) * closed
-    return Contacts(geom, state, normal_force0=kn * np.maximum(geom.dn0, 0.0), normal_tangent=kn)
+    return Contacts(geom, state, PairTopology(n, i, j), normal_force0=kn * np.maximum(geom.dn0, 0.0), normal_tangent=kn)
 
 
 def random_context(rng: np.random.Generator, fields: dict | None = None, n: int = 6) -> StepContext:

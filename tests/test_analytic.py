@@ -109,9 +109,10 @@ def test_disc_resting_on_a_fixed_disc():
 @pytest.mark.parametrize("integrator", ["shi", "trapezoidal"])
 def test_two_disc_collision_conserves_momentum(shear, integrator):
     # contact forces are equal and opposite (checked per term by the harness), so total
-    # momentum changes only by round-off: |dp| <= steps * 10 eps |p0|.
+    # momentum changes only by the round-off of a direct solve: |dp| <= steps * 10 eps |p0|
+    # (cg would add its residual, 1e-10 of the load, per step).
     scene = {
-        "time": {"dt": 1e-4, "steps": 600}, "integrator": integrator,
+        "time": {"dt": 1e-4, "steps": 600}, "integrator": integrator, "solver": "direct",
         "materials": {"a": material(), "b": material(density=3.0, young=3e4)},
         "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "a", "velocity": [1.0, 0.3],
                    "angular_velocity": 2.0},

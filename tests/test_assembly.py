@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-import ddaframe.model as model_module
+import ddaframe.contact.stage as stage_module
 from ddaframe import Model
 from ddaframe.assembly import BlockPattern, assemble, gather
 
@@ -76,23 +76,25 @@ def test_energy_gradient_equals_assembled_system(law):
     m.contact_stage.revert()
 
 
-def test_pattern_is_built_once_per_step_and_reused_across_iterations(monkeypatch):
+def test_pair_topology_is_kept_while_the_verlet_list_is_unchanged(monkeypatch):
+    """Scatter maps (PairTopology) are built once per rebuild of the pair list, not per
+    step and not per open-close iteration."""
     built = []
-    real = model_module.BlockPattern
+    real = stage_module.PairTopology
 
     class Counting(real):
         def __init__(self, *a, **k):
             built.append(1)
             super().__init__(*a, **k)
 
-    monkeypatch.setattr(model_module, "BlockPattern", Counting)
+    monkeypatch.setattr(stage_module, "PairTopology", Counting)
     m = Model.from_dict(pile_scene())
     iterations = 0
     for _ in range(20):
         m.step()
         iterations += m.last_stats.contact_iterations
-    assert len(built) == 20
     assert iterations > 20, "the scene must need more than one iteration in some step"
+    assert len(built) == m.contact_stage.verlet.builds < 20
 
 
 def test_open_close_catches_a_contact_inside_the_step_that_the_paper_policy_misses():

@@ -147,7 +147,7 @@ def test_defaults_are_filled():
     assert built.characteristic_length is None
     assert built.contact is None
     assert built.integrator == "shi"
-    assert built.solver.name == "direct" and built.solver.tolerance == 1e-10
+    assert built.solver.name == "auto" and built.solver.tolerance == 1e-10
     assert built.solver.max_iterations == 1000
     assert (built.output.every, built.output.history, built.output.final_state) == (1, True, True)
     assert built.plugins == ()

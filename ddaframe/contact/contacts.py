@@ -8,12 +8,14 @@ import numpy as np
 
 from .geometry import ContactGeometry
 from .state import ContactState
+from .topology import PairTopology
 
 
 @dataclass
 class Contacts:
     geometry: ContactGeometry
     state: ContactState
+    topology: PairTopology
     #: normal force at D = 0 and its tangent d(fn)/d(dn), set by the normal law's prepare()
     normal_force0: np.ndarray = field(default=None)
     normal_tangent: np.ndarray = field(default=None)
@@ -39,7 +41,7 @@ class Contacts:
 
     @property
     def pairs(self) -> np.ndarray:
-        return self.geometry.pairs
+        return self.topology.pairs
 
     @property
     def locked(self) -> np.ndarray:
@@ -62,6 +64,10 @@ class Contacts:
     def shear_increment(self, d: np.ndarray) -> np.ndarray:
         """G . d for local increments d (m, 8)."""
         return np.einsum("mi,mi->m", self.geometry.G, d)
+
+    def frame_increments(self, d: np.ndarray) -> np.ndarray:
+        """(m, 2) normal and shear displacement increments (E . d, G . d)."""
+        return np.einsum("mki,mi->mk", self.geometry.U, d)
 
     def trial_normal_force(self, d: np.ndarray) -> np.ndarray:
         """Linearised normal force fn0 + kn E.d (zero for open contacts)."""

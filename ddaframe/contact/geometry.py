@@ -29,23 +29,28 @@ class ContactGeometry:
     distance: np.ndarray  # (m,) L
     dn0: np.ndarray       # (m,) penetration at the start of the step (> 0: overlap)
     lever: np.ndarray     # (m, 2) l_i, l_j
-    E: np.ndarray         # (m, 8) [E_i, E_j]
-    G: np.ndarray         # (m, 8) [G_i, G_j]
+    U: np.ndarray         # (m, 2, 8) rows E = [E_i, E_j] and G = [G_i, G_j]: the contact frame
     keys: np.ndarray      # (m,) int64 pair key i * n + j (sorted)
+
+    @property
+    def E(self) -> np.ndarray:
+        """(m, 8) normal row: dn - dn0 = E . d."""
+        return self.U[:, 0]
+
+    @property
+    def G(self) -> np.ndarray:
+        """(m, 8) shear row: ds = G . d."""
+        return self.U[:, 1]
 
     @property
     def count(self) -> int:
         return int(self.i.shape[0])
 
-    @property
-    def pairs(self) -> np.ndarray:
-        return np.stack([self.i, self.j], axis=1)
-
     def subset(self, mask: np.ndarray) -> "ContactGeometry":
         return ContactGeometry(**{k: v[mask] for k, v in self.__dict__.items()})
 
 
-def contact_geometry(position, radius, strain, length, i, j) -> ContactGeometry:
+def contact_geometry(position, radius, strain, length, i, j, keys=None) -> ContactGeometry:
     """Geometry of pairs (i, j) at the current configuration (all arrays, no loops)."""
     n_discs = radius.shape[0]
     vec = position[j] - position[i]
@@ -55,13 +60,13 @@ def contact_geometry(position, radius, strain, length, i, j) -> ContactGeometry:
     dn0 = ri + rj - dist
     li, lj = ri - 0.5 * dn0, rj - 0.5 * dn0
     m = i.shape[0]
-    e = np.zeros((m, 8))
-    g = np.zeros((m, 8))
+    u = np.zeros((m, 2, 8))
+    e, g = u[:, 0], u[:, 1]
     c, s = nrm[:, 0], nrm[:, 1]
     e[:, 0], e[:, 1], e[:, 3] = c, s, radius[i] / length
     e[:, 4], e[:, 5], e[:, 7] = -c, -s, radius[j] / length
     g[:, 0], g[:, 1], g[:, 2] = -s, c, li / length
     g[:, 4], g[:, 5], g[:, 6] = s, -c, lj / length
     return ContactGeometry(i=i, j=j, normal=nrm, distance=dist, dn0=dn0,
-                           lever=np.stack([li, lj], axis=1), E=e, G=g,
-                           keys=i.astype(np.int64) * n_discs + j)
+                           lever=np.stack([li, lj], axis=1), U=u,
+                           keys=i.astype(np.int64) * n_discs + j if keys is None else keys)

@@ -1,8 +1,11 @@
 """The contact stage of a step: detection, shared geometry, state carried between steps.
 
-``begin_step`` runs the broad and narrow phase once per step, computes the geometry that
-all contact laws share, and carries the committed contact state over to the new
-candidate pairs by pair key. The laws then iterate on the trial state.
+``begin_step`` asks the Verlet list for the candidate pairs (rebuilt only when discs
+have moved far enough), computes the geometry that all contact laws share once per
+step, and carries the committed contact state over. While the list is unchanged the
+pairs, their ``PairTopology`` (scatter maps) and the state arrays are the same from step
+to step; after a rebuild the committed state moves to the new pairs by pair key. The
+laws then iterate on the trial state.
 """
 from __future__ import annotations
 
@@ -11,13 +14,14 @@ import numpy as np
 from ..scene.built import Detection
 from ..terms.contact_terms import CLOSE_TOLERANCE
 from .contacts import Contacts
-from .detection import candidate_pairs
+from .detection import VerletList
 from .geometry import contact_geometry
 from .state import ContactState
+from .topology import PairTopology
 
 
 class ContactStage:
-    def __init__(self, laws: list, detection: Detection):
+    def __init__(self, laws: list, detection: Detection, radius: np.ndarray | None = None):
         self.laws = laws                     # normal law first, then tangential laws
         self.detection = detection
         fields = {}
@@ -26,6 +30,11 @@ class ContactStage:
         self._fields = fields
         self.current: Contacts | None = None
         self._state = ContactState(fields, np.zeros(0, dtype=np.int64))
+        skin = detection.skin
+        if skin is None:
+            skin = 0.5 * float(np.median(radius)) if radius is not None and radius.size else 0.0
+        self.verlet = VerletList(skin)
+        self._topology: PairTopology | None = None
 
     def margin(self, discs, dt: float) -> float:
         """Search distance: given, or wide enough for any pair that can close this step."""
@@ -37,16 +46,24 @@ class ContactStage:
         return 4.0 * dt * float(speed.max(initial=0.0)) + 0.01 * float(discs.radius.mean())
 
     def begin_step(self, discs, dt: float) -> Contacts:
-        margin = self.margin(discs, dt)
-        i, j = candidate_pairs(discs.position, discs.current_radius, max(margin, 1e-300))
-        geom = contact_geometry(discs.position, discs.radius, discs.strain, discs.length, i, j)
-        if self.detection.policy == "paper":
-            geom = geom.subset(geom.dn0 >= 0.0)
-        state = self._state.carry_over(geom.keys)
+        margin = max(self.margin(discs, dt), 1e-300)
+        i, j, rebuilt = self.verlet.pairs(discs.position, discs.current_radius, margin)
+        if rebuilt or self._topology is None or self._topology.n != discs.count:
+            self._topology = PairTopology(discs.count, i, j)
+        topo = self._topology
+        geom = contact_geometry(discs.position, discs.radius, discs.strain, discs.length,
+                                topo.i, topo.j, topo.keys)
+        if self.detection.policy == "paper":      # only the pairs overlapping now
+            keep = geom.dn0 >= 0.0
+            geom, topo = geom.subset(keep), topo.subset(keep)
+        if np.array_equal(self._state.keys, topo.keys):
+            state = self._state.next_step()
+        else:
+            state = self._state.carry_over(topo.keys)
         state["closed"] = (geom.dn0 >= 0.0 if self.detection.policy == "paper"
                            else geom.dn0 > CLOSE_TOLERANCE * geom.distance)
         state["slipping"] &= state["closed"]
-        self.current = Contacts(geom, state)
+        self.current = Contacts(geom, state, topo)
         return self.current
 
     def commit(self) -> None:

@@ -40,6 +40,14 @@ class ContactState:
     def revert(self) -> None:
         self.trial = {k: v.copy() for k, v in self.committed.items()}
 
+    def next_step(self) -> "ContactState":
+        """State for the next step on the same pairs: the committed arrays are shared (commit
+        replaces them, never mutates them), the trial arrays are fresh copies."""
+        new = ContactState.__new__(ContactState)
+        new.fields, new.keys, new.committed = self.fields, self.keys, self.committed
+        new.revert()
+        return new
+
     def carry_over(self, new_keys: np.ndarray) -> "ContactState":
         """State for the next step's pairs (sorted keys), keeping committed values."""
         new = ContactState({k: f for k, f in self.fields.items() if k not in BASE_FIELDS}, new_keys)

@@ -519,6 +519,7 @@ def _contact(contact: schema.Contact | None) -> ContactSpec | None:
             policy=contact.detection.policy,
             search_distance=contact.detection.search_distance,
             max_iterations=contact.detection.max_iterations,
+            skin=contact.detection.skin,
         ),
     )
 

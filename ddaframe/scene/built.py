@@ -50,6 +50,7 @@ class Detection:
     policy: str = "open_close"            # "open_close" | "paper"
     search_distance: float | None = None  # None -> automatic
     max_iterations: int = 20              # open-close iteration cap
+    skin: float | None = None             # Verlet skin; None -> half the median radius
 
 
 @dataclass(frozen=True)
@@ -84,7 +85,7 @@ class PointLoads:
 
 @dataclass(frozen=True)
 class SolverSpec:
-    name: str = "direct"          # "direct" | "cg"
+    name: str = "auto"            # "auto" | "direct" | "cg"
     tolerance: float = 1e-10      # cg relative residual
     max_iterations: int = 1000    # cg
 

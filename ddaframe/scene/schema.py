@@ -275,6 +275,12 @@ class ContactDetection(StrictModel):
         default=None, gt=0, description="Gap in m below which a pair is a contact candidate; default automatic."
     )
     max_iterations: int = Field(default=20, ge=1, description="Cap on open-close iterations per step.")
+    skin: float | None = Field(
+        default=None, ge=0,
+        description="Verlet skin in m: pairs within search distance + skin are listed, and the list is "
+        "rebuilt only when discs have moved enough for an unlisted pair to come within the search "
+        "distance; default half the median radius (0: rebuild every step).",
+    )
 
 
 class Contact(StrictModel):
@@ -345,7 +351,11 @@ class Integrator(StrictModel):
 class Solver(StrictModel):
     """Linear solver of the step's equations."""
 
-    name: Literal["direct", "cg"] = Field(default="direct", description="'direct' or 'cg' (conjugate gradients).")
+    name: Literal["auto", "direct", "cg"] = Field(
+        default="auto",
+        description="'auto' (cg, and a direct solve for a system cg does not solve in 100 iterations), "
+        "'direct' (sparse LU) or 'cg' (matrix-free conjugate gradients, Jacobi preconditioner).",
+    )
     tolerance: float = Field(default=1e-10, gt=0, description="CG relative residual tolerance.")
     max_iterations: int = Field(default=1000, ge=1, description="CG iteration cap.")
 

@@ -94,6 +94,8 @@ class Term:
     stored_energy_key: ClassVar[str | None] = None
     #: an external load: Model accumulates its work F . D step by step
     does_work: ClassVar[bool] = False
+    #: its K is the mass term of the step (the ``auto`` solver compares the rest with it)
+    inertial: ClassVar[bool] = False
     origin: ClassVar[str] = "builtin"
 
     def __init__(self, **params):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Param, Phase, StateField, Support, Term, outer
+from .base import Param, Phase, StateField, Support, Term
 from .registry import register
 
 
@@ -19,12 +19,33 @@ CLOSE_TOLERANCE = 1e-10
 
 
 class PairTerm(Term):
-    """Base of contact laws: entities are the candidate pairs of ``ctx.contacts``."""
+    """Base of contact laws: entities are the candidate pairs of ``ctx.contacts``.
+
+    A law whose energy depends on D only through the contact frame's displacements
+    dn - dn0 = E . D and ds = G . D (U = [E; G], shared geometry) sets the capability flag
+    ``contact_frame`` and implements ``frame_blocks``: C (m, 2, 2) and f (m, 2) with
+    K = U^T C U and F = U^T f. The solvers then apply it as U^T (C (U D)) without forming
+    the 8x8 blocks; ``blocks`` (the registry's common interface) is derived from it. A
+    law that only implements ``blocks`` is assembled from its 8x8 blocks.
+    """
 
     support = Support.PAIR
     phase = Phase.ITERATION
     objective = True
     stored_energy_key = "contact"
+    contact_frame: bool = False
+
+    def frame_blocks(self, ctx) -> tuple[np.ndarray | None, np.ndarray]:
+        """(C (m, 2, 2) or None, f (m, 2)) in the (normal, shear) frame of each contact."""
+        raise NotImplementedError
+
+    def blocks(self, ctx):
+        if not self.contact_frame:
+            raise NotImplementedError
+        c, f = self.frame_blocks(ctx)
+        u = ctx.contacts.geometry.U
+        k = None if c is None else np.einsum("mai,mab,mbj->mij", u, c, u)
+        return k, np.einsum("mai,ma->mi", u, f)
 
     def stored_energy(self, ctx):
         """Step-only laws keep nothing from one step to the next."""
@@ -39,8 +60,8 @@ class NormalContact(PairTerm):
     r"""Linear penalty spring kp on the penetration (eqs. 24-26, corrected).
 
     dn = dn0 + E_i D_i + E_j D_j (see contact/geometry.py), penetration positive.
-    Closed contacts:  Pi_k = kp / 2 dn^2,  K_ab = kp E_a^T E_b,  F_a = -kp dn0 E_a^T;
-    open contacts contribute nothing. Normal force kp dn (compression positive).
+    Closed contacts:  Pi_k = kp / 2 dn^2,  K_ab = kp E_a^T E_b,  F_a = -kp dn0 E_a^T
+    (contact frame: C = [[kp, 0], [0, 0]], f = [-kp dn0, 0]); open contacts contribute nothing. Normal force kp dn (compression positive).
     Policy ``paper``: closed when dn0 >= 0 at the start of the step, not revised.
     Policy ``open_close``: after each solve, closed iff dn > 1e-10 L (Shi's open-close check);
     a contact that has changed state ``Contacts.LOCK_AFTER`` times in the step stays closed.
@@ -59,12 +80,16 @@ class NormalContact(PairTerm):
         c.normal_force0 = np.where(closed, kp * c.geometry.dn0, 0.0)
         c.normal_tangent = np.where(closed, kp, 0.0)
 
-    def blocks(self, ctx):
+    contact_frame = True
+
+    def frame_blocks(self, ctx):
         g, closed = ctx.contacts.geometry, ctx.contacts.closed
         kp = self.params["stiffness"] * closed
-        k = kp[:, None, None] * outer(g.E, g.E)
-        f = -(kp * g.dn0)[:, None] * g.E
-        return k, f
+        c = np.zeros((g.count, 2, 2))
+        c[:, 0, 0] = kp
+        f = np.zeros((g.count, 2))
+        f[:, 0] = -kp * g.dn0
+        return c, f
 
     def energy(self, ctx, d):
         c = ctx.contacts
@@ -120,10 +145,11 @@ class ShearLaw(PairTerm):
         """Friction limit c mu fn of the trial solution."""
         return self.coefficient_factor * self.params["friction"] * np.maximum(c.trial_normal_force(d), 0.0)
 
-    def stick_stiffness(self, c) -> np.ndarray:
-        g = c.geometry
-        ks = self.params["stiffness"] * self._stick_mask(c)
-        return ks[:, None, None] * outer(g.G, g.G)
+    def stick_frame(self, c) -> np.ndarray:
+        """(m, 2, 2) contact-frame stiffness of the stick spring: C_ss = ks on sticking contacts."""
+        out = np.zeros((c.count, 2, 2))
+        out[:, 1, 1] = self.params["stiffness"] * self._stick_mask(c)
+        return out
 
     def spring_displacement(self, c, d) -> np.ndarray:
         """Displacement the stick spring acts on: the step's ds (laws with history add s0)."""
@@ -163,7 +189,8 @@ class ShearContact(ShearLaw):
     Slip: average friction f_s = -sgn(ds) (mu/2) fn over the step, fn = fn0 + kn E.D the
     normal law's linearised force (kp dn for the linear spring), with the energy
         Pi_s = s (mu/2) (fn0 + kn E.D)(G.D),  s = sgn(ds)   (= f0 dn ds, f0 = s mu kp/2)
-    K_ab = s (mu/2) kn (G_a^T E_b + E_a^T G_b),  F_a = -s (mu/2) fn0 G_a^T.
+    K_ab = s (mu/2) kn (G_a^T E_b + E_a^T G_b),  F_a = -s (mu/2) fn0 G_a^T
+    (contact frame: C_ns = C_sn = s (mu/2) kn, f_s = -s (mu/2) fn0; stick C_ss = ks).
     This is Coulomb friction with coefficient mu/2 and its K is indefinite (the inertia
     term keeps the system positive definite). The print uses kp ds for dn in eq. 28.
     Stick (ks |ds| <= (mu/2) fn): Pi = ks/2 ds^2 on the step's ds only (eqs. 31-33).
@@ -174,13 +201,15 @@ class ShearContact(ShearLaw):
     positive_semidefinite = False
     paper_equation = "27-33"
 
-    def blocks(self, ctx):
+    contact_frame = True
+
+    def frame_blocks(self, ctx):
         c = ctx.contacts
-        g = c.geometry
         a = (self._slip_mask(c) * c.state["slip_sign"] * 0.5 * self.params["friction"])
-        k = self.stick_stiffness(c) + (a * c.normal_tangent)[:, None, None] * (
-            outer(g.G, g.E) + outer(g.E, g.G))
-        f = -(a * c.normal_force0)[:, None] * g.G
+        k = self.stick_frame(c)
+        k[:, 0, 1] = k[:, 1, 0] = a * c.normal_tangent
+        f = np.zeros((c.count, 2))
+        f[:, 1] = -a * c.normal_force0
         return k, f
 
     def energy(self, ctx, d):
@@ -204,10 +233,14 @@ class CoulombFriction(ShearLaw):
     name = "coulomb_friction"
     paper_equation = "31-33 (stick); Shi 1988 (slip)"
 
-    def blocks(self, ctx):
+    contact_frame = True
+
+    def frame_blocks(self, ctx):
         c = ctx.contacts
         a = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
-        return self.stick_stiffness(c), -(a * c.compressive_force0)[:, None] * c.geometry.G
+        f = np.zeros((c.count, 2))
+        f[:, 1] = -a * c.compressive_force0
+        return self.stick_frame(c), f
 
     def energy(self, ctx, d):
         c = ctx.contacts

@@ -72,6 +72,7 @@ class Inertia(_PerDisc):
 
     name = "inertia"
     paper_equation = "14-17"
+    inertial = True
 
     def blocks(self, ctx):
         m = ctx.discs.mass_diagonal()

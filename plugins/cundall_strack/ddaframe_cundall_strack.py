@@ -12,7 +12,8 @@ state carried from step to step), so that a stuck contact holds a static load.
 With ds = G_i D_i + G_j D_j the step's shear displacement (shared geometry) and fn the
 normal law's linearised force:
 
-* stick:  Pi = ks/2 (s0 + ds)^2,   K_ab = ks G_a^T G_b,   F_a = -ks s0 G_a^T;
+* stick:  Pi = ks/2 (s0 + ds)^2,   K_ab = ks G_a^T G_b,   F_a = -ks s0 G_a^T
+  (in the contact frame: C_ss = ks, f_s = -ks s0);
 * slip (|ks (s0 + ds)| > mu fn):  Pi = s mu fn0 ds,  s = sgn(s0 + ds), fn0 = max(kp dn0, 0):
   F_a = -s mu fn0 G_a^T,
   K = 0 (Shi-type friction load), and on commit s0 = s mu fn / ks, the spring at the cap;
@@ -47,14 +48,16 @@ class CundallStrack(ShearLaw):
     def _s0(self, c):
         return c.state["tangential_displacement"]
 
-    def blocks(self, ctx):
+    contact_frame = True        # K and F given in the contact frame (normal, shear)
+
+    def frame_blocks(self, ctx):
         c = ctx.contacts
-        g = c.geometry
         stick = self._stick_mask(c)
         slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
         ks = self.params["stiffness"]
-        f = -((stick * ks * self._s0(c)) + slip * c.compressive_force0)[:, None] * g.G
-        return self.stick_stiffness(c), f
+        f = np.zeros((c.count, 2))
+        f[:, 1] = -((stick * ks * self._s0(c)) + slip * c.compressive_force0)
+        return self.stick_frame(c), f
 
     def energy(self, ctx, d):
         c = ctx.contacts

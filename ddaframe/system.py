@@ -1,0 +1,215 @@
+"""The linear system K D = F of one step, kept in the pieces it is made of.
+
+* ``diag`` (n, 4, 4): the blocks of every single-disc term (inertia, elastic, viscosity,
+  fixed springs, point loads). These are fixed within the step and assembled once.
+* ``frame``: the contact laws that give their K in the contact frame (``contact_frame``
+  laws), as the shared geometry's rows U = [E; G] (m, 2, 8) and the laws' summed C
+  (m, 2, 2), so K_contacts = sum U^T C U. It is re-formed at each open-close iteration.
+* ``local``: any other term, as local blocks (n_e, 4k, 4k) with its entity-to-DOF map.
+
+``matvec`` applies K without assembling it (all that CG and the explicit scheme need), in
+the kernels of ``ddaframe.kernels``; ``assembled`` builds the BSR matrix for a direct
+solve or a spectrum. ``rhs`` is F, (n, 4).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import kernels
+from .assembly import BlockPattern
+
+
+@dataclass(frozen=True)
+class LocalBlocks:
+    """Local matrices (n_e, 4k, 4k) of one term on entities (n_e, k) of discs."""
+    entities: np.ndarray
+    k: np.ndarray
+
+    @property
+    def dofs(self) -> np.ndarray:
+        n_e, kk = self.entities.shape
+        return (4 * self.entities[:, :, None] + np.arange(4)).reshape(n_e, 4 * kk)
+
+    def product(self, x: np.ndarray, size: int) -> np.ndarray:
+        dofs = self.dofs
+        yl = np.einsum("eij,ej->ei", self.k, x[dofs])
+        return np.bincount(dofs.reshape(-1), weights=yl.reshape(-1), minlength=size)
+
+    def diagonal(self, size: int) -> np.ndarray:
+        return np.bincount(self.dofs.reshape(-1), weights=np.diagonal(self.k, axis1=1, axis2=2).reshape(-1),
+                           minlength=size)
+
+    def abs_row_sums(self, size: int) -> np.ndarray:
+        return np.bincount(self.dofs.reshape(-1), weights=np.abs(self.k).sum(axis=2).reshape(-1),
+                           minlength=size)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Contact laws in the contact frame: K = sum over contacts of U^T C U."""
+    topology: object          # contact.topology.PairTopology
+    U: np.ndarray             # (m, 2, 8)
+    C: np.ndarray             # (m, 2, 2)
+
+    def local_blocks(self) -> np.ndarray:
+        return np.einsum("mai,mab,mbj->mij", self.U, self.C, self.U)
+
+
+@dataclass(frozen=True)
+class StepSystem:
+    n: int
+    diag: np.ndarray                          # (n, 4, 4)
+    rhs: np.ndarray                           # (n, 4)
+    frame: Frame | None = None
+    local: tuple[LocalBlocks, ...] = field(default=())
+    mass: np.ndarray | None = None            # (4n,) diagonal of the inertial terms' K
+
+    def stiffness_ratio(self) -> float:
+        """max over unknowns of (K_aa - mass_a) / mass_a: how far the inertia dominates the
+        diagonal (about (omega dt)^2 of the stiffest mode); inf without inertia."""
+        if self.mass is None or not np.all(self.mass > 0.0):
+            return np.inf
+        return float(np.max((self.diagonal() - self.mass) / self.mass, initial=0.0))
+
+    @property
+    def size(self) -> int:
+        return 4 * self.n
+
+    def with_parts(self, rhs: np.ndarray, frame: Frame | None = None, local=()) -> "StepSystem":
+        """This system plus contact parts (the step-fixed parts are shared, not copied)."""
+        return replace(self, rhs=rhs, frame=frame, local=self.local + tuple(local))
+
+    # matrix-free ------------------------------------------------------------------
+    def matvec(self, x: np.ndarray) -> np.ndarray:
+        """K x for x of shape (4n,)."""
+        kern = kernels.active()
+        y = kern.block_diagonal_product(self.diag, x)
+        if self.frame is not None and self.frame.topology.count:
+            t = self.frame.topology
+            y += kern.frame_product(t.dofs, t.scatter, self.frame.U, self.frame.C, x)
+        for part in self.local:
+            y += part.product(x, self.size)
+        return y
+
+    def diagonal(self) -> np.ndarray:
+        """(4n,) diagonal of K."""
+        d = np.diagonal(self.diag, axis1=1, axis2=2).reshape(-1).copy()
+        if self.frame is not None and self.frame.topology.count:
+            t = self.frame.topology
+            d += kernels.active().frame_diagonal(t.dofs, t.scatter, self.frame.U, self.frame.C)
+        for part in self.local:
+            d += part.diagonal(self.size)
+        return d
+
+    def norm_inf_bound(self) -> float:
+        """An upper bound of ||K||_inf: contributions of different contacts to the same
+        diagonal block are summed in absolute value (exact when they do not cancel)."""
+        rows = np.abs(self.diag).sum(axis=2).reshape(-1)
+        if self.frame is not None and self.frame.topology.count:
+            t = self.frame.topology
+            rows = rows + kernels.active().frame_abs_row_sums(t.dofs, t.scatter, self.frame.U, self.frame.C)
+        for part in self.local:
+            rows = rows + part.abs_row_sums(self.size)
+        return float(rows.max(initial=0.0))
+
+    # assembled ----------------------------------------------------------------------
+    def assembled(self) -> sp.bsr_matrix:
+        """K as a BSR matrix (4x4 blocks)."""
+        pairs = [] if self.frame is None else [self.frame.topology.pairs]
+        others = [p.entities for p in self.local if p.entities.shape[1] >= 2]
+        if others or not pairs:
+            pattern = BlockPattern(self.n, _all_pairs(pairs + others))
+        else:
+            pattern = self.frame.topology.block_pattern
+        data = pattern.zeros()
+        diag_pos = pattern.diagonal_index()
+        data[diag_pos] += self.diag
+        if self.frame is not None and self.frame.topology.count:
+            t = self.frame.topology
+            smap = t.block_map if pattern is t.block_pattern else pattern.scatter_map(t.pairs)
+            pattern.add(data, smap, self.frame.local_blocks())
+        for part in self.local:
+            pattern.add(data, pattern.scatter_map(part.entities), part.k)
+        return pattern.matrix(data)
+
+
+def _all_pairs(entity_lists) -> np.ndarray:
+    """Every (a, b), a < b, of discs that share an entity."""
+    out = [np.zeros((0, 2), dtype=np.int64)]
+    for ents in entity_lists:
+        k = ents.shape[1]
+        for a in range(k):                 # loop over the entity's local discs (k <= 2 or so)
+            for b in range(a + 1, k):
+                lo, hi = np.minimum(ents[:, a], ents[:, b]), np.maximum(ents[:, a], ents[:, b])
+                out.append(np.stack([lo, hi], axis=1)[lo != hi])
+    return np.concatenate(out)
+
+
+# ------------------------------------------------------------------- building
+
+
+def _add_rows(target: np.ndarray, discs: np.ndarray, values: np.ndarray) -> None:
+    """target[discs] += values, summing repeated discs (a plain add when discs = 0..n-1)."""
+    flat = discs.reshape(-1)
+    values = values.reshape(flat.shape[0], *target.shape[1:])
+    if flat.shape[0] == target.shape[0] and np.array_equal(flat, np.arange(flat.shape[0])):
+        target += values
+    else:
+        np.add.at(target, flat, values)
+
+
+def fixed_system(n: int, terms, ctx) -> tuple[StepSystem, list]:
+    """The step-fixed part: every term's blocks and loads, added once per step.
+
+    Returns (system, [(term, entities, F)]) -- the loads are kept for the work of loads.
+    """
+    diag, rhs, local, loads = np.zeros((n, 4, 4)), np.zeros((n, 4)), [], []
+    mass = None
+    for term in terms:
+        ents = term.entities(ctx)
+        k, f = term.blocks(ctx)
+        if k is not None and term.inertial:
+            mass = np.zeros((n, 4)) if mass is None else mass
+            _add_rows(mass, ents, np.diagonal(k, axis1=1, axis2=2))
+        if k is not None:
+            if ents.shape[1] == 1:
+                _add_rows(diag, ents, k)
+            else:
+                local.append(LocalBlocks(ents, k))
+        _add_rows(rhs, ents, f)
+        loads.append((term, ents, f))
+    return StepSystem(n, diag, rhs, local=tuple(local),
+                      mass=None if mass is None else mass.reshape(-1)), loads
+
+
+def contact_system(base: StepSystem, laws, ctx) -> StepSystem:
+    """``base`` plus the contact laws' blocks of the current trial state (each law's
+    ``prepare`` first; the normal law comes first, so the tangential laws see its force)."""
+    contacts = ctx.contacts
+    for law in laws:
+        law.prepare(ctx)
+    topo, geom = contacts.topology, contacts.geometry
+    m = topo.count
+    if m == 0 or not laws:
+        return base
+    c_sum, f_frame, f_local, local = None, np.zeros((m, 2)), None, []
+    for law in laws:
+        if law.contact_frame:
+            c, f = law.frame_blocks(ctx)
+            if c is not None:
+                c_sum = c if c_sum is None else c_sum + c
+            f_frame += f
+        else:
+            k, f = law.blocks(ctx)
+            if k is not None:
+                local.append(LocalBlocks(topo.pairs, k))
+            f_local = f if f_local is None else f_local + f
+    loads = np.einsum("mai,ma->mi", geom.U, f_frame)
+    if f_local is not None:
+        loads += f_local
+    rhs = base.rhs + topo.scatter_add(loads).reshape(base.n, 4)
+    frame = Frame(topo, geom.U, c_sum) if c_sum is not None else None
+    return base.with_parts(rhs, frame, local)

@@ -1,0 +1,1 @@
+"""Performance benchmark: the scaled rockfall scene, timed per disc and per step."""
