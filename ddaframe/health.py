@@ -45,7 +45,7 @@ def penetration_ratio(state, contacts, d: np.ndarray):
     the step (linearised, dn0 + E.D) over the smaller natural radius; and that pair."""
     if contacts is None or contacts.count == 0:
         return 0.0, ()
-    dn = contacts.geometry.dn0 + contacts.normal_increment(gather(d, contacts.pairs))
+    dn = contacts.geometry.dn0 + contacts.normal_increment(contacts.local(d))
     p = contacts.pairs
     ratio = dn / np.minimum(state.radius[p[:, 0]], state.radius[p[:, 1]])
     k = int(np.argmax(ratio))

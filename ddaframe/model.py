@@ -287,7 +287,7 @@ class Model:
         if failure is not None:
             raise _Failed(failure)
         if contacts is not None:
-            dl = contacts.topology.gather(d)
+            dl = contacts.local(d)
             for term in self.contact_terms:
                 term.prepare(ctx)
                 term.commit(ctx, dl)
@@ -313,27 +313,28 @@ class Model:
         contacts = ctx.contacts
         has_contacts = bool(self.contact_terms) and contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
-        x0 = self._last_d.reshape(-1) * (ctx.dt / self._last_dt)
+        d = self._last_d * (ctx.dt / self._last_dt)       # predictor: warm start
         for it in range(1, cap + 1):
             with self.times.phase("assembly"):
                 system = contact_system(base, self.contact_terms, ctx) if has_contacts else base
             try:
                 with self.times.phase("solve"):
-                    x0, info = self.solver.solve(system, system.rhs.reshape(-1), x0)
+                    x, info = self.solver.solve(system, system.rhs.reshape(-1), d.reshape(-1))
             except NumericalError as exc:
                 raise _Failed(health.Failure("solver", str(exc), float("nan"), None, "")) from None
             stats.contact_iterations += 1
             stats.solver_iterations += info.iterations
             stats.residual = max(stats.residual, info.residual)
             stats.backward_error = max(stats.backward_error, info.backward_error)
-            if not has_contacts or not np.all(np.isfinite(x0)):
+            d = x.reshape(n, 4)          # the same array object from here on (local() keeps it)
+            if not has_contacts or not np.all(np.isfinite(d)):
                 break
-            changed = self._judge(ctx, contacts.topology.gather(x0))
+            changed = self._judge(ctx, contacts.local(d))
             if ctx.policy == "paper" or not changed:
                 break
         else:
             stats.converged = False
-        return x0.reshape(n, 4)
+        return d
 
     def _explicit(self, ctx, stats: StepStats):
         """Central differences: D from the start-of-step velocity and acceleration, the

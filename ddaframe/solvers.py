@@ -74,8 +74,8 @@ def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: 
     Returns (x, iterations, converged)."""
     x = np.array(x0, dtype=float, copy=True)
     r = b - matvec(x)
-    goal = tolerance * np.linalg.norm(b)
-    if np.linalg.norm(r) <= goal:
+    goal = tolerance * tolerance * float(b @ b)          # on squared norms
+    if float(r @ r) <= goal:
         return x, 0, True
     z = inv_diag * r
     p = z.copy()
@@ -88,7 +88,7 @@ def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: 
         alpha = rz / pq
         x += alpha * p
         r -= alpha * q
-        if np.linalg.norm(r) <= goal:
+        if float(r @ r) <= goal:
             return x, it, True
         z = inv_diag * r
         rz, rz_old = float(r @ z), rz
@@ -107,7 +107,7 @@ class CGSolver:
         self.max_iterations = max_iterations
 
     def attempt(self, system, b, x0, max_iterations):
-        diag = system.diagonal()
+        diag = system.diagonal_entries
         if np.any(diag <= 0.0) or not np.all(np.isfinite(diag)):
             return None, 0
         x0 = np.zeros_like(b) if x0 is None else x0

@@ -57,12 +57,20 @@ class DiscState:
         return self.density * self.area
 
     def mass_diagonal(self) -> np.ndarray:
-        """(n, 4) diagonal of M*S, S = integral of T^T T dA (eq. 17)."""
-        r2 = self.radius**2
-        s = np.empty((self.count, 4))
-        s[:, 0] = s[:, 1] = np.pi * r2
-        s[:, 2] = s[:, 3] = np.pi * r2 * r2 / (2.0 * self.length**2)
-        return s * self.density[:, None]
+        """(n, 4) diagonal of M*S, S = integral of T^T T dA (eq. 17). Computed once:
+        radius, density and length do not change during a run (read-only result)."""
+        key = (self.radius, self.density, self.length)
+        cached = self.__dict__.get("_mass_diagonal")
+        if cached is None or cached[0][0] is not key[0] or cached[0][1] is not key[1] or cached[0][2] != key[2]:
+            r2 = self.radius**2
+            s = np.empty((self.count, 4))
+            s[:, 0] = s[:, 1] = np.pi * r2
+            s[:, 2] = s[:, 3] = np.pi * r2 * r2 / (2.0 * self.length**2)
+            s *= self.density[:, None]
+            s.flags.writeable = False
+            cached = (key, s)
+            self.__dict__["_mass_diagonal"] = cached
+        return cached[1]
 
     # attached points -------------------------------------------------------------
     def attached_offset(self, disc: np.ndarray, reference_offset: np.ndarray) -> np.ndarray:

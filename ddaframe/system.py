@@ -1,11 +1,12 @@
 """The linear system K D = F of one step, kept in the pieces it is made of.
 
-* ``diag`` (n, 4, 4): the blocks of every single-disc term (inertia, elastic, viscosity,
-  fixed springs, point loads). These are fixed within the step and assembled once.
+* ``kdiag`` (4n,): the diagonal of the terms whose K is diagonal (``Term.diagonal``:
+  inertia, elastic, viscosity); fixed within the step and assembled once.
 * ``frame``: the contact laws that give their K in the contact frame (``contact_frame``
   laws), as the shared geometry's rows U = [E; G] (m, 2, 8) and the laws' summed C
   (m, 2, 2), so K_contacts = sum U^T C U. It is re-formed at each open-close iteration.
-* ``local``: any other term, as local blocks (n_e, 4k, 4k) with its entity-to-DOF map.
+* ``local``: any other term (fixed springs, contact laws without the contact-frame form),
+  as local blocks (n_e, 4k, 4k) with its entity-to-DOF map.
 
 ``matvec`` applies K without assembling it (all that CG and the explicit scheme need), in
 the kernels of ``ddaframe.kernels``; ``assembled`` builds the BSR matrix for a direct
@@ -14,12 +15,14 @@ solve or a spectrum. ``rhs`` is F, (n, 4).
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
 from . import kernels
 from .assembly import BlockPattern
+from .terms.base import diagonal_matrices
 
 
 @dataclass(frozen=True)
@@ -33,18 +36,16 @@ class LocalBlocks:
         n_e, kk = self.entities.shape
         return (4 * self.entities[:, :, None] + np.arange(4)).reshape(n_e, 4 * kk)
 
-    def product(self, x: np.ndarray, size: int) -> np.ndarray:
+    def add_product(self, x: np.ndarray, y: np.ndarray) -> None:
+        """y += (these blocks) x, for flat x and y (4n,)."""
         dofs = self.dofs
-        yl = np.einsum("eij,ej->ei", self.k, x[dofs])
-        return np.bincount(dofs.reshape(-1), weights=yl.reshape(-1), minlength=size)
+        np.add.at(y, dofs.reshape(-1), np.einsum("eij,ej->ei", self.k, x[dofs]).reshape(-1))
 
-    def diagonal(self, size: int) -> np.ndarray:
-        return np.bincount(self.dofs.reshape(-1), weights=np.diagonal(self.k, axis1=1, axis2=2).reshape(-1),
-                           minlength=size)
+    def add_diagonal(self, y: np.ndarray) -> None:
+        np.add.at(y, self.dofs.reshape(-1), np.diagonal(self.k, axis1=1, axis2=2).reshape(-1))
 
-    def abs_row_sums(self, size: int) -> np.ndarray:
-        return np.bincount(self.dofs.reshape(-1), weights=np.abs(self.k).sum(axis=2).reshape(-1),
-                           minlength=size)
+    def add_abs_row_sums(self, y: np.ndarray) -> None:
+        np.add.at(y, self.dofs.reshape(-1), np.abs(self.k).sum(axis=2).reshape(-1))
 
 
 @dataclass(frozen=True)
@@ -61,7 +62,7 @@ class Frame:
 @dataclass(frozen=True)
 class StepSystem:
     n: int
-    diag: np.ndarray                          # (n, 4, 4)
+    kdiag: np.ndarray                         # (4n,) diagonal of the diagonal terms' K
     rhs: np.ndarray                           # (n, 4)
     frame: Frame | None = None
     local: tuple[LocalBlocks, ...] = field(default=())
@@ -72,7 +73,7 @@ class StepSystem:
         diagonal (about (omega dt)^2 of the stiffest mode); inf without inertia."""
         if self.mass is None or not np.all(self.mass > 0.0):
             return np.inf
-        return float(np.max((self.diagonal() - self.mass) / self.mass, initial=0.0))
+        return float(np.max((self.diagonal_entries - self.mass) / self.mass, initial=0.0))
 
     @property
     def size(self) -> int:
@@ -85,34 +86,38 @@ class StepSystem:
     # matrix-free ------------------------------------------------------------------
     def matvec(self, x: np.ndarray) -> np.ndarray:
         """K x for x of shape (4n,)."""
-        kern = kernels.active()
-        y = kern.block_diagonal_product(self.diag, x)
+        y = self.kdiag * x
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
-            y += kern.frame_product(t.dofs, t.scatter, self.frame.U, self.frame.C, x)
+            kernels.active().frame_product(t, self.frame.U, self.frame.C, x, y)
         for part in self.local:
-            y += part.product(x, self.size)
+            part.add_product(x, y)
         return y
+
+    @cached_property
+    def diagonal_entries(self) -> np.ndarray:
+        """(4n,) diagonal of K (computed once per system)."""
+        return self.diagonal()
 
     def diagonal(self) -> np.ndarray:
         """(4n,) diagonal of K."""
-        d = np.diagonal(self.diag, axis1=1, axis2=2).reshape(-1).copy()
+        d = self.kdiag.copy()
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
-            d += kernels.active().frame_diagonal(t.dofs, t.scatter, self.frame.U, self.frame.C)
+            kernels.active().frame_diagonal(t, self.frame.U, self.frame.C, d)
         for part in self.local:
-            d += part.diagonal(self.size)
+            part.add_diagonal(d)
         return d
 
     def norm_inf_bound(self) -> float:
         """An upper bound of ||K||_inf: contributions of different contacts to the same
         diagonal block are summed in absolute value (exact when they do not cancel)."""
-        rows = np.abs(self.diag).sum(axis=2).reshape(-1)
+        rows = np.abs(self.kdiag)
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
-            rows = rows + kernels.active().frame_abs_row_sums(t.dofs, t.scatter, self.frame.U, self.frame.C)
+            kernels.active().frame_abs_row_sums(t, self.frame.U, self.frame.C, rows)
         for part in self.local:
-            rows = rows + part.abs_row_sums(self.size)
+            part.add_abs_row_sums(rows)
         return float(rows.max(initial=0.0))
 
     # assembled ----------------------------------------------------------------------
@@ -125,8 +130,7 @@ class StepSystem:
         else:
             pattern = self.frame.topology.block_pattern
         data = pattern.zeros()
-        diag_pos = pattern.diagonal_index()
-        data[diag_pos] += self.diag
+        data[pattern.diagonal_index()] += diagonal_matrices(self.kdiag.reshape(self.n, 4))
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
             smap = t.block_map if pattern is t.block_pattern else pattern.scatter_map(t.pairs)
@@ -166,22 +170,24 @@ def fixed_system(n: int, terms, ctx) -> tuple[StepSystem, list]:
 
     Returns (system, [(term, entities, F)]) -- the loads are kept for the work of loads.
     """
-    diag, rhs, local, loads = np.zeros((n, 4, 4)), np.zeros((n, 4)), [], []
+    kdiag, rhs, local, loads = np.zeros((n, 4)), np.zeros((n, 4)), [], []
     mass = None
     for term in terms:
         ents = term.entities(ctx)
-        k, f = term.blocks(ctx)
-        if k is not None and term.inertial:
-            mass = np.zeros((n, 4)) if mass is None else mass
-            _add_rows(mass, ents, np.diagonal(k, axis1=1, axis2=2))
-        if k is not None:
-            if ents.shape[1] == 1:
-                _add_rows(diag, ents, k)
-            else:
+        if term.diagonal:
+            kd, f = term.diagonal_blocks(ctx)
+            if kd is not None:
+                _add_rows(kdiag, ents, kd)
+                if term.inertial:
+                    mass = np.zeros((n, 4)) if mass is None else mass
+                    _add_rows(mass, ents, kd)
+        else:
+            k, f = term.blocks(ctx)
+            if k is not None:
                 local.append(LocalBlocks(ents, k))
         _add_rows(rhs, ents, f)
         loads.append((term, ents, f))
-    return StepSystem(n, diag, rhs, local=tuple(local),
+    return StepSystem(n, kdiag.reshape(-1), rhs, local=tuple(local),
                       mass=None if mass is None else mass.reshape(-1)), loads
 
 
@@ -207,9 +213,9 @@ def contact_system(base: StepSystem, laws, ctx) -> StepSystem:
             if k is not None:
                 local.append(LocalBlocks(topo.pairs, k))
             f_local = f if f_local is None else f_local + f
-    loads = np.einsum("mai,ma->mi", geom.U, f_frame)
+    rhs = base.rhs.copy()
+    kernels.active().frame_loads(topo, geom.U, f_frame, rhs.reshape(-1))
     if f_local is not None:
-        loads += f_local
-    rhs = base.rhs + topo.scatter_add(loads).reshape(base.n, 4)
+        rhs += topo.scatter_add(f_local).reshape(base.n, 4)
     frame = Frame(topo, geom.U, c_sum) if c_sum is not None else None
     return base.with_parts(rhs, frame, local)

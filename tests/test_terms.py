@@ -133,9 +133,11 @@ def test_contact_vectors_linearise_the_geometry():
     dd = h * d
     t = np.stack([-g.normal[:, 1], g.normal[:, 0]], axis=1)
     dphi = dd[:, 2] / s.length
-    ui = dd[i, :2] + dphi[i, None] * g.lever[:, 0, None] * t
-    uj = dd[j, :2] - dphi[j, None] * g.lever[:, 1, None] * t
+    # lever arms from each centre to the contact point at the middle of the overlap
+    lever = np.stack([s.current_radius[i] - 0.5 * g.dn0, s.current_radius[j] - 0.5 * g.dn0], axis=1)
+    ui = dd[i, :2] + dphi[i, None] * lever[:, 0, None] * t
+    uj = dd[j, :2] - dphi[j, None] * lever[:, 1, None] * t
     exact = np.sum((ui - uj) * t, axis=1)
     local = np.concatenate([dd[i], dd[j]], axis=1)
     np.testing.assert_allclose(np.einsum("mi,mi->m", g.G, local), exact, rtol=1e-12, atol=1e-18)
-    np.testing.assert_allclose(g.lever.sum(axis=1), g.distance, rtol=1e-14)
+    np.testing.assert_allclose(lever.sum(axis=1), g.distance, rtol=1e-14)

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import kernels
 from .geometry import ContactGeometry
 from .state import ContactState
 from .topology import PairTopology
@@ -21,6 +22,10 @@ class Contacts:
     normal_tangent: np.ndarray = field(default=None)
     #: state changes of each contact during this step's open-close iteration
     flips: np.ndarray = field(default=None)
+    #: (local increments, their (dn - dn0, ds)) of the last frame_increments call
+    _frame_cache: tuple = field(default=(None, None), repr=False, compare=False)
+    #: (global increments, their local (m, 8) gather) of the last local() call
+    _local_cache: tuple = field(default=(None, None), repr=False, compare=False)
 
     #: after this many changes in one step a contact may only move towards the more
     #: constrained state (open -> closed, slip -> stick), so the iteration terminates
@@ -57,17 +62,38 @@ class Contacts:
         that closes during the step, dn0 < 0, carries no friction load in that step)."""
         return np.maximum(self.normal_force0, 0.0)
 
+    def local(self, d: np.ndarray) -> np.ndarray:
+        """(m, 8) increments of each pair's discs from the global (n, 4) or (4n,) d; the
+        last result is kept (the solve's increments are gathered once for all users)."""
+        last, dl = self._local_cache
+        if d is not last:
+            dl = self.topology.gather(d)
+            self._local_cache = (d, dl)
+            # the laws will ask for (dn - dn0, ds) of these increments: one kernel pass
+            self._frame_cache = (dl, kernels.active().frame_displacements(self.topology, self.geometry.U, d))
+        return dl
+
+    def forget_increments(self) -> None:
+        """Drop the kept local increments (after commit; they are not needed again)."""
+        self._local_cache = self._frame_cache = (None, None)
+
+    def frame_increments(self, d: np.ndarray) -> np.ndarray:
+        """(m, 2) normal and shear displacement increments (E . d, G . d) of local
+        increments d (m, 8). Every law asks for them on the same d after a solve, so the
+        last result is kept (local increment arrays are never modified in place)."""
+        last, z = self._frame_cache
+        if d is not last:
+            z = np.einsum("mki,mi->mk", self.geometry.U, d)
+            self._frame_cache = (d, z)
+        return z
+
     def normal_increment(self, d: np.ndarray) -> np.ndarray:
         """E . d for local increments d (m, 8)."""
-        return np.einsum("mi,mi->m", self.geometry.E, d)
+        return self.frame_increments(d)[:, 0]
 
     def shear_increment(self, d: np.ndarray) -> np.ndarray:
         """G . d for local increments d (m, 8)."""
-        return np.einsum("mi,mi->m", self.geometry.G, d)
-
-    def frame_increments(self, d: np.ndarray) -> np.ndarray:
-        """(m, 2) normal and shear displacement increments (E . d, G . d)."""
-        return np.einsum("mki,mi->mk", self.geometry.U, d)
+        return self.frame_increments(d)[:, 1]
 
     def trial_normal_force(self, d: np.ndarray) -> np.ndarray:
         """Linearised normal force fn0 + kn E.d (zero for open contacts)."""

@@ -8,7 +8,8 @@ inflate the search radius of all others.
 ``VerletList`` keeps the pairs within ``margin + skin`` and rebuilds them only when the
 discs have moved (or swollen) far enough that a pair outside the list could have come
 within the current margin: the gap of a pair shrinks by at most the sum of its two discs'
-movements |x - x_build| + |r - r_build| since the build.
+movements |x - x_build| + |r - r_build| since the build, so at most by the sum of the two
+largest movements.
 """
 from __future__ import annotations
 
@@ -63,16 +64,19 @@ class VerletList:
         self._radius = None
         self._i = self._j = np.zeros(0, dtype=np.int64)
 
-    def moved(self, position: np.ndarray, radius: np.ndarray) -> float:
-        """Largest |x - x_build| + |r - r_build| over the discs."""
+    def approach(self, position: np.ndarray, radius: np.ndarray) -> float:
+        """Bound on how much any pair's gap has shrunk since the build: the sum of the two
+        largest |x - x_build| + |r - r_build| over the discs."""
         if self._position is None or self._position.shape != position.shape:
             return np.inf
         dx = position - self._position
-        return float(np.max(np.sqrt(dx[:, 0] ** 2 + dx[:, 1] ** 2) + np.abs(radius - self._radius),
-                            initial=0.0))
+        moved = np.sqrt(dx[:, 0] ** 2 + dx[:, 1] ** 2) + np.abs(radius - self._radius)
+        if moved.shape[0] < 2:
+            return float(moved.sum())
+        return float(np.sum(np.partition(moved, moved.shape[0] - 2)[-2:]))
 
     def pairs(self, position: np.ndarray, radius: np.ndarray, margin: float):
-        rebuilt = 2.0 * self.moved(position, radius) + margin >= self._cutoff
+        rebuilt = self.approach(position, radius) + margin >= self._cutoff
         if rebuilt:
             self._cutoff = margin + self.skin
             self._i, self._j = candidate_pairs(position, radius, self._cutoff)

@@ -20,17 +20,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import kernels
+
 
 @dataclass
 class ContactGeometry:
     i: np.ndarray         # (m,) first disc
     j: np.ndarray         # (m,) second disc, i < j
-    normal: np.ndarray    # (m, 2) unit vector from i to j
     distance: np.ndarray  # (m,) L
     dn0: np.ndarray       # (m,) penetration at the start of the step (> 0: overlap)
-    lever: np.ndarray     # (m, 2) l_i, l_j
     U: np.ndarray         # (m, 2, 8) rows E = [E_i, E_j] and G = [G_i, G_j]: the contact frame
     keys: np.ndarray      # (m,) int64 pair key i * n + j (sorted)
+
+    @property
+    def normal(self) -> np.ndarray:
+        """(m, 2) unit vector n from i to j."""
+        return self.U[:, 0, :2]
 
     @property
     def E(self) -> np.ndarray:
@@ -51,22 +56,8 @@ class ContactGeometry:
 
 
 def contact_geometry(position, radius, strain, length, i, j, keys=None) -> ContactGeometry:
-    """Geometry of pairs (i, j) at the current configuration (all arrays, no loops)."""
-    n_discs = radius.shape[0]
-    vec = position[j] - position[i]
-    dist = np.linalg.norm(vec, axis=1)
-    nrm = vec / dist[:, None]
-    ri, rj = radius[i] * (1.0 + strain[i]), radius[j] * (1.0 + strain[j])
-    dn0 = ri + rj - dist
-    li, lj = ri - 0.5 * dn0, rj - 0.5 * dn0
-    m = i.shape[0]
-    u = np.zeros((m, 2, 8))
-    e, g = u[:, 0], u[:, 1]
-    c, s = nrm[:, 0], nrm[:, 1]
-    e[:, 0], e[:, 1], e[:, 3] = c, s, radius[i] / length
-    e[:, 4], e[:, 5], e[:, 7] = -c, -s, radius[j] / length
-    g[:, 0], g[:, 1], g[:, 2] = -s, c, li / length
-    g[:, 4], g[:, 5], g[:, 6] = s, -c, lj / length
-    return ContactGeometry(i=i, j=j, normal=nrm, distance=dist, dn0=dn0,
-                           lever=np.stack([li, lj], axis=1), U=u,
-                           keys=i.astype(np.int64) * n_discs + j if keys is None else keys)
+    """Geometry of pairs (i, j) at the current configuration (one kernel call, no loops
+    here; see ``ddaframe.kernels``: ``pair_frame``)."""
+    dist, dn0, u = kernels.active().pair_frame(position, radius, strain, float(length), i, j)
+    return ContactGeometry(i=i, j=j, distance=dist, dn0=dn0, U=u,
+                           keys=i.astype(np.int64) * radius.shape[0] + j if keys is None else keys)

@@ -69,6 +69,7 @@ class ContactStage:
     def commit(self) -> None:
         self.current.state.commit()
         self._state = self.current.state
+        self.current.forget_increments()
 
     def revert(self) -> None:
         self.current.state.revert()

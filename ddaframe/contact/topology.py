@@ -13,18 +13,25 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from .. import kernels
+
 
 class PairTopology:
     def __init__(self, n_discs: int, i: np.ndarray, j: np.ndarray):
         self.n = int(n_discs)
-        self.i, self.j = i, j
         self.pairs = np.stack([i, j], axis=1)
-        self.keys = i.astype(np.int64) * self.n + j
-        m = i.shape[0]
-        dofs = (4 * self.pairs[:, :, None] + np.arange(4)).reshape(m, 8)
-        self.dofs = dofs                                 # (m, 8) global unknowns of each pair
-        self.scatter = sp.csr_matrix((np.ones(8 * m), (dofs.ravel(), np.arange(8 * m))),
-                                     shape=(4 * self.n, 8 * m))
+        self.i, self.j = self.pairs[:, 0], self.pairs[:, 1]
+        self.keys = self.i.astype(np.int64) * self.n + self.j
+        m = self.pairs.shape[0]
+        index = np.int32 if 4 * self.n < 2**31 else np.int64
+        self.dofs = (4 * self.pairs[:, :, None] + np.arange(4)).reshape(m, 8).astype(index)  # unknowns
+
+    @cached_property
+    def scatter(self) -> sp.csr_matrix:
+        """(4n, 8m) sparse sum of local pair vectors (the numpy kernels' scatter)."""
+        m = self.count
+        return sp.csr_matrix((np.ones(8 * m), (self.dofs.ravel(), np.arange(8 * m))),
+                             shape=(4 * self.n, 8 * m))
 
     @property
     def count(self) -> int:
@@ -36,7 +43,7 @@ class PairTopology:
 
     def scatter_add(self, local: np.ndarray) -> np.ndarray:
         """Global (4n,) sum of local (m, 8) pair vectors."""
-        return self.scatter @ local.reshape(-1)
+        return kernels.active().scatter_pairs(self, local)
 
     def subset(self, mask: np.ndarray) -> "PairTopology":
         return PairTopology(self.n, self.i[mask], self.j[mask])

@@ -10,26 +10,84 @@ _jit = numba.njit(cache=True, fastmath=False, nogil=True)
 
 
 @_jit
-def _block_diagonal_product(diag, x, y):
-    n = diag.shape[0]
-    for d in range(n):
-        for a in range(4):
-            acc = 0.0
-            for b in range(4):
-                acc += diag[d, a, b] * x[4 * d + b]
-            y[4 * d + a] = acc
+def _pair_frame(position, radius, strain, length, i, j, dist, dn0, u):
+    for c in range(i.shape[0]):
+        a, b = i[c], j[c]
+        vx = position[b, 0] - position[a, 0]
+        vy = position[b, 1] - position[a, 1]
+        L = np.sqrt(vx * vx + vy * vy)
+        cs, sn = vx / L, vy / L
+        ri = radius[a] * (1.0 + strain[a])
+        rj = radius[b] * (1.0 + strain[b])
+        d0 = ri + rj - L
+        li = ri - 0.5 * d0
+        lj = rj - 0.5 * d0
+        dist[c], dn0[c] = L, d0
+        u[c, 0, 0], u[c, 0, 1], u[c, 0, 3] = cs, sn, radius[a] / length
+        u[c, 0, 4], u[c, 0, 5], u[c, 0, 7] = -cs, -sn, radius[b] / length
+        u[c, 1, 0], u[c, 1, 1], u[c, 1, 2] = -sn, cs, li / length
+        u[c, 1, 4], u[c, 1, 5], u[c, 1, 6] = sn, -cs, lj / length
 
 
-def block_diagonal_product(diag: np.ndarray, x: np.ndarray) -> np.ndarray:
-    y = np.empty(4 * diag.shape[0])
-    _block_diagonal_product(diag, x, y)
+def pair_frame(position, radius, strain, length: float, i, j):
+    m = i.shape[0]
+    dist, dn0, u = np.empty(m), np.empty(m), np.zeros((m, 2, 8))
+    _pair_frame(position, radius, strain, length, i, j, dist, dn0, u)
+    return dist, dn0, u
+
+
+@_jit
+def _scatter_pairs(dofs, local, y):
+    for c in range(dofs.shape[0]):
+        for k in range(8):
+            y[dofs[c, k]] += local[c, k]
+
+
+def scatter_pairs(topology, local) -> np.ndarray:
+    y = np.zeros(4 * topology.n)
+    _scatter_pairs(topology.dofs, local, y)
     return y
+
+
+@_jit
+def _frame_loads(dofs, U, f, y):
+    for c in range(dofs.shape[0]):
+        fn, fs = f[c, 0], f[c, 1]
+        if fn == 0.0 and fs == 0.0:
+            continue
+        for k in range(8):
+            y[dofs[c, k]] += U[c, 0, k] * fn + U[c, 1, k] * fs
+
+
+def frame_loads(topology, U, f, out: np.ndarray) -> None:
+    _frame_loads(topology.dofs, U, f, out)
+
+
+@_jit
+def _frame_displacements(dofs, U, x, z):
+    for c in range(dofs.shape[0]):
+        zn = 0.0
+        zs = 0.0
+        for k in range(8):
+            xk = x[dofs[c, k]]
+            zn += U[c, 0, k] * xk
+            zs += U[c, 1, k] * xk
+        z[c, 0] = zn
+        z[c, 1] = zs
+
+
+def frame_displacements(topology, U, x: np.ndarray) -> np.ndarray:
+    z = np.empty((topology.count, 2))
+    _frame_displacements(topology.dofs, U, x.reshape(-1), z)
+    return z
 
 
 @_jit
 def _frame_product(dofs, U, C, x, y):
     m = dofs.shape[0]
     for c in range(m):
+        if C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0:
+            continue                       # an open contact: nothing to add
         zn = 0.0
         zs = 0.0
         for k in range(8):
@@ -42,10 +100,8 @@ def _frame_product(dofs, U, C, x, y):
             y[dofs[c, k]] += U[c, 0, k] * wn + U[c, 1, k] * ws
 
 
-def frame_product(dofs, scatter, U, C, x: np.ndarray) -> np.ndarray:
-    y = np.zeros(scatter.shape[0])
-    _frame_product(dofs, U, C, x, y)
-    return y
+def frame_product(topology, U, C, x, out: np.ndarray) -> None:
+    _frame_product(topology.dofs, U, C, x, out)
 
 
 @_jit
@@ -53,22 +109,24 @@ def _frame_diagonal(dofs, U, C, y):
     m = dofs.shape[0]
     for c in range(m):
         cnn, cx, css = C[c, 0, 0], C[c, 0, 1] + C[c, 1, 0], C[c, 1, 1]
+        if cnn == 0.0 and cx == 0.0 and css == 0.0:
+            continue
         for k in range(8):
             e = U[c, 0, k]
             g = U[c, 1, k]
             y[dofs[c, k]] += cnn * e * e + cx * e * g + css * g * g
 
 
-def frame_diagonal(dofs, scatter, U, C) -> np.ndarray:
-    y = np.zeros(scatter.shape[0])
-    _frame_diagonal(dofs, U, C, y)
-    return y
+def frame_diagonal(topology, U, C, out: np.ndarray) -> None:
+    _frame_diagonal(topology.dofs, U, C, out)
 
 
 @_jit
 def _frame_abs_row_sums(dofs, U, C, y):
     m = dofs.shape[0]
     for c in range(m):
+        if C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0:
+            continue
         sn = 0.0
         ss = 0.0
         for k in range(8):
@@ -80,7 +138,5 @@ def _frame_abs_row_sums(dofs, U, C, y):
             y[dofs[c, k]] += abs(U[c, 0, k]) * wn + abs(U[c, 1, k]) * ws
 
 
-def frame_abs_row_sums(dofs, scatter, U, C) -> np.ndarray:
-    y = np.zeros(scatter.shape[0])
-    _frame_abs_row_sums(dofs, U, C, y)
-    return y
+def frame_abs_row_sums(topology, U, C, out: np.ndarray) -> None:
+    _frame_abs_row_sums(topology.dofs, U, C, out)

@@ -96,6 +96,9 @@ class Term:
     does_work: ClassVar[bool] = False
     #: its K is the mass term of the step (the ``auto`` solver compares the rest with it)
     inertial: ClassVar[bool] = False
+    #: capability flag: K is diagonal; ``diagonal_blocks`` gives its diagonals (n_e, 4k) and
+    #: the assembly never forms the 4k x 4k blocks (``blocks`` is derived from it)
+    diagonal: ClassVar[bool] = False
     origin: ClassVar[str] = "builtin"
 
     def __init__(self, **params):
@@ -131,6 +134,13 @@ class Term:
         raise NotImplementedError
 
     def blocks(self, ctx) -> tuple[np.ndarray | None, np.ndarray]:
+        if self.diagonal:
+            kd, f = self.diagonal_blocks(ctx)
+            return (None if kd is None else diagonal_matrices(kd)), f
+        raise NotImplementedError
+
+    def diagonal_blocks(self, ctx) -> tuple[np.ndarray | None, np.ndarray]:
+        """(diagonal of K (n_e, 4k) or None, F (n_e, 4k)) of a term with ``diagonal`` set."""
         raise NotImplementedError
 
     def energy(self, ctx, d: np.ndarray) -> np.ndarray:
@@ -172,6 +182,14 @@ class Term:
 
     def __repr__(self) -> str:
         return f"<term {self.name}>"
+
+
+def diagonal_matrices(diag: np.ndarray) -> np.ndarray:
+    """(n, p, p) matrices with the (n, p) ``diag`` on their diagonals."""
+    n, p = diag.shape
+    k = np.zeros((n, p * p))
+    k[:, ::p + 1] = diag
+    return k.reshape(n, p, p)
 
 
 def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:

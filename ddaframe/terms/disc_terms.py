@@ -10,17 +10,10 @@ from .registry import register
 class _PerDisc(Term):
     support = Support.DISC
     phase = Phase.STEP
+    diagonal = True           # the per-disc terms' K (if any) is diagonal
 
     def entities(self, ctx) -> np.ndarray:
         return np.arange(ctx.discs.count)[:, None]
-
-
-def _diag_blocks(diag: np.ndarray) -> np.ndarray:
-    n = diag.shape[0]
-    k = np.zeros((n, 4, 4))
-    idx = np.arange(4)
-    k[:, idx, idx] = diag
-    return k
 
 
 @register
@@ -44,13 +37,13 @@ class Elastic(_PerDisc):
         s = ctx.discs
         return np.pi * s.radius**2 * s.young / (1.0 - s.poisson)
 
-    def blocks(self, ctx):
+    def diagonal_blocks(self, ctx):
         c, l = self._modulus(ctx), ctx.length
         diag = np.zeros((ctx.discs.count, 4))
         diag[:, 3] = 2.0 * c / l**2
         f = np.zeros((ctx.discs.count, 4))
         f[:, 3] = -2.0 * c * ctx.discs.strain / l
-        return _diag_blocks(diag), f
+        return diag, f
 
     def energy(self, ctx, d):
         eps = ctx.discs.strain + d[:, 3] / ctx.length
@@ -74,11 +67,11 @@ class Inertia(_PerDisc):
     paper_equation = "14-17"
     inertial = True
 
-    def blocks(self, ctx):
+    def diagonal_blocks(self, ctx):
         m = ctx.discs.mass_diagonal()
         b, dt = ctx.beta, ctx.dt
         f = m * (ctx.discs.rate / (b * dt) + (1.0 - 2.0 * b) / (2.0 * b) * ctx.discs.accel)
-        return _diag_blocks(m / (b * dt * dt)), f
+        return m / (b * dt * dt), f
 
     def energy(self, ctx, d):
         s, b, dt = ctx.discs, ctx.beta, ctx.dt
@@ -102,8 +95,8 @@ class Viscosity(_PerDisc):
         s = ctx.discs
         return s.mass_diagonal() / s.density[:, None] * (s.viscosity / ctx.dt)[:, None]
 
-    def blocks(self, ctx):
-        return _diag_blocks(self._s(ctx)), np.zeros((ctx.discs.count, 4))
+    def diagonal_blocks(self, ctx):
+        return self._s(ctx), np.zeros((ctx.discs.count, 4))
 
     def energy(self, ctx, d):
         return 0.5 * np.sum(self._s(ctx) * d * d, axis=1)
@@ -125,7 +118,7 @@ class BodyForce(_PerDisc):
     parameters = {"gravity": Param("acceleration vector [gx, gy]", shape=(2,),
                                    sample=(-20.0, 20.0), unit="m/s^2")}
 
-    def blocks(self, ctx):
+    def diagonal_blocks(self, ctx):
         g = np.asarray(self.params["gravity"], float)
         f = np.zeros((ctx.discs.count, 4))
         f[:, :2] = ctx.discs.mass[:, None] * g[None, :]

@@ -1,0 +1,102 @@
+"""One benchmark measurement, run in its own process (so that the thread counts are set
+before numpy loads and the peak memory is this size's alone). Prints one JSON line.
+
+    python -m ddaframe.validation.bench.worker --discs 40000 --steps 50 --repeats 3
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import sys
+from time import perf_counter
+
+
+def _peak_rss_bytes() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024     # Linux: kB
+
+
+def _current_rss_bytes() -> int:
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except OSError:
+        return _peak_rss_bytes()
+
+
+def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solver: str) -> dict:
+    import numpy as np  # noqa: F401  (loaded here, after the thread counts are set)
+
+    from ddaframe import kernels as kern
+    from ddaframe.model import Model
+    from ddaframe.validation import scenes as validation_scenes
+    from .scene import rockfall_scene
+
+    kern.use(kernels)
+    baseline = _current_rss_bytes()
+
+    def build():
+        if scene == "case4":      # the paper's Case 4 as validated, with the solver chosen here
+            return validation_scenes.model(validation_scenes.changed(
+                validation_scenes.load("rockfall_case4"), {"solver": solver}))
+        return Model.from_dict(rockfall_scene(discs, steps, solver=solver))
+
+    t0 = perf_counter()
+    build().step(1)               # kernel compilation (or its cache load), once per process
+    first = perf_counter() - t0
+    walls, setups, phases, solver_its, contact_its, builds = [], [], [], [], [], []
+    for _ in range(repeats):      # each repeat: a fresh model, its first ``steps`` steps
+        t0 = perf_counter()
+        model = build()
+        setups.append(perf_counter() - t0)
+        counts = [0, 0]
+
+        def count(m):
+            counts[0] += m.last_stats.solver_iterations
+            counts[1] += m.last_stats.contact_iterations
+
+        t0 = perf_counter()
+        model.run(steps, callback=count)
+        walls.append(perf_counter() - t0)
+        phases.append(dict(model.times.seconds))
+        solver_its.append(counts[0] / steps)
+        contact_its.append(counts[1] / steps)
+        builds.append(model.contact_stage.verlet.builds)
+        setup = statistics.median(setups)
+    k = walls.index(statistics.median_low(walls))       # the median repeat, whole
+    n = model.state.count
+    peak = _peak_rss_bytes()
+    return {
+        "scene": scene, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
+        "solver": solver, "setup_s": setup, "warmup_s": first,
+        "wall_s": walls, "s_per_step": walls[k] / steps, "us_per_disc_step": walls[k] / steps / n * 1e6,
+        "phases_s_per_step": {p: v / steps for p, v in phases[k].items()},
+        "solver_iterations_per_step": solver_its[k], "contact_iterations_per_step": contact_its[k],
+        "list_builds": builds[k], "contacts": int(model.last_stats.candidates),
+        "closed": int(model.last_stats.closed),
+        "peak_rss_bytes": peak, "baseline_rss_bytes": baseline,
+        "peak_bytes_per_disc": peak / n, "model_bytes_per_disc": (peak - baseline) / n,
+        "threads": {v: os.environ.get(v, "") for v in THREAD_VARIABLES},
+    }
+
+
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--scene", default="lattice", choices=("lattice", "case4"))
+    p.add_argument("--discs", type=int, default=4000)
+    p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--kernels", default="numba")
+    p.add_argument("--solver", default="auto")
+    a = p.parse_args(argv)
+    print(json.dumps(measure(a.scene, a.discs, a.steps, a.repeats, a.kernels, a.solver)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
