@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from . import kernels
 from .errors import NumericalError, SceneError
 
 #: cg iteration cap of the ``auto`` solver before it falls back to a direct solve
@@ -71,29 +72,25 @@ class DirectSolver:
 def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: float,
         max_iterations: int) -> tuple[np.ndarray, int, bool]:
     """Jacobi-preconditioned conjugate gradients from x0 until ||r|| <= tolerance ||b||.
-    Returns (x, iterations, converged)."""
+    Returns (x, iterations, converged). The vector updates are fused kernels."""
+    kern = kernels.active()
     x = np.array(x0, dtype=float, copy=True)
     r = b - matvec(x)
     goal = tolerance * tolerance * float(b @ b)          # on squared norms
     if float(r @ r) <= goal:
         return x, 0, True
-    z = inv_diag * r
-    p = z.copy()
-    rz = float(r @ z)
+    p = inv_diag * r
+    rz = float(r @ p)
     for it in range(1, max_iterations + 1):
         q = matvec(p)
         pq = float(p @ q)
         if not pq > 0.0:                   # not positive definite (or NaN)
             return x, it, False
-        alpha = rz / pq
-        x += alpha * p
-        r -= alpha * q
-        if float(r @ r) <= goal:
+        rr, rz_new = kern.cg_update(x, r, p, q, inv_diag, rz / pq)
+        if rr <= goal:
             return x, it, True
-        z = inv_diag * r
-        rz, rz_old = float(r @ z), rz
-        p *= rz / rz_old
-        p += z
+        kern.cg_direction(p, r, inv_diag, rz_new / rz)
+        rz = rz_new
     return x, max_iterations, False
 
 

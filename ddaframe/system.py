@@ -52,11 +52,12 @@ class LocalBlocks:
 class Frame:
     """Contact laws in the contact frame: K = sum over contacts of U^T C U."""
     topology: object          # contact.topology.PairTopology
-    U: np.ndarray             # (m, 2, 8)
+    geometry: object          # contact.geometry.ContactGeometry (U = [E; G], (m, 2, 8))
     C: np.ndarray             # (m, 2, 2)
 
     def local_blocks(self) -> np.ndarray:
-        return np.einsum("mai,mab,mbj->mij", self.U, self.C, self.U)
+        u = self.geometry.U
+        return np.einsum("mai,mab,mbj->mij", u, self.C, u)
 
 
 @dataclass(frozen=True)
@@ -89,7 +90,7 @@ class StepSystem:
         y = self.kdiag * x
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
-            kernels.active().frame_product(t, self.frame.U, self.frame.C, x, y)
+            kernels.active().frame_product(t, self.frame.geometry, self.frame.C, x, y)
         for part in self.local:
             part.add_product(x, y)
         return y
@@ -104,7 +105,7 @@ class StepSystem:
         d = self.kdiag.copy()
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
-            kernels.active().frame_diagonal(t, self.frame.U, self.frame.C, d)
+            kernels.active().frame_diagonal(t, self.frame.geometry, self.frame.C, d)
         for part in self.local:
             part.add_diagonal(d)
         return d
@@ -115,7 +116,7 @@ class StepSystem:
         rows = np.abs(self.kdiag)
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
-            kernels.active().frame_abs_row_sums(t, self.frame.U, self.frame.C, rows)
+            kernels.active().frame_abs_row_sums(t, self.frame.geometry, self.frame.C, rows)
         for part in self.local:
             part.add_abs_row_sums(rows)
         return float(rows.max(initial=0.0))
@@ -214,8 +215,8 @@ def contact_system(base: StepSystem, laws, ctx) -> StepSystem:
                 local.append(LocalBlocks(topo.pairs, k))
             f_local = f if f_local is None else f_local + f
     rhs = base.rhs.copy()
-    kernels.active().frame_loads(topo, geom.U, f_frame, rhs.reshape(-1))
+    kernels.active().frame_loads(topo, geom, f_frame, rhs.reshape(-1))
     if f_local is not None:
         rhs += topo.scatter_add(f_local).reshape(base.n, 4)
-    frame = Frame(topo, geom.U, c_sum) if c_sum is not None else None
+    frame = Frame(topo, geom, c_sum) if c_sum is not None else None
     return base.with_parts(rhs, frame, local)

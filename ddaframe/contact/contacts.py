@@ -70,7 +70,7 @@ class Contacts:
             dl = self.topology.gather(d)
             self._local_cache = (d, dl)
             # the laws will ask for (dn - dn0, ds) of these increments: one kernel pass
-            self._frame_cache = (dl, kernels.active().frame_displacements(self.topology, self.geometry.U, d))
+            self._frame_cache = (dl, kernels.active().frame_displacements(self.topology, self.geometry, d))
         return dl
 
     def forget_increments(self) -> None:

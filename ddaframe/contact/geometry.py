@@ -16,7 +16,8 @@ centre distance, t = (-sin a, cos a).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from functools import cached_property
 
 import numpy as np
 
@@ -25,17 +26,32 @@ from .. import kernels
 
 @dataclass
 class ContactGeometry:
+    """The step's contact frame in compact form: 8 numbers per contact; the rows E, G
+    (``U``) are formed only when asked for (the compiled kernels never ask)."""
     i: np.ndarray         # (m,) first disc
     j: np.ndarray         # (m,) second disc, i < j
     distance: np.ndarray  # (m,) L
     dn0: np.ndarray       # (m,) penetration at the start of the step (> 0: overlap)
-    U: np.ndarray         # (m, 2, 8) rows E = [E_i, E_j] and G = [G_i, G_j]: the contact frame
+    normal: np.ndarray    # (m, 2) unit vector n = (cos a, sin a) from i to j
+    arms: np.ndarray      # (m, 4) [r_i, r_j, l_i, l_j] / l: the strain and rotation entries
     keys: np.ndarray      # (m,) int64 pair key i * n + j (sorted)
 
     @property
-    def normal(self) -> np.ndarray:
-        """(m, 2) unit vector n from i to j."""
-        return self.U[:, 0, :2]
+    def count(self) -> int:
+        return int(self.i.shape[0])
+
+    @cached_property
+    def U(self) -> np.ndarray:
+        """(m, 2, 8) rows E = [E_i, E_j] and G = [G_i, G_j]."""
+        m = self.count
+        u = np.zeros((m, 2, 8))
+        c, s = self.normal[:, 0], self.normal[:, 1]
+        a = self.arms
+        u[:, 0, 0], u[:, 0, 1], u[:, 0, 3] = c, s, a[:, 0]
+        u[:, 0, 4], u[:, 0, 5], u[:, 0, 7] = -c, -s, a[:, 1]
+        u[:, 1, 0], u[:, 1, 1], u[:, 1, 2] = -s, c, a[:, 2]
+        u[:, 1, 4], u[:, 1, 5], u[:, 1, 6] = s, -c, a[:, 3]
+        return u
 
     @property
     def E(self) -> np.ndarray:
@@ -47,17 +63,13 @@ class ContactGeometry:
         """(m, 8) shear row: ds = G . d."""
         return self.U[:, 1]
 
-    @property
-    def count(self) -> int:
-        return int(self.i.shape[0])
-
     def subset(self, mask: np.ndarray) -> "ContactGeometry":
-        return ContactGeometry(**{k: v[mask] for k, v in self.__dict__.items()})
+        return ContactGeometry(**{f.name: getattr(self, f.name)[mask] for f in fields(self)})
 
 
 def contact_geometry(position, radius, strain, length, i, j, keys=None) -> ContactGeometry:
     """Geometry of pairs (i, j) at the current configuration (one kernel call, no loops
     here; see ``ddaframe.kernels``: ``pair_frame``)."""
-    dist, dn0, u = kernels.active().pair_frame(position, radius, strain, float(length), i, j)
-    return ContactGeometry(i=i, j=j, distance=dist, dn0=dn0, U=u,
+    dist, dn0, nrm, arms = kernels.active().pair_frame(position, radius, strain, float(length), i, j)
+    return ContactGeometry(i=i, j=j, distance=dist, dn0=dn0, normal=nrm, arms=arms,
                            keys=i.astype(np.int64) * radius.shape[0] + j if keys is None else keys)

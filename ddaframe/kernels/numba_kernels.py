@@ -1,5 +1,11 @@
-"""The kernels of numpy_kernels compiled with numba: one pass over the contacts, no
-temporaries (see ddaframe/kernels/__init__.py). Import fails without numba."""
+"""The kernels of numpy_kernels compiled with numba: one pass over the contacts, the
+rows E and G formed in registers from the compact geometry (normal, arms), no
+temporaries (see ddaframe/kernels/__init__.py). Import fails without numba.
+
+For contact c with n = (cs, sn) and arms a = [r_i, r_j, l_i, l_j] / l:
+    E = ( cs,  sn,  0,  a0, -cs, -sn,  0,  a1)
+    G = (-sn,  cs,  a2, 0,   sn, -cs,  a3, 0 )
+"""
 from __future__ import annotations
 
 import numba
@@ -10,30 +16,40 @@ _jit = numba.njit(cache=True, fastmath=False, nogil=True)
 
 
 @_jit
-def _pair_frame(position, radius, strain, length, i, j, dist, dn0, u):
+def _rows(normal, arms, c):
+    cs, sn = normal[c, 0], normal[c, 1]
+    a0, a1, a2, a3 = arms[c, 0], arms[c, 1], arms[c, 2], arms[c, 3]
+    e = (cs, sn, 0.0, a0, -cs, -sn, 0.0, a1)
+    g = (-sn, cs, a2, 0.0, sn, -cs, a3, 0.0)
+    return e, g
+
+
+@_jit
+def _is_open(C, c):
+    return C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0
+
+
+@_jit
+def _pair_frame(position, radius, strain, length, i, j, dist, dn0, normal, arms):
     for c in range(i.shape[0]):
         a, b = i[c], j[c]
         vx = position[b, 0] - position[a, 0]
         vy = position[b, 1] - position[a, 1]
         L = np.sqrt(vx * vx + vy * vy)
-        cs, sn = vx / L, vy / L
         ri = radius[a] * (1.0 + strain[a])
         rj = radius[b] * (1.0 + strain[b])
         d0 = ri + rj - L
-        li = ri - 0.5 * d0
-        lj = rj - 0.5 * d0
         dist[c], dn0[c] = L, d0
-        u[c, 0, 0], u[c, 0, 1], u[c, 0, 3] = cs, sn, radius[a] / length
-        u[c, 0, 4], u[c, 0, 5], u[c, 0, 7] = -cs, -sn, radius[b] / length
-        u[c, 1, 0], u[c, 1, 1], u[c, 1, 2] = -sn, cs, li / length
-        u[c, 1, 4], u[c, 1, 5], u[c, 1, 6] = sn, -cs, lj / length
+        normal[c, 0], normal[c, 1] = vx / L, vy / L
+        arms[c, 0], arms[c, 1] = radius[a] / length, radius[b] / length
+        arms[c, 2], arms[c, 3] = (ri - 0.5 * d0) / length, (rj - 0.5 * d0) / length
 
 
 def pair_frame(position, radius, strain, length: float, i, j):
     m = i.shape[0]
-    dist, dn0, u = np.empty(m), np.empty(m), np.zeros((m, 2, 8))
-    _pair_frame(position, radius, strain, length, i, j, dist, dn0, u)
-    return dist, dn0, u
+    dist, dn0, normal, arms = np.empty(m), np.empty(m), np.empty((m, 2)), np.empty((m, 4))
+    _pair_frame(position, radius, strain, length, i, j, dist, dn0, normal, arms)
+    return dist, dn0, normal, arms
 
 
 @_jit
@@ -43,100 +59,127 @@ def _scatter_pairs(dofs, local, y):
             y[dofs[c, k]] += local[c, k]
 
 
-def scatter_pairs(topology, local) -> np.ndarray:
+def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     y = np.zeros(4 * topology.n)
     _scatter_pairs(topology.dofs, local, y)
     return y
 
 
 @_jit
-def _frame_loads(dofs, U, f, y):
+def _frame_loads(dofs, normal, arms, f, y):
     for c in range(dofs.shape[0]):
         fn, fs = f[c, 0], f[c, 1]
         if fn == 0.0 and fs == 0.0:
             continue
+        e, g = _rows(normal, arms, c)
         for k in range(8):
-            y[dofs[c, k]] += U[c, 0, k] * fn + U[c, 1, k] * fs
+            y[dofs[c, k]] += e[k] * fn + g[k] * fs
 
 
-def frame_loads(topology, U, f, out: np.ndarray) -> None:
-    _frame_loads(topology.dofs, U, f, out)
+def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:
+    _frame_loads(topology.dofs, geom.normal, geom.arms, f, out)
 
 
 @_jit
-def _frame_displacements(dofs, U, x, z):
+def _frame_displacements(dofs, normal, arms, x, z):
     for c in range(dofs.shape[0]):
+        e, g = _rows(normal, arms, c)
         zn = 0.0
         zs = 0.0
         for k in range(8):
             xk = x[dofs[c, k]]
-            zn += U[c, 0, k] * xk
-            zs += U[c, 1, k] * xk
+            zn += e[k] * xk
+            zs += g[k] * xk
         z[c, 0] = zn
         z[c, 1] = zs
 
 
-def frame_displacements(topology, U, x: np.ndarray) -> np.ndarray:
+def frame_displacements(topology, geom, x: np.ndarray) -> np.ndarray:
     z = np.empty((topology.count, 2))
-    _frame_displacements(topology.dofs, U, x.reshape(-1), z)
+    _frame_displacements(topology.dofs, geom.normal, geom.arms, x.reshape(-1), z)
     return z
 
 
 @_jit
-def _frame_product(dofs, U, C, x, y):
-    m = dofs.shape[0]
-    for c in range(m):
-        if C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0:
+def _frame_product(dofs, normal, arms, C, x, y):
+    for c in range(dofs.shape[0]):
+        if _is_open(C, c):
             continue                       # an open contact: nothing to add
+        e, g = _rows(normal, arms, c)
         zn = 0.0
         zs = 0.0
         for k in range(8):
             xk = x[dofs[c, k]]
-            zn += U[c, 0, k] * xk
-            zs += U[c, 1, k] * xk
+            zn += e[k] * xk
+            zs += g[k] * xk
         wn = C[c, 0, 0] * zn + C[c, 0, 1] * zs
         ws = C[c, 1, 0] * zn + C[c, 1, 1] * zs
         for k in range(8):
-            y[dofs[c, k]] += U[c, 0, k] * wn + U[c, 1, k] * ws
+            y[dofs[c, k]] += e[k] * wn + g[k] * ws
 
 
-def frame_product(topology, U, C, x, out: np.ndarray) -> None:
-    _frame_product(topology.dofs, U, C, x, out)
+def frame_product(topology, geom, C, x: np.ndarray, out: np.ndarray) -> None:
+    _frame_product(topology.dofs, geom.normal, geom.arms, C, x, out)
 
 
 @_jit
-def _frame_diagonal(dofs, U, C, y):
-    m = dofs.shape[0]
-    for c in range(m):
+def _frame_diagonal(dofs, normal, arms, C, y):
+    for c in range(dofs.shape[0]):
+        if _is_open(C, c):
+            continue
+        e, g = _rows(normal, arms, c)
         cnn, cx, css = C[c, 0, 0], C[c, 0, 1] + C[c, 1, 0], C[c, 1, 1]
-        if cnn == 0.0 and cx == 0.0 and css == 0.0:
-            continue
         for k in range(8):
-            e = U[c, 0, k]
-            g = U[c, 1, k]
-            y[dofs[c, k]] += cnn * e * e + cx * e * g + css * g * g
+            y[dofs[c, k]] += cnn * e[k] * e[k] + cx * e[k] * g[k] + css * g[k] * g[k]
 
 
-def frame_diagonal(topology, U, C, out: np.ndarray) -> None:
-    _frame_diagonal(topology.dofs, U, C, out)
+def frame_diagonal(topology, geom, C, out: np.ndarray) -> None:
+    _frame_diagonal(topology.dofs, geom.normal, geom.arms, C, out)
 
 
 @_jit
-def _frame_abs_row_sums(dofs, U, C, y):
-    m = dofs.shape[0]
-    for c in range(m):
-        if C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0:
+def _frame_abs_row_sums(dofs, normal, arms, C, y):
+    for c in range(dofs.shape[0]):
+        if _is_open(C, c):
             continue
+        e, g = _rows(normal, arms, c)
         sn = 0.0
         ss = 0.0
         for k in range(8):
-            sn += abs(U[c, 0, k])
-            ss += abs(U[c, 1, k])
+            sn += abs(e[k])
+            ss += abs(g[k])
         wn = abs(C[c, 0, 0]) * sn + abs(C[c, 0, 1]) * ss
         ws = abs(C[c, 1, 0]) * sn + abs(C[c, 1, 1]) * ss
         for k in range(8):
-            y[dofs[c, k]] += abs(U[c, 0, k]) * wn + abs(U[c, 1, k]) * ws
+            y[dofs[c, k]] += abs(e[k]) * wn + abs(g[k]) * ws
 
 
-def frame_abs_row_sums(topology, U, C, out: np.ndarray) -> None:
-    _frame_abs_row_sums(topology.dofs, U, C, out)
+def frame_abs_row_sums(topology, geom, C, out: np.ndarray) -> None:
+    _frame_abs_row_sums(topology.dofs, geom.normal, geom.arms, C, out)
+
+
+@_jit
+def _cg_update(x, r, p, q, inv_diag, alpha):
+    rr = 0.0
+    rz = 0.0
+    for k in range(x.shape[0]):
+        x[k] += alpha * p[k]
+        rk = r[k] - alpha * q[k]
+        r[k] = rk
+        rr += rk * rk
+        rz += rk * inv_diag[k] * rk
+    return rr, rz
+
+
+def cg_update(x, r, p, q, inv_diag, alpha: float) -> tuple[float, float]:
+    return _cg_update(x, r, p, q, inv_diag, alpha)
+
+
+@_jit
+def _cg_direction(p, r, inv_diag, beta):
+    for k in range(p.shape[0]):
+        p[k] = inv_diag[k] * r[k] + beta * p[k]
+
+
+def cg_direction(p, r, inv_diag, beta: float) -> None:
+    _cg_direction(p, r, inv_diag, beta)

@@ -1,9 +1,9 @@
 """Reference kernels in plain numpy (see ddaframe/kernels/__init__.py).
 
 Shapes: n discs, m contacts; ``topology`` a contact.topology.PairTopology (``dofs`` (m, 8)
-the global unknowns of each pair, ``scatter`` the sparse sum into them), ``U`` (m, 2, 8)
-the contact frame rows E and G, ``C`` (m, 2, 2) the contact-frame stiffness, vectors flat
-(4n,).
+the global unknowns of each pair, ``scatter`` the sparse sum into them), ``geom`` a
+contact.geometry.ContactGeometry (its rows ``U`` (m, 2, 8) = [E; G]), ``C`` (m, 2, 2) the
+contact-frame stiffness, vectors flat (4n,).
 """
 from __future__ import annotations
 
@@ -14,21 +14,13 @@ NAME = "numpy"
 
 def pair_frame(position, radius, strain, length: float, i, j):
     """Contact geometry of pairs (i, j) (formulas in ddaframe/contact/geometry.py):
-    (distance (m,), dn0 (m,), U (m, 2, 8))."""
+    (distance (m,), dn0 (m,), normal (m, 2), arms (m, 4) = [r_i, r_j, l_i, l_j] / l)."""
     vec = position[j] - position[i]
     dist = np.sqrt(vec[:, 0] ** 2 + vec[:, 1] ** 2)
-    nrm = vec / dist[:, None]
     ri, rj = radius[i] * (1.0 + strain[i]), radius[j] * (1.0 + strain[j])
     dn0 = ri + rj - dist
-    li, lj = ri - 0.5 * dn0, rj - 0.5 * dn0
-    u = np.zeros((i.shape[0], 2, 8))
-    e, g = u[:, 0], u[:, 1]
-    c, s = nrm[:, 0], nrm[:, 1]
-    e[:, 0], e[:, 1], e[:, 3] = c, s, radius[i] / length
-    e[:, 4], e[:, 5], e[:, 7] = -c, -s, radius[j] / length
-    g[:, 0], g[:, 1], g[:, 2] = -s, c, li / length
-    g[:, 4], g[:, 5], g[:, 6] = s, -c, lj / length
-    return dist, dn0, u
+    arms = np.stack([radius[i], radius[j], ri - 0.5 * dn0, rj - 0.5 * dn0], axis=1) / length
+    return dist, dn0, vec / dist[:, None], arms
 
 
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
@@ -36,35 +28,50 @@ def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     return topology.scatter @ local.reshape(-1)
 
 
-def frame_loads(topology, U, f: np.ndarray, out: np.ndarray) -> None:
+def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:
     """out (4n,) += sum over contacts of U^T f, f (m, 2) the contact-frame loads."""
+    U = geom.U
     out += topology.scatter @ (U[:, 0] * f[:, 0, None] + U[:, 1] * f[:, 1, None]).reshape(-1)
 
 
-def frame_displacements(topology, U, x: np.ndarray) -> np.ndarray:
+def frame_displacements(topology, geom, x: np.ndarray) -> np.ndarray:
     """(m, 2) contact-frame displacements (E . x_local, G . x_local) of global x."""
-    return np.einsum("mai,mi->ma", U, x.reshape(-1)[topology.dofs])
+    return np.einsum("mai,mi->ma", geom.U, x.reshape(-1)[topology.dofs])
 
 
-def frame_product(topology, U, C, x: np.ndarray, out: np.ndarray) -> None:
+def frame_product(topology, geom, C, x: np.ndarray, out: np.ndarray) -> None:
     """out (4n,) += sum over contacts of U^T C U x_local, scattered to the discs."""
+    U = geom.U
     xl = x[topology.dofs]                          # (m, 8)
     z = np.einsum("mai,mi->ma", U, xl)             # (dn, ds) of x
     w = np.einsum("mab,mb->ma", C, z)
     out += topology.scatter @ np.einsum("mai,ma->mi", U, w).reshape(-1)
 
 
-def frame_diagonal(topology, U, C, out: np.ndarray) -> None:
+def frame_diagonal(topology, geom, C, out: np.ndarray) -> None:
     """out (4n,) += diagonal of sum U^T C U: C_nn E^2 + (C_ns + C_sn) E G + C_ss G^2."""
-    e, g = U[:, 0], U[:, 1]
+    e, g = geom.E, geom.G
     local = (C[:, 0, 0, None] * e * e + (C[:, 0, 1] + C[:, 1, 0])[:, None] * e * g
              + C[:, 1, 1, None] * g * g)
     out += topology.scatter @ local.reshape(-1)
 
 
-def frame_abs_row_sums(topology, U, C, out: np.ndarray) -> None:
+def frame_abs_row_sums(topology, geom, C, out: np.ndarray) -> None:
     """out (4n,) += row sums of sum |U^T| |C| |U| (a bound of the row sums of |U^T C U|)."""
-    a = np.abs(U)
+    a = np.abs(geom.U)
     s = a.sum(axis=2)                              # (m, 2)
     w = np.einsum("mab,mb->ma", np.abs(C), s)
     out += topology.scatter @ np.einsum("mai,ma->mi", a, w).reshape(-1)
+
+
+def cg_update(x, r, p, q, inv_diag, alpha: float) -> tuple[float, float]:
+    """x += alpha p, r -= alpha q in place; returns (r . r, r . (inv_diag r))."""
+    x += alpha * p
+    r -= alpha * q
+    return float(r @ r), float(r @ (inv_diag * r))
+
+
+def cg_direction(p, r, inv_diag, beta: float) -> None:
+    """p = inv_diag r + beta p in place."""
+    p *= beta
+    p += inv_diag * r
