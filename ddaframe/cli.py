@@ -1,4 +1,4 @@
-"""Command line: ``ddaframe run | check | terms | validate | study``.
+"""Command line: ``ddaframe run | check | terms | validate | study | bench``.
 
 Invalid input (scene or arguments) prints one line ``ddaframe: error: ...`` and exits 2,
 writing nothing; a numerical failure exits 3.
@@ -242,6 +242,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--plots", metavar="DIR", help="write the figures (PNG) to this directory")
     v.add_argument("--quiet", action="store_true", help="no progress lines")
     v.set_defaults(func=cmd_validate)
+    sub.add_parser("bench", add_help=False,
+                   help="performance benchmark: scaled rockfall scenes and Case 4, one thread "
+                        "(ddaframe bench --help)")
     st = sub.add_parser("study", help="error against run time over a ladder of time steps, "
                                       "integrators and solvers (work-precision)")
     st.add_argument("scene")
@@ -260,7 +263,15 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def cmd_bench(argv) -> int:
+    from .validation.bench.run import main as bench_main
+    return bench_main(argv)
+
+
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == "bench":              # its own options (validation/bench/run.py)
+        return cmd_bench(argv[1:])
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

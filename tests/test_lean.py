@@ -103,7 +103,7 @@ def test_import_does_not_pull_plotting_or_mesh_libraries():
     assert info["model"] == "Model"
     modules = set(info["modules"])
     assert "ddaframe.model" in modules                      # the probe did import the package
-    for heavy in ("matplotlib", "meshio"):
+    for heavy in ("matplotlib", "meshio", "numba"):   # numba loads at the first kernel call
         assert not any(m == heavy or m.startswith(heavy + ".") for m in modules), heavy
 
 

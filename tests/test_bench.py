@@ -1,0 +1,80 @@
+"""The benchmark's scene, measurement record, targets and page (no timing assertions:
+speed lives in the benchmark itself, docs/performance.md)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ddaframe.cli import main as cli
+from ddaframe.model import Model
+from ddaframe.validation.bench import report, run
+from ddaframe.validation.bench.scene import SIZES, rockfall_scene
+from ddaframe.validation.bench.worker import measure
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("size", list(SIZES.values()))
+def test_scene_has_about_the_requested_size_and_the_rock_touches_the_bed(size):
+    scene = rockfall_scene(size)
+    from ddaframe.scene.build import build_scene
+    built = build_scene(scene)
+    n = built.discs.count
+    assert abs(n - size) <= 0.06 * size            # c^2 + 3c + 3 rounded: within 6 % at 381 of 400
+    rock = int(np.argmax(built.discs.radius))
+    centre = built.discs.center
+    gaps = np.hypot(*(centre - centre[rock]).T) - built.discs.radius - built.discs.radius[rock]
+    gaps[rock] = np.inf
+    assert abs(gaps.min()) < 1e-12                  # touching, not overlapping
+    assert built.discs.velocity[rock, 1] == -10.0
+
+
+def test_worker_record_is_consistent():
+    r = measure("lattice", 100, steps=3, repeats=2, kernels="numpy", solver="auto")
+    assert r["discs"] == 91 and r["steps"] == 3 and len(r["wall_s"]) == 2        # 8 x 8 bed
+    assert r["s_per_step"] * 3 in r["wall_s"]
+    assert sum(r["phases_s_per_step"].values()) * 3 <= max(r["wall_s"]) * (1 + 1e-9)
+    assert r["us_per_disc_step"] == pytest.approx(r["s_per_step"] / r["discs"] * 1e6)
+    assert r["contacts"] > r["discs"] and r["solver_iterations_per_step"] > 0
+    assert r["peak_rss_bytes"] >= r["baseline_rss_bytes"] > 0
+
+
+def test_targets_are_judged_from_the_records():
+    def rec(n, us, peak=1000.0):
+        return {"kernels": "numba", "discs_requested": n, "us_per_disc_step": us, "peak_bytes_per_disc": peak}
+    data = {"kernels": "numba", "runs": [rec(4000, 1.0), rec(40000, 0.9), rec(160000, 1.6, 2500.0)],
+            "case4": [{"kernels": "numba", "solver": "auto", "s_per_step": 0.005}]}
+    t = run.evaluate(data)
+    assert t["us_per_disc_step_at_40k"]["met"] is True
+    assert t["scaling_160k_over_4k"]["value"] == pytest.approx(1.6) and t["scaling_160k_over_4k"]["met"] is False
+    assert t["peak_bytes_per_disc_at_160k"]["met"] is False
+    assert t["case4_250_steps_s"]["value"] == pytest.approx(1.25) and t["case4_250_steps_s"]["met"] is False
+    assert run.evaluate({"kernels": "numba", "runs": []})["us_per_disc_step_at_40k"]["met"] is None
+
+
+def test_committed_page_matches_the_committed_measurements():
+    data = json.loads((ROOT / "docs" / "performance.json").read_text())
+    page = report.page(data, "figures/performance.png")
+    assert (ROOT / "docs" / "performance.md").read_text() == page, (
+        "run: python -m ddaframe.validation.bench --from-json docs/performance.json --doc docs/performance.md")
+    assert data["targets"] == run.evaluate(data)
+    sizes = {r["discs_requested"] for r in data["runs"] if r["kernels"] == data["kernels"]}
+    assert sizes == set(SIZES.values())
+
+
+@pytest.mark.parametrize("args,field", [
+    (["--sizes", "abc"], "--sizes"),
+    (["--sizes", "5"], "--sizes"),
+    (["--repeats", "0"], "--repeats"),
+    (["--json", "no/such/dir/b.json"], "--json"),
+    (["--from-json", "missing.json"], "--from-json"),
+])
+def test_bad_arguments_give_one_line_and_write_nothing(args, field, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert cli(["bench", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("ddaframe bench: error: " + field) and "\n" not in err
+    assert list(tmp_path.iterdir()) == []

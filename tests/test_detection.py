@@ -1,0 +1,69 @@
+"""The Verlet pair list never misses a pair that can touch in the step, and is rebuilt
+only when the discs have moved far enough."""
+from __future__ import annotations
+
+import numpy as np
+
+from ddaframe.contact.detection import VerletList, candidate_pairs
+from ddaframe.model import Model
+
+
+def _gas(seed: int, n: int = 60, skin: float | None = 0.05) -> dict:
+    """Discs of radii 0.05-0.15 plus one of 1.0 (a 1:20 ratio, queried on its own) moving
+    at up to 5 m/s: many pairs come and go."""
+    rng = np.random.default_rng(seed)
+    side = int(np.ceil(np.sqrt(n)))
+    centers = [[0.4 * (k % side), 0.4 * (k // side)] for k in range(n)]
+    discs = [{"center": c, "radius": float(rng.uniform(0.05, 0.15)), "material": "m",
+              "velocity": rng.uniform(-5, 5, 2).tolist()} for c in centers]
+    discs.append({"center": [0.2 * side, -1.5], "radius": 1.0, "material": "m", "velocity": [0.0, 5.0]})
+    detection = {} if skin is None else {"skin": skin}
+    return {"time": {"dt": 1e-3, "steps": 1},
+            "materials": {"m": {"density": 1.0, "young": 1e4, "poisson": 0.3}},
+            "discs": discs,
+            "contact": {"normal": {"stiffness": 1e4}, "shear": {"friction": 0.3}, "detection": detection}}
+
+
+def test_the_list_holds_every_pair_within_the_search_distance():
+    for seed in range(3):
+        m = Model.from_dict(_gas(seed))
+        stage = m.contact_stage
+        touched = set()
+        for _ in range(120):
+            s = m.state
+            margin = stage.margin(s, m.dt)
+            i, j = candidate_pairs(s.position, s.current_radius, margin)     # from scratch
+            m.step()
+            listed = set(stage.current.topology.keys.tolist())
+            assert set((i * s.count + j).tolist()) <= listed
+            touched |= set(stage.current.topology.keys[stage.current.closed].tolist())
+        assert len(touched) >= 20, "the discs must collide"          # measured 30 to 45 pairs
+        assert 1 < stage.verlet.builds < 120, "the list must be kept between rebuilds, and rebuilt"
+
+
+def test_skin_zero_rebuilds_every_step_and_gives_the_same_contacts():
+    a, b = Model.from_dict(_gas(0, skin=0.0)), Model.from_dict(_gas(0))
+    for _ in range(40):
+        a.step()
+        b.step()
+        ca, cb = a.contacts, b.contacts
+        closed_a = {tuple(p) for p, st in zip(ca.pairs.tolist(), ca.state) if st != "open"}
+        closed_b = {tuple(p) for p, st in zip(cb.pairs.tolist(), cb.state) if st != "open"}
+        assert closed_a == closed_b
+    assert a.contact_stage.verlet.builds == 41        # the initial contacts + one per step
+    assert b.contact_stage.verlet.builds < 41
+
+
+def test_the_rebuild_bound_is_the_two_largest_movements():
+    v = VerletList(skin=0.1)
+    pos = np.zeros((3, 2))
+    pos[:, 0] = [0.0, 1.0, 2.0]
+    r = np.full(3, 0.4)
+    v.pairs(pos, r, 0.05)
+    moved = pos.copy()
+    moved[0, 0] += 0.03
+    moved[2, 0] -= 0.02
+    assert np.isclose(v.approach(moved, r), 0.05)
+    assert not v.pairs(moved, r, 0.05)[2]             # 0.05 + 0.05 < 0.15: kept
+    moved[1, 1] += 0.06                               # two largest: 0.06 + 0.03
+    assert v.pairs(moved, r, 0.07)[2]                 # 0.09 + 0.07 >= 0.15: rebuilt

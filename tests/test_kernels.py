@@ -1,0 +1,147 @@
+"""The compiled (numba) and pure-numpy kernels, and the solvers, give the same answers.
+
+Kernels: the two implementations do the same arithmetic in a different summation order,
+so each result agrees to a few ulps of the sum of the absolute values of its terms
+(tolerance 64 eps times that scale).
+
+Trajectories (a 307-disc rockfall, 150 steps, with impact, closing and slipping
+contacts):
+* numba against numpy kernels, same solver: the per-step difference is round-off
+  (~10 eps, at most ~10 terms summed per unknown) carried forward by the stable scheme,
+  so it stays below steps * 100 eps of the state (measured 8.7e-14, bound 3.3e-12);
+* cg (and auto) against direct: cg stops at a relative residual tol = 1e-10, so each step's
+  increments carry a relative error up to cond(K) tol with cond(K) ~ 1 here (inertia
+  dominates), and these add up over the steps: bound steps * tol = 1.5e-8 of the state
+  (measured 2.7e-9);
+* a Verlet skin of 0 (list rebuilt every step) against the default skin: the extra
+  listed pairs are open and add nothing, so the same round-off bound as the kernels.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ddaframe import kernels
+from ddaframe.contact.geometry import contact_geometry
+from ddaframe.contact.topology import PairTopology
+from ddaframe.kernels import numba_kernels, numpy_kernels
+from ddaframe.model import Model
+from ddaframe.testing import random_discs
+from ddaframe.validation.bench.scene import rockfall_scene
+
+EPS = np.finfo(float).eps
+STEPS = 150
+
+
+@pytest.fixture(autouse=True)
+def _restore_backend():
+    before = kernels.active()
+    yield
+    kernels.use(before.NAME)
+
+
+def _random_frame(seed: int, n: int = 40, m: int = 120):
+    rng = np.random.default_rng(seed)
+    s = random_discs(rng, n)
+    keys = np.unique(rng.integers(0, n, (m, 2)) @ np.array([n, 1]))
+    i, j = keys // n, keys % n
+    keep = i < j
+    i, j = i[keep], j[keep]
+    topo = PairTopology(n, i, j)
+    kernels.use("numpy")
+    g = contact_geometry(s.position, s.radius, s.strain, s.length, i, j)
+    c = rng.normal(0, 1e4, (topo.count, 2, 2))
+    c[rng.random(topo.count) < 0.3] = 0.0            # open contacts
+    return rng, s, topo, g, c
+
+
+def _close(a, b, scale):
+    np.testing.assert_allclose(a, b, rtol=0, atol=64 * EPS * scale)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_compiled_kernels_equal_the_numpy_kernels(seed):
+    rng, s, topo, g, c = _random_frame(seed)
+    x = rng.normal(0, 1, 4 * s.count)
+    f = rng.normal(0, 1, (topo.count, 2))
+    local = rng.normal(0, 1, (topo.count, 8))
+    u, absu = g.U, np.abs(g.U)
+    # pair_frame
+    for a, b in zip(numba_kernels.pair_frame(s.position, s.radius, s.strain, s.length, topo.i, topo.j),
+                    numpy_kernels.pair_frame(s.position, s.radius, s.strain, s.length, topo.i, topo.j)):
+        _close(a, b, np.abs(b).max())
+    # products: scale = sum of |terms| per unknown
+    scale = np.abs(c).max() * absu.sum(axis=(1, 2)).max() ** 2 * np.abs(x).max()
+    for name in ("frame_product", "frame_diagonal", "frame_abs_row_sums"):
+        outs = []
+        for mod in (numba_kernels, numpy_kernels):
+            out = np.zeros(4 * s.count)
+            getattr(mod, name)(topo, g, c, *((x,) if name == "frame_product" else ()), out)
+            outs.append(out)
+        _close(outs[0], outs[1], scale)
+    outs = []
+    for mod in (numba_kernels, numpy_kernels):
+        out = np.zeros(4 * s.count)
+        mod.frame_loads(topo, g, f, out)
+        outs.append(out)
+    _close(outs[0], outs[1], absu.sum(axis=(1, 2)).max() * np.abs(f).max() * 8)
+    _close(numba_kernels.frame_displacements(topo, g, x), numpy_kernels.frame_displacements(topo, g, x),
+           absu.sum(axis=2).max() * np.abs(x).max())
+    _close(numba_kernels.scatter_pairs(topo, local), numpy_kernels.scatter_pairs(topo, local),
+           8 * np.abs(local).max())
+    # the fused CG updates
+    vecs = [rng.normal(0, 1, 50) for _ in range(5)]
+    a = [v.copy() for v in vecs]
+    b = [v.copy() for v in vecs]
+    ra = numba_kernels.cg_update(a[0], a[1], a[2], a[3], np.abs(a[4]), 0.3)
+    rb = numpy_kernels.cg_update(b[0], b[1], b[2], b[3], np.abs(b[4]), 0.3)
+    np.testing.assert_allclose(ra, rb, rtol=100 * EPS)
+    for va, vb in zip(a, b):
+        _close(va, vb, 4.0)
+    numba_kernels.cg_direction(a[2], a[1], np.abs(a[4]), 0.7)
+    numpy_kernels.cg_direction(b[2], b[1], np.abs(b[4]), 0.7)
+    _close(a[2], b[2], 16.0)
+
+
+def test_the_frame_product_is_the_assembled_contact_matrix():
+    """U^T C U x applied matrix-free equals the assembled 8x8 blocks times x."""
+    rng, s, topo, g, c = _random_frame(3)
+    x = rng.normal(0, 1, 4 * s.count)
+    k = np.einsum("mai,mab,mbj->mij", g.U, c, g.U)
+    expected = np.zeros(4 * s.count)
+    np.add.at(expected, topo.dofs.ravel(), np.einsum("mij,mj->mi", k, x[topo.dofs]).ravel())
+    for mod in (numba_kernels, numpy_kernels):
+        out = np.zeros(4 * s.count)
+        mod.frame_product(topo, g, c, x, out)
+        _close(out, expected, np.abs(k).sum(axis=2).max() * np.abs(x).max())
+
+
+def _trajectory(kern: str, solver: str, skin=None) -> np.ndarray:
+    kernels.use(kern)
+    scene = rockfall_scene(300, STEPS, solver=solver)
+    if skin is not None:
+        scene["contact"]["detection"] = {"skin": skin}
+    m = Model.from_dict(scene).run()
+    assert m.last_stats.closed > 100 and m.last_stats.slipping > 0   # a non-trivial run
+    s = m.state
+    return np.concatenate([s.position.ravel(), s.rate.ravel(), s.strain, s.rotation])
+
+
+def _rel(a, b):
+    return float(np.abs(a - b).max() / np.abs(b).max())
+
+
+def test_compiled_and_numpy_paths_give_the_same_trajectory():
+    ref = _trajectory("numpy", "direct")
+    assert _rel(_trajectory("numba", "direct"), ref) <= STEPS * 100 * EPS
+
+
+@pytest.mark.parametrize("solver", ["cg", "auto"])
+def test_cg_and_auto_follow_the_direct_solver_within_the_cg_tolerance(solver):
+    ref = _trajectory("numba", "direct")
+    assert _rel(_trajectory("numba", solver), ref) <= STEPS * 1e-10
+
+
+def test_the_verlet_skin_does_not_change_the_trajectory():
+    ref = _trajectory("numba", "auto")
+    assert _rel(_trajectory("numba", "auto", skin=0.0), ref) <= STEPS * 100 * EPS

@@ -1,0 +1,218 @@
+"""The performance benchmark: scaled rockfall scenes and the paper's Case 4, timed per
+disc and per step on one thread.
+
+    python -m ddaframe.validation.bench [--sizes 400,4k,40k,160k] [--repeats 3]
+        [--baseline-sizes 400,4k,40k] [--json FILE] [--doc FILE] [--plot FILE]
+    ddaframe bench ...                     (the same)
+    python -m ddaframe.validation.bench --from-json docs/performance.json --doc docs/performance.md
+
+Every measurement runs in its own process (``worker.py``) with OMP_NUM_THREADS,
+OPENBLAS_NUM_THREADS, MKL_NUM_THREADS and NUMBA_NUM_THREADS set to 1 before numpy loads,
+so each size's peak memory is its own. Only the time loop is timed (the scene's set-up
+and the first step, which compiles or loads the kernels, are reported separately); each
+repeat is a fresh model, and the repeat with the median wall time is reported whole
+(its phase split and iteration counts). The baseline, measured in the same run, is the
+pure-numpy kernel path on the same scenes.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+from pathlib import Path
+
+from .scene import SIZES
+from .worker import THREAD_VARIABLES
+
+CASE4_STEPS = 250
+TARGETS = {
+    "us_per_disc_step_at_40k": 1.0,       # whole step, implicit solve included
+    "scaling_160k_over_4k": 1.5,
+    "peak_bytes_per_disc_at_160k": 2000.0,
+    "case4_250_steps_s": 1.0,
+}
+
+
+class BenchError(Exception):
+    """Bad arguments (one line, exit 2)."""
+
+
+def parse_sizes(text: str, name: str) -> list[int]:
+    out = []
+    for part in (p.strip() for p in text.split(",") if p.strip()):
+        if part in SIZES:
+            out.append(SIZES[part])
+            continue
+        try:
+            value = int(float(part))
+        except ValueError:
+            raise BenchError(f"{name}: {part!r} is not a size; allowed: {', '.join(SIZES)} or a "
+                             f"disc count >= 20") from None
+        if value < 20:
+            raise BenchError(f"{name}: {part!r} is too small; allowed: a disc count >= 20")
+        out.append(value)
+    if not out and name == "--sizes":
+        raise BenchError(f"{name}: empty; allowed: comma-separated sizes such as 400,4k,40k")
+    return out
+
+
+def steps_for(discs: int) -> int:
+    """Steps per repeat: about 4e6 disc-steps, between 10 and 250."""
+    return int(min(250, max(10, 4_000_000 // max(discs, 1))))
+
+
+def run_worker(args: list[str]) -> dict:
+    env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
+    proc = subprocess.run([sys.executable, "-m", "ddaframe.validation.bench.worker", *args],
+                          capture_output=True, text=True, env=env)
+    if proc.returncode != 0:
+        raise RuntimeError(f"benchmark worker failed ({' '.join(args)}):\n{proc.stderr.strip()}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def machine() -> dict:
+    import numpy
+    import scipy
+    info = {"python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__,
+            "platform": platform.platform(), "cpus": os.cpu_count()}
+    try:
+        with open("/proc/cpuinfo") as f:
+            names = [line.split(":", 1)[1].strip() for line in f if line.startswith("model name")]
+        info["cpu"] = names[0] if names else platform.processor()
+    except OSError:
+        info["cpu"] = platform.processor()
+    try:
+        import numba
+        info["numba"] = numba.__version__
+    except ImportError:
+        info["numba"] = None
+    return info
+
+
+def evaluate(data: dict) -> dict:
+    """Each target: its limit, the measured value and whether it is met (None: not measured)."""
+    fast = {r["discs_requested"]: r for r in data["runs"] if r["kernels"] == data["kernels"]}
+    out = {}
+
+    def put(key, value, ok):
+        out[key] = {"limit": TARGETS[key], "value": value, "met": ok}
+
+    r40, r4, r160 = fast.get(40_000), fast.get(4_000), fast.get(160_000)
+    v = r40["us_per_disc_step"] if r40 else None
+    put("us_per_disc_step_at_40k", v, None if v is None else v <= TARGETS["us_per_disc_step_at_40k"])
+    v = r160["us_per_disc_step"] / r4["us_per_disc_step"] if (r160 and r4) else None
+    put("scaling_160k_over_4k", v, None if v is None else v <= TARGETS["scaling_160k_over_4k"])
+    v = r160["peak_bytes_per_disc"] if r160 else None
+    put("peak_bytes_per_disc_at_160k", v, None if v is None else v <= TARGETS["peak_bytes_per_disc_at_160k"])
+    c4 = [r for r in data.get("case4", []) if r["kernels"] == data["kernels"] and r["solver"] == "auto"]
+    v = c4[0]["s_per_step"] * CASE4_STEPS if c4 else None
+    put("case4_250_steps_s", v, None if v is None else v < TARGETS["case4_250_steps_s"])
+    return out
+
+
+def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print) -> dict:
+    from ddaframe import kernels
+    fast = "numba" if "numba" in kernels.available() else "numpy"
+    data = {"machine": machine(), "kernels": fast, "baseline_kernels": "numpy", "repeats": repeats,
+            "threads": {v: "1" for v in THREAD_VARIABLES}, "runs": [], "case4": [], "lammps": []}
+    plan = [(n, fast) for n in sizes]
+    if fast != "numpy":
+        plan += [(n, "numpy") for n in baseline_sizes]
+    for n, kern in plan:
+        steps = steps_for(n)
+        r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kern])
+        r["discs_requested"] = n
+        data["runs"].append(r)
+        log(f"  {kern:6s} {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
+            f"({r['s_per_step'] * 1e3:.2f} ms/step, {steps} steps x {repeats})")
+    if case4:
+        for kern, solver in [(fast, "auto"), (fast, "direct")] + ([("numpy", "auto")] if fast != "numpy" else []):
+            r = run_worker(["--scene", "case4", "--steps", str(CASE4_STEPS), "--repeats", str(repeats),
+                            "--kernels", kern, "--solver", solver])
+            data["case4"].append(r)
+            log(f"  case 4 {kern}/{solver}: {r['s_per_step'] * CASE4_STEPS:.3f} s for {CASE4_STEPS} steps")
+    if lammps_sizes:
+        data["lammps"] = _lammps(lammps_sizes, log)
+    data["targets"] = evaluate(data)
+    return data
+
+
+def _lammps(sizes, log) -> list:
+    """The explicit DEM baseline (lammps_baseline.py), when the LAMMPS Python module is
+    installed (pip install 'lammps[mpi]'): both neighbour-list styles, one thread."""
+    try:
+        import lammps  # noqa: F401
+    except ImportError:
+        log("  lammps: not installed (pip install 'lammps[mpi]'); no explicit-DEM baseline")
+        return []
+    import tempfile
+    out = []
+    env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
+    for neighbor in ("bin", "multi"):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "lammps.json"
+            proc = subprocess.run([sys.executable, "-m", "ddaframe.validation.bench.lammps_baseline",
+                                   "--sizes", ",".join(str(n) for n in sizes), "--neighbor", neighbor,
+                                   "--json", str(path)], capture_output=True, text=True, env=env)
+            if proc.returncode != 0 or not path.is_file():
+                log(f"  lammps ({neighbor}): failed: {proc.stderr.strip().splitlines()[-1:]}")
+                continue
+            rows = json.loads(path.read_text())
+        for r in rows:
+            r["neighbor"] = neighbor
+            out.append(r)
+            log(f"  lammps {neighbor:5s} {r['discs']:>7d} particles: {r['us_per_particle_step']:.3f} us/particle-step")
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="ddaframe bench", description=__doc__.split("\n\n")[0])
+    p.add_argument("--sizes", default="400,4k,40k,160k",
+                   help="comma-separated disc counts (400, 4k, 40k, 160k or numbers)")
+    p.add_argument("--baseline-sizes", default="400,4k,40k",
+                   help="sizes also run on the pure-numpy kernels (the baseline); '' for none")
+    p.add_argument("--repeats", type=int, default=3, help="repeats per size; the median is reported")
+    p.add_argument("--no-case4", action="store_true", help="skip the paper's Case 4 (553 sand discs)")
+    p.add_argument("--lammps", default="", help="sizes to time LAMMPS on, if installed (e.g. 4k,40k)")
+    p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
+    p.add_argument("--doc", metavar="FILE", help="write the performance page (Markdown)")
+    p.add_argument("--plot", metavar="FILE", help="write the us/disc-step against size figure")
+    p.add_argument("--from-json", metavar="FILE", help="do not measure: build --doc/--plot from this JSON")
+    a = p.parse_args(argv)
+    try:
+        sizes = parse_sizes(a.sizes, "--sizes")
+        baseline = parse_sizes(a.baseline_sizes, "--baseline-sizes")
+        lammps_sizes = parse_sizes(a.lammps, "--lammps")
+        if a.repeats < 1:
+            raise BenchError(f"--repeats: must be >= 1; got {a.repeats}")
+        for opt, path in (("--json", a.json), ("--doc", a.doc), ("--plot", a.plot)):
+            if path and not Path(path).resolve().parent.is_dir():
+                raise BenchError(f"{opt}: directory of {path!r} does not exist")
+        if a.plot:
+            try:
+                import matplotlib  # noqa: F401
+            except ImportError:
+                raise BenchError("--plot: needs matplotlib (pip install 'ddaframe[plots]')") from None
+        if a.from_json and not Path(a.from_json).is_file():
+            raise BenchError(f"--from-json: no such file {a.from_json!r}")
+    except BenchError as exc:
+        print(f"ddaframe bench: error: {exc}", file=sys.stderr)
+        return 2
+    from . import report
+    if a.from_json:
+        data = json.loads(Path(a.from_json).read_text())
+    else:
+        print(f"benchmark: one thread, {a.repeats} repeats, median")
+        data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes)
+        print(report.table(data))
+    if a.json:
+        Path(a.json).write_text(json.dumps(data, indent=1) + "\n")
+    if a.plot:
+        report.plot(data, a.plot)
+    if a.doc:
+        figure = os.path.relpath(Path(a.plot).resolve(), Path(a.doc).resolve().parent) if a.plot else None
+        Path(a.doc).write_text(report.page(data, figure))
+    return 0
