@@ -1,11 +1,12 @@
-"""Block-sparse assembly (4x4 blocks per disc pair), scikit-fem style.
+"""Block-sparse assembly (4x4 blocks per disc pair), scikit-fem style, for the solves and
+spectra that need an assembled matrix (``StepSystem.assembled``; cg and the explicit
+scheme apply K matrix-free, see system.py).
 
-``BlockPattern`` is built once per step from the entities of all terms (the diagonal plus
-the candidate contact pairs). For each term it precomputes, once, the index of every
-local 4x4 block in the BSR data array (the scatter map); assembling is then one
-``np.bincount`` per term, with no Python loop over entities. The step-fixed terms are
-summed into a base data array once per step; each contact iteration copies the base
-and adds the contact terms.
+``BlockPattern`` holds the diagonal plus the (i, j) and (j, i) blocks of given pairs; the
+pattern of the candidate contact pairs is kept with them (``PairTopology.block_pattern``)
+while the Verlet list is unchanged. ``scatter_map`` gives the index of every local 4x4
+block in the BSR data array; adding local blocks is then one ``np.bincount``, with no
+Python loop over entities.
 """
 from __future__ import annotations
 
@@ -81,21 +82,3 @@ def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:
 def gather(d: np.ndarray, discs: np.ndarray) -> np.ndarray:
     """Local increments (n_e, 4k) of entities from the global (n, 4) increments."""
     return d[discs].reshape(discs.shape[0], BLOCK * discs.shape[1])
-
-
-def assemble(pattern: BlockPattern, terms, ctx, data: np.ndarray, rhs: np.ndarray,
-             smap: np.ndarray | None = None) -> list:
-    """Add every term's blocks into ``data`` and loads into ``rhs`` (n, 4).
-
-    ``smap`` is a precomputed scatter map shared by all the terms (the contact laws share
-    the step's pairs). Returns [(term, entities, F)] for callers that need the loads.
-    """
-    loads = []
-    for term in terms:
-        ents = term.entities(ctx)
-        k, f = term.blocks(ctx)
-        if k is not None:
-            pattern.add(data, pattern.scatter_map(ents) if smap is None else smap, k)
-        add_vector(rhs, ents, f)
-        loads.append((term, ents, f))
-    return loads

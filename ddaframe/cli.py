@@ -50,7 +50,7 @@ def cmd_terms(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from . import output
+    from . import kernels, output
     model = _load(args.scene)          # everything is validated before anything is written
     if args.steps is not None:
         if args.steps < 0:
@@ -102,7 +102,8 @@ def cmd_run(args) -> int:
     summary = {"scene": str(Path(args.scene).resolve()), "discs": model.state.count,
                "steps": steps, "time": model.time, "wall_s": wall,
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
-               "energy": model.energy(), "stopped": None,
+               "phases_s": dict(model.times.seconds), "kernels": kernels.name(),
+               "solver": model.scene.solver.name, "energy": model.energy(), "stopped": None,
                "probes": probes.values() if probes is not None else {}}
     if stop is not None:
         summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
@@ -251,7 +252,7 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--dt", required=True, help="comma-separated time steps, e.g. 1e-3,5e-4,2e-4")
     st.add_argument("--integrator", default="shi",
                     help="comma-separated: shi, trapezoidal, central_difference (default shi)")
-    st.add_argument("--solver", default="direct", help="comma-separated: direct, cg (default direct)")
+    st.add_argument("--solver", default="direct", help="comma-separated: auto, direct, cg (default direct)")
     st.add_argument("--end", type=float, help="simulated time in s (default: the scene's)")
     st.add_argument("--reference-dt", type=float,
                     help="dt of the finer reference run for probes without a closed form "

@@ -4,7 +4,8 @@ import pytest
 
 import ddaframe.contact.stage as stage_module
 from ddaframe import Model
-from ddaframe.assembly import BlockPattern, assemble, gather
+from ddaframe.assembly import BlockPattern, gather
+from ddaframe.system import contact_system, fixed_system
 
 
 def pile_scene(policy="open_close", law="shear_contact", steps=30):
@@ -51,14 +52,14 @@ def test_energy_gradient_equals_assembled_system(law):
     s = m.state
     contacts = m.contact_stage.begin_step(s, m.dt)
     ctx = m.context(contacts)
-    for t in m.contact_terms:
-        t.prepare(ctx)
-    pat = BlockPattern(s.count, contacts.pairs)
-    data, rhs = pat.zeros(), np.zeros((s.count, 4))
-    assemble(pat, m.terms, ctx, data, rhs)
-    a = pat.matrix(data)
+    base, _ = fixed_system(s.count, m.step_terms, ctx)
+    system = contact_system(base, m.contact_terms, ctx)
+    a, rhs = system.assembled(), system.rhs
     rng = np.random.default_rng(1)
     d = rng.normal(0, 1e-3, (s.count, 4))
+    # the matrix-free product is the assembled matrix
+    np.testing.assert_allclose(system.matvec(d.reshape(-1)), a @ d.reshape(-1), rtol=0,
+                               atol=1e-13 * np.abs(a @ d.reshape(-1)).max())
 
     def total(dd):
         return sum(float(np.sum(t.energy(ctx, gather(dd, t.entities(ctx))))) for t in m.terms)

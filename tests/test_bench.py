@@ -10,7 +10,7 @@ import pytest
 
 from ddaframe.cli import main as cli
 from ddaframe.model import Model
-from ddaframe.validation.bench import report, run
+from ddaframe.validation.bench import report, run, targets
 from ddaframe.validation.bench.scene import SIZES, rockfall_scene
 from ddaframe.validation.bench.worker import measure
 
@@ -47,12 +47,12 @@ def test_targets_are_judged_from_the_records():
         return {"kernels": "numba", "discs_requested": n, "us_per_disc_step": us, "peak_bytes_per_disc": peak}
     data = {"kernels": "numba", "runs": [rec(4000, 1.0), rec(40000, 0.9), rec(160000, 1.6, 2500.0)],
             "case4": [{"kernels": "numba", "solver": "auto", "s_per_step": 0.005}]}
-    t = run.evaluate(data)
+    t = targets.evaluate(data)
     assert t["us_per_disc_step_at_40k"]["met"] is True
     assert t["scaling_160k_over_4k"]["value"] == pytest.approx(1.6) and t["scaling_160k_over_4k"]["met"] is False
     assert t["peak_bytes_per_disc_at_160k"]["met"] is False
     assert t["case4_250_steps_s"]["value"] == pytest.approx(1.25) and t["case4_250_steps_s"]["met"] is False
-    assert run.evaluate({"kernels": "numba", "runs": []})["us_per_disc_step_at_40k"]["met"] is None
+    assert targets.evaluate({"kernels": "numba", "runs": []})["us_per_disc_step_at_40k"]["met"] is None
 
 
 def test_committed_page_matches_the_committed_measurements():
@@ -60,7 +60,7 @@ def test_committed_page_matches_the_committed_measurements():
     page = report.page(data, "figures/performance.png")
     assert (ROOT / "docs" / "performance.md").read_text() == page, (
         "run: python -m ddaframe.validation.bench --from-json docs/performance.json --doc docs/performance.md")
-    assert data["targets"] == run.evaluate(data)
+    assert data["targets"] == targets.evaluate(data)
     sizes = {r["discs_requested"] for r in data["runs"] if r["kernels"] == data["kernels"]}
     assert sizes == set(SIZES.values())
 

@@ -25,6 +25,18 @@ def _rows(normal, arms, c):
 
 
 @_jit
+def _project(dofs, e, g, x, c):
+    """(E . x_c, G . x_c) of contact c."""
+    zn = 0.0
+    zs = 0.0
+    for k in range(8):
+        xk = x[dofs[c, k]]
+        zn += e[k] * xk
+        zs += g[k] * xk
+    return zn, zs
+
+
+@_jit
 def _is_open(C, c):
     return C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0
 
@@ -84,14 +96,7 @@ def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:
 def _frame_displacements(dofs, normal, arms, x, z):
     for c in range(dofs.shape[0]):
         e, g = _rows(normal, arms, c)
-        zn = 0.0
-        zs = 0.0
-        for k in range(8):
-            xk = x[dofs[c, k]]
-            zn += e[k] * xk
-            zs += g[k] * xk
-        z[c, 0] = zn
-        z[c, 1] = zs
+        z[c, 0], z[c, 1] = _project(dofs, e, g, x, c)
 
 
 def frame_displacements(topology, geom, x: np.ndarray) -> np.ndarray:
@@ -106,12 +111,7 @@ def _frame_product(dofs, normal, arms, C, x, y):
         if _is_open(C, c):
             continue                       # an open contact: nothing to add
         e, g = _rows(normal, arms, c)
-        zn = 0.0
-        zs = 0.0
-        for k in range(8):
-            xk = x[dofs[c, k]]
-            zn += e[k] * xk
-            zs += g[k] * xk
+        zn, zs = _project(dofs, e, g, x, c)
         wn = C[c, 0, 0] * zn + C[c, 0, 1] * zs
         ws = C[c, 1, 0] * zn + C[c, 1, 1] * zs
         for k in range(8):

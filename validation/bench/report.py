@@ -3,7 +3,7 @@ the page comes from the JSON (``page(data, figure)``); tests/test_bench.py regen
 the committed page from the committed JSON and compares."""
 from __future__ import annotations
 
-from .run import CASE4_STEPS, TARGETS
+from .targets import CASE4_STEPS, TARGETS
 
 PHASES = ("detection", "assembly", "solve", "update")
 #: explicit DEM codes on this scene, as given in the performance issue (not measured here)
@@ -36,7 +36,8 @@ def rows(data) -> list[list[str]]:
                     f"{r['s_per_step'] * 1e3:.3g}", f"{r['us_per_disc_step']:.3f}", split,
                     f"{r['solver_iterations_per_step']:.2f}", f"{r['contact_iterations_per_step']:.2f}",
                     str(r["list_builds"]), f"{r['steps']}", f"{r['setup_s']:.2f}",
-                    f"{r['peak_rss_bytes'] / 2**20:.0f}", f"{r['peak_bytes_per_disc']:,.0f}",
+                    f"{r['peak_rss_bytes'] / 2**20:.0f}", f"{r['baseline_rss_bytes'] / 2**20:.0f}",
+                    f"{r['peak_bytes_per_disc']:,.0f}", f"{r['model_bytes_per_disc']:,.0f}",
                     "-" if base is None else f"{base['us_per_disc_step']:.3f}",
                     "-" if base is None else f"{base['s_per_step'] / r['s_per_step']:.2f}"])
     return out
@@ -44,7 +45,8 @@ def rows(data) -> list[list[str]]:
 
 HEAD = ["discs", "candidate pairs", "closed", "ms/step", "us/disc-step",
         "detection / assembly / solve / update %", "CG iterations/step", "contact iterations/step",
-        "list builds", "steps", "set-up s", "peak RSS MB", "peak B/disc",
+        "list builds", "steps", "set-up s", "peak RSS MB", "of which libraries MB", "peak B/disc",
+        "peak above libraries B/disc",
         "numpy kernels us/disc-step", "numpy / compiled time"]
 
 
@@ -90,7 +92,9 @@ def page(data, figure: str | None) -> str:
         f"({', '.join(f'{k}=1' for k in data['threads'])}); only the time loop is timed, "
         f"{data['repeats']} repeats of a fresh model each, the median repeat reported whole. "
         f"Peak RSS is the process's maximum resident memory (Python, numpy, scipy"
-        f"{', numba' if fast == 'numba' else ''} included). The baseline measured in the same run is "
+        f"{', numba with its LLVM and the loaded kernels' if fast == 'numba' else ''} included); *of which "
+        "libraries* is the resident memory before the scene is built, after a 100-disc warm-up that loads "
+        "the kernels, and *peak above libraries* what the scene itself adds, per disc. The baseline measured in the same run is "
         "the pure-numpy kernel path (`DDAFRAME_KERNELS=numpy`) on the same scenes.",
         "",
         f"Machine: {m.get('cpu', '?')}, {m['cpus']} cores; Python {m['python']}, numpy {m['numpy']}, "
@@ -127,6 +131,14 @@ def page(data, figure: str | None) -> str:
                   [[names[k], f"{v['limit']:g}", _f(v["value"]),
                     "not measured" if v["met"] is None else ("yes" if v["met"] else "no")]
                    for k, v in t.items()]), ""]
+    if runs:
+        big = runs[-1]
+        lines += [f"Memory at {big['discs']:,} discs: the process peaks at {big['peak_rss_bytes'] / 2**20:.0f} MB, "
+                  f"of which {big['baseline_rss_bytes'] / 2**20:.0f} MB are the interpreter and the libraries "
+                  f"before the scene exists ({big['baseline_rss_bytes'] / big['discs']:,.0f} B/disc at this size) "
+                  f"and {big['model_bytes_per_disc']:,.0f} B/disc what the scene adds: its state, the "
+                  "contact pairs, geometry and states, the previous step's contact set kept for a clean "
+                  "stop, and the step's temporaries.", ""]
     lam = data.get("lammps") or []
     lines += ["## Explicit DEM codes", ""]
     if lam:

@@ -6,6 +6,7 @@ before numpy loads and the peak memory is this size's alone). Prints one JSON li
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import resource
@@ -35,7 +36,11 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     from .scene import rockfall_scene
 
     kern.use(kernels)
-    baseline = _current_rss_bytes()
+    t0 = perf_counter()
+    Model.from_dict(rockfall_scene(100, 2, solver=solver)).run()   # compiles (or loads) the kernels
+    first = perf_counter() - t0
+    gc.collect()
+    baseline = _current_rss_bytes()     # the interpreter and the libraries, kernels loaded
 
     def build():
         if scene == "case4":      # the paper's Case 4 as validated, with the solver chosen here
@@ -43,9 +48,6 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
                 validation_scenes.load("rockfall_case4"), {"solver": solver}))
         return Model.from_dict(rockfall_scene(discs, steps, solver=solver))
 
-    t0 = perf_counter()
-    build().step(1)               # kernel compilation (or its cache load), once per process
-    first = perf_counter() - t0
     walls, setups, phases, solver_its, contact_its, builds = [], [], [], [], [], []
     for _ in range(repeats):      # each repeat: a fresh model, its first ``steps`` steps
         t0 = perf_counter()
@@ -70,7 +72,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     peak = _peak_rss_bytes()
     return {
         "scene": scene, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
-        "solver": solver, "setup_s": setup, "warmup_s": first,
+        "solver": solver, "setup_s": setup, "kernel_load_s": first,
         "wall_s": walls, "s_per_step": walls[k] / steps, "us_per_disc_step": walls[k] / steps / n * 1e6,
         "phases_s_per_step": {p: v / steps for p, v in phases[k].items()},
         "solver_iterations_per_step": solver_its[k], "contact_iterations_per_step": contact_its[k],
