@@ -89,6 +89,7 @@ def test_compiled_kernels_equal_the_numpy_kernels(seed):
            absu.sum(axis=2).max() * np.abs(x).max())
     _close(numba_kernels.scatter_pairs(topo, local), numpy_kernels.scatter_pairs(topo, local),
            8 * np.abs(local).max())
+    np.testing.assert_array_equal(numba_kernels.gather_pairs(topo, x), numpy_kernels.gather_pairs(topo, x))
     # the fused CG updates
     vecs = [rng.normal(0, 1, 50) for _ in range(5)]
     a = [v.copy() for v in vecs]
@@ -101,6 +102,13 @@ def test_compiled_kernels_equal_the_numpy_kernels(seed):
     numba_kernels.cg_direction(a[2], a[1], np.abs(a[4]), 0.7)
     numpy_kernels.cg_direction(b[2], b[1], np.abs(b[4]), 0.7)
     _close(a[2], b[2], 16.0)
+
+
+def test_both_backends_offer_the_same_kernels():
+    def public(mod):
+        return {k for k, v in vars(mod).items() if callable(v) and not k.startswith("_")
+                and getattr(v, "__module__", "") == mod.__name__}
+    assert public(numba_kernels) == public(numpy_kernels)
 
 
 def test_the_frame_product_is_the_assembled_contact_matrix():

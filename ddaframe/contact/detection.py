@@ -26,7 +26,7 @@ def candidate_pairs(position: np.ndarray, radius: np.ndarray, margin: float):
     empty = np.zeros(0, dtype=np.int64)
     if n < 2:
         return empty, empty
-    tree = cKDTree(position)
+    tree = cKDTree(position, balanced_tree=False, compact_nodes=False)   # faster to build here
     big = radius > 4.0 * np.median(radius)
     r_small = radius[~big].max() if np.any(~big) else 0.0
     pairs = tree.query_pairs(2.0 * r_small + margin, output_type="ndarray").astype(np.int64).reshape(-1, 2)
@@ -40,7 +40,9 @@ def candidate_pairs(position: np.ndarray, radius: np.ndarray, margin: float):
         pairs = np.concatenate([pairs, extra[owners != others]])
     if pairs.size == 0:
         return empty, empty
-    keys = np.unique(pairs[:, 0] * n + pairs[:, 1])   # sorted by (i, j), duplicates removed
+    keys = np.sort(pairs[:, 0] * n + pairs[:, 1])      # sorted by (i, j) ...
+    if keys.size > 1:
+        keys = keys[np.concatenate([[True], keys[1:] != keys[:-1]])]   # ... duplicates removed
     i, j = keys // n, keys % n
     gap = np.linalg.norm(position[j] - position[i], axis=1) - radius[i] - radius[j]
     keep = gap < margin

@@ -42,7 +42,8 @@ class ContactStage:
             return 0.0
         if self.detection.search_distance is not None:
             return self.detection.search_distance
-        speed = np.linalg.norm(discs.rate[:, :2], axis=1) + np.abs(discs.rate[:, 3]) * discs.radius / discs.length
+        rate = discs.rate
+        speed = np.hypot(rate[:, 0], rate[:, 1]) + np.abs(rate[:, 3]) * (discs.radius / discs.length)
         return 4.0 * dt * float(speed.max(initial=0.0)) + 0.01 * float(discs.radius.mean())
 
     def begin_step(self, discs, dt: float) -> Contacts:

@@ -39,7 +39,7 @@ class PairTopology:
 
     def gather(self, x: np.ndarray) -> np.ndarray:
         """Local (m, 8) values of the global (n, 4) or (4n,) array x."""
-        return x.reshape(-1)[self.dofs]
+        return kernels.active().gather_pairs(self, np.ascontiguousarray(x).reshape(-1))
 
     def scatter_add(self, local: np.ndarray) -> np.ndarray:
         """Global (4n,) sum of local (m, 8) pair vectors."""

@@ -65,6 +65,19 @@ def pair_frame(position, radius, strain, length: float, i, j):
 
 
 @_jit
+def _gather_pairs(dofs, x, out):
+    for c in range(dofs.shape[0]):
+        for k in range(8):
+            out[c, k] = x[dofs[c, k]]
+
+
+def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
+    out = np.empty((topology.count, 8))
+    _gather_pairs(topology.dofs, x, out)
+    return out
+
+
+@_jit
 def _scatter_pairs(dofs, local, y):
     for c in range(dofs.shape[0]):
         for k in range(8):

@@ -23,6 +23,11 @@ def pair_frame(position, radius, strain, length: float, i, j):
     return dist, dn0, vec / dist[:, None], arms
 
 
+def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
+    """(m, 8) values of the flat (4n,) x at each pair's unknowns."""
+    return x[topology.dofs]
+
+
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     """(4n,) sum of local (m, 8) pair vectors into the discs' unknowns."""
     return topology.scatter @ local.reshape(-1)
