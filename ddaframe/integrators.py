@@ -35,8 +35,13 @@ class Newmark:
 
     def update(self, d: np.ndarray, v0: np.ndarray, a0: np.ndarray, dt: float):
         """Velocities and accelerations at the end of the step from the increments."""
-        a1 = (d - dt * v0 - dt * dt * (0.5 - self.beta) * a0) / (self.beta * dt * dt)
-        v1 = v0 + dt * ((1.0 - self.gamma) * a0 + self.gamma * a1)
+        a1 = d - dt * v0
+        if self.beta != 0.5:                       # shi: beta = 1/2, gamma = 1 drop these terms
+            a1 -= dt * dt * (0.5 - self.beta) * a0
+        a1 /= self.beta * dt * dt
+        v1 = v0 + (dt * self.gamma) * a1
+        if self.gamma != 1.0:
+            v1 += (dt * (1.0 - self.gamma)) * a0
         return v1, a1
 
 

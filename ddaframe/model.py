@@ -76,7 +76,6 @@ class _Snapshot:
     time: float
     work_of_loads: float
     last_d: np.ndarray
-    last_dt: float
     energy_scale: float
     contact: tuple | None
 
@@ -123,7 +122,7 @@ class Model:
         self.last_stats = StepStats()
         self.times = PhaseTimes()       # wall time per phase, summed over the steps run
         self._initial_position = self.state.position.copy()
-        self._last_d, self._last_dt = np.zeros((self.state.count, 4)), self.dt
+        self._last_d = np.zeros((self.state.count, 4))     # the last step's increments
         self.step_terms, self.contact_terms = self._compose(scene)
         self.contact_stage = (ContactStage(self.contact_terms, scene.contact.detection, self.state.radius)
                               if self.contact_terms else None)
@@ -313,7 +312,8 @@ class Model:
         contacts = ctx.contacts
         has_contacts = bool(self.contact_terms) and contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
-        d = self._last_d * (ctx.dt / self._last_dt)       # predictor: warm start
+        s = self.state           # warm start: the kinematic predictor dt V0 + dt^2/2 a0
+        d = ctx.dt * s.rate + (0.5 * ctx.dt * ctx.dt) * s.accel
         for it in range(1, cap + 1):
             with self.times.phase("assembly"):
                 system = contact_system(base, self.contact_terms, ctx) if has_contacts else base
@@ -363,14 +363,14 @@ class Model:
         s.position += d[:, :2]
         s.rotation += d[:, 2] / s.length
         s.strain += d[:, 3] / s.length
-        self._last_d, self._last_dt = d, dt
+        self._last_d = d
         self.time += dt
 
     def _snapshot(self) -> "_Snapshot":
         s = self.state
         stage = self.contact_stage
         return _Snapshot(s.position.copy(), s.rotation.copy(), s.strain.copy(), s.rate.copy(),
-                         s.accel.copy(), self.time, self.work_of_loads, self._last_d, self._last_dt,
+                         s.accel.copy(), self.time, self.work_of_loads, self._last_d,
                          self._energy_scale,
                          stage.snapshot() if stage is not None else None)
 
@@ -381,7 +381,7 @@ class Model:
         s.strain[...] = snap.strain
         s.rate, s.accel = snap.rate.copy(), snap.accel.copy()
         self.time, self.work_of_loads = snap.time, snap.work_of_loads
-        self._last_d, self._last_dt, self._energy_scale = snap.last_d, snap.last_dt, snap.energy_scale
+        self._last_d, self._energy_scale = snap.last_d, snap.energy_scale
         if snap.contact is not None:
             self.contact_stage.restore(snap.contact)
 

@@ -54,7 +54,18 @@ class DiscState:
 
     @property
     def mass(self) -> np.ndarray:
-        return self.density * self.area
+        """(n,) M pi r^2 (read-only; see mass_diagonal)."""
+        return self.mass_diagonal()[:, 0]
+
+    @property
+    def all_discs(self) -> np.ndarray:
+        """(n, 1) entities 0..n-1 of the per-disc terms (one array, kept)."""
+        cached = self.__dict__.get("_all_discs")
+        if cached is None or cached.shape[0] != self.count:
+            cached = np.arange(self.count)[:, None]
+            cached.flags.writeable = False
+            self.__dict__["_all_discs"] = cached
+        return cached
 
     def mass_diagonal(self) -> np.ndarray:
         """(n, 4) diagonal of M*S, S = integral of T^T T dA (eq. 17). Computed once:

@@ -67,14 +67,14 @@ class StepSystem:
     rhs: np.ndarray                           # (n, 4)
     frame: Frame | None = None
     local: tuple[LocalBlocks, ...] = field(default=())
-    mass: np.ndarray | None = None            # (4n,) diagonal of the inertial terms' K
+    mass: np.ndarray | None = None            # (4n,) diagonal of the inertial terms' K (> 0)
 
     def stiffness_ratio(self) -> float:
         """max over unknowns of (K_aa - mass_a) / mass_a: how far the inertia dominates the
         diagonal (about (omega dt)^2 of the stiffest mode); inf without inertia."""
-        if self.mass is None or not np.all(self.mass > 0.0):
+        if self.mass is None:
             return np.inf
-        return float(np.max((self.diagonal_entries - self.mass) / self.mass, initial=0.0))
+        return max(float(np.max(self.diagonal_entries / self.mass, initial=1.0)) - 1.0, 0.0)
 
     @property
     def size(self) -> int:
@@ -156,14 +156,14 @@ def _all_pairs(entity_lists) -> np.ndarray:
 # ------------------------------------------------------------------- building
 
 
-def _add_rows(target: np.ndarray, discs: np.ndarray, values: np.ndarray) -> None:
-    """target[discs] += values, summing repeated discs (a plain add when discs = 0..n-1)."""
-    flat = discs.reshape(-1)
-    values = values.reshape(flat.shape[0], *target.shape[1:])
-    if flat.shape[0] == target.shape[0] and np.array_equal(flat, np.arange(flat.shape[0])):
+def _add_rows(target: np.ndarray, discs: np.ndarray, values: np.ndarray, all_discs) -> None:
+    """target[discs] += values, summing repeated discs (a plain add when discs are all the
+    discs in order, ``DiscState.all_discs``)."""
+    values = values.reshape(discs.shape[0] * discs.shape[1], *target.shape[1:])
+    if discs is all_discs:
         target += values
     else:
-        np.add.at(target, flat, values)
+        np.add.at(target, discs.reshape(-1), values)
 
 
 def fixed_system(n: int, terms, ctx) -> tuple[StepSystem, list]:
@@ -172,22 +172,24 @@ def fixed_system(n: int, terms, ctx) -> tuple[StepSystem, list]:
     Returns (system, [(term, entities, F)]) -- the loads are kept for the work of loads.
     """
     kdiag, rhs, local, loads = np.zeros((n, 4)), np.zeros((n, 4)), [], []
-    mass = None
+    mass, every = None, ctx.discs.all_discs
     for term in terms:
         ents = term.entities(ctx)
         if term.diagonal:
             kd, f = term.diagonal_blocks(ctx)
             if kd is not None:
-                _add_rows(kdiag, ents, kd)
+                _add_rows(kdiag, ents, kd, every)
                 if term.inertial:
                     mass = np.zeros((n, 4)) if mass is None else mass
-                    _add_rows(mass, ents, kd)
+                    _add_rows(mass, ents, kd, every)
         else:
             k, f = term.blocks(ctx)
             if k is not None:
                 local.append(LocalBlocks(ents, k))
-        _add_rows(rhs, ents, f)
+        _add_rows(rhs, ents, f, every)
         loads.append((term, ents, f))
+    if mass is not None and not np.all(mass > 0.0):
+        mass = None                            # a disc without mass: no inertia to compare with
     return StepSystem(n, kdiag.reshape(-1), rhs, local=tuple(local),
                       mass=None if mass is None else mass.reshape(-1)), loads
 

@@ -145,7 +145,7 @@ def test_run_writes_the_probe_values_into_the_summary(tmp_path):
     proc = run_cli("run", path, "--out", tmp_path / "out", "--quiet")
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
-    fresh = Study(path).run(1e-4, "shi", "direct").values       # the scene's own settings
+    fresh = Study(path).run(1e-4, "shi", "auto").values         # the scene's own settings
     assert set(summary["probes"]) == {"contact_duration", "restitution"}
     for name, value in summary["probes"].items():
         assert value == pytest.approx(fresh[name], rel=1e-12)

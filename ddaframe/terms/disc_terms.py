@@ -13,7 +13,7 @@ class _PerDisc(Term):
     diagonal = True           # the per-disc terms' K (if any) is diagonal
 
     def entities(self, ctx) -> np.ndarray:
-        return np.arange(ctx.discs.count)[:, None]
+        return ctx.discs.all_discs
 
 
 @register
@@ -70,8 +70,10 @@ class Inertia(_PerDisc):
     def diagonal_blocks(self, ctx):
         m = ctx.discs.mass_diagonal()
         b, dt = ctx.beta, ctx.dt
-        f = m * (ctx.discs.rate / (b * dt) + (1.0 - 2.0 * b) / (2.0 * b) * ctx.discs.accel)
-        return m / (b * dt * dt), f
+        f = m * ctx.discs.rate * (1.0 / (b * dt))
+        if b != 0.5:                               # the a0 term vanishes for beta = 1/2
+            f += m * ctx.discs.accel * ((1.0 - 2.0 * b) / (2.0 * b))
+        return m * (1.0 / (b * dt * dt)), f
 
     def energy(self, ctx, d):
         s, b, dt = ctx.discs, ctx.beta, ctx.dt

@@ -132,8 +132,8 @@ def _lammps(sizes, log) -> list:
                 log(f"  lammps ({neighbor}): failed: {proc.stderr.strip().splitlines()[-1:]}")
                 continue
             rows = json.loads(path.read_text())
-        for r in rows:
-            r["neighbor"] = neighbor
+        for r, n in zip(rows, sizes):
+            r["neighbor"], r["discs_requested"] = neighbor, n
             out.append(r)
             log(f"  lammps {neighbor:5s} {r['discs']:>7d} particles: {r['us_per_particle_step']:.3f} us/particle-step")
     return out
@@ -145,7 +145,7 @@ def main(argv=None) -> int:
                    help="comma-separated disc counts (400, 4k, 40k, 160k or numbers)")
     p.add_argument("--baseline-sizes", default="400,4k,40k",
                    help="sizes also run on the pure-numpy kernels (the baseline); '' for none")
-    p.add_argument("--repeats", type=int, default=3, help="repeats per size; the median is reported")
+    p.add_argument("--repeats", type=int, default=5, help="repeats per size; the median is reported")
     p.add_argument("--no-case4", action="store_true", help="skip the paper's Case 4 (553 sand discs)")
     p.add_argument("--lammps", default="", help="sizes to time LAMMPS on, if installed (e.g. 4k,40k)")
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
