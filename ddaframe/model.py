@@ -314,6 +314,11 @@ class Model:
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
         s = self.state           # warm start: the kinematic predictor dt V0 + dt^2/2 a0
         d = ctx.dt * s.rate + (0.5 * ctx.dt * ctx.dt) * s.accel
+        if has_contacts and ctx.policy != "paper":
+            # first trial states: those of the predicted motion (fewer open-close rounds);
+            # the changes made here do not count towards the chattering lock
+            self._judge(ctx, contacts.local(d))
+            contacts.flips[...] = 0
         for it in range(1, cap + 1):
             with self.times.phase("assembly"):
                 system = contact_system(base, self.contact_terms, ctx) if has_contacts else base

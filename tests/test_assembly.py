@@ -101,7 +101,9 @@ def test_pair_topology_is_kept_while_the_verlet_list_is_unchanged(monkeypatch):
 def test_open_close_catches_a_contact_inside_the_step_that_the_paper_policy_misses():
     # two discs 1 mm apart closing at 20 m/s with dt = 1e-3: the gap closes within the
     # first step. Shi's iteration inserts the spring in that step; the paper's policy
-    # only at the start of the next step, after 19 mm of unresisted overlap.
+    # only at the start of the next step, after 19 mm of unresisted overlap. The first
+    # trial states are judged on the predicted motion (19 mm of overlap), so the spring
+    # is in from the first solve and that solve keeps it: one open-close round.
     def scene(policy):
         return {"time": {"dt": 1e-3, "steps": 1},
                 "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
@@ -110,7 +112,7 @@ def test_open_close_catches_a_contact_inside_the_step_that_the_paper_policy_miss
                 "contact": {"normal": {"stiffness": 1e5}, "detection": {"policy": policy}}}
     oc = Model.from_dict(scene("open_close")).run()
     paper = Model.from_dict(scene("paper")).run()
-    assert oc.last_stats.closed == 1 and oc.last_stats.contact_iterations == 2
+    assert oc.last_stats.closed == 1 and oc.last_stats.contact_iterations == 1
     assert paper.last_stats.candidates == 0
     assert oc.state.velocity[1, 0] > 0.0 and paper.state.velocity[1, 0] == 0.0
     assert oc.contacts.penetration[0] < 0.019

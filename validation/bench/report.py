@@ -38,7 +38,8 @@ def rows(data) -> list[list[str]]:
         split = " / ".join(f"{100 * ph[p] / total:.0f}" for p in PHASES)
         base = _baseline(data, r["discs_requested"]) if data["kernels"] != data["baseline_kernels"] else None
         out.append([f"{r['discs']:,}", f"{r['contacts']:,}", f"{r['closed']:,}",
-                    f"{r['s_per_step'] * 1e3:.3g}", f"{r['us_per_disc_step']:.3f}", split,
+                    f"{r['s_per_step'] * 1e3:.3g}", f"{r['us_per_disc_step']:.3f}",
+                    f"{r['us_per_disc_step_min']:.3f}", f"{max(r['wall_s']) / min(r['wall_s']):.2f}", split,
                     f"{r['solver_iterations_per_step']:.2f}", f"{r['contact_iterations_per_step']:.2f}",
                     str(r["list_builds"]), f"{r['steps']}", f"{r['setup_s']:.2f}",
                     f"{r['peak_rss_bytes'] / 2**20:.0f}", f"{r['baseline_rss_bytes'] / 2**20:.0f}",
@@ -48,7 +49,8 @@ def rows(data) -> list[list[str]]:
     return out
 
 
-HEAD = ["discs", "candidate pairs", "closed", "ms/step", "us/disc-step",
+HEAD = ["discs", "candidate pairs", "closed", "ms/step", "us/disc-step", "fastest repeat us/disc-step",
+        "repeat spread",
         "detection / assembly / solve / update %", "CG iterations/step", "contact iterations/step",
         "list builds", "steps", "set-up s", "peak RSS MB", "of which libraries MB", "peak B/disc",
         "peak above libraries B/disc",
@@ -112,6 +114,9 @@ def page(data, figure: str | None) -> str:
         "",
         _md(HEAD, rows(data)),
         "",
+        "*us/disc-step* is the median repeat (the targets are judged on it), beside the fastest repeat "
+        "and the spread (slowest over fastest repeat). The machine is shared and the same build "
+        "measures differently from one run to the next, so compare the ratios measured in one run. "
         "The phase split is the profile of each step: *detection* is the Verlet list check (and its "
         "rebuild when due) plus the contact geometry, *assembly* the step-fixed terms and the contact "
         "laws' contact-frame blocks, *solve* the matrix-free conjugate gradients, *update* the "

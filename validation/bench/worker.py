@@ -74,6 +74,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         "scene": scene, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
         "solver": solver, "setup_s": setup, "kernel_load_s": first,
         "wall_s": walls, "s_per_step": walls[k] / steps, "us_per_disc_step": walls[k] / steps / n * 1e6,
+        "us_per_disc_step_min": min(walls) / steps / n * 1e6,
         "phases_s_per_step": {p: v / steps for p, v in phases[k].items()},
         "solver_iterations_per_step": solver_its[k], "contact_iterations_per_step": contact_its[k],
         "list_builds": builds[k], "contacts": int(model.last_stats.candidates),
