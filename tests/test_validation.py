@@ -109,3 +109,14 @@ def test_lining_variant_keeps_the_fixed_sand_discs():
     ends1 = out["fixed_springs"][1]["discs"]
     np.testing.assert_allclose(m0.state.position[ends0], m1.state.position[ends1])
     assert np.count_nonzero(m1.state.group == "lining") == 20
+
+
+def test_lining_variant_moves_the_probes_with_their_discs():
+    """Case 2 carries a probe on the disc under the rock; the 20-disc lining shifts the
+    indices by -20, so the probe must follow (a full `ddaframe validate` runs this variant)."""
+    base = rockfall.case_scene(2)
+    out = suite._lining_20(base)
+    assert base["probes"], "case 2 must have a probe for this test to check anything"
+    m0, m1 = scenes.model(base), scenes.model(out)
+    for p0, p1 in zip(base["probes"], out["probes"]):
+        np.testing.assert_allclose(m0.state.position[p0["disc"]], m1.state.position[p1["disc"]])

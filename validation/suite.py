@@ -53,10 +53,14 @@ ROCKFALL_VARIANTS = {
 def _lining_20(scene: dict) -> dict:
     """The lining as 20 discs of radius 0.1 (centres at y = -0.05) instead of 40 of 0.05.
 
-    Disc indices shift by -20; the fixed-spring list of sand discs is shifted to match."""
+    Disc indices shift by -20; the fixed-spring list of sand discs and the probes' discs are
+    shifted to match."""
     out = scenes.changed(scene, {"discs.0": {"row": {"start": [-1.9, -0.05], "count": 20, "radius": 0.1,
                                                      "material": "lining", "group": "lining"}}})
     out["fixed_springs"][1]["discs"] = [i - 20 for i in scene["fixed_springs"][1]["discs"]]
+    for probe in out.get("probes", []):
+        if "disc" in probe:
+            probe["disc"] -= 20
     return out
 
 
