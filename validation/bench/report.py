@@ -120,7 +120,8 @@ def page(data, figure: str | None) -> str:
         "The phase split is the profile of each step: *detection* is the Verlet list check (and its "
         "rebuild when due) plus the contact geometry, *assembly* the step-fixed terms and the contact "
         "laws' contact-frame blocks, *solve* the matrix-free conjugate gradients, *update* the "
-        "open-close judgement, the health checks, the commit and the disc update.",
+        "open-close judgement (also of the predicted increments, before the first solve), the "
+        "health checks, the commit and the disc update.",
         "",
     ]
     if figure:
