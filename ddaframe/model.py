@@ -348,10 +348,10 @@ class Model:
         s, n = self.state, self.state.count
         d = self.integrator.increments(s.rate, s.accel, ctx.dt)
         with self.times.phase("assembly"):
-            system, loads = fixed_system(n, [t for t in self.step_terms if t.name != "inertia"], ctx)
+            system, loads = fixed_system(n, [t for t in self.step_terms if not t.inertial], ctx)
             contacts = ctx.contacts
             if contacts is not None and contacts.count:
-                self._judge(ctx, contacts.topology.gather(d))
+                self._judge(ctx, contacts.local(d))
                 system = contact_system(system, self.contact_terms, ctx)
         with self.times.phase("solve"):       # the explicit "solve": one product K D
             force = system.rhs.reshape(-1) - system.matvec(d.reshape(-1))
@@ -417,7 +417,7 @@ class Model:
         ctx = self.context(contacts)
         f = np.zeros((s.count, 4))
         for term in self.step_terms:
-            if term.name != "inertia":
+            if not term.inertial:
                 add_vector(f, term.entities(ctx), term.blocks(ctx)[1])
         if contacts is not None and contacts.count:
             for term in self.contact_terms:

@@ -104,6 +104,8 @@ class CGSolver:
         self.max_iterations = max_iterations
 
     def attempt(self, system, b, x0, max_iterations):
+        """(x, SolveInfo) and the iterations, or (None, iterations) when cg cannot deliver
+        the tolerance (non-positive diagonal, no convergence, or a true residual above it)."""
         diag = system.diagonal_entries
         if np.any(diag <= 0.0) or not np.all(np.isfinite(diag)):
             return None, 0
