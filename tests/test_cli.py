@@ -276,7 +276,7 @@ def test_run_rockfall_json_outputs(rockfall_run):
     resolved = json.loads((out / "scene.resolved.json").read_text())
     assert resolved["time"]["dt"] == 1e-4 and resolved["output"]["every"] == 10
     assert resolved["contact"]["shear"]["law"] == "shear_contact"
-    assert resolved["solver"]["name"] == "direct"          # defaults are filled in
+    assert resolved["solver"]["name"] == "auto" and resolved["solver"]["tolerance"] == 1e-10  # defaults filled in
 
 
 # ======================================================== check / terms / plugins

@@ -50,5 +50,5 @@ fixed_springs:
             238, 276, 277, 316, 317, 355, 356, 395, 396, 434]
 
 integrator: shi
-solver: direct
+solver: auto          # cg, and sparse LU for a system cg cannot solve well (docs/formulation.md §7)
 output: {every: 10}
