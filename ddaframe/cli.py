@@ -59,6 +59,9 @@ def cmd_run(args) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise_input(f"--out: {out} exists and is not a directory")
+    if out.is_dir() and any(out.iterdir()) and not args.overwrite:
+        raise_input(f"--out: {out} exists and is not empty; allowed: a new or empty directory, "
+                    f"or --overwrite to write over its outputs")
     out.mkdir(parents=True, exist_ok=True)
     every = model.scene.output.every
     history = output.HistoryWriter(out / "history.csv") if model.scene.output.history else None
@@ -109,6 +112,7 @@ def cmd_run(args) -> int:
         summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
                               "value": stop.value, "limit": stop.limit, "discs": list(stop.discs)}
     output.write_json(out / "summary.json", summary)
+    output.write_manifest(out, finished=stop is None, stopped=None if stop is None else str(stop))
     if stop is not None:
         stop.args = (f"{stop}; its outputs are in {out}",)
         raise stop
@@ -226,6 +230,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", required=True, help="output directory")
     r.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
     r.add_argument("--steps", type=int, help="override the scene's number of steps")
+    r.add_argument("--overwrite", action="store_true",
+                   help="write into an output directory that already holds files")
     r.set_defaults(func=cmd_run)
     c = sub.add_parser("check", help="validate a scene without running it")
     c.add_argument("scene")

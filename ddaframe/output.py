@@ -83,3 +83,19 @@ def write_json(path: Path, data) -> None:
             return str(o)
         raise TypeError(type(o))
     Path(path).write_text(json.dumps(data, indent=2, default=default) + "\n")
+
+
+def write_manifest(out: Path, finished: bool, stopped: str | None) -> None:
+    """``manifest.json``: every file of the output directory (bytes and SHA-256), the
+    package version and how the run ended. Written last, so a directory without it holds
+    an interrupted run."""
+    import hashlib
+
+    from . import __version__
+    files = {}
+    for path in sorted(p for p in out.rglob("*") if p.is_file() and p.name != "manifest.json"):
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        files[str(path.relative_to(out))] = {"bytes": path.stat().st_size, "sha256": digest}
+    write_json(out / "manifest.json", {"ddaframe": __version__, "finished": finished,
+                                       "stopped": stopped, "files": files})
+

@@ -204,7 +204,35 @@ def test_run_rockfall_exits_0_quietly(rockfall_run):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "" and proc.stderr == ""           # --quiet: no bar, no summary line
     assert sorted(p.name for p in out.iterdir()) == [
-        "contacts.csv", "final_state.csv", "history.csv", "scene.resolved.json", "summary.json"]
+        "contacts.csv", "final_state.csv", "history.csv", "manifest.json", "scene.resolved.json",
+        "summary.json"]
+
+
+def test_manifest_lists_every_output_with_its_checksum(rockfall_run):
+    import hashlib
+    _, out = rockfall_run
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["finished"] is True and manifest["stopped"] is None
+    names = sorted(p.name for p in out.iterdir() if p.name != "manifest.json")
+    assert sorted(manifest["files"]) == names
+    for name, entry in manifest["files"].items():
+        data = (out / name).read_bytes()
+        assert entry == {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+
+
+def test_an_existing_output_directory_is_not_overwritten(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "history.csv").write_text("an earlier run\n")
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", "1", "--quiet")
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.count("\n") == 1 and "--out" in proc.stderr and "--overwrite" in proc.stderr
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before          # nothing written
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", "1", "--quiet", "--overwrite")
+    assert proc.returncode == 0, proc.stderr
+    assert (out / "history.csv").read_text() != "an earlier run\n"
+    assert (out / "manifest.json").is_file()
 
 
 def test_run_rockfall_history_rows(rockfall_run):

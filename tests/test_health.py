@@ -241,6 +241,9 @@ def test_cli_numerical_stop_exits_3_and_writes_the_last_good_state(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["steps"] == 6 and summary["stopped"]["check"] == "penetration_ratio"
     assert summary["stopped"]["discs"] == [0, 1]
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["finished"] is False and manifest["stopped"] == summary["stopped"]["message"]
+    assert "final_state.csv" in manifest["files"]
     good = Model.from_dict(impact(1e4, 100.0, 1e-3, 20)).step(6)
     rows = (out / "final_state.csv").read_text().splitlines()
     x0 = float(rows[1].split(",")[1])
