@@ -6,6 +6,7 @@ writing nothing; a numerical failure exits 3.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from pathlib import Path
@@ -67,7 +68,8 @@ def cmd_run(args) -> int:
     history = output.HistoryWriter(out / "history.csv") if model.scene.output.history else None
     bar = _progress(model.steps_planned, args.quiet)
     t0 = time.perf_counter()
-    stop = None
+    stop = signalled = None
+    signals = _StopOnSignals()
     probes = None
     if model.scene.probes:
         from .probes import ProbeRecorder
@@ -86,11 +88,17 @@ def cmd_run(args) -> int:
                 if m.step_count % 10 == 0:
                     bar.set_postfix(contacts=m.last_stats.closed, iters=m.last_stats.contact_iterations,
                                     refresh=False)
+            signals.check(m)
 
         try:
-            model.run(callback=after_step)
+            with signals:
+                model.run(callback=after_step)
         except HealthStop as exc:      # the model is at the last good state: write it below
             stop = exc
+        except _Signalled as exc:      # at the end of a step: write the state reached below
+            signalled = exc
+            if history and model.step_count % every != 0:
+                history.write(model)   # the history ends at the step the outputs hold
     finally:
         wall = time.perf_counter() - t0
         if bar is not None:
@@ -111,8 +119,14 @@ def cmd_run(args) -> int:
     if stop is not None:
         summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
                               "value": stop.value, "limit": stop.limit, "discs": list(stop.discs)}
+    if signalled is not None:
+        summary["stopped"] = {"message": str(signalled), "step": signalled.step, "signal": signalled.name}
     output.write_json(out / "summary.json", summary)
-    output.write_manifest(out, finished=stop is None, stopped=None if stop is None else str(stop))
+    ended = stop or signalled
+    output.write_manifest(out, finished=ended is None, stopped=None if ended is None else str(ended))
+    if signalled is not None:
+        print(f"ddaframe: {signalled}; its outputs are in {out}", file=sys.stderr)
+        return 128 + signalled.signum
     if stop is not None:
         stop.args = (f"{stop}; its outputs are in {out}",)
         raise stop
@@ -121,6 +135,37 @@ def cmd_run(args) -> int:
         print(f"done: {steps} steps, t = {model.time:.6g} s, {model.state.count} discs, "
               f"wall {wall:.2f} s{per}; outputs in {out}")
     return 0
+
+
+class _Signalled(Exception):
+    """SIGINT or SIGTERM arrived; raised at the end of the step it arrived in."""
+
+    def __init__(self, signum: int, step: int):
+        self.signum, self.step = signum, step
+        self.name = signal.Signals(signum).name
+        super().__init__(f"stopped by {self.name} at the end of step {step}")
+
+
+class _StopOnSignals:
+    """While a run is going, SIGINT and SIGTERM only ask it to stop: the step in progress
+    ends, then ``check`` raises ``_Signalled`` so that the outputs are written."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __enter__(self):
+        self.received = []
+        self._old = {s: signal.signal(s, lambda signum, frame: self.received.append(signum))
+                     for s in self.SIGNALS}
+        return self
+
+    def check(self, model) -> None:
+        if self.received:
+            raise _Signalled(self.received[0], model.step_count)
+
+    def __exit__(self, *exc):
+        for s, handler in self._old.items():
+            signal.signal(s, handler)
+        return False
 
 
 def cmd_validate(args) -> int:

@@ -4,6 +4,8 @@ from __future__ import annotations
 import csv
 import json
 import re
+import subprocess
+import sys
 from importlib.metadata import entry_points
 from pathlib import Path
 
@@ -384,3 +386,33 @@ def test_validate_bad_arguments_fail_in_one_line_and_write_nothing(tmp_path, arg
     assert_one_line_error(proc, *fragments)
     assert not (tmp_path / "figs").exists()
     assert proc.stdout == ""
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
+def test_a_signal_stops_the_run_at_the_end_of_a_step_with_its_outputs(tmp_path, signame):
+    """SIGTERM / Ctrl-C: the step in progress ends, the state reached is written (final
+    state, contacts, summary, a history row for that step, the manifest) and the exit
+    status is 128 + the signal number."""
+    import signal
+    import time
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "ddaframe", "run", str(ROCKFALL), "--out", str(out),
+                             "--steps", "1000000", "--quiet"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    history = out / "history.csv"
+    deadline = time.time() + 60
+    while time.time() < deadline and (not history.is_file() or history.read_text().count("\n") < 4):
+        time.sleep(0.05)                  # running: the header, step 0 and two more rows
+    sig = getattr(signal, signame)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + sig, err
+    assert err.count("\n") == 1 and f"stopped by {signame} at the end of step" in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stopped"]["signal"] == signame and summary["steps"] >= 20
+    header, rows = read_csv(history)
+    assert header[0] == "step [-]" and int(rows[-1][0]) == summary["steps"]   # the history reaches that step
+    _, discs = read_csv(out / "final_state.csv")
+    assert len(discs) == 436
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["finished"] is False and "final_state.csv" in manifest["files"]
