@@ -51,12 +51,12 @@ def cmd_terms(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from . import kernels, output
     model = _load(args.scene)          # everything is validated before anything is written
     if args.steps is not None:
         if args.steps < 0:
             raise_input(f"--steps: must be >= 0; got {args.steps}")
         model.steps_planned = args.steps
+    _check_checkpoint_args(args)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise_input(f"--out: {out} exists and is not a directory")
@@ -64,18 +64,68 @@ def cmd_run(args) -> int:
         raise_input(f"--out: {out} exists and is not empty; allowed: a new or empty directory, "
                     f"or --overwrite to write over its outputs")
     out.mkdir(parents=True, exist_ok=True)
+    if (out / "checkpoints").is_dir():            # --overwrite: an earlier run's checkpoints go
+        for old in (out / "checkpoints").iterdir():
+            old.unlink()
+    probes = _probes(model)
+    return _execute(model, out, probes, args, Path(args.scene).resolve(), resumed=False)
+
+
+def cmd_resume(args) -> int:
+    from . import checkpoint, output
+    from .model import Model
+    out = Path(args.dir)
+    _check_checkpoint_args(args)
+    found = checkpoint.latest(out / "checkpoints")
+    if found is None:
+        raise_input(f"resume: no complete checkpoint in {out / 'checkpoints'}; allowed: the output "
+                    f"directory of a run started with --checkpoint-every")
+    meta, arrays = found
+    scene_path = Path(meta["scene_path"])
+    model = Model.from_dict(meta["scene"], base_dir=scene_path.parent)
+    model.steps_planned = meta["steps_planned"]
+    probes = _probes(model)
+    checkpoint.restore(model, meta, arrays, probes)
+    if (out / "history.csv").is_file():
+        output.truncate_history(out / "history.csv", meta["step"])
+    (out / "manifest.json").unlink(missing_ok=True)     # the directory is a run in progress again
+    if not args.quiet:
+        print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
+    return _execute(model, out, probes, args, scene_path, resumed=True)
+
+
+def _check_checkpoint_args(args) -> None:
+    if args.checkpoint_every is not None and args.checkpoint_every < 1:
+        raise_input(f"--checkpoint-every: must be >= 1; got {args.checkpoint_every}")
+    if args.keep < 1:
+        raise_input(f"--keep: must be >= 1; got {args.keep}")
+
+
+def _probes(model):
+    if not model.scene.probes:
+        return None
+    from .probes import ProbeRecorder
+    return ProbeRecorder(model)
+
+
+def _execute(model, out: Path, probes, args, scene_path: Path, resumed: bool) -> int:
+    """Run the model to its planned steps writing the outputs of ``ddaframe run``; the
+    history is appended to (after a resume it continues the rows kept)."""
+    from . import checkpoint, kernels, output
     every = model.scene.output.every
-    history = output.HistoryWriter(out / "history.csv") if model.scene.output.history else None
-    bar = _progress(model.steps_planned, args.quiet)
+    history = (output.HistoryWriter(out / "history.csv", append=resumed)
+               if model.scene.output.history else None)
+    bar = _progress(model.steps_planned - model.step_count, args.quiet)
     t0 = time.perf_counter()
     stop = signalled = None
     signals = _StopOnSignals()
-    probes = None
-    if model.scene.probes:
-        from .probes import ProbeRecorder
-        probes = ProbeRecorder(model)
+    checkpoints = out / "checkpoints"
+
+    def save_checkpoint(m):
+        checkpoint.save(m, checkpoints, probes, keep=args.keep, extra={"scene_path": str(scene_path)})
+
     try:
-        if history:
+        if history and not resumed:
             history.write(model)
 
         def after_step(m):
@@ -83,6 +133,8 @@ def cmd_run(args) -> int:
                 history.write(m)
             if probes is not None:
                 probes(m)
+            if args.checkpoint_every and m.step_count % args.checkpoint_every == 0:
+                save_checkpoint(m)
             if bar is not None:
                 bar.update(1)
                 if m.step_count % 10 == 0:
@@ -92,13 +144,14 @@ def cmd_run(args) -> int:
 
         try:
             with signals:
-                model.run(callback=after_step)
+                model.run(model.steps_planned - model.step_count, callback=after_step)
         except HealthStop as exc:      # the model is at the last good state: write it below
             stop = exc
         except _Signalled as exc:      # at the end of a step: write the state reached below
             signalled = exc
             if history and model.step_count % every != 0:
                 history.write(model)   # the history ends at the step the outputs hold
+            save_checkpoint(model)
     finally:
         wall = time.perf_counter() - t0
         if bar is not None:
@@ -110,7 +163,7 @@ def cmd_run(args) -> int:
         output.write_contacts(model, out / "contacts.csv")
     output.write_json(out / "scene.resolved.json", model.scene.raw)
     steps = model.step_count
-    summary = {"scene": str(Path(args.scene).resolve()), "discs": model.state.count,
+    summary = {"scene": str(scene_path), "discs": model.state.count,
                "steps": steps, "time": model.time, "wall_s": wall,
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
                "phases_s": dict(model.times.seconds), "kernels": kernels.name(),
@@ -125,7 +178,8 @@ def cmd_run(args) -> int:
     ended = stop or signalled
     output.write_manifest(out, finished=ended is None, stopped=None if ended is None else str(ended))
     if signalled is not None:
-        print(f"ddaframe: {signalled}; its outputs are in {out}", file=sys.stderr)
+        print(f"ddaframe: {signalled}; its outputs are in {out} (continue with: ddaframe resume {out})",
+              file=sys.stderr)
         return 128 + signalled.signum
     if stop is not None:
         stop.args = (f"{stop}; its outputs are in {out}",)
@@ -277,6 +331,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--steps", type=int, help="override the scene's number of steps")
     r.add_argument("--overwrite", action="store_true",
                    help="write into an output directory that already holds files")
+    rs = sub.add_parser("resume", help="continue a run from the newest complete checkpoint in its "
+                                       "output directory")
+    for parser in (r, rs):
+        parser.add_argument("--checkpoint-every", type=int, metavar="N",
+                            help="write a checkpoint every N steps (into OUT/checkpoints)")
+        parser.add_argument("--keep", type=int, default=3, help="checkpoints kept (default 3)")
+    rs.add_argument("dir", help="the output directory of the interrupted run")
+    rs.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    rs.set_defaults(func=cmd_resume)
     r.set_defaults(func=cmd_run)
     c = sub.add_parser("check", help="validate a scene without running it")
     c.add_argument("scene")

@@ -22,10 +22,12 @@ HISTORY_COLUMNS = [
 class HistoryWriter:
     """history.csv: one header row ``name [unit]``, one row per reported step, flushed."""
 
-    def __init__(self, path: Path):
-        self._fh = open(path, "w", newline="")
+    def __init__(self, path: Path, append: bool = False):
+        """A new file with its header, or (``append``) more rows after the existing ones."""
+        self._fh = open(path, "a" if append else "w", newline="")
         self._csv = csv.writer(self._fh)
-        self._csv.writerow([f"{n} [{u}]" for n, u in HISTORY_COLUMNS])
+        if not append:
+            self._csv.writerow([f"{n} [{u}]" for n, u in HISTORY_COLUMNS])
 
     def write(self, model) -> None:
         e, s = model.energy(), model.last_stats
@@ -83,6 +85,15 @@ def write_json(path: Path, data) -> None:
             return str(o)
         raise TypeError(type(o))
     Path(path).write_text(json.dumps(data, indent=2, default=default) + "\n")
+
+
+def truncate_history(path: Path, step: int) -> None:
+    """Keep the header and the rows up to ``step`` (a resume continues after it)."""
+    lines = path.read_bytes().splitlines(keepends=True)      # the csv rows end in \r\n
+    kept = lines[:1] + [ln for ln in lines[1:] if ln.strip() and int(ln.split(b",", 1)[0]) <= step]
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(b"".join(kept))
+    tmp.replace(path)
 
 
 def write_manifest(out: Path, finished: bool, stopped: str | None) -> None:

@@ -391,8 +391,8 @@ def test_validate_bad_arguments_fail_in_one_line_and_write_nothing(tmp_path, arg
 @pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
 def test_a_signal_stops_the_run_at_the_end_of_a_step_with_its_outputs(tmp_path, signame):
     """SIGTERM / Ctrl-C: the step in progress ends, the state reached is written (final
-    state, contacts, summary, a history row for that step, the manifest) and the exit
-    status is 128 + the signal number."""
+    state, contacts, summary, a history row for that step, a checkpoint, the manifest) and
+    the exit status is 128 + the signal number."""
     import signal
     import time
     out = tmp_path / "out"
@@ -416,3 +416,5 @@ def test_a_signal_stops_the_run_at_the_end_of_a_step_with_its_outputs(tmp_path, 
     assert len(discs) == 436
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["finished"] is False and "final_state.csv" in manifest["files"]
+    step = summary["steps"]
+    assert (out / "checkpoints" / f"step_{step:09d}.json").is_file()   # a checkpoint to resume from

@@ -1,0 +1,91 @@
+"""Checkpoints and exact restart.
+
+A run of 2N steps straight, and the same run killed with SIGKILL at a random moment after
+its checkpoint at step N and then resumed, write the same final state, contacts and
+history, byte for byte (same build, one thread: the restored state makes the same
+arithmetic). A corrupt or truncated newest checkpoint is skipped for the previous one.
+"""
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import SCENES, run_cli
+
+ROCKFALL = SCENES / "rockfall_case2.yaml"
+N = 600
+ENV = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", NUMBA_NUM_THREADS="1")
+OUTPUTS = ("final_state.csv", "contacts.csv", "history.csv")
+
+
+def _run(out: Path, *extra) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "ddaframe", "run", str(ROCKFALL), "--out", str(out),
+                             "--steps", str(2 * N), "--quiet", *extra], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.fixture(scope="module")
+def straight(tmp_path_factory):
+    out = tmp_path_factory.mktemp("straight") / "out"
+    proc = _run(out)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    return out
+
+
+def test_killed_and_resumed_run_equals_the_straight_run(straight, tmp_path):
+    out = tmp_path / "out"
+    proc = _run(out, "--checkpoint-every", str(N))
+    mark = out / "checkpoints" / f"step_{N:09d}.json"
+    deadline = time.time() + 120
+    while not mark.is_file() and time.time() < deadline:
+        time.sleep(0.01)
+    assert mark.is_file(), "the checkpoint at step N was not written"
+    time.sleep(random.uniform(0.0, 0.3))          # a random moment after the checkpoint
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGKILL, "the run must be killed before it finishes"
+    assert not (out / "manifest.json").exists()
+    resumed = subprocess.run([sys.executable, "-m", "ddaframe", "resume", str(out), "--quiet"],
+                             env=ENV, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    for name in OUTPUTS:
+        assert (out / name).read_bytes() == (straight / name).read_bytes(), name
+    steps = [int(line.split(",", 1)[0]) for line in (out / "history.csv").read_text().splitlines()[1:]]
+    assert steps == sorted(set(steps)) and steps[-1] == 2 * N      # no duplicated or missing rows
+    assert json.loads((out / "manifest.json").read_text())["finished"] is True
+
+
+def test_a_corrupt_newest_checkpoint_falls_back_to_the_previous_one(straight, tmp_path):
+    from ddaframe import checkpoint
+    out = tmp_path / "out"
+    proc = _run(out, "--checkpoint-every", str(N // 2), "--keep", "5")
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    ckpt = out / "checkpoints"
+    assert sorted(p.name for p in ckpt.glob("*.json"))[-1] == f"step_{2 * N:09d}.json"
+    newest = ckpt / f"step_{2 * N:09d}.npz"
+    newest.write_bytes(newest.read_bytes()[:-100])                 # truncated
+    meta, _ = checkpoint.latest(ckpt)
+    assert meta["step"] == 3 * N // 2
+    (ckpt / f"step_{3 * N // 2:09d}.json").write_text("{not json")  # and a corrupt one before it
+    meta, _ = checkpoint.latest(ckpt)
+    assert meta["step"] == N
+    resumed = subprocess.run([sys.executable, "-m", "ddaframe", "resume", str(out), "--quiet"],
+                             env=ENV, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    for name in OUTPUTS:
+        assert (out / name).read_bytes() == (straight / name).read_bytes(), name
+
+
+def test_resume_without_a_checkpoint_is_an_input_error(tmp_path):
+    proc = run_cli("resume", tmp_path)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "no complete checkpoint" in proc.stderr
