@@ -128,6 +128,7 @@ class Model:
                               if self.contact_terms else None)
         if self.contact_stage is not None:
             self._initial_contacts()
+            self._check_initial_overlap()
         if self.integrator.needs_initial_acceleration:
             self.state.accel = self._initial_acceleration()
         e = self.energy()
@@ -409,6 +410,23 @@ class Model:
             term.prepare(ctx)
         contacts.state["normal_force"] = contacts.normal_force0
         self.contact_stage.commit()
+
+    def _check_initial_overlap(self) -> None:
+        """Refuse discs that overlap beyond ``health.max_initial_overlap`` at the start."""
+        limit = self.scene.health.max_initial_overlap
+        c = self.contact_stage.current
+        if limit is None or c.count == 0:
+            return
+        r = self.state.radius
+        ratio = c.geometry.dn0 / np.minimum(r[c.topology.i], r[c.topology.j])
+        k = int(np.argmax(ratio))
+        if ratio[k] > limit:
+            i, j = int(c.topology.i[k]), int(c.topology.j[k])
+            many = int(np.count_nonzero(ratio > limit))
+            raise SceneError(
+                f"discs: discs {i} and {j} overlap by {c.geometry.dn0[k]:.4g} m ({ratio[k]:.3g} of the "
+                f"smaller radius) at the start" + (f", and {many - 1} more pairs" if many > 1 else "")
+                + f"; allowed: at most health.max_initial_overlap = {limit:g} (null: not checked)")
 
     def _initial_acceleration(self) -> np.ndarray:
         """a0 = (M S)^-1 (forces of all non-inertial terms at the initial state)."""

@@ -118,6 +118,7 @@ def test_two_disc_collision_conserves_momentum(shear, integrator):
                    "angular_velocity": 2.0},
                   {"center": [1.0005, 0.4], "radius": 0.6, "material": "b", "velocity": [-0.5, 0.0]}],
         "contact": {"normal": {"stiffness": 1e4}},
+        "health": {"max_initial_overlap": 0.05},   # the discs start 22.5 mm (4.5 %) into each other
     }
     if shear:
         scene["contact"]["shear"] = {"law": shear, "friction": 0.5, "stiffness": 1e4}

@@ -21,6 +21,9 @@ def pile_scene(policy="open_close", law="shear_contact", steps=30):
                     "detection": {"policy": policy}},
         "fixed_springs": [{"group": "base", "stiffness": 1e6}],
         "point_loads": [{"disc": 6, "point": [1.2, 1.74], "force": [0.5, -0.2]}],
+        # the upper discs start pressed into their neighbours (up to 1.3 % of a radius) on purpose: the
+        # contacts carry force from the first step
+        "health": {"max_initial_overlap": 0.05},
     }
 
 

@@ -418,3 +418,23 @@ def test_a_signal_stops_the_run_at_the_end_of_a_step_with_its_outputs(tmp_path, 
     assert manifest["finished"] is False and "final_state.csv" in manifest["files"]
     step = summary["steps"]
     assert (out / "checkpoints" / f"step_{step:09d}.json").is_file()   # a checkpoint to resume from
+
+
+def test_initial_overlap_beyond_the_tolerance_is_refused(tmp_path):
+    """Two discs 10 % of a radius into each other: one line naming the pair, the overlap and
+    the key that allows it; nothing runs, nothing is written."""
+    scene = tmp_path / "overlap.yaml"
+    scene.write_text("time: {dt: 1.0e-3, steps: 2}\n"
+                     "materials: {m: {density: 1.0, young: 1.0e+4, poisson: 0.3}}\n"
+                     "discs:\n"
+                     "  - {center: [0.0, 0.0], radius: 0.5, material: m}\n"
+                     "  - {center: [0.95, 0.0], radius: 0.5, material: m}\n"
+                     "contact: {normal: {stiffness: 1.0e+4}}\n")
+    for cmd in (["check", scene], ["run", scene, "--out", tmp_path / "out"]):
+        proc = run_cli(*cmd)
+        assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+        assert "discs 0 and 1 overlap by 0.05 m (0.1 of the smaller radius)" in proc.stderr
+        assert "health.max_initial_overlap = 0.01" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "out").exists()
+    scene.write_text(scene.read_text() + "health: {max_initial_overlap: 0.2}\n")
+    assert run_cli("check", scene).returncode == 0

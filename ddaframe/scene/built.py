@@ -105,6 +105,7 @@ class HealthSpec:
     max_backward_error: float | None = 1e-6
     max_displacement_ratio: float | None = None
     stop_at_iteration_cap: bool = False
+    max_initial_overlap: float | None = 0.01
     step_cuts: int = 0
 
 

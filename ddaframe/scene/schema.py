@@ -401,6 +401,12 @@ class Health(StrictModel):
         description="Treat an open-close iteration that hits contact.detection.max_iterations as a "
         "failure (else the step is accepted and the count reported).",
     )
+    max_initial_overlap: float | None = Field(
+        default=0.01, ge=0,
+        description="Largest overlap of a disc pair in the initial state, as a fraction of the smaller "
+        "radius; a scene whose discs overlap more is refused before it runs (it would start with a "
+        "stored contact energy that was probably not meant); null = not checked.",
+    )
     step_cuts: int = Field(
         default=0, ge=0, le=20,
         description="On a failed check, retry the step as two steps of dt/2, at most this many "
