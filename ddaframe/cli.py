@@ -24,11 +24,17 @@ def _load(path: str):
 
 
 def cmd_check(args) -> int:
+    from .terms import registered_terms
     model = _load(args.scene)
     s = model.scene
+    # code that can run: the scene's plugins above, and the terms of installed packages
+    # (entry-point group ddaframe.terms), named with where they come from
+    installed = [f"{name} ({cls.origin})" for name, cls in registered_terms().items()
+                 if cls.origin.startswith("entry point")]
     print(f"ok: {args.scene}: {model.state.count} discs, {s.steps} steps of dt={s.dt:g}, "
           f"terms: {', '.join(model.active_terms)}"
           + (f", plugins: {', '.join(s.plugins)}" if s.plugins else "")
+          + (f", installed plugin terms: {', '.join(installed)}" if installed else "")
           + (f", probes: {', '.join(p.name for p in s.probes)}" if s.probes else ""))
     return 0
 

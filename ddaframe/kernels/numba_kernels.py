@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 NAME = "numba"
-_jit = numba.njit(cache=True, fastmath=False, nogil=True)
+_jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")   # x / 0 -> inf, as numpy
 
 
 @_jit

@@ -45,6 +45,8 @@ from ddaframe.scene.built import (
 from ddaframe.scene.loader import LineMap, PathKey, format_path, load_yaml
 
 _MAX_VALUE_CHARS = 80
+#: discs a scene may hold (a guard against a typo asking for 10^12 discs)
+MAX_DISCS = 10_000_000
 
 
 # ===================================================================== public API
@@ -406,6 +408,9 @@ def _discs(scene: schema.Scene, materials: Materials, report: _Reporter) -> Disc
     if not blocks:  # cannot happen with the schema's minimums; kept as a guard
         raise report.error(("discs",), "no disc after expanding the generators", [], "at least one disc")
     counts = [len(b.center) for b in blocks]
+    if sum(counts) > MAX_DISCS:
+        raise report.error(("discs",), f"the entries make {sum(counts):,} discs", len(scene.discs),
+                           f"at most {MAX_DISCS:,} discs in a scene")
 
     def per_disc(attr: str, dtype: Any) -> np.ndarray:
         return np.repeat(np.array([getattr(b, attr) for b in blocks], dtype=dtype), counts, axis=0)
@@ -437,6 +442,11 @@ def _block(entry: BaseModel, index: int, materials: Materials, report: _Reporter
         )
     kind = schema.disc_entry_kind(entry)
     generator = getattr(entry, kind)
+    count = generator.count if kind == "row" else generator.rows * generator.columns
+    if count > MAX_DISCS:
+        field = "count" if kind == "row" else "rows"
+        raise report.error(("discs", index, kind, field), f"would make {count:,} discs", getattr(generator, field),
+                           f"at most {MAX_DISCS:,} discs in a scene")
     centers = _GENERATORS[kind](generator)
     return _Block(
         center=centers,
