@@ -19,8 +19,10 @@ EXIT_NUMERICAL = 3
 
 def _load(path: str):
     from .model import Model
-    p = Path(path)
-    return Model.from_yaml(p)
+    model = Model.from_yaml(Path(path))
+    for line in model.scene.warnings:
+        print(f"ddaframe: warning: {Path(path).name}: {line}", file=sys.stderr)
+    return model
 
 
 def cmd_check(args) -> int:

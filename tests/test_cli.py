@@ -438,3 +438,29 @@ def test_initial_overlap_beyond_the_tolerance_is_refused(tmp_path):
     assert not (tmp_path / "out").exists()
     scene.write_text(scene.read_text() + "health: {max_initial_overlap: 0.2}\n")
     assert run_cli("check", scene).returncode == 0
+
+
+def test_a_poisson_ratio_above_the_physical_range_warns_but_runs(tmp_path):
+    scene = tmp_path / "nu.yaml"
+    scene.write_text("time: {dt: 1.0e-3, steps: 2}\n"
+                     "materials: {m: {density: 1.0, young: 1.0e+4, poisson: 0.7}}\n"
+                     "discs:\n  - {center: [0.0, 0.0], radius: 0.5, material: m}\n")
+    proc = run_cli("check", scene)
+    assert proc.returncode == 0
+    assert proc.stderr.startswith("ddaframe: warning: nu.yaml: materials.m.poisson = 0.7 is above 0.5")
+
+
+def test_check_names_the_terms_of_installed_plugins():
+    proc = run_cli("check", ROCKFALL)
+    assert proc.returncode == 0
+    assert "installed plugin terms: cundall_strack (entry point cundall_strack" in proc.stdout
+
+
+def test_a_scene_of_too_many_discs_is_refused_before_the_arrays_are_made():
+    from ddaframe.scene.build import build_scene
+    from ddaframe.errors import SceneError
+    data = {"time": {"dt": 1e-3, "steps": 1}, "materials": {"m": {"density": 1.0, "young": 1.0, "poisson": 0.0}},
+            "discs": [{"square_lattice": {"origin": [0.0, 0.0], "rows": 100_000, "columns": 100_000,
+                                          "radius": 0.5, "material": "m"}}]}
+    with pytest.raises(SceneError, match=r"discs\[0\]\.square_lattice\.rows.*10,000,000,000 discs.*at most 10,000,000"):
+        build_scene(data)

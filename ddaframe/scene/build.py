@@ -103,6 +103,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         plugins=_plugins(scene, source, report),
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
+        warnings=_warnings(scene),
     )
 
 
@@ -373,6 +374,17 @@ def _gravity(gravity: list[float] | None) -> np.ndarray | None:
     if gravity is None or (gravity[0] == 0 and gravity[1] == 0):
         return None
     return np.array(gravity, dtype=np.float64)
+
+
+#: Poisson's ratio of an isotropic solid lies in (-1, 0.5]; the disc model's plane-stress
+#: modulus E / (1 - nu) stays finite up to 1, so the schema allows (-1, 1)
+PHYSICAL_POISSON = 0.5
+
+
+def _warnings(scene: schema.Scene) -> tuple[str, ...]:
+    return tuple(f"materials.{name}.poisson = {m.poisson:g} is above {PHYSICAL_POISSON:g}, the largest "
+                 f"Poisson's ratio of an isotropic solid; the disc model accepts it (E / (1 - nu) is "
+                 f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON)
 
 
 def _materials(scene: schema.Scene) -> Materials:

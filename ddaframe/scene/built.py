@@ -143,3 +143,4 @@ class BuiltScene:
     plugins: tuple[str, ...] = ()         # module names or absolute .py paths
     source: Path | None = None            # the YAML file, when read from one
     raw: dict = field(default_factory=dict)  # the validated scene as a plain dict (with defaults)
+    warnings: tuple[str, ...] = ()           # valid but doubtful input, one line each
