@@ -89,3 +89,21 @@ def test_a_corrupt_newest_checkpoint_falls_back_to_the_previous_one(straight, tm
 def test_resume_without_a_checkpoint_is_an_input_error(tmp_path):
     proc = run_cli("resume", tmp_path)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "no complete checkpoint" in proc.stderr
+
+
+def test_resume_restores_the_probe_records(tmp_path):
+    """The two-disc collision's probes (contact duration, restitution) read the whole
+    record of the run: resumed from its middle they give the values of the straight run."""
+    scene = SCENES / "two_disc_collision.yaml"
+    out = tmp_path / "out"
+    proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "100", "--keep", "10", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    straight = json.loads((out / "summary.json").read_text())["probes"]
+    ckpt = sorted((out / "checkpoints").glob("*.json"))
+    assert len(ckpt) >= 3
+    for meta in ckpt[len(ckpt) // 2:]:            # keep the first half: resume from the middle
+        meta.unlink()
+        meta.with_suffix(".npz").unlink()
+    resumed = run_cli("resume", out, "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    assert json.loads((out / "summary.json").read_text())["probes"] == straight
