@@ -56,10 +56,7 @@ def _arrays(model, probes) -> dict:
         st = stage._state
         a["state_keys"] = st.keys
         a.update({f"state_{k}": v for k, v in st.committed.items()})
-        v = stage.verlet
-        a["verlet_i"], a["verlet_j"] = v._i, v._j
-        if v._position is not None:
-            a["verlet_position"], a["verlet_radius"] = v._position, v._radius
+        a.update({f"verlet_{k}": v for k, v in stage.verlet.export()[0].items()})
         c = stage.current
         if c is not None:
             a.update({f"geometry_{k}": getattr(c.geometry, k) for k in _GEOMETRY})
@@ -88,7 +85,7 @@ def save(model, directory: Path, probes=None, keep: int = 3, extra: dict | None 
     meta = {"format": FORMAT, "ddaframe": __version__, "step": model.step_count, "time": model.time,
             "dt": model.dt, "steps_planned": model.steps_planned, "work_of_loads": model.work_of_loads,
             "energy0": model._energy0, "energy_scale": model._energy_scale,
-            "verlet": None if v is None else {"cutoff": v._cutoff, "builds": v.builds},
+            "verlet": None if v is None else v.export()[1],
             "scene": model.scene.raw, "sha256": hashlib.sha256(data).hexdigest(), **(extra or {})}
     _atomic_write(directory / f"{stem}.json", json.dumps(meta).encode())
     for old in sorted(directory.glob("step_*.json"))[:-keep]:
@@ -125,23 +122,19 @@ def restore(model, meta: dict, a: dict, probes=None) -> None:
     model._energy_scale = meta["energy_scale"]
     stage = model.contact_stage
     if stage is not None:
-        fields = {k: f for k, f in stage._state.fields.items()}
-        st = ContactState({k: f for k, f in fields.items()}, a["state_keys"])
+        st = ContactState(stage._state.fields, a["state_keys"])
         st.committed = {k: a[f"state_{k}"].copy() for k in st.fields}
         st.revert()
-        stage._state = st
-        v = stage.verlet
-        v._i, v._j = a["verlet_i"], a["verlet_j"]
-        v._cutoff, v.builds = meta["verlet"]["cutoff"], meta["verlet"]["builds"]
-        if "verlet_position" in a:
-            v._position, v._radius = a["verlet_position"].copy(), a["verlet_radius"].copy()
-        stage._topology = PairTopology(s.count, v._i, v._j)
+        stage.verlet.load({k[len("verlet_"):]: v for k, v in a.items() if k.startswith("verlet_")},
+                          meta["verlet"])
+        current = None
         if "geometry_i" in a:
             geom = ContactGeometry(**{k: a[f"geometry_{k}"] for k in _GEOMETRY})
-            stage.current = Contacts(geom, st, PairTopology(s.count, geom.i, geom.j),
-                                     normal_force0=a["current_normal_force0"].copy(),
-                                     normal_tangent=a["current_normal_tangent"].copy(),
-                                     flips=a["current_flips"].copy())
+            current = Contacts(geom, st, PairTopology(s.count, geom.i, geom.j),
+                               normal_force0=a["current_normal_force0"].copy(),
+                               normal_tangent=a["current_normal_tangent"].copy(),
+                               flips=a["current_flips"].copy())
+        stage.resume(st, current, s.count)
     if probes is not None:
         probes.time = [float(t) for t in a["probe_time"]]
         probes.fields = list(a["probe_fields"]) if "probe_fields" in a else []

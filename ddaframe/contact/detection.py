@@ -77,6 +77,18 @@ class VerletList:
             return float(moved.sum())
         return float(np.sum(np.partition(moved, moved.shape[0] - 2)[-2:]))
 
+    def export(self) -> tuple[dict, dict]:
+        """(arrays, numbers) of the list, for a checkpoint; ``load`` puts them back."""
+        arrays = {"i": self._i, "j": self._j}
+        if self._position is not None:
+            arrays.update(position=self._position, radius=self._radius)
+        return arrays, {"cutoff": self._cutoff, "builds": self.builds}
+
+    def load(self, arrays: dict, numbers: dict) -> None:
+        self._i, self._j = arrays["i"], arrays["j"]
+        self._position, self._radius = arrays.get("position"), arrays.get("radius")
+        self._cutoff, self.builds = numbers["cutoff"], numbers["builds"]
+
     def pairs(self, position: np.ndarray, radius: np.ndarray, margin: float):
         rebuilt = self.approach(position, radius) + margin >= self._cutoff
         if rebuilt:

@@ -84,3 +84,9 @@ class ContactStage:
         self._state, self.current = snap
         if self.current is not None:
             self.current.state.revert()
+
+    def resume(self, state: ContactState, current: Contacts | None, n_discs: int) -> None:
+        """Continue from a checkpoint: the committed state, the last step's contact set and
+        the pairs of the Verlet list (already loaded into ``self.verlet``)."""
+        self._topology = PairTopology(n_discs, self.verlet._i, self.verlet._j)
+        self.restore((state, current))
