@@ -102,3 +102,45 @@ def test_accuracy_json_matches_the_code():
             fresh = study.run(run["dt"], run["integrator"], run["solver"])
             for name, value in run["values"].items():
                 assert fresh.values[name] == pytest.approx(value, rel=1e-9, abs=1e-15), name
+
+
+def _has_number(tp) -> bool:
+    """Whether a field annotation holds an int or a float (also inside lists, mappings, unions)."""
+    import typing
+
+    if tp in (int, float):
+        return True
+    return any(_has_number(a) for a in typing.get_args(tp))
+
+
+def _schema_models():
+    from pydantic import BaseModel
+
+    from ddaframe.scene import schema
+    return [obj for obj in vars(schema).values()
+            if isinstance(obj, type) and issubclass(obj, BaseModel) and obj.__module__ == schema.__name__]
+
+
+def test_every_numeric_schema_field_declares_a_unit():
+    # docs/scene-reference.md lists each key's unit from Field(json_schema_extra=unit(...))
+    import typing
+
+    from ddaframe.scene.reference import unit_of
+    models = _schema_models()
+    assert len(models) > 15
+    missing = []
+    for model in models:
+        hints = typing.get_type_hints(model, include_extras=True)
+        for name, info in model.model_fields.items():
+            if _has_number(hints.get(name, info.annotation)) and not unit_of(info):
+                missing.append(f"{model.__name__}.{name}")
+    assert not missing, f"numeric keys without a unit (json_schema_extra=unit(...)): {missing}"
+
+
+def test_unit_check_sees_numbers_inside_containers():
+    from typing import Annotated, Optional, Union
+
+    from ddaframe.scene.schema import ParameterValue, Vec2
+    assert _has_number(Vec2) and _has_number(Optional[list[int]]) and _has_number(ParameterValue)
+    assert _has_number(dict[str, ParameterValue]) and _has_number(Annotated[float, "x"])
+    assert not _has_number(bool) and not _has_number(Optional[str]) and not _has_number(Union[str, bool])

@@ -18,8 +18,11 @@ from . import schema
 HEADER = """# Scene reference (YAML)
 
 Generated from `ddaframe/scene/schema.py` by `python -m ddaframe.scene.reference`; do not
-edit by hand. Units: t, m, s, kN (density in t/m^3, Young's modulus in kN/m^2,
-stiffness in kN/m). Every mapping is strict: an unknown key is an error.
+edit by hand. Units are the paper's: t, m, s, kN (density in t/m^3, Young's modulus in
+kN/m^2, stiffness in kN/m, force in kN, velocity in m/s, angular velocity in rad/s, time
+in s, energy in kN m). The unit column gives the unit of every numeric key: "-" for a
+dimensionless number (a ratio, a count, an index), "steps" for a number of time steps,
+blank for a key that is not a number. Every mapping is strict: an unknown key is an error.
 """
 
 
@@ -68,6 +71,12 @@ def _default(info) -> str:
     return "" if info.default is PydanticUndefined else repr(info.default)
 
 
+def unit_of(info) -> str:
+    """The unit a field declares (``json_schema_extra={"unit": ...}``); '' if none."""
+    extra = info.json_schema_extra
+    return str(extra.get("unit", "")) if isinstance(extra, dict) else ""
+
+
 def _models_in(tp, seen) -> list[type[BaseModel]]:
     found = []
     if isinstance(tp, type) and issubclass(tp, BaseModel):
@@ -88,13 +97,13 @@ def generate() -> str:
     while queue:
         model = queue.pop(0)
         lines.append(f"\n## {model.__name__}\n\n{(model.__doc__ or '').strip()}\n")
-        lines.append("| key | type | default | allowed | description |")
-        lines.append("|---|---|---|---|---|")
+        lines.append("| key | type | default | unit | allowed | description |")
+        lines.append("|---|---|---|---|---|---|")
         for name, info in model.model_fields.items():
             hints = typing.get_type_hints(model, include_extras=True)
             tp = hints.get(name, info.annotation)
-            cells = [f"`{name}`", _type_name(tp), _default(info), _constraints(info),
-                     info.description or ""]
+            cells = [f"`{name}`", _type_name(tp), _default(info), unit_of(info),
+                     _constraints(info), info.description or ""]
             lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
             queue += _models_in(tp, seen)
     return "\n".join(lines) + "\n"
