@@ -105,8 +105,15 @@ def parse_list(text: str, name: str, allowed=None, number=False) -> list:
 
 
 def conservative(data: dict) -> bool:
-    """No friction, no viscosity and no increment-mode (dashpot-like) springs."""
-    shear = (data.get("contact") or {}).get("shear")
+    """No friction, no viscosity, no increment-mode (dashpot-like) springs and no contact
+    law that declares itself ``dissipative`` (its plugins loaded first)."""
+    from .terms import registered_terms
+    contact = data.get("contact") or {}
+    laws = [(contact.get(k) or {}).get("law") for k in ("normal", "shear")]
+    terms = registered_terms()
+    if any(law in terms and terms[law].dissipative for law in laws):
+        return False
+    shear = contact.get("shear")
     if shear and shear.get("friction", 0):
         return False
     if any(m.get("viscosity", 0) for m in data["materials"].values()):
@@ -124,6 +131,9 @@ class Study:
         self.end = end if end is not None else base.steps * base.dt
         if not self.end > 0:
             raise SceneError(f"end: the study needs a run time > 0; got {self.end!r}")
+        from .terms import load_plugin
+        for spec in base.plugins:                # their laws say whether they dissipate
+            load_plugin(spec)
         probes = list(base.probes)
         if not any(p.kind == "energy_balance" for p in probes):
             probes.append(ENERGY_PROBE)

@@ -81,6 +81,15 @@ def test_plugin_is_found_through_the_entry_point():
     check_term(cls, 0)
 
 
+@pytest.fixture(autouse=True)
+def _isolated_registry():
+    """The plugins a test loads (copies under other names) leave with it, so that the
+    registry-wide tests (e.g. tests/test_docs.py) see only the real terms in any order."""
+    from ddaframe.terms import registry
+    with registry.isolated():
+        yield
+
+
 def test_scene_plugins_key_loads_a_module_file(tmp_path):
     src = PLUGIN_FILE.read_text().replace('name = "cundall_strack"', 'name = "cundall_strack_copy"')
     path = tmp_path / "my_law.py"

@@ -6,8 +6,8 @@ from .base import Param, Phase, StateField, Support, Term, outer
 from .registry import (ENTRY_POINT_GROUP, get_term, load_entry_points, load_plugin, register,
                        registered_terms)
 from . import contact_terms, disc_terms, point_terms  # noqa: F401  (registers the built-ins)
-from .contact_terms import PairTerm, ShearLaw
+from .contact_terms import NormalContact, PairTerm, ShearLaw
 
-__all__ = ["ENTRY_POINT_GROUP", "PairTerm", "Param", "Phase", "ShearLaw", "StateField",
+__all__ = ["ENTRY_POINT_GROUP", "NormalContact", "PairTerm", "Param", "Phase", "ShearLaw", "StateField",
            "Support", "Term", "get_term", "load_entry_points", "load_plugin", "outer",
            "register", "registered_terms"]

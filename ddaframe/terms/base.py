@@ -94,6 +94,9 @@ class Term:
     stored_energy_key: ClassVar[str | None] = None
     #: an external load: Model accumulates its work F . D step by step
     does_work: ClassVar[bool] = False
+    #: it takes energy out of the system in every parameter setting (a dashpot); the
+    #: energy balance of a scene using it is then not compared with 0 (``ddaframe study``)
+    dissipative: ClassVar[bool] = False
     #: its K is the mass term of the step (the ``auto`` solver compares the rest with it)
     inertial: ClassVar[bool] = False
     #: capability flag: K is diagonal; ``diagonal_blocks`` gives its diagonals (n_e, 4k) and
@@ -174,6 +177,7 @@ class Term:
             "role": cls.role,
             "symmetric": cls.symmetric,
             "positive_semidefinite": cls.positive_semidefinite,
+            "dissipative": cls.dissipative,
             "parameters": {k: v.description for k, v in cls.parameters.items()},
             "state": sorted(cls.state_fields),
             "origin": cls.origin,

@@ -92,6 +92,7 @@ class Viscosity(_PerDisc):
 
     name = "viscosity"
     paper_equation = "18-20"
+    dissipative = True
 
     def _s(self, ctx):
         s = ctx.discs

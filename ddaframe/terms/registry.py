@@ -7,6 +7,7 @@ group ``ddaframe.terms`` of installed distributions, or the scene's ``plugins:``
 """
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import inspect
@@ -21,6 +22,7 @@ ENTRY_POINT_GROUP = "ddaframe.terms"
 _REGISTRY: dict[str, type[Term]] = {}
 _entry_points_loaded = False
 _current_origin: list[str] = []
+_PLUGIN_MODULE_PREFIX = "ddaframe_plugin_"      # module names of plugins loaded from files
 
 
 def register(cls: type[Term]) -> type[Term]:
@@ -42,6 +44,28 @@ def register(cls: type[Term]) -> type[Term]:
             f"{cls.__module__} cannot register it again")
     _REGISTRY[cls.name] = cls
     return cls
+
+
+@contextlib.contextmanager
+def isolated():
+    """Within the ``with`` block, terms may be registered and plugin files loaded; after
+    it the registry and the loaded plugin modules are as before (for tests: a plugin
+    loaded by one test does not stay registered for the next).
+
+        with ddaframe.terms.registry.isolated():
+            Model.from_dict(scene_with_plugins).run()
+    """
+    registered_terms()                    # entry points loaded, so the snapshot holds them
+    saved = dict(_REGISTRY)
+    modules = {k: v for k, v in sys.modules.items() if k.startswith(_PLUGIN_MODULE_PREFIX)}
+    try:
+        yield
+    finally:
+        _REGISTRY.clear()
+        _REGISTRY.update(saved)
+        for key in [k for k in sys.modules if k.startswith(_PLUGIN_MODULE_PREFIX)]:
+            del sys.modules[key]
+        sys.modules.update(modules)
 
 
 def _source(cls) -> str:
@@ -84,7 +108,7 @@ def load_plugin(spec: str) -> list[str]:
             path = Path(spec)
             if not path.is_file():
                 raise PluginError(f"plugins: file {spec!r} does not exist")
-            mod_name = "ddaframe_plugin_" + path.stem
+            mod_name = _PLUGIN_MODULE_PREFIX + path.stem
             if mod_name in sys.modules and getattr(sys.modules[mod_name], "__file__", None) == str(path):
                 return []
             loader_spec = importlib.util.spec_from_file_location(mod_name, path)
