@@ -1,4 +1,4 @@
-"""Command line: ``ddaframe run | check | terms | validate | study | bench``.
+"""Command line: ``ddaframe run | resume | plot | check | terms | validate | study | sweep | bench``.
 
 Invalid input (scene or arguments) prints one line ``ddaframe: error: ...`` and exits 2,
 writing nothing; a numerical failure exits 3.
@@ -6,20 +6,19 @@ writing nothing; a numerical failure exits 3.
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 import time
 from pathlib import Path
 
-from .errors import DdaError, HealthStop, NumericalError
+from .errors import DdaError, NumericalError
 
 EXIT_INPUT = 2
 EXIT_NUMERICAL = 3
 
 
-def _load(path: str):
+def _load(path: str, assignments=()):
     from .model import Model
-    model = Model.from_yaml(Path(path))
+    model = Model.from_yaml(Path(path), assignments)
     for line in model.scene.warnings:
         print(f"ddaframe: warning: {Path(path).name}: {line}", file=sys.stderr)
     return model
@@ -59,12 +58,13 @@ def cmd_terms(args) -> int:
 
 
 def cmd_run(args) -> int:
-    model = _load(args.scene)          # everything is validated before anything is written
+    assignments = [_assignment(a) for a in args.set or []]
+    model = _load(args.scene, assignments)   # everything is validated before anything is written
     if args.steps is not None:
         if args.steps < 0:
             raise_input(f"--steps: must be >= 0; got {args.steps}")
         model.steps_planned = args.steps
-    _check_checkpoint_args(args)
+    _check_run_args(args)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise_input(f"--out: {out} exists and is not a directory")
@@ -75,15 +75,21 @@ def cmd_run(args) -> int:
     if (out / "checkpoints").is_dir():            # --overwrite: an earlier run's checkpoints go
         for old in (out / "checkpoints").iterdir():
             old.unlink()
-    probes = _probes(model)
-    return _execute(model, out, probes, args, Path(args.scene).resolve(), resumed=False)
+    if args.log_json is not None:
+        Path(args.log_json).unlink(missing_ok=True)
+    return _execute(model, out, args, Path(args.scene).resolve(), resumed=False)
+
+
+def _assignment(text: str):
+    from .scene.overrides import parse_assignment
+    return parse_assignment(text, "--set")
 
 
 def cmd_resume(args) -> int:
     from . import checkpoint, output
     from .model import Model
     out = Path(args.dir)
-    _check_checkpoint_args(args)
+    _check_run_args(args)
     found = checkpoint.latest(out / "checkpoints")
     if found is None:
         raise_input(f"resume: no complete checkpoint in {out / 'checkpoints'}; allowed: the output "
@@ -99,14 +105,22 @@ def cmd_resume(args) -> int:
     (out / "manifest.json").unlink(missing_ok=True)     # the directory is a run in progress again
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
-    return _execute(model, out, probes, args, scene_path, resumed=True)
+    return _execute(model, out, args, scene_path, resumed=True, probes=probes)
 
 
-def _check_checkpoint_args(args) -> None:
+def _check_run_args(args) -> None:
     if args.checkpoint_every is not None and args.checkpoint_every < 1:
         raise_input(f"--checkpoint-every: must be >= 1; got {args.checkpoint_every}")
     if args.keep < 1:
         raise_input(f"--keep: must be >= 1; got {args.keep}")
+    if args.log_every is not None and args.log_every < 1:
+        raise_input(f"--log-every: must be >= 1; got {args.log_every}")
+    if args.log_json is not None:
+        log = Path(args.log_json)
+        if log.is_dir():
+            raise_input(f"--log-json: {log} is a directory; allowed: a file path")
+        if not log.resolve().parent.is_dir():
+            raise_input(f"--log-json: directory {log.resolve().parent} does not exist")
 
 
 def _probes(model):
@@ -116,118 +130,61 @@ def _probes(model):
     return ProbeRecorder(model)
 
 
-def _execute(model, out: Path, probes, args, scene_path: Path, resumed: bool) -> int:
-    """Run the model to its planned steps writing the outputs of ``ddaframe run``; the
-    history is appended to (after a resume it continues the rows kept)."""
-    from . import checkpoint, kernels, output
-    every = model.scene.output.every
-    history = (output.HistoryWriter(out / "history.csv", append=resumed)
-               if model.scene.output.history else None)
-    bar = _progress(model.steps_planned - model.step_count, args.quiet)
-    t0 = time.perf_counter()
-    stop = signalled = None
-    signals = _StopOnSignals()
-    checkpoints = out / "checkpoints"
-
-    def save_checkpoint(m):
-        checkpoint.save(m, checkpoints, probes, keep=args.keep, extra={"scene_path": str(scene_path)})
-
-    try:
-        if history and not resumed:
-            history.write(model)
-
-        def after_step(m):
-            if history and (m.step_count % every == 0 or m.step_count == m.steps_planned):
-                history.write(m)
-            if probes is not None:
-                probes(m)
-            if args.checkpoint_every and m.step_count % args.checkpoint_every == 0:
-                save_checkpoint(m)
-            if bar is not None:
-                bar.update(1)
-                if m.step_count % 10 == 0:
-                    bar.set_postfix(contacts=m.last_stats.closed, iters=m.last_stats.contact_iterations,
-                                    refresh=False)
-            signals.check(m)
-
-        try:
-            with signals:
-                model.run(model.steps_planned - model.step_count, callback=after_step)
-        except HealthStop as exc:      # the model is at the last good state: write it below
-            stop = exc
-        except _Signalled as exc:      # at the end of a step: write the state reached below
-            signalled = exc
-            if history and model.step_count % every != 0:
-                history.write(model)   # the history ends at the step the outputs hold
-            save_checkpoint(model)
-    finally:
-        wall = time.perf_counter() - t0
-        if bar is not None:
-            bar.close()
-        if history:
-            history.close()
-    if model.scene.output.final_state:
-        output.write_final_state(model, out / "final_state.csv")
-        output.write_contacts(model, out / "contacts.csv")
-    output.write_json(out / "scene.resolved.json", model.scene.raw)
-    steps = model.step_count
-    summary = {"scene": str(scene_path), "discs": model.state.count,
-               "steps": steps, "time": model.time, "wall_s": wall,
-               "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
-               "phases_s": dict(model.times.seconds), "kernels": kernels.name(),
-               "solver": model.scene.solver.name, "energy": model.energy(), "stopped": None,
-               "probes": probes.values() if probes is not None else {}}
-    if stop is not None:
-        summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
-                              "value": stop.value, "limit": stop.limit, "discs": list(stop.discs)}
-    if signalled is not None:
-        summary["stopped"] = {"message": str(signalled), "step": signalled.step, "signal": signalled.name}
-    output.write_json(out / "summary.json", summary)
-    ended = stop or signalled
-    output.write_manifest(out, finished=ended is None, stopped=None if ended is None else str(ended))
-    if signalled is not None:
-        print(f"ddaframe: {signalled}; its outputs are in {out} (continue with: ddaframe resume {out})",
-              file=sys.stderr)
-        return 128 + signalled.signum
-    if stop is not None:
+def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=None) -> int:
+    """``runner.run_to_directory`` with the command line's progress, messages and exit status."""
+    from .progress import Progress
+    from .runner import run_to_directory
+    if probes is None:
+        probes = _probes(model)
+    progress = Progress(model.steps_planned - model.step_count, bar=not args.quiet,
+                        log_json=Path(args.log_json) if args.log_json else None,
+                        every=args.log_every or model.scene.output.every)
+    outcome = run_to_directory(model, out, scene_path=scene_path, probes=probes, resumed=resumed,
+                               progress=progress, checkpoint_every=args.checkpoint_every,
+                               keep=args.keep, handle_signals=True)
+    if outcome.signalled is not None:
+        print(f"ddaframe: {outcome.signalled}; its outputs are in {out} "
+              f"(continue with: ddaframe resume {out})", file=sys.stderr)
+        return 128 + outcome.signalled.signum
+    if outcome.stop is not None:
+        stop = outcome.stop
         stop.args = (f"{stop}; its outputs are in {out}",)
         raise stop
     if not args.quiet:
+        steps, wall = model.step_count, outcome.wall_s
         per = f", {1e3 * wall / steps:.2f} ms/step" if steps else ""
         print(f"done: {steps} steps, t = {model.time:.6g} s, {model.state.count} discs, "
               f"wall {wall:.2f} s{per}; outputs in {out}")
     return 0
 
 
-class _Signalled(Exception):
-    """SIGINT or SIGTERM arrived; raised at the end of the step it arrived in."""
-
-    def __init__(self, signum: int, step: int):
-        self.signum, self.step = signum, step
-        self.name = signal.Signals(signum).name
-        super().__init__(f"stopped by {self.name} at the end of step {step}")
-
-
-class _StopOnSignals:
-    """While a run is going, SIGINT and SIGTERM only ask it to stop: the step in progress
-    ends, then ``check`` raises ``_Signalled`` so that the outputs are written."""
-
-    SIGNALS = (signal.SIGINT, signal.SIGTERM)
-
-    def __enter__(self):
-        self.received = []
-        self._old = {s: signal.signal(s, lambda signum, frame: self.received.append(signum))
-                     for s in self.SIGNALS}
-        return self
-
-    def check(self, model) -> None:
-        if self.received:
-            raise _Signalled(self.received[0], model.step_count)
-
-    def __exit__(self, *exc):
-        for s, handler in self._old.items():
-            signal.signal(s, handler)
-        return False
+def cmd_plot(args) -> int:
+    """The figures of a run's output directory: energy budget, probes, contacts."""
+    from . import plots
+    run_dir = Path(args.dir)
+    if not (run_dir / "history.csv").is_file():
+        raise_input(f"plot: {run_dir} holds no history.csv; allowed: the output directory of "
+                    f"ddaframe run (with output.history true)")
+    if not plots.available():
+        raise_input("plot: needs matplotlib, which is not installed; allowed: install it with  "
+                    "pip install 'ddaframe[plots]'")
+    out = Path(args.out) if args.out else run_dir / "plots"
+    if out.exists() and not out.is_dir():
+        raise_input(f"--out: {out} exists and is not a directory")
+    from .output import read_history
+    try:
+        history, _ = read_history(run_dir / "history.csv")
+    except (ValueError, OSError) as exc:
+        raise_input(f"plot: {run_dir / 'history.csv'} cannot be read: {str(exc).splitlines()[0]}")
+    missing = [c for c in ("time", "total", "contacts") if c not in history]
+    if missing:
+        raise_input(f"plot: {run_dir / 'history.csv'} has no column {missing[0]!r}; allowed: a "
+                    f"history written by ddaframe run")
+    written = plots.run_figures(run_dir, out)
+    if not args.quiet:
+        for path in written:
+            print(path)
+    return 0
 
 
 def cmd_validate(args) -> int:
@@ -304,14 +261,27 @@ def cmd_study(args) -> int:
     return 0
 
 
-def _progress(total: int, quiet: bool):
-    if quiet:
-        return None
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return None
-    return tqdm(total=total, unit="step", dynamic_ncols=True, file=sys.stderr)
+def cmd_sweep(args) -> int:
+    """A scene over a grid or list of changes on Dask (ddaframe.sweep, docs/sweeps.md).
+    Exit 0 when every run finished, 3 when one stopped or failed (the others' outputs,
+    the CSV and the plot are written all the same)."""
+    from . import sweep
+    plan = sweep.plan(args.sweep, out=args.out, scheduler=args.scheduler, workers=args.workers)
+    for line in plan.warnings:
+        print(f"ddaframe: warning: {line}", file=sys.stderr)
+    say = None if args.quiet else (lambda msg: print(msg, flush=True))
+    result = sweep.execute(plan, progress=say)
+    for line in result.notes:
+        print(f"ddaframe: note: {line}", file=sys.stderr)
+    if not args.quiet:
+        print(result.summary_line())
+    if not result.all_finished:
+        c = result.counts
+        print(f"ddaframe: sweep: {c['stopped'] + c['failed']} of {len(result.rows)} runs did not "
+              f"finish ({c['stopped']} stopped, {c['failed']} failed); see "
+              f"{plan.out / 'sweep.csv'}", file=sys.stderr)
+        return EXIT_NUMERICAL
+    return 0
 
 
 class _InputError(DdaError):
@@ -339,16 +309,31 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--steps", type=int, help="override the scene's number of steps")
     r.add_argument("--overwrite", action="store_true",
                    help="write into an output directory that already holds files")
+    r.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
+                   help="change a scene value (repeatable), e.g. --set contact.normal.stiffness=1e7 "
+                        "--set discs.0.velocity=[0,-5]; the value is YAML; the resolved scene is "
+                        "written to OUT/scene.resolved.json")
     rs = sub.add_parser("resume", help="continue a run from the newest complete checkpoint in its "
                                        "output directory")
     for parser in (r, rs):
         parser.add_argument("--checkpoint-every", type=int, metavar="N",
                             help="write a checkpoint every N steps (into OUT/checkpoints)")
         parser.add_argument("--keep", type=int, default=3, help="checkpoints kept (default 3)")
+        parser.add_argument("--log-json", metavar="FILE",
+                            help="write one JSON line per report (step, time, steps/s, ETA, "
+                                 "contacts, iterations) to FILE")
+        parser.add_argument("--log-every", type=int, metavar="N",
+                            help="steps between reports (default: the scene's output.every)")
     rs.add_argument("dir", help="the output directory of the interrupted run")
     rs.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
     rs.set_defaults(func=cmd_resume)
     r.set_defaults(func=cmd_run)
+    pl = sub.add_parser("plot", help="figures of a run's output directory: energy budget, probe "
+                                     "histories, contact statistics (needs matplotlib)")
+    pl.add_argument("dir", help="the output directory of ddaframe run")
+    pl.add_argument("--out", help="directory for the figures (default: DIR/plots)")
+    pl.add_argument("--quiet", action="store_true", help="do not list the figures written")
+    pl.set_defaults(func=cmd_plot)
     c = sub.add_parser("check", help="validate a scene without running it")
     c.add_argument("scene")
     c.set_defaults(func=cmd_check)
@@ -383,6 +368,23 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--plot", metavar="FILE", help="write the work-precision diagram (PNG)")
     st.add_argument("--quiet", action="store_true", help="no progress lines")
     st.set_defaults(func=cmd_study)
+    sw = sub.add_parser("sweep", help="run a scene over a grid or list of changes on Dask (a local "
+                                      "cluster or --scheduler): one output directory per run, one "
+                                      "CSV and plot (docs/sweeps.md)")
+    sw.add_argument("sweep", metavar="SWEEP.yaml", help="the sweep file: base scene, set, grid, "
+                                                        "runs, collect, labels, plot")
+    sw.add_argument("--out", metavar="DIR",
+                    help="output directory (default: ./NAME in the current directory, NAME being "
+                         "the sweep file's name without .yaml); running the sweep again into it "
+                         "reuses its finished runs")
+    sw.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run on the Dask cluster whose scheduler is at ADDRESS (e.g. "
+                         "tcp://192.168.1.5:8786) instead of a local cluster")
+    sw.add_argument("--workers", type=int, metavar="N",
+                    help="worker processes of the local cluster, one thread each (default: the "
+                         "number of CPUs, at most the number of runs to do)")
+    sw.add_argument("--quiet", action="store_true", help="no progress lines or summary line")
+    sw.set_defaults(func=cmd_sweep)
     return p
 
 

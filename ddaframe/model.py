@@ -137,9 +137,11 @@ class Model:
 
     # construction -------------------------------------------------------------------
     @classmethod
-    def from_yaml(cls, path) -> "Model":
+    def from_yaml(cls, path, assignments=()) -> "Model":
+        """The model of a scene file; ``assignments`` are ``(dotted path, value)`` changes
+        to it (``ddaframe run --set``), see ``ddaframe.scene.overrides``."""
         from .scene.build import build_scene_from_file
-        scene = build_scene_from_file(Path(path))
+        scene = build_scene_from_file(Path(path), assignments)
         try:
             return cls(scene)
         except SceneError as exc:       # errors found while composing the terms

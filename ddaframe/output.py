@@ -20,14 +20,20 @@ HISTORY_COLUMNS = [
 
 
 class HistoryWriter:
-    """history.csv: one header row ``name [unit]``, one row per reported step, flushed."""
+    """history.csv: one header row ``name [unit]``, one row per reported step, flushed.
 
-    def __init__(self, path: Path, append: bool = False):
+    The columns are HISTORY_COLUMNS, then, with a ``probes`` recorder, the signal behind
+    each probe (``ProbeRecorder.signal_columns``), read from its last sample (so the
+    recorder is called before ``write``)."""
+
+    def __init__(self, path: Path, append: bool = False, probes=None):
         """A new file with its header, or (``append``) more rows after the existing ones."""
+        self._probes = probes
         self._fh = open(path, "a" if append else "w", newline="")
         self._csv = csv.writer(self._fh)
         if not append:
-            self._csv.writerow([f"{n} [{u}]" for n, u in HISTORY_COLUMNS])
+            cols = HISTORY_COLUMNS + (probes.signal_columns() if probes is not None else [])
+            self._csv.writerow([f"{n} [{u}]" for n, u in cols])
 
     def write(self, model) -> None:
         e, s = model.energy(), model.last_stats
@@ -38,11 +44,29 @@ class HistoryWriter:
                "backward_error": s.backward_error, "cuts": s.cuts,
                "penetration_ratio": s.penetration_ratio, "displacement_ratio": s.displacement_ratio,
                "energy_growth": s.energy_growth}
-        self._csv.writerow([_fmt(row[n]) for n, _ in HISTORY_COLUMNS])
+        values = [_fmt(row[n]) for n, _ in HISTORY_COLUMNS]
+        if self._probes is not None:
+            values += [_fmt(v) for v in self._probes.signals()]
+        self._csv.writerow(values)
         self._fh.flush()
 
     def close(self) -> None:
         self._fh.close()
+
+
+def read_history(path: Path) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+    """history.csv -> ({column: values}, {column: unit}), the header's ``name [unit]`` split."""
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise ValueError(f"{path}: empty file")
+    names, units = [], {}
+    for head in rows[0]:
+        name, _, unit = head.partition(" [")
+        names.append(name)
+        units[name] = unit.rstrip("]")
+    data = np.array([[float(x) for x in r] for r in rows[1:] if r], dtype=float).reshape(-1, len(names))
+    return {n: data[:, k] for k, n in enumerate(names)}, units
 
 
 def _fmt(v) -> str:

@@ -1,5 +1,10 @@
 """Figures of ddaframe results (matplotlib, an optional extra: ``pip install 'ddaframe[plots]'``).
 
+The one plotting module: ``ddaframe plot DIR`` (``run_figures``: the energy budget, the
+probe histories and the contact statistics of a run's output directory), ``ddaframe
+study --plot`` (``work_precision``), and the validation figures (``ddaframe.validation``
+draws through ``pyplot`` and ``save``).
+
 matplotlib is imported inside the functions, so ``import ddaframe`` stays light.
 """
 from __future__ import annotations
@@ -9,11 +14,175 @@ from pathlib import Path
 import numpy as np
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot with the non-interactive Agg backend."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
+
+
+_pyplot = pyplot
+
+
+def available() -> bool:
+    """Whether matplotlib is installed (without importing it)."""
+    import importlib.util
+    return importlib.util.find_spec("matplotlib") is not None
+
+
+def save(fig, path: Path, dpi: int = 120) -> Path:
+    """Write the figure and close it."""
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    pyplot().close(fig)
+    return path
+
+
+# ------------------------------------------------------------------ a run's figures
+ENERGY_TERMS = ("kinetic", "strain", "contact", "spring", "gravity")
+
+
+def energy_budget(history: dict, units: dict, path: Path, title: str = "") -> Path:
+    """Top: each energy of the history against time, the work of the loads (as -work,
+    the budget's sign) and the total; bottom: the total's change since the start over
+    the largest energy seen (0 for a conservative system; docs/formulation.md §5.4)."""
+    plt = pyplot()
+    t = history["time"]
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 1.3]})
+    for name in ENERGY_TERMS:
+        if np.any(history[name] != 0):
+            ax.plot(t, history[name], label=name)
+    if np.any(history["work"] != 0):
+        ax.plot(t, -history["work"], label="-work of loads")
+    ax.plot(t, history["total"], "k", lw=1.6, label="total")
+    ax.set_ylabel(f"energy [{units['total']}]")
+    ax.legend(fontsize=8, ncol=3)
+    ax.grid(True, alpha=0.3)
+    scale = max(max(np.max(np.abs(history[n])) for n in ENERGY_TERMS + ("work",)), np.finfo(float).tiny)
+    ax2.plot(t, (history["total"] - history["total"][0]) / scale, "k")
+    ax2.set_ylabel("(total - total0) / max |E|", fontsize=8)
+    ax2.set_xlabel(f"time [{units['time']}]")
+    ax2.grid(True, alpha=0.3)
+    ax.set_title(title or "energy budget", fontsize=10)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def probe_histories(history: dict, units: dict, probes: dict, path: Path, title: str = "") -> Path | None:
+    """One panel per probe signal column (``probe.NAME.SIGNAL``) against time, titled
+    with the probe's value from summary.json (``probes``); None when the run has none."""
+    cols = [c for c in history if c.startswith("probe.")]
+    if not cols:
+        return None
+    plt = pyplot()
+    ncol = min(len(cols), 2)
+    nrow = -(-len(cols) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, 3.0 * nrow), squeeze=False)
+    t = history["time"]
+    for ax, col in zip(axes.flat, cols):
+        _, name, signal = col.split(".", 2)
+        ax.plot(t, history[col])
+        value = probes.get(name)
+        ax.set_title(f"{name}" + (f" = {value:.6g}" if isinstance(value, (int, float)) else ""), fontsize=9)
+        ax.set_ylabel(f"{signal} [{units[col]}]", fontsize=8)
+        ax.set_xlabel(f"time [{units['time']}]", fontsize=8)
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(cols):]:
+        ax.axis("off")
+    fig.suptitle(title or "probe histories", fontsize=10)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def contact_statistics(history: dict, units: dict, path: Path, title: str = "") -> Path:
+    """Top: closed, slipping and candidate contacts; middle: open-close and solver
+    iterations of the last step of each row; bottom: the largest overlap over the smaller
+    radius (the health monitor's penetration ratio)."""
+    plt = pyplot()
+    t = history["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    for name in ("contacts", "slipping", "candidates"):
+        axes[0].plot(t, history[name], label=name)
+    axes[0].set_ylabel("pairs")
+    axes[0].legend(fontsize=8)
+    axes[1].plot(t, history["contact_iterations"], label="open-close iterations")
+    axes[1].plot(t, history["solver_iterations"], label="solver iterations")
+    axes[1].set_ylabel("per step")
+    axes[1].legend(fontsize=8)
+    axes[2].plot(t, history["penetration_ratio"], "k")
+    axes[2].set_ylabel("max overlap / r", fontsize=8)
+    axes[2].set_xlabel(f"time [{units['time']}]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(title or "contacts", fontsize=10)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def force_chains(discs, contacts, path: Path, title: str = "") -> Path:
+    """A frame of the ParaView series drawn flat: discs (radius r (1 + eps), grey) and the
+    closed contacts as lines between centres, width and colour by the normal force."""
+    plt = pyplot()
+    from matplotlib.collections import EllipseCollection, LineCollection
+    xy = discs.points[:, :2]
+    d = 2 * discs.point_data["current_radius"]
+    lo, hi = (xy - d[:, None] / 2).min(axis=0), (xy + d[:, None] / 2).max(axis=0)
+    aspect = float((hi[1] - lo[1]) / max(hi[0] - lo[0], np.finfo(float).tiny))
+    fig, ax = plt.subplots(figsize=(8, min(max(8 * aspect, 2.5), 10) + 1.0))
+    ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=xy,
+                                        offset_transform=ax.transData, facecolors="0.88",
+                                        edgecolors="0.6", linewidths=0.3))
+    cd = {k: v[0] for k, v in contacts.cell_data.items()}
+    closed = cd["state"] > 0
+    lines = contacts.cells[0].data[closed]
+    fn = cd["normal_force"][closed]
+    if lines.size:
+        top = max(float(np.max(np.abs(fn))), np.finfo(float).tiny)
+        lc = LineCollection(xy[lines], linewidths=0.3 + 3.0 * np.abs(fn) / top, cmap="viridis",
+                            array=fn)
+        ax.add_collection(lc)
+        fig.colorbar(lc, ax=ax, label="normal force [kN]", orientation="horizontal", shrink=0.6,
+                     pad=0.18)
+    ax.set_aspect("equal")
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title or "force chains", fontsize=10)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def run_figures(run_dir: Path, out: Path) -> list[Path]:
+    """The figures of a run's output directory (history.csv and summary.json) into
+    ``out``: energy.png, contacts.png, probes.png when the scene has probes, and
+    force_chains.png (the last frame) when the run wrote a ParaView series."""
+    import json
+
+    from .output import read_history
+    run_dir, out = Path(run_dir), Path(out)
+    history, units = read_history(run_dir / "history.csv")
+    summary = json.loads((run_dir / "summary.json").read_text()) if (run_dir / "summary.json").is_file() else {}
+    name = Path(summary.get("scene", run_dir.name)).name
+    out.mkdir(parents=True, exist_ok=True)
+    written = [energy_budget(history, units, out / "energy.png", f"{name}: energy budget"),
+               contact_statistics(history, units, out / "contacts.png", f"{name}: contacts")]
+    probes = probe_histories(history, units, summary.get("probes", {}), out / "probes.png",
+                             f"{name}: probe histories")
+    written += [probes] if probes is not None else []
+    if (run_dir / "series.pvd").is_file():
+        import meshio
+
+        from .series import read_pvd
+        entries = read_pvd(run_dir / "series.pvd")
+        last = max(e["step"] for e in entries)
+        files = {e["name"]: run_dir / e["file"] for e in entries if e["step"] == last}
+        t = next(e["time"] for e in entries if e["step"] == last)
+        written.append(force_chains(meshio.read(files["discs"]), meshio.read(files["contacts"]),
+                                    out / "force_chains.png", f"{name}: force chains at t = {t:.6g} s"))
+    return written
 
 
 MARKERS = {"shi": "o", "trapezoidal": "s", "central_difference": "^"}
@@ -50,6 +219,76 @@ def work_precision(result, path: Path, title: str | None = None) -> Path:
     for ax in list(axes.flat)[len(names):]:
         ax.axis("off")
     fig.suptitle(title or Path(result.scene).name, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def sweep_plot(rows: list[dict], path: Path, *, x: str, y: list[str], group: str | None = None,
+               log_x: bool = False, log_y: bool = False, title: str | None = None,
+               labels: dict | None = None) -> Path:
+    """The figure of a parameter sweep (``ddaframe sweep``, docs/sweeps.md): one panel per
+    column of ``y`` against column ``x``, one line per value of column ``group``.
+
+    ``rows`` are the sweep's table rows (``{column: value}`` with a ``status``); only
+    finished runs with finite numbers are drawn, the others are counted in the panel title.
+    ``labels`` maps varied paths to their short names for the axes and the legend."""
+    import json
+    import math
+
+    plt = _pyplot()
+    labels = labels or {}
+
+    def number(v):
+        return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) \
+            and math.isfinite(v) else None
+
+    def key(v):
+        return json.dumps(v, sort_keys=True, default=str)
+
+    cols = min(len(y), 3)
+    nrows = -(-len(y) // cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(4.4 * cols, 3.4 * nrows), squeeze=False)
+    for ax, column in zip(axes.flat, y):
+        lines: dict[str, list] = {}
+        names: dict[str, str] = {}
+        left_out = 0
+        for row in rows:
+            px, py = number(row.get(x)), number(row.get(column))
+            if row.get("status") != "finished" or px is None or py is None \
+                    or (log_x and px <= 0) or (log_y and py <= 0):
+                left_out += 1
+                continue
+            g = row.get(group) if group else None
+            lines.setdefault(key(g), []).append((px, py))
+            names[key(g)] = f"{labels.get(group, group)} = {g}" if group else column
+        xs = set()
+        for n, (k, pts) in enumerate(lines.items()):
+            pts.sort()
+            xs.update(p[0] for p in pts)
+            # markers and dashes differ, so lines that lie on each other stay visible
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="os^Dv<>p"[n % 8],
+                    linestyle=("-", "--", ":", "-.")[n % 4], ms=max(2.5, 6.5 - 1.0 * n),
+                    mfc="none" if n % 2 else None, label=names[k])
+        ax.set_xscale("log" if log_x else "linear")
+        ax.set_yscale("log" if log_y else "linear")
+        if 0 < len(xs) <= 8:            # few x values: tick exactly those
+            from matplotlib.ticker import NullFormatter
+            ax.set_xticks(sorted(xs), [f"{v:g}" for v in sorted(xs)], fontsize=7)
+            ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel(labels.get(x, x), fontsize=8)
+        ax.set_ylabel(column, fontsize=8)
+        note = f" ({left_out} run{'s' if left_out != 1 else ''} not shown)" if left_out else ""
+        ax.set_title(column + note, fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        if group and lines:
+            ax.legend(fontsize=6)
+    for ax in list(axes.flat)[len(y):]:
+        ax.axis("off")
+    if title:
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=110)

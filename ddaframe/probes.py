@@ -26,6 +26,11 @@ FIELDS = ("x", "y", "ux", "uy", "vx", "vy", "speed", "rotation", "angular_veloci
           "strain_rate")
 
 
+#: units of FIELDS (t, m, s, kN)
+FIELD_UNITS = {"x": "m", "y": "m", "ux": "m", "uy": "m", "vx": "m/s", "vy": "m/s", "speed": "m/s",
+               "rotation": "rad", "angular_velocity": "rad/s", "strain": "-", "strain_rate": "1/s"}
+
+
 def disc_fields(model, discs: np.ndarray) -> np.ndarray:
     """(k, len(FIELDS)) values of the fields of the given discs."""
     s = model.state
@@ -89,6 +94,52 @@ class ProbeRecorder:
     def series(self, disc: int, field: str) -> tuple[np.ndarray, np.ndarray]:
         f = np.array(self.fields)[:, self._col[int(disc)], FIELDS.index(field)]
         return np.array(self.time), f
+
+    # the signals behind the probes, one history column each ---------------------------
+    def signal_columns(self) -> list[tuple[str, str]]:
+        """(name, unit) of the history columns: per probe the signal it is computed from:
+        ``disc``: the field; ``contact_duration``: the pair's overlap; ``restitution``: the
+        pair's relative normal velocity (negative when approaching); ``arrival_speed``: the
+        |field| at each of the two discs; ``energy_balance``: its running value."""
+        cols = []
+        for p in self.probes:
+            if p.kind == "disc":
+                cols.append((f"probe.{p.name}.{p.field}", FIELD_UNITS[p.field]))
+            elif p.kind == "contact_duration":
+                cols.append((f"probe.{p.name}.overlap", "m"))
+            elif p.kind == "restitution":
+                cols.append((f"probe.{p.name}.normal_velocity", "m/s"))
+            elif p.kind == "arrival_speed":
+                cols += [(f"probe.{p.name}.abs_{p.field}_{d}", FIELD_UNITS[p.field]) for d in p.discs]
+            elif p.kind == "energy_balance":
+                cols.append((f"probe.{p.name}.energy_balance", "-"))
+        return cols
+
+    def signals(self) -> list[float]:
+        """The values of ``signal_columns`` at the last recorded step."""
+        out = []
+        f = self.fields[-1] if self.fields else None
+        for p in self.probes:
+            if p.kind == "disc":
+                out.append(float(f[self._col[p.disc], FIELDS.index(p.field)]))
+                continue
+            if p.kind == "energy_balance":
+                e = np.array(self.energy)
+                out.append(float((e[-1, 0] - e[0, 0]) / max(e[:, 1].max(), np.finfo(float).tiny)))
+                continue
+            i, j = self._col[p.discs[0]], self._col[p.discs[1]]
+            if p.kind == "arrival_speed":
+                k = FIELDS.index(p.field)
+                out += [abs(float(f[i, k])), abs(float(f[j, k]))]
+                continue
+            gap = f[j, 0:2] - f[i, 0:2]
+            dist = float(np.linalg.norm(gap))
+            if p.kind == "contact_duration":
+                r = self.radius[-1]
+                out.append(float(r[i] + r[j] - dist))
+            else:                                          # restitution
+                out.append(float((f[j, 4:6] - f[i, 4:6]) @ gap / dist))
+        return out
 
     def values(self) -> dict[str, float]:
         return {p.name: self.value(p) for p in self.probes}

@@ -28,7 +28,8 @@ OUTPUTS = ("final_state.csv", "contacts.csv", "history.csv")
 
 def _run(out: Path, *extra) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "ddaframe", "run", str(ROCKFALL), "--out", str(out),
-                             "--steps", str(2 * N), "--quiet", *extra], env=ENV,
+                             "--steps", str(2 * N), "--quiet", "--set", f"output.series_every={N // 3}",
+                             *extra], env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -59,9 +60,21 @@ def test_killed_and_resumed_run_equals_the_straight_run(straight, tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     for name in OUTPUTS:
         assert (out / name).read_bytes() == (straight / name).read_bytes(), name
+    _same_series(out, straight)
     steps = [int(line.split(",", 1)[0]) for line in (out / "history.csv").read_text().splitlines()[1:]]
     assert steps == sorted(set(steps)) and steps[-1] == 2 * N      # no duplicated or missing rows
     assert json.loads((out / "manifest.json").read_text())["finished"] is True
+
+
+def _same_series(out: Path, straight: Path) -> None:
+    """The ParaView series of the resumed run: the same frames (the ones written after the
+    checkpoint by the killed run are replaced), byte for byte, and the same collection."""
+    names = sorted(p.name for p in (straight / "series").iterdir())
+    assert len(names) == 3 * 7 + 1                    # 7 frames x (discs, contacts, springs) + legend
+    assert sorted(p.name for p in (out / "series").iterdir()) == names
+    for name in names:
+        assert (out / "series" / name).read_bytes() == (straight / "series" / name).read_bytes(), name
+    assert (out / "series.pvd").read_bytes() == (straight / "series.pvd").read_bytes()
 
 
 def test_a_corrupt_newest_checkpoint_falls_back_to_the_previous_one(straight, tmp_path):

@@ -160,7 +160,7 @@ def test_defaults_are_filled():
     assert built.raw["discs"][0]["velocity"] == [0.0, 0.0]
     assert built.raw["discs"][1]["square_lattice"]["spacing"] is None
     assert built.raw["integrator"] == {"name": "shi"}
-    assert built.raw["output"] == {"every": 1, "history": True, "final_state": True}
+    assert built.raw["output"] == {"every": 1, "history": True, "final_state": True, "series_every": None}
 
 
 def test_contact_defaults():

@@ -34,6 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ddaframe.plots import pyplot as _pyplot, save
+
 from . import rockfall, suite, wave
 
 DPI = 120
@@ -50,17 +52,8 @@ LOG_SWEEPS = {"spring", "diameter"}
 CASE_COLORS = {1: "C0", 2: "C1", 3: "C2", 4: "C3"}
 
 
-def _pyplot():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
 def _save(fig, path: Path) -> Path:
-    fig.savefig(path, dpi=DPI)
-    _pyplot().close(fig)
-    return path
+    return save(fig, path, dpi=DPI)
 
 
 def _baselines(runs) -> dict:

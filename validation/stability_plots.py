@@ -17,23 +17,16 @@ from pathlib import Path
 
 import numpy as np
 
+from ddaframe.plots import pyplot as _pyplot, save
+
 DPI = 110
 #: marker of each HealthStop check in the map
 MARKERS = {"energy_growth": "x", "penetration_ratio": "v", "non_finite": "*", "backward_error": "s",
            "solver": "s", "displacement_ratio": "^", "iteration_cap": "D", "error": "P"}
 
 
-def _pyplot():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
 def _save(plt, fig, path: Path) -> Path:
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return save(fig, path, dpi=DPI)
 
 
 def map_figure(data: dict, path: Path) -> Path | None:

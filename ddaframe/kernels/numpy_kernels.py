@@ -20,7 +20,9 @@ def pair_frame(position, radius, strain, length: float, i, j):
     ri, rj = radius[i] * (1.0 + strain[i]), radius[j] * (1.0 + strain[j])
     dn0 = ri + rj - dist
     arms = np.stack([radius[i], radius[j], ri - 0.5 * dn0, rj - 0.5 * dn0], axis=1) / length
-    return dist, dn0, vec / dist[:, None], arms
+    with np.errstate(invalid="ignore", divide="ignore"):    # coincident centres: no normal
+        normal = vec / dist[:, None]                       # (NaN; refused as an overlap)
+    return dist, dn0, normal, arms
 
 
 def gather_pairs(topology, x: np.ndarray) -> np.ndarray:

@@ -52,9 +52,20 @@ MAX_DISCS = 10_000_000
 # ===================================================================== public API
 
 
-def build_scene_from_file(path: str | Path) -> BuiltScene:
-    """Load a YAML scene file and build it (errors carry the file name and line)."""
+def build_scene_from_file(path: str | Path, assignments=()) -> BuiltScene:
+    """Load a YAML scene file and build it (errors carry the file name and line).
+
+    ``assignments``: ``(dotted path, value)`` changes applied before validation (the
+    command line's ``--set``); their entries lose the file's line numbers."""
     data, lines = load_yaml(path)
+    if assignments:
+        from .overrides import apply_assignments
+        data = apply_assignments(data, list(assignments))
+        changed = [tuple(int(k) if k.lstrip("-").isdigit() else k for k in p.split("."))
+                   for p, _ in assignments]
+        lines = {key: line for key, line in lines.items()
+                 if not any(key[:len(c)] == c for c in changed)}
+        lines.update({c: "from --set" for c in changed})     # errors there name the option
     return build_scene(data, source=Path(path), lines=lines)
 
 
@@ -97,6 +108,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
             every=scene.output.every,
             history=scene.output.history,
             final_state=scene.output.final_state,
+            series_every=scene.output.series_every,
         ),
         health=HealthSpec(**scene.health.model_dump()),
         probes=_probes(scene, discs, report),
@@ -124,7 +136,9 @@ class _Reporter:
         path = self._trim_to_data(path)
         text = format_path(path)
         line = self._line(path)
-        if line is not None:
+        if isinstance(line, str):
+            text += f" ({line})"
+        elif line is not None:
             text += f" (line {line})"
         text += f": {problem}; got {_show(value)}"
         if allowed:
@@ -135,8 +149,9 @@ class _Reporter:
             text = f"{self.source.name}: {text}"
         return SceneError(" ".join(text.split()))
 
-    def _line(self, path: PathKey) -> int | None:
-        """Line of the longest prefix of ``path`` known in the line map."""
+    def _line(self, path: PathKey) -> int | str | None:
+        """Line of the longest prefix of ``path`` known in the line map (or where else the
+        value came from, e.g. "from --set")."""
         for end in range(len(path), 0, -1):
             if path[:end] in self.lines:
                 return self.lines[path[:end]]

@@ -95,6 +95,7 @@ class OutputSpec:
     every: int = 1                # history row every N steps
     history: bool = True
     final_state: bool = True
+    series_every: int | None = None   # ParaView frame every N steps; None = no series
 
 
 @dataclass(frozen=True)

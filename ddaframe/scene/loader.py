@@ -15,7 +15,7 @@ from ddaframe.errors import SceneError
 
 #: Path of an entry in the scene, e.g. ``("discs", 3, "radius")`` -> 1-based line.
 PathKey = tuple[Any, ...]
-LineMap = dict[PathKey, int]
+LineMap = dict[PathKey, int | str]   # 1-based line, or where the value came from ("from --set")
 
 
 class _SceneLoader(yaml.SafeLoader):

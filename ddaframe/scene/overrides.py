@@ -1,7 +1,17 @@
-"""Changes to a scene mapping addressed by dotted paths ("contact.normal.stiffness")."""
+"""Changes to a scene mapping addressed by dotted paths ("contact.normal.stiffness").
+
+``with_changes`` is the plain operation (used by the validation variants and sweeps);
+``parse_assignment`` and ``apply_assignments`` are the checked form behind the command
+line's ``--set key.path=value``, whose mistakes are one-line ``SceneError`` s.
+"""
 from __future__ import annotations
 
 import copy
+from typing import Any
+
+import yaml
+
+from ..errors import SceneError
 
 
 def with_changes(scene: dict, changes: dict) -> dict:
@@ -20,4 +30,65 @@ def with_changes(scene: dict, changes: dict) -> dict:
             node[int(last)] = value
         else:
             node[last] = value
+    return out
+
+
+def parse_assignment(text: str, option: str = "--set") -> tuple[str, Any]:
+    """``"contact.normal.stiffness=1e7"`` -> ``("contact.normal.stiffness", 1e7)``.
+
+    The value is read as YAML, as in a scene file (``1e7`` is a number, ``[0, -9.8]`` a
+    list, ``null`` deletes the key, ``'1'`` a string)."""
+    from .loader import _parse
+    path, sep, raw = text.partition("=")
+    path = path.strip()
+    if not sep or not path:
+        raise SceneError(f"{option} {text!r}: expected key.path=value; allowed: e.g. "
+                         f"{option} contact.normal.stiffness=1e7")
+    parts = path.split(".")
+    if any(p == "" for p in parts):
+        raise SceneError(f"{option} {text!r}: the key path {path!r} has an empty part; allowed: "
+                         f"names and list indices joined by dots, e.g. discs.0.radius")
+    try:
+        value, _ = _parse(raw, option) if raw.strip() else (None, {})
+    except yaml.YAMLError as err:
+        first = str(err).strip().splitlines()[0]
+        raise SceneError(f"{option} {path}: the value {raw!r} is not valid YAML ({first})") from None
+    if not raw.strip():
+        raise SceneError(f"{option} {path}: no value after '='; allowed: a YAML value, or null to "
+                         f"delete the key")
+    return path, value
+
+
+def apply_assignments(scene: dict, assignments: list[tuple[str, Any]],
+                      option: str = "--set") -> dict:
+    """``with_changes`` that checks each path against the scene: list items must exist
+    (by index) and a path may not go through a number or a string. Keys that do not exist
+    in a mapping are added and then checked by the schema like any scene key."""
+    out = copy.deepcopy(scene)
+    for path, value in assignments:
+        *head, last = path.split(".")
+        node, walked = out, []
+        for k in head + [last]:
+            at = ".".join(walked) or "the scene"
+            is_last = len(walked) == len(head)
+            if isinstance(node, list):
+                if not k.lstrip("-").isdigit() or not -len(node) <= int(k) < len(node):
+                    raise SceneError(f"{option} {path}: {at} is a list of {len(node)} items, so "
+                                     f"{k!r} is not one of its indices; allowed: 0 to {len(node) - 1}")
+                if is_last:
+                    node[int(k)] = value
+                else:
+                    node = node[int(k)]
+            elif isinstance(node, dict):
+                if is_last:
+                    if value is None:
+                        node.pop(k, None)
+                    else:
+                        node[k] = value
+                else:
+                    node = node.setdefault(k, {})
+            else:
+                raise SceneError(f"{option} {path}: {at} is {node!r}, not a mapping or a list, so it "
+                                 f"has no key {k!r}")
+            walked.append(k)
     return out

@@ -38,6 +38,15 @@ def rule_error(message: str, allowed: str) -> PydanticCustomError:
     return PydanticCustomError(RULE_ERROR, message, {"allowed": allowed})
 
 
+def unit(symbol: str) -> dict[str, str]:
+    """Metadata of a numeric key: its unit, listed in docs/scene-reference.md.
+
+    Use as ``Field(..., json_schema_extra=unit("kN/m"))``; ``"-"`` for a dimensionless number
+    (a ratio, a count, an index), ``"steps"`` for a number of time steps.
+    """
+    return {"unit": symbol}
+
+
 class StrictModel(BaseModel):
     """Base of all scene models: strict types, no extra keys, finite numbers."""
 
@@ -72,14 +81,16 @@ ParameterValue = Annotated[
 class Time(StrictModel):
     """Time stepping: the step ``dt`` and either ``steps`` or ``end``."""
 
-    dt: float = Field(gt=0, description="Time step in s.")
+    dt: float = Field(gt=0, description="Time step in s.", json_schema_extra=unit("s"))
     steps: int | None = Field(
-        default=None, ge=0, description="Number of steps (give this or `end`)."
+        default=None, ge=0, description="Number of steps (give this or `end`).",
+        json_schema_extra=unit("steps"),
     )
     end: float | None = Field(
         default=None,
         gt=0,
         description="End time in s (give this or `steps`); steps = round(end / dt).",
+        json_schema_extra=unit("s"),
     )
 
     @model_validator(mode="after")
@@ -98,13 +109,17 @@ class Time(StrictModel):
 class Material(StrictModel):
     """Elastic properties of a disc material."""
 
-    density: float = Field(gt=0, description="Density (unit weight) in t/m^3.")
-    young: float = Field(gt=0, description="Young's modulus E in kN/m^2.")
-    poisson: float = Field(gt=-1, lt=1, description="Poisson's ratio nu.")
+    density: float = Field(
+        gt=0, description="Density (unit weight) in t/m^3.",
+        json_schema_extra=unit("t/m^3"),
+    )
+    young: float = Field(gt=0, description="Young's modulus E in kN/m^2.", json_schema_extra=unit("kN/m^2"))
+    poisson: float = Field(gt=-1, lt=1, description="Poisson's ratio nu.", json_schema_extra=unit("-"))
     viscosity: float = Field(
         default=0.0,
         ge=0,
         description="Viscosity eta in kN s/m^3 (force per unit area per unit velocity); 0 = none.",
+        json_schema_extra=unit("kN s/m^3"),
     )
 
 
@@ -114,34 +129,53 @@ class Material(StrictModel):
 class Disc(StrictModel):
     """One explicit disc."""
 
-    center: Vec2 = Field(description="Centre [x, y] in m.")
-    radius: float = Field(gt=0, description="Natural radius in m.")
+    center: Vec2 = Field(description="Centre [x, y] in m.", json_schema_extra=unit("m"))
+    radius: float = Field(gt=0, description="Natural radius in m.", json_schema_extra=unit("m"))
     material: str = Field(description="Name of a material in `materials`.")
-    velocity: Vec2 = Field(default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s.")
-    angular_velocity: float = Field(default=0.0, description="Initial angular velocity in rad/s.")
-    strain: float = Field(default=0.0, gt=-1, description="Initial uniform strain (dimensionless).")
-    strain_rate: float = Field(default=0.0, description="Initial uniform strain rate in 1/s.")
+    velocity: Vec2 = Field(
+        default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s.",
+        json_schema_extra=unit("m/s"),
+    )
+    angular_velocity: float = Field(
+        default=0.0, description="Initial angular velocity in rad/s.",
+        json_schema_extra=unit("rad/s"),
+    )
+    strain: float = Field(
+        default=0.0, gt=-1, description="Initial uniform strain (dimensionless).",
+        json_schema_extra=unit("-"),
+    )
+    strain_rate: float = Field(
+        default=0.0, description="Initial uniform strain rate in 1/s.",
+        json_schema_extra=unit("1/s"),
+    )
     group: str = Field(default="", description="Group name, used to select discs; '' = none.")
 
 
 class _GeneratorBase(StrictModel):
     """Keys shared by the disc generators."""
 
-    radius: float = Field(gt=0, description="Radius of every disc in m.")
+    radius: float = Field(gt=0, description="Radius of every disc in m.", json_schema_extra=unit("m"))
     material: str = Field(description="Name of a material in `materials`.")
     group: str = Field(default="", description="Group name of every disc; '' = none.")
     spacing: float | None = Field(
-        default=None, gt=0, description="Centre distance in m; default 2 * radius (touching)."
+        default=None, gt=0, description="Centre distance in m; default 2 * radius (touching).",
+        json_schema_extra=unit("m"),
     )
-    velocity: Vec2 = Field(default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s.")
+    velocity: Vec2 = Field(
+        default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s.",
+        json_schema_extra=unit("m/s"),
+    )
 
 
 class SquareLattice(_GeneratorBase):
     """Rows x columns of discs on a square grid, ordered row by row from the bottom."""
 
-    origin: Vec2 = Field(description="Centre [x, y] of the bottom-left disc in m.")
-    rows: int = Field(ge=1, description="Number of rows.")
-    columns: int = Field(ge=1, description="Number of columns.")
+    origin: Vec2 = Field(
+        description="Centre [x, y] of the bottom-left disc in m.",
+        json_schema_extra=unit("m"),
+    )
+    rows: int = Field(ge=1, description="Number of rows.", json_schema_extra=unit("-"))
+    columns: int = Field(ge=1, description="Number of columns.", json_schema_extra=unit("-"))
 
 
 class Hexagonal(_GeneratorBase):
@@ -151,9 +185,15 @@ class Hexagonal(_GeneratorBase):
     are shifted right by spacing / 2.
     """
 
-    origin: Vec2 = Field(description="Centre [x, y] of the bottom-left disc in m.")
-    rows: int = Field(ge=1, description="Number of rows.")
-    columns: int = Field(ge=1, description="Number of discs in the even rows (row 0 is the bottom).")
+    origin: Vec2 = Field(
+        description="Centre [x, y] of the bottom-left disc in m.",
+        json_schema_extra=unit("m"),
+    )
+    rows: int = Field(ge=1, description="Number of rows.", json_schema_extra=unit("-"))
+    columns: int = Field(
+        ge=1, description="Number of discs in the even rows (row 0 is the bottom).",
+        json_schema_extra=unit("-"),
+    )
     alternate: Literal["shorter", "same"] = Field(
         default="shorter",
         description="Odd rows have columns - 1 discs ('shorter') or columns discs ('same').",
@@ -163,10 +203,11 @@ class Hexagonal(_GeneratorBase):
 class Row(_GeneratorBase):
     """A straight row of discs."""
 
-    start: Vec2 = Field(description="Centre [x, y] of the first disc in m.")
-    count: int = Field(ge=1, description="Number of discs.")
+    start: Vec2 = Field(description="Centre [x, y] of the first disc in m.", json_schema_extra=unit("m"))
+    count: int = Field(ge=1, description="Number of discs.", json_schema_extra=unit("-"))
     direction: Vec2 = Field(
-        default=[1.0, 0.0], description="Direction [dx, dy] of the row (normalised; non-zero)."
+        default=[1.0, 0.0], description="Direction [dx, dy] of the row (normalised; non-zero).",
+        json_schema_extra=unit("-"),
     )
 
     @field_validator("direction")
@@ -245,9 +286,13 @@ class NormalContact(StrictModel):
     """Normal contact law."""
 
     law: str = Field(default="normal_contact", description="Registered name of the normal contact term.")
-    stiffness: float = Field(gt=0, description="Normal contact spring stiffness kp in kN/m.")
+    stiffness: float = Field(
+        gt=0, description="Normal contact spring stiffness kp in kN/m.",
+        json_schema_extra=unit("kN/m"),
+    )
     parameters: dict[str, ParameterValue] = Field(
-        default_factory=dict, description="Law-specific extra parameters (numbers or strings)."
+        default_factory=dict, description="Law-specific extra parameters (numbers or strings).",
+        json_schema_extra=unit("per law"),
     )
 
 
@@ -255,12 +300,17 @@ class ShearContact(StrictModel):
     """Shear (friction) contact law."""
 
     law: str = Field(default="shear_contact", description="Registered name of the shear contact term.")
-    friction: float = Field(ge=0, description="Coulomb friction coefficient (tan of the friction angle).")
+    friction: float = Field(
+        ge=0, description="Coulomb friction coefficient (tan of the friction angle).",
+        json_schema_extra=unit("-"),
+    )
     stiffness: float | None = Field(
-        default=None, gt=0, description="Shear spring stiffness ks in kN/m; default: the normal stiffness."
+        default=None, gt=0, description="Shear spring stiffness ks in kN/m; default: the normal stiffness.",
+        json_schema_extra=unit("kN/m"),
     )
     parameters: dict[str, ParameterValue] = Field(
-        default_factory=dict, description="Law-specific extra parameters (numbers or strings)."
+        default_factory=dict, description="Law-specific extra parameters (numbers or strings).",
+        json_schema_extra=unit("per law"),
     )
 
 
@@ -272,14 +322,19 @@ class ContactDetection(StrictModel):
         description="'open_close': iterate the contact states within a step; 'paper': the paper's scheme.",
     )
     search_distance: float | None = Field(
-        default=None, gt=0, description="Gap in m below which a pair is a contact candidate; default automatic."
+        default=None, gt=0, description="Gap in m below which a pair is a contact candidate; default automatic.",
+        json_schema_extra=unit("m"),
     )
-    max_iterations: int = Field(default=20, ge=1, description="Cap on open-close iterations per step.")
+    max_iterations: int = Field(
+        default=20, ge=1, description="Cap on open-close iterations per step.",
+        json_schema_extra=unit("-"),
+    )
     skin: float | None = Field(
         default=None, ge=0,
         description="Verlet skin in m: pairs within search distance + skin are listed, and the list is "
         "rebuilt only when discs have moved enough for an unlisted pair to come within the search "
         "distance; default half the median radius (0: rebuild every step).",
+        json_schema_extra=unit("m"),
     )
 
 
@@ -300,13 +355,20 @@ class FixedSpring(StrictModel):
     """Springs tying discs to fixed points; select with exactly one of group / disc / discs."""
 
     group: str | None = Field(default=None, description="Select every disc of this group.")
-    disc: int | None = Field(default=None, description="Select one disc by index.")
-    discs: list[int] | None = Field(default=None, min_length=1, description="Select discs by index.")
-    stiffness: float = Field(gt=0, description="Spring stiffness in kN/m.")
+    disc: int | None = Field(
+        default=None, description="Select one disc by index.",
+        json_schema_extra=unit("-"),
+    )
+    discs: list[int] | None = Field(
+        default=None, min_length=1, description="Select discs by index.",
+        json_schema_extra=unit("-"),
+    )
+    stiffness: float = Field(gt=0, description="Spring stiffness in kN/m.", json_schema_extra=unit("kN/m"))
     point: Vec2 | None = Field(
         default=None,
         description="Attached point [x, y] in m (absolute, initial); default the centre of each "
         "selected disc. When given, exactly one disc must be selected.",
+        json_schema_extra=unit("m"),
     )
     mode: Literal["total", "increment"] = Field(
         default="total",
@@ -328,11 +390,12 @@ class FixedSpring(StrictModel):
 class PointLoad(StrictModel):
     """A constant force applied to a point of a disc."""
 
-    disc: int = Field(description="Index of the loaded disc.")
+    disc: int = Field(description="Index of the loaded disc.", json_schema_extra=unit("-"))
     point: Vec2 | None = Field(
-        default=None, description="Point of application [x, y] in m (absolute, initial); default the disc centre."
+        default=None, description="Point of application [x, y] in m (absolute, initial); default the disc centre.",
+        json_schema_extra=unit("m"),
     )
-    force: Vec2 = Field(description="Force [fx, fy] in kN.")
+    force: Vec2 = Field(description="Force [fx, fy] in kN.", json_schema_extra=unit("kN"))
 
 
 # ------------------------------------------------------------- integrator, solver
@@ -356,16 +419,32 @@ class Solver(StrictModel):
         description="'auto' (cg, and a direct solve for a system cg does not solve in 100 iterations), "
         "'direct' (sparse LU) or 'cg' (matrix-free conjugate gradients, Jacobi preconditioner).",
     )
-    tolerance: float = Field(default=1e-10, gt=0, description="CG relative residual tolerance.")
-    max_iterations: int = Field(default=1000, ge=1, description="CG iteration cap.")
+    tolerance: float = Field(
+        default=1e-10, gt=0, description="CG relative residual tolerance.",
+        json_schema_extra=unit("-"),
+    )
+    max_iterations: int = Field(
+        default=1000, ge=1, description="CG iteration cap.",
+        json_schema_extra=unit("-"),
+    )
 
 
 class Output(StrictModel):
     """What is recorded."""
 
-    every: int = Field(default=1, ge=1, description="Record a history row every N steps.")
+    every: int = Field(
+        default=1, ge=1, description="Record a history row every N steps.",
+        json_schema_extra=unit("steps"),
+    )
     history: bool = Field(default=True, description="Record the history.")
     final_state: bool = Field(default=True, description="Record the final state.")
+    series_every: int | None = Field(
+        default=None, ge=1,
+        description="Write a ParaView frame (VTU files of discs, contacts as force-chain lines, "
+        "fixed springs, point loads, collected in series.pvd with the simulated times) every N "
+        "steps, and at the first and last step; null = no series.",
+        json_schema_extra=unit("steps"),
+    )
 
 
 class Health(StrictModel):
@@ -379,22 +458,26 @@ class Health(StrictModel):
         default=1.0, gt=0,
         description="Largest allowed overlap of a disc pair at the end of a step, as a fraction of "
         "the smaller radius; null = not checked.",
+        json_schema_extra=unit("-"),
     )
     max_energy_growth: float | None = Field(
         default=0.5, gt=0,
         description="Largest allowed growth of the total energy (kinetic + stored + gravity - work "
         "of loads) since the start, as a fraction of the largest energy seen; null = not checked.",
+        json_schema_extra=unit("-"),
     )
     max_backward_error: float | None = Field(
         default=1e-6, gt=0,
         description="Largest allowed normwise backward error |K D - F| / (|K| |D| + |F|) (inf-norms) of a "
         "linear solve; null = not checked. Unlike the relative residual it does not grow with the "
         "condition of K; cg with `solver.tolerance` t gives at most about t.",
+        json_schema_extra=unit("-"),
     )
     max_displacement_ratio: float | None = Field(
         default=None, gt=0,
         description="Largest allowed translation increment of a disc in one step, as a fraction of "
         "its radius (Shi's maximum displacement ratio); null = not checked.",
+        json_schema_extra=unit("-"),
     )
     stop_at_iteration_cap: bool = Field(
         default=False,
@@ -406,11 +489,13 @@ class Health(StrictModel):
         description="Largest overlap of a disc pair in the initial state, as a fraction of the smaller "
         "radius; a scene whose discs overlap more is refused before it runs (it would start with a "
         "stored contact energy that was probably not meant); null = not checked.",
+        json_schema_extra=unit("-"),
     )
     step_cuts: int = Field(
         default=0, ge=0, le=20,
         description="On a failed check, retry the step as two steps of dt/2, at most this many "
         "halvings deep; 0 = stop at the first failure.",
+        json_schema_extra=unit("-"),
     )
 
 
@@ -428,10 +513,14 @@ class Probe(StrictModel):
     kind: Literal["disc", "contact_duration", "restitution", "arrival_speed", "energy_balance"] = Field(
         default="disc", description="What is measured (see above)."
     )
-    disc: int | None = Field(default=None, description="Disc index (kind 'disc').")
+    disc: int | None = Field(
+        default=None, description="Disc index (kind 'disc').",
+        json_schema_extra=unit("-"),
+    )
     discs: list[int] | None = Field(
         default=None, min_length=2, max_length=2,
         description="Two disc indices (kinds 'contact_duration', 'restitution', 'arrival_speed').",
+        json_schema_extra=unit("-"),
     )
     field: Literal["x", "y", "ux", "uy", "vx", "vy", "speed", "rotation", "angular_velocity",
                    "strain", "strain_rate"] | None = Field(
@@ -444,9 +533,13 @@ class Probe(StrictModel):
         description="How the field's history becomes one number (kind 'disc'): 'at' the value at "
         "`time` (linear in time), 'mean_from' the mean of the samples from `time` on.",
     )
-    time: float | None = Field(default=None, ge=0, description="Time in s for reduce 'at' and 'mean_from'.")
+    time: float | None = Field(
+        default=None, ge=0, description="Time in s for reduce 'at' and 'mean_from'.",
+        json_schema_extra=unit("s"),
+    )
     reference: float | None = Field(
-        default=None, description="Known answer (closed form or published); absent = none."
+        default=None, description="Known answer (closed form or published); absent = none.",
+        json_schema_extra=unit("as `unit`"),
     )
     reference_source: str = Field(default="", description="Where the reference comes from.")
     unit: str = Field(default="", description="Unit of the value, for reports.")
@@ -481,10 +574,12 @@ class Scene(StrictModel):
 
     time: Time = Field(description="Time step and duration.")
     gravity: Vec2 | None = Field(
-        default=None, description="Gravity acceleration [gx, gy] in m/s^2; absent or [0, 0] = none."
+        default=None, description="Gravity acceleration [gx, gy] in m/s^2; absent or [0, 0] = none.",
+        json_schema_extra=unit("m/s^2"),
     )
     characteristic_length: float | None = Field(
-        default=None, gt=0, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius."
+        default=None, gt=0, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius.",
+        json_schema_extra=unit("m"),
     )
     materials: dict[str, Material] = Field(
         min_length=1, description="Materials by name (at least one)."

@@ -186,9 +186,8 @@ def page(data, figure: str | None) -> str:
 
 
 def plot(data, path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ddaframe.plots import pyplot, save
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for kern, style in ((data["kernels"], "o-"), (data["baseline_kernels"], "s--")):
         rs = _runs(data, kern)
@@ -211,5 +210,4 @@ def plot(data, path: str) -> None:
     ax.set_title("scaled rockfall, shi, solver auto")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path, dpi=120)

@@ -1,0 +1,149 @@
+"""A model run into an output directory: what ``ddaframe run``, ``resume`` and ``sweep``
+share (history, ParaView series, probes, checkpoints, progress, the final files, the
+summary and the manifest; docs/output.md lists every file)."""
+from __future__ import annotations
+
+import signal
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import HealthStop
+
+
+class Signalled(Exception):
+    """SIGINT or SIGTERM arrived; raised at the end of the step it arrived in."""
+
+    def __init__(self, signum: int, step: int):
+        self.signum, self.step = signum, step
+        self.name = signal.Signals(signum).name
+        super().__init__(f"stopped by {self.name} at the end of step {step}")
+
+
+class StopOnSignals:
+    """While a run is going, SIGINT and SIGTERM only ask it to stop: the step in progress
+    ends, then ``check`` raises ``Signalled`` so that the outputs are written."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, active: bool = True):
+        self.active = active            # signal handlers can only be set in the main thread
+        self.received: list[int] = []
+
+    def __enter__(self):
+        self.received = []
+        self._old = ({s: signal.signal(s, lambda signum, frame: self.received.append(signum))
+                      for s in self.SIGNALS} if self.active else {})
+        return self
+
+    def check(self, model) -> None:
+        if self.received:
+            raise Signalled(self.received[0], model.step_count)
+
+    def __exit__(self, *exc):
+        for s, handler in self._old.items():
+            signal.signal(s, handler)
+        return False
+
+
+@dataclass
+class RunOutcome:
+    summary: dict
+    wall_s: float
+    stop: HealthStop | None = None       # a health check stopped the run (last good state kept)
+    signalled: Signalled | None = None   # a signal stopped it at the end of a step
+
+    @property
+    def status(self) -> str:
+        return "stopped" if self.stop else "signalled" if self.signalled else "finished"
+
+
+def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed: bool = False,
+                     progress=None, checkpoint_every: int | None = None, keep: int = 3,
+                     handle_signals: bool = True) -> RunOutcome:
+    """Run ``model`` to its planned steps, writing the outputs into ``out`` (which exists).
+
+    After a resume (``resumed``) the history and the series continue the rows and frames
+    kept up to the model's step. A health stop or a signal ends the run with the state
+    reached written; the outcome says which (the caller decides the exit status)."""
+    from . import checkpoint, kernels, output
+    spec = model.scene.output
+    every = spec.every
+    history = (output.HistoryWriter(out / "history.csv", append=resumed, probes=probes)
+               if spec.history else None)
+    series = None
+    if spec.series_every is not None:
+        from .series import SeriesWriter
+        series = SeriesWriter(out, model, resume_step=model.step_count if resumed else None)
+    checkpoints = out / "checkpoints"
+    signals = StopOnSignals(active=handle_signals)
+    stop = signalled = None
+
+    def save_checkpoint(m):
+        checkpoint.save(m, checkpoints, probes, keep=keep, extra={"scene_path": str(scene_path)})
+
+    def after_step(m):
+        last = m.step_count == m.steps_planned
+        if probes is not None:
+            probes(m)                  # before the history, which reads its last sample
+        if history and (m.step_count % every == 0 or last):
+            history.write(m)
+        if series and (m.step_count % spec.series_every == 0 or last):
+            series.write(m)
+        if checkpoint_every and m.step_count % checkpoint_every == 0:
+            save_checkpoint(m)
+        if progress is not None:
+            progress.step(m)
+        signals.check(m)
+
+    t0 = time.perf_counter()
+    try:
+        if not resumed:
+            if history:
+                history.write(model)
+            if series:
+                series.write(model)
+        if progress is not None:
+            progress.start(model)
+        try:
+            with signals:
+                model.run(model.steps_planned - model.step_count, callback=after_step)
+        except HealthStop as exc:      # the model is at the last good state: write it below
+            stop = exc
+        except Signalled as exc:       # at the end of a step: write the state reached below
+            signalled = exc
+            if history and model.step_count % every != 0:
+                history.write(model)   # the history ends at the step the outputs hold
+            if series:
+                series.write(model)
+            save_checkpoint(model)
+    finally:
+        wall = time.perf_counter() - t0
+        if history:
+            history.close()
+    if stop is not None and series:
+        series.write(model)            # the last good state, as the final files hold it
+    if spec.final_state:
+        output.write_final_state(model, out / "final_state.csv")
+        output.write_contacts(model, out / "contacts.csv")
+    output.write_json(out / "scene.resolved.json", model.scene.raw)
+    steps = model.step_count
+    summary = {"scene": str(scene_path), "discs": model.state.count,
+               "steps": steps, "time": model.time, "wall_s": wall,
+               "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
+               "phases_s": dict(model.times.seconds), "kernels": kernels.name(),
+               "solver": model.scene.solver.name, "energy": model.energy(), "stopped": None,
+               "probes": probes.values() if probes is not None else {}}
+    if stop is not None:
+        summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,
+                              "value": stop.value, "limit": stop.limit, "discs": list(stop.discs)}
+    if signalled is not None:
+        summary["stopped"] = {"message": str(signalled), "step": signalled.step, "signal": signalled.name}
+    output.write_json(out / "summary.json", summary)
+    outcome = RunOutcome(summary, wall, stop, signalled)
+    if progress is not None:
+        ended = stop or signalled
+        progress.close(model, outcome.status, None if ended is None else str(ended))
+    output.write_manifest(out, finished=outcome.status == "finished",
+                          stopped=None if outcome.status == "finished" else str(stop or signalled))
+    return outcome

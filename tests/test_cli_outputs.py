@@ -1,0 +1,120 @@
+"""``ddaframe run --set / --log-json``, the probe columns of the history and ``ddaframe plot``."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import SCENES
+from ddaframe import Model
+from ddaframe.cli import main
+from ddaframe.output import read_history
+
+COLLISION = SCENES / "two_disc_collision.yaml"
+
+
+def run(capsys, *args):
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_set_changes_the_scene_and_the_resolved_scene_says_so(tmp_path, capsys):
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet",
+                       "--set", "contact.normal.stiffness=2e4", "--set", "time.steps=120",
+                       "--set", "discs.0.velocity=[0.5, 0]")
+    assert code == 0, err
+    resolved = json.loads((out / "scene.resolved.json").read_text())
+    assert resolved["contact"]["normal"]["stiffness"] == 2e4
+    assert resolved["time"]["steps"] == 120 and resolved["discs"][0]["velocity"] == [0.5, 0.0]
+    assert json.loads((out / "summary.json").read_text())["steps"] == 120
+    # the same as changing the scene by hand
+    import yaml
+    data = yaml.safe_load(COLLISION.read_text())
+    data["contact"]["normal"]["stiffness"] = 2e4
+    data["time"]["steps"] = 120
+    data["discs"][0]["velocity"] = [0.5, 0]
+    model = Model.from_dict(data, base_dir=SCENES).run()
+    final = np.loadtxt(out / "final_state.csv", delimiter=",", skiprows=1, usecols=(1, 2))
+    np.testing.assert_array_equal(final, model.state.position)
+
+
+@pytest.mark.parametrize("assignment, words", [
+    ("contact.normal.stiffness", ["expected key.path=value"]),
+    ("contact.normal.stiffness=", ["no value after '='"]),
+    ("contact..stiffness=1", ["empty part"]),
+    ("discs.7.radius=1", ["discs is a list of 2 items", "'7'", "0 to 1"]),
+    ("discs.x.radius=1", ["discs is a list of 2 items", "'x'"]),
+    ("time.dt.value=1", ["time.dt is 0.0001", "no key 'value'"]),
+    ("contact.normal.stifness=1e4", ["contact.normal.stifness", "stiffness"]),
+    ("contact.normal.stiffness=-5", ["contact.normal.stiffness (from --set)", "-5"]),
+    ("discs.0.velocity=[1, ", ["not valid YAML"]),
+])
+def test_bad_set_is_one_line_and_writes_nothing(tmp_path, capsys, assignment, words):
+    out = tmp_path / "out"
+    code, stdout, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--set", assignment)
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("ddaframe: error: ") and "Traceback" not in err
+    for w in words:
+        assert w in err, (w, err)
+    assert not out.exists() and stdout == ""
+
+
+def test_log_json_has_one_line_per_report(tmp_path, capsys):
+    out, log = tmp_path / "out", tmp_path / "log.jsonl"
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "95",
+                       "--log-json", log, "--log-every", "10")
+    assert code == 0, err
+    lines = [json.loads(x) for x in log.read_text().splitlines()]
+    assert [x["event"] for x in lines] == ["start"] + ["report"] * 10 + ["end"]
+    assert [x["step"] for x in lines[1:-1]] == [10, 20, 30, 40, 50, 60, 70, 80, 90, 95]
+    assert lines[-1]["status"] == "finished" and lines[-1]["step"] == 95
+    for x in lines[1:-1]:
+        assert x["steps_per_s"] > 0 and x["eta_s"] >= 0
+        assert x["time"] == pytest.approx(x["step"] * 1e-4, rel=1e-12)
+        assert set(x) >= {"wall_s", "contacts", "candidates", "contact_iterations", "solver_iterations"}
+    assert lines[-2]["eta_s"] == 0
+    assert [x["contacts"] for x in lines[1:4]] == [1, 1, 1]                 # the discs are in contact
+
+
+def test_bad_log_json_is_an_input_error(tmp_path, capsys):
+    code, _, err = run(capsys, "run", COLLISION, "--out", tmp_path / "out", "--quiet",
+                       "--log-json", tmp_path / "missing" / "log.jsonl")
+    assert code == 2 and "--log-json" in err and not (tmp_path / "out").exists()
+
+
+def test_history_carries_the_probe_signals_with_units(tmp_path, capsys):
+    """The restitution probe is -(v_n at the end) / (v_n at the start) of the recorded
+    relative normal velocity; the history column is that velocity, so the same ratio of
+    its last and first rows gives the probe's value exactly."""
+    out = tmp_path / "out"
+    assert run(capsys, "run", COLLISION, "--out", out, "--quiet")[0] == 0
+    history, units = read_history(out / "history.csv")
+    assert units["probe.restitution.normal_velocity"] == "m/s"
+    assert units["probe.contact_duration.overlap"] == "m" and units["total"] == "kN m"
+    vn = history["probe.restitution.normal_velocity"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert -vn[-1] / vn[0] == summary["probes"]["restitution"]
+    overlap = history["probe.contact_duration.overlap"]
+    assert overlap[0] == pytest.approx(0.0, abs=1e-15) and overlap.max() > 0 and overlap[-1] < 0
+
+
+def test_plot_draws_the_figures_of_a_run(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "60",
+               "--set", "output.series_every=30")[0] == 0
+    code, stdout, err = run(capsys, "plot", out)
+    assert code == 0, err
+    names = sorted(p.name for p in (out / "plots").iterdir())
+    assert names == ["contacts.png", "energy.png", "force_chains.png", "probes.png"]
+    for name in names:
+        assert (out / "plots" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert stdout.count("\n") == 4
+
+
+def test_plot_of_a_directory_without_a_history_is_an_input_error(tmp_path, capsys):
+    code, _, err = run(capsys, "plot", tmp_path, "--out", tmp_path / "figs")
+    assert code == 2 and "no history.csv" in err and err.count("\n") == 1
+    assert not (tmp_path / "figs").exists()

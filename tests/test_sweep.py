@@ -1,0 +1,269 @@
+"""``ddaframe sweep`` (ddaframe/sweep.py): a small sweep on a local Dask cluster of two worker
+processes, compared with the same runs done one after the other in this process; a stopped
+run reported while the others finish; a rerun that redoes only the missing and the stopped
+run (through ``--scheduler``, on a cluster this test starts); bad input as one line, exit 2,
+nothing written."""
+from __future__ import annotations
+
+import contextlib
+import csv
+import hashlib
+import io
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ddaframe import cli, kernels, sweep
+from ddaframe.model import Model
+from ddaframe.probes import ProbeRecorder
+from ddaframe.runner import run_to_directory
+
+REPO = Path(__file__).resolve().parents[1]
+BASE = REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml"
+
+# 300 steps (0.03 s) hold the whole contact at these stiffnesses (0.024 s and 0.020 s).
+SWEEP = """\
+base: base.yaml
+set: {time.steps: 300}
+grid:
+  contact.normal.stiffness: [2.0e+4, 4.0e+4]
+  discs.0.velocity.0: [0.5, 1.0]
+runs:
+  - name: too-deep          # the overlap check stops this run: a stopped run, not bad input
+    set: {health.max_penetration_ratio: 1.0e-3}
+collect:
+  duration: probes.contact_duration
+  restitution: probes.restitution
+  total_energy: energy.total
+  steps: steps
+plot: {x: contact.normal.stiffness, y: [duration, restitution], group: discs.0.velocity.0}
+"""
+NAMES = ["00_stiffness=20000_velocity.0=0.5", "01_stiffness=20000_velocity.0=1",
+         "02_stiffness=40000_velocity.0=0.5", "03_stiffness=40000_velocity.0=1", "04_too-deep"]
+COLLECTED = ("duration", "restitution", "total_energy", "steps")
+
+
+def _main(*args) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = cli.main([str(a) for a in args])
+    return rc, out.getvalue(), err.getvalue()
+
+
+def _rows(out: Path) -> dict[str, dict]:
+    with open(out / "sweep.csv", newline="") as fh:
+        return {row["name"]: row for row in csv.DictReader(fh)}
+
+
+def _write_sweep(directory: Path, text: str = SWEEP) -> Path:
+    (directory / "base.yaml").write_text(BASE.read_text())
+    path = directory / "sweep.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    """The sweep, once, on a LocalCluster of 2 worker processes."""
+    d = tmp_path_factory.mktemp("sweep")
+    path = _write_sweep(d)
+    rc, out, err = _main("sweep", path, "--out", d / "out", "--workers", "2", "--quiet")
+    return d, path, d / "out", rc, out, err
+
+
+def test_sweep_on_two_workers_reports_every_run(swept):
+    _, _, out, rc, stdout, stderr = swept
+    assert rc == 3, stderr                       # one run stopped: exit 3, the others written
+    assert stdout == ""                          # --quiet
+    assert stderr.strip().splitlines() == [
+        f"ddaframe: sweep: 1 of 5 runs did not finish (1 stopped, 0 failed); see {out / 'sweep.csv'}"]
+    rows = _rows(out)
+    assert list(rows) == NAMES
+    assert list(next(iter(rows.values()))) == [
+        "name", "contact.normal.stiffness", "discs.0.velocity.0", "health.max_penetration_ratio",
+        "status", "reused", "wall_s", *COLLECTED, "message"]
+    for name in NAMES[:4]:
+        row = rows[name]
+        assert (row["status"], row["reused"], row["message"]) == ("finished", "false", "")
+        assert row["steps"] == "300" and float(row["wall_s"]) > 0
+        assert row["health.max_penetration_ratio"] == "1.0"      # the base's value, filled in
+        manifest = json.loads((out / "runs" / name / "manifest.json").read_text())
+        assert manifest["finished"] is True
+    stopped = rows["04_too-deep"]
+    assert stopped["status"] == "stopped" and "penetration" in stopped["message"]
+    assert stopped["contact.normal.stiffness"] == "10000.0"       # the base's stiffness
+    assert stopped["health.max_penetration_ratio"] == "0.001"
+    record = json.loads((out / "runs" / "04_too-deep" / "sweep_run.json").read_text())
+    assert record["overrides"] == {"health.max_penetration_ratio": 0.001}
+    assert record["set"] == [["time.steps", 300], ["health.max_penetration_ratio", 0.001]]
+    info = json.loads((out / "sweep.json").read_text())
+    assert info["counts"] == {"finished": 4, "stopped": 1, "failed": 0, "pending": 0, "reused": 0}
+    assert info["cluster"] == "2 local workers"
+    assert (out / "sweep.png").stat().st_size > 10_000
+
+
+def test_collected_values_equal_serial_runs_bitwise(swept, tmp_path):
+    """The same code on the same numbers: one thread per worker process, and the kernel
+    backend of the workers (the summary names it) used here too, so every collected number
+    is the same double (compared through its repr, as the CSV writes it)."""
+    d, _, out, *_ = swept
+    rows = _rows(out)
+    backend = json.loads((out / "runs" / NAMES[0] / "summary.json").read_text())["kernels"]
+    before = kernels.name()
+    kernels.use(backend)
+    try:
+        for name in NAMES:
+            record = json.loads((out / "runs" / name / "sweep_run.json").read_text())
+            model = Model.from_yaml(d / "base.yaml", [tuple(a) for a in record["set"]])
+            (tmp_path / name).mkdir()
+            outcome = run_to_directory(model, tmp_path / name, scene_path=d / "base.yaml",
+                                       probes=ProbeRecorder(model), handle_signals=False)
+            values = sweep.collect(outcome.summary, {"duration": "probes.contact_duration",
+                                                     "restitution": "probes.restitution",
+                                                     "total_energy": "energy.total",
+                                                     "steps": "steps"})
+            row = rows[name]
+            assert row["status"] == outcome.status, name
+            for column in COLLECTED:
+                assert row[column] == (repr(values[column]) if isinstance(values[column], float)
+                                       else str(values[column])), (name, column)
+            assert row["message"] == (str(outcome.stop) if outcome.stop else "")
+    finally:
+        kernels.use(before)
+
+
+def test_rerun_skips_finished_runs_and_redoes_the_others(swept, tmp_path):
+    """Into a copy of the output: one finished run deleted; rerun through --scheduler on a
+    cluster started here. The three finished runs keep their files, the deleted one and
+    the stopped one run again."""
+    from distributed import LocalCluster
+    _, path, out, *_ = swept
+    copy = tmp_path / "out"
+    shutil.copytree(out, copy)                   # copy2: the times are kept
+    shutil.rmtree(copy / "runs" / NAMES[1])
+    kept = NAMES[0], NAMES[2], NAMES[3]
+
+    def stamp(name):
+        f = copy / "runs" / name / "summary.json"
+        return f.stat().st_mtime_ns, hashlib.sha256(f.read_bytes()).hexdigest()
+
+    before = {name: stamp(name) for name in (*kept, NAMES[4])}
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        rc, stdout, stderr = _main("sweep", path, "--out", copy, "--scheduler",
+                                   cluster.scheduler_address)
+    assert rc == 3, stderr
+    lines = stdout.splitlines()
+    assert lines[0] == "3 of 5 runs finished earlier; reused"
+    assert sorted(line.split()[1] for line in lines[1:3]) == [f"{NAMES[1]}:", f"{NAMES[4]}:"]
+    assert lines[3].startswith("sweep: 5 runs: 4 finished (3 reused from an earlier sweep), "
+                               "1 stopped, 0 failed")
+    for name in kept:
+        assert stamp(name) == before[name], name                 # not touched
+    assert stamp(NAMES[4])[0] != before[NAMES[4]][0]              # the stopped run ran again
+    rows, first = _rows(copy), _rows(out)
+    assert [rows[n]["reused"] for n in NAMES] == ["true", "false", "true", "true", "false"]
+    for name in NAMES:
+        for column in COLLECTED:
+            assert rows[name][column] == first[name][column], (name, column)
+    assert rows[NAMES[1]]["status"] == "finished"
+
+
+def test_a_run_that_raises_is_failed_not_raised(tmp_path):
+    scene = tmp_path / "gone.yaml"                # removed after the sweep was planned
+    task = {"name": "00_x", "base": str(scene), "dir": str(tmp_path / "runs" / "00_x"),
+            "assignments": [["time.steps", 5]], "record": {"set": [["time.steps", 5]]},
+            "collect": {"steps": "steps"}}
+    result = sweep.run_one(task)
+    assert result["status"] == "failed" and result["wall_s"] is None
+    assert result["message"].startswith("SceneError: gone.yaml: cannot read the scene file")
+    assert "Traceback" in (tmp_path / "runs" / "00_x" / "error.txt").read_text()
+
+
+def _bad(text):
+    return SWEEP.replace(*text) if isinstance(text, tuple) else text
+
+
+#: id -> (sweep file text, extra arguments, fragments of the one error line)
+BAD = {
+    "unknown-key": (SWEEP + "gird: {a: [1]}\n", [], ["sweep.yaml: gird (line 15): unknown key",
+                                                     "allowed: keys base, set, grid"]),
+    "grid-not-a-list": (("[2.0e+4, 4.0e+4]", "2.0e+4"), [],
+                        ["grid[contact.normal.stiffness] (line 4): wrong type", "got 20000.0"]),
+    "invalid-value": (("[2.0e+4, 4.0e+4]", "[2.0e+4, -1]"), [],
+                      ["run 02_stiffness=-1_velocity.0=0.5 (grid)", "contact.normal.stiffness",
+                       "must be > 0", "got -1"]),
+    "missing-list-item": (("discs.0.velocity.0", "discs.7.velocity.0"), [],
+                          ["set discs.7.velocity.0", "list of 2 items"]),
+    "unknown-probe": (("probes.restitution", "probes.bounce"), [],
+                      ["collect[restitution]", "has no probe 'bounce'",
+                       "allowed: probes.contact_duration, probes.restitution"]),
+    "unknown-summary-key": (("energy.total", "enrgy.total"), [],
+                            ["collect[total_energy]", "not a key of summary.json", "energy, probes"]),
+    "plot-unknown-column": (("y: [duration, restitution]", "y: [duration, bounce]"), [],
+                            ["plot.y", "not a column of the sweep", "got 'bounce'"]),
+    "missing-base": (("base: base.yaml", "base: nowhere.yaml"), [],
+                     ["base (line 1): the scene file", "nowhere.yaml does not exist"]),
+    "no-runs": ("base: base.yaml\n", [], ["the sweep has no runs"]),
+    "duplicate-name": (SWEEP.replace("runs:\n", "runs:\n  - {name: too-deep}\n"), [],
+                       ["runs[1].name", "the name of runs[0] too"]),
+    "workers-0": (SWEEP, ["--workers", "0"], ["--workers: must be >= 1; got 0"]),
+    "workers-and-scheduler": (SWEEP, ["--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
+                              ["only for the local cluster"]),
+    "unreachable-scheduler": (SWEEP, ["--scheduler", "tcp://127.0.0.1:9"],
+                              ["--scheduler tcp://127.0.0.1:9: cannot connect"]),
+    "missing-distributed": (SWEEP, ["--quiet"],
+                            ["needs Dask's distributed package", "pip install 'ddaframe[sweep]'"]),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_input_is_one_line_exit_2_nothing_written(case, tmp_path, monkeypatch):
+    import dask
+    text, extra, fragments = BAD[case]
+    path = _write_sweep(tmp_path, _bad(text))
+    if case == "missing-distributed":
+        monkeypatch.setitem(sys.modules, "distributed", None)     # as if not installed
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        rc, stdout, stderr = _main("sweep", path, "--out", tmp_path / "out", *extra)
+    assert rc == 2, (stdout, stderr)
+    lines = stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("ddaframe: error: "), stderr
+    for fragment in fragments:
+        assert fragment in lines[0], (fragment, lines[0])
+    assert not (tmp_path / "out").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["base.yaml", "sweep.yaml"]
+
+
+def test_out_must_be_a_sweep_output_or_empty(tmp_path):
+    path = _write_sweep(tmp_path)
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("mine")
+    rc, _, stderr = _main("sweep", path, "--out", tmp_path / "other")
+    assert rc == 2 and "is not the output of a sweep" in stderr
+    assert sorted(p.name for p in (tmp_path / "other").iterdir()) == ["notes.txt"]
+
+
+def test_bundled_sweep_files_are_valid(tmp_path):
+    example = sweep.plan(REPO / "ddaframe" / "sweeps" / "collision_stiffness.yaml",
+                         out=tmp_path / "a", workers=2)
+    assert len(example.runs) == 12 and example.runs[0].name == "00_stiffness=5000_speed=0.5"
+    assert example.plot["x"] == "contact.normal.stiffness" and example.plot["log_x"] is True
+    paper = sweep.plan(REPO / "validation" / "sweep_files" / "spring_stiffness.yaml",
+                       out=tmp_path / "b")
+    assert [r.columns["contact.normal.stiffness"] for r in paper.runs] == [2.5e3, 5e3, 1e4, 2e4, 4e4]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_import_stays_light():
+    code = ("import json, sys, ddaframe, ddaframe.cli, ddaframe.sweep; ddaframe.cli.build_parser(); "
+            "print(json.dumps(sorted(sys.modules)))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    modules = json.loads(proc.stdout)
+    for heavy in ("dask", "distributed", "matplotlib"):
+        assert not any(m == heavy or m.startswith(heavy + ".") for m in modules), heavy
