@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assembly import gather
 from .errors import HealthStop
 
 

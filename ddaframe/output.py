@@ -99,16 +99,19 @@ def write_contacts(model, path: Path) -> None:
                         repr(float(row[5]))])
 
 
+def json_default(o):
+    """``json.dumps(default=...)`` for what the outputs hold: numpy arrays and numbers, paths."""
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(type(o))
+
+
 def write_json(path: Path, data) -> None:
-    def default(o):
-        if isinstance(o, np.ndarray):
-            return o.tolist()
-        if isinstance(o, (np.floating, np.integer)):
-            return o.item()
-        if isinstance(o, Path):
-            return str(o)
-        raise TypeError(type(o))
-    Path(path).write_text(json.dumps(data, indent=2, default=default) + "\n")
+    Path(path).write_text(json.dumps(data, indent=2, default=json_default) + "\n")
 
 
 def truncate_history(path: Path, step: int) -> None:

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from ddaframe.cli import main as cli
-from ddaframe.model import Model
-from ddaframe.validation.bench import report, run, targets
+from ddaframe.validation.bench import report, targets
 from ddaframe.validation.bench.scene import SIZES, rockfall_scene
 from ddaframe.validation.bench.worker import measure
 

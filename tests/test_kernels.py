@@ -65,7 +65,7 @@ def test_compiled_kernels_equal_the_numpy_kernels(seed):
     x = rng.normal(0, 1, 4 * s.count)
     f = rng.normal(0, 1, (topo.count, 2))
     local = rng.normal(0, 1, (topo.count, 8))
-    u, absu = g.U, np.abs(g.U)
+    absu = np.abs(g.U)
     # pair_frame
     for a, b in zip(numba_kernels.pair_frame(s.position, s.radius, s.strain, s.length, topo.i, topo.j),
                     numpy_kernels.pair_frame(s.position, s.radius, s.strain, s.length, topo.i, topo.j)):

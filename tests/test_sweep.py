@@ -1,4 +1,4 @@
-"""``ddaframe sweep`` (ddaframe/sweep.py): a small sweep on a local Dask cluster of two worker
+"""``ddaframe sweep`` (ddaframe/sweep/): a small sweep on a local Dask cluster of two worker
 processes, compared with the same runs done one after the other in this process; a stopped
 run reported while the others finish; a rerun that redoes only the missing and the stopped
 run (through ``--scheduler``, on a cluster this test starts); bad input as one line, exit 2,

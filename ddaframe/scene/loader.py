@@ -44,8 +44,12 @@ def format_path(path: PathKey) -> str:
     return text or "scene"
 
 
-def load_yaml(path: str | Path) -> tuple[dict, LineMap]:
-    """Read a scene file; return its top-level mapping and the line of each entry.
+def load_yaml(path: str | Path, kind: str = "scene",
+              allowed: str = "a mapping such as 'time: ...', 'materials: ...', 'discs: ...'"
+              ) -> tuple[dict, LineMap]:
+    """Read a scene file (or another YAML input of ddaframe: ``kind`` names it in the
+    messages, ``allowed`` says what its top level may be); return its top-level mapping
+    and the line of each entry.
 
     Raises SceneError (one line, prefixed by the file name) if the file cannot
     be read, is not valid YAML, has a duplicated key, uses an unsupported tag,
@@ -56,7 +60,7 @@ def load_yaml(path: str | Path) -> tuple[dict, LineMap]:
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
-        raise SceneError(f"{name}: cannot read the scene file: {_one_line(str(err))}") from None
+        raise SceneError(f"{name}: cannot read the {kind} file: {_one_line(str(err))}") from None
 
     try:
         data, lines = _parse(text, name)
@@ -70,8 +74,8 @@ def load_yaml(path: str | Path) -> tuple[dict, LineMap]:
     if not isinstance(data, dict):
         got = "an empty document" if data is None else type(data).__name__
         raise SceneError(
-            f"{name}: line 1: the top level must be a mapping of scene keys; got {got}; "
-            "allowed: a mapping such as 'time: ...', 'materials: ...', 'discs: ...'"
+            f"{name}: line 1: the top level must be a mapping of {kind} keys; got {got}; "
+            f"allowed: {allowed}"
         )
     return data, lines
 

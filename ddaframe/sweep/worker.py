@@ -1,0 +1,103 @@
+"""One run of a sweep, as the Dask workers run it (``run_one``), the collected numbers of
+its summary, and the check that an earlier sweep finished it already. Light on
+purpose: Dask pickles ``run_one`` by reference, so each worker imports this module."""
+from __future__ import annotations
+
+import json
+import shutil
+import traceback
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..errors import HealthStop
+
+if TYPE_CHECKING:
+    from .planning import Run
+
+RUN_FILE = "sweep_run.json"
+STATUSES = ("finished", "stopped", "failed")
+
+
+def _lookup(data: Any, path: str) -> Any:
+    """The value at a dotted path of a mapping, or None."""
+    node = data
+    for part in path.split("."):
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and part.lstrip("-").isdigit() and -len(node) <= int(part) < len(node):
+            node = node[int(part)]
+        else:
+            return None
+    return node
+
+
+def _jsonable(data: Any) -> Any:
+    """``data`` as it reads back from JSON (tuples as lists, numpy as Python numbers)."""
+    from ..output import json_default
+    return json.loads(json.dumps(data, default=json_default))
+
+
+def _finished_before(run: Run) -> dict | None:
+    """The summary of a finished earlier run with the same changes and scene, or None."""
+    d = run.dir
+    try:
+        manifest = json.loads((d / "manifest.json").read_text())
+        record = json.loads((d / RUN_FILE).read_text())
+        summary = json.loads((d / "summary.json").read_text())
+        resolved = json.loads((d / "scene.resolved.json").read_text())
+    except (OSError, ValueError):
+        return None
+    same = (isinstance(manifest, dict) and manifest.get("finished") is True
+            and isinstance(record, dict)
+            and record.get("set") == _jsonable([list(a) for a in run.assignments])
+            and resolved == run.resolved)
+    return summary if same and isinstance(summary, dict) else None
+
+
+def collect(summary: dict, paths: dict[str, str]) -> dict[str, Any]:
+    """``{column: value at the dotted path of summary}``; None where the summary has none."""
+    return {column: _lookup(summary, target) for column, target in paths.items()}
+
+
+def run_one(task: dict) -> dict:
+    """Run one sweep run into its directory and return what the CSV needs; never raises.
+
+    ``task``: ``base`` (scene path), ``assignments`` ([path, value] changes), ``dir`` (its
+    output directory, cleared first), ``record`` (written to sweep_run.json), ``collect``
+    ({column: summary path}). Returns ``name``, ``status`` (finished | stopped | failed),
+    ``wall_s`` (the time loop), ``values`` (the collected ones) and ``message``. This is
+    what the Dask workers run; it sets no signal handler (workers run it in a thread)."""
+    from ..model import Model
+    from ..output import write_json
+    from ..runner import run_to_directory
+    out = Path(task["dir"])
+    result = {"name": task["name"], "status": "failed", "wall_s": None, "values": {},
+              "message": ""}
+    try:
+        if out.exists():
+            shutil.rmtree(out)
+        out.mkdir(parents=True)
+        write_json(out / RUN_FILE, task["record"])
+        model = Model.from_yaml(task["base"], [tuple(a) for a in task["assignments"]])
+        probes = None
+        if model.scene.probes:
+            from ..probes import ProbeRecorder
+            probes = ProbeRecorder(model)
+        outcome = run_to_directory(model, out, scene_path=Path(task["base"]), probes=probes,
+                                   handle_signals=False)
+        result.update(status="stopped" if outcome.stop is not None else "finished",
+                      wall_s=outcome.wall_s, values=collect(outcome.summary, task["collect"]),
+                      message=str(outcome.stop) if outcome.stop is not None else "")
+    except HealthStop as exc:
+        result.update(status="stopped", message=_one_line(str(exc)))
+    except Exception as exc:    # a failed run is reported, never raised: the others go on
+        result["message"] = _one_line(f"{type(exc).__name__}: {exc}")
+        try:
+            (out / "error.txt").write_text(traceback.format_exc())
+        except OSError:
+            pass
+    return result
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
