@@ -76,6 +76,7 @@ def cmd_run(args) -> int:
         for old in (out / "checkpoints").iterdir():
             old.unlink()
     if args.log_json is not None:
+        Path(args.log_json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.log_json).unlink(missing_ok=True)
     return _execute(model, out, args, Path(args.scene).resolve(), resumed=False)
 
@@ -119,8 +120,11 @@ def _check_run_args(args) -> None:
         log = Path(args.log_json)
         if log.is_dir():
             raise_input(f"--log-json: {log} is a directory; allowed: a file path")
-        if not log.resolve().parent.is_dir():
-            raise_input(f"--log-json: directory {log.resolve().parent} does not exist")
+        out = Path(getattr(args, "out", None) or getattr(args, "dir", None) or ".").resolve()
+        parent = log.resolve().parent
+        if not parent.is_dir() and not parent.is_relative_to(out):
+            raise_input(f"--log-json: directory {parent} does not exist; allowed: a file in an "
+                        f"existing directory or in the output directory")
 
 
 def _probes(model):

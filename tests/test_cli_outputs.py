@@ -79,6 +79,15 @@ def test_log_json_has_one_line_per_report(tmp_path, capsys):
     assert [x["contacts"] for x in lines[1:4]] == [1, 1, 1]                 # the discs are in contact
 
 
+def test_log_json_may_go_into_the_output_directory(tmp_path, capsys):
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "20",
+                       "--log-json", out / "logs" / "run.jsonl")
+    assert code == 0, err
+    assert json.loads((out / "logs" / "run.jsonl").read_text().splitlines()[-1])["status"] == "finished"
+    assert "logs/run.jsonl" in json.loads((out / "manifest.json").read_text())["files"]
+
+
 def test_bad_log_json_is_an_input_error(tmp_path, capsys):
     code, _, err = run(capsys, "run", COLLISION, "--out", tmp_path / "out", "--quiet",
                        "--log-json", tmp_path / "missing" / "log.jsonl")

@@ -81,7 +81,10 @@ ParameterValue = Annotated[
 class Time(StrictModel):
     """Time stepping: the step ``dt`` and either ``steps`` or ``end``."""
 
-    dt: float = Field(gt=0, description="Time step in s.", json_schema_extra=unit("s"))
+    dt: float = Field(
+        ge=1e-12, description="Time step in s (at least 1e-12 s: with 20 step cuts a step stays "
+        "above 1e-18 s, so dt^2 in the inertia term stays a normal number).",
+        json_schema_extra=unit("s"))
     steps: int | None = Field(
         default=None, ge=0, description="Number of steps (give this or `end`).",
         json_schema_extra=unit("steps"),
