@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import math
 import os
 import subprocess
@@ -44,6 +45,19 @@ def write_scene(directory: Path, scene: dict | str, name: str = "scene.yaml") ->
     text = scene if isinstance(scene, str) else yaml.safe_dump(scene, sort_keys=False)
     path.write_text(text, encoding="utf-8")
     return path
+
+
+def modules_after(code: str) -> set[str]:
+    """The modules loaded in a fresh interpreter after running ``code``."""
+    probe = f"{code}\nimport json, sys; print(json.dumps(sorted(sys.modules)))"
+    proc = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    return set(json.loads(proc.stdout.splitlines()[-1]))
+
+
+def loaded(modules: set[str], package: str) -> bool:
+    """Whether ``package`` or one of its submodules is in ``modules``."""
+    return any(m == package or m.startswith(package + ".") for m in modules)
 
 
 def run_cli(*args, cwd=None, timeout: float = 60) -> subprocess.CompletedProcess:

@@ -1,13 +1,10 @@
 """The Model composes only the terms a scene needs, and ``import ddaframe`` stays light."""
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 
 import pytest
 
-from conftest import small_scene
+from conftest import loaded, modules_after, small_scene
 from ddaframe import Model
 
 BASE_TERMS = ["inertia", "elastic", "normal_contact"]
@@ -94,17 +91,17 @@ def test_scene_without_contact_has_no_pair_term_and_runs():
     assert len(model.contacts) == 0
 
 
-def test_import_does_not_pull_plotting_or_mesh_libraries():
-    code = ("import json, sys, ddaframe; "
-            "print(json.dumps({'modules': sorted(sys.modules), 'model': ddaframe.Model.__name__}))")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-    info = json.loads(proc.stdout)
-    assert info["model"] == "Model"
-    modules = set(info["modules"])
+@pytest.mark.parametrize("code, heavy", [
+    # numba loads at the first kernel call, meshio at the first frame, dask in a sweep
+    ("import ddaframe; ddaframe.Model", ("matplotlib", "meshio", "numba", "dask", "distributed")),
+    ("import ddaframe.cli, ddaframe.sweep; ddaframe.cli.build_parser()",
+     ("matplotlib", "dask", "distributed")),
+])
+def test_import_does_not_pull_plotting_mesh_or_cluster_libraries(code, heavy):
+    modules = modules_after(code)
     assert "ddaframe.model" in modules                      # the probe did import the package
-    for heavy in ("matplotlib", "meshio", "numba"):   # numba loads at the first kernel call
-        assert not any(m == heavy or m.startswith(heavy + ".") for m in modules), heavy
+    for name in heavy:
+        assert not loaded(modules, name), name
 
 
 @pytest.mark.parametrize("bad", [-1, 1.5, "3", True])

@@ -11,7 +11,6 @@ import hashlib
 import io
 import json
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -257,13 +256,3 @@ def test_bundled_sweep_files_are_valid(tmp_path):
                        out=tmp_path / "b")
     assert [r.columns["contact.normal.stiffness"] for r in paper.runs] == [2.5e3, 5e3, 1e4, 2e4, 4e4]
     assert list(tmp_path.iterdir()) == []
-
-
-def test_import_stays_light():
-    code = ("import json, sys, ddaframe, ddaframe.cli, ddaframe.sweep; ddaframe.cli.build_parser(); "
-            "print(json.dumps(sorted(sys.modules)))")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-    modules = json.loads(proc.stdout)
-    for heavy in ("dask", "distributed", "matplotlib"):
-        assert not any(m == heavy or m.startswith(heavy + ".") for m in modules), heavy
