@@ -24,7 +24,7 @@ from .context import StepContext
 from .contact.stage import ContactStage
 from .errors import NumericalError, SceneError
 from .integrators import make_integrator
-from .scene.built import BuiltScene
+from .scene.resolved import ResolvedScene
 from .solvers import make_solver
 from .state import DiscState
 from .system import contact_system, fixed_system
@@ -107,7 +107,7 @@ def _count(name: str, value) -> int:
 
 
 class Model:
-    def __init__(self, scene: BuiltScene):
+    def __init__(self, scene: ResolvedScene):
         self.scene = scene
         for spec in scene.plugins:
             load_plugin(spec)
@@ -154,7 +154,7 @@ class Model:
         return cls(build_scene(data, source=source))
 
     @staticmethod
-    def _initial_state(scene: BuiltScene) -> DiscState:
+    def _initial_state(scene: ResolvedScene) -> DiscState:
         d, mat = scene.discs, scene.materials
         length = scene.characteristic_length or float(np.mean(d.radius))
         rate = np.zeros((d.count, 4))
@@ -168,7 +168,7 @@ class Model:
                          poisson=mat.poisson[m], viscosity=mat.viscosity[m], length=length,
                          material=m.copy(), group=d.group.copy())
 
-    def _compose(self, scene: BuiltScene):
+    def _compose(self, scene: ResolvedScene):
         """Only the terms the scene needs."""
         s = self.state
         step_terms = [get_term("inertia")(), get_term("elastic")()]

@@ -30,7 +30,7 @@ from .errors import NumericalError, SceneError
 from .integrators import INTEGRATORS
 from .probes import ProbeRecorder
 from .scene.build import build_scene
-from .scene.built import ProbeSpec
+from .scene.resolved import ProbeSpec
 from .scene.loader import load_yaml
 from .scene.overrides import with_changes
 

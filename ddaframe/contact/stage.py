@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scene.built import Detection
+from ..scene.resolved import Detection
 from ..terms.contact_terms import CLOSE_TOLERANCE
 from .contacts import Contacts
 from .detection import VerletList

@@ -1,9 +1,9 @@
-"""Validated scene -> ``BuiltScene`` arrays.
+"""Validated scene -> ``ResolvedScene`` arrays.
 
 ``build_scene`` validates a scene mapping with the pydantic schema
 (``ddaframe.scene.schema.Scene``), expands the disc generators, resolves the
 references (materials, groups, disc indices, plugin files) and returns the
-``BuiltScene`` the Model consumes.
+``ResolvedScene`` the Model consumes.
 
 Every problem raises ``SceneError`` with a one-line message::
 
@@ -28,8 +28,8 @@ from pydantic import BaseModel, ValidationError
 
 from ddaframe.errors import SceneError
 from ddaframe.scene import schema
-from ddaframe.scene.built import (
-    BuiltScene,
+from ddaframe.scene.resolved import (
+    ResolvedScene,
     ContactSpec,
     Detection,
     Discs,
@@ -52,7 +52,7 @@ MAX_DISCS = 10_000_000
 # ===================================================================== public API
 
 
-def build_scene_from_file(path: str | Path, assignments=()) -> BuiltScene:
+def build_scene_from_file(path: str | Path, assignments=()) -> ResolvedScene:
     """Load a YAML scene file and build it (errors carry the file name and line).
 
     ``assignments``: ``(dotted path, value)`` changes applied before validation (the
@@ -69,8 +69,8 @@ def build_scene_from_file(path: str | Path, assignments=()) -> BuiltScene:
     return build_scene(data, source=Path(path), lines=lines)
 
 
-def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = None) -> BuiltScene:
-    """Validate a scene mapping and turn it into a ``BuiltScene``.
+def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = None) -> ResolvedScene:
+    """Validate a scene mapping and turn it into a ``ResolvedScene``.
 
     ``source`` (the YAML file) prefixes error messages with its name and is the
     folder relative to which ``.py`` plugins are found; ``lines`` (from
@@ -88,7 +88,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
 
     materials = _materials(scene)
     discs = _discs(scene, materials, report)
-    return BuiltScene(
+    return ResolvedScene(
         dt=scene.time.dt,
         steps=_steps(scene.time),
         gravity=_gravity(scene.gravity),
@@ -587,7 +587,7 @@ def _check_disc_index(value: int, path: PathKey, count: int, report: _Reporter) 
     return value
 
 
-def _selected_discs(spring: schema.FixedSpring, index: int, discs: Discs,
+def _selected_discs(spring: schema.FixedSpringInput, index: int, discs: Discs,
                     report: _Reporter) -> np.ndarray:
     """Indices of the discs a fixed spring selects (non-empty)."""
     base = ("fixed_springs", index)

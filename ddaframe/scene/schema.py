@@ -285,7 +285,7 @@ DiscEntry = Annotated[
 # ------------------------------------------------------------------------ contact
 
 
-class NormalContact(StrictModel):
+class NormalLawInput(StrictModel):
     """Normal contact law."""
 
     law: str = Field(default="normal_contact", description="Registered name of the normal contact term.")
@@ -299,7 +299,7 @@ class NormalContact(StrictModel):
     )
 
 
-class ShearContact(StrictModel):
+class ShearLawInput(StrictModel):
     """Shear (friction) contact law."""
 
     law: str = Field(default="shear_contact", description="Registered name of the shear contact term.")
@@ -344,8 +344,8 @@ class ContactDetection(StrictModel):
 class Contact(StrictModel):
     """Contact laws between discs."""
 
-    normal: NormalContact = Field(description="Normal contact law.")
-    shear: ShearContact | None = Field(default=None, description="Shear contact law; absent = frictionless.")
+    normal: NormalLawInput = Field(description="Normal contact law.")
+    shear: ShearLawInput | None = Field(default=None, description="Shear contact law; absent = frictionless.")
     detection: ContactDetection = Field(
         default_factory=ContactDetection, description="Contact detection settings."
     )
@@ -354,7 +354,7 @@ class Contact(StrictModel):
 # ----------------------------------------------------------------- springs, loads
 
 
-class FixedSpring(StrictModel):
+class FixedSpringInput(StrictModel):
     """Springs tying discs to fixed points; select with exactly one of group / disc / discs."""
 
     group: str | None = Field(default=None, description="Select every disc of this group.")
@@ -380,7 +380,7 @@ class FixedSpring(StrictModel):
     )
 
     @model_validator(mode="after")
-    def _one_selector(self) -> "FixedSpring":
+    def _one_selector(self) -> "FixedSpringInput":
         given = [self.group is not None, self.disc is not None, self.discs is not None]
         if sum(given) != 1:
             raise rule_error(
@@ -390,7 +390,7 @@ class FixedSpring(StrictModel):
         return self
 
 
-class PointLoad(StrictModel):
+class PointLoadInput(StrictModel):
     """A constant force applied to a point of a disc."""
 
     disc: int = Field(description="Index of the loaded disc.", json_schema_extra=unit("-"))
@@ -592,8 +592,8 @@ class Scene(StrictModel):
         description="Discs, in order: explicit discs or generators {square_lattice | hexagonal | row: {...}}.",
     )
     contact: Contact | None = Field(default=None, description="Contact laws; absent = no contact.")
-    fixed_springs: list[FixedSpring] = Field(default_factory=list, description="Springs to fixed points.")
-    point_loads: list[PointLoad] = Field(default_factory=list, description="Constant point loads.")
+    fixed_springs: list[FixedSpringInput] = Field(default_factory=list, description="Springs to fixed points.")
+    point_loads: list[PointLoadInput] = Field(default_factory=list, description="Constant point loads.")
     integrator: Integrator = Field(
         default_factory=Integrator, description="Integrator: 'shi' | 'trapezoidal' or {name: ...}."
     )

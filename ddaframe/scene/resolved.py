@@ -1,7 +1,7 @@
 """The resolved scene: plain arrays handed from the schema to the Model.
 
 ``build_scene`` (scene/build.py) turns a validated YAML/dict scene into a
-``BuiltScene``; the Model consumes only this. Disc ids are row indices in the
+``ResolvedScene``; the Model consumes only this. Disc ids are row indices in the
 expanded list, in the order written.
 """
 from __future__ import annotations
@@ -126,7 +126,7 @@ class ProbeSpec:
 
 
 @dataclass(frozen=True)
-class BuiltScene:
+class ResolvedScene:
     dt: float
     steps: int
     gravity: np.ndarray | None            # (2,) or None when absent or zero
