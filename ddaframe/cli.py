@@ -191,14 +191,35 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def _validation(module: str = "", option: str = "validate"):
+    """The package ddaframe_validation (the repository's validation/ folder, installed
+    beside ddaframe), or one of its modules; a one-line input error when it is missing
+    (e.g. ddaframe run from a source tree that was never installed)."""
+    import importlib
+    name = "ddaframe_validation" + (f".{module}" if module else "")
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:
+        if exc.name != "ddaframe_validation":
+            raise
+        raise _InputError(f"{option}: needs the package ddaframe_validation (the validation/ "
+                          f"folder of the repository), which is not installed; allowed: install "
+                          f"ddaframe with  pip install .  from the repository root") from None
+
+
+def case_names() -> tuple[str, ...]:
+    """The case names of ``ddaframe validate --case`` (ddaframe_validation.CASE_NAMES)."""
+    return tuple(_validation().CASE_NAMES)
+
+
 def cmd_validate(args) -> int:
     """Run the validation set and print one table (see docs/validation.md)."""
     import importlib.util
-    from .validation import suite
-    cases = args.case or list(suite.CASE_NAMES)
+    allowed = case_names()             # checked here, not in the parser: see build_parser
+    cases = args.case or list(allowed)
     for c in cases:
-        if c not in suite.CASE_NAMES:
-            raise_input(f"--case: unknown {c!r}; allowed: {', '.join(suite.CASE_NAMES)}")
+        if c not in allowed:
+            raise_input(f"--case: unknown {c!r}; allowed: {', '.join(allowed)}")
     if args.plots is not None:
         if importlib.util.find_spec("matplotlib") is None:
             raise_input("--plots: needs matplotlib, which is not installed; "
@@ -211,7 +232,8 @@ def cmd_validate(args) -> int:
             raise_input(f"--json: directory {parent} does not exist")
         if Path(args.json).is_dir():
             raise_input(f"--json: {args.json} is a directory; allowed: a file path")
-    from .validation.records import format_table
+    suite = _validation("suite")
+    format_table = _validation("records").format_table
     say = None if args.quiet else (lambda msg: print(f"running {msg}", file=sys.stderr, flush=True))
     t0 = time.perf_counter()
     runs = suite.run_suite(cases, quick=args.quick, progress=say)
@@ -224,7 +246,7 @@ def cmd_validate(args) -> int:
         from . import output
         output.write_json(Path(args.json), [r.to_dict() for r in records])
     if args.plots is not None:
-        from .validation import plots
+        plots = _validation("plots")
         written = plots.write_figures(runs, Path(args.plots))
         print(f"{len(written)} figures in {args.plots}")
     return 0
@@ -297,13 +319,34 @@ def raise_input(msg: str):
 
 
 class _Parser(argparse.ArgumentParser):
+    """One-line errors; ``epilog_from``: a function giving the epilog, called only when the
+    help is shown (so that building the parser imports nothing for it)."""
+
+    def __init__(self, *args, epilog_from=None, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._epilog_from = epilog_from
+
+    def format_help(self):
+        if self._epilog_from is not None:
+            self.epilog = self._epilog_from()
+        return super().format_help()
+
     def error(self, message):
         print(f"ddaframe: error: {message} (see ddaframe --help)", file=sys.stderr)
         sys.exit(EXIT_INPUT)
 
 
+def _validate_epilog() -> str:
+    try:
+        return "cases (--case): " + ", ".join(case_names())
+    except _InputError as exc:
+        return f"cases (--case): none; {exc}"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    from .validation import CASE_NAMES
+    # Imports nothing beyond argparse: the validation package in particular is not loaded
+    # here (tests/test_lean.py); `validate` checks its --case names when it runs, and its
+    # --help lists them.
     p = _Parser(prog="ddaframe", description="DDA with elastic circular elements")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="run a scene and write its outputs")
@@ -345,11 +388,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--json", action="store_true", help="full metadata of every term as JSON")
     t.set_defaults(func=cmd_terms)
     v = sub.add_parser("validate", help="reproduce the paper's sections 3-4 and closed forms; "
-                                        "one table with error and run time")
+                                        "one table with error and run time",
+                       epilog_from=_validate_epilog)
     v.add_argument("--quick", action="store_true",
                    help="baseline of every case only (no variants); about 75 s on 2 cores")
     v.add_argument("--case", action="append", metavar="NAME",
-                   help="run only this case (repeatable): " + ", ".join(CASE_NAMES))
+                   help="run only this case (repeatable; the cases are listed below)")
     v.add_argument("--json", metavar="FILE", help="write the records as a JSON list")
     v.add_argument("--plots", metavar="DIR", help="write the figures (PNG) to this directory")
     v.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -393,8 +437,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_bench(argv) -> int:
-    from .validation.bench.run import main as bench_main
-    return bench_main(argv)
+    try:
+        bench = _validation("bench.run", option="bench")
+    except _InputError as exc:
+        print(f"ddaframe: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    return bench.main(argv)
 
 
 def main(argv=None) -> int:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import HealthStop
+from .errors import HealthStop, SceneError
 
 
 @dataclass
@@ -100,3 +100,19 @@ def check_energy(growth: float, health, state, d: np.ndarray):
     return Failure("energy_growth", f"energy grew by {growth:.3g} of the largest energy seen",
                    growth, health.max_energy_growth, "health.max_energy_growth",
                    tuple(int(k) for k in moved))
+
+
+def check_initial_overlap(contacts, radius: np.ndarray, limit: float | None) -> None:
+    """Refuse discs that overlap beyond ``health.max_initial_overlap`` at the start."""
+    if limit is None or contacts.count == 0:
+        return
+    g, t = contacts.geometry, contacts.topology
+    ratio = g.dn0 / np.minimum(radius[t.i], radius[t.j])
+    k = int(np.argmax(ratio))
+    if ratio[k] > limit:
+        i, j = int(t.i[k]), int(t.j[k])
+        many = int(np.count_nonzero(ratio > limit))
+        raise SceneError(
+            f"discs: discs {i} and {j} overlap by {g.dn0[k]:.4g} m ({ratio[k]:.3g} of the "
+            f"smaller radius) at the start" + (f", and {many - 1} more pairs" if many > 1 else "")
+            + f"; allowed: at most health.max_initial_overlap = {limit:g} (null: not checked)")

@@ -1,14 +1,19 @@
-"""The Model: composes the terms a scene needs and advances it in time.
+"""The Model: a scene's terms and contact stage, advanced in time.
 
 A step (Shi's DDA):
-1. contact stage: the candidate pairs (a Verlet list, rebuilt only when discs have moved
-   far enough, with its scatter maps) and the geometry shared by all contact laws;
+1. the contact stage begins the step (``ddaframe.contact.stage``): candidate pairs from a
+   Verlet list, the geometry all contact laws share, the carried contact state and each
+   law's start-of-step trial state;
 2. step-fixed terms (inertia, elastic, viscosity, body force, fixed springs, point loads)
    assembled once into the step's base system (``system.fixed_system``);
-3. open-close iteration: base + contact laws (``system.contact_system``) -> solve -> each
-   contact law judges its trial state; repeat until nothing changes (policy
-   ``open_close``) or once (``paper``);
-4. commit the contact state, update positions, rotations, strains and velocities.
+3. open-close iteration: base + the stage's contact blocks -> solve -> the stage has every
+   law judge its trial state; repeat until nothing changes (policy ``open_close``) or
+   once (``paper``);
+4. the stage commits the contact state; positions, rotations, strains and velocities
+   are updated.
+
+What the Model is made of comes from ``ddaframe.composition``; its whole state is
+``state_dict()`` (step cuts, checkpoints and resume all use it).
 """
 from __future__ import annotations
 
@@ -18,18 +23,17 @@ from time import perf_counter
 
 import numpy as np
 
-from . import health
+from . import composition, health
 from .assembly import add_vector, gather
 from .context import StepContext
-from .contact.stage import ContactStage
+from .contact.report import ContactReport
 from .errors import NumericalError, SceneError
 from .integrators import make_integrator
 from .scene.resolved import ResolvedScene
 from .solvers import make_solver
-from .state import DiscState
-from .system import contact_system, fixed_system
+from .system import fixed_system
 from .timing import PhaseTimes
-from .terms import Phase, Support, get_term, load_plugin
+from .terms import load_plugin
 
 
 @dataclass
@@ -66,38 +70,12 @@ class StepStats:
         self.energy_growth = other.energy_growth
 
 
-@dataclass
-class _Snapshot:
-    position: np.ndarray
-    rotation: np.ndarray
-    strain: np.ndarray
-    rate: np.ndarray
-    accel: np.ndarray
-    time: float
-    work_of_loads: float
-    last_d: np.ndarray
-    energy_scale: float
-    contact: tuple | None
-
-
 class _Failed(Exception):
     """Internal: a health check failed inside a (sub-)step."""
 
     def __init__(self, failure):
         super().__init__(failure.what)
         self.failure = failure
-
-
-@dataclass
-class ContactReport:
-    pairs: np.ndarray          # (m, 2) disc ids
-    normal_force: np.ndarray   # (m,) compression positive
-    shear_force: np.ndarray    # (m,)
-    state: np.ndarray          # (m,) "open" | "stick" | "slip"
-    penetration: np.ndarray    # (m,) dn at the end of the last step
-
-    def __len__(self) -> int:
-        return int(self.pairs.shape[0])
 
 
 def _count(name: str, value) -> int:
@@ -115,7 +93,7 @@ class Model:
         self.steps_planned = int(scene.steps)
         self.integrator = make_integrator(scene.integrator)
         self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations)
-        self.state = self._initial_state(scene)
+        self.state = composition.initial_state(scene)
         self.time = 0.0
         self.step_count = 0
         self.work_of_loads = 0.0
@@ -123,12 +101,11 @@ class Model:
         self.times = PhaseTimes()       # wall time per phase, summed over the steps run
         self._initial_position = self.state.position.copy()
         self._last_d = np.zeros((self.state.count, 4))     # the last step's increments
-        self.step_terms, self.contact_terms = self._compose(scene)
-        self.contact_stage = (ContactStage(self.contact_terms, scene.contact.detection, self.state.radius)
-                              if self.contact_terms else None)
+        self.step_terms = composition.step_terms(scene, self.state)
+        self.contact_stage = composition.contact_stage(scene, self.state)
         if self.contact_stage is not None:
-            self._initial_contacts()
-            self._check_initial_overlap()
+            contacts = self.contact_stage.initial(self.context())
+            health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
         if self.integrator.needs_initial_acceleration:
             self.state.accel = self._initial_acceleration()
         e = self.energy()
@@ -153,65 +130,18 @@ class Model:
         source = Path(base_dir) / "<dict>" if base_dir is not None else None
         return cls(build_scene(data, source=source))
 
-    @staticmethod
-    def _initial_state(scene: ResolvedScene) -> DiscState:
-        d, mat = scene.discs, scene.materials
-        length = scene.characteristic_length or float(np.mean(d.radius))
-        rate = np.zeros((d.count, 4))
-        rate[:, :2] = d.velocity
-        rate[:, 2] = length * d.angular_velocity
-        rate[:, 3] = length * d.strain_rate
-        m = d.material
-        return DiscState(position=d.center.astype(float).copy(), radius=d.radius.astype(float).copy(),
-                         rotation=np.zeros(d.count), strain=d.strain.astype(float).copy(), rate=rate,
-                         accel=np.zeros((d.count, 4)), density=mat.density[m], young=mat.young[m],
-                         poisson=mat.poisson[m], viscosity=mat.viscosity[m], length=length,
-                         material=m.copy(), group=d.group.copy())
-
-    def _compose(self, scene: ResolvedScene):
-        """Only the terms the scene needs."""
-        s = self.state
-        step_terms = [get_term("inertia")(), get_term("elastic")()]
-        if np.any(s.viscosity > 0):
-            step_terms.append(get_term("viscosity")())
-        if scene.gravity is not None and np.any(scene.gravity != 0):
-            step_terms.append(get_term("body_force")(gravity=scene.gravity))
-        fs = scene.fixed_springs
-        if fs.count:
-            step_terms.append(get_term("fixed_spring")(
-                fs.disc, s.reference_offset(fs.disc, fs.point), restoring=fs.restoring,
-                stiffness=fs.stiffness, anchor=fs.point))
-        pl = scene.point_loads
-        if pl.count:
-            step_terms.append(get_term("point_load")(
-                pl.disc, s.reference_offset(pl.disc, pl.point), force=pl.force))
-        contact_terms = []
-        c = scene.contact
-        if c is not None:
-            normal_cls = get_term(c.normal.law, "contact.normal.law")
-            if normal_cls.role != "normal":
-                raise SceneError(f"contact.normal.law: term {c.normal.law!r} is a {normal_cls.role} term; "
-                                 f"allowed: a normal contact law")
-            contact_terms.append(normal_cls(stiffness=c.normal.stiffness, **c.normal.parameters))
-            shear_cls = get_term(c.shear.law, "contact.shear.law") if c.shear is not None else None
-            if shear_cls is not None and shear_cls.role != "shear":
-                raise SceneError(f"contact.shear.law: term {c.shear.law!r} is a {shear_cls.role} term; "
-                                 f"allowed: a tangential contact law")
-            if shear_cls is not None and c.shear.friction:     # friction 0: no shear term
-                ks = c.shear.stiffness if c.shear.stiffness is not None else c.normal.stiffness
-                contact_terms.append(shear_cls(friction=c.shear.friction, stiffness=ks, **c.shear.parameters))
-        for t in contact_terms:
-            if t.phase is not Phase.ITERATION:
-                raise SceneError(f"contact law {t.name!r} must be an iteration-phase pair term")
-        return step_terms, contact_terms
-
     @property
-    def active_terms(self) -> list[str]:
-        return [t.name for t in self.step_terms + self.contact_terms]
+    def contact_laws(self) -> list:
+        """The contact laws, in the order the contact stage calls them."""
+        return list(self.contact_stage.laws) if self.contact_stage is not None else []
 
     @property
     def terms(self) -> list:
-        return self.step_terms + self.contact_terms
+        return self.step_terms + self.contact_laws
+
+    @property
+    def active_terms(self) -> list[str]:
+        return [t.name for t in self.terms]
 
     def term(self, name: str):
         for t in self.terms:
@@ -223,6 +153,37 @@ class Model:
         policy = self.scene.contact.detection.policy if self.scene.contact else "open_close"
         return StepContext(self.state, self.dt if dt is None else dt, self.integrator.beta,
                            self.integrator.gamma, contacts, policy)
+
+    # state ---------------------------------------------------------------------------
+    _DISC_FIELDS = ("position", "rotation", "strain", "rate", "accel")
+
+    def state_dict(self) -> dict:
+        """Everything a step changes, as nested dicts of arrays and numbers: the one
+        serialisation of the state (step cuts, checkpoints, resume). Arrays the model
+        changes in place are copied; those it replaces (the contact state, the last
+        increments) are shared."""
+        s = self.state
+        sd = {"discs": {k: getattr(s, k).copy() for k in self._DISC_FIELDS},
+              "initial_position": self._initial_position, "last_d": self._last_d,
+              "time": self.time, "step": self.step_count, "work_of_loads": self.work_of_loads,
+              "energy0": self._energy0, "energy_scale": self._energy_scale}
+        if self.contact_stage is not None:
+            sd["contacts"] = self.contact_stage.state_dict()
+        return sd
+
+    def load_state_dict(self, sd: dict) -> None:
+        """Back to a ``state_dict()`` of this model or of one built from the same scene."""
+        s = self.state
+        for k in ("position", "rotation", "strain"):
+            getattr(s, k)[...] = sd["discs"][k]
+        s.rate, s.accel = np.array(sd["discs"]["rate"]), np.array(sd["discs"]["accel"])
+        self._initial_position = np.array(sd["initial_position"])
+        self._last_d = sd["last_d"]
+        self.time, self.step_count = float(sd["time"]), int(sd["step"])
+        self.work_of_loads, self._energy0 = float(sd["work_of_loads"]), float(sd["energy0"])
+        self._energy_scale = float(sd["energy_scale"])
+        if self.contact_stage is not None:
+            self.contact_stage.load_state_dict(sd["contacts"], s.count)
 
     # time stepping ---------------------------------------------------------------------
     def run(self, steps: int | None = None, callback=None) -> "Model":
@@ -242,21 +203,21 @@ class Model:
 
     def _advance(self) -> None:
         """One time step; on a failed health check cut it (if allowed) or stop cleanly."""
-        start = self._snapshot()
+        start = self.state_dict()
         stats = StepStats()
         try:
             self._span(self.dt, 0, stats, start)
         except _Failed as failed:
-            self._restore(start)
+            self.load_state_dict(start)
             raise failed.failure.stop(self.step_count + 1, self.time + self.dt, stats.cuts) from None
         self.step_count += 1
         self.time = self.step_count * self.dt
         self.last_stats = stats
 
-    def _span(self, dt: float, depth: int, stats: "StepStats", snap: "_Snapshot | None" = None) -> None:
+    def _span(self, dt: float, depth: int, stats: "StepStats", start: dict | None = None) -> None:
         """Advance by dt: one step, or (after a failure, within ``health.step_cuts``) two of dt/2.
-        ``snap``: the state at the start of this span, when the caller already has it."""
-        snap = self._snapshot() if snap is None else snap
+        ``start``: the state at the start of this span, when the caller already has it."""
+        start = self.state_dict() if start is None else start
         attempt = StepStats()          # health values of this attempt only
         try:
             self._substep(dt, attempt)
@@ -264,7 +225,7 @@ class Model:
             stats.add_work(attempt)
             if depth >= self.scene.health.step_cuts:
                 raise
-            self._restore(snap)
+            self.load_state_dict(start)
             stats.cuts += 1
             self._span(0.5 * dt, depth + 1, stats)
             self._span(0.5 * dt, depth + 1, stats)
@@ -273,11 +234,11 @@ class Model:
 
     def _substep(self, dt: float, stats: "StepStats") -> None:
         """Contact stage, assembly, solve (or explicit update), checks, commit."""
-        s, times = self.state, self.times
+        s, times, stage = self.state, self.times, self.contact_stage
         t0, measured0 = perf_counter(), times.measured()
+        ctx = self.context(None, dt)
         with times.phase("detection"):
-            contacts = self.contact_stage.begin_step(s, dt) if self.contact_stage else None
-        ctx = self.context(contacts, dt)
+            contacts = stage.begin_step(ctx) if stage is not None else None
         if self.integrator.explicit:
             d, loads, accel = self._explicit(ctx, stats)
         else:
@@ -289,13 +250,10 @@ class Model:
         if failure is not None:
             raise _Failed(failure)
         if contacts is not None:
-            dl = contacts.local(d)
-            for term in self.contact_terms:
-                term.prepare(ctx)
-                term.commit(ctx, dl)
-            self.contact_stage.commit()
-            stats.closed = int(np.count_nonzero(contacts.closed))
-            stats.slipping = int(np.count_nonzero(contacts.state["slipping"]))
+            stage.commit(ctx, d)
+            stats.closed = int(np.count_nonzero(stage.closed))
+            slipping = stage.outputs(ctx).get("slipping")
+            stats.slipping = int(np.count_nonzero(slipping)) if slipping is not None else 0
         for term, ents, f in loads:
             if term.does_work:
                 self.work_of_loads += float(np.sum(f * gather(d, ents)))
@@ -312,19 +270,16 @@ class Model:
     def _iterate(self, ctx, base, stats: StepStats) -> np.ndarray:
         """Solve the step, re-judging the contact states until they settle (open-close)."""
         n = self.state.count
-        contacts = ctx.contacts
-        has_contacts = bool(self.contact_terms) and contacts is not None and contacts.count > 0
+        stage, contacts = self.contact_stage, ctx.contacts
+        has_contacts = contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
         s = self.state           # warm start: the kinematic predictor dt V0 + dt^2/2 a0
         d = ctx.dt * s.rate + (0.5 * ctx.dt * ctx.dt) * s.accel
         if has_contacts and ctx.policy != "paper":
-            # first trial states: those of the predicted motion (fewer open-close rounds);
-            # the changes made here do not count towards the chattering lock
-            self._judge(ctx, contacts.local(d))
-            contacts.flips[...] = 0
+            stage.predict(ctx, contacts.local(d))
         for it in range(1, cap + 1):
             with self.times.phase("assembly"):
-                system = contact_system(base, self.contact_terms, ctx) if has_contacts else base
+                system = stage.system(base, ctx) if has_contacts else base
             try:
                 with self.times.phase("solve"):
                     x, info = self.solver.solve(system, system.rhs.reshape(-1), d.reshape(-1))
@@ -337,7 +292,7 @@ class Model:
             d = x.reshape(n, 4)          # the same array object from here on (local() keeps it)
             if not has_contacts or not np.all(np.isfinite(d)):
                 break
-            changed = self._judge(ctx, contacts.local(d))
+            changed = stage.judge(ctx, contacts.local(d))
             if ctx.policy == "paper" or not changed:
                 break
         else:
@@ -354,8 +309,8 @@ class Model:
             system, loads = fixed_system(n, [t for t in self.step_terms if not t.inertial], ctx)
             contacts = ctx.contacts
             if contacts is not None and contacts.count:
-                self._judge(ctx, contacts.local(d))
-                system = contact_system(system, self.contact_terms, ctx)
+                self.contact_stage.judge(ctx, contacts.local(d))
+                system = self.contact_stage.system(system, ctx)
         with self.times.phase("solve"):       # the explicit "solve": one product K D
             force = system.rhs.reshape(-1) - system.matvec(d.reshape(-1))
         stats.contact_iterations += 1
@@ -374,62 +329,6 @@ class Model:
         self._last_d = d
         self.time += dt
 
-    def _snapshot(self) -> "_Snapshot":
-        s = self.state
-        stage = self.contact_stage
-        return _Snapshot(s.position.copy(), s.rotation.copy(), s.strain.copy(), s.rate.copy(),
-                         s.accel.copy(), self.time, self.work_of_loads, self._last_d,
-                         self._energy_scale,
-                         stage.snapshot() if stage is not None else None)
-
-    def _restore(self, snap: "_Snapshot") -> None:
-        s = self.state
-        s.position[...] = snap.position
-        s.rotation[...] = snap.rotation
-        s.strain[...] = snap.strain
-        s.rate, s.accel = snap.rate.copy(), snap.accel.copy()
-        self.time, self.work_of_loads = snap.time, snap.work_of_loads
-        self._last_d, self._energy_scale = snap.last_d, snap.energy_scale
-        if snap.contact is not None:
-            self.contact_stage.restore(snap.contact)
-
-    def _judge(self, ctx, dl) -> bool:
-        """Re-judge every contact law's trial state; True when anything changed."""
-        changed = np.zeros(ctx.contacts.count, dtype=bool)
-        for term in self.contact_terms:
-            changed |= term.judge(ctx, dl)
-            if term.role == "normal":
-                term.prepare(ctx)
-        ctx.contacts.flips += changed
-        return bool(changed.any())
-
-    def _initial_contacts(self) -> None:
-        """Contacts of the initial state, committed with the normal force of any initial
-        overlap (so that its energy is counted from the start)."""
-        contacts = self.contact_stage.begin_step(self.state, self.dt)
-        ctx = self.context(contacts)
-        for term in self.contact_terms:
-            term.prepare(ctx)
-        contacts.state["normal_force"] = contacts.normal_force0
-        self.contact_stage.commit()
-
-    def _check_initial_overlap(self) -> None:
-        """Refuse discs that overlap beyond ``health.max_initial_overlap`` at the start."""
-        limit = self.scene.health.max_initial_overlap
-        c = self.contact_stage.current
-        if limit is None or c.count == 0:
-            return
-        r = self.state.radius
-        ratio = c.geometry.dn0 / np.minimum(r[c.topology.i], r[c.topology.j])
-        k = int(np.argmax(ratio))
-        if ratio[k] > limit:
-            i, j = int(c.topology.i[k]), int(c.topology.j[k])
-            many = int(np.count_nonzero(ratio > limit))
-            raise SceneError(
-                f"discs: discs {i} and {j} overlap by {c.geometry.dn0[k]:.4g} m ({ratio[k]:.3g} of the "
-                f"smaller radius) at the start" + (f", and {many - 1} more pairs" if many > 1 else "")
-                + f"; allowed: at most health.max_initial_overlap = {limit:g} (null: not checked)")
-
     def _initial_acceleration(self) -> np.ndarray:
         """a0 = (M S)^-1 (forces of all non-inertial terms at the initial state)."""
         s = self.state
@@ -439,10 +338,8 @@ class Model:
         for term in self.step_terms:
             if not term.inertial:
                 add_vector(f, term.entities(ctx), term.blocks(ctx)[1])
-        if contacts is not None and contacts.count:
-            for term in self.contact_terms:
-                term.prepare(ctx)
-                add_vector(f, contacts.pairs, term.blocks(ctx)[1])
+        if contacts is not None:
+            self.contact_stage.start_forces(ctx, f)
         # at D = 0 the K blocks contribute nothing: the loads F of the other terms (elastic
         # restoring force at eps0, gravity, springs, point loads, contacts) are the force
         return f / s.mass_diagonal()
@@ -450,12 +347,15 @@ class Model:
     # results -------------------------------------------------------------------------
     def energy(self) -> dict:
         """Energies of the current state (units of force x length)."""
-        s = self.state
-        ctx = self.context(self.contact_stage.current if self.contact_stage else None)
+        s, stage = self.state, self.contact_stage
+        ctx = self.context(stage.current if stage else None)
         stored = {"strain": 0.0, "contact": 0.0, "spring": 0.0}
-        for term in self.terms:
-            if term.stored_energy_key is not None and (term.support is not Support.PAIR or ctx.contacts is not None):
+        for term in self.step_terms:
+            if term.stored_energy_key is not None:
                 stored[term.stored_energy_key] += float(np.sum(term.stored_energy(ctx)))
+        if ctx.contacts is not None:
+            for key, value in stage.stored_energies(ctx).items():
+                stored[key] += value
         kinetic = 0.5 * float(np.sum(s.mass_diagonal() * s.rate**2))
         g = self.scene.gravity
         gravity = 0.0 if g is None else -float(np.sum(s.mass * ((s.position - self._initial_position) @ g)))
@@ -465,12 +365,7 @@ class Model:
 
     @property
     def contacts(self) -> ContactReport:
-        c = self.contact_stage.current if self.contact_stage else None
-        if c is None:
-            z = np.zeros(0)
-            return ContactReport(np.zeros((0, 2), dtype=np.int64), z, z, np.zeros(0, dtype="<U5"), z)
-        st = c.state.committed
-        state = np.where(~st["closed"], "open", np.where(st["slipping"], "slip", "stick"))
-        dl = gather(self._last_d, c.pairs)
-        return ContactReport(c.pairs.copy(), st["normal_force"].copy(), st["shear_force"].copy(),
-                             state, c.geometry.dn0 + c.normal_increment(dl))
+        stage = self.contact_stage
+        if stage is None or stage.current is None:
+            return ContactReport.empty()
+        return stage.report(self.context(stage.current), self._last_d)

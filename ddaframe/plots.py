@@ -2,7 +2,7 @@
 
 The one plotting module: ``ddaframe plot DIR`` (``run_figures``: the energy budget, the
 probe histories and the contact statistics of a run's output directory), ``ddaframe
-study --plot`` (``work_precision``), and the validation figures (``ddaframe.validation``
+study --plot`` (``work_precision``), and the validation figures (``ddaframe_validation``
 draws through ``pyplot`` and ``save``).
 
 matplotlib is imported inside the functions, so ``import ddaframe`` stays light.

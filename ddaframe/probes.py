@@ -91,6 +91,21 @@ class ProbeRecorder:
             e = model.energy()
             self.energy.append((e["total"], energy_scale(e)))
 
+    def state_dict(self) -> dict:
+        """The records so far (for checkpoints)."""
+        sd = {"time": np.array(self.time)}
+        if self.fields:
+            sd["fields"], sd["radius"] = np.array(self.fields), np.array(self.radius)
+        if self.energy:
+            sd["energy"] = np.array(self.energy)
+        return sd
+
+    def load_state_dict(self, sd: dict) -> None:
+        self.time = [float(t) for t in sd["time"]]
+        self.fields = list(sd["fields"]) if "fields" in sd else []
+        self.radius = list(sd["radius"]) if "radius" in sd else []
+        self.energy = [tuple(e) for e in sd["energy"]] if "energy" in sd else []
+
     def series(self, disc: int, field: str) -> tuple[np.ndarray, np.ndarray]:
         f = np.array(self.fields)[:, self._col[int(disc)], FIELDS.index(field)]
         return np.array(self.time), f

@@ -20,7 +20,7 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .system import contact_system, fixed_system
+from .system import fixed_system
 
 #: up to this many unknowns the estimates are dense (exact eigenvalues)
 DENSE_LIMIT = 3000
@@ -41,21 +41,20 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
     s = model.state
     dt = model.dt if dt is None else float(dt)
     stage = model.contact_stage
-    saved = stage.snapshot() if stage is not None else None
+    saved = model.state_dict()
     try:
-        contacts = None
-        if stage is not None and "normal_contact" not in exclude:
-            contacts = stage.begin_step(s, dt)
+        ctx = model.context(None, dt)
+        with_contacts = stage is not None and stage.normal.name not in exclude
+        if with_contacts:
+            contacts = stage.begin_step(ctx)
             # every candidate that overlaps or is within the search distance, judged closed
-            contacts.state["closed"] = -contacts.geometry.dn0 < stage.margin(s, dt)
-        ctx = model.context(contacts, dt)
+            stage.close(ctx, -contacts.geometry.dn0 < stage.margin(s, dt))
         system, _ = fixed_system(s.count, [t for t in model.step_terms if t.name not in exclude], ctx)
-        if contacts is not None and contacts.count:
-            system = contact_system(system, [t for t in model.contact_terms if t.name not in exclude], ctx)
+        if with_contacts and ctx.contacts.count:
+            system = stage.system(system, ctx, exclude=exclude)
         return system.assembled().tocsr()
     finally:
-        if stage is not None:
-            stage.restore(saved)
+        model.load_state_dict(saved)
 
 
 def _is_symmetric(a: np.ndarray) -> bool:

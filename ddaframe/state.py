@@ -49,10 +49,6 @@ class DiscState:
         return self.radius * (1.0 + self.strain)
 
     @property
-    def area(self) -> np.ndarray:
-        return np.pi * self.radius**2
-
-    @property
     def mass(self) -> np.ndarray:
         """(n,) M pi r^2 (read-only; see mass_diagonal)."""
         return self.mass_diagonal()[:, 0]

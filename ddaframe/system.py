@@ -194,31 +194,14 @@ def fixed_system(n: int, terms, ctx) -> tuple[StepSystem, list]:
                       mass=None if mass is None else mass.reshape(-1)), loads
 
 
-def contact_system(base: StepSystem, laws, ctx) -> StepSystem:
-    """``base`` plus the contact laws' blocks of the current trial state (each law's
-    ``prepare`` first; the normal law comes first, so the tangential laws see its force)."""
-    contacts = ctx.contacts
-    for law in laws:
-        law.prepare(ctx)
-    topo, geom = contacts.topology, contacts.geometry
-    m = topo.count
-    if m == 0 or not laws:
-        return base
-    c_sum, f_frame, f_local, local = None, np.zeros((m, 2)), None, []
-    for law in laws:
-        if law.contact_frame:
-            c, f = law.frame_blocks(ctx)
-            if c is not None:
-                c_sum = c if c_sum is None else c_sum + c
-            f_frame += f
-        else:
-            k, f = law.blocks(ctx)
-            if k is not None:
-                local.append(LocalBlocks(topo.pairs, k))
-            f_local = f if f_local is None else f_local + f
+def with_contact_parts(base: StepSystem, topology, geometry, frame_c, frame_f, pair_blocks=(),
+                       pair_f=None) -> StepSystem:
+    """``base`` plus the contact laws' parts of the current trial state (formed by the
+    contact stage): the summed contact-frame C (m, 2, 2) or None and f (m, 2), and the
+    8x8 blocks (m, 8, 8) and loads (m, 8) of laws without the contact-frame form."""
     rhs = base.rhs.copy()
-    kernels.active().frame_loads(topo, geom, f_frame, rhs.reshape(-1))
-    if f_local is not None:
-        rhs += topo.scatter_add(f_local).reshape(base.n, 4)
-    frame = Frame(topo, geom, c_sum) if c_sum is not None else None
-    return base.with_parts(rhs, frame, local)
+    kernels.active().frame_loads(topology, geometry, frame_f, rhs.reshape(-1))
+    if pair_f is not None:
+        rhs += topology.scatter_add(pair_f).reshape(base.n, 4)
+    frame = Frame(topology, geometry, frame_c) if frame_c is not None else None
+    return base.with_parts(rhs, frame, [LocalBlocks(topology.pairs, k) for k in pair_blocks])

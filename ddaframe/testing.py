@@ -32,6 +32,7 @@ from .contact.topology import PairTopology
 from .context import StepContext
 from .state import DiscState, rigid_increment
 from .terms.base import Support, Term
+from .terms.contact_terms import LawInputs, NormalLaw, NormalResponse
 
 RTOL = 1e-9
 
@@ -58,6 +59,7 @@ def random_discs(rng: np.random.Generator, n: int = 6) -> DiscState:
 
 
 def random_contacts(rng: np.random.Generator, discs: DiscState, fields: dict) -> Contacts:
+    """Contacts of a chain of discs with the state ``fields`` drawn at random."""
     n = discs.count
     i = np.arange(n - 1)
     j = i + 1
@@ -68,10 +70,18 @@ def random_contacts(rng: np.random.Generator, discs: DiscState, fields: dict) ->
             state[name] = rng.choice(np.array(spec.values, dtype=spec.dtype), size=geom.count)
         elif np.issubdtype(np.dtype(spec.dtype), np.floating):
             state[name] = rng.uniform(*spec.sample, size=geom.count)
-    closed = state["closed"]
-    closed[rng.integers(0, geom.count)] = True    # at least one active contact
-    kn = rng.uniform(1.0, 1e4, geom.count) * closed
-    return Contacts(geom, state, PairTopology(n, i, j), normal_force0=kn * np.maximum(geom.dn0, 0.0), normal_tangent=kn)
+    if "closed" in state.fields:
+        state["closed"][rng.integers(0, geom.count)] = True    # at least one active contact
+    return Contacts(geom, state, PairTopology(n, i, j))
+
+
+def random_inputs(rng: np.random.Generator, contacts: Contacts) -> LawInputs:
+    """What the contact stage would hand a law after the normal law: a random linearised
+    normal force fn0 + kn E.D on random closed contacts (at least one)."""
+    closed = rng.integers(0, 2, contacts.count).astype(bool)
+    closed[rng.integers(0, contacts.count)] = True
+    kn = rng.uniform(1.0, 1e4, contacts.count) * closed
+    return LawInputs(normal=NormalResponse(closed, kn * np.maximum(contacts.geometry.dn0, 0.0), kn))
 
 
 def random_context(rng: np.random.Generator, fields: dict | None = None, n: int = 6) -> StepContext:
@@ -109,10 +119,15 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
     rng = np.random.default_rng(seed)
     ctx = random_context(rng, cls.state_fields)
     term = random_term(cls, rng, ctx)
-    if cls.role == "normal":
-        term.prepare(ctx)       # sets the linearised normal force the shear laws read
+    if cls.support is Support.PAIR:
+        # a contact law is given what the laws before it provide (the normal law: nothing)
+        inputs = LawInputs() if issubclass(cls, NormalLaw) else random_inputs(rng, ctx.contacts)
+        blocks = lambda: term.blocks(ctx, inputs)           # noqa: E731
+        energy = lambda d: term.energy(ctx, d, inputs)      # noqa: E731
+    else:
+        blocks, energy = (lambda: term.blocks(ctx)), (lambda d: term.energy(ctx, d))
     ents = term.entities(ctx)
-    k, f = term.blocks(ctx)
+    k, f = blocks()
     n_e, per = ents.shape
     m = 4 * per
     assert f.shape == (n_e, m), f"{cls.name}: F has shape {f.shape}, expected {(n_e, m)}"
@@ -125,13 +140,13 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
         assert err <= RTOL * _scale(kk), f"{cls.name}: K not symmetric (max asymmetry {err:.3e})"
 
     zero = np.zeros((n_e, m))
-    e0 = term.energy(ctx, zero)
+    e0 = energy(zero)
     assert e0.shape == (n_e,), f"{cls.name}: energy has shape {e0.shape}, expected {(n_e,)}"
     for _ in range(3):
         d = rng.normal(0, 1, (n_e, m)) * rng.choice([1e-3, 1e-1, 1.0])
         lin = np.einsum("ni,ni->n", f, d)
         quad = 0.5 * np.einsum("ni,nij,nj->n", d, kk, d)
-        e = term.energy(ctx, d)
+        e = energy(d)
         err = np.max(np.abs(e - (e0 - lin + quad)))
         assert err <= RTOL * _scale(e, e0, lin, quad), (
             f"{cls.name}: Pi(D) != Pi(0) - F.D + 1/2 D.K.D (max error {err:.3e})")
@@ -141,7 +156,7 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
     for a in range(m):      # finite differences over the m local unknowns (test code)
         step = np.zeros((n_e, m))
         step[:, a] = h
-        grad[:, a] = (term.energy(ctx, step) - term.energy(ctx, -step)) / (2 * h)
+        grad[:, a] = (energy(step) - energy(-step)) / (2 * h)
     err = np.max(np.abs(grad + f))
     assert err <= 1e-7 * _scale(grad, f, e0 / h), f"{cls.name}: F != -dPi/dD at D = 0 (max error {err:.3e})"
 
@@ -150,7 +165,7 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
             rigid = rigid_increment(ctx.discs.position, ctx.length, rng.normal(0, 1, 2),
                                     float(rng.normal(0, 0.1)), pivot=rng.normal(0, 3, 2))
             d = rigid[ents].reshape(n_e, m)
-            err = np.max(np.abs(term.energy(ctx, d) - e0))
+            err = np.max(np.abs(energy(d) - e0))
             size = np.abs(f * d).sum(1) + np.einsum("ni,nij,nj->n", np.abs(d), np.abs(kk), np.abs(d))
             assert err <= RTOL * _scale(e0, size), (
                 f"{cls.name}: rigid motion changes the energy (max change {err:.3e})")

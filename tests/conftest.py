@@ -1,4 +1,4 @@
-"""Shared helpers for tests/test_cli.py, tests/test_lean.py and tests/test_invariance.py."""
+"""Shared helpers for tests/test_cli.py, tests/test_lean.py, tests/test_invariance.py and tests/test_terms.py."""
 from __future__ import annotations
 
 import copy
@@ -16,6 +16,17 @@ import yaml
 REPO = Path(__file__).resolve().parent.parent
 SCENES = REPO / "ddaframe" / "scenes"
 PLUGIN_FILE = REPO / "plugins" / "cundall_strack" / "ddaframe_cundall_strack.py"
+
+
+def installed_plugin_file() -> Path:
+    """The file the cundall_strack entry point imports: PLUGIN_FILE itself after an
+    editable install of plugins/cundall_strack, its copy in site-packages after a regular
+    one (where PLUGIN_FILE, named in a scene, is a second file registering the same name)."""
+    import importlib.util
+    spec = importlib.util.find_spec("ddaframe_cundall_strack")
+    assert spec is not None and spec.origin, \
+        "the cundall_strack plugin is not installed (pip install -e plugins/cundall_strack)"
+    return Path(spec.origin)
 
 #: Every term the engine registers itself (the plugin adds cundall_strack).
 BUILTIN_TERMS = ("elastic", "point_load", "body_force", "inertia", "viscosity", "fixed_spring",

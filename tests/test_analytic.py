@@ -1,5 +1,9 @@
 """Closed-form cases. Each tolerance is derived in the test from the scheme's error
-or from float64 round-off; none is tuned."""
+or from float64 round-off; none is tuned.
+
+Needs plugins/cundall_strack installed (pip install -e ./plugins/cundall_strack, part of
+the README's test command): the friction-law cases also run its cundall_strack law, found
+through its entry point."""
 import numpy as np
 import pytest
 

@@ -1,11 +1,15 @@
-"""Assembly, the open-close iteration and the step solution against independent references."""
+"""Assembly, the open-close iteration and the step solution against independent references.
+
+Needs plugins/cundall_strack installed (pip install -e ./plugins/cundall_strack, part of
+the README's test command): the shear-law cases also run its cundall_strack law, found
+through its entry point."""
 import numpy as np
 import pytest
 
 import ddaframe.contact.stage as stage_module
 from ddaframe import Model
 from ddaframe.assembly import BlockPattern, gather
-from ddaframe.system import contact_system, fixed_system
+from ddaframe.system import fixed_system
 
 
 def pile_scene(policy="open_close", law="shear_contact", steps=30):
@@ -52,11 +56,11 @@ def test_energy_gradient_equals_assembled_system(law):
     m = Model.from_dict(pile_scene(law=law))
     m.step(10)
     assert m.last_stats.closed >= 3
-    s = m.state
-    contacts = m.contact_stage.begin_step(s, m.dt)
-    ctx = m.context(contacts)
+    s, stage, saved = m.state, m.contact_stage, m.state_dict()
+    ctx = m.context()
+    stage.begin_step(ctx)
     base, _ = fixed_system(s.count, m.step_terms, ctx)
-    system = contact_system(base, m.contact_terms, ctx)
+    system = stage.system(base, ctx)
     a, rhs = system.assembled(), system.rhs
     rng = np.random.default_rng(1)
     d = rng.normal(0, 1e-3, (s.count, 4))
@@ -65,7 +69,8 @@ def test_energy_gradient_equals_assembled_system(law):
                                atol=1e-13 * np.abs(a @ d.reshape(-1)).max())
 
     def total(dd):
-        return sum(float(np.sum(t.energy(ctx, gather(dd, t.entities(ctx))))) for t in m.terms)
+        steps = sum(float(np.sum(t.energy(ctx, gather(dd, t.entities(ctx))))) for t in m.step_terms)
+        return steps + float(np.sum(stage.energy(ctx, ctx.contacts.local(dd))))
 
     h = 1e-4
     grad = np.zeros((s.count, 4))
@@ -77,7 +82,7 @@ def test_energy_gradient_equals_assembled_system(law):
     residual = rhs.reshape(-1) - a @ d.reshape(-1)
     scale = np.abs(rhs).max() + np.abs(a @ d.reshape(-1)).max()
     np.testing.assert_allclose(-grad.reshape(-1), residual, rtol=0, atol=1e-7 * scale)
-    m.contact_stage.revert()
+    m.load_state_dict(saved)
 
 
 def test_pair_topology_is_kept_while_the_verlet_list_is_unchanged(monkeypatch):

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from ddaframe.cli import main as cli
-from ddaframe.validation.bench import report, targets
-from ddaframe.validation.bench.scene import SIZES, rockfall_scene
-from ddaframe.validation.bench.worker import measure
+from ddaframe_validation.bench import report, targets
+from ddaframe_validation.bench.scene import SIZES, rockfall_scene
+from ddaframe_validation.bench.worker import measure
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -58,7 +58,7 @@ def test_committed_page_matches_the_committed_measurements():
     data = json.loads((ROOT / "docs" / "performance.json").read_text())
     page = report.page(data, "figures/performance.png")
     assert (ROOT / "docs" / "performance.md").read_text() == page, (
-        "run: python -m ddaframe.validation.bench --from-json docs/performance.json --doc docs/performance.md")
+        "run: python -m ddaframe_validation.bench --from-json docs/performance.json --doc docs/performance.md")
     assert data["targets"] == targets.evaluate(data)
     sizes = {r["discs_requested"] for r in data["runs"] if r["kernels"] == data["kernels"]}
     assert sizes == set(SIZES.values())

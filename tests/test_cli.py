@@ -1,4 +1,8 @@
-"""Tests of the command line (ddaframe.cli), each through a real ``python -m ddaframe`` process."""
+"""Tests of the command line (ddaframe.cli), each through a real ``python -m ddaframe`` process.
+
+Needs plugins/cundall_strack installed (pip install -e ./plugins/cundall_strack, part of
+the README's test command: ``ddaframe terms`` and ``check`` must list its entry point) and
+matplotlib (``ddaframe validate --plots``), from the ``test`` extra."""
 from __future__ import annotations
 
 import csv
@@ -12,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import (BUILTIN_TERMS, PLUGIN_FILE, SCENES, SMALL_SCENE_YAML, run_cli, run_cli_many,
-                      small_scene, write_scene)
+from conftest import (BUILTIN_TERMS, REPO, SCENES, SMALL_SCENE_YAML, installed_plugin_file, run_cli,
+                      run_cli_many, small_scene, write_scene)
 from ddaframe import Model
 
 ROCKFALL = SCENES / "rockfall_case2.yaml"
@@ -47,6 +51,16 @@ def _append(extra: str):
     return lambda text: text + extra
 
 
+def _kelvin_voigt(parameters: str):
+    """A scene edit: the plugin normal law kelvin_voigt (plugins: its file, on a new first
+    line) with ``parameters: {<parameters>}``; the normal law is then on line 9."""
+    def edit(text: str) -> str:
+        law = "normal: {law: kelvin_voigt, stiffness: 1.0e+4, parameters: {" + parameters + "}}"
+        return f"plugins: ['{KELVIN_VOIGT_FILE}']\n" + _replace(NORMAL, law)(text)
+    return edit
+
+
+KELVIN_VOIGT_FILE = REPO / "plugins" / "kelvin_voigt" / "ddaframe_kelvin_voigt.py"
 DISC1 = "- {center: [1.0, 0.0], radius: 0.5, material: rock}"
 MATERIAL = "rock: {density: 2.0, young: 1.0e+4, poisson: 0.3}"
 NORMAL = "normal: {stiffness: 1.0e+4}"
@@ -72,13 +86,53 @@ BROKEN = {
     "string-for-number": (_replace("density: 2.0", "density: heavy"),
                           ["materials.rock.density", "got 'heavy'"]),
     "unknown-integrator": (_append("integrator: euler\n"), ["integrator", "'euler'"]),
-    # detected when the Model composes its terms, not by the schema
+    # detected by the scene builder against the term registry, not by the schema
     "unknown-normal-law": (_replace(NORMAL, "normal: {law: nope, stiffness: 1.0e+4}"),
-                           ["contact.normal.law", "'nope'"]),
+                           ["contact.normal.law (line 8)", "unknown contact law", "'nope'",
+                            "allowed: one of 'normal_contact'"]),
     "unknown-shear-law": (_append("  shear: {law: nope, friction: 0.5}\n"),
-                          ["contact.shear.law", "'nope'"]),
+                          ["contact.shear.law (line 9)", "unknown contact law", "'nope'"]),
     "shear-law-as-normal-law": (_replace(NORMAL, "normal: {law: shear_contact, stiffness: 1.0e+4}"),
-                                ["contact.normal.law", "'shear_contact'"]),
+                                ["contact.normal.law (line 8)", "a shear law, not a normal contact law",
+                                 "'shear_contact'"]),
+    "normal-law-as-shear-law": (_append("  shear: {law: normal_contact, friction: 0.5}\n"),
+                                ["contact.shear.law (line 9)", "a normal law", "'normal_contact'"]),
+    # law parameters, checked against the law's declared parameters
+    "shear-stiffness-given-twice": (_append("  shear: {friction: 0.5, parameters: {stiffness: 5.0}}\n"),
+                                    ["scene.yaml: contact.shear.parameters.stiffness (line 9): given twice, "
+                                     "also as contact.shear.stiffness", "got 5.0"]),
+    "shear-friction-given-twice": (_append("  shear: {friction: 0.5, parameters: {friction: high}}\n"),
+                                   ["contact.shear.parameters.friction (line 9): given twice, also as "
+                                    "contact.shear.friction", "got 'high'"]),
+    "normal-stiffness-given-twice": (_replace(NORMAL, "normal: {stiffness: 1.0e+4, parameters: {stiffness: 5.0}}"),
+                                     ["contact.normal.parameters.stiffness (line 8): given twice, also as "
+                                      "contact.normal.stiffness", "got 5.0"]),
+    "unknown-law-parameter": (_replace(NORMAL, "normal: {stiffness: 1.0e+4, parameters: {friction: high}}"),
+                              ["contact.normal.parameters.friction (line 8): unknown parameter of law "
+                               "'normal_contact'", "got 'high'"]),
+    "plugin-law-parameter-not-a-number": (_kelvin_voigt("restitution: high"),
+                                          ["contact.normal.parameters.restitution (line 9): must be a number",
+                                           "got 'high'", "allowed: number > 0 and <= 1"]),
+    "plugin-law-parameter-out-of-range": (_kelvin_voigt("restitution: 1.5"),
+                                          ["contact.normal.parameters.restitution (line 9): must be <= 1",
+                                           "got 1.5", "allowed: number > 0 and <= 1"]),
+    "plugin-law-parameter-not-finite": (_kelvin_voigt("restitution: 1" + "0" * 400),
+                                        ["contact.normal.parameters.restitution (line 9): must be a finite "
+                                         "number", "got 1000"]),
+    "plugin-law-parameter-inf": (_kelvin_voigt("restitution: .inf"),
+                                 ["contact.normal.parameters.restitution (line 9): must be a finite number",
+                                  "got inf"]),
+    "plugin-law-parameter-unknown": (_kelvin_voigt("restitutoin: 0.5"),
+                                     ["contact.normal.parameters.restitutoin (line 9): unknown parameter of law "
+                                      "'kelvin_voigt'", "allowed: restitution"]),
+    "plugin-law-parameter-missing": (_kelvin_voigt(""),
+                                     ["contact.normal.parameters (line 9): required parameter 'restitution' of "
+                                      "law 'kelvin_voigt' is missing", "got no keys"]),
+    "plugin-law-without-its-plugin": (_replace(NORMAL, "normal: {law: kelvin_voigt, stiffness: 1.0e+4}"),
+                                      ["contact.normal.law (line 8): unknown contact law", "'kelvin_voigt'"]),
+    "plugin-module-missing": (lambda text: "plugins: [no_such_plugin_module_for_test]\n" + text,
+                              ["scene.yaml: plugins[0] (line 1): cannot load it: ModuleNotFoundError",
+                               "got 'no_such_plugin_module_for_test'"]),
     "missing-discs": (lambda text: text.split("discs:")[0] + "contact:" + text.split("contact:")[1],
                       ["scene.yaml: discs", "required key is missing"]),
     "yaml-syntax-error": (_replace("steps: 5}", "steps: 5"), ["scene.yaml: line 2", "YAML syntax error"]),
@@ -136,6 +190,28 @@ def test_the_small_scene_itself_is_valid(tmp_path):
 def test_unknown_shear_law_with_zero_friction_is_rejected(tmp_path):
     scene = write_scene(tmp_path, SMALL_SCENE_YAML + "  shear: {law: nope, friction: 0.0}\n")
     assert_one_line_error(run_cli("check", scene), "contact.shear.law", "'nope'")
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_a_plugin_file_that_fails_to_load_is_a_one_line_error(tmp_path, command):
+    (tmp_path / "broken_law.py").write_text("raise RuntimeError('boom')\n")
+    scene = write_scene(tmp_path, "plugins: [broken_law.py]\n" + SMALL_SCENE_YAML)
+    args = ["check", scene] if command == "check" else ["run", scene, "--out", tmp_path / "out", "--quiet"]
+    proc = run_cli(*args)
+    assert_one_line_error(proc, "scene.yaml: plugins[0] (line 1): cannot load it: RuntimeError: boom",
+                          "got 'broken_law.py'")
+    assert proc.stdout == "" and not (tmp_path / "out").exists()
+
+
+def test_a_plugin_laws_parameters_run(tmp_path):
+    """The checked parameters reach the law: an integer restitution is a number like 1.0."""
+    scene = write_scene(tmp_path, _kelvin_voigt("restitution: 1")(SMALL_SCENE_YAML))
+    proc = run_cli("check", scene)
+    assert proc.returncode == 0, proc.stderr
+    assert "kelvin_voigt" in proc.stdout.split("terms:")[1]
+    proc = run_cli("run", scene, "--out", tmp_path / "out", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "out" / "summary.json").exists()
 
 
 # ================================================================ bad arguments
@@ -348,13 +424,14 @@ def test_terms_json_gives_the_declared_metadata():
 def test_check_scene_with_a_plugin_file(tmp_path):
     data = small_scene()
     data["contact"]["shear"] = {"law": "cundall_strack", "friction": 0.5}
-    data["plugins"] = [str(PLUGIN_FILE)]
+    plugin = installed_plugin_file()     # the file its entry point imports, too
+    data["plugins"] = [str(plugin)]
     proc = run_cli("check", write_scene(tmp_path, data))
     assert proc.returncode == 0, proc.stderr
     line = proc.stdout.strip()
     assert line.startswith("ok:")
     assert "cundall_strack" in line.split("terms:")[1]
-    assert str(PLUGIN_FILE) in line
+    assert str(plugin) in line
 
 
 # =========================================================== validate

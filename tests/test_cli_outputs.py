@@ -1,4 +1,6 @@
-"""``ddaframe run --set / --log-json``, the probe columns of the history and ``ddaframe plot``."""
+"""``ddaframe run --set / --log-json``, the probe columns of the history and ``ddaframe plot``.
+
+Needs matplotlib (``ddaframe plot``), from the ``test`` extra."""
 from __future__ import annotations
 
 import json

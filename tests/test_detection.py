@@ -36,7 +36,7 @@ def test_the_list_holds_every_pair_within_the_search_distance():
             m.step()
             listed = set(stage.current.topology.keys.tolist())
             assert set((i * s.count + j).tolist()) <= listed
-            touched |= set(stage.current.topology.keys[stage.current.closed].tolist())
+            touched |= set(stage.current.topology.keys[stage.closed].tolist())
         assert len(touched) >= 20, "the discs must collide"          # measured 30 to 45 pairs
         # measured 29 to 31 builds in 120 steps: the skin (0.05) lasts a few steps at up to
         # 5 m/s (5 mm a step); every step (120) would mean the list is never kept, 1 never rebuilt

@@ -51,11 +51,11 @@ def test_readme_python_example_runs():
 def test_validation_page_is_generated_from_the_committed_json():
     import json
 
-    from ddaframe.validation import report
+    from ddaframe_validation import report
     recs = json.loads((ROOT / "docs" / "validation.json").read_text())
     committed = (ROOT / "docs" / "validation.md").read_text()
     assert committed == report.build(recs, "figures"), \
-        "run: python -m ddaframe.validation.report docs/validation.json docs/validation.md"
+        "run: python -m ddaframe_validation.report docs/validation.json docs/validation.md"
     for name in re.findall(r"\]\(figures/([^)]+)\)", committed):
         assert (ROOT / "docs" / "figures" / name).is_file(), name
 
@@ -65,7 +65,7 @@ def test_validation_json_matches_the_code():
     # reproduced within the dt-discretisation tolerance of validation/convergence.json
     import json
 
-    from ddaframe.validation import convergence, wave
+    from ddaframe_validation import convergence, wave
     recs = {(r["case"], r["quantity"], r["variant"]): r["value"]
             for r in json.loads((ROOT / "docs" / "validation.json").read_text())}
     study = convergence.load()["cases"]["wave_1d"]
@@ -77,13 +77,13 @@ def test_validation_json_matches_the_code():
 def test_accuracy_page_is_generated_from_the_committed_json(tmp_path):
     import json
 
-    from ddaframe.validation import accuracy
+    from ddaframe_validation import accuracy
     data = json.loads((ROOT / "docs" / "accuracy.json").read_text())
     out = tmp_path / "accuracy.md"
     accuracy.write_doc(data, out)
     committed = (ROOT / "docs" / "accuracy.md").read_text()
     assert committed == out.read_text(), \
-        "run: python -m ddaframe.validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json"
+        "run: python -m ddaframe_validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json"
     for name in re.findall(r"\]\(figures/([^)]+)\)", committed):
         assert (ROOT / "docs" / "figures" / name).is_file(), name
 

@@ -1,4 +1,6 @@
-"""The documentation site (mkdocs.yml, docs/) builds without a warning and shows every page."""
+"""The documentation site (mkdocs.yml, docs/) builds without a warning and shows every page.
+
+Needs mkdocs and pymdown-extensions, from the ``test`` extra (or ``docs``)."""
 import subprocess
 import sys
 from pathlib import Path

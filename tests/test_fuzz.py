@@ -3,6 +3,8 @@ numerical check (3), or refuse the input with one line (2) and write nothing; ne
 traceback. Mutations of a valid scene: wrong types, missing and unknown keys, extreme and
 non-finite numbers, huge lists, deep nesting. (`run` is given --steps 2, so that a
 mutated step count or end time cannot make an example run for long; `check` sees it.)
+
+Needs hypothesis, from the ``test`` extra.
 """
 from __future__ import annotations
 

@@ -15,6 +15,8 @@ contacts):
   (measured 2.7e-9);
 * a Verlet skin of 0 (list rebuilt every step) against the default skin: the extra
   listed pairs are open and add nothing, so the same round-off bound as the kernels.
+
+Needs numba (the compiled kernels), from the ``test`` extra (or ``fast``).
 """
 from __future__ import annotations
 
@@ -27,7 +29,7 @@ from ddaframe.contact.topology import PairTopology
 from ddaframe.kernels import numba_kernels, numpy_kernels
 from ddaframe.model import Model
 from ddaframe.testing import random_discs
-from ddaframe.validation.bench.scene import rockfall_scene
+from ddaframe_validation.bench.scene import rockfall_scene
 
 EPS = np.finfo(float).eps
 STEPS = 150

@@ -86,18 +86,21 @@ def test_scene_without_contact_has_no_pair_term_and_runs():
     data = small_scene()
     del data["contact"]
     model = Model.from_dict(data)
-    assert model.contact_terms == []
+    assert model.contact_laws == []
     model.step(2)
     assert len(model.contacts) == 0
 
 
 @pytest.mark.parametrize("code, heavy", [
     # numba loads at the first kernel call, meshio at the first frame, dask in a sweep
-    ("import ddaframe; ddaframe.Model", ("matplotlib", "meshio", "numba", "dask", "distributed")),
+    ("import ddaframe; ddaframe.Model",
+     ("matplotlib", "meshio", "numba", "dask", "distributed", "ddaframe_validation")),
+    # the validation package loads only when `ddaframe validate` or `bench` runs (or shows
+    # its help): the parser does not need it, and `ddaframe run` works without it
     ("import ddaframe.cli, ddaframe.sweep; ddaframe.cli.build_parser()",
-     ("matplotlib", "dask", "distributed")),
+     ("matplotlib", "dask", "distributed", "ddaframe_validation")),
 ])
-def test_import_does_not_pull_plotting_mesh_or_cluster_libraries(code, heavy):
+def test_import_does_not_pull_plotting_mesh_cluster_or_validation_code(code, heavy):
     modules = modules_after(code)
     assert "ddaframe.model" in modules                      # the probe did import the package
     for name in heavy:

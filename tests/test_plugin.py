@@ -1,4 +1,8 @@
-"""The shipped plugin (plugins/cundall_strack) through the public plugin paths."""
+"""The shipped plugin (plugins/cundall_strack) through the public plugin paths.
+
+Needs the plugin installed (pip install -e ./plugins/cundall_strack, part of the README's
+test command): its scenes name the law cundall_strack, found through the entry point, and
+one test imports its module ddaframe_cundall_strack in a new interpreter."""
 import subprocess
 import sys
 import textwrap
@@ -102,8 +106,13 @@ def test_scene_plugins_key_loads_a_module_file(tmp_path):
 
 
 def test_scene_plugins_path_of_an_installed_plugin_is_accepted():
+    # the file the entry point imports: plugins/cundall_strack/ itself after an editable
+    # install, its copy in site-packages after a regular one (naming the repository's file
+    # there would be a second, different file registering the same name)
+    import importlib.util
+    installed = importlib.util.find_spec(get_term("cundall_strack").__module__).origin
     scene = clamped_scene("cundall_strack", steps=2)
-    scene["plugins"] = [str(PLUGIN_FILE)]
+    scene["plugins"] = [installed]
     Model.from_dict(scene).run()
 
 

@@ -3,16 +3,18 @@ from __future__ import annotations
 
 import copy
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from ddaframe.errors import SceneError
+from ddaframe.errors import PluginError, SceneError
 from ddaframe.scene import build as build_module
 from ddaframe.scene.build import build_scene, build_scene_from_file
 from ddaframe.scene.loader import load_yaml
 from ddaframe.scene.schema import Scene
+from ddaframe.terms import Param, get_term, registry
 
 SCENES = Path(build_module.__file__).resolve().parent.parent / "scenes"
 
@@ -45,6 +47,25 @@ def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
     path = tmp_path / name
     path.write_text(text, encoding="utf-8")
     return path
+
+
+#: a plugin normal law with a parameter of its own (restitution, in (0, 1], required)
+KELVIN_VOIGT = Path(__file__).resolve().parent.parent / "plugins" / "kelvin_voigt" / "ddaframe_kelvin_voigt.py"
+
+
+@pytest.fixture
+def own_registry():
+    """The plugins a test loads leave the registry with it."""
+    with registry.isolated():
+        yield
+
+
+def kelvin_voigt_scene(**parameters) -> dict:
+    """base_scene with the plugin's normal law (loaded from its file), given ``parameters``."""
+    data = base_scene()
+    data["plugins"] = [str(KELVIN_VOIGT)]
+    data["contact"] = {"normal": {"law": "kelvin_voigt", "stiffness": 1e4, "parameters": parameters}}
+    return data
 
 
 # ===================================================================== generators
@@ -174,12 +195,12 @@ def test_contact_defaults():
     assert contact.detection.search_distance is None and contact.detection.max_iterations == 20
 
 
-def test_contact_law_names_and_parameters_are_free():
-    data = base_scene()
-    data["contact"] = {"normal": {"law": "my_law", "stiffness": 1e4, "parameters": {"a": 1, "b": "x"}},
-                       "detection": {"policy": "paper", "search_distance": 0.01, "max_iterations": 5}}
+def test_contact_law_parameters_are_checked_and_held_as_floats(own_registry):
+    data = kelvin_voigt_scene(restitution=1)
+    data["contact"]["detection"] = {"policy": "paper", "search_distance": 0.01, "max_iterations": 5}
     contact = build_scene(data).contact
-    assert contact.normal.law == "my_law" and contact.normal.parameters == {"a": 1, "b": "x"}
+    assert contact.normal.law == "kelvin_voigt" and contact.normal.parameters == {"restitution": 1.0}
+    assert type(contact.normal.parameters["restitution"]) is float
     assert contact.shear is None
     assert (contact.detection.policy, contact.detection.search_distance) == ("paper", 0.01)
 
@@ -238,13 +259,13 @@ def test_point_loads_default_to_the_centre():
     np.testing.assert_allclose(loads.force, [[0, -1], [2, 0]])
 
 
-def test_plugins_paths_resolved_relative_to_scene_file(tmp_path):
+def test_plugins_paths_resolved_relative_to_scene_file(tmp_path, own_registry):
     (tmp_path / "laws").mkdir()
     (tmp_path / "laws" / "my_law.py").write_text("# plugin\n")
     data = base_scene()
-    data["plugins"] = ["my_package.my_law", "./laws/my_law.py"]
+    data["plugins"] = ["ddaframe_cundall_strack", "./laws/my_law.py"]
     built = build_scene(data, source=tmp_path / "scene.yaml")
-    assert built.plugins == ("my_package.my_law", str((tmp_path / "laws" / "my_law.py").resolve()))
+    assert built.plugins == ("ddaframe_cundall_strack", str((tmp_path / "laws" / "my_law.py").resolve()))
 
     data["plugins"] = ["laws/missing.py"]
     with pytest.raises(SceneError, match=r"plugins\[0\].*'laws/missing.py'"):
@@ -386,6 +407,223 @@ def test_missing_key_is_named():
 def test_top_level_not_a_mapping():
     with pytest.raises(SceneError, match="mapping"):
         build_scene([1, 2])
+
+
+# ====================================================== contact laws and parameters
+
+
+def contact_scene(normal=None, shear=None) -> dict:
+    """base_scene with ``contact`` (normal: stiffness 1e4 unless given)."""
+    data = base_scene()
+    data["contact"] = {"normal": normal or {"stiffness": 1e4}}
+    if shear is not None:
+        data["contact"]["shear"] = shear
+    return data
+
+
+LAW_MISTAKES = [
+    # (id, scene, start of the message, value shown, text of what is allowed)
+    ("shear parameter given twice (stiffness)",
+     contact_scene(shear={"friction": 0.5, "parameters": {"stiffness": 5.0}}),
+     "contact.shear.parameters.stiffness: given twice, also as contact.shear.stiffness "
+     "(which defaults to contact.normal.stiffness)", "5.0", "contact.shear.stiffness alone"),
+    ("shear parameter given twice (stiffness set)",
+     contact_scene(shear={"friction": 0.5, "stiffness": 1e3, "parameters": {"stiffness": 5.0}}),
+     "contact.shear.parameters.stiffness: given twice, also as contact.shear.stiffness;", "5.0",
+     "contact.shear.stiffness alone"),
+    ("shear parameter given twice (friction)",
+     contact_scene(shear={"friction": 0.5, "parameters": {"friction": "high"}}),
+     "contact.shear.parameters.friction: given twice, also as contact.shear.friction", "'high'",
+     "contact.shear.friction alone (law 'shear_contact' has no other parameters)"),
+    ("normal parameter given twice", contact_scene(normal={"stiffness": 1e4, "parameters": {"stiffness": 2}}),
+     "contact.normal.parameters.stiffness: given twice, also as contact.normal.stiffness", "2",
+     "contact.normal.stiffness alone"),
+    ("unknown normal parameter", contact_scene(normal={"stiffness": 1e4, "parameters": {"friction": "high"}}),
+     "contact.normal.parameters.friction: unknown parameter of law 'normal_contact'", "'high'",
+     "none (law 'normal_contact' takes only contact.normal.stiffness)"),
+    ("unknown shear parameter", contact_scene(shear={"law": "coulomb_friction", "friction": 0.5,
+                                                     "parameters": {"k": 1.0}}),
+     "contact.shear.parameters.k: unknown parameter of law 'coulomb_friction'", "1.0",
+     "none (law 'coulomb_friction' takes only contact.shear.friction and contact.shear.stiffness)"),
+    ("unknown normal law", contact_scene(normal={"law": "nope", "stiffness": 1e4}),
+     "contact.normal.law: unknown contact law", "'nope'", "one of 'normal_contact'"),
+    ("unknown shear law", contact_scene(shear={"law": "nope", "friction": 0.0}),
+     "contact.shear.law: unknown contact law", "'nope'", "'coulomb_friction'"),
+    ("shear law as the normal law", contact_scene(normal={"law": "shear_contact", "stiffness": 1e4}),
+     "contact.normal.law: a shear law, not a normal contact law", "'shear_contact'", "one of 'normal_contact'"),
+    ("normal law as the shear law", contact_scene(shear={"law": "normal_contact", "friction": 0.5}),
+     "contact.shear.law: a normal law, not a shear (tangential) contact law", "'normal_contact'",
+     "'shear_contact'"),
+    ("body term as the normal law", contact_scene(normal={"law": "elastic", "stiffness": 1e4}),
+     "contact.normal.law: a disc term, not a normal contact law", "'elastic'", "'normal_contact'"),
+]
+
+
+@pytest.mark.parametrize("data, start, value, allowed", [m[1:] for m in LAW_MISTAKES],
+                         ids=[m[0] for m in LAW_MISTAKES])
+def test_contact_law_mistakes_are_one_line_errors(data, start, value, allowed):
+    message = scene_error(copy.deepcopy(data))
+    assert "\n" not in message
+    assert message.startswith(start), message
+    assert f"; got {value}; allowed: " in message, message
+    assert allowed in message.split("; allowed: ", 1)[1], message
+
+
+RESTITUTION = "number > 0 and <= 1"      # what the plugin's Param allows
+PLUGIN_PARAMETER_MISTAKES = [
+    # (id, parameters, problem, value shown, allowed (None: the schema's text))
+    ("not a number", {"restitution": "high"}, "must be a number", "'high'", RESTITUTION),
+    ("numeric string", {"restitution": "0.5"}, "must be a number", "'0.5'", RESTITUTION),
+    ("above the range", {"restitution": 1.5}, "must be <= 1", "1.5", RESTITUTION),
+    ("at the open low end", {"restitution": 0}, "must be > 0", "0", RESTITUTION),
+    ("below the range", {"restitution": -0.5}, "must be > 0", "-0.5", RESTITUTION),
+    ("integer beyond floats", {"restitution": 10**400}, "must be a finite number", "1000", RESTITUTION),
+    ("inf (refused by the schema)", {"restitution": math.inf}, "must be a finite number", "inf", None),
+]
+
+
+@pytest.mark.parametrize("parameters, problem, value, allowed", [m[1:] for m in PLUGIN_PARAMETER_MISTAKES],
+                         ids=[m[0] for m in PLUGIN_PARAMETER_MISTAKES])
+def test_a_plugin_laws_parameter_is_checked_against_its_declaration(own_registry, parameters, problem,
+                                                                     value, allowed):
+    message = scene_error(kelvin_voigt_scene(**parameters))
+    assert message.startswith(f"contact.normal.parameters.restitution: {problem}; got {value}"), message
+    assert "\n" not in message and "; allowed: " in message
+    if allowed is not None:
+        assert message.endswith(f"; allowed: {allowed}"), message
+
+
+def test_unknown_parameter_of_a_plugin_law_lists_its_own(own_registry):
+    message = scene_error(kelvin_voigt_scene(restitutoin=0.5))
+    assert message == ("contact.normal.parameters.restitutoin: unknown parameter of law 'kelvin_voigt'; "
+                       "got 0.5; allowed: restitution"), message
+
+
+def test_required_parameter_of_a_plugin_law(own_registry):
+    message = scene_error(kelvin_voigt_scene())
+    assert message.startswith("contact.normal.parameters: required parameter 'restitution' of law "
+                              "'kelvin_voigt' is missing (coefficient of restitution"), message
+    assert message.endswith("; got no keys; allowed: restitution: number > 0 and <= 1"), message
+
+
+def test_a_plugin_law_is_found_only_through_the_scenes_plugins(own_registry):
+    data = kelvin_voigt_scene(restitution=0.5)
+    del data["plugins"]
+    assert scene_error(data).startswith("contact.normal.law: unknown contact law; got 'kelvin_voigt'")
+
+
+def test_the_slots_own_keys_are_checked_against_the_laws_ranges(tmp_path, own_registry):
+    path = tmp_path / "capped.py"
+    path.write_text(textwrap.dedent('''
+        from ddaframe.terms import Param, ShearLaw, register
+        @register
+        class Capped(ShearLaw):
+            """Pi K F"""
+            name = "capped_friction_for_test"
+            parameters = {**ShearLaw.parameters, "friction": Param("mu", low=0.0, high=1.0)}
+    '''))
+    data = contact_scene(shear={"law": "capped_friction_for_test", "friction": 1.5})
+    data["plugins"] = [str(path)]
+    assert scene_error(data) == ("contact.shear.friction: must be <= 1; got 1.5; "
+                                 "allowed: number >= 0 and <= 1")
+
+
+def test_a_law_that_does_not_take_the_slots_key(tmp_path, own_registry):
+    path = tmp_path / "bare.py"
+    path.write_text(textwrap.dedent('''
+        from ddaframe.terms import NormalContact, register
+        @register
+        class Bare(NormalContact):
+            """Pi K F"""
+            name = "bare_normal_for_test"
+            parameters = {}
+    '''))
+    data = contact_scene(normal={"law": "bare_normal_for_test", "stiffness": 1e4})
+    data["plugins"] = [str(path)]
+    assert scene_error(data).startswith("contact.normal.law: law 'bare_normal_for_test' does not declare "
+                                        "the parameter 'stiffness' that contact.normal.stiffness gives it")
+
+
+@pytest.mark.parametrize("source, problem", [
+    ("raise RuntimeError('boom')\n", "cannot load it: RuntimeError: boom"),
+    ("from ddaframe.terms import NormalContact, register\n"
+     "@register\nclass Clash(NormalContact):\n    name = 'normal_contact'\n",
+     "term name 'normal_contact' is already registered by"),
+])
+def test_a_plugin_that_fails_to_load_names_its_entry(tmp_path, own_registry, source, problem):
+    (tmp_path / "broken.py").write_text(source)
+    data = base_scene()
+    data["plugins"] = ["ddaframe_cundall_strack", "broken.py"]
+    with pytest.raises(PluginError) as info:
+        build_scene(data, source=tmp_path / "scene.yaml")
+    message = str(info.value)
+    assert message.startswith(f"scene.yaml: plugins[1]: {problem}"), message
+    assert "; got 'broken.py'; allowed: " in message and "\n" not in message
+
+
+def test_a_missing_plugin_module_names_its_entry(own_registry):
+    data = base_scene()
+    data["plugins"] = ["no_such_plugin_module_for_test"]
+    with pytest.raises(PluginError, match=r"^plugins\[0\]: cannot load it: ModuleNotFoundError: .*"
+                                          r"got 'no_such_plugin_module_for_test'"):
+        build_scene(data)
+
+
+def test_contact_law_errors_carry_the_yaml_line(tmp_path, own_registry):
+    text = SCENE_YAML + textwrap.dedent(f"""\
+        plugins: ['{KELVIN_VOIGT}']
+        contact:
+          normal:
+            law: kelvin_voigt
+            stiffness: 1.0e+4
+            parameters:
+              restitution: 2
+          shear:
+            friction: 0.5
+        """)
+    lines = {number: line for number, line in enumerate(text.splitlines(), 1)}
+    restitution = next(n for n, line in lines.items() if "restitution:" in line)
+    with pytest.raises(SceneError) as info:
+        build_scene_from_file(write(tmp_path, text, "case.yaml"))
+    assert str(info.value) == (f"case.yaml: contact.normal.parameters.restitution (line {restitution}): "
+                               f"must be <= 1; got 2; allowed: number > 0 and <= 1")
+    law = restitution - 3
+    with pytest.raises(SceneError, match=rf"^case\.yaml: contact\.normal\.law \(line {law}\): unknown"):
+        build_scene_from_file(write(tmp_path, text.replace("law: kelvin_voigt", "law: kelvin"), "case.yaml"))
+    shear = restitution + 1
+    with pytest.raises(SceneError, match=rf"^case\.yaml: contact\.shear\.parameters\.stiffness \(line {shear + 2}\): "
+                                         r"given twice"):
+        build_scene_from_file(write(tmp_path, text.replace("restitution: 2", "restitution: 0.5")
+                                    + "    parameters: {stiffness: 5.0}\n", "case.yaml"))
+
+
+def test_python_terms_and_the_builder_share_the_parameter_check(own_registry):
+    """Term.resolve_parameters (terms built from Python) says what the builder says."""
+    message = scene_error(kelvin_voigt_scene(restitution=1.5))
+    with pytest.raises(SceneError) as info:
+        get_term("kelvin_voigt")(stiffness=1e4, restitution=1.5)
+    assert str(info.value) == "term 'kelvin_voigt': parameter 'restitution' must be <= 1; got 1.5; " \
+                              "allowed: number > 0 and <= 1"
+    assert message.split(": ", 1)[1] == str(info.value).split("'restitution' ", 1)[1]
+    with pytest.raises(SceneError, match=r"parameter 'stiffness' must be a number; got 'high'; allowed: number > 0$"):
+        get_term("normal_contact")(stiffness="high")
+    with pytest.raises(SceneError, match=r"must be a list of 2 numbers, not of shape \(3,\)"):
+        get_term("body_force")(gravity=[0.0, -9.8, 0.0])
+
+
+@pytest.mark.parametrize("param, value, expected", [
+    (Param("d", low=0.0), 0.0, None),
+    (Param("d", low=0.0), True, ("must be a number", "number >= 0")),
+    (Param("d", low=0.0, open_low=True, high=1.0), 1.0, None),
+    (Param("d", low=0.0, open_low=True, high=1.0), float("nan"), ("must be a finite number", "number > 0 and <= 1")),
+    (Param("d"), [1.0], ("must be a single number, not of shape (1,)", "number")),
+    (Param("d", low=0.0, per_entity=True), [1.0, 2.0], None),
+    (Param("d", low=0.0, per_entity=True), [1.0, -2.0], ("must be >= 0", "number >= 0, or one such value per entity")),
+    (Param("d", shape=(2,)), [1, 2], None),
+    (Param("d", shape=(2,)), None, ("must be a number", "list of 2 numbers")),
+])
+def test_param_check(param, value, expected):
+    assert param.check(value) == expected
 
 
 # ============================================================== YAML files, lines

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from ddaframe.validation.stability import run_case
+from ddaframe_validation.stability import run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -39,11 +39,11 @@ def test_trapezoidal_energy_stop_when_a_stiff_contact_opens_and_step_cuts_get_pa
 
 
 def test_stability_page_is_generated_from_the_committed_json():
-    from ddaframe.validation import stability_report
+    from ddaframe_validation import stability_report
     data = json.loads((ROOT / "validation" / "stability.json").read_text())
     committed = (ROOT / "docs" / "stability.md").read_text()
     assert committed == stability_report.build_doc(data, "figures"), \
-        ("run: python -m ddaframe.validation.stability --from-json validation/stability.json "
+        ("run: python -m ddaframe_validation.stability --from-json validation/stability.json "
          "--doc docs/stability.md --figures docs/figures")
     for name in re.findall(r"\]\(figures/([^)]+)\)", committed):
         assert (ROOT / "docs" / "figures" / name).is_file(), name

@@ -1,4 +1,6 @@
-"""``ddaframe study``: observed orders of the integrators, probes, references, the CLI."""
+"""``ddaframe study``: observed orders of the integrators, probes, references, the CLI.
+
+Needs matplotlib (``ddaframe study --plot``), from the ``test`` extra."""
 from __future__ import annotations
 
 import json
@@ -80,7 +82,7 @@ def test_probe_kinds_on_the_two_disc_collision():
     # the bundled scene's closed forms (validation/closed_forms.py) are met to the
     # first-order error of the paper's scheme: contact duration and restitution at
     # dt 1e-4 are within 2x of the measured dt-convergence ((validation) 0.0022, 0.0069)
-    from ddaframe.validation.closed_forms import two_disc_collision
+    from ddaframe_validation.closed_forms import two_disc_collision
     duration, e = two_disc_collision(0.5, 0.5, 2.0, 2.0, 1e4, 1e4, 0.3, 0.3, 1e4, 1.0, 0.0)
     path = REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml"
     result = run_study(path, [2e-4, 1e-4], ["shi"], ["direct"])

@@ -2,7 +2,9 @@
 processes, compared with the same runs done one after the other in this process; a stopped
 run reported while the others finish; a rerun that redoes only the missing and the stopped
 run (through ``--scheduler``, on a cluster this test starts); bad input as one line, exit 2,
-nothing written."""
+nothing written.
+
+Needs dask[distributed] and matplotlib (the sweep plot), from the ``test`` extra."""
 from __future__ import annotations
 
 import contextlib

@@ -1,9 +1,17 @@
 """Registry-wide property tests: every registered term, plugins included, through the
-public harness ddaframe.testing (see its docstring for the tolerances)."""
+public harness ddaframe.testing (see its docstring for the tolerances).
+
+Needs hypothesis (the ``test`` extra). The property tests run on every term registered
+when the module is collected: with plugins/cundall_strack installed (the README's test
+command) that includes cundall_strack; test_registry_holds_builtins_and_plugin checks the
+plugin either way, loading it from its file when its entry point is not installed."""
+from importlib.metadata import entry_points
+
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from conftest import BUILTIN_TERMS, PLUGIN_FILE
 from ddaframe.contact.geometry import contact_geometry
 from ddaframe.state import displacement_matrix
 from ddaframe.terms import Param, Support, get_term, registered_terms
@@ -18,10 +26,24 @@ def test_check_all_runs_the_harness_on_every_registered_term():
 
 
 def test_registry_holds_builtins_and_plugin():
-    expected = {"elastic", "point_load", "body_force", "inertia", "viscosity", "fixed_spring",
-                "normal_contact", "shear_contact", "coulomb_friction", "cundall_strack"}
-    assert expected <= set(TERMS)
-    assert "entry point" in get_term("cundall_strack").origin
+    """The built-in terms and the shipped plugin's cundall_strack: found through its entry
+    point when plugins/cundall_strack is installed (pip install -e ./plugins/cundall_strack),
+    otherwise loaded from its file, as a scene's ``plugins:`` entry would load it."""
+    from ddaframe.terms import registry
+    installed = any(ep.name == "cundall_strack"
+                    for ep in entry_points(group=registry.ENTRY_POINT_GROUP))
+    with registry.isolated():                     # a plugin loaded here leaves with the test
+        if installed:
+            how = "through the entry point (plugins/cundall_strack is installed)"
+        else:
+            how = f"from its file {PLUGIN_FILE} (plugins/cundall_strack is not installed)"
+            assert registry.load_plugin(str(PLUGIN_FILE)) == ["cundall_strack"], how
+        print(f"cundall_strack found {how}")
+        names = set(registered_terms())
+        origin = get_term("cundall_strack").origin
+    assert set(BUILTIN_TERMS) | {"cundall_strack"} <= names, how
+    expected_origin = "entry point cundall_strack" if installed else f"scene plugin {PLUGIN_FILE}"
+    assert origin.startswith(expected_origin), (origin, how)
 
 
 @pytest.mark.parametrize("name", TERMS)
@@ -76,16 +98,16 @@ def test_harness_rejects_unbalanced_contact():
         """Normal contact whose force acts on the first disc only. Pi K F."""
         name = "one_sided_for_test"
 
-        def blocks(self, ctx):
-            k, f = super().blocks(ctx)
+        def blocks(self, ctx, inputs):
+            k, f = super().blocks(ctx, inputs)
             f = f.copy()
             f[:, 4:] = 0.0
             return k, f
 
-        def energy(self, ctx, d):
+        def energy(self, ctx, d, inputs):
             d = d.copy()
             d[:, 4:] = 0.0
-            return super().energy(ctx, d)
+            return super().energy(ctx, d, inputs)
 
     with pytest.raises(AssertionError):
         check_term(OneSided, 1)

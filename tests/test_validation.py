@@ -2,7 +2,7 @@
 Case 2 cut to 10 ms, and the trend claims of the sweeps (paper sections 3.2-3.4).
 
 Regression tolerances come from the dt-convergence study in
-validation/convergence.json (python -m ddaframe.validation.convergence): tol =
+validation/convergence.json (python -m ddaframe_validation.convergence): tol =
 |q(dt) - q(dt/2)|, what halving the paper's step changes; a change of q(dt) smaller
 than that is within the method's own discretisation error, a larger one is not.
 """
@@ -10,7 +10,7 @@ than that is within the method's own discretisation error, a larger one is not.
 import numpy as np
 import pytest
 
-from ddaframe.validation import convergence, records, rockfall, scenes, suite, sweeps, wave
+from ddaframe_validation import convergence, records, rockfall, scenes, suite, sweeps, wave
 
 STUDY = convergence.load()
 

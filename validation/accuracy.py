@@ -1,7 +1,7 @@
 """Error against run time for the four cases of docs/accuracy.md, and the page itself.
 
-    python -m ddaframe.validation.accuracy --json docs/accuracy.json --figures docs/figures
-    python -m ddaframe.validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json
+    python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
+    python -m ddaframe_validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json
 
 The first command runs the studies (about 6 minutes on 2 cores) and draws one
 work-precision diagram per case; the second writes the page from the JSON only, so
@@ -89,9 +89,13 @@ def _g(v) -> str:
 
 
 def _rel(path: str) -> str:
-    p = Path(path).resolve()
+    """A scene path as the JSON and the page show it: relative to the repository. A
+    relative path (the JSON's) is kept as it is, wherever ddaframe_validation is installed."""
+    p = Path(path)
+    if not p.is_absolute():
+        return p.as_posix()
     try:
-        return str(p.relative_to(ROOT))
+        return str(p.resolve().relative_to(ROOT))
     except ValueError:
         return p.name
 
@@ -296,10 +300,10 @@ def advice(data: dict) -> str:
 HEADER = """# Accuracy: error against run time
 
 Generated from `docs/accuracy.json` by
-`python -m ddaframe.validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json`;
+`python -m ddaframe_validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json`;
 do not edit by hand. The runs and the figures come from
 
-    python -m ddaframe.validation.accuracy --json docs/accuracy.json --figures docs/figures
+    python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
 
 (about 6 minutes on 2 cores). Each case is one `ddaframe study` (see its `--help`): for
 example the first one is
@@ -322,7 +326,7 @@ def write_doc(data: dict, path: Path) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m ddaframe.validation.accuracy")
+    ap = argparse.ArgumentParser(prog="python -m ddaframe_validation.accuracy")
     ap.add_argument("--json", type=Path, help="run the studies and write their JSON here")
     ap.add_argument("--figures", type=Path, help="write the work-precision diagrams here")
     ap.add_argument("--case", action="append", choices=list(STUDIES), help="only this case (repeatable)")

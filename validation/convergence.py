@@ -1,6 +1,6 @@
 """dt-convergence study behind the tolerances of the fast validation tests.
 
-    python -m ddaframe.validation.convergence [--write]
+    python -m ddaframe_validation.convergence [--write]
 
 Runs the 1D wave basic case and rockfall Case 2 cut to 10 ms at dt, dt/2 and dt/4
 (dt = 1e-4 s, the paper's step) and prints, for each measured quantity, the three
@@ -44,7 +44,7 @@ def rockfall_quantities(dt: float) -> dict:
 
 
 def study() -> dict:
-    out = {"dt": DT, "note": "tol = |q(dt) - q(dt/2)|; written by python -m ddaframe.validation.convergence --write",
+    out = {"dt": DT, "note": "tol = |q(dt) - q(dt/2)|; written by python -m ddaframe_validation.convergence --write",
            "cases": {}}
     for case, fn in (("wave_1d", wave_quantities), ("rockfall_case2_10ms", rockfall_quantities)):
         runs = [fn(DT / k) for k in (1, 2, 4)]

@@ -1,8 +1,8 @@
 """Stability campaign: where each integrator finishes a run and where it stops.
 
-    python -m ddaframe.validation.stability --json validation/stability.json \\
+    python -m ddaframe_validation.stability --json validation/stability.json \\
         --doc docs/stability.md --figures docs/figures [--jobs 2] [--family map ...]
-    python -m ddaframe.validation.stability --from-json validation/stability.json \\
+    python -m ddaframe_validation.stability --from-json validation/stability.json \\
         --doc docs/stability.md --figures docs/figures      # page and figures only
 
 Every run is a small scene (4 to 25 discs) run with one integrator (``shi``,
@@ -26,8 +26,8 @@ Families (``FAMILIES``), one section each in docs/stability.md:
 
 This module holds the scenes, the families, one run (``run_case``) and the campaign
 (``plan``, ``run_campaign``, the JSON). The page is written from the JSON by
-``ddaframe.validation.stability_report.build_doc`` and the figures by
-``ddaframe.validation.stability_plots.write_figures``.
+``ddaframe_validation.stability_report.build_doc`` and the figures by
+``ddaframe_validation.stability_plots.write_figures``.
 """
 from __future__ import annotations
 
@@ -433,7 +433,7 @@ def run_campaign(families=None, jobs: int = 1, progress=None, remedies: bool = T
         again = [(job, k, r) for job, r in zip(todo, runs) if r["integrator"] != "central_difference"
                  and not r["stable"] for k, (_, applies, _) in enumerate(REMEDIES) if applies(r)]
         fixes = _map(_remedy, again, jobs, say, "remedy")
-    return {"generated_by": "python -m ddaframe.validation.stability", "jobs": jobs,
+    return {"generated_by": "python -m ddaframe_validation.stability", "jobs": jobs,
             "wall_s": time.perf_counter() - t0, "health_defaults": DEFAULTS,
             "iteration_cap": ContactDetection().max_iterations, "solver": Solver().name,
             "integrators": list(INTEGRATORS), "remedy_names": [name for name, _, _ in REMEDIES],

@@ -1,6 +1,6 @@
 """Figures of the stability campaign, drawn from its JSON (validation/stability.json).
 
-Written by ``python -m ddaframe.validation.stability --figures DIR`` (:func:`write_figures`):
+Written by ``python -m ddaframe_validation.stability --figures DIR`` (:func:`write_figures`):
 
 * ``stability_map.png`` (family ``map``): finished and stable, or the check that stopped
   the run, over kp / E and dt, one panel per integrator, with the explicit limit

@@ -1,5 +1,6 @@
-"""The contact set of one step: geometry (fixed in the step) plus state (trial/committed)
-plus the linearised normal force each iteration's normal law provides to the shear law."""
+"""The contact set of one step: geometry (fixed in the step), the laws' state
+(trial/committed), the pairs' connectivity and the chattering count of the open-close
+iteration. Owned by the contact stage; the laws read it through ``ctx.contacts``."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -17,9 +18,6 @@ class Contacts:
     geometry: ContactGeometry
     state: ContactState
     topology: PairTopology
-    #: normal force at D = 0 and its tangent d(fn)/d(dn), set by the normal law's prepare()
-    normal_force0: np.ndarray = field(default=None)
-    normal_tangent: np.ndarray = field(default=None)
     #: state changes of each contact during this step's open-close iteration
     flips: np.ndarray = field(default=None)
     #: (local increments, their (dn - dn0, ds)) of the last frame_increments call
@@ -35,10 +33,6 @@ class Contacts:
         m = self.geometry.count
         if self.flips is None:
             self.flips = np.zeros(m, dtype=np.int64)
-        if self.normal_force0 is None:
-            self.normal_force0 = np.zeros(m)
-        if self.normal_tangent is None:
-            self.normal_tangent = np.zeros(m)
 
     @property
     def count(self) -> int:
@@ -51,16 +45,6 @@ class Contacts:
     @property
     def locked(self) -> np.ndarray:
         return self.flips >= self.LOCK_AFTER
-
-    @property
-    def closed(self) -> np.ndarray:
-        return self.state["closed"]
-
-    @property
-    def compressive_force0(self) -> np.ndarray:
-        """max(fn0, 0): the start-of-step normal force of Shi-type friction loads (a contact
-        that closes during the step, dn0 < 0, carries no friction load in that step)."""
-        return np.maximum(self.normal_force0, 0.0)
 
     def local(self, d: np.ndarray) -> np.ndarray:
         """(m, 8) increments of each pair's discs from the global (n, 4) or (4n,) d; the
@@ -94,7 +78,3 @@ class Contacts:
     def shear_increment(self, d: np.ndarray) -> np.ndarray:
         """G . d for local increments d (m, 8)."""
         return self.frame_increments(d)[:, 1]
-
-    def trial_normal_force(self, d: np.ndarray) -> np.ndarray:
-        """Linearised normal force fn0 + kn E.d (zero for open contacts)."""
-        return np.where(self.closed, self.normal_force0 + self.normal_tangent * self.normal_increment(d), 0.0)

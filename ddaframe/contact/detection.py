@@ -77,17 +77,22 @@ class VerletList:
             return float(moved.sum())
         return float(np.sum(np.partition(moved, moved.shape[0] - 2)[-2:]))
 
-    def export(self) -> tuple[dict, dict]:
-        """(arrays, numbers) of the list, for a checkpoint; ``load`` puts them back."""
-        arrays = {"i": self._i, "j": self._j}
-        if self._position is not None:
-            arrays.update(position=self._position, radius=self._radius)
-        return arrays, {"cutoff": self._cutoff, "builds": self.builds}
+    @property
+    def listed(self) -> tuple[np.ndarray, np.ndarray]:
+        """The listed pairs (i, j)."""
+        return self._i, self._j
 
-    def load(self, arrays: dict, numbers: dict) -> None:
-        self._i, self._j = arrays["i"], arrays["j"]
-        self._position, self._radius = arrays.get("position"), arrays.get("radius")
-        self._cutoff, self.builds = numbers["cutoff"], numbers["builds"]
+    def state_dict(self) -> dict:
+        """The list's whole state (arrays shared: a rebuild replaces them, never changes them)."""
+        sd = {"i": self._i, "j": self._j, "cutoff": self._cutoff, "builds": self.builds}
+        if self._position is not None:
+            sd.update(position=self._position, radius=self._radius)
+        return sd
+
+    def load_state_dict(self, sd: dict) -> None:
+        self._i, self._j = np.asarray(sd["i"]), np.asarray(sd["j"])
+        self._position, self._radius = sd.get("position"), sd.get("radius")
+        self._cutoff, self.builds = float(sd["cutoff"]), int(sd["builds"])
 
     def pairs(self, position: np.ndarray, radius: np.ndarray, margin: float):
         rebuilt = self.approach(position, radius) + margin >= self._cutoff

@@ -1,41 +1,69 @@
-"""The contact stage of a step: detection, shared geometry, state carried between steps.
+"""The contact stage: the one owner of each step's contact work.
 
-``begin_step`` asks the Verlet list for the candidate pairs (rebuilt only when discs
-have moved far enough), computes the geometry that all contact laws share once per
-step, and carries the committed contact state over. While the list is unchanged the
-pairs, their ``PairTopology`` (scatter maps) and the state arrays are the same from step
-to step; after a rebuild the committed state moves to the new pairs by pair key. The
-laws then iterate on the trial state.
+The Model and the step system call the stage, never a contact law. In a step:
+
+1. ``begin_step(ctx)``: the Verlet list gives the candidate pairs (rebuilt only when discs
+   have moved far enough), the geometry all laws share is computed once, the committed
+   contact state is carried over (by pair key after a rebuild) and each law sets its
+   start-of-step trial state: first the normal law (its closing rule is the only one),
+   then, with the normal law's linearised force, the later laws;
+2. ``predict(ctx, d)`` and ``judge(ctx, d)`` in the open-close iteration: every law
+   re-judges its trial state on a trial solution, in the declared order (the normal law,
+   then the laws that depend on its force, each given that force as an argument);
+3. ``system(base, ctx)``: the laws' blocks of the trial state added to the step system;
+4. ``commit(ctx, d)``: the laws accept the step, in the same order; ``state_dict`` and
+   ``load_state_dict`` are the stage's whole state (committed law state, last contact
+   set, Verlet list) for step cuts, checkpoints and resume.
+
+The laws' order is that of their slots (``ddaframe.terms.contact_terms.SLOTS``): the
+normal law first. Each law declares the state fields it keeps; the stage owns the arrays.
 """
 from __future__ import annotations
 
+from dataclasses import fields as dataclass_fields
+
 import numpy as np
 
-from ..scene.resolved import Detection
-from ..terms.contact_terms import CLOSE_TOLERANCE
+from ..assembly import add_vector
+from ..errors import SceneError
+from ..terms.contact_terms import SLOTS, LawInputs, NormalLaw
 from .contacts import Contacts
 from .detection import VerletList
-from .geometry import contact_geometry
+from .geometry import ContactGeometry, contact_geometry
+from .report import ContactReport
 from .state import ContactState
 from .topology import PairTopology
 
+_NO_INPUTS = LawInputs()
+
 
 class ContactStage:
-    def __init__(self, laws: list, detection: Detection, radius: np.ndarray | None = None):
-        self.laws = laws                     # normal law first, then tangential laws
+    def __init__(self, laws, detection, radius: np.ndarray | None = None):
+        laws = tuple(sorted(laws, key=lambda law: SLOTS.index(law.slot)))
+        if not laws or not isinstance(laws[0], NormalLaw):
+            raise SceneError("contact: a normal law is required before any other contact law")
+        if len({law.slot for law in laws}) != len(laws):
+            raise SceneError(f"contact: one law per slot; got {[law.name for law in laws]}")
+        self.normal, self.laws = laws[0], laws
         self.detection = detection
-        fields = {}
+        self._fields = {}
         for law in laws:
-            fields.update(law.state_fields)
-        self._fields = fields
+            for key, spec in law.state_fields.items():
+                if key in self._fields:
+                    raise SceneError(f"contact laws: state field {key!r} is declared by two laws "
+                                     f"({[x.name for x in laws if key in x.state_fields]}); "
+                                     f"allowed: each field declared by one law")
+                self._fields[key] = spec
         self.current: Contacts | None = None
-        self._state = ContactState(fields, np.zeros(0, dtype=np.int64))
+        self.inputs = _NO_INPUTS             # what the later laws are given (trial state)
+        self._committed = ContactState(self._fields, np.zeros(0, dtype=np.int64))
         skin = detection.skin
         if skin is None:
             skin = 0.5 * float(np.median(radius)) if radius is not None and radius.size else 0.0
         self.verlet = VerletList(skin)
         self._topology: PairTopology | None = None
 
+    # --- one step ------------------------------------------------------------------
     def margin(self, discs, dt: float) -> float:
         """Search distance: given, or wide enough for any pair that can close this step."""
         if self.detection.policy == "paper":
@@ -46,8 +74,11 @@ class ContactStage:
         speed = np.hypot(rate[:, 0], rate[:, 1]) + np.abs(rate[:, 3]) * (discs.radius / discs.length)
         return 4.0 * dt * float(speed.max(initial=0.0)) + 0.01 * float(discs.radius.mean())
 
-    def begin_step(self, discs, dt: float) -> Contacts:
-        margin = max(self.margin(discs, dt), 1e-300)
+    def begin_step(self, ctx) -> Contacts:
+        """The step's contact set, with every law's start-of-step trial state; sets
+        ``ctx.contacts``."""
+        discs = ctx.discs
+        margin = max(self.margin(discs, ctx.dt), 1e-300)
         i, j, rebuilt = self.verlet.pairs(discs.position, discs.current_radius, margin)
         if rebuilt or self._topology is None or self._topology.n != discs.count:
             self._topology = PairTopology(discs.count, i, j)
@@ -57,36 +88,168 @@ class ContactStage:
         if self.detection.policy == "paper":      # only the pairs overlapping now
             keep = geom.dn0 >= 0.0
             geom, topo = geom.subset(keep), topo.subset(keep)
-        if np.array_equal(self._state.keys, topo.keys):
-            state = self._state.next_step()
+        if np.array_equal(self._committed.keys, topo.keys):
+            state = self._committed.next_step()
         else:
-            state = self._state.carry_over(topo.keys)
-        state["closed"] = (geom.dn0 >= 0.0 if self.detection.policy == "paper"
-                           else geom.dn0 > CLOSE_TOLERANCE * geom.distance)
-        state["slipping"] &= state["closed"]
-        self.current = Contacts(geom, state, topo)
+            state = self._committed.carry_over(topo.keys)
+        self.current = ctx.contacts = Contacts(geom, state, topo)
+        self.normal.start_step(ctx, _NO_INPUTS)
+        self._respond(ctx)
+        for law in self.laws[1:]:
+            law.start_step(ctx, self.inputs)
         return self.current
 
-    def commit(self) -> None:
-        self.current.state.commit()
-        self._state = self.current.state
-        self.current.forget_increments()
+    def _respond(self, ctx) -> None:
+        self.inputs = LawInputs(normal=self.normal.response(ctx))
 
-    def revert(self) -> None:
-        self.current.state.revert()
+    def _inputs_of(self, law) -> LawInputs:
+        return _NO_INPUTS if law is self.normal else self.inputs
 
-    def snapshot(self) -> tuple:
-        """The committed contact state and set (commit replaces, never mutates, them)."""
-        return self._state, self.current
+    def judge(self, ctx, d: np.ndarray) -> bool:
+        """Every law re-judges its trial state on the local increments d (m, 8), in order;
+        True when any contact changed (each change counts towards the chattering lock)."""
+        contacts = ctx.contacts
+        changed = self.normal.judge(ctx, d, _NO_INPUTS)
+        self._respond(ctx)
+        for law in self.laws[1:]:
+            changed = changed | law.judge(ctx, d, self.inputs)
+        contacts.flips += changed
+        return bool(changed.any())
 
-    def restore(self, snap: tuple) -> None:
-        """Back to a ``snapshot()``: a failed step is thrown away whole."""
-        self._state, self.current = snap
+    def predict(self, ctx, d: np.ndarray) -> None:
+        """First trial states: those of the predicted increments d (m, 8); these changes do
+        not count towards the chattering lock."""
+        self.judge(ctx, d)
+        ctx.contacts.flips[...] = 0
+
+    def close(self, ctx, mask: np.ndarray) -> None:
+        """Make the normal law treat exactly ``mask`` as closed (the spectrum's worst case)."""
+        self.normal.close(ctx, mask)
+        self._respond(ctx)
+
+    def system(self, base, ctx, exclude=()):
+        """``base`` plus every law's blocks of the trial state (but those named in ``exclude``)."""
+        from ..system import with_contact_parts
+        contacts = ctx.contacts
+        topo, geom = contacts.topology, contacts.geometry
+        m = topo.count
+        if m == 0:
+            return base
+        c_sum, f_frame, f_local, local = None, np.zeros((m, 2)), None, []
+        for law in self.laws:
+            if law.name in exclude:
+                continue
+            inputs = self._inputs_of(law)
+            if law.contact_frame:
+                c, f = law.frame_blocks(ctx, inputs)
+                if c is not None:
+                    c_sum = c if c_sum is None else c_sum + c
+                f_frame += f
+            else:
+                k, f = law.blocks(ctx, inputs)
+                if k is not None:
+                    local.append(k)
+                f_local = f if f_local is None else f_local + f
+        return with_contact_parts(base, topo, geom, c_sum, f_frame, local, f_local)
+
+    def energy(self, ctx, d: np.ndarray) -> np.ndarray:
+        """(m,) summed energy of the laws for local increments d (m, 8) of the trial state."""
+        return sum(law.energy(ctx, d, self._inputs_of(law)) for law in self.laws)
+
+    def start_forces(self, ctx, f: np.ndarray) -> None:
+        """f (n, 4) += the laws' forces at D = 0 (their F; the K blocks give nothing at D = 0)."""
+        contacts = ctx.contacts
+        if contacts is None or not contacts.count:
+            return
+        for law in self.laws:
+            add_vector(f, contacts.pairs, law.blocks(ctx, self._inputs_of(law))[1])
+
+    def commit(self, ctx, d: np.ndarray) -> None:
+        """Accept the step with the global increments d (n, 4)."""
+        contacts = ctx.contacts
+        dl = contacts.local(d)
+        for law in self.laws:
+            law.commit(ctx, dl, self._inputs_of(law))
+        self._accept(contacts)
+
+    def initial(self, ctx) -> Contacts:
+        """The contacts of the initial state, committed with the normal force of any initial
+        overlap (the normal law's commit of zero increments), so its energy counts from the start."""
+        contacts = self.begin_step(ctx)
+        self.normal.commit(ctx, np.zeros((contacts.count, 8)), _NO_INPUTS)
+        self._accept(contacts)
+        return contacts
+
+    def _accept(self, contacts: Contacts) -> None:
+        contacts.state.commit()
+        self._committed = contacts.state
+        contacts.forget_increments()
+
+    # --- results ---------------------------------------------------------------------
+    @property
+    def closed(self) -> np.ndarray:
+        """(m,) bool: the contacts the normal law holds closed in the trial state."""
+        return self.inputs.normal.closed
+
+    def outputs(self, ctx) -> dict[str, np.ndarray]:
+        """The laws' committed per-contact outputs by name (``ContactLaw.report``)."""
+        out = {}
+        for law in self.laws:
+            out.update(law.report(ctx))
+        return out
+
+    def stored_energies(self, ctx) -> dict[str, float]:
+        """Energy the laws hold in the committed state, by ``stored_energy_key``."""
+        out: dict[str, float] = {}
+        for law in self.laws:
+            key = law.stored_energy_key
+            if key is not None:
+                out[key] = out.get(key, 0.0) + float(np.sum(law.stored_energy(ctx)))
+        return out
+
+    def report(self, ctx, last_d: np.ndarray) -> ContactReport:
+        """The contacts of the last step, with the laws' committed outputs."""
+        c = self.current
+        out = self.outputs(ctx)
+        zero = np.zeros(c.count)
+        closed = out.get("closed", np.zeros(c.count, dtype=bool))
+        slipping = out.get("slipping", np.zeros(c.count, dtype=bool))
+        state = np.where(~closed, "open", np.where(slipping, "slip", "stick"))
+        dl = c.topology.gather(last_d)
+        return ContactReport(c.pairs.copy(), out.get("normal_force", zero).copy(),
+                             out.get("shear_force", zero).copy(), state,
+                             c.geometry.dn0 + c.normal_increment(dl))
+
+    # --- state ------------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """The stage's whole state: committed law state, the last step's contact set and the
+        Verlet list. The arrays are shared, not copied: the stage replaces them at each
+        commit and rebuild and never changes them in place."""
+        st = self._committed
+        sd = {"keys": st.keys, "fields": dict(st.committed), "verlet": self.verlet.state_dict()}
         if self.current is not None:
-            self.current.state.revert()
+            g = self.current.geometry
+            sd["current"] = {f.name: getattr(g, f.name) for f in dataclass_fields(ContactGeometry)}
+        return sd
 
-    def resume(self, state: ContactState, current: Contacts | None, n_discs: int) -> None:
-        """Continue from a checkpoint: the committed state, the last step's contact set and
-        the pairs of the Verlet list (already loaded into ``self.verlet``)."""
-        self._topology = PairTopology(n_discs, self.verlet._i, self.verlet._j)
-        self.restore((state, current))
+    def load_state_dict(self, sd: dict, n_discs: int) -> None:
+        """Back to a ``state_dict()`` (a cut step, a checkpoint)."""
+        st = ContactState(self._fields, np.asarray(sd["keys"]))
+        missing = sorted(set(self._fields) - set(sd["fields"]))
+        if missing:
+            raise SceneError(f"contact state: fields {missing} missing; the saved state is of other contact laws")
+        st.committed = {k: np.asarray(sd["fields"][k]) for k in self._fields}
+        st.revert()
+        self._committed = st
+        self.verlet.load_state_dict(sd["verlet"])
+        i, j = self.verlet.listed
+        t = self._topology
+        if t is None or t.n != n_discs or not (np.array_equal(t.i, i) and np.array_equal(t.j, j)):
+            self._topology = PairTopology(n_discs, i, j)
+        self.current, self.inputs = None, _NO_INPUTS
+        if "current" in sd:
+            geom = ContactGeometry(**{k: np.asarray(v) for k, v in sd["current"].items()})
+            listed = self._topology
+            same = geom.count == listed.count and np.array_equal(geom.keys, listed.keys)
+            topo = listed if same else PairTopology(n_discs, geom.i, geom.j)
+            self.current = Contacts(geom, st, topo)

@@ -3,7 +3,8 @@
 The iteration writes the *trial* arrays; ``commit`` accepts them at the end of a step,
 ``revert`` throws them away (e.g. when a step is cut and retried). ``carry_over`` moves
 the committed state to the candidate pairs of the next step by pair key; pairs that are
-new start from each field's initial value.
+new start from each field's initial value. The fields are those the contact laws declare
+(``Term.state_fields``); this container knows none of them.
 """
 from __future__ import annotations
 
@@ -11,18 +12,10 @@ import numpy as np
 
 from ..terms.base import StateField
 
-#: fields every contact has, whatever its laws
-BASE_FIELDS = {
-    "closed": StateField("bool", False, values=(False, True), description="normal spring active"),
-    "normal_force": StateField("float64", 0.0, description="kp * dn at the end of the step"),
-    "shear_force": StateField("float64", 0.0, description="tangential force at the end of the step"),
-    "slipping": StateField("bool", False, values=(False, True), description="in slip (else stick)"),
-}
-
 
 class ContactState:
     def __init__(self, fields: dict[str, StateField], keys: np.ndarray):
-        self.fields = {**BASE_FIELDS, **fields}
+        self.fields = dict(fields)
         self.keys = keys
         m = keys.shape[0]
         self.committed = {k: np.full(m, f.initial, dtype=f.dtype) for k, f in self.fields.items()}
@@ -50,7 +43,7 @@ class ContactState:
 
     def carry_over(self, new_keys: np.ndarray) -> "ContactState":
         """State for the next step's pairs (sorted keys), keeping committed values."""
-        new = ContactState({k: f for k, f in self.fields.items() if k not in BASE_FIELDS}, new_keys)
+        new = ContactState(self.fields, new_keys)
         if self.keys.size and new_keys.size:
             pos = np.searchsorted(self.keys, new_keys)
             pos = np.clip(pos, 0, self.keys.size - 1)

@@ -2,31 +2,26 @@
 
 ``build_scene`` validates a scene mapping with the pydantic schema
 (``ddaframe.scene.schema.Scene``), expands the disc generators, resolves the
-references (materials, groups, disc indices, plugin files) and returns the
-``ResolvedScene`` the Model consumes.
+references (materials, groups, disc indices, plugin files), loads the scene's plugins,
+checks each contact law slot against the term registry (the law exists and has the
+slot's role; its ``parameters`` are the law's and within their declared ranges) and
+returns the ``ResolvedScene`` the Model consumes.
 
-Every problem raises ``SceneError`` with a one-line message::
-
-    [<file>: ]<field path>[ (line N)]: <what is wrong>; got <value>[; allowed: <what is allowed>]
-
-for instance ``case2.yaml: discs[3].radius (line 17): must be > 0; got -0.1;
-allowed: number > 0``. When pydantic finds several errors the first one is
-reported followed by ``(and N more errors)``.
+Every problem raises a one-line ``SceneError`` made by ``ddaframe.scene.messages``
+(which describes the format), e.g. ``case2.yaml: discs[3].radius (line 17): must be > 0;
+got -0.1; allowed: number > 0``.
 """
 from __future__ import annotations
 
 import math
-import types
-import typing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import annotated_types
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
-from ddaframe.errors import SceneError
+from ddaframe.errors import PluginError
 from ddaframe.scene import schema
 from ddaframe.scene.resolved import (
     ResolvedScene,
@@ -42,9 +37,9 @@ from ddaframe.scene.resolved import (
     PointLoads,
     SolverSpec,
 )
-from ddaframe.scene.loader import LineMap, PathKey, format_path, load_yaml
+from ddaframe.scene.loader import LineMap, PathKey, load_yaml
+from ddaframe.scene.messages import Given, Reporter, validation_error
 
-_MAX_VALUE_CHARS = 80
 #: discs a scene may hold (a guard against a typo asking for 10^12 discs)
 MAX_DISCS = 10_000_000
 
@@ -77,17 +72,22 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     ``load_yaml``) adds line numbers to error messages.
     """
     source = Path(source) if source is not None else None
-    report = _Reporter(source, lines or {}, data)
+    report = Reporter(source, lines or {}, data)
     if not isinstance(data, dict):
         raise report.error((), "the top level must be a mapping of scene keys", data,
                            "a mapping with keys time, materials, discs, ...")
     try:
         scene = schema.Scene.model_validate(data)
     except ValidationError as err:
-        raise _validation_error(err, report) from None
+        raise validation_error(err, report) from None
 
     materials = _materials(scene)
     discs = _discs(scene, materials, report)
+    fixed_springs = _fixed_springs(scene, discs, report)
+    point_loads = _point_loads(scene, discs, report)
+    probes = _probes(scene, discs, report)
+    plugins = _plugins(scene, source, report)
+    _load_plugins(scene, plugins, report)          # their laws are looked up in `contact`
     return ResolvedScene(
         dt=scene.time.dt,
         steps=_steps(scene.time),
@@ -95,9 +95,9 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         characteristic_length=scene.characteristic_length,
         materials=materials,
         discs=discs,
-        contact=_contact(scene.contact),
-        fixed_springs=_fixed_springs(scene, discs, report),
-        point_loads=_point_loads(scene, discs, report),
+        contact=_contact(scene.contact, report),
+        fixed_springs=fixed_springs,
+        point_loads=point_loads,
         integrator=scene.integrator.name,
         solver=SolverSpec(
             name=scene.solver.name,
@@ -111,267 +111,12 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
             series_every=scene.output.series_every,
         ),
         health=HealthSpec(**scene.health.model_dump()),
-        probes=_probes(scene, discs, report),
-        plugins=_plugins(scene, source, report),
+        probes=probes,
+        plugins=plugins,
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
         warnings=_warnings(scene),
     )
-
-
-# ================================================================ error messages
-
-
-@dataclass(frozen=True)
-class _Reporter:
-    """Makes the one-line SceneError messages for one scene."""
-
-    source: Path | None
-    lines: LineMap
-    data: Any
-
-    def error(self, path: PathKey, problem: str, value: Any, allowed: str = "",
-              more: int = 0) -> SceneError:
-        """SceneError naming ``path`` (and its line), the problem, the value and what is allowed."""
-        path = self._trim_to_data(path)
-        text = format_path(path)
-        line = self._line(path)
-        if isinstance(line, str):
-            text += f" ({line})"
-        elif line is not None:
-            text += f" (line {line})"
-        text += f": {problem}; got {_show(value)}"
-        if allowed:
-            text += f"; allowed: {allowed}"
-        if more:
-            text += f" (and {more} more errors)"
-        if self.source is not None:
-            text = f"{self.source.name}: {text}"
-        return SceneError(" ".join(text.split()))
-
-    def _line(self, path: PathKey) -> int | str | None:
-        """Line of the longest prefix of ``path`` known in the line map (or where else the
-        value came from, e.g. "from --set")."""
-        for end in range(len(path), 0, -1):
-            if path[:end] in self.lines:
-                return self.lines[path[:end]]
-        return None
-
-    def _trim_to_data(self, path: PathKey) -> PathKey:
-        """Cut ``path`` where the data holds a scalar (``integrator: x`` -> ``integrator``)."""
-        node = self.data
-        for end, part in enumerate(path):
-            if isinstance(node, dict) and part in node:
-                node = node[part]
-            elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
-                node = node[part]
-            elif isinstance(node, (dict, list)):
-                return path
-            else:
-                return path[:end]
-        return path
-
-
-def _show(value: Any) -> str:
-    """Short repr of an offending value."""
-    text = repr(value)
-    if len(text) > _MAX_VALUE_CHARS:
-        text = text[: _MAX_VALUE_CHARS - 3] + "..."
-    return text
-
-
-def _validation_error(err: ValidationError, report: _Reporter) -> SceneError:
-    """The SceneError for the first error pydantic found."""
-    errors = err.errors(include_url=False)
-    first = errors[0]
-    loc = tuple(first["loc"])
-    path = _data_path(loc)
-    problem, value, allowed = _explain(first, loc)
-    return report.error(path, problem, value, allowed, more=len(errors) - 1)
-
-
-def _data_path(loc: tuple) -> PathKey:
-    """Pydantic loc -> path in the scene data: drop the union tag of a discs entry."""
-    if len(loc) > 2 and loc[0] == "discs" and isinstance(loc[1], int) \
-            and loc[2] in schema.DISC_ENTRY_MODELS:
-        loc = loc[:2] + loc[3:]
-    return tuple(part for part in loc if part != "[key]")
-
-
-_BOUNDS = {
-    "greater_than": (">", "gt"),
-    "greater_than_equal": (">=", "ge"),
-    "less_than": ("<", "lt"),
-    "less_than_equal": ("<=", "le"),
-}
-
-
-def _explain(error: dict, loc: tuple) -> tuple[str, Any, str]:
-    """(what is wrong, offending value, what is allowed) for one pydantic error."""
-    kind = error["type"]
-    value = error.get("input")
-    ctx = error.get("ctx") or {}
-    if kind == schema.RULE_ERROR:
-        return error["msg"], value, str(ctx.get("allowed", ""))
-    if "[key]" in loc:
-        return "a key must be a string", value, "string keys"
-    if kind == "extra_forbidden":
-        return "unknown key", value, "keys " + ", ".join(_keys_at(loc[:-1]))
-    allowed = _describe_at(loc)
-    if kind == "missing":
-        given = ", ".join(map(str, value)) if isinstance(value, dict) else ""
-        return "required key is missing", _Given(given), allowed
-    if kind in _BOUNDS:
-        symbol, name = _BOUNDS[kind]
-        return f"must be {symbol} {_number(ctx.get(name))}", value, allowed
-    if kind == "finite_number":
-        return "must be a finite number", value, allowed
-    if kind in ("too_short", "too_long"):
-        return f"wrong number of items ({ctx.get('actual_length', '?')})", value, allowed
-    if kind == "literal_error":
-        return "not an allowed value", value, allowed or str(ctx.get("expected", ""))
-    if kind.endswith("_type") or kind.endswith("_parsing") or kind == "int_from_float":
-        return f"wrong type ({type(value).__name__})", value, allowed
-    message = error["msg"]
-    return message[:1].lower() + message[1:], value, allowed
-
-
-class _Given(str):
-    """The keys given, shown instead of the value for a missing key."""
-
-    def __repr__(self) -> str:
-        return f"keys [{self}]" if self else "no keys"
-
-
-def _number(value: Any) -> str:
-    """A bound as short text: 0.0 -> '0', 1e-10 -> '1e-10'."""
-    return f"{value:g}" if isinstance(value, (int, float)) else str(value)
-
-
-# ---------------------------------------------------- what the schema allows
-
-
-def _walk_schema(loc: tuple) -> tuple[Any, tuple]:
-    """(annotation, constraints) of the schema entry at a raw pydantic loc.
-
-    Returns (None, ()) when the loc does not lead to a schema entry.
-    """
-    annotation: Any = schema.Scene
-    constraints: tuple = ()
-    for part in loc:
-        annotation, _ = _unwrap(annotation)
-        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-            field = annotation.model_fields.get(part) if isinstance(part, str) else None
-            if field is None:
-                return None, ()
-            annotation, constraints = field.annotation, tuple(field.metadata)
-        elif typing.get_origin(annotation) is list:
-            annotation, constraints = typing.get_args(annotation)[0], ()
-        elif typing.get_origin(annotation) is dict:
-            annotation, constraints = typing.get_args(annotation)[1], ()
-        elif part in schema.DISC_ENTRY_MODELS:
-            annotation, constraints = schema.DISC_ENTRY_MODELS[part], ()
-        else:
-            return None, ()
-    return annotation, constraints
-
-
-def _unwrap(annotation: Any) -> tuple[Any, tuple]:
-    """Strip ``Annotated`` (keeping its constraints) and ``X | None``."""
-    meta: tuple = ()
-    while True:
-        origin = typing.get_origin(annotation)
-        if origin is typing.Annotated:
-            args = typing.get_args(annotation)
-            annotation, meta = args[0], meta + tuple(args[1:])
-            continue
-        if origin in (typing.Union, types.UnionType):
-            options = [a for a in typing.get_args(annotation) if a is not type(None)]
-            if len(options) == 1 and len(options) < len(typing.get_args(annotation)):
-                annotation = options[0]
-                continue
-        return annotation, _constraints_of(meta)
-
-
-def _constraints_of(meta: tuple) -> tuple:
-    """The annotated_types constraints in Annotated metadata (FieldInfo included)."""
-    found: list = []
-    for item in meta:
-        if hasattr(item, "metadata"):  # a pydantic FieldInfo used as Annotated metadata
-            found.extend(item.metadata)
-        else:
-            found.append(item)
-    return tuple(found)
-
-
-def _keys_at(loc: tuple) -> list[str]:
-    """Allowed keys of the model at ``loc``."""
-    annotation, _ = _unwrap(_walk_schema(loc)[0])
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return list(annotation.model_fields)
-    return []
-
-
-def _describe_at(loc: tuple) -> str:
-    """Human text of what the schema allows at ``loc``."""
-    annotation, constraints = _walk_schema(loc)
-    if annotation is None:
-        return ""
-    return _describe(annotation, constraints)
-
-
-def _describe(annotation: Any, constraints: tuple = ()) -> str:
-    """Human text of a type and its constraints: 'number > -1 and < 1'."""
-    annotation, meta = _unwrap(annotation)
-    constraints = tuple(constraints) + meta
-    lengths = _lengths(constraints)
-    origin = typing.get_origin(annotation)
-    if annotation is float:
-        base = "number"
-    elif annotation is bool:
-        return "true or false"
-    elif annotation is int:
-        base = "integer"
-    elif annotation is str:
-        return "non-empty string" if lengths[0] else "string"
-    elif origin is typing.Literal:
-        return " | ".join(repr(v) for v in typing.get_args(annotation))
-    elif origin is list:
-        item = _describe(typing.get_args(annotation)[0])
-        if lengths[0] is not None and lengths[0] == lengths[1]:
-            return f"list of {lengths[0]} items: {item}"
-        return f"list (at least {lengths[0] or 0} items) of: {item}"
-    elif origin is dict:
-        item = _describe(typing.get_args(annotation)[1])
-        return f"mapping (at least {lengths[0] or 0} entries) of names to: {item}"
-    elif isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return "mapping with keys " + ", ".join(annotation.model_fields)
-    elif origin in (typing.Union, types.UnionType):
-        return "a disc mapping or {square_lattice | hexagonal | row: {...}}"
-    else:
-        return ""
-    bounds = [f"{sym} {_number(getattr(c, attr))}" for c in constraints
-              for cls, sym, attr in _BOUND_TYPES if isinstance(c, cls)]
-    return base + (" " + " and ".join(bounds) if bounds else "")
-
-
-_BOUND_TYPES = (
-    (annotated_types.Gt, ">", "gt"),
-    (annotated_types.Ge, ">=", "ge"),
-    (annotated_types.Lt, "<", "lt"),
-    (annotated_types.Le, "<=", "le"),
-)
-
-
-def _lengths(constraints: tuple) -> tuple[int | None, int | None]:
-    """(min_length, max_length) found among constraints."""
-    low = high = None
-    for c in constraints:
-        if isinstance(c, annotated_types.MinLen):
-            low = c.min_length
-        elif isinstance(c, annotated_types.MaxLen):
-            high = c.max_length
-    return low, high
 
 
 # ===================================================================== building
@@ -428,7 +173,7 @@ class _Block:
     strain_rate: float = 0.0
 
 
-def _discs(scene: schema.Scene, materials: Materials, report: _Reporter) -> Discs:
+def _discs(scene: schema.Scene, materials: Materials, report: Reporter) -> Discs:
     """Expand every `discs` entry, in order, into the disc arrays."""
     blocks = [_block(entry, index, materials, report) for index, entry in enumerate(scene.discs)]
     blocks = [b for b in blocks if len(b.center)]
@@ -454,7 +199,7 @@ def _discs(scene: schema.Scene, materials: Materials, report: _Reporter) -> Disc
     )
 
 
-def _block(entry: BaseModel, index: int, materials: Materials, report: _Reporter) -> _Block:
+def _block(entry: BaseModel, index: int, materials: Materials, report: Reporter) -> _Block:
     """The discs of one `discs` entry."""
     if isinstance(entry, schema.Disc):
         return _Block(
@@ -484,7 +229,7 @@ def _block(entry: BaseModel, index: int, materials: Materials, report: _Reporter
     )
 
 
-def _material_index(name: str, path: PathKey, materials: Materials, report: _Reporter) -> int:
+def _material_index(name: str, path: PathKey, materials: Materials, report: Reporter) -> int:
     """Index of a material name, or a SceneError listing the names."""
     if name not in materials.names:
         raise report.error(path, "unknown material", name,
@@ -533,24 +278,25 @@ _GENERATORS = {
 }
 
 
-def _contact(contact: schema.Contact | None) -> ContactSpec | None:
-    """Contact laws, or None when the scene has no `contact`."""
+def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | None:
+    """Contact laws, checked against the term registry; None when the scene has no `contact`."""
     if contact is None:
         return None
+    normal = LawSpec(
+        law=contact.normal.law,
+        stiffness=contact.normal.stiffness,
+        parameters=_law_parameters("normal", contact.normal, report),
+    )
     shear = None
     if contact.shear is not None:
         shear = LawSpec(
             law=contact.shear.law,
             stiffness=contact.shear.stiffness,
             friction=contact.shear.friction,
-            parameters=dict(contact.shear.parameters),
+            parameters=_law_parameters("shear", contact.shear, report),
         )
     return ContactSpec(
-        normal=LawSpec(
-            law=contact.normal.law,
-            stiffness=contact.normal.stiffness,
-            parameters=dict(contact.normal.parameters),
-        ),
+        normal=normal,
         shear=shear,
         detection=Detection(
             policy=contact.detection.policy,
@@ -561,7 +307,83 @@ def _contact(contact: schema.Contact | None) -> ContactSpec | None:
     )
 
 
-def _probes(scene: schema.Scene, discs: Discs, report: _Reporter) -> tuple[ProbeSpec, ...]:
+_SLOT_LAWS = {"normal": "a normal contact law", "shear": "a shear (tangential) contact law"}
+
+
+def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInput,
+                    report: Reporter) -> dict[str, Any]:
+    """The slot's ``parameters`` checked against its law's declared ``parameters`` (and
+    the slot's own keys against their ranges there), as floats / float arrays."""
+    base = ("contact", slot)
+    cls = _law_class(slot, spec.law, report)
+    own = cls.slot_keys         # the keys the slot sets itself (``ContactLaw.slot_keys``)
+    for key in own:
+        param = cls.parameters.get(key)
+        if param is None:
+            raise report.error(base + ("law",), f"law {spec.law!r} does not declare the parameter "
+                               f"{key!r} that contact.{slot}.{key} gives it", spec.law, _laws_with_role(slot))
+        if getattr(spec, key) is not None:
+            _parameter_value(param, base + (key,), getattr(spec, key), report)
+    others = [name for name in cls.parameters if name not in own]
+    out = {}
+    for name, value in spec.parameters.items():
+        path = base + ("parameters", name)
+        if name in own:
+            default = " (which defaults to contact.normal.stiffness)" \
+                if (slot, name) == ("shear", "stiffness") and spec.stiffness is None else ""
+            raise report.error(path, f"given twice, also as contact.{slot}.{name}{default}", value,
+                               f"contact.{slot}.{name} alone" + (
+                                   f"; in parameters: {', '.join(others)}" if others
+                                   else f" (law {spec.law!r} has no other parameters)"))
+        if name not in cls.parameters:
+            raise report.error(path, f"unknown parameter of law {spec.law!r}", value,
+                               ", ".join(others) if others else
+                               f"none (law {spec.law!r} takes only " + " and ".join(
+                                   f"contact.{slot}.{key}" for key in own) + ")")
+        out[name] = _parameter_value(cls.parameters[name], path, value, report)
+    for name in others:
+        param = cls.parameters[name]
+        if name not in out and param.default is None:
+            raise report.error(base + ("parameters",), f"required parameter {name!r} of law {spec.law!r} "
+                               f"is missing ({param.description})", Given(", ".join(spec.parameters)),
+                               f"{name}: {param.allowed()}")
+    return out
+
+
+def _parameter_value(param, path: PathKey, value: Any, report: Reporter) -> Any:
+    """``value`` as the law will hold it, after the parameter's own check (``Param.check``)."""
+    wrong = param.check(value)
+    if wrong is not None:
+        problem, allowed = wrong
+        raise report.error(path, problem, value, allowed)
+    return param.convert(value)
+
+
+def _law_class(slot: str, name: str, report: Reporter) -> type:
+    """The registered term class of ``contact.<slot>.law``, of the slot's role."""
+    from ddaframe.terms import registered_terms
+    terms = registered_terms(include_entry_points=False)
+    if name not in terms:
+        terms = registered_terms()       # the installed plugins' laws (entry points) too
+    cls = terms.get(name)
+    path = ("contact", slot, "law")
+    if cls is None:
+        raise report.error(path, "unknown contact law", name, _laws_with_role(slot))
+    if getattr(cls, "slot", None) != slot:
+        what = f"a {cls.slot} law" if getattr(cls, "slot", "") in _SLOT_LAWS else f"a {cls.support.value} term"
+        raise report.error(path, f"{what}, not {_SLOT_LAWS[slot]}", name, _laws_with_role(slot))
+    return cls
+
+
+def _laws_with_role(slot: str) -> str:
+    """The registered laws of a slot, as the 'allowed' text of a message."""
+    from ddaframe.terms import registered_terms
+    names = [name for name, cls in registered_terms().items() if getattr(cls, "slot", None) == slot]
+    return ("one of " + ", ".join(map(repr, names)) if names else "none registered") \
+        + " (or a plugin's law, its module listed under plugins)"
+
+
+def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeSpec, ...]:
     """The probes, with their disc indices checked and their names unique."""
     out, seen = [], set()
     for index, probe in enumerate(scene.probes):
@@ -579,7 +401,7 @@ def _probes(scene: schema.Scene, discs: Discs, report: _Reporter) -> tuple[Probe
     return tuple(out)
 
 
-def _check_disc_index(value: int, path: PathKey, count: int, report: _Reporter) -> int:
+def _check_disc_index(value: int, path: PathKey, count: int, report: Reporter) -> int:
     """A disc index in [0, count), or a SceneError."""
     if not 0 <= value < count:
         raise report.error(path, "disc index out of range", value,
@@ -588,7 +410,7 @@ def _check_disc_index(value: int, path: PathKey, count: int, report: _Reporter) 
 
 
 def _selected_discs(spring: schema.FixedSpringInput, index: int, discs: Discs,
-                    report: _Reporter) -> np.ndarray:
+                    report: Reporter) -> np.ndarray:
     """Indices of the discs a fixed spring selects (non-empty)."""
     base = ("fixed_springs", index)
     if spring.group is not None:
@@ -612,7 +434,7 @@ def _selected_discs(spring: schema.FixedSpringInput, index: int, discs: Discs,
     return np.array(spring.discs, dtype=np.int64)
 
 
-def _fixed_springs(scene: schema.Scene, discs: Discs, report: _Reporter) -> FixedSprings:
+def _fixed_springs(scene: schema.Scene, discs: Discs, report: Reporter) -> FixedSprings:
     """One spring row per selected disc of every `fixed_springs` entry."""
     disc_rows, points, stiffness, restoring = [], [], [], []
     for index, spring in enumerate(scene.fixed_springs):
@@ -637,7 +459,7 @@ def _fixed_springs(scene: schema.Scene, discs: Discs, report: _Reporter) -> Fixe
     )
 
 
-def _point_loads(scene: schema.Scene, discs: Discs, report: _Reporter) -> PointLoads:
+def _point_loads(scene: schema.Scene, discs: Discs, report: Reporter) -> PointLoads:
     """Point loads; the point defaults to the disc centre."""
     disc_rows, points, forces = [], [], []
     for index, load in enumerate(scene.point_loads):
@@ -659,7 +481,7 @@ def _join(parts: list[np.ndarray], dtype: Any, width: int | None = None) -> np.n
     return np.concatenate(parts).astype(dtype)
 
 
-def _plugins(scene: schema.Scene, source: Path | None, report: _Reporter) -> tuple[str, ...]:
+def _plugins(scene: schema.Scene, source: Path | None, report: Reporter) -> tuple[str, ...]:
     """Module names as given; ``.py`` paths made absolute (relative to the scene file)."""
     base = source.resolve().parent if source is not None else Path.cwd()
     resolved = []
@@ -674,3 +496,21 @@ def _plugins(scene: schema.Scene, source: Path | None, report: _Reporter) -> tup
                                "a module name or an existing .py file (relative to the scene file)")
         resolved.append(str(path))
     return tuple(resolved)
+
+
+def _load_plugins(scene: schema.Scene, plugins: tuple[str, ...], report: Reporter) -> None:
+    """Import every plugin (``ddaframe.terms.load_plugin``), so that their laws are
+    registered when the contact laws are looked up; a failure names its ``plugins[i]``."""
+    if not plugins:
+        return
+    from ddaframe.terms import load_plugin
+    for index, plugin in enumerate(plugins):
+        try:
+            load_plugin(plugin)
+        except PluginError as exc:
+            cause = exc.__cause__
+            problem = (f"cannot load it: {type(cause).__name__}: {cause}" if cause is not None
+                       else str(exc).removeprefix("plugins: "))
+            raise report.error(("plugins", index), problem, scene.plugins[index],
+                               "a module or .py file that imports and registers its terms "
+                               "without error", kind=PluginError) from None

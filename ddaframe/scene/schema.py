@@ -72,7 +72,8 @@ ParameterValue = Annotated[
     Union[float, int, str],
     PlainValidator(_check_parameter, json_schema_input_type=Union[float, str]),
 ]
-"""A law-specific parameter: a finite number or a string."""
+"""A law-specific parameter as written: a finite number (a string is let through here so that
+the scene builder can refuse it with the range the law declares)."""
 
 
 # --------------------------------------------------------------------------- time
@@ -294,7 +295,7 @@ class NormalLawInput(StrictModel):
         json_schema_extra=unit("kN/m"),
     )
     parameters: dict[str, ParameterValue] = Field(
-        default_factory=dict, description="Law-specific extra parameters (numbers or strings).",
+        default_factory=dict, description="Law-specific extra parameters (numbers), checked against the parameters the law declares (ddaframe terms).",
         json_schema_extra=unit("per law"),
     )
 
@@ -312,7 +313,7 @@ class ShearLawInput(StrictModel):
         json_schema_extra=unit("kN/m"),
     )
     parameters: dict[str, ParameterValue] = Field(
-        default_factory=dict, description="Law-specific extra parameters (numbers or strings).",
+        default_factory=dict, description="Law-specific extra parameters (numbers), checked against the parameters the law declares (ddaframe terms).",
         json_schema_extra=unit("per law"),
     )
 

@@ -4,10 +4,11 @@ Built-in terms are registered on import; plugins register theirs with ``@registe
 """
 from .base import Param, Phase, StateField, Support, Term, outer
 from .registry import (ENTRY_POINT_GROUP, get_term, load_entry_points, load_plugin, register,
-                       registered_terms)
+                       registered_terms, terms_reading)
 from . import contact_terms, disc_terms, point_terms  # noqa: F401  (registers the built-ins)
-from .contact_terms import NormalContact, PairTerm, ShearLaw
+from .contact_terms import (SLOTS, ContactLaw, LawInputs, NormalContact, NormalLaw, NormalResponse,
+                            ShearLaw)
 
-__all__ = ["ENTRY_POINT_GROUP", "NormalContact", "PairTerm", "Param", "Phase", "ShearLaw", "StateField",
-           "Support", "Term", "get_term", "load_entry_points", "load_plugin", "outer",
-           "register", "registered_terms"]
+__all__ = ["ENTRY_POINT_GROUP", "SLOTS", "ContactLaw", "LawInputs", "NormalContact", "NormalLaw",
+           "NormalResponse", "Param", "Phase", "ShearLaw", "StateField", "Support", "Term", "get_term",
+           "load_entry_points", "load_plugin", "outer", "register", "registered_terms", "terms_reading"]

@@ -9,6 +9,12 @@ pairs) and gives, for all its entities at once:
   d (n_e, 4k), quadratic within a step, so that F = -dPi/dD at D = 0, K = d2Pi/dD2.
 
 The global system is sum(K) D = sum(F) (eq. 3 of Koike & Mikami 2000).
+
+A term is composed from the part of the resolved scene it declares it ``reads``
+(``from_scene``: the term, or None when the scene does not need it), so the Model
+composes every registered term without knowing any by name (``ddaframe.composition``).
+Contact laws (``ddaframe.terms.contact_terms.ContactLaw``) add the hooks the contact
+stage calls.
 """
 from __future__ import annotations
 
@@ -63,6 +69,68 @@ class Param:
         hi = self.high if np.isfinite(self.high) else lo + 20.0
         return (lo, hi)
 
+    def check(self, value: Any) -> tuple[str, str] | None:
+        """(what is wrong, what is allowed) when ``value`` is not a valid value of the
+        parameter, None when it is. The one check of a parameter value: ``resolve_parameters``
+        (terms built from Python) and the scene builder (``contact.*.parameters``) use it."""
+        arr = self._numbers(value)
+        if arr is None:
+            return "must be a number", self.allowed()
+        if not (arr.shape == self.shape or (self.per_entity and arr.ndim == len(self.shape) + 1
+                                            and arr.shape[1:] == self.shape)):
+            what = (f"a list of {' x '.join(map(str, self.shape))} numbers" if self.shape
+                    else "a single number")
+            return f"must be {what}, not of shape {arr.shape}", self.allowed()
+        if not np.all(np.isfinite(arr)):
+            return "must be a finite number", self.allowed()
+        if np.any(arr <= self.low) if self.open_low else np.any(arr < self.low):
+            return f"must be {'>' if self.open_low else '>='} {self.low:g}", self.allowed()
+        if np.any(arr > self.high):
+            return f"must be <= {self.high:g}", self.allowed()
+        return None
+
+    def allowed(self) -> str:
+        """What the parameter allows, as text: 'number > 0 and <= 1', 'list of 2 numbers'."""
+        bounds = []
+        if np.isfinite(self.low):
+            bounds.append(f"{'>' if self.open_low else '>='} {self.low:g}")
+        if np.isfinite(self.high):
+            bounds.append(f"<= {self.high:g}")
+        bound = " and ".join(bounds)
+        if self.shape:
+            text = f"list of {' x '.join(map(str, self.shape))} numbers" + (f", each {bound}" if bound else "")
+        else:
+            text = "number" + (f" {bound}" if bound else "")
+        return text + (", or one such value per entity" if self.per_entity else "")
+
+    def convert(self, value: Any) -> Any:
+        """A checked value as terms hold it: a float, or a float array (vectors, and
+        ``per_entity`` parameters)."""
+        arr = np.asarray(value, dtype=float)
+        return arr if (arr.ndim or self.per_entity) else float(arr)
+
+    @staticmethod
+    def _numbers(value: Any) -> np.ndarray | None:
+        """``value`` as a float array, or None when it is not numbers (strings, booleans,
+        None, mappings, ragged lists); integers too large for a float become inf."""
+        if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
+            return None
+        try:
+            arr = np.asarray(value)
+        except (TypeError, ValueError):
+            return None
+        if arr.dtype.kind in "iuf":
+            return arr.astype(float)
+        if arr.dtype.kind == "O" and all(isinstance(x, (int, np.integer)) and not isinstance(x, bool)
+                                         for x in arr.flat):
+            def as_float(x):
+                try:
+                    return float(x)
+                except OverflowError:
+                    return np.inf if x > 0 else -np.inf
+            return np.array([as_float(x) for x in arr.flat]).reshape(arr.shape)
+        return None
+
 
 @dataclass(frozen=True)
 class StateField:
@@ -85,7 +153,10 @@ class Term:
     symmetric: ClassVar[bool] = True
     positive_semidefinite: ClassVar[bool] = True
     objective: ClassVar[bool] = False      # energy unchanged by a rigid motion of its discs
-    touches: ClassVar[tuple[str, ...]] = ("u", "v", "l*phi", "l*eps")
+    #: the part of the resolved scene the term is composed from (a ``ResolvedScene``
+    #: attribute: "discs", "gravity", "fixed_springs", "point_loads", "contact"); None: the
+    #: term is only built from Python
+    reads: ClassVar[str | None] = None
     parameters: ClassVar[dict[str, Param]] = {}
     state_fields: ClassVar[dict[str, StateField]] = {}
     paper_equation: ClassVar[str] = ""
@@ -119,18 +190,21 @@ class Term:
             value = params.get(key, spec.default)
             if value is None:
                 raise SceneError(f"term {cls.name!r}: parameter {key!r} is required ({spec.description})")
-            arr = np.asarray(value, dtype=float)
-            if not np.all(np.isfinite(arr)):
-                raise SceneError(f"term {cls.name!r}: parameter {key!r} must be finite; got {value!r}")
-            bad = arr < spec.low if not spec.open_low else arr <= spec.low
-            bad = bad | (arr > spec.high)
-            if np.any(bad):
-                rel = ">" if spec.open_low else ">="
-                raise SceneError(
-                    f"term {cls.name!r}: parameter {key!r} out of range; got {value!r}; "
-                    f"allowed: {rel} {spec.low} and <= {spec.high}")
-            out[key] = arr if (arr.ndim or spec.per_entity) else float(arr)
+            wrong = spec.check(value)
+            if wrong is not None:
+                shown = " ".join(repr(value).split())
+                shown = shown if len(shown) <= 80 else shown[:77] + "..."
+                raise SceneError(f"term {cls.name!r}: parameter {key!r} {wrong[0]}; got {shown}; "
+                                 f"allowed: {wrong[1]}")
+            out[key] = spec.convert(value)
         return out
+
+    # --- composition -----------------------------------------------------------------
+    @classmethod
+    def from_scene(cls, scene, state) -> "Term | None":
+        """The term for ``scene`` (a ``ResolvedScene``) and the initial disc ``state``, or
+        None when the scene does not need it. The default: not composed from scenes."""
+        return None
 
     # --- the three methods every term implements ---------------------------------
     def entities(self, ctx) -> np.ndarray:
@@ -149,17 +223,6 @@ class Term:
     def energy(self, ctx, d: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    # --- optional hooks of iteration-phase (contact) terms -------------------------
-    def prepare(self, ctx) -> None:
-        """Compute per-iteration quantities from the trial state (before blocks)."""
-
-    def judge(self, ctx, d: np.ndarray) -> np.ndarray:
-        """Update the trial state from the trial solution; return (n_e,) bool changed."""
-        return np.zeros(len(self.entities(ctx)), dtype=bool)
-
-    def commit(self, ctx, d: np.ndarray) -> None:
-        """Accept the step: update kept history from the converged increments."""
-
     def stored_energy(self, ctx) -> np.ndarray:
         """Energy the term holds in the current state (reported by Model.energy under
         ``stored_energy_key``): by default its energy at D = 0; contact laws, whose geometry
@@ -175,6 +238,7 @@ class Term:
             "support": cls.support.value,
             "phase": cls.phase.value,
             "role": cls.role,
+            "reads": cls.reads,
             "symmetric": cls.symmetric,
             "positive_semidefinite": cls.positive_semidefinite,
             "dissipative": cls.dissipative,

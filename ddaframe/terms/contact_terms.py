@@ -1,11 +1,32 @@
-"""Contact laws: one normal law and swappable tangential laws on the shared geometry.
+"""Contact laws: the sub-models of one contact, called by the contact stage in a declared order.
 
-Every contact law is a pair term in the iteration phase: its blocks are re-added at each
-open-close iteration, from the step's fixed geometry (``ContactGeometry``: dn0, E, G) and
-the trial contact state. The normal law provides, in ``prepare``, the linearised normal
-force fn = fn0 + kn (E . D) of each contact, which the tangential laws use.
+Every contact law is a pair term in the iteration phase: its blocks are re-formed at each
+open-close iteration from the step's fixed geometry (``ContactGeometry``: dn0, E, G,
+shared by all laws) and the trial contact state. The contact stage
+(``ddaframe.contact.stage``) is the only caller; it runs the laws in the order of their
+``slot`` (``SLOTS``): first the normal law, whose closing rule is the only one and whose
+linearised force ``NormalResponse`` it then hands to every later law as an argument
+(``LawInputs``), so that no law reads what another left on a shared object. Each law
+declares the per-contact state it keeps (``state_fields``); the stage carries it from step
+to step (trial / commit / revert) and through checkpoints.
+
+The hooks a law implements (all vectorised over the contacts):
+
+* ``start_step(ctx, inputs)``: the trial state at the start of a step, before any solve
+  (the normal law's closing rule; the tangential laws clear slip on open contacts);
+* ``frame_blocks(ctx, inputs)`` (capability flag ``contact_frame``) or ``blocks(ctx, inputs)``;
+* ``energy(ctx, d, inputs)`` of the local increments d (m, 8);
+* ``judge(ctx, d, inputs)``: re-judge the trial state on a trial solution, return changed;
+* ``commit(ctx, d, inputs)``: accept the step (kept history, reported forces);
+* ``stored_energy(ctx)`` (of the committed state) and ``report(ctx)`` (committed outputs by
+  name: ``closed``, ``normal_force``, ``slipping``, ``shear_force``).
+
+The normal law also gives ``response(ctx)``: fn = fn0 + kn (E . D) on its closed contacts.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -17,8 +38,39 @@ from .registry import register
 #: (discs that exactly touch) do not flip the state back and forth
 CLOSE_TOLERANCE = 1e-10
 
+#: the slots of a contact, in the order the contact stage calls them; the scene key of
+#: each slot is ``contact.<slot>``
+SLOTS = ("normal", "shear")
 
-class PairTerm(Term):
+
+@dataclass(frozen=True)
+class NormalResponse:
+    """The normal law's linearised force of the trial state, handed to the later laws.
+
+    On closed contacts fn = force0 + tangent (E . D); zero on open ones.
+    """
+    closed: np.ndarray     # (m,) bool: the normal spring acts
+    force0: np.ndarray     # (m,) fn at D = 0 (compression positive)
+    tangent: np.ndarray    # (m,) d fn / d (E . D)
+
+    @property
+    def compressive0(self) -> np.ndarray:
+        """max(fn0, 0): the start-of-step normal force of Shi-type friction loads (a contact
+        that closes during the step, dn0 < 0, carries no friction load in that step)."""
+        return np.maximum(self.force0, 0.0)
+
+    def trial_force(self, dn_increment: np.ndarray) -> np.ndarray:
+        """Linearised normal force fn0 + kn E.D of a trial solution (zero on open contacts)."""
+        return np.where(self.closed, self.force0 + self.tangent * dn_increment, 0.0)
+
+
+@dataclass(frozen=True)
+class LawInputs:
+    """What the contact stage hands a law from the laws called before it."""
+    normal: NormalResponse | None = None
+
+
+class ContactLaw(Term):
     """Base of contact laws: entities are the candidate pairs of ``ctx.contacts``.
 
     A law whose energy depends on D only through the contact frame's displacements
@@ -27,63 +79,129 @@ class PairTerm(Term):
     K = U^T C U and F = U^T f. The solvers then apply it as U^T (C (U D)) without forming
     the 8x8 blocks; ``blocks`` (the registry's common interface) is derived from it. A
     law that only implements ``blocks`` is assembled from its 8x8 blocks.
+
+    ``slot`` names the scene key the law is chosen in (``contact.<slot>.law``) and its place
+    in the order of ``SLOTS``; the law is composed from that part of the scene.
     """
 
     support = Support.PAIR
     phase = Phase.ITERATION
     objective = True
     stored_energy_key = "contact"
-    contact_frame: bool = False
+    contact_frame: ClassVar[bool] = False
+    slot: ClassVar[str] = ""
+    #: the parameters the slot's own scene keys give (``contact.<slot>.stiffness``, ...);
+    #: the others come from ``contact.<slot>.parameters``
+    slot_keys: ClassVar[tuple[str, ...]] = ()
 
-    def frame_blocks(self, ctx) -> tuple[np.ndarray | None, np.ndarray]:
+    reads = "contact"
+
+    # --- composition ---------------------------------------------------------------
+    @classmethod
+    def from_scene(cls, scene, state):
+        """The law of its slot, when the scene names it there (``contact.<slot>.law``)."""
+        spec = getattr(scene.contact, cls.slot, None) if scene.contact is not None else None
+        if spec is None or spec.law != cls.name:
+            return None
+        return cls(**cls.scene_parameters(spec, scene.contact))
+
+    @classmethod
+    def scene_parameters(cls, spec, contact) -> dict:
+        """The constructor parameters from the slot's resolved spec."""
+        return {"stiffness": spec.stiffness, **spec.parameters}
+
+    # --- the stage's hooks -----------------------------------------------------------
+    def entities(self, ctx) -> np.ndarray:
+        return ctx.contacts.pairs
+
+    def start_step(self, ctx, inputs: LawInputs) -> None:
+        """Set the trial state at the start of a step (before any solve)."""
+
+    def frame_blocks(self, ctx, inputs: LawInputs) -> tuple[np.ndarray | None, np.ndarray]:
         """(C (m, 2, 2) or None, f (m, 2)) in the (normal, shear) frame of each contact."""
         raise NotImplementedError
 
-    def blocks(self, ctx):
+    def blocks(self, ctx, inputs: LawInputs = LawInputs()):
         if not self.contact_frame:
             raise NotImplementedError
-        c, f = self.frame_blocks(ctx)
+        c, f = self.frame_blocks(ctx, inputs)
         u = ctx.contacts.geometry.U
         k = None if c is None else np.einsum("mai,mab,mbj->mij", u, c, u)
         return k, np.einsum("mai,ma->mi", u, f)
 
-    def stored_energy(self, ctx):
-        """Step-only laws keep nothing from one step to the next."""
+    def energy(self, ctx, d: np.ndarray, inputs: LawInputs = LawInputs()) -> np.ndarray:
+        raise NotImplementedError
+
+    def judge(self, ctx, d: np.ndarray, inputs: LawInputs) -> np.ndarray:
+        """Update the trial state from the trial solution; return (m,) bool changed."""
+        return np.zeros(ctx.contacts.count, dtype=bool)
+
+    def commit(self, ctx, d: np.ndarray, inputs: LawInputs) -> None:
+        """Accept the step: update kept history from the converged increments."""
+
+    def stored_energy(self, ctx) -> np.ndarray:
+        """Energy held in the committed state; laws that keep nothing between steps hold none."""
         return np.zeros(ctx.contacts.count)
 
-    def entities(self, ctx) -> np.ndarray:
-        return ctx.contacts.pairs
+    def report(self, ctx) -> dict[str, np.ndarray]:
+        """Committed per-contact outputs by name (``contacts.csv``, the series)."""
+        return {}
+
+
+class NormalLaw(ContactLaw):
+    """Base of normal laws: the closing rule and the linearised normal force."""
+
+    role = "normal"
+    slot = "normal"
+    slot_keys = ("stiffness",)
+
+    def response(self, ctx) -> NormalResponse:
+        """fn = fn0 + kn (E . D) of the trial state, for the laws after this one."""
+        raise NotImplementedError
+
+    def close(self, ctx, mask: np.ndarray) -> None:
+        """Hold exactly the contacts of ``mask`` closed in the trial state."""
+        raise NotImplementedError
 
 
 @register
-class NormalContact(PairTerm):
+class NormalContact(NormalLaw):
     r"""Linear penalty spring kp on the penetration (eqs. 24-26, corrected).
 
     dn = dn0 + E_i D_i + E_j D_j (see contact/geometry.py), penetration positive.
     Closed contacts:  Pi_k = kp / 2 dn^2,  K_ab = kp E_a^T E_b,  F_a = -kp dn0 E_a^T
     (contact frame: C = [[kp, 0], [0, 0]], f = [-kp dn0, 0]); open contacts contribute nothing. Normal force kp dn (compression positive).
     Policy ``paper``: closed when dn0 >= 0 at the start of the step, not revised.
-    Policy ``open_close``: after each solve, closed iff dn > 1e-10 L (Shi's open-close check);
-    a contact that has changed state ``Contacts.LOCK_AFTER`` times in the step stays closed.
+    Policy ``open_close``: closed at the start when dn0 > 1e-10 L; after each solve, closed
+    iff dn > 1e-10 L (Shi's open-close check); a contact that has changed state
+    ``Contacts.LOCK_AFTER`` times in the step stays closed.
     """
 
     name = "normal_contact"
-    role = "normal"
     paper_equation = "24-26"
     parameters = {"stiffness": Param("contact spring constant kp", low=0.0, open_low=True,
                                      sample=(1.0, 1e4), unit="kN/m")}
-
-    def prepare(self, ctx):
-        c = ctx.contacts
-        kp = self.params["stiffness"]
-        closed = c.closed
-        c.normal_force0 = np.where(closed, kp * c.geometry.dn0, 0.0)
-        c.normal_tangent = np.where(closed, kp, 0.0)
-
+    state_fields = {
+        "closed": StateField("bool", False, values=(False, True), description="normal spring active"),
+        "normal_force": StateField("float64", 0.0, description="kp * dn at the end of the step"),
+    }
     contact_frame = True
 
-    def frame_blocks(self, ctx):
-        g, closed = ctx.contacts.geometry, ctx.contacts.closed
+    def start_step(self, ctx, inputs):
+        c, g = ctx.contacts, ctx.contacts.geometry
+        c.state["closed"] = (g.dn0 >= 0.0 if ctx.policy == "paper"
+                             else g.dn0 > CLOSE_TOLERANCE * g.distance)
+
+    def close(self, ctx, mask):
+        ctx.contacts.state["closed"] = mask
+
+    def response(self, ctx):
+        c = ctx.contacts
+        kp, closed = self.params["stiffness"], c.state["closed"].copy()
+        return NormalResponse(closed, np.where(closed, kp * c.geometry.dn0, 0.0), np.where(closed, kp, 0.0))
+
+    def frame_blocks(self, ctx, inputs=LawInputs()):
+        g, closed = ctx.contacts.geometry, ctx.contacts.state["closed"]
         kp = self.params["stiffness"] * closed
         c = np.zeros((g.count, 2, 2))
         c[:, 0, 0] = kp
@@ -91,95 +209,128 @@ class NormalContact(PairTerm):
         f[:, 0] = -kp * g.dn0
         return c, f
 
-    def energy(self, ctx, d):
+    def energy(self, ctx, d, inputs=LawInputs()):
         c = ctx.contacts
         dn = c.geometry.dn0 + c.normal_increment(d)
-        return np.where(c.closed, 0.5 * self.params["stiffness"] * dn * dn, 0.0)
+        return np.where(c.state["closed"], 0.5 * self.params["stiffness"] * dn * dn, 0.0)
 
-    def judge(self, ctx, d):
+    def judge(self, ctx, d, inputs):
         c = ctx.contacts
+        closed = c.state["closed"]
         if ctx.policy == "paper":
             return np.zeros(c.count, dtype=bool)
         new = c.geometry.dn0 + c.normal_increment(d) > CLOSE_TOLERANCE * c.geometry.distance
-        new |= c.locked & c.closed      # a chattering contact stays closed
-        changed = new != c.closed
+        new |= c.locked & closed      # a chattering contact stays closed
+        changed = new != closed
         c.state["closed"] = new
         return changed
 
-    def commit(self, ctx, d):
+    def commit(self, ctx, d, inputs):
         c = ctx.contacts
         dn = c.geometry.dn0 + c.normal_increment(d)
-        c.state["normal_force"] = np.where(c.closed, self.params["stiffness"] * dn, 0.0)
+        c.state["normal_force"] = np.where(c.state["closed"], self.params["stiffness"] * dn, 0.0)
 
     def stored_energy(self, ctx):
         fn = ctx.contacts.state.committed["normal_force"]
         return 0.5 * fn * fn / self.params["stiffness"]
 
+    def report(self, ctx):
+        st = ctx.contacts.state.committed
+        return {"closed": st["closed"], "normal_force": st["normal_force"]}
 
-class ShearLaw(PairTerm):
+
+class ShearLaw(ContactLaw):
     """Common stick/slip logic. Stick: a spring ks on the step's shear displacement ds,
     Pi = ks/2 ds^2, K_ab = ks G_a^T G_b, F = 0 (eq. 32-33). Slip: law-specific.
 
-    Stick -> slip when ks |ds| > c mu fn (c = the law's ``coefficient_factor``);
-    slip -> stick when the sliding reverses (sign(ds) != slip_sign). A contact that has
-    changed state ``Contacts.LOCK_AFTER`` times in a step may no longer start slipping.
+    Depends on the normal law's ``NormalResponse`` (``inputs.normal``): its closed contacts
+    and linearised force. Stick -> slip when ks |ds| > c mu fn (c = the law's
+    ``coefficient_factor``); slip -> stick when the sliding reverses (sign(ds) !=
+    slip_sign). A contact that has changed state ``Contacts.LOCK_AFTER`` times in a step
+    may no longer start slipping.
     """
 
     role = "shear"
+    slot = "shear"
+    slot_keys = ("friction", "stiffness")
     coefficient_factor = 1.0
     parameters = {
         "friction": Param("friction coefficient mu", low=0.0, sample=(0.0, 1.0)),
         "stiffness": Param("shear (stick) spring constant ks", low=0.0, open_low=True,
                            sample=(1.0, 1e4), unit="kN/m"),
     }
-    state_fields = {"slip_sign": StateField("float64", 1.0, values=(-1.0, 1.0),
-                                            description="sign of ds while slipping")}
+    state_fields = {
+        "slipping": StateField("bool", False, values=(False, True), description="in slip (else stick)"),
+        "slip_sign": StateField("float64", 1.0, values=(-1.0, 1.0), description="sign of ds while slipping"),
+        "shear_force": StateField("float64", 0.0, description="tangential force at the end of the step"),
+    }
 
-    def _stick_mask(self, c):
-        return c.closed & ~c.state["slipping"]
+    @classmethod
+    def from_scene(cls, scene, state):
+        """A friction of 0 needs no shear law at all."""
+        spec = scene.contact.shear if scene.contact is not None else None
+        if spec is None or spec.law != cls.name or not spec.friction:
+            return None
+        return cls(**cls.scene_parameters(spec, scene.contact))
 
-    def _slip_mask(self, c):
-        return c.closed & c.state["slipping"]
+    @classmethod
+    def scene_parameters(cls, spec, contact) -> dict:
+        ks = spec.stiffness if spec.stiffness is not None else contact.normal.stiffness
+        return {"friction": spec.friction, "stiffness": ks, **spec.parameters}
 
-    def limit(self, c, d) -> np.ndarray:
+    def _stick_mask(self, c, normal: NormalResponse):
+        return normal.closed & ~c.state["slipping"]
+
+    def _slip_mask(self, c, normal: NormalResponse):
+        return normal.closed & c.state["slipping"]
+
+    def limit(self, c, d, normal: NormalResponse) -> np.ndarray:
         """Friction limit c mu fn of the trial solution."""
-        return self.coefficient_factor * self.params["friction"] * np.maximum(c.trial_normal_force(d), 0.0)
+        fn = normal.trial_force(c.normal_increment(d))
+        return self.coefficient_factor * self.params["friction"] * np.maximum(fn, 0.0)
 
-    def stick_frame(self, c) -> np.ndarray:
+    def stick_frame(self, c, normal: NormalResponse) -> np.ndarray:
         """(m, 2, 2) contact-frame stiffness of the stick spring: C_ss = ks on sticking contacts."""
         out = np.zeros((c.count, 2, 2))
-        out[:, 1, 1] = self.params["stiffness"] * self._stick_mask(c)
+        out[:, 1, 1] = self.params["stiffness"] * self._stick_mask(c, normal)
         return out
 
     def spring_displacement(self, c, d) -> np.ndarray:
         """Displacement the stick spring acts on: the step's ds (laws with history add s0)."""
         return c.shear_increment(d)
 
-    def judge(self, ctx, d):
-        c = ctx.contacts
+    def start_step(self, ctx, inputs):
+        ctx.contacts.state["slipping"] &= inputs.normal.closed
+
+    def judge(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
         old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
-        start_slip = ~old_slip & (self.params["stiffness"] * np.abs(s) > self.limit(c, d))
+        start_slip = ~old_slip & (self.params["stiffness"] * np.abs(s) > self.limit(c, d, normal))
         stop_slip = old_slip & (old_sign * ds <= 0.0)
         start_slip &= ~c.locked         # a chattering contact stays stuck
-        slip = c.closed & ((old_slip & ~stop_slip) | start_slip)
+        slip = normal.closed & ((old_slip & ~stop_slip) | start_slip)
         sign = np.where(start_slip, np.where(s >= 0.0, 1.0, -1.0), old_sign)
         c.state["slipping"] = slip
         c.state["slip_sign"] = sign
         return (slip != old_slip) | (slip & (sign != old_sign))
 
-    def commit(self, ctx, d):
-        c = ctx.contacts
+    def commit(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         stick = -self.params["stiffness"] * ds
-        slip = -c.state["slip_sign"] * self.limit(c, d)
-        c.state["shear_force"] = np.where(self._stick_mask(c), stick,
-                                          np.where(self._slip_mask(c), slip, 0.0))
+        slip = -c.state["slip_sign"] * self.limit(c, d, normal)
+        c.state["shear_force"] = np.where(self._stick_mask(c, normal), stick,
+                                          np.where(self._slip_mask(c, normal), slip, 0.0))
 
-    def stick_energy(self, c, d):
+    def stick_energy(self, c, d, normal: NormalResponse):
         ds = c.shear_increment(d)
-        return np.where(self._stick_mask(c), 0.5 * self.params["stiffness"] * ds * ds, 0.0)
+        return np.where(self._stick_mask(c, normal), 0.5 * self.params["stiffness"] * ds * ds, 0.0)
+
+    def report(self, ctx):
+        st = ctx.contacts.state.committed
+        return {"slipping": st["slipping"], "shear_force": st["shear_force"]}
 
 
 @register
@@ -200,23 +351,24 @@ class ShearContact(ShearLaw):
     coefficient_factor = 0.5
     positive_semidefinite = False
     paper_equation = "27-33"
-
     contact_frame = True
 
-    def frame_blocks(self, ctx):
-        c = ctx.contacts
-        a = (self._slip_mask(c) * c.state["slip_sign"] * 0.5 * self.params["friction"])
-        k = self.stick_frame(c)
-        k[:, 0, 1] = k[:, 1, 0] = a * c.normal_tangent
+    def _slip_factor(self, c, normal):
+        return self._slip_mask(c, normal) * c.state["slip_sign"] * 0.5 * self.params["friction"]
+
+    def frame_blocks(self, ctx, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        a = self._slip_factor(c, normal)
+        k = self.stick_frame(c, normal)
+        k[:, 0, 1] = k[:, 1, 0] = a * normal.tangent
         f = np.zeros((c.count, 2))
-        f[:, 1] = -a * c.normal_force0
+        f[:, 1] = -a * normal.force0
         return k, f
 
-    def energy(self, ctx, d):
-        c = ctx.contacts
-        a = self._slip_mask(c) * c.state["slip_sign"] * 0.5 * self.params["friction"]
-        fn = c.normal_force0 + c.normal_tangent * c.normal_increment(d)
-        return self.stick_energy(c, d) + a * fn * c.shear_increment(d)
+    def energy(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        fn = normal.force0 + normal.tangent * c.normal_increment(d)
+        return self.stick_energy(c, d, normal) + self._slip_factor(c, normal) * fn * c.shear_increment(d)
 
 
 @register
@@ -232,17 +384,18 @@ class CoulombFriction(ShearLaw):
 
     name = "coulomb_friction"
     paper_equation = "31-33 (stick); Shi 1988 (slip)"
-
     contact_frame = True
 
-    def frame_blocks(self, ctx):
-        c = ctx.contacts
-        a = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
-        f = np.zeros((c.count, 2))
-        f[:, 1] = -a * c.compressive_force0
-        return self.stick_frame(c), f
+    def _slip_factor(self, c, normal):
+        return self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
 
-    def energy(self, ctx, d):
-        c = ctx.contacts
-        a = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
-        return self.stick_energy(c, d) + a * c.compressive_force0 * c.shear_increment(d)
+    def frame_blocks(self, ctx, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        f = np.zeros((c.count, 2))
+        f[:, 1] = -self._slip_factor(c, normal) * normal.compressive0
+        return self.stick_frame(c, normal), f
+
+    def energy(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        return (self.stick_energy(c, d, normal)
+                + self._slip_factor(c, normal) * normal.compressive0 * c.shear_increment(d))

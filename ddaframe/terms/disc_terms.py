@@ -1,4 +1,5 @@
-"""Terms carried by every disc: elastic strain, inertia, viscosity, body force."""
+"""Terms carried by every disc: inertia, elastic strain, viscosity, body force (composed in
+this order, the order of registration)."""
 from __future__ import annotations
 
 import numpy as np
@@ -11,43 +12,15 @@ class _PerDisc(Term):
     support = Support.DISC
     phase = Phase.STEP
     diagonal = True           # the per-disc terms' K (if any) is diagonal
+    reads = "discs"
+
+    @classmethod
+    def from_scene(cls, scene, state):
+        """Every disc carries it."""
+        return cls()
 
     def entities(self, ctx) -> np.ndarray:
         return ctx.discs.all_discs
-
-
-@register
-class Elastic(_PerDisc):
-    r"""Uniform elastic strain of each disc (paper eqs. 2, 7-9, corrected).
-
-    Energy (plane stress, sigma = E eps / (1 - nu), integral over r dr dtheta):
-        Pi_e = pi r^2 E / (1 - nu) * (eps0 + D4 / l)^2
-    K44 = 2 pi r^2 E / ((1 - nu) l^2),   F4 = -2 pi r^2 E eps0 / ((1 - nu) l).
-    The paper prints K44 = pi (r^2 / l) 2E/(1-nu) and F4 with a + sign; with that sign
-    the strain grows without bound.
-    """
-
-    name = "elastic"
-    objective = True
-    stored_energy_key = "strain"
-    touches = ("l*eps",)
-    paper_equation = "7-9"
-
-    def _modulus(self, ctx):
-        s = ctx.discs
-        return np.pi * s.radius**2 * s.young / (1.0 - s.poisson)
-
-    def diagonal_blocks(self, ctx):
-        c, l = self._modulus(ctx), ctx.length
-        diag = np.zeros((ctx.discs.count, 4))
-        diag[:, 3] = 2.0 * c / l**2
-        f = np.zeros((ctx.discs.count, 4))
-        f[:, 3] = -2.0 * c * ctx.discs.strain / l
-        return diag, f
-
-    def energy(self, ctx, d):
-        eps = ctx.discs.strain + d[:, 3] / ctx.length
-        return self._modulus(ctx) * eps**2
 
 
 @register
@@ -82,6 +55,39 @@ class Inertia(_PerDisc):
 
 
 @register
+class Elastic(_PerDisc):
+    r"""Uniform elastic strain of each disc (paper eqs. 2, 7-9, corrected).
+
+    Energy (plane stress, sigma = E eps / (1 - nu), integral over r dr dtheta):
+        Pi_e = pi r^2 E / (1 - nu) * (eps0 + D4 / l)^2
+    K44 = 2 pi r^2 E / ((1 - nu) l^2),   F4 = -2 pi r^2 E eps0 / ((1 - nu) l).
+    The paper prints K44 = pi (r^2 / l) 2E/(1-nu) and F4 with a + sign; with that sign
+    the strain grows without bound.
+    """
+
+    name = "elastic"
+    objective = True
+    stored_energy_key = "strain"
+    paper_equation = "7-9"
+
+    def _modulus(self, ctx):
+        s = ctx.discs
+        return np.pi * s.radius**2 * s.young / (1.0 - s.poisson)
+
+    def diagonal_blocks(self, ctx):
+        c, l = self._modulus(ctx), ctx.length
+        diag = np.zeros((ctx.discs.count, 4))
+        diag[:, 3] = 2.0 * c / l**2
+        f = np.zeros((ctx.discs.count, 4))
+        f[:, 3] = -2.0 * c * ctx.discs.strain / l
+        return diag, f
+
+    def energy(self, ctx, d):
+        eps = ctx.discs.strain + d[:, 3] / ctx.length
+        return self._modulus(ctx) * eps**2
+
+
+@register
 class Viscosity(_PerDisc):
     r"""Velocity-proportional resistance of each disc (eqs. 18-20, corrected).
 
@@ -93,6 +99,11 @@ class Viscosity(_PerDisc):
     name = "viscosity"
     paper_equation = "18-20"
     dissipative = True
+
+    @classmethod
+    def from_scene(cls, scene, state):
+        """Only where a material has a viscosity."""
+        return cls() if np.any(state.viscosity > 0) else None
 
     def _s(self, ctx):
         s = ctx.discs
@@ -116,10 +127,16 @@ class BodyForce(_PerDisc):
 
     name = "body_force"
     objective = False
-    touches = ("u", "v")
+    reads = "gravity"
     paper_equation = "12-13"
     parameters = {"gravity": Param("acceleration vector [gx, gy]", shape=(2,),
                                    sample=(-20.0, 20.0), unit="m/s^2")}
+
+    @classmethod
+    def from_scene(cls, scene, state):
+        """Only under a non-zero gravity."""
+        g = scene.gravity
+        return cls(gravity=g) if g is not None and np.any(g != 0) else None
 
     def diagonal_blocks(self, ctx):
         g = np.asarray(self.params["gravity"], float)

@@ -51,10 +51,18 @@ class PointLoad(_PointTerm):
     """
 
     name = "point_load"
+    reads = "point_loads"
     paper_equation = "10-11"
     does_work = True
     parameters = {"force": Param("force [fx, fy] at the point", shape=(2,), per_entity=True,
                                  sample=(-10.0, 10.0), unit="kN")}
+
+    @classmethod
+    def from_scene(cls, scene, state):
+        pl = scene.point_loads
+        if not pl.count:
+            return None
+        return cls(pl.disc, state.reference_offset(pl.disc, pl.point), force=pl.force)
 
     def blocks(self, ctx):
         t = self.t_matrix(ctx)
@@ -78,6 +86,7 @@ class FixedSpring(_PointTerm):
 
     name = "fixed_spring"
     objective = False
+    reads = "fixed_springs"
     stored_energy_key = "spring"
     paper_equation = "21-23"
     parameters = {
@@ -90,6 +99,14 @@ class FixedSpring(_PointTerm):
     def __init__(self, disc, offset, restoring=True, **params):
         super().__init__(disc, offset, **params)
         self.restoring = np.broadcast_to(np.asarray(restoring, dtype=bool), (self.count,)).copy()
+
+    @classmethod
+    def from_scene(cls, scene, state):
+        fs = scene.fixed_springs
+        if not fs.count:
+            return None
+        return cls(fs.disc, state.reference_offset(fs.disc, fs.point), restoring=fs.restoring,
+                   stiffness=fs.stiffness, anchor=fs.point)
 
     def stretch(self, ctx) -> np.ndarray:
         """w0 (k, 2): displacement of each point from its anchor (0 for increment springs)."""

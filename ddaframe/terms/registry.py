@@ -141,3 +141,10 @@ def registered_terms(include_entry_points: bool = True) -> dict[str, type[Term]]
     if include_entry_points:
         load_entry_points()
     return dict(sorted(_REGISTRY.items()))
+
+
+def terms_reading(part: str) -> list[type[Term]]:
+    """Every registered term composed from scene ``part`` (``Term.reads``), in the order of
+    registration (built-ins first, in the order of their modules; entry points loaded)."""
+    load_entry_points()
+    return [cls for cls in _REGISTRY.values() if cls.reads == part]

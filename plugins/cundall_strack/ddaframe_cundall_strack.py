@@ -10,7 +10,7 @@ s0, the tangential displacement accumulated since the contact closed (a per-cont
 state carried from step to step), so that a stuck contact holds a static load.
 
 With ds = G_i D_i + G_j D_j the step's shear displacement (shared geometry) and fn the
-normal law's linearised force:
+normal law's linearised force (``inputs.normal``, handed over by the contact stage):
 
 * stick:  Pi = ks/2 (s0 + ds)^2,   K_ab = ks G_a^T G_b,   F_a = -ks s0 G_a^T
   (in the contact frame: C_ss = ks, f_s = -ks s0);
@@ -50,33 +50,34 @@ class CundallStrack(ShearLaw):
 
     contact_frame = True        # K and F given in the contact frame (normal, shear)
 
-    def frame_blocks(self, ctx):
-        c = ctx.contacts
-        stick = self._stick_mask(c)
-        slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"]
+    def frame_blocks(self, ctx, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        stick = self._stick_mask(c, normal)
+        slip = self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
         ks = self.params["stiffness"]
         f = np.zeros((c.count, 2))
-        f[:, 1] = -((stick * ks * self._s0(c)) + slip * c.compressive_force0)
-        return self.stick_frame(c), f
+        f[:, 1] = -((stick * ks * self._s0(c)) + slip * normal.compressive0)
+        return self.stick_frame(c, normal), f
 
-    def energy(self, ctx, d):
-        c = ctx.contacts
+    def energy(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         s = self._s0(c) + ds
-        stick = np.where(self._stick_mask(c), 0.5 * self.params["stiffness"] * s * s, 0.0)
-        slip = self._slip_mask(c) * c.state["slip_sign"] * self.params["friction"] * c.compressive_force0 * ds
+        stick = np.where(self._stick_mask(c, normal), 0.5 * self.params["stiffness"] * s * s, 0.0)
+        slip = (self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
+                * normal.compressive0 * ds)
         return stick + slip
 
     def spring_displacement(self, c, d):
         """The spring acts on s0 + ds (stick -> slip when ks |s0 + ds| > mu fn)."""
         return self._s0(c) + c.shear_increment(d)
 
-    def commit(self, ctx, d):
-        c = ctx.contacts
+    def commit(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
         ks = self.params["stiffness"]
-        cap = c.state["slip_sign"] * self.limit(c, d) / ks
-        s = np.where(self._stick_mask(c), self._s0(c) + c.shear_increment(d),
-                     np.where(self._slip_mask(c), cap, 0.0))
+        cap = c.state["slip_sign"] * self.limit(c, d, normal) / ks
+        s = np.where(self._stick_mask(c, normal), self._s0(c) + c.shear_increment(d),
+                     np.where(self._slip_mask(c, normal), cap, 0.0))
         c.state["tangential_displacement"] = s
         c.state["shear_force"] = -ks * s
 

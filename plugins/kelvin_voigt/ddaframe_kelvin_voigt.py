@@ -10,7 +10,7 @@ dashpot give two rigid discs: the usual input of granular-impact simulations.
 """
 import numpy as np
 
-from ddaframe.terms import NormalContact, Param, register
+from ddaframe.terms import LawInputs, NormalContact, NormalResponse, Param, register
 
 
 @register
@@ -45,19 +45,20 @@ class KelvinVoigt(NormalContact):
         log_e = np.log(self.params["restitution"])
         zeta = -log_e / np.sqrt(np.pi**2 + log_e**2)            # damping ratio
         c = 2.0 * zeta * np.sqrt(self.params["stiffness"] * mi * mj / (mi + mj))
-        return np.where(contacts.closed, c / ctx.dt, 0.0)
+        return np.where(contacts.state["closed"], c / ctx.dt, 0.0)
 
-    def prepare(self, ctx):
-        """The linearised normal force fn = fn0 + kn E.D that the shear laws read."""
+    def response(self, ctx):
+        """The linearised normal force fn = fn0 + kn E.D that the later laws are given."""
         contacts, kp = ctx.contacts, self.params["stiffness"]
-        contacts.normal_force0 = np.where(contacts.closed, kp * contacts.geometry.dn0, 0.0)
-        contacts.normal_tangent = np.where(contacts.closed, kp, 0.0) + self.dashpot_rate(ctx)
+        closed = contacts.state["closed"].copy()
+        return NormalResponse(closed, np.where(closed, kp * contacts.geometry.dn0, 0.0),
+                              np.where(closed, kp, 0.0) + self.dashpot_rate(ctx))
 
     contact_frame = True        # K and F given in the contact frame (normal, shear)
 
-    def frame_blocks(self, ctx):
+    def frame_blocks(self, ctx, inputs=LawInputs()):
         """C (m, 2, 2) and f (m, 2): K = U^T C U, F = U^T f with U = [E; G]."""
-        g, closed = ctx.contacts.geometry, ctx.contacts.closed
+        g, closed = ctx.contacts.geometry, ctx.contacts.state["closed"]
         kp = self.params["stiffness"] * closed
         cf = np.zeros((g.count, 2, 2))
         cf[:, 0, 0] = kp + self.dashpot_rate(ctx)              # C_nn = kp + c/dt
@@ -65,9 +66,9 @@ class KelvinVoigt(NormalContact):
         f[:, 0] = -kp * g.dn0                                  # f_n = -kp dn0
         return cf, f
 
-    def energy(self, ctx, d):
+    def energy(self, ctx, d, inputs=LawInputs()):
         """Pi (m,) of the local increments d (m, 8), exactly quadratic in d."""
         contacts = ctx.contacts
         step = contacts.normal_increment(d)                    # E.D
         spring = 0.5 * self.params["stiffness"] * (contacts.geometry.dn0 + step) ** 2
-        return np.where(contacts.closed, spring, 0.0) + 0.5 * self.dashpot_rate(ctx) * step**2
+        return np.where(contacts.state["closed"], spring, 0.0) + 0.5 * self.dashpot_rate(ctx) * step**2

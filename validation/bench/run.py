@@ -1,10 +1,10 @@
 """The performance benchmark: scaled rockfall scenes and the paper's Case 4, timed per
 disc and per step on one thread.
 
-    python -m ddaframe.validation.bench [--sizes 400,4k,40k,160k] [--repeats 3]
+    python -m ddaframe_validation.bench [--sizes 400,4k,40k,160k] [--repeats 3]
         [--baseline-sizes 400,4k,40k] [--json FILE] [--doc FILE] [--plot FILE]
     ddaframe bench ...                     (the same)
-    python -m ddaframe.validation.bench --from-json docs/performance.json --doc docs/performance.md
+    python -m ddaframe_validation.bench --from-json docs/performance.json --doc docs/performance.md
 
 Every measurement runs in its own process (``worker.py``) with OMP_NUM_THREADS,
 OPENBLAS_NUM_THREADS, MKL_NUM_THREADS and NUMBA_NUM_THREADS set to 1 before numpy loads,
@@ -58,7 +58,7 @@ def steps_for(discs: int) -> int:
 
 def run_worker(args: list[str]) -> dict:
     env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
-    proc = subprocess.run([sys.executable, "-m", "ddaframe.validation.bench.worker", *args],
+    proc = subprocess.run([sys.executable, "-m", "ddaframe_validation.bench.worker", *args],
                           capture_output=True, text=True, env=env)
     if proc.returncode != 0:
         raise RuntimeError(f"benchmark worker failed ({' '.join(args)}):\n{proc.stderr.strip()}")
@@ -125,7 +125,7 @@ def _lammps(sizes, log) -> list:
     for neighbor in ("bin", "multi"):
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "lammps.json"
-            proc = subprocess.run([sys.executable, "-m", "ddaframe.validation.bench.lammps_baseline",
+            proc = subprocess.run([sys.executable, "-m", "ddaframe_validation.bench.lammps_baseline",
                                    "--sizes", ",".join(str(n) for n in sizes), "--neighbor", neighbor,
                                    "--json", str(path)], capture_output=True, text=True, env=env)
             if proc.returncode != 0 or not path.is_file():

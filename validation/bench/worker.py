@@ -1,7 +1,7 @@
 """One benchmark measurement, run in its own process (so that the thread counts are set
 before numpy loads and the peak memory is this size's alone). Prints one JSON line.
 
-    python -m ddaframe.validation.bench.worker --discs 40000 --steps 50 --repeats 3
+    python -m ddaframe_validation.bench.worker --discs 40000 --steps 50 --repeats 3
 """
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
 
     from ddaframe import kernels as kern
     from ddaframe.model import Model
-    from ddaframe.validation import scenes as validation_scenes
+    from ddaframe_validation import scenes as validation_scenes
     from .scene import rockfall_scene
 
     kern.use(kernels)

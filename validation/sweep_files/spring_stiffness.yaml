@@ -3,7 +3,7 @@
 # c_chain after the impact (c_chain: the long-wave speed of the chain, validation/wave.py),
 # which is why every run has its own end time.
 #   ddaframe sweep validation/sweep_files/spring_stiffness.yaml
-# (installed: the folder sweep_files of the package ddaframe.validation)
+# (installed: the folder sweep_files of the package ddaframe_validation)
 
 base: ../scenes/wave_1d.yaml
 

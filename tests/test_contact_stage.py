@@ -1,0 +1,139 @@
+"""The contact stage is the one owner of a step's contact work (ddaframe/contact/stage.py):
+the normal law's closing rule is the only one, the laws run in slot order and are given
+what they depend on as arguments, their state fields are theirs alone, and the Model is
+composed from the registry without naming terms (ddaframe/composition.py)."""
+import numpy as np
+import pytest
+
+from ddaframe import Model
+from ddaframe.errors import SceneError
+from ddaframe.terms import NormalContact, ShearLaw, StateField, Support, Phase, Term, register, registry
+from ddaframe.terms.contact_terms import CLOSE_TOLERANCE
+
+from conftest import pile_scene as _pile
+
+
+def pile_scene(law="shear_contact", normal_law="normal_contact"):
+    scene = _pile(shear_law=law, steps=20)
+    scene["contact"]["normal"]["law"] = normal_law
+    return scene
+
+
+def test_a_plugin_normal_law_with_its_own_closing_rule_is_not_overridden():
+    """Before the stage owned the step, it re-applied the built-in closing rule at every
+    step start, silently overriding a plugin's. A law that never closes at the start of a
+    step must see its own rule: the step starts with no closed contact although some
+    pairs overlap (the built-in rule would close them)."""
+    with registry.isolated():
+        @register
+        class LateClosing(NormalContact):
+            """Closes only on a trial solution. Pi K F as normal_contact."""
+            name = "late_closing_for_test"
+
+            def start_step(self, ctx, inputs):
+                ctx.contacts.state["closed"] = False
+
+        m = Model.from_dict(pile_scene(normal_law="late_closing_for_test"))
+        m.step(5)
+        assert m.last_stats.closed > 0          # the open-close iteration closes them
+        saved = m.state_dict()
+        ctx = m.context()
+        contacts = m.contact_stage.begin_step(ctx)
+        g = contacts.geometry
+        assert np.count_nonzero(g.dn0 > CLOSE_TOLERANCE * g.distance) > 0
+        assert not contacts.state["closed"].any() and not m.contact_stage.closed.any()
+        m.load_state_dict(saved)
+
+
+def test_laws_run_in_slot_order_and_the_tangential_law_is_given_the_normal_response():
+    calls = []
+
+    with registry.isolated():
+        @register
+        class Recording(ShearLaw):
+            """Step-only stick spring. Pi = ks/2 ds^2, K = ks G^T G, F = 0."""
+            name = "recording_for_test"
+            contact_frame = True
+
+            def frame_blocks(self, ctx, inputs):
+                calls.append(("blocks", inputs.normal is not None))
+                return self.stick_frame(ctx.contacts, inputs.normal), np.zeros((ctx.contacts.count, 2))
+
+            def energy(self, ctx, d, inputs):
+                return self.stick_energy(ctx.contacts, d, inputs.normal)
+
+            def judge(self, ctx, d, inputs):
+                # the response the stage hands over is that of the normal law's judgement
+                # of this very trial solution
+                dn = ctx.contacts.geometry.dn0 + ctx.contacts.normal_increment(d)
+                expected = dn > CLOSE_TOLERANCE * ctx.contacts.geometry.distance
+                expected |= ctx.contacts.locked & inputs.normal.closed
+                calls.append(("judge", bool(np.array_equal(inputs.normal.closed, expected))))
+                return super().judge(ctx, d, inputs)
+
+        m = Model.from_dict(pile_scene(law="recording_for_test"))
+        assert [law.slot for law in m.contact_laws] == ["normal", "shear"]
+        m.step(5)
+    assert calls and all(ok for _, ok in calls)
+    assert {kind for kind, _ in calls} == {"blocks", "judge"}
+
+
+def test_two_laws_may_not_declare_the_same_state_field():
+    with registry.isolated():
+        @register
+        class Clashing(ShearLaw):
+            """Declares the normal law's field. Pi = 0, K = 0, F = 0."""
+            name = "clashing_for_test"
+            state_fields = {**ShearLaw.state_fields, "normal_force": StateField("float64", 0.0)}
+
+        with pytest.raises(SceneError, match="normal_force.*declared by two laws"):
+            Model.from_dict(pile_scene(law="clashing_for_test"))
+
+
+def test_a_plugin_step_term_is_composed_from_the_scene_part_it_reads():
+    """No edit of the Model: a disc term that reads "discs" is composed for every scene
+    whose discs ask for it (here: scenes with a material named 'soft')."""
+    with registry.isolated():
+        @register
+        class Uplift(Term):
+            """A unit upward force on every disc. Pi = -D2, K = 0, F = (0, 1, 0, 0)."""
+            name = "uplift_for_test"
+            support = Support.DISC
+            phase = Phase.STEP
+            reads = "discs"
+
+            @classmethod
+            def from_scene(cls, scene, state):
+                return cls() if "soft" in scene.materials.names else None
+
+            def entities(self, ctx):
+                return ctx.discs.all_discs
+
+            def blocks(self, ctx):
+                f = np.zeros((ctx.discs.count, 4))
+                f[:, 1] = 1.0
+                return None, f
+
+            def energy(self, ctx, d):
+                return -d[:, 1]
+
+        m = Model.from_dict(pile_scene())
+        assert "uplift_for_test" in m.active_terms
+        assert m.active_terms.index("uplift_for_test") < m.active_terms.index("normal_contact")
+
+
+def test_state_dict_round_trip_is_exact():
+    """load_state_dict(state_dict()) then the same steps gives the same bits: the one
+    serialisation holds everything a step reads."""
+    m = Model.from_dict(pile_scene(law="cundall_strack"))
+    m.step(8)
+    saved = m.state_dict()
+    m.step(12)
+    first = (m.state.position.copy(), m.state.rate.copy(), m.contacts.shear_force.copy(), m.energy())
+    m.load_state_dict(saved)
+    assert m.step_count == 8
+    m.step(12)
+    second = (m.state.position, m.state.rate, m.contacts.shear_force, m.energy())
+    for a, b in zip(first[:3], second[:3]):
+        np.testing.assert_array_equal(a, b)
+    assert first[3] == second[3]
