@@ -10,7 +10,7 @@ checkpoint is complete when its ``.json`` exists and the checksum matches; ``lat
 skips any other. The last ``keep`` checkpoints are kept.
 
 The restart is exact: restoring every array the next step reads gives the same
-arithmetic as the run that was not interrupted (tests/test_checkpoint.py compares the
+arithmetic as the run that was not interrupted (tests/run/test_checkpoint.py compares the
 final state and the history bitwise).
 """
 from __future__ import annotations

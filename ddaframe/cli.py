@@ -345,7 +345,7 @@ def _validate_epilog() -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     # Imports nothing beyond argparse: the validation package in particular is not loaded
-    # here (tests/test_lean.py); `validate` checks its --case names when it runs, and its
+    # here (tests/run/test_lean.py); `validate` checks its --case names when it runs, and its
     # --help lists them.
     p = _Parser(prog="ddaframe", description="DDA with elastic circular elements")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)

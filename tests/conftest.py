@@ -1,4 +1,22 @@
-"""Shared helpers for tests/test_cli.py, tests/test_lean.py, tests/test_invariance.py and tests/test_terms.py."""
+"""Shared scene builders and helpers of the test suite.
+
+Where a test goes: the folder of the part of the code it tests.
+
+| folder | tests |
+|---|---|
+| tests/terms/ | ddaframe/terms/ (every registered term through the harness, ddaframe/testing.py), the registry and plugins, the plugin guide's law |
+| tests/contact/ | ddaframe/contact/: the contact stage, detection and the Verlet list |
+| tests/scene/ | ddaframe/scene/: schema, building, one-line messages, overrides, the fuzz test of input |
+| tests/step/ | the step at the top of ddaframe/: model.py, composition.py, system.py, assembly.py, solvers.py, integrators.py, kernels/, health.py, spectrum.py (closed forms, invariances, energy consistency, step cuts) |
+| tests/run/ | running a scene and what it writes: cli.py, runner.py, output.py, series.py, checkpoint.py, probes.py, study.py, plots.py, packaging and import lightness |
+| tests/sweep/ | ddaframe/sweep/ |
+| tests/validation/ | validation/ (the package ddaframe_validation): the paper's cases, the benchmark, the stability campaign |
+| tests/docs/ | pages of docs/ generated from the code, and the docs site |
+
+A test file is named after the module it tests (test_<module>.py) or the property it
+checks (test_invariance.py); file names are unique across folders. Helpers shared by
+several folders live here; tests import them with ``from conftest import ...``.
+"""
 from __future__ import annotations
 
 import copy

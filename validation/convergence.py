@@ -5,7 +5,7 @@
 Runs the 1D wave basic case and rockfall Case 2 cut to 10 ms at dt, dt/2 and dt/4
 (dt = 1e-4 s, the paper's step) and prints, for each measured quantity, the three
 values, the observed order p = log2(|q(dt) - q(dt/2)| / |q(dt/2) - q(dt/4)|) and the
-tolerance used by tests/test_validation.py: tol = |q(dt) - q(dt/2)|, the change halving
+tolerance used by tests/validation/test_validation.py: tol = |q(dt) - q(dt/2)|, the change halving
 the step makes, i.e. the first-order estimate of the discretisation error of q(dt).
 A change of q(dt) smaller than that is within the method's own error at the paper's dt;
 a larger one is a change of the physics and must be looked at. ``--write`` stores the

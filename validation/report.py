@@ -319,7 +319,7 @@ Reading the tables:
     p.append(f"""## 4. dt convergence behind the test tolerances
 
 `python -m ddaframe_validation.convergence --write` runs the 1D basic case and Case 2 cut
-to 10 ms at dt, dt/2 and dt/4. The fast validation tests (`tests/test_validation.py`)
+to 10 ms at dt, dt/2 and dt/4. The fast validation tests (`tests/validation/test_validation.py`)
 assert the dt = 1e-4 numbers within tol = |q(dt) - q(dt/2)|, the change that halving the
 paper's step makes. Most quantities converge at first order, as the paper's scheme
 (Newmark beta = 1/2, gamma = 1) should; the peak strain of the top disc under the rock is

@@ -15,8 +15,11 @@ The Model and the step system call the stage, never a contact law. In a step:
    ``load_state_dict`` are the stage's whole state (committed law state, last contact
    set, Verlet list) for step cuts, checkpoints and resume.
 
-The laws' order is that of their slots (``ddaframe.terms.contact_terms.SLOTS``): the
-normal law first. Each law declares the state fields it keeps; the stage owns the arrays.
+The laws' order is that of their slots (``ddaframe.terms.contact_terms.SLOTS``: normal,
+damping, shear, rolling, cohesion; only the normal law is required). What a law is given
+(``LawInputs``) is what the laws before it pass on (``ContactLaw.pass_on``): the normal
+law its linearised force, a damping law that force with its dashpot added. Each law
+declares the state fields it keeps; the stage owns the arrays.
 """
 from __future__ import annotations
 
@@ -55,7 +58,9 @@ class ContactStage:
                                      f"allowed: each field declared by one law")
                 self._fields[key] = spec
         self.current: Contacts | None = None
-        self.inputs = _NO_INPUTS             # what the later laws are given (trial state)
+        # what each law is given (its earlier laws' ``pass_on``), of the trial state; the
+        # last entry is what the last law passes on
+        self._given: list[LawInputs] = [_NO_INPUTS] * (len(laws) + 1)
         self._committed = ContactState(self._fields, np.zeros(0, dtype=np.int64))
         skin = detection.skin
         if skin is None:
@@ -93,26 +98,32 @@ class ContactStage:
         else:
             state = self._committed.carry_over(topo.keys)
         self.current = ctx.contacts = Contacts(geom, state, topo)
-        self.normal.start_step(ctx, _NO_INPUTS)
-        self._respond(ctx)
-        for law in self.laws[1:]:
-            law.start_step(ctx, self.inputs)
+        for k, law in enumerate(self.laws):
+            law.start_step(ctx, self._given[k])
+            self._given[k + 1] = law.pass_on(ctx, self._given[k])
         return self.current
 
-    def _respond(self, ctx) -> None:
-        self.inputs = LawInputs(normal=self.normal.response(ctx))
+    def _pass_on(self, ctx, start: int = 0) -> None:
+        """Re-derive what the laws from ``start`` on are given (after a change of state)."""
+        for k in range(start, len(self.laws)):
+            self._given[k + 1] = self.laws[k].pass_on(ctx, self._given[k])
 
-    def _inputs_of(self, law) -> LawInputs:
-        return _NO_INPUTS if law is self.normal else self.inputs
+    @property
+    def inputs(self) -> LawInputs:
+        """What the last law passes on, of the trial state (the normal response and what
+        the later laws added to it)."""
+        return self._given[-1]
 
     def judge(self, ctx, d: np.ndarray) -> bool:
-        """Every law re-judges its trial state on the local increments d (m, 8), in order;
-        True when any contact changed (each change counts towards the chattering lock)."""
+        """Every law re-judges its trial state on the local increments d (m, 8), in order,
+        each given what the laws before it pass on after their judgement; True when any
+        contact changed (each change counts towards the chattering lock)."""
         contacts = ctx.contacts
-        changed = self.normal.judge(ctx, d, _NO_INPUTS)
-        self._respond(ctx)
-        for law in self.laws[1:]:
-            changed = changed | law.judge(ctx, d, self.inputs)
+        changed = None
+        for k, law in enumerate(self.laws):
+            c = law.judge(ctx, d, self._given[k])
+            changed = c if changed is None else changed | c
+            self._given[k + 1] = law.pass_on(ctx, self._given[k])
         contacts.flips += changed
         return bool(changed.any())
 
@@ -125,7 +136,7 @@ class ContactStage:
     def close(self, ctx, mask: np.ndarray) -> None:
         """Make the normal law treat exactly ``mask`` as closed (the spectrum's worst case)."""
         self.normal.close(ctx, mask)
-        self._respond(ctx)
+        self._pass_on(ctx)
 
     def system(self, base, ctx, exclude=()):
         """``base`` plus every law's blocks of the trial state (but those named in ``exclude``)."""
@@ -136,10 +147,9 @@ class ContactStage:
         if m == 0:
             return base
         c_sum, f_frame, f_local, local = None, np.zeros((m, 2)), None, []
-        for law in self.laws:
+        for law, inputs in zip(self.laws, self._given):
             if law.name in exclude:
                 continue
-            inputs = self._inputs_of(law)
             if law.contact_frame:
                 c, f = law.frame_blocks(ctx, inputs)
                 if c is not None:
@@ -154,22 +164,22 @@ class ContactStage:
 
     def energy(self, ctx, d: np.ndarray) -> np.ndarray:
         """(m,) summed energy of the laws for local increments d (m, 8) of the trial state."""
-        return sum(law.energy(ctx, d, self._inputs_of(law)) for law in self.laws)
+        return sum(law.energy(ctx, d, inputs) for law, inputs in zip(self.laws, self._given))
 
     def start_forces(self, ctx, f: np.ndarray) -> None:
         """f (n, 4) += the laws' forces at D = 0 (their F; the K blocks give nothing at D = 0)."""
         contacts = ctx.contacts
         if contacts is None or not contacts.count:
             return
-        for law in self.laws:
-            add_vector(f, contacts.pairs, law.blocks(ctx, self._inputs_of(law))[1])
+        for law, inputs in zip(self.laws, self._given):
+            add_vector(f, contacts.pairs, law.blocks(ctx, inputs)[1])
 
     def commit(self, ctx, d: np.ndarray) -> None:
         """Accept the step with the global increments d (n, 4)."""
         contacts = ctx.contacts
         dl = contacts.local(d)
-        for law in self.laws:
-            law.commit(ctx, dl, self._inputs_of(law))
+        for law, inputs in zip(self.laws, self._given):
+            law.commit(ctx, dl, inputs)
         self._accept(contacts)
 
     def initial(self, ctx) -> Contacts:
@@ -246,7 +256,8 @@ class ContactStage:
         t = self._topology
         if t is None or t.n != n_discs or not (np.array_equal(t.i, i) and np.array_equal(t.j, j)):
             self._topology = PairTopology(n_discs, i, j)
-        self.current, self.inputs = None, _NO_INPUTS
+        self.current = None
+        self._given = [_NO_INPUTS] * (len(self.laws) + 1)
         if "current" in sd:
             geom = ContactGeometry(**{k: np.asarray(v) for k, v in sd["current"].items()})
             listed = self._topology

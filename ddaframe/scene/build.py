@@ -39,6 +39,7 @@ from ddaframe.scene.resolved import (
 )
 from ddaframe.scene.loader import LineMap, PathKey, load_yaml
 from ddaframe.scene.messages import Given, Reporter, validation_error
+from ddaframe.terms.contact_terms import SLOT_LAWS
 
 #: discs a scene may hold (a guard against a typo asking for 10^12 discs)
 MAX_DISCS = 10_000_000
@@ -295,9 +296,13 @@ def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | 
             friction=contact.shear.friction,
             parameters=_law_parameters("shear", contact.shear, report),
         )
+    others = {slot: LawSpec(law=getattr(contact, slot).law,
+                            parameters=_law_parameters(slot, getattr(contact, slot), report))
+              for slot in ("damping", "rolling", "cohesion") if getattr(contact, slot) is not None}
     return ContactSpec(
         normal=normal,
         shear=shear,
+        **others,
         detection=Detection(
             policy=contact.detection.policy,
             search_distance=contact.detection.search_distance,
@@ -307,10 +312,9 @@ def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | 
     )
 
 
-_SLOT_LAWS = {"normal": "a normal contact law", "shear": "a shear (tangential) contact law"}
 
 
-def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInput,
+def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInput | schema.SubModelInput,
                     report: Reporter) -> dict[str, Any]:
     """The slot's ``parameters`` checked against its law's declared ``parameters`` (and
     the slot's own keys against their ranges there), as floats / float arrays."""
@@ -370,8 +374,8 @@ def _law_class(slot: str, name: str, report: Reporter) -> type:
     if cls is None:
         raise report.error(path, "unknown contact law", name, _laws_with_role(slot))
     if getattr(cls, "slot", None) != slot:
-        what = f"a {cls.slot} law" if getattr(cls, "slot", "") in _SLOT_LAWS else f"a {cls.support.value} term"
-        raise report.error(path, f"{what}, not {_SLOT_LAWS[slot]}", name, _laws_with_role(slot))
+        what = f"a {cls.slot} law" if getattr(cls, "slot", "") in SLOT_LAWS else f"a {cls.support.value} term"
+        raise report.error(path, f"{what}, not {SLOT_LAWS[slot]}", name, _laws_with_role(slot))
     return cls
 
 

@@ -40,9 +40,9 @@ class Discs:
 @dataclass(frozen=True)
 class LawSpec:
     law: str                      # registry name of the term
-    stiffness: float | None       # normal: kp; shear: ks (None -> normal stiffness)
+    stiffness: float | None = None  # normal: kp; shear: ks (None -> normal stiffness)
     friction: float | None = None  # shear laws only
-    parameters: dict = field(default_factory=dict)  # law-specific extras
+    parameters: dict = field(default_factory=dict)  # law-specific extras, checked
 
 
 @dataclass(frozen=True)
@@ -55,9 +55,13 @@ class Detection:
 
 @dataclass(frozen=True)
 class ContactSpec:
+    """One law per slot (``ddaframe.terms.SLOTS``); None: the slot is empty."""
     normal: LawSpec
     shear: LawSpec | None
     detection: Detection
+    damping: LawSpec | None = None
+    rolling: LawSpec | None = None
+    cohesion: LawSpec | None = None
 
 
 @dataclass(frozen=True)

@@ -318,6 +318,16 @@ class ShearLawInput(StrictModel):
     )
 
 
+class SubModelInput(StrictModel):
+    """A contact sub-model (damping, rolling, cohesion): a registered law of the slot."""
+
+    law: str = Field(description="Registered name of the law (`ddaframe terms` lists them by slot).")
+    parameters: dict[str, ParameterValue] = Field(
+        default_factory=dict, description="The law's parameters (numbers), checked against those it declares.",
+        json_schema_extra=unit("per law"),
+    )
+
+
 class ContactDetection(StrictModel):
     """How contacts are found and their open/closed state decided."""
 
@@ -346,7 +356,13 @@ class Contact(StrictModel):
     """Contact laws between discs."""
 
     normal: NormalLawInput = Field(description="Normal contact law.")
+    damping: SubModelInput | None = Field(
+        default=None, description="Damping law beside the normal law (e.g. viscous_damping); absent = none.")
     shear: ShearLawInput | None = Field(default=None, description="Shear contact law; absent = frictionless.")
+    rolling: SubModelInput | None = Field(
+        default=None, description="Rolling-resistance law (e.g. rolling_resistance); absent = none.")
+    cohesion: SubModelInput | None = Field(
+        default=None, description="Cohesion or bond law (e.g. parallel_bond); absent = none.")
     detection: ContactDetection = Field(
         default_factory=ContactDetection, description="Contact detection settings."
     )

@@ -38,9 +38,16 @@ from .registry import register
 #: (discs that exactly touch) do not flip the state back and forth
 CLOSE_TOLERANCE = 1e-10
 
-#: the slots of a contact, in the order the contact stage calls them; the scene key of
-#: each slot is ``contact.<slot>``
-SLOTS = ("normal", "shear")
+#: the slots of a contact, in the order the contact stage calls them, with what each holds;
+#: the scene key of each slot is ``contact.<slot>``. Only ``normal`` is required.
+SLOT_LAWS = {
+    "normal": "a normal contact law",
+    "damping": "a damping law (a dashpot beside the normal law)",
+    "shear": "a shear (tangential) contact law",
+    "rolling": "a rolling-resistance law",
+    "cohesion": "a cohesion or bond law",
+}
+SLOTS = tuple(SLOT_LAWS)
 
 
 @dataclass(frozen=True)
@@ -66,7 +73,8 @@ class NormalResponse:
 
 @dataclass(frozen=True)
 class LawInputs:
-    """What the contact stage hands a law from the laws called before it."""
+    """What the contact stage hands a law from the laws called before it (each law's
+    ``pass_on`` makes the inputs of the next)."""
     normal: NormalResponse | None = None
 
 
@@ -107,8 +115,9 @@ class ContactLaw(Term):
 
     @classmethod
     def scene_parameters(cls, spec, contact) -> dict:
-        """The constructor parameters from the slot's resolved spec."""
-        return {"stiffness": spec.stiffness, **spec.parameters}
+        """The constructor parameters from the slot's resolved spec: its own keys
+        (``slot_keys``) and its ``parameters``."""
+        return {**{key: getattr(spec, key) for key in cls.slot_keys}, **spec.parameters}
 
     # --- the stage's hooks -----------------------------------------------------------
     def entities(self, ctx) -> np.ndarray:
@@ -139,6 +148,12 @@ class ContactLaw(Term):
     def commit(self, ctx, d: np.ndarray, inputs: LawInputs) -> None:
         """Accept the step: update kept history from the converged increments."""
 
+    def pass_on(self, ctx, inputs: LawInputs) -> LawInputs:
+        """What the laws after this one are given, from what this one was given and its
+        trial state (the normal law gives its ``NormalResponse``; a damping law adds its
+        dashpot to it). By default: the same inputs."""
+        return inputs
+
     def stored_energy(self, ctx) -> np.ndarray:
         """Energy held in the committed state; laws that keep nothing between steps hold none."""
         return np.zeros(ctx.contacts.count)
@@ -162,6 +177,31 @@ class NormalLaw(ContactLaw):
     def close(self, ctx, mask: np.ndarray) -> None:
         """Hold exactly the contacts of ``mask`` closed in the trial state."""
         raise NotImplementedError
+
+    def pass_on(self, ctx, inputs):
+        return LawInputs(normal=self.response(ctx))
+
+
+class DampingLaw(ContactLaw):
+    """Base of damping laws (slot ``damping``): given the normal law's response, they add
+    a dashpot and pass the normal response on with their tangent added."""
+
+    role = "damping"
+    slot = "damping"
+
+
+class RollingLaw(ContactLaw):
+    """Base of rolling-resistance laws (slot ``rolling``), given the normal response."""
+
+    role = "rolling"
+    slot = "rolling"
+
+
+class CohesionLaw(ContactLaw):
+    """Base of cohesion and bond laws (slot ``cohesion``), called last."""
+
+    role = "cohesion"
+    slot = "cohesion"
 
 
 @register

@@ -1,5 +1,5 @@
 """Table, page (docs/performance.md) and figure of the benchmark's JSON. Every number in
-the page comes from the JSON (``page(data, figure)``); tests/test_bench.py regenerates
+the page comes from the JSON (``page(data, figure)``); tests/validation/test_bench.py regenerates
 the committed page from the committed JSON and compares."""
 from __future__ import annotations
 

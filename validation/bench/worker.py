@@ -69,7 +69,10 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         setup = statistics.median(setups)
     k = walls.index(statistics.median_low(walls))       # the median repeat, whole
     n = model.state.count
-    peak = _peak_rss_bytes()
+    # ru_maxrss is synced from per-thread RSS counters only every 64 page faults (Linux
+    # SPLIT_RSS_COUNTING), so it may lag a resident size read earlier by up to 64 pages per
+    # thread; a peak is at least every resident size measured
+    peak = max(_peak_rss_bytes(), _current_rss_bytes(), baseline)
     return {
         "scene": scene, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
         "solver": solver, "setup_s": setup, "kernel_load_s": first,

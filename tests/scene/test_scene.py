@@ -50,7 +50,7 @@ def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
 
 
 #: a plugin normal law with a parameter of its own (restitution, in (0, 1], required)
-KELVIN_VOIGT = Path(__file__).resolve().parent.parent / "plugins" / "kelvin_voigt" / "ddaframe_kelvin_voigt.py"
+KELVIN_VOIGT = Path(__file__).resolve().parents[2] / "plugins" / "kelvin_voigt" / "ddaframe_kelvin_voigt.py"
 
 
 @pytest.fixture

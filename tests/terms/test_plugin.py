@@ -15,7 +15,7 @@ from ddaframe import Model, PluginError
 from ddaframe.terms import get_term, registered_terms
 from ddaframe.testing import check_term
 
-PLUGIN_FILE = Path(__file__).resolve().parents[1] / "plugins" / "cundall_strack" / "ddaframe_cundall_strack.py"
+PLUGIN_FILE = Path(__file__).resolve().parents[2] / "plugins" / "cundall_strack" / "ddaframe_cundall_strack.py"
 
 
 def clamped_scene(law, dt=1e-3, steps=1000, load=2.0, ks=1e4):
@@ -88,7 +88,7 @@ def test_plugin_is_found_through_the_entry_point():
 @pytest.fixture(autouse=True)
 def _isolated_registry():
     """The plugins a test loads (copies under other names) leave with it, so that the
-    registry-wide tests (e.g. tests/test_docs.py) see only the real terms in any order."""
+    registry-wide tests (e.g. tests/docs/test_docs.py) see only the real terms in any order."""
     from ddaframe.terms import registry
     with registry.isolated():
         yield

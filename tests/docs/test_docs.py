@@ -6,7 +6,7 @@ import pytest
 
 from ddaframe.scene.reference import generate
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_scene_reference_is_up_to_date():

@@ -25,7 +25,7 @@ from ddaframe import cli
 from ddaframe.terms import get_term, load_plugin, registry
 from ddaframe.testing import check_all, check_term
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GUIDE = ROOT / "docs" / "plugin-guide.md"
 PLUGIN_DIR = "plugins/kelvin_voigt"
 MODULE = f"{PLUGIN_DIR}/ddaframe_kelvin_voigt.py"
@@ -70,7 +70,7 @@ def probes(out: Path) -> dict[str, float]:
 
 @pytest.fixture
 def own_registry():
-    """Plugins loaded by a test leave the registry as they found it (tests/test_docs.py
+    """Plugins loaded by a test leave the registry as they found it (tests/docs/test_docs.py
     requires every registered term to be in docs/formulation.md). If the plugin is
     installed, its entry-point copy is set aside so that the guide's copy can register."""
     with registry.isolated():
@@ -213,4 +213,4 @@ def test_every_command_in_the_guide_parses_and_names_existing_files():
             assert (ROOT / words[-1]).is_dir(), c
         if words[:2] == ["python3", "-c"]:
             ast.parse(words[2])
-    assert "python3 -m pytest -q tests/test_plugin_guide.py" in text
+    assert "python3 -m pytest -q tests/terms/test_plugin_guide.py" in text

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 #: ``python -c LAUNCH MODULE ARGS`` = ``python -m MODULE ARGS`` (sys.path[0] is the current
 #: directory in both) without the finders of an editable install of ddaframe (those of
@@ -143,5 +143,5 @@ def test_pytest_collects_every_test_file_from_the_repository_root(runs, target):
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out[-3000:]
     assert "error" not in out.lower().splitlines()[-1], out[-3000:]
-    assert "tests/test_validation.py" in proc.stdout and "tests/test_install.py" in proc.stdout
+    assert "tests/validation/test_validation.py" in proc.stdout and "tests/run/test_install.py" in proc.stdout
     assert _inside(where["ddaframe_validation"], target), where

@@ -23,7 +23,7 @@ from ddaframe.model import Model
 from ddaframe.probes import ProbeRecorder
 from ddaframe.runner import run_to_directory
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 BASE = REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml"
 
 # 300 steps (0.03 s) hold the whole contact at these stiffnesses (0.024 s and 0.020 s).

@@ -13,7 +13,7 @@ import pytest
 
 from ddaframe_validation.stability import run_case
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_explicit_baseline_stops_above_its_limit_and_runs_below():
@@ -26,7 +26,7 @@ def test_explicit_baseline_stops_above_its_limit_and_runs_below():
 def test_paper_scheme_far_beyond_the_explicit_limit_on_the_stiffest_contact():
     r = run_case("map", "shi", 1e-2, stiffness_ratio=1e12)
     assert r["dt_over_crit"] > 1e6 and r["finished"] and r["stable"]
-    assert r["max_energy_growth"] <= 1e-9          # never adds energy (tests/test_health.py)
+    assert r["max_energy_growth"] <= 1e-9          # never adds energy (tests/step/test_health.py)
     # an ill-conditioned but exact solve: round-off backward error, large relative residual
     assert r["max_backward_error"] < 1e-15 and r["max_residual"] > 1e-6
 

@@ -46,7 +46,7 @@ def run(law: str, policy: str, integrator: str, length: float | None,
                        steps=STEPS)
     scene["discs"][5]["angular_velocity"] = spin
     scene["solver"] = "direct"    # RTOL is the round-off of a backward-stable solve (above);
-    # cg stops at a relative residual of 1e-10 (tests/test_kernels.py compares the solvers)
+    # cg stops at a relative residual of 1e-10 (tests/step/test_kernels.py compares the solvers)
     if order is not None:
         scene = permute_scene(scene, order)
     return trajectory(Model.from_dict(scene), STEPS)

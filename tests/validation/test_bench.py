@@ -13,7 +13,7 @@ from ddaframe_validation.bench import report, targets
 from ddaframe_validation.bench.scene import SIZES, rockfall_scene
 from ddaframe_validation.bench.worker import measure
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize("size", list(SIZES.values()))
