@@ -14,6 +14,8 @@ class StepContext:
     gamma: float = 1.0     # Newmark gamma
     contacts: object | None = None   # contact.contacts.Contacts, shared by all contact laws
     policy: str = "open_close"
+    time: float = 0.0      # simulated time at the start of the step (s)
+    step: int = 0          # steps completed before this one (0: the first step, or the initial state)
 
     @property
     def length(self) -> float:

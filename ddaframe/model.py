@@ -152,7 +152,7 @@ class Model:
     def context(self, contacts=None, dt: float | None = None) -> StepContext:
         policy = self.scene.contact.detection.policy if self.scene.contact else "open_close"
         return StepContext(self.state, self.dt if dt is None else dt, self.integrator.beta,
-                           self.integrator.gamma, contacts, policy)
+                           self.integrator.gamma, contacts, policy, self.time, self.step_count)
 
     # state ---------------------------------------------------------------------------
     _DISC_FIELDS = ("position", "rotation", "strain", "rate", "accel")
