@@ -42,6 +42,7 @@ class StepStats:
     the sub-steps of a cut step)."""
     contact_iterations: int = 0
     solver_iterations: int = 0
+    newton_iterations: int = 0     # re-linearised solves of nonlinear laws (not open-close rounds)
     residual: float = 0.0          # largest relative linear-solve residual
     backward_error: float = 0.0    # largest normwise backward error of a linear solve
     candidates: int = 0
@@ -57,6 +58,7 @@ class StepStats:
         """Count the iterations of an attempt (also of one that failed and was cut)."""
         self.contact_iterations += other.contact_iterations
         self.solver_iterations += other.solver_iterations
+        self.newton_iterations += other.newton_iterations
 
     def merge(self, other: "StepStats") -> None:
         """Fold in an accepted (sub-)step."""
@@ -76,6 +78,9 @@ class _Failed(Exception):
     def __init__(self, failure):
         super().__init__(failure.what)
         self.failure = failure
+
+
+_EPS = float(np.finfo(float).eps)
 
 
 def _count(name: str, value) -> int:
@@ -275,21 +280,18 @@ class Model:
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
         s = self.state           # warm start: the kinematic predictor dt V0 + dt^2/2 a0
         d = ctx.dt * s.rate + (0.5 * ctx.dt * ctx.dt) * s.accel
+        newton = has_contacts and stage.nonlinear
+        if newton:                 # nonlinear laws linearise at the predicted motion first
+            stage.linearise(ctx, contacts.local(d))
         if has_contacts and ctx.policy != "paper":
             stage.predict(ctx, contacts.local(d))
         for it in range(1, cap + 1):
             with self.times.phase("assembly"):
                 system = stage.system(base, ctx) if has_contacts else base
-            try:
-                with self.times.phase("solve"):
-                    x, info = self.solver.solve(system, system.rhs.reshape(-1), d.reshape(-1))
-            except NumericalError as exc:
-                raise _Failed(health.Failure("solver", str(exc), float("nan"), None, "")) from None
+            d = self._solve(system, d, stats)
             stats.contact_iterations += 1
-            stats.solver_iterations += info.iterations
-            stats.residual = max(stats.residual, info.residual)
-            stats.backward_error = max(stats.backward_error, info.backward_error)
-            d = x.reshape(n, 4)          # the same array object from here on (local() keeps it)
+            if newton and np.all(np.isfinite(d)):
+                d = self._newton(ctx, base, d, stats)
             if not has_contacts or not np.all(np.isfinite(d)):
                 break
             changed = stage.judge(ctx, contacts.local(d))
@@ -298,6 +300,50 @@ class Model:
         else:
             stats.converged = False
         return d
+
+    def _solve(self, system, d: np.ndarray, stats: StepStats) -> np.ndarray:
+        """One linear solve of ``system`` (warm-started at d): the new increments (n, 4)."""
+        try:
+            with self.times.phase("solve"):
+                x, info = self.solver.solve(system, system.rhs.reshape(-1), d.reshape(-1))
+        except NumericalError as exc:
+            raise _Failed(health.Failure("solver", str(exc), float("nan"), None, "")) from None
+        stats.solver_iterations += info.iterations
+        stats.residual = max(stats.residual, info.residual)
+        stats.backward_error = max(stats.backward_error, info.backward_error)
+        return x.reshape(self.state.count, 4)    # the same array object from here on (local() keeps it)
+
+    def _newton(self, ctx, base, d: np.ndarray, stats: StepStats) -> np.ndarray:
+        """Newton on the total energy at fixed contact states: re-linearise the nonlinear laws
+        at d and solve again until the largest entry of the gradient K(d) d - F(d) is below
+        ``contact.newton.tolerance`` times the largest contact force entry (docs/formulation.md §6.4). The linear terms' blocks are exact, so
+        each solve is a Newton step of the whole system."""
+        spec, stage, contacts = self.scene.contact.newton, self.contact_stage, ctx.contacts
+        for k in range(spec.max_iterations + 1):
+            with self.times.phase("assembly"):
+                stage.linearise(ctx, contacts.local(d))
+                system = stage.system(base, ctx)
+                x = d.reshape(-1)
+                kd, f = system.matvec(x), system.rhs.reshape(-1)
+                gradient = float(np.abs(kd - f).max(initial=0.0))
+                # measured against the contact forces (the inertia's K D and F, far larger,
+                # would hide an unconverged contact force)
+                scale = max(float(np.abs(f - base.rhs.reshape(-1)).max(initial=0.0)),
+                            float(np.abs(kd - base.matvec(x)).max(initial=0.0)))
+                # ... or at what the linear solves resolve of the whole system (the solver's
+                # relative tolerance, round-off for a direct solve; no contact force left)
+                resolved = max(10.0 * self.scene.solver.tolerance, 64 * _EPS)
+                floor = resolved * max(float(np.abs(f).max(initial=0.0)), float(np.abs(kd).max(initial=0.0)))
+            if gradient <= max(spec.tolerance * scale, floor) or not np.isfinite(gradient):
+                return d
+            if k == spec.max_iterations:
+                break
+            d = self._solve(system, d, stats)
+            stats.newton_iterations += 1
+        raise _Failed(health.Failure(
+            "newton", f"Newton did not converge in {spec.max_iterations} iterations (gradient "
+            f"{gradient:.3g} of {scale:.3g})", gradient / scale if scale else float("inf"),
+            spec.max_iterations, "contact.newton.max_iterations"))
 
     def _explicit(self, ctx, stats: StepStats):
         """Central differences: D from the start-of-step velocity and acceleration, the
@@ -309,6 +355,8 @@ class Model:
             system, loads = fixed_system(n, [t for t in self.step_terms if not t.inertial], ctx)
             contacts = ctx.contacts
             if contacts is not None and contacts.count:
+                if self.contact_stage.nonlinear:     # F - K D is then the force at D exactly
+                    self.contact_stage.linearise(ctx, contacts.local(d))
                 self.contact_stage.judge(ctx, contacts.local(d))
                 system = self.contact_stage.system(system, ctx)
         with self.times.phase("solve"):       # the explicit "solve": one product K D

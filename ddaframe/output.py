@@ -14,7 +14,7 @@ HISTORY_COLUMNS = [
     ("step", "-"), ("time", "s"), ("kinetic", "kN m"), ("strain", "kN m"), ("contact", "kN m"),
     ("gravity", "kN m"), ("spring", "kN m"), ("work", "kN m"), ("total", "kN m"),
     ("candidates", "-"), ("contacts", "-"), ("slipping", "-"), ("contact_iterations", "-"),
-    ("solver_iterations", "-"), ("residual", "-"), ("backward_error", "-"), ("cuts", "-"), ("penetration_ratio", "-"),
+    ("solver_iterations", "-"), ("newton_iterations", "-"), ("residual", "-"), ("backward_error", "-"), ("cuts", "-"), ("penetration_ratio", "-"),
     ("displacement_ratio", "-"), ("energy_growth", "-"),
 ]
 
@@ -40,7 +40,8 @@ class HistoryWriter:
         row = {"step": model.step_count, "time": model.time, **e, "candidates": s.candidates,
                "contacts": s.closed, "slipping": s.slipping,
                "contact_iterations": s.contact_iterations,
-               "solver_iterations": s.solver_iterations, "residual": s.residual,
+               "solver_iterations": s.solver_iterations, "newton_iterations": s.newton_iterations,
+               "residual": s.residual,
                "backward_error": s.backward_error, "cuts": s.cuts,
                "penetration_ratio": s.penetration_ratio, "displacement_ratio": s.displacement_ratio,
                "energy_growth": s.energy_growth}

@@ -51,6 +51,7 @@ class Run:
     stopped: str | None
     values: dict[str, float]
     errors: dict[str, float] = field(default_factory=dict)
+    newton_iterations: int = 0      # re-linearised solves of nonlinear contact laws
 
 
 @dataclass
@@ -152,13 +153,14 @@ class Study:
     def run(self, dt: float, integrator: str, solver: str) -> Run:
         model = self.model(dt, integrator, solver)
         rec = ProbeRecorder(model, self.probes)
-        totals = {"contact": 0, "solver": 0, "cuts": 0}
+        totals = {"contact": 0, "solver": 0, "newton": 0, "cuts": 0}
 
         def after(m):
             rec(m)
             s = m.last_stats
             totals["contact"] += s.contact_iterations
             totals["solver"] += s.solver_iterations
+            totals["newton"] += s.newton_iterations
             totals["cuts"] += s.cuts
 
         stopped = None
@@ -170,7 +172,7 @@ class Study:
         wall = time.perf_counter() - t0
         values = rec.values() if stopped is None else {p.name: float("nan") for p in self.probes}
         return Run(integrator, solver, dt, model.steps_planned, wall, totals["contact"],
-                   totals["solver"], totals["cuts"], stopped, values)
+                   totals["solver"], totals["cuts"], stopped, values, newton_iterations=totals["newton"])
 
 
 def observed_order(dts, errors) -> float:
@@ -234,12 +236,12 @@ def _g(v: float) -> str:
 def format_study(result: StudyResult) -> str:
     """The runs as a text table, the references and the observed orders."""
     names = result.probes
-    head = ["integrator", "solver", "dt", "steps", "wall s", "contact it", "solver it", "cuts"]
+    head = ["integrator", "solver", "dt", "steps", "wall s", "contact it", "solver it", "newton it", "cuts"]
     head += [f"err {n}" for n in names]
     rows = []
     for r in result.runs:
         row = [r.integrator, r.solver, f"{r.dt:g}", str(r.steps), f"{r.wall_s:.3f}",
-               str(r.contact_iterations), str(r.solver_iterations), str(r.cuts)]
+               str(r.contact_iterations), str(r.solver_iterations), str(r.newton_iterations), str(r.cuts)]
         row += ["stopped" if r.stopped else _g(r.errors[n]) for n in names]
         rows.append(row)
     w = [max(len(x) for x in col) for col in zip(head, *rows)]

@@ -32,17 +32,24 @@ from .contact.topology import PairTopology
 from .context import StepContext
 from .state import DiscState, rigid_increment
 from .terms.base import Support, Term
-from .terms.contact_terms import LawInputs, NormalLaw, NormalResponse
+from .terms.contact_terms import LawInputs, NormalLaw, NormalResponse, ShearLaw
 
 RTOL = 1e-9
+EPS = float(np.finfo(float).eps)
 
 
-def random_discs(rng: np.random.Generator, n: int = 6) -> DiscState:
-    """A chain of overlapping or nearly touching discs with random state and materials."""
+def random_discs(rng: np.random.Generator, n: int = 6, apart: float = 0.0) -> DiscState:
+    """A chain of overlapping or nearly touching discs with random state and materials;
+    ``apart``: no pair closer than this fraction of its radii to touching (gap or overlap)."""
     radius = rng.uniform(0.2, 1.0, n)
     strain = rng.uniform(-0.01, 0.01, n)
     cur = radius * (1 + strain)
-    gaps = rng.uniform(-0.05, 0.02, n - 1) * (cur[:-1] + cur[1:])
+    gaps = rng.uniform(-0.05, 0.02, n - 1)
+    if apart:
+        gaps = np.where(np.abs(gaps) < apart, np.copysign(apart, gaps) + gaps, gaps)
+        if not np.any(gaps < 0):
+            gaps[0] = -gaps[0]                 # at least one overlapping pair
+    gaps = gaps * (cur[:-1] + cur[1:])
     angles = rng.uniform(-0.6, 0.6, n - 1)
     pos = np.zeros((n, 2))
     for k in range(1, n):   # set-up only, not a time step
@@ -84,8 +91,9 @@ def random_inputs(rng: np.random.Generator, contacts: Contacts) -> LawInputs:
     return LawInputs(normal=NormalResponse(closed, kn * np.maximum(contacts.geometry.dn0, 0.0), kn))
 
 
-def random_context(rng: np.random.Generator, fields: dict | None = None, n: int = 6) -> StepContext:
-    discs = random_discs(rng, n)
+def random_context(rng: np.random.Generator, fields: dict | None = None, n: int = 6,
+                   apart: float = 0.0) -> StepContext:
+    discs = random_discs(rng, n, apart)
     beta, gamma = [(0.5, 1.0), (0.25, 0.5)][int(rng.integers(0, 2))]
     ctx = StepContext(discs, dt=float(rng.uniform(1e-4, 1e-2)), beta=beta, gamma=gamma,
                       policy="open_close")
@@ -117,8 +125,16 @@ def _scale(*arrays) -> float:
 def check_term(cls: type[Term], seed: int = 0) -> None:
     """Run every property check on ``cls`` for one random scene; AssertionError on failure."""
     rng = np.random.default_rng(seed)
-    ctx = random_context(rng, cls.state_fields)
+    nonlinear = bool(getattr(cls, "nonlinear", False))
+    # a nonlinear law's energy need not be smooth where discs just touch: keep its random
+    # pairs 0.5 % of their radii (>= 2e-3 m) away from touching; its Taylor test moves a
+    # contact by at most |E.e| h0 < 1.5 * 5e-4 m
+    ctx = random_context(rng, cls.state_fields, apart=0.005 if nonlinear else 0.0)
     term = random_term(cls, rng, ctx)
+    if nonlinear:          # linearised at a random trial state
+        ctx.contacts.linearised_at = rng.normal(0.0, 1e-4, (ctx.contacts.count, 8))
+        if "closed" in ctx.contacts.state.fields:      # an overlapping contact is closed
+            ctx.contacts.state["closed"][int(np.argmax(ctx.contacts.geometry.dn0))] = True
     if cls.support is Support.PAIR:
         # a contact law is given what the laws before it provide (the normal law: nothing)
         inputs = LawInputs() if issubclass(cls, NormalLaw) else random_inputs(rng, ctx.contacts)
@@ -142,7 +158,9 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
     zero = np.zeros((n_e, m))
     e0 = energy(zero)
     assert e0.shape == (n_e,), f"{cls.name}: energy has shape {e0.shape}, expected {(n_e,)}"
-    for _ in range(3):
+    if nonlinear:
+        _check_taylor(cls, energy, ctx.contacts.linearised_at, kk, f, rng)
+    for _ in range(0 if nonlinear else 3):     # a quadratic energy: exact in K and F
         d = rng.normal(0, 1, (n_e, m)) * rng.choice([1e-3, 1e-1, 1.0])
         lin = np.einsum("ni,ni->n", f, d)
         quad = 0.5 * np.einsum("ni,nij,nj->n", d, kk, d)
@@ -151,14 +169,15 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
         assert err <= RTOL * _scale(e, e0, lin, quad), (
             f"{cls.name}: Pi(D) != Pi(0) - F.D + 1/2 D.K.D (max error {err:.3e})")
 
-    h = 1e-3
-    grad = np.zeros((n_e, m))
-    for a in range(m):      # finite differences over the m local unknowns (test code)
-        step = np.zeros((n_e, m))
-        step[:, a] = h
-        grad[:, a] = (energy(step) - energy(-step)) / (2 * h)
-    err = np.max(np.abs(grad + f))
-    assert err <= 1e-7 * _scale(grad, f, e0 / h), f"{cls.name}: F != -dPi/dD at D = 0 (max error {err:.3e})"
+    if not nonlinear:
+        h = 1e-3
+        grad = np.zeros((n_e, m))
+        for a in range(m):      # finite differences over the m local unknowns (test code)
+            step = np.zeros((n_e, m))
+            step[:, a] = h
+            grad[:, a] = (energy(step) - energy(-step)) / (2 * h)
+        err = np.max(np.abs(grad + f))
+        assert err <= 1e-7 * _scale(grad, f, e0 / h), f"{cls.name}: F != -dPi/dD at D = 0 (max error {err:.3e})"
 
     if cls.objective:
         for _ in range(2):
@@ -186,6 +205,132 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
         w = np.linalg.eigvalsh(0.5 * (kk + kk.transpose(0, 2, 1)))
         assert np.min(w, initial=0.0) >= -RTOL * _scale(kk), (
             f"{cls.name}: K is not positive semidefinite (eigenvalue {np.min(w):.3e})")
+
+    if cls.support is Support.PAIR:
+        _check_judge_and_commit(cls, term, ctx, inputs, rng)
+
+
+def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
+    """The state a contact law commits: judge a random trial solution until the states
+    settle (as the open-close iteration does), commit it, and check
+    * a normal law: its stored energy is its energy at the committed increments;
+    * a tangential (shear) law: no committed shear force exceeds the friction limit of
+      the trial normal force (``ShearLaw.limit``)."""
+    c = ctx.contacts
+    d = rng.normal(0.0, 1e-3, (c.count, 8))
+    for _ in range(10):
+        if not np.any(term.judge(ctx, d, inputs)):
+            break
+        if issubclass(cls, NormalLaw):
+            inputs = term.pass_on(ctx, inputs)
+    else:
+        return          # still chattering: the stage's lock would decide; nothing to check
+    term.commit(ctx, d, inputs)
+    c.state.commit()
+    if issubclass(cls, NormalLaw):
+        stored, energy = term.stored_energy(ctx), term.energy(ctx, d, inputs)
+        err = np.max(np.abs(stored - energy), initial=0.0)
+        assert err <= 1e-9 * _scale(stored, energy), (
+            f"{cls.name}: the stored energy after commit is not the energy at the committed "
+            f"state (max difference {err:.3e})")
+    if isinstance(term, ShearLaw):
+        force = np.abs(c.state.committed["shear_force"])
+        limit = term.limit(c, d, inputs.normal)
+        excess = np.max(force - limit, initial=0.0)
+        assert excess <= 1e-9 * _scale(force, limit), (
+            f"{cls.name}: a committed shear force exceeds the friction limit by {excess:.3e}")
+
+
+#: the Taylor test's increments h0 / 2^k, k = 0 .. 7 (m, with state of O(0.01) to O(1));
+#: only remainders 100 times above the round-off floor (16 eps of the sum's terms) count
+TAYLOR_STEPS = 5e-4 * 0.5 ** np.arange(8)
+#: slope of log(remainder) against log(h) a correct tangent reaches (3 for a C3 energy;
+#: a wrong Hessian gives 2, a wrong gradient 1)
+TAYLOR_SLOPE = 2.9
+
+
+def _check_taylor(cls, energy, d0: np.ndarray, kk: np.ndarray, f: np.ndarray, rng) -> None:
+    """Taylor-remainder test of a nonlinear term linearised at d0: with g = K d0 - F the
+    gradient and K the Hessian the blocks claim, R(h) = |Pi(d0 + h e) - Pi(d0) - h g.e -
+    h^2/2 e.K.e| must fall as h^3 for every entity where it rises above round-off, along
+    three random directions e."""
+    n_e, m = d0.shape
+    g = np.einsum("nij,nj->ni", kk, d0) - f
+    p0 = energy(d0)
+    x = np.log(TAYLOR_STEPS)
+    tested = 0
+    for _ in range(3):
+        e = rng.normal(0.0, 1.0, (n_e, m))
+        e /= np.linalg.norm(e, axis=1, keepdims=True)
+        rem, floor = [], []
+        for h in TAYLOR_STEPS:
+            p = energy(d0 + h * e)
+            lin = h * np.einsum("ni,ni->n", g, e)
+            quad = 0.5 * h * h * np.einsum("ni,nij,nj->n", e, kk, e)
+            rem.append(np.abs(p - p0 - lin - quad))
+            floor.append(16 * EPS * (np.abs(p) + np.abs(p0) + np.abs(lin) + np.abs(quad)))
+        rem, floor = np.array(rem), np.array(floor)
+        for k in range(n_e):                       # per entity (test code)
+            ok = rem[:, k] > 100.0 * floor[:, k]
+            if np.count_nonzero(ok) < 3:
+                continue                            # locally quadratic (e.g. an open contact)
+            slope = np.polyfit(x[ok], np.log(rem[ok, k]), 1)[0]
+            assert slope >= TAYLOR_SLOPE, (
+                f"{cls.name}: Taylor remainder falls with slope {slope:.2f} < {TAYLOR_SLOPE} at entity {k} "
+                f"(the blocks are not the gradient and Hessian of the energy)")
+            tested += 1
+    assert tested, f"{cls.name}: no entity with a resolvable Taylor remainder (is the energy nonlinear?)"
+
+
+def impact_scene(law: str, parameters: dict, dt: float, speed: float = 1.0, plugins=(),
+                 end: float = 0.15) -> dict:
+    """Two equal discs (r = 0.5 m, density 2 t/m^3) in a head-on impact at ``speed`` with the
+    normal law ``law``, for ``end`` seconds (contacts stiffer than about 1e3 kN/m part by
+    then); the discs are made rigid (E = 1e10 kN/m^2: their uniform strain takes about
+    1e-6 of the approach), the integrator is ``trapezoidal``."""
+    return {
+        "plugins": list(plugins),
+        "time": {"dt": dt, "end": end},
+        "materials": {"rigid": {"density": 2.0, "young": 1.0e10, "poisson": 0.3}},
+        "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "rigid", "velocity": [speed, 0.0]},
+                  {"center": [1.0, 0.0], "radius": 0.5, "material": "rigid"}],
+        "contact": {"normal": {"law": law, **parameters}},
+        "integrator": "trapezoidal",
+        "solver": "direct",
+        "health": {"max_energy_growth": None},
+    }
+
+
+def check_conservation(cls, parameters: dict, dt: float, plugins=()) -> dict:
+    """A non-dissipative normal law conserves the energy of a two-disc impact with the
+    trapezoidal rule to the scheme's bound (docs/formulation.md §6.4):
+        |e - 1| <= (7/6) kt_max dt^2 / m*,
+    e the restitution, kt_max the largest tangent stiffness the law reached, m* the reduced
+    mass: per step the energy error is the trapezoidal quadrature error of the contact work,
+    at most |dx|^3 max|f''| / 12 on smooth steps and kt |dx|^2 / 2 on the steps where the
+    contact closes or opens, with |dx| <= v0 dt. Returns the measured values."""
+    from . import Model
+    from .probes import ProbeRecorder
+    scene = impact_scene(cls.name, parameters, dt, plugins=plugins)
+    scene["probes"] = [{"name": "e", "kind": "restitution", "discs": [0, 1]}]
+    model = Model.from_dict(scene)
+    rec, kt = ProbeRecorder(model), [0.0]
+
+    def after(m):
+        rec(m)
+        stage = m.contact_stage
+        if stage.current is not None and stage.current.count:
+            kt[0] = max(kt[0], float(np.max(stage.inputs.normal.tangent, initial=0.0)))
+
+    model.run(callback=after)
+    e = rec.values()["e"]
+    m_star = float(model.state.mass[0]) / 2.0
+    bound = 7.0 / 6.0 * kt[0] * dt * dt / m_star
+    assert np.isfinite(e) and kt[0] > 0, f"{cls.name}: the discs did not collide and part"
+    assert abs(e - 1.0) <= bound, (
+        f"{cls.name}: restitution {e:.9f} of a non-dissipative law is off 1 by {abs(e - 1):.3e}, "
+        f"beyond the trapezoidal bound {bound:.3e}")
+    return {"restitution": e, "bound": bound, "kt_max": kt[0]}
 
 
 def check_all(seed: int = 0) -> list[str]:

@@ -20,6 +20,9 @@ class Contacts:
     topology: PairTopology
     #: state changes of each contact during this step's open-close iteration
     flips: np.ndarray = field(default=None)
+    #: local increments (m, 8) at which nonlinear laws linearise (None: D = 0, the start of
+    #: the step); set by the contact stage's Newton iteration
+    linearised_at: np.ndarray | None = field(default=None)
     #: (local increments, their (dn - dn0, ds)) of the last frame_increments call
     _frame_cache: tuple = field(default=(None, None), repr=False, compare=False)
     #: (global increments, their local (m, 8) gather) of the last local() call
@@ -45,6 +48,10 @@ class Contacts:
     @property
     def locked(self) -> np.ndarray:
         return self.flips >= self.LOCK_AFTER
+
+    def linearisation(self) -> np.ndarray:
+        """The local increments (m, 8) nonlinear laws linearise at (zeros at the start)."""
+        return np.zeros((self.count, 8)) if self.linearised_at is None else self.linearised_at
 
     def local(self, d: np.ndarray) -> np.ndarray:
         """(m, 8) increments of each pair's discs from the global (n, 4) or (4n,) d; the

@@ -48,6 +48,8 @@ class ContactStage:
         if len({law.slot for law in laws}) != len(laws):
             raise SceneError(f"contact: one law per slot; got {[law.name for law in laws]}")
         self.normal, self.laws = laws[0], laws
+        #: a law's energy is not quadratic in the step: the step runs Newton (``linearise``)
+        self.nonlinear = any(law.nonlinear for law in laws)
         self.detection = detection
         self._fields = {}
         for law in laws:
@@ -132,6 +134,12 @@ class ContactStage:
         not count towards the chattering lock."""
         self.judge(ctx, d)
         ctx.contacts.flips[...] = 0
+
+    def linearise(self, ctx, d: np.ndarray) -> None:
+        """Nonlinear laws linearise at the local increments d (m, 8) from now on; what the
+        laws pass on (the normal response) is re-derived there."""
+        ctx.contacts.linearised_at = d
+        self._pass_on(ctx)
 
     def close(self, ctx, mask: np.ndarray) -> None:
         """Make the normal law treat exactly ``mask`` as closed (the spectrum's worst case)."""

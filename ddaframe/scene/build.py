@@ -30,6 +30,7 @@ from ddaframe.scene.resolved import (
     Discs,
     FixedSprings,
     LawSpec,
+    NewtonSpec,
     Materials,
     HealthSpec,
     OutputSpec,
@@ -289,6 +290,11 @@ def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | 
         parameters=_law_parameters("normal", contact.normal, report),
     )
     shear = None
+    if contact.shear is not None and contact.shear.stiffness is None and contact.normal.stiffness is None \
+            and "stiffness" in _law_class("shear", contact.shear.law, report).slot_keys:
+        raise report.error(("contact", "shear"), "contact.shear.stiffness is required when "
+                           "contact.normal gives no stiffness to default to", Given("no stiffness"),
+                           "stiffness: number > 0")
     if contact.shear is not None:
         shear = LawSpec(
             law=contact.shear.law,
@@ -303,6 +309,7 @@ def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | 
         normal=normal,
         shear=shear,
         **others,
+        newton=NewtonSpec(tolerance=contact.newton.tolerance, max_iterations=contact.newton.max_iterations),
         detection=Detection(
             policy=contact.detection.policy,
             search_distance=contact.detection.search_distance,
@@ -328,6 +335,16 @@ def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInpu
                                f"{key!r} that contact.{slot}.{key} gives it", spec.law, _laws_with_role(slot))
         if getattr(spec, key) is not None:
             _parameter_value(param, base + (key,), getattr(spec, key), report)
+        elif param.default is None and (slot, key) != ("shear", "stiffness"):   # ks defaults to kp
+            raise report.error(base, f"contact.{slot}.{key} is required by law {spec.law!r} "
+                               f"({param.description})", Given(", ".join(
+                                   k for k in type(spec).model_fields if getattr(spec, k) is not None)),
+                               f"{key}: {param.allowed()}")
+    for key in type(spec).model_fields:          # the slot's keys this law takes no value from
+        if key not in ("law", "parameters") and key not in own and getattr(spec, key) is not None:
+            raise report.error(base + (key,), f"law {spec.law!r} takes no contact.{slot}.{key}",
+                               getattr(spec, key), f"omit it ({cls.__doc__.strip().splitlines()[0]})"
+                               if cls.__doc__ else "omit it")
     others = [name for name in cls.parameters if name not in own]
     out = {}
     for name, value in spec.parameters.items():

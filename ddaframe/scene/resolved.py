@@ -54,6 +54,12 @@ class Detection:
 
 
 @dataclass(frozen=True)
+class NewtonSpec:
+    tolerance: float = 1e-8       # |K D - F|_max <= tolerance * max(|F|_max, |K D|_max)
+    max_iterations: int = 25
+
+
+@dataclass(frozen=True)
 class ContactSpec:
     """One law per slot (``ddaframe.terms.SLOTS``); None: the slot is empty."""
     normal: LawSpec
@@ -62,6 +68,7 @@ class ContactSpec:
     damping: LawSpec | None = None
     rolling: LawSpec | None = None
     cohesion: LawSpec | None = None
+    newton: NewtonSpec = NewtonSpec()
 
 
 @dataclass(frozen=True)

@@ -290,8 +290,9 @@ class NormalLawInput(StrictModel):
     """Normal contact law."""
 
     law: str = Field(default="normal_contact", description="Registered name of the normal contact term.")
-    stiffness: float = Field(
-        gt=0, description="Normal contact spring stiffness kp in kN/m.",
+    stiffness: float | None = Field(
+        default=None, gt=0, description="Normal contact spring stiffness kp in kN/m (required by the laws that "
+        "take it, e.g. normal_contact; laws with stiffness from the materials, e.g. hertz, take none).",
         json_schema_extra=unit("kN/m"),
     )
     parameters: dict[str, ParameterValue] = Field(
@@ -352,6 +353,22 @@ class ContactDetection(StrictModel):
     )
 
 
+class Newton(StrictModel):
+    """Newton iterations of a step with a nonlinear contact law (its energy not quadratic in
+    the step, e.g. Hertz); scenes with only linear laws never iterate."""
+
+    tolerance: float = Field(
+        default=1e-8, gt=0, lt=1,
+        description="Converged when the largest entry of the energy gradient (K D - F) is below this "
+        "fraction of the largest entry of the contact laws' F and K D.",
+        json_schema_extra=unit("-"),
+    )
+    max_iterations: int = Field(
+        default=25, ge=1, description="Newton iterations per solve before the step fails (health check 'newton').",
+        json_schema_extra=unit("-"),
+    )
+
+
 class Contact(StrictModel):
     """Contact laws between discs."""
 
@@ -366,6 +383,7 @@ class Contact(StrictModel):
     detection: ContactDetection = Field(
         default_factory=ContactDetection, description="Contact detection settings."
     )
+    newton: Newton = Field(default_factory=Newton, description="Newton iterations for nonlinear contact laws.")
 
 
 # ----------------------------------------------------------------- springs, loads

@@ -6,10 +6,10 @@ from .base import Param, Phase, StateField, Support, Term, outer
 from .registry import (ENTRY_POINT_GROUP, get_term, load_entry_points, load_plugin, register,
                        registered_terms, terms_reading)
 from . import contact_terms, disc_terms, point_terms  # noqa: F401  (registers the built-ins)
-from .contact_terms import (SLOT_LAWS, SLOTS, CohesionLaw, ContactLaw, DampingLaw, LawInputs,
+from .contact_terms import (SLOT_LAWS, SLOTS, CohesionLaw, ContactLaw, DampingLaw, HistoryShearLaw, LawInputs,
                             NormalContact, NormalLaw, NormalResponse, RollingLaw, ShearLaw)
 
-__all__ = ["ENTRY_POINT_GROUP", "SLOT_LAWS", "SLOTS", "CohesionLaw", "ContactLaw", "DampingLaw",
+__all__ = ["ENTRY_POINT_GROUP", "SLOT_LAWS", "SLOTS", "CohesionLaw", "ContactLaw", "DampingLaw", "HistoryShearLaw",
            "LawInputs", "NormalContact", "NormalLaw", "RollingLaw",
            "NormalResponse", "Param", "Phase", "ShearLaw", "StateField", "Support", "Term", "get_term",
            "load_entry_points", "load_plugin", "outer", "register", "registered_terms", "terms_reading"]

@@ -97,6 +97,11 @@ class ContactLaw(Term):
     objective = True
     stored_energy_key = "contact"
     contact_frame: ClassVar[bool] = False
+    #: capability flag: the energy is not quadratic in the step's increments. Its blocks are
+    #: then the linearisation at ``ctx.contacts.linearised_at`` (local increments d_k):
+    #: K = the Hessian of Pi at d_k, F = K d_k - grad Pi(d_k), so that K D - F is the
+    #: gradient's linearisation; the step runs Newton on the total energy (docs/formulation.md §6.4)
+    nonlinear: ClassVar[bool] = False
     slot: ClassVar[str] = ""
     #: the parameters the slot's own scene keys give (``contact.<slot>.stiffness``, ...);
     #: the others come from ``contact.<slot>.parameters``
@@ -318,6 +323,11 @@ class ShearLaw(ContactLaw):
         ks = spec.stiffness if spec.stiffness is not None else contact.normal.stiffness
         return {"friction": spec.friction, "stiffness": ks, **spec.parameters}
 
+    def stiffness(self, ctx):
+        """ks: the stick spring's stiffness, a number or one per contact (m,); by default the
+        parameter ``stiffness``."""
+        return self.params["stiffness"]
+
     def _stick_mask(self, c, normal: NormalResponse):
         return normal.closed & ~c.state["slipping"]
 
@@ -329,10 +339,11 @@ class ShearLaw(ContactLaw):
         fn = normal.trial_force(c.normal_increment(d))
         return self.coefficient_factor * self.params["friction"] * np.maximum(fn, 0.0)
 
-    def stick_frame(self, c, normal: NormalResponse) -> np.ndarray:
+    def stick_frame(self, ctx, normal: NormalResponse) -> np.ndarray:
         """(m, 2, 2) contact-frame stiffness of the stick spring: C_ss = ks on sticking contacts."""
+        c = ctx.contacts
         out = np.zeros((c.count, 2, 2))
-        out[:, 1, 1] = self.params["stiffness"] * self._stick_mask(c, normal)
+        out[:, 1, 1] = self.stiffness(ctx) * self._stick_mask(c, normal)
         return out
 
     def spring_displacement(self, c, d) -> np.ndarray:
@@ -347,7 +358,7 @@ class ShearLaw(ContactLaw):
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
         old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
-        start_slip = ~old_slip & (self.params["stiffness"] * np.abs(s) > self.limit(c, d, normal))
+        start_slip = ~old_slip & (self.stiffness(ctx) * np.abs(s) > self.limit(c, d, normal))
         stop_slip = old_slip & (old_sign * ds <= 0.0)
         start_slip &= ~c.locked         # a chattering contact stays stuck
         slip = normal.closed & ((old_slip & ~stop_slip) | start_slip)
@@ -359,14 +370,15 @@ class ShearLaw(ContactLaw):
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
-        stick = -self.params["stiffness"] * ds
+        stick = -self.stiffness(ctx) * ds
         slip = -c.state["slip_sign"] * self.limit(c, d, normal)
         c.state["shear_force"] = np.where(self._stick_mask(c, normal), stick,
                                           np.where(self._slip_mask(c, normal), slip, 0.0))
 
-    def stick_energy(self, c, d, normal: NormalResponse):
+    def stick_energy(self, ctx, d, normal: NormalResponse):
+        c = ctx.contacts
         ds = c.shear_increment(d)
-        return np.where(self._stick_mask(c, normal), 0.5 * self.params["stiffness"] * ds * ds, 0.0)
+        return np.where(self._stick_mask(c, normal), 0.5 * self.stiffness(ctx) * ds * ds, 0.0)
 
     def report(self, ctx):
         st = ctx.contacts.state.committed
@@ -399,7 +411,7 @@ class ShearContact(ShearLaw):
     def frame_blocks(self, ctx, inputs):
         c, normal = ctx.contacts, inputs.normal
         a = self._slip_factor(c, normal)
-        k = self.stick_frame(c, normal)
+        k = self.stick_frame(ctx, normal)
         k[:, 0, 1] = k[:, 1, 0] = a * normal.tangent
         f = np.zeros((c.count, 2))
         f[:, 1] = -a * normal.force0
@@ -408,7 +420,7 @@ class ShearContact(ShearLaw):
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         fn = normal.force0 + normal.tangent * c.normal_increment(d)
-        return self.stick_energy(c, d, normal) + self._slip_factor(c, normal) * fn * c.shear_increment(d)
+        return self.stick_energy(ctx, d, normal) + self._slip_factor(c, normal) * fn * c.shear_increment(d)
 
 
 @register
@@ -433,9 +445,77 @@ class CoulombFriction(ShearLaw):
         c, normal = ctx.contacts, inputs.normal
         f = np.zeros((c.count, 2))
         f[:, 1] = -self._slip_factor(c, normal) * normal.compressive0
-        return self.stick_frame(c, normal), f
+        return self.stick_frame(ctx, normal), f
 
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
-        return (self.stick_energy(c, d, normal)
+        return (self.stick_energy(ctx, d, normal)
                 + self._slip_factor(c, normal) * normal.compressive0 * c.shear_increment(d))
+
+
+class HistoryShearLaw(ShearLaw):
+    r"""Base of tangential springs with history (Cundall & Strack 1979) and a Coulomb cap.
+
+    The paper's stick spring acts on the shear displacement of the current step only, so a
+    constant tangential load makes the contact creep like a dashpot of ks*dt. These laws
+    keep s0, the tangential displacement accumulated since the contact closed (a state
+    field carried from step to step), so that a stuck contact holds a static load. With
+    ds = G.D the step's shear displacement and fn the normal law's linearised force:
+
+    * stick:  Pi = ks/2 (s0 + ds)^2,   K_ab = ks G_a^T G_b,   F_a = -ks s0 G_a^T
+      (contact frame: C_ss = ks, f_s = -ks s0);
+    * slip (|ks (s0 + ds)| > mu fn):  Pi = s mu fn0 ds,  s = sgn(s0 + ds), fn0 = max(fn0, 0):
+      F_a = -s mu fn0 G_a^T, K = 0 (Shi-type friction load), and on commit s0 = s mu fn / ks,
+      the spring at the cap;
+    * when the contact opens, s0 = 0.
+
+    ks is ``stiffness(ctx)`` (the parameter, or one per contact for laws that derive it).
+    """
+
+    state_fields = {
+        **ShearLaw.state_fields,
+        "tangential_displacement": StateField(
+            "float64", 0.0, sample=(-0.01, 0.01),
+            description="s0, shear displacement accumulated since the contact closed"),
+    }
+    contact_frame = True
+
+    def _s0(self, c):
+        return c.state["tangential_displacement"]
+
+    def frame_blocks(self, ctx, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        stick = self._stick_mask(c, normal)
+        slip = self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
+        ks = self.stiffness(ctx)
+        f = np.zeros((c.count, 2))
+        f[:, 1] = -((stick * ks * self._s0(c)) + slip * normal.compressive0)
+        return self.stick_frame(ctx, normal), f
+
+    def energy(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        ds = c.shear_increment(d)
+        s = self._s0(c) + ds
+        stick = np.where(self._stick_mask(c, normal), 0.5 * self.stiffness(ctx) * s * s, 0.0)
+        slip = (self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
+                * normal.compressive0 * ds)
+        return stick + slip
+
+    def spring_displacement(self, c, d):
+        """The spring acts on s0 + ds (stick -> slip when ks |s0 + ds| > mu fn)."""
+        return self._s0(c) + c.shear_increment(d)
+
+    def commit(self, ctx, d, inputs):
+        c, normal = ctx.contacts, inputs.normal
+        ks = self.stiffness(ctx)
+        limit = self.limit(c, d, normal)
+        cap = c.state["slip_sign"] * np.divide(limit, ks, out=np.zeros_like(limit), where=ks > 0)
+        s = np.where(self._stick_mask(c, normal), self._s0(c) + c.shear_increment(d),
+                     np.where(self._slip_mask(c, normal), cap, 0.0))
+        s = np.where(ks > 0, s, 0.0)        # no spring (ks = 0, e.g. no overlap yet): no history
+        c.state["tangential_displacement"] = s
+        c.state["shear_force"] = -ks * s
+
+    def stored_energy(self, ctx):
+        s = ctx.contacts.state.committed["tangential_displacement"]
+        return 0.5 * self.stiffness(ctx) * s * s

@@ -57,10 +57,10 @@ def test_laws_run_in_slot_order_and_the_tangential_law_is_given_the_normal_respo
 
             def frame_blocks(self, ctx, inputs):
                 calls.append(("blocks", inputs.normal is not None))
-                return self.stick_frame(ctx.contacts, inputs.normal), np.zeros((ctx.contacts.count, 2))
+                return self.stick_frame(ctx, inputs.normal), np.zeros((ctx.contacts.count, 2))
 
             def energy(self, ctx, d, inputs):
-                return self.stick_energy(ctx.contacts, d, inputs.normal)
+                return self.stick_energy(ctx, d, inputs.normal)
 
             def judge(self, ctx, d, inputs):
                 # the response the stage hands over is that of the normal law's judgement
