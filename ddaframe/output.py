@@ -92,12 +92,15 @@ def write_final_state(model, path: Path) -> None:
 def write_contacts(model, path: Path) -> None:
     """contacts.csv: the contact pairs of the last step with their forces and states."""
     c = model.contacts
+    extra = sorted(c.outputs)           # the laws' other outputs (rolling moment, bonds, ...)
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["i", "j", "state", "normal_force [kN]", "shear_force [kN]", "penetration [m]"])
-        for row in zip(c.pairs[:, 0], c.pairs[:, 1], c.state, c.normal_force, c.shear_force, c.penetration):
+        w.writerow(["i", "j", "state", "normal_force [kN]", "shear_force [kN]", "penetration [m]", *extra])
+        columns = [np.asarray(c.outputs[k], dtype=float) for k in extra]
+        for k, row in enumerate(zip(c.pairs[:, 0], c.pairs[:, 1], c.state, c.normal_force, c.shear_force,
+                                    c.penetration)):
             w.writerow([int(row[0]), int(row[1]), row[2], repr(float(row[3])), repr(float(row[4])),
-                        repr(float(row[5]))])
+                        repr(float(row[5])), *(repr(float(col[k])) for col in columns)])
 
 
 def json_default(o):

@@ -108,9 +108,9 @@ def parse_list(text: str, name: str, allowed=None, number=False) -> list:
 def conservative(data: dict) -> bool:
     """No friction, no viscosity, no increment-mode (dashpot-like) springs and no contact
     law that declares itself ``dissipative`` (its plugins loaded first)."""
-    from .terms import registered_terms
+    from .terms import SLOTS, registered_terms
     contact = data.get("contact") or {}
-    laws = [(contact.get(k) or {}).get("law") for k in ("normal", "shear")]
+    laws = [(contact.get(k) or {}).get("law") for k in SLOTS]
     terms = registered_terms()
     if any(law in terms and terms[law].dissipative for law in laws):
         return False

@@ -4,7 +4,8 @@ Where a test goes: the folder of the part of the code it tests.
 
 | folder | tests |
 |---|---|
-| tests/terms/ | ddaframe/terms/ (every registered term through the harness, ddaframe/testing.py), the registry and plugins, the plugin guide's law |
+| tests/terms/ | ddaframe/terms/ (every registered term through the harness, ddaframe/testing.py), the registry and plugin loading, the plugin guide |
+| tests/plugins/ | the shipped plugins of plugins/ (one file each: harness, closed forms, wrong copies failing) |
 | tests/contact/ | ddaframe/contact/: the contact stage, detection and the Verlet list |
 | tests/scene/ | ddaframe/scene/: schema, building, one-line messages, overrides, the fuzz test of input |
 | tests/step/ | the step at the top of ddaframe/: model.py, composition.py, system.py, assembly.py, solvers.py, integrators.py, kernels/, health.py, spectrum.py (closed forms, invariances, energy consistency, step cuts) |

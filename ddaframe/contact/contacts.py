@@ -23,6 +23,8 @@ class Contacts:
     #: local increments (m, 8) at which nonlinear laws linearise (None: D = 0, the start of
     #: the step); set by the contact stage's Newton iteration
     linearised_at: np.ndarray | None = field(default=None)
+    #: the laws are judging the kinematic predictor (before any solve of the step)
+    predicting: bool = False
     #: (local increments, their (dn - dn0, ds)) of the last frame_increments call
     _frame_cache: tuple = field(default=(None, None), repr=False, compare=False)
     #: (global increments, their local (m, 8) gather) of the last local() call

@@ -1,7 +1,8 @@
 """What a run reports of its contacts: the last step's pairs with the laws' outputs."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -13,6 +14,11 @@ class ContactReport:
     shear_force: np.ndarray    # (m,) zero without a tangential law
     state: np.ndarray          # (m,) "open" | "stick" | "slip"
     penetration: np.ndarray    # (m,) dn at the end of the last step
+    #: the laws' other committed outputs by name (e.g. rolling_moment, bonded), (m,) each
+    outputs: dict = field(default_factory=dict)
+
+    #: the outputs that have their own fields (and the state)
+    STANDARD: ClassVar[tuple[str, ...]] = ("closed", "normal_force", "slipping", "shear_force")
 
     def __len__(self) -> int:
         return int(self.pairs.shape[0])

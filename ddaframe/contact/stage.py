@@ -88,6 +88,7 @@ class ContactStage:
         margin = max(self.margin(discs, ctx.dt), 1e-300)
         i, j, rebuilt = self.verlet.pairs(discs.position, discs.current_radius, margin)
         if rebuilt or self._topology is None or self._topology.n != discs.count:
+            i, j = self._with_kept(i, j, discs.count)
             self._topology = PairTopology(discs.count, i, j)
         topo = self._topology
         geom = contact_geometry(discs.position, discs.radius, discs.strain, discs.length,
@@ -104,6 +105,18 @@ class ContactStage:
             law.start_step(ctx, self._given[k])
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
         return self.current
+
+    def _with_kept(self, i: np.ndarray, j: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The listed pairs plus the committed ones a law keeps listed (``keep_listed``),
+        sorted by key, without repeats."""
+        st = self._committed
+        kept = [law.keep_listed(st.committed) for law in self.laws]
+        kept = [k for k in kept if k is not None and np.any(k)]
+        if not kept or not st.keys.size:
+            return i, j
+        keys = st.keys[np.logical_or.reduce(kept)]
+        keys = np.union1d(i.astype(np.int64) * n + j, keys)
+        return keys // n, keys % n
 
     def _pass_on(self, ctx, start: int = 0) -> None:
         """Re-derive what the laws from ``start`` on are given (after a change of state)."""
@@ -132,7 +145,11 @@ class ContactStage:
     def predict(self, ctx, d: np.ndarray) -> None:
         """First trial states: those of the predicted increments d (m, 8); these changes do
         not count towards the chattering lock."""
-        self.judge(ctx, d)
+        ctx.contacts.predicting = True
+        try:
+            self.judge(ctx, d)
+        finally:
+            ctx.contacts.predicting = False
         ctx.contacts.flips[...] = 0
 
     def linearise(self, ctx, d: np.ndarray) -> None:
@@ -234,9 +251,10 @@ class ContactStage:
         slipping = out.get("slipping", np.zeros(c.count, dtype=bool))
         state = np.where(~closed, "open", np.where(slipping, "slip", "stick"))
         dl = c.topology.gather(last_d)
+        extra = {k: v.copy() for k, v in out.items() if k not in ContactReport.STANDARD}
         return ContactReport(c.pairs.copy(), out.get("normal_force", zero).copy(),
                              out.get("shear_force", zero).copy(), state,
-                             c.geometry.dn0 + c.normal_increment(dl))
+                             c.geometry.dn0 + c.normal_increment(dl), extra)
 
     # --- state ------------------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -245,6 +263,8 @@ class ContactStage:
         commit and rebuild and never changes them in place."""
         st = self._committed
         sd = {"keys": st.keys, "fields": dict(st.committed), "verlet": self.verlet.state_dict()}
+        if self._topology is not None:       # the pair list: the Verlet list's and the kept pairs
+            sd["listed"] = {"i": self._topology.i, "j": self._topology.j}
         if self.current is not None:
             g = self.current.geometry
             sd["current"] = {f.name: getattr(g, f.name) for f in dataclass_fields(ContactGeometry)}
@@ -260,7 +280,8 @@ class ContactStage:
         st.revert()
         self._committed = st
         self.verlet.load_state_dict(sd["verlet"])
-        i, j = self.verlet.listed
+        i, j = ((np.asarray(sd["listed"]["i"]), np.asarray(sd["listed"]["j"])) if "listed" in sd
+                else self.verlet.listed)
         t = self._topology
         if t is None or t.n != n_discs or not (np.array_equal(t.i, i) and np.array_equal(t.j, j)):
             self._topology = PairTopology(n_discs, i, j)

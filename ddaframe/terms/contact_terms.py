@@ -164,8 +164,15 @@ class ContactLaw(Term):
         return np.zeros(ctx.contacts.count)
 
     def report(self, ctx) -> dict[str, np.ndarray]:
-        """Committed per-contact outputs by name (``contacts.csv``, the series)."""
+        """Committed per-contact outputs by name (``contacts.csv``, the series): the normal
+        law's ``closed`` and ``normal_force``, the tangential law's ``slipping`` and
+        ``shear_force``; any other name becomes an extra column of ``contacts.csv``."""
         return {}
+
+    def keep_listed(self, committed: dict) -> np.ndarray | None:
+        """(m,) bool: contacts (of the committed state) the pair list must keep when it is
+        rebuilt, however far apart their discs have moved (e.g. bonds); None: none."""
+        return None
 
 
 class NormalLaw(ContactLaw):

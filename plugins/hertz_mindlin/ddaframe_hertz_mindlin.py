@@ -24,8 +24,23 @@ import numpy as np
 from ddaframe.terms import HistoryShearLaw, NormalContact, NormalResponse, Param, register
 
 
+_MODULI_CACHE = {}
+
+
 def _pair_moduli(ctx):
-    """(E*, G*, R*) of every candidate pair (m,)."""
+    """(E*, G*, R*) of every candidate pair (m,): a function of the materials and the pairs
+    only, so it is kept for the step's geometry (the laws ask for it several times a round)."""
+    g = ctx.contacts.geometry
+    key = (id(g), id(ctx.discs))
+    hit = _MODULI_CACHE.get("last")
+    if hit is not None and hit[0] == key and hit[1] is g:
+        return hit[2]
+    out = _compute_moduli(ctx)
+    _MODULI_CACHE["last"] = (key, g, out)
+    return out
+
+
+def _compute_moduli(ctx):
     discs, g = ctx.discs, ctx.contacts.geometry
     e, nu, r = discs.young, discs.poisson, discs.radius
     ei, ej, ni, nj = e[g.i], e[g.j], nu[g.i], nu[g.j]

@@ -137,3 +137,32 @@ def test_state_dict_round_trip_is_exact():
     for a, b in zip(first[:3], second[:3]):
         np.testing.assert_array_equal(a, b)
     assert first[3] == second[3]
+
+
+def test_the_laws_other_outputs_are_columns_of_contacts_csv(tmp_path):
+    """A law's report beyond the normal and shear forces (here a made-up 'overlap_squared')
+    reaches model.contacts.outputs and contacts.csv; scenes of the built-in laws keep the
+    six columns."""
+    from ddaframe import output
+
+    with registry.isolated():
+        @register
+        class Reporting(NormalContact):
+            """normal_contact that also reports dn0^2. Pi K F as normal_contact."""
+            name = "reporting_for_test"
+
+            def report(self, ctx):
+                return {**super().report(ctx), "overlap_squared": ctx.contacts.geometry.dn0 ** 2}
+
+        m = Model.from_dict(pile_scene(normal_law="reporting_for_test"))
+        m.step(3)
+        output.write_contacts(m, tmp_path / "contacts.csv")
+        header, *rows = (tmp_path / "contacts.csv").read_text().splitlines()
+        assert header.split(",")[-1] == "overlap_squared"
+        np.testing.assert_array_equal(m.contacts.outputs["overlap_squared"],
+                                      m.contact_stage.current.geometry.dn0 ** 2)
+        assert len(rows) == len(m.contacts)
+    plain = Model.from_dict(pile_scene())
+    plain.step(3)
+    output.write_contacts(plain, tmp_path / "plain.csv")
+    assert (tmp_path / "plain.csv").read_text().splitlines()[0].count(",") == 5

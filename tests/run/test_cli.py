@@ -51,16 +51,17 @@ def _append(extra: str):
     return lambda text: text + extra
 
 
-def _kelvin_voigt(parameters: str):
-    """A scene edit: the plugin normal law kelvin_voigt (plugins: its file, on a new first
-    line) with ``parameters: {<parameters>}``; the normal law is then on line 9."""
+def _viscous_damping(parameters: str):
+    """A scene edit: the plugin damping law viscous_damping (plugins: its file, on a new
+    first line) with ``parameters: {<parameters>}`` in the damping slot, on a new last
+    line; the normal law is then on line 9, the damping law on line 10."""
     def edit(text: str) -> str:
-        law = "normal: {law: kelvin_voigt, stiffness: 1.0e+4, parameters: {" + parameters + "}}"
-        return f"plugins: ['{KELVIN_VOIGT_FILE}']\n" + _replace(NORMAL, law)(text)
+        law = "  damping: {law: viscous_damping, parameters: {" + parameters + "}}\n"
+        return f"plugins: ['{VISCOUS_DAMPING_FILE}']\n" + _append(law)(text)
     return edit
 
 
-KELVIN_VOIGT_FILE = REPO / "plugins" / "kelvin_voigt" / "ddaframe_kelvin_voigt.py"
+VISCOUS_DAMPING_FILE = REPO / "plugins" / "viscous_damping" / "ddaframe_viscous_damping.py"
 DISC1 = "- {center: [1.0, 0.0], radius: 0.5, material: rock}"
 MATERIAL = "rock: {density: 2.0, young: 1.0e+4, poisson: 0.3}"
 NORMAL = "normal: {stiffness: 1.0e+4}"
@@ -110,26 +111,26 @@ BROKEN = {
     "unknown-law-parameter": (_replace(NORMAL, "normal: {stiffness: 1.0e+4, parameters: {friction: high}}"),
                               ["contact.normal.parameters.friction (line 8): unknown parameter of law "
                                "'normal_contact'", "got 'high'"]),
-    "plugin-law-parameter-not-a-number": (_kelvin_voigt("restitution: high"),
-                                          ["contact.normal.parameters.restitution (line 9): must be a number",
+    "plugin-law-parameter-not-a-number": (_viscous_damping("restitution: high"),
+                                          ["contact.damping.parameters.restitution (line 10): must be a number",
                                            "got 'high'", "allowed: number > 0 and <= 1"]),
-    "plugin-law-parameter-out-of-range": (_kelvin_voigt("restitution: 1.5"),
-                                          ["contact.normal.parameters.restitution (line 9): must be <= 1",
+    "plugin-law-parameter-out-of-range": (_viscous_damping("restitution: 1.5"),
+                                          ["contact.damping.parameters.restitution (line 10): must be <= 1",
                                            "got 1.5", "allowed: number > 0 and <= 1"]),
-    "plugin-law-parameter-not-finite": (_kelvin_voigt("restitution: 1" + "0" * 400),
-                                        ["contact.normal.parameters.restitution (line 9): must be a finite "
+    "plugin-law-parameter-not-finite": (_viscous_damping("restitution: 1" + "0" * 400),
+                                        ["contact.damping.parameters.restitution (line 10): must be a finite "
                                          "number", "got 1000"]),
-    "plugin-law-parameter-inf": (_kelvin_voigt("restitution: .inf"),
-                                 ["contact.normal.parameters.restitution (line 9): must be a finite number",
+    "plugin-law-parameter-inf": (_viscous_damping("restitution: .inf"),
+                                 ["contact.damping.parameters.restitution (line 10): must be a finite number",
                                   "got inf"]),
-    "plugin-law-parameter-unknown": (_kelvin_voigt("restitutoin: 0.5"),
-                                     ["contact.normal.parameters.restitutoin (line 9): unknown parameter of law "
-                                      "'kelvin_voigt'", "allowed: restitution"]),
-    "plugin-law-parameter-missing": (_kelvin_voigt(""),
-                                     ["contact.normal.parameters (line 9): required parameter 'restitution' of "
-                                      "law 'kelvin_voigt' is missing", "got no keys"]),
-    "plugin-law-without-its-plugin": (_replace(NORMAL, "normal: {law: kelvin_voigt, stiffness: 1.0e+4}"),
-                                      ["contact.normal.law (line 8): unknown contact law", "'kelvin_voigt'"]),
+    "plugin-law-parameter-unknown": (_viscous_damping("restitutoin: 0.5"),
+                                     ["contact.damping.parameters.restitutoin (line 10): unknown parameter of law "
+                                      "'viscous_damping'", "allowed: restitution"]),
+    "plugin-law-parameter-missing": (_viscous_damping(""),
+                                     ["contact.damping.parameters (line 10): required parameter 'restitution' of "
+                                      "law 'viscous_damping' is missing", "got no keys"]),
+    "plugin-law-without-its-plugin": (_append("  damping: {law: viscous_damping, parameters: {restitution: 0.5}}\n"),
+                                      ["contact.damping.law (line 9): unknown contact law", "'viscous_damping'"]),
     "plugin-module-missing": (lambda text: "plugins: [no_such_plugin_module_for_test]\n" + text,
                               ["scene.yaml: plugins[0] (line 1): cannot load it: ModuleNotFoundError",
                                "got 'no_such_plugin_module_for_test'"]),
@@ -205,10 +206,10 @@ def test_a_plugin_file_that_fails_to_load_is_a_one_line_error(tmp_path, command)
 
 def test_a_plugin_laws_parameters_run(tmp_path):
     """The checked parameters reach the law: an integer restitution is a number like 1.0."""
-    scene = write_scene(tmp_path, _kelvin_voigt("restitution: 1")(SMALL_SCENE_YAML))
+    scene = write_scene(tmp_path, _viscous_damping("restitution: 1")(SMALL_SCENE_YAML))
     proc = run_cli("check", scene)
     assert proc.returncode == 0, proc.stderr
-    assert "kelvin_voigt" in proc.stdout.split("terms:")[1]
+    assert "normal_contact, viscous_damping" in proc.stdout.split("terms:")[1]
     proc = run_cli("run", scene, "--out", tmp_path / "out", "--quiet")
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "out" / "summary.json").exists()

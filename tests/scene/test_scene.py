@@ -49,8 +49,9 @@ def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
     return path
 
 
-#: a plugin normal law with a parameter of its own (restitution, in (0, 1], required)
-KELVIN_VOIGT = Path(__file__).resolve().parents[2] / "plugins" / "kelvin_voigt" / "ddaframe_kelvin_voigt.py"
+#: a plugin damping law with a parameter of its own (restitution, in (0, 1], required)
+VISCOUS_DAMPING = (Path(__file__).resolve().parents[2] / "plugins" / "viscous_damping"
+                   / "ddaframe_viscous_damping.py")
 
 
 @pytest.fixture
@@ -60,11 +61,13 @@ def own_registry():
         yield
 
 
-def kelvin_voigt_scene(**parameters) -> dict:
-    """base_scene with the plugin's normal law (loaded from its file), given ``parameters``."""
+def viscous_damping_scene(**parameters) -> dict:
+    """base_scene with the plugin's damping law (loaded from its file) beside the normal
+    law, given ``parameters``."""
     data = base_scene()
-    data["plugins"] = [str(KELVIN_VOIGT)]
-    data["contact"] = {"normal": {"law": "kelvin_voigt", "stiffness": 1e4, "parameters": parameters}}
+    data["plugins"] = [str(VISCOUS_DAMPING)]
+    data["contact"] = {"normal": {"stiffness": 1e4},
+                       "damping": {"law": "viscous_damping", "parameters": parameters}}
     return data
 
 
@@ -196,11 +199,12 @@ def test_contact_defaults():
 
 
 def test_contact_law_parameters_are_checked_and_held_as_floats(own_registry):
-    data = kelvin_voigt_scene(restitution=1)
+    data = viscous_damping_scene(restitution=1)
     data["contact"]["detection"] = {"policy": "paper", "search_distance": 0.01, "max_iterations": 5}
     contact = build_scene(data).contact
-    assert contact.normal.law == "kelvin_voigt" and contact.normal.parameters == {"restitution": 1.0}
-    assert type(contact.normal.parameters["restitution"]) is float
+    assert contact.normal.law == "normal_contact" and contact.normal.parameters == {}
+    assert contact.damping.law == "viscous_damping" and contact.damping.parameters == {"restitution": 1.0}
+    assert type(contact.damping.parameters["restitution"]) is float
     assert contact.shear is None
     assert (contact.detection.policy, contact.detection.search_distance) == ("paper", 0.01)
 
@@ -486,30 +490,30 @@ PLUGIN_PARAMETER_MISTAKES = [
                          ids=[m[0] for m in PLUGIN_PARAMETER_MISTAKES])
 def test_a_plugin_laws_parameter_is_checked_against_its_declaration(own_registry, parameters, problem,
                                                                      value, allowed):
-    message = scene_error(kelvin_voigt_scene(**parameters))
-    assert message.startswith(f"contact.normal.parameters.restitution: {problem}; got {value}"), message
+    message = scene_error(viscous_damping_scene(**parameters))
+    assert message.startswith(f"contact.damping.parameters.restitution: {problem}; got {value}"), message
     assert "\n" not in message and "; allowed: " in message
     if allowed is not None:
         assert message.endswith(f"; allowed: {allowed}"), message
 
 
 def test_unknown_parameter_of_a_plugin_law_lists_its_own(own_registry):
-    message = scene_error(kelvin_voigt_scene(restitutoin=0.5))
-    assert message == ("contact.normal.parameters.restitutoin: unknown parameter of law 'kelvin_voigt'; "
+    message = scene_error(viscous_damping_scene(restitutoin=0.5))
+    assert message == ("contact.damping.parameters.restitutoin: unknown parameter of law 'viscous_damping'; "
                        "got 0.5; allowed: restitution"), message
 
 
 def test_required_parameter_of_a_plugin_law(own_registry):
-    message = scene_error(kelvin_voigt_scene())
-    assert message.startswith("contact.normal.parameters: required parameter 'restitution' of law "
-                              "'kelvin_voigt' is missing (coefficient of restitution"), message
+    message = scene_error(viscous_damping_scene())
+    assert message.startswith("contact.damping.parameters: required parameter 'restitution' of law "
+                              "'viscous_damping' is missing (coefficient of restitution"), message
     assert message.endswith("; got no keys; allowed: restitution: number > 0 and <= 1"), message
 
 
 def test_a_plugin_law_is_found_only_through_the_scenes_plugins(own_registry):
-    data = kelvin_voigt_scene(restitution=0.5)
+    data = viscous_damping_scene(restitution=0.5)
     del data["plugins"]
-    assert scene_error(data).startswith("contact.normal.law: unknown contact law; got 'kelvin_voigt'")
+    assert scene_error(data).startswith("contact.damping.law: unknown contact law; got 'viscous_damping'")
 
 
 def test_the_slots_own_keys_are_checked_against_the_laws_ranges(tmp_path, own_registry):
@@ -571,11 +575,12 @@ def test_a_missing_plugin_module_names_its_entry(own_registry):
 
 def test_contact_law_errors_carry_the_yaml_line(tmp_path, own_registry):
     text = SCENE_YAML + textwrap.dedent(f"""\
-        plugins: ['{KELVIN_VOIGT}']
+        plugins: ['{VISCOUS_DAMPING}']
         contact:
           normal:
-            law: kelvin_voigt
             stiffness: 1.0e+4
+          damping:
+            law: viscous_damping
             parameters:
               restitution: 2
           shear:
@@ -585,11 +590,11 @@ def test_contact_law_errors_carry_the_yaml_line(tmp_path, own_registry):
     restitution = next(n for n, line in lines.items() if "restitution:" in line)
     with pytest.raises(SceneError) as info:
         build_scene_from_file(write(tmp_path, text, "case.yaml"))
-    assert str(info.value) == (f"case.yaml: contact.normal.parameters.restitution (line {restitution}): "
+    assert str(info.value) == (f"case.yaml: contact.damping.parameters.restitution (line {restitution}): "
                                f"must be <= 1; got 2; allowed: number > 0 and <= 1")
-    law = restitution - 3
-    with pytest.raises(SceneError, match=rf"^case\.yaml: contact\.normal\.law \(line {law}\): unknown"):
-        build_scene_from_file(write(tmp_path, text.replace("law: kelvin_voigt", "law: kelvin"), "case.yaml"))
+    law = restitution - 2
+    with pytest.raises(SceneError, match=rf"^case\.yaml: contact\.damping\.law \(line {law}\): unknown"):
+        build_scene_from_file(write(tmp_path, text.replace("law: viscous_damping", "law: viscous"), "case.yaml"))
     shear = restitution + 1
     with pytest.raises(SceneError, match=rf"^case\.yaml: contact\.shear\.parameters\.stiffness \(line {shear + 2}\): "
                                          r"given twice"):
@@ -599,10 +604,10 @@ def test_contact_law_errors_carry_the_yaml_line(tmp_path, own_registry):
 
 def test_python_terms_and_the_builder_share_the_parameter_check(own_registry):
     """Term.resolve_parameters (terms built from Python) says what the builder says."""
-    message = scene_error(kelvin_voigt_scene(restitution=1.5))
+    message = scene_error(viscous_damping_scene(restitution=1.5))
     with pytest.raises(SceneError) as info:
-        get_term("kelvin_voigt")(stiffness=1e4, restitution=1.5)
-    assert str(info.value) == "term 'kelvin_voigt': parameter 'restitution' must be <= 1; got 1.5; " \
+        get_term("viscous_damping")(restitution=1.5)
+    assert str(info.value) == "term 'viscous_damping': parameter 'restitution' must be <= 1; got 1.5; " \
                               "allowed: number > 0 and <= 1"
     assert message.split(": ", 1)[1] == str(info.value).split("'restitution' ", 1)[1]
     with pytest.raises(SceneError, match=r"parameter 'stiffness' must be a number; got 'high'; allowed: number > 0$"):

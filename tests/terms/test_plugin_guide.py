@@ -1,4 +1,4 @@
-"""docs/plugin-guide.md against the plugin it walks through (plugins/kelvin_voigt).
+"""docs/plugin-guide.md against the plugin it walks through (plugins/viscous_damping).
 
 The guide marks every block the tests use with an HTML comment on the line before it:
 ``<!-- file: PATH -->`` (consecutive pieces of one file, concatenated as they are),
@@ -27,11 +27,13 @@ from ddaframe.testing import check_all, check_term
 
 ROOT = Path(__file__).resolve().parents[2]
 GUIDE = ROOT / "docs" / "plugin-guide.md"
-PLUGIN_DIR = "plugins/kelvin_voigt"
-MODULE = f"{PLUGIN_DIR}/ddaframe_kelvin_voigt.py"
+PLUGIN_DIR = "plugins/viscous_damping"
+MODULE = f"{PLUGIN_DIR}/ddaframe_viscous_damping.py"
 SCENE = f"{PLUGIN_DIR}/example.yaml"
 PYPROJECT = f"{PLUGIN_DIR}/pyproject.toml"
-NAME = "kelvin_voigt"
+NAME = "viscous_damping"
+#: what ``ddaframe check`` lists for the example: the normal law, then the damping law
+TERMS = f"terms: inertia, elastic, normal_contact, {NAME}"
 
 _BLOCK = re.compile(r"^<!-- (file|snippet|output): (\S+) -->\n\n```[^\n]*\n(.*?)^```$", re.M | re.S)
 
@@ -98,7 +100,9 @@ def test_harness_snippet_passes_and_fails_on_a_broken_copy(tmp_path, own_registr
 
     # the guide's failure: the dashpot's sign flipped in frame_blocks (K != d2Pi/dD2)
     source = (tmp_path / MODULE).read_text()
-    good, bad = "cf[:, 0, 0] = kp + self.dashpot_rate(ctx)", "cf[:, 0, 0] = kp - self.dashpot_rate(ctx)"
+    good = "cf[:, 0, 0] = self.dashpot_rate(ctx, inputs.normal)"
+    bad = "cf[:, 0, 0] = -self.dashpot_rate(ctx, inputs.normal)"
+    assert f"`{bad}`" in GUIDE.read_text(encoding="utf-8")      # the change the guide names
     assert source.count(good) == 1
     broken = tmp_path / "broken_law.py"
     broken.write_text(source.replace(good, bad).replace(f'name = "{NAME}"', f'name = "{NAME}_broken"'))
@@ -124,19 +128,19 @@ def test_example_runs_through_the_cli_with_the_quoted_numbers(tmp_path, own_regi
     root = write_guide_files(tmp_path)
     scene = root / SCENE
     assert cli.main(["check", str(scene)]) == 0
-    assert f"terms: inertia, elastic, {NAME}, plugins: " in capsys.readouterr().out
-    assert cli.main(["run", str(scene), "--out", str(tmp_path / "kv"), "--quiet"]) == 0
+    assert f"{TERMS}, plugins: " in capsys.readouterr().out
+    assert cli.main(["run", str(scene), "--out", str(tmp_path / "vd"), "--quiet"]) == 0
     plain = ROOT / "ddaframe" / "scenes" / "two_disc_collision.yaml"
     assert cli.main(["run", str(plain), "--out", str(tmp_path / "plain"), "--quiet"]) == 0
-    kv, nc = probes(tmp_path / "kv"), probes(tmp_path / "plain")
+    vd, nc = probes(tmp_path / "vd"), probes(tmp_path / "plain")
 
     # the numbers the guide prints, to their 5 significant digits (the runs are
     # deterministic; only the rounding of the print separates them)
-    for measured, quoted in ((kv, printed(NAME)), (nc, printed("normal_contact"))):
+    for measured, quoted in ((vd, printed(NAME)), (nc, printed("normal_contact"))):
         assert set(measured) == set(quoted)
         for key, value in quoted.items():
             assert abs(measured[key] - value) <= digits(value), key
-    assert kv["restitution"] < nc["restitution"] - 0.3      # the dashpot takes energy out
+    assert vd["restitution"] < nc["restitution"] - 0.3      # the dashpot takes energy out
 
     # against the closed form (the probes' references, checked against the guide's
     # closed-form snippet above). Tolerances from the measured dt-convergence study in
@@ -147,7 +151,36 @@ def test_example_runs_through_the_cli_with_the_quoted_numbers(tmp_path, own_regi
     ref = printed("reference")
     tolerance = {"restitution": 0.01, "contact_duration": 2e-4, "energy_balance": 0.02}
     for key, rel in tolerance.items():
-        assert kv[key] == pytest.approx(ref[key], rel=rel), key
+        assert vd[key] == pytest.approx(ref[key], rel=rel), key
+
+
+def test_every_context_name_the_guide_names_exists(tmp_path, own_registry):
+    """Every `ctx.…` the guide says a law may read resolves on the context of a running
+    scene (the guide's example, in contact after 20 steps)."""
+    from ddaframe import Model
+    names = set(re.findall(r"`(ctx(?:\.[A-Za-z_]\w*)+)", GUIDE.read_text(encoding="utf-8")))
+    assert {"ctx.contacts.geometry.dn0", "ctx.contacts.state.committed", "ctx.discs.mass",
+            "ctx.dt", "ctx.time", "ctx.step"} <= names, names
+    model = Model.from_yaml(write_guide_files(tmp_path) / SCENE).step(20)
+    ctx = model.context(model.contact_stage.current)
+    assert ctx.contacts.count == 1
+    for name in sorted(names):
+        obj = ctx
+        for attribute in name.split(".")[1:]:
+            assert hasattr(obj, attribute), f"docs/plugin-guide.md names {name}: no {attribute!r}"
+            obj = getattr(obj, attribute)
+
+
+def test_the_hertz_restitutions_the_guide_quotes():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("viscous_damping_closed_forms_for_guide",
+                                                  ROOT / PLUGIN_DIR / "closed_forms.py")
+    closed_forms = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(closed_forms)
+    quoted = printed("hertz")
+    assert set(quoted) == {"0.3", "0.5", "0.9"}
+    for e, value in quoted.items():
+        assert abs(closed_forms.hertz_restitution(float(e)) - value) <= digits(value), e
 
 
 def _run(args, env, cwd):
@@ -172,7 +205,7 @@ def test_the_guides_entry_point_installs_the_law(tmp_path):
     group = project["entry-points"]["ddaframe.terms"]
     (info / "entry_points.txt").write_text(
         "[ddaframe.terms]\n" + "".join(f"{k} = {v}\n" for k, v in group.items()))
-    assert group == {NAME: "ddaframe_kelvin_voigt:KelvinVoigt"}
+    assert group == {NAME: "ddaframe_viscous_damping:ViscousDamping"}
 
     import yaml
     scene = yaml.safe_load(guide_blocks("file")[SCENE])
@@ -189,7 +222,7 @@ def test_the_guides_entry_point_installs_the_law(tmp_path):
     origin = f"entry point {NAME} ({project['name']})"
     row = next(line for line in done["terms"].stdout.splitlines() if line.startswith(NAME + " "))
     assert row.split()[:3] == [NAME, "pair", "iteration"] and origin in row
-    assert f"terms: inertia, elastic, {NAME}" in done["check"].stdout
+    assert TERMS in done["check"].stdout
     assert "installed plugin terms: " in done["check"].stdout and f"{NAME} ({origin})" in done["check"].stdout
     assert NAME in json.loads((tmp_path / "out" / "summary.json").read_text())["terms"]
 
@@ -213,4 +246,6 @@ def test_every_command_in_the_guide_parses_and_names_existing_files():
             assert (ROOT / words[-1]).is_dir(), c
         if words[:2] == ["python3", "-c"]:
             ast.parse(words[2])
+        if words[0] == "python3" and words[1].endswith(".py") and "/" in words[1]:
+            assert (ROOT / words[1]).is_file(), c      # (a bare name is a file the reader saves)
     assert "python3 -m pytest -q tests/terms/test_plugin_guide.py" in text

@@ -84,17 +84,19 @@ def machine() -> dict:
     return info
 
 
-def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print) -> dict:
+def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print,
+                laws: str = "default") -> dict:
     from ddaframe import kernels
     fast = "numba" if "numba" in kernels.available() else "numpy"
     data = {"machine": machine(), "kernels": fast, "baseline_kernels": "numpy", "repeats": repeats,
-            "threads": {v: "1" for v in THREAD_VARIABLES}, "runs": [], "case4": [], "lammps": []}
+            "threads": {v: "1" for v in THREAD_VARIABLES}, "laws": laws, "runs": [], "case4": [], "lammps": []}
     plan = [(n, fast) for n in sizes]
     if fast != "numpy":
         plan += [(n, "numpy") for n in baseline_sizes]
     for n, kern in plan:
         steps = steps_for(n)
-        r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kern])
+        r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kern,
+                        "--laws", laws])
         r["discs_requested"] = n
         data["runs"].append(r)
         log(f"  {kern:6s} {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
@@ -148,6 +150,9 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=5, help="repeats per size; the median is reported")
     p.add_argument("--no-case4", action="store_true", help="skip the paper's Case 4 (553 sand discs)")
     p.add_argument("--lammps", default="", help="sizes to time LAMMPS on, if installed (e.g. 4k,40k)")
+    p.add_argument("--laws", default="default", choices=("default", "hertz_mindlin"),
+                   help="contact laws of the rockfall scenes: the paper's linear laws, or hertz + "
+                   "mindlin + rolling_resistance (plugins/)")
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     p.add_argument("--doc", metavar="FILE", help="write the performance page (Markdown)")
     p.add_argument("--plot", metavar="FILE", help="write the us/disc-step against size figure")
@@ -177,7 +182,7 @@ def main(argv=None) -> int:
         data = json.loads(Path(a.from_json).read_text())
     else:
         print(f"benchmark: one thread, {a.repeats} repeats, median")
-        data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes)
+        data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws)
         print(report.table(data))
     if a.json:
         Path(a.json).write_text(json.dumps(data, indent=1) + "\n")

@@ -21,9 +21,31 @@ def bed_shape(discs: int) -> tuple[int, int]:
     return c, c
 
 
+#: the contact laws of the benchmark: the default (the paper's linear laws) and the shipped
+#: nonlinear set (Hertz solved by Newton, Mindlin with history, rolling resistance)
+LAWS = {
+    "default": ({"normal": {"law": "normal_contact", "stiffness": 1.0e4},
+                 "shear": {"law": "shear_contact", "friction": 0.5}}, ()),
+    "hertz_mindlin": ({"normal": {"law": "hertz"},
+                       "shear": {"law": "mindlin", "friction": 0.5},
+                       "rolling": {"law": "rolling_resistance",
+                                   "parameters": {"stiffness": 1.0e4, "friction": 0.1}}},
+                      ("hertz_mindlin", "rolling_resistance")),
+}
+
+
+def _plugin_files(names) -> list[str]:
+    """The plugins' files in this checkout (none from an install: their entry points then)."""
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2] / "plugins"
+    files = [root / n / f"ddaframe_{n}.py" for n in names]
+    return [str(f) for f in files] if all(f.is_file() for f in files) else []
+
+
 def rockfall_scene(discs: int, steps: int = 10, solver: str = "auto",
-                   integrator: str = "shi") -> dict:
-    """The benchmark scene with about ``discs`` discs, as a scene mapping."""
+                   integrator: str = "shi", laws: str = "default") -> dict:
+    """The benchmark scene with about ``discs`` discs, as a scene mapping; ``laws`` a key of
+    ``LAWS``."""
     columns, rows = bed_shape(discs)
     s = 2.0 * RADIUS
     width = columns * s
@@ -50,10 +72,8 @@ def rockfall_scene(discs: int, steps: int = 10, solver: str = "auto",
             {"center": [centre_x, rock_y], "radius": ROCK_RADIUS, "material": "rock",
              "velocity": [0.0, -10.0], "group": "rock"},
         ],
-        "contact": {
-            "normal": {"law": "normal_contact", "stiffness": 1.0e4},
-            "shear": {"law": "shear_contact", "friction": 0.5},
-        },
+        "contact": dict(LAWS[laws][0]),
+        "plugins": _plugin_files(LAWS[laws][1]),
         "fixed_springs": [
             {"group": "lining", "stiffness": 1.0e6},
             {"group": "walls", "stiffness": 1.0e6},

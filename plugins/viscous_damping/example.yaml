@@ -1,9 +1,9 @@
 # Two equal touching discs, the left one moving right at 1 m/s (the scene of
-# ddaframe/scenes/two_disc_collision.yaml), with the Kelvin-Voigt normal contact of the
-# plugin file next to this one, asked for a restitution of 0.5 (of rigid discs).
-# Units: t, m, s, kN (density t/m^3, young kN/m^2, stiffness kN/m).
+# ddaframe/scenes/two_disc_collision.yaml): the paper's normal spring with the dashpot of
+# the plugin file next to this one beside it, asked for a restitution of 0.5 (of rigid
+# discs). Units: t, m, s, kN (density t/m^3, young kN/m^2, stiffness kN/m).
 
-plugins: [ddaframe_kelvin_voigt.py]
+plugins: [ddaframe_viscous_damping.py]
 
 time: {dt: 1.0e-4, steps: 500}
 
@@ -15,13 +15,14 @@ discs:
   - {center: [1.0, 0.0], radius: 0.5, material: elastic}
 
 contact:
-  normal:
-    law: kelvin_voigt
-    stiffness: 1.0e+4
+  normal: {stiffness: 1.0e+4}
+  damping:
+    law: viscous_damping
     parameters: {restitution: 0.5}
 
-# Closed forms (docs/plugin-guide.md, "What it measured"): the discs' uniform strain
-# softens the contact, so the impact keeps more than the 0.5 asked for rigid discs.
+# Closed forms (docs/plugin-guide.md, "What it measured"; plugins/viscous_damping/
+# closed_forms.py): the discs' uniform strain softens the contact, so the impact keeps
+# more than the 0.5 asked for rigid discs.
 probes:
   - name: restitution
     kind: restitution
