@@ -69,8 +69,22 @@ def contact_laws(scene: ResolvedScene, state: DiscState) -> list:
             raise SceneError(f"contact.{slot}.law: term {spec.law!r} is {kind}; allowed: a {slot} contact law")
         law = cls.from_scene(scene, state)
         if law is not None:
+            law.pair_tables = pair_tables(law, scene)
             laws.append(law)
     return laws
+
+
+def pair_tables(law, scene: ResolvedScene) -> dict:
+    """{parameter: (n_materials, n_materials) table} of the law's values per material pair
+    (``contact.pairs``; the law's own value elsewhere); empty when no pair changes the law."""
+    n = len(scene.materials.names)
+    tables = {}
+    for override in scene.contact.pairs:
+        a, b = override.materials
+        for name, value in law.pair_parameters(override.slots, scene.contact).items():
+            table = tables.setdefault(name, np.full((n, n), float(law.params[name])))
+            table[a, b] = table[b, a] = value
+    return tables
 
 
 def contact_stage(scene: ResolvedScene, state: DiscState) -> ContactStage | None:

@@ -316,7 +316,7 @@ class Model:
     def _newton(self, ctx, base, d: np.ndarray, stats: StepStats) -> np.ndarray:
         """Newton on the total energy at fixed contact states: re-linearise the nonlinear laws
         at d and solve again until the largest entry of the gradient K(d) d - F(d) is below
-        ``contact.newton.tolerance`` times the largest contact force entry (docs/formulation.md §6.4). The linear terms' blocks are exact, so
+        ``contact.newton.tolerance`` times the largest contact force entry (docs/formulation.md §6.5). The linear terms' blocks are exact, so
         each solve is a Newton step of the whole system."""
         spec, stage, contacts = self.scene.contact.newton, self.contact_stage, ctx.contacts
         for k in range(spec.max_iterations + 1):

@@ -235,7 +235,7 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
             f"state (max difference {err:.3e})")
     if isinstance(term, ShearLaw):
         force = np.abs(c.state.committed["shear_force"])
-        limit = term.limit(c, d, inputs.normal)
+        limit = term.limit(ctx, d, inputs.normal)
         excess = np.max(force - limit, initial=0.0)
         assert excess <= 1e-9 * _scale(force, limit), (
             f"{cls.name}: a committed shear force exceeds the friction limit by {excess:.3e}")
@@ -303,7 +303,7 @@ def impact_scene(law: str, parameters: dict, dt: float, speed: float = 1.0, plug
 
 def check_conservation(cls, parameters: dict, dt: float, plugins=()) -> dict:
     """A non-dissipative normal law conserves the energy of a two-disc impact with the
-    trapezoidal rule to the scheme's bound (docs/formulation.md §6.4):
+    trapezoidal rule to the scheme's bound (docs/formulation.md §6.5):
         |e - 1| <= (7/6) kt_max dt^2 / m*,
     e the restitution, kt_max the largest tangent stiffness the law reached, m* the reduced
     mass: per step the energy error is the trapezoidal quadrature error of the contact work,

@@ -31,6 +31,7 @@ from ddaframe.scene.resolved import (
     FixedSprings,
     LawSpec,
     NewtonSpec,
+    PairOverride,
     Materials,
     HealthSpec,
     OutputSpec,
@@ -97,7 +98,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         characteristic_length=scene.characteristic_length,
         materials=materials,
         discs=discs,
-        contact=_contact(scene.contact, report),
+        contact=_contact(scene.contact, materials, report),
         fixed_springs=fixed_springs,
         point_loads=point_loads,
         integrator=scene.integrator.name,
@@ -280,7 +281,7 @@ _GENERATORS = {
 }
 
 
-def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | None:
+def _contact(contact: schema.Contact | None, materials: Materials, report: Reporter) -> ContactSpec | None:
     """Contact laws, checked against the term registry; None when the scene has no `contact`."""
     if contact is None:
         return None
@@ -310,6 +311,7 @@ def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | 
         shear=shear,
         **others,
         newton=NewtonSpec(tolerance=contact.newton.tolerance, max_iterations=contact.newton.max_iterations),
+        pairs=_pair_overrides(contact, materials, report),
         detection=Detection(
             policy=contact.detection.policy,
             search_distance=contact.detection.search_distance,
@@ -319,6 +321,53 @@ def _contact(contact: schema.Contact | None, report: Reporter) -> ContactSpec | 
     )
 
 
+
+
+def _pair_overrides(contact: schema.Contact, materials: Materials, report: Reporter) -> tuple:
+    """``contact.pairs``: material names known, each pair once, a slot overridden only where
+    it has a law, each value a parameter of that law within its range."""
+    out, seen = [], {}
+    for k, entry in enumerate(contact.pairs):
+        base = ("contact", "pairs", k)
+        index = []
+        for m, name in enumerate(entry.materials):
+            if name not in materials.names:
+                raise report.error(base + ("materials", m), "unknown material", name,
+                                   "one of " + ", ".join(map(repr, materials.names)))
+            index.append(materials.names.index(name))
+        key = tuple(sorted(index))
+        if key in seen:
+            raise report.error(base + ("materials",), f"material pair listed twice (also contact.pairs[{seen[key]}])",
+                               entry.materials, "each pair of materials once")
+        seen[key] = k
+        slots = {}
+        for slot in SLOT_LAWS:
+            given = getattr(entry, slot)
+            if given is None:
+                continue
+            spec = getattr(contact, slot)
+            if spec is None:
+                raise report.error(base + (slot,), f"contact.{slot} has no law to take these parameters",
+                                   Given(", ".join(given)), f"a law in contact.{slot} first")
+            if slot == "shear" and not spec.friction:
+                raise report.error(base + (slot,), "contact.shear.friction is 0, so there is no shear law "
+                                   "for these parameters", Given(", ".join(given)),
+                                   "a friction above 0 in contact.shear")
+            cls = _law_class(slot, spec.law, report)
+            names = [n for n, p in cls.parameters.items() if p.shape == ()]
+            values = {}
+            for name, value in given.items():
+                path = base + (slot, name)
+                if name == "law":
+                    raise report.error(path, "a material pair takes the slot's law with other "
+                                       "parameters, not another law", value, ", ".join(names))
+                if name not in names:
+                    raise report.error(path, f"not a parameter of law {spec.law!r}", value,
+                                       ", ".join(names) or "none")
+                values[name] = _parameter_value(cls.parameters[name], path, value, report)
+            slots[slot] = values
+        out.append(PairOverride(materials=key, slots=slots))
+    return tuple(out)
 
 
 def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInput | schema.SubModelInput,

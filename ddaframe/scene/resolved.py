@@ -60,6 +60,13 @@ class NewtonSpec:
 
 
 @dataclass(frozen=True)
+class PairOverride:
+    """The laws' parameters for the contacts between materials ``materials`` (indices)."""
+    materials: tuple[int, int]
+    slots: dict                   # slot -> {parameter: value}, checked
+
+
+@dataclass(frozen=True)
 class ContactSpec:
     """One law per slot (``ddaframe.terms.SLOTS``); None: the slot is empty."""
     normal: LawSpec
@@ -69,6 +76,7 @@ class ContactSpec:
     rolling: LawSpec | None = None
     cohesion: LawSpec | None = None
     newton: NewtonSpec = NewtonSpec()
+    pairs: tuple[PairOverride, ...] = ()
 
 
 @dataclass(frozen=True)

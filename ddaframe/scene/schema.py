@@ -353,6 +353,27 @@ class ContactDetection(StrictModel):
     )
 
 
+class PairLawsInput(StrictModel):
+    """Parameters of the contact laws for the contacts between two materials: for each slot,
+    values that replace the slot's own for these contacts (the laws stay those of the slots)."""
+
+    materials: Annotated[list[str], Field(min_length=2, max_length=2)] = Field(
+        description="The two material names, in either order (the same name twice: contacts "
+        "within one material).")
+    normal: dict[str, ParameterValue] | None = Field(
+        default=None, description="Parameters of the normal law for these contacts, e.g. {stiffness: 2.0e+4}.",
+        json_schema_extra=unit("per law"))
+    damping: dict[str, ParameterValue] | None = Field(
+        default=None, description="Parameters of the damping law for these contacts.", json_schema_extra=unit("per law"))
+    shear: dict[str, ParameterValue] | None = Field(
+        default=None, description="Parameters of the shear law for these contacts, e.g. {friction: 0.3}.",
+        json_schema_extra=unit("per law"))
+    rolling: dict[str, ParameterValue] | None = Field(
+        default=None, description="Parameters of the rolling law for these contacts.", json_schema_extra=unit("per law"))
+    cohesion: dict[str, ParameterValue] | None = Field(
+        default=None, description="Parameters of the cohesion law for these contacts.", json_schema_extra=unit("per law"))
+
+
 class Newton(StrictModel):
     """Newton iterations of a step with a nonlinear contact law (its energy not quadratic in
     the step, e.g. Hertz); scenes with only linear laws never iterate."""
@@ -384,6 +405,9 @@ class Contact(StrictModel):
         default_factory=ContactDetection, description="Contact detection settings."
     )
     newton: Newton = Field(default_factory=Newton, description="Newton iterations for nonlinear contact laws.")
+    pairs: list[PairLawsInput] = Field(
+        default_factory=list, description="Per-material-pair values of the laws' parameters (the "
+        "slots above are the defaults), e.g. [{materials: [rock, sand], shear: {friction: 0.3}}].")
 
 
 # ----------------------------------------------------------------- springs, loads

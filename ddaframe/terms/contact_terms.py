@@ -100,7 +100,7 @@ class ContactLaw(Term):
     #: capability flag: the energy is not quadratic in the step's increments. Its blocks are
     #: then the linearisation at ``ctx.contacts.linearised_at`` (local increments d_k):
     #: K = the Hessian of Pi at d_k, F = K d_k - grad Pi(d_k), so that K D - F is the
-    #: gradient's linearisation; the step runs Newton on the total energy (docs/formulation.md §6.4)
+    #: gradient's linearisation; the step runs Newton on the total energy (docs/formulation.md §6.5)
     nonlinear: ClassVar[bool] = False
     slot: ClassVar[str] = ""
     #: the parameters the slot's own scene keys give (``contact.<slot>.stiffness``, ...);
@@ -123,6 +123,26 @@ class ContactLaw(Term):
         """The constructor parameters from the slot's resolved spec: its own keys
         (``slot_keys``) and its ``parameters``."""
         return {**{key: getattr(spec, key) for key in cls.slot_keys}, **spec.parameters}
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        #: per-material-pair values {parameter: (n_materials, n_materials) table}, from the
+        #: scene's ``contact.pairs`` (``ddaframe.composition``); empty: one value for all
+        self.pair_tables: dict[str, np.ndarray] = {}
+
+    def pair_parameters(self, slots: dict, contact) -> dict:
+        """The values this law takes for one material pair from its ``contact.pairs`` entry
+        (``slots``: slot -> {parameter: value}); by default its own slot's."""
+        return dict(slots.get(self.slot, {}))
+
+    def param(self, ctx, name: str):
+        """The parameter ``name`` of every contact: the law's value, or (m,) values of the
+        contacts' material pairs where the scene overrides it for some pairs."""
+        table = self.pair_tables.get(name)
+        if table is None:
+            return self.params[name]
+        g, material = ctx.contacts.geometry, ctx.discs.material
+        return table[material[g.i], material[g.j]]
 
     # --- the stage's hooks -----------------------------------------------------------
     def entities(self, ctx) -> np.ndarray:
@@ -249,12 +269,12 @@ class NormalContact(NormalLaw):
 
     def response(self, ctx):
         c = ctx.contacts
-        kp, closed = self.params["stiffness"], c.state["closed"].copy()
+        kp, closed = self.param(ctx, "stiffness"), c.state["closed"].copy()
         return NormalResponse(closed, np.where(closed, kp * c.geometry.dn0, 0.0), np.where(closed, kp, 0.0))
 
     def frame_blocks(self, ctx, inputs=LawInputs()):
         g, closed = ctx.contacts.geometry, ctx.contacts.state["closed"]
-        kp = self.params["stiffness"] * closed
+        kp = self.param(ctx, "stiffness") * closed
         c = np.zeros((g.count, 2, 2))
         c[:, 0, 0] = kp
         f = np.zeros((g.count, 2))
@@ -264,7 +284,7 @@ class NormalContact(NormalLaw):
     def energy(self, ctx, d, inputs=LawInputs()):
         c = ctx.contacts
         dn = c.geometry.dn0 + c.normal_increment(d)
-        return np.where(c.state["closed"], 0.5 * self.params["stiffness"] * dn * dn, 0.0)
+        return np.where(c.state["closed"], 0.5 * self.param(ctx, "stiffness") * dn * dn, 0.0)
 
     def judge(self, ctx, d, inputs):
         c = ctx.contacts
@@ -280,11 +300,11 @@ class NormalContact(NormalLaw):
     def commit(self, ctx, d, inputs):
         c = ctx.contacts
         dn = c.geometry.dn0 + c.normal_increment(d)
-        c.state["normal_force"] = np.where(c.state["closed"], self.params["stiffness"] * dn, 0.0)
+        c.state["normal_force"] = np.where(c.state["closed"], self.param(ctx, "stiffness") * dn, 0.0)
 
     def stored_energy(self, ctx):
         fn = ctx.contacts.state.committed["normal_force"]
-        return 0.5 * fn * fn / self.params["stiffness"]
+        return 0.5 * fn * fn / self.param(ctx, "stiffness")
 
     def report(self, ctx):
         st = ctx.contacts.state.committed
@@ -330,10 +350,19 @@ class ShearLaw(ContactLaw):
         ks = spec.stiffness if spec.stiffness is not None else contact.normal.stiffness
         return {"friction": spec.friction, "stiffness": ks, **spec.parameters}
 
+    def pair_parameters(self, slots, contact):
+        """ks follows the normal stiffness of the pair where it follows the normal stiffness."""
+        out = super().pair_parameters(slots, contact)
+        normal = slots.get("normal", {})
+        if ("stiffness" in self.slot_keys and contact.shear.stiffness is None and "stiffness" not in out
+                and "stiffness" in normal):
+            out["stiffness"] = normal["stiffness"]
+        return out
+
     def stiffness(self, ctx):
         """ks: the stick spring's stiffness, a number or one per contact (m,); by default the
         parameter ``stiffness``."""
-        return self.params["stiffness"]
+        return self.param(ctx, "stiffness")
 
     def _stick_mask(self, c, normal: NormalResponse):
         return normal.closed & ~c.state["slipping"]
@@ -341,10 +370,10 @@ class ShearLaw(ContactLaw):
     def _slip_mask(self, c, normal: NormalResponse):
         return normal.closed & c.state["slipping"]
 
-    def limit(self, c, d, normal: NormalResponse) -> np.ndarray:
+    def limit(self, ctx, d, normal: NormalResponse) -> np.ndarray:
         """Friction limit c mu fn of the trial solution."""
-        fn = normal.trial_force(c.normal_increment(d))
-        return self.coefficient_factor * self.params["friction"] * np.maximum(fn, 0.0)
+        fn = normal.trial_force(ctx.contacts.normal_increment(d))
+        return self.coefficient_factor * self.param(ctx, "friction") * np.maximum(fn, 0.0)
 
     def stick_frame(self, ctx, normal: NormalResponse) -> np.ndarray:
         """(m, 2, 2) contact-frame stiffness of the stick spring: C_ss = ks on sticking contacts."""
@@ -365,7 +394,7 @@ class ShearLaw(ContactLaw):
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
         old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
-        start_slip = ~old_slip & (self.stiffness(ctx) * np.abs(s) > self.limit(c, d, normal))
+        start_slip = ~old_slip & (self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal))
         stop_slip = old_slip & (old_sign * ds <= 0.0)
         start_slip &= ~c.locked         # a chattering contact stays stuck
         slip = normal.closed & ((old_slip & ~stop_slip) | start_slip)
@@ -378,7 +407,7 @@ class ShearLaw(ContactLaw):
         c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         stick = -self.stiffness(ctx) * ds
-        slip = -c.state["slip_sign"] * self.limit(c, d, normal)
+        slip = -c.state["slip_sign"] * self.limit(ctx, d, normal)
         c.state["shear_force"] = np.where(self._stick_mask(c, normal), stick,
                                           np.where(self._slip_mask(c, normal), slip, 0.0))
 
@@ -412,12 +441,13 @@ class ShearContact(ShearLaw):
     paper_equation = "27-33"
     contact_frame = True
 
-    def _slip_factor(self, c, normal):
-        return self._slip_mask(c, normal) * c.state["slip_sign"] * 0.5 * self.params["friction"]
+    def _slip_factor(self, ctx, normal):
+        c = ctx.contacts
+        return self._slip_mask(c, normal) * c.state["slip_sign"] * 0.5 * self.param(ctx, "friction")
 
     def frame_blocks(self, ctx, inputs):
         c, normal = ctx.contacts, inputs.normal
-        a = self._slip_factor(c, normal)
+        a = self._slip_factor(ctx, normal)
         k = self.stick_frame(ctx, normal)
         k[:, 0, 1] = k[:, 1, 0] = a * normal.tangent
         f = np.zeros((c.count, 2))
@@ -427,7 +457,7 @@ class ShearContact(ShearLaw):
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         fn = normal.force0 + normal.tangent * c.normal_increment(d)
-        return self.stick_energy(ctx, d, normal) + self._slip_factor(c, normal) * fn * c.shear_increment(d)
+        return self.stick_energy(ctx, d, normal) + self._slip_factor(ctx, normal) * fn * c.shear_increment(d)
 
 
 @register
@@ -445,19 +475,20 @@ class CoulombFriction(ShearLaw):
     paper_equation = "31-33 (stick); Shi 1988 (slip)"
     contact_frame = True
 
-    def _slip_factor(self, c, normal):
-        return self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
+    def _slip_factor(self, ctx, normal):
+        c = ctx.contacts
+        return self._slip_mask(c, normal) * c.state["slip_sign"] * self.param(ctx, "friction")
 
     def frame_blocks(self, ctx, inputs):
         c, normal = ctx.contacts, inputs.normal
         f = np.zeros((c.count, 2))
-        f[:, 1] = -self._slip_factor(c, normal) * normal.compressive0
+        f[:, 1] = -self._slip_factor(ctx, normal) * normal.compressive0
         return self.stick_frame(ctx, normal), f
 
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         return (self.stick_energy(ctx, d, normal)
-                + self._slip_factor(c, normal) * normal.compressive0 * c.shear_increment(d))
+                + self._slip_factor(ctx, normal) * normal.compressive0 * c.shear_increment(d))
 
 
 class HistoryShearLaw(ShearLaw):
@@ -493,7 +524,7 @@ class HistoryShearLaw(ShearLaw):
     def frame_blocks(self, ctx, inputs):
         c, normal = ctx.contacts, inputs.normal
         stick = self._stick_mask(c, normal)
-        slip = self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
+        slip = self._slip_mask(c, normal) * c.state["slip_sign"] * self.param(ctx, "friction")
         ks = self.stiffness(ctx)
         f = np.zeros((c.count, 2))
         f[:, 1] = -((stick * ks * self._s0(c)) + slip * normal.compressive0)
@@ -504,7 +535,7 @@ class HistoryShearLaw(ShearLaw):
         ds = c.shear_increment(d)
         s = self._s0(c) + ds
         stick = np.where(self._stick_mask(c, normal), 0.5 * self.stiffness(ctx) * s * s, 0.0)
-        slip = (self._slip_mask(c, normal) * c.state["slip_sign"] * self.params["friction"]
+        slip = (self._slip_mask(c, normal) * c.state["slip_sign"] * self.param(ctx, "friction")
                 * normal.compressive0 * ds)
         return stick + slip
 
@@ -515,7 +546,7 @@ class HistoryShearLaw(ShearLaw):
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         ks = self.stiffness(ctx)
-        limit = self.limit(c, d, normal)
+        limit = self.limit(ctx, d, normal)
         cap = c.state["slip_sign"] * np.divide(limit, ks, out=np.zeros_like(limit), where=ks > 0)
         s = np.where(self._stick_mask(c, normal), self._s0(c) + c.shear_increment(d),
                      np.where(self._slip_mask(c, normal), cap, 0.0))

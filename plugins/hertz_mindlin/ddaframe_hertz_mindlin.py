@@ -76,10 +76,11 @@ class Hertz(NormalContact):
 
     def coefficient(self, ctx):
         """k = (4/3) E* sqrt(R*) of every pair (m,)."""
-        if self.params["coefficient"] > 0.0:
-            return np.full(ctx.contacts.count, self.params["coefficient"])
+        given = self.param(ctx, "coefficient")
+        if np.all(given > 0.0):
+            return np.broadcast_to(given, (ctx.contacts.count,)).astype(float)
         e_star, _, r_star = _pair_moduli(ctx)
-        return (4.0 / 3.0) * e_star * np.sqrt(r_star)
+        return np.where(given > 0.0, given, (4.0 / 3.0) * e_star * np.sqrt(r_star))
 
     def _linearisation(self, ctx):
         """(z_k, delta_k+, fn(delta_k), kt) at the linearisation point, zero on open contacts."""

@@ -129,14 +129,14 @@ class ParallelBond(CohesionLaw):
     def section(self, ctx):
         """(R_b, A, I) per contact (m,): half-width, area and second moment of the bond."""
         g, r = ctx.contacts.geometry, ctx.discs.radius
-        rb = self.params["radius_multiplier"] * np.minimum(r[g.i], r[g.j])
+        rb = self.param(ctx, "radius_multiplier") * np.minimum(r[g.i], r[g.j])
         return rb, 2.0 * rb, 2.0 * rb**3 / 3.0
 
     def _rigidities(self, ctx):
         """(A kn_b, A ks_b, I kn_b) on bonded contacts, zero on the others."""
         _, area, inertia = self.section(ctx)
         b = ctx.contacts.state["bonded"]
-        kn, ks = self.params["normal_stiffness"], self.params["shear_stiffness"]
+        kn, ks = self.param(ctx, "normal_stiffness"), self.param(ctx, "shear_stiffness")
         return kn * area * b, ks * area * b, kn * inertia * b
 
     def _displacements(self, ctx, d):
@@ -152,14 +152,14 @@ class ParallelBond(CohesionLaw):
         """(sigma, tau) (m,) of the trial state d: tension positive, of every contact as if bonded."""
         rb, _, _ = self.section(ctx)
         un, us, theta = self._displacements(ctx, d)
-        kn, ks = self.params["normal_stiffness"], self.params["shear_stiffness"]
+        kn, ks = self.param(ctx, "normal_stiffness"), self.param(ctx, "shear_stiffness")
         # sigma = -Fn/A + |M| R_b/I with Fn = A kn un, M = I kn theta
         return -kn * un + kn * np.abs(theta) * rb, ks * np.abs(us)
 
     def _over(self, ctx, d):
         sigma, tau = self.stresses(ctx, d)
-        return ctx.contacts.state["bonded"] & ((sigma > self.params["tensile_strength"])
-                                               | (tau > self.params["shear_strength"]))
+        return ctx.contacts.state["bonded"] & ((sigma > self.param(ctx, "tensile_strength"))
+                                               | (tau > self.param(ctx, "shear_strength")))
 
     # --- the stage's hooks -------------------------------------------------------------
     def start_step(self, ctx, inputs):
@@ -169,7 +169,7 @@ class ParallelBond(CohesionLaw):
         g = c.geometry
         if ctx.step == 0 and ctx.time == 0.0:
             r = ctx.discs.radius
-            c.state["bonded"] = g.dn0 >= -self.params["gap"] * np.minimum(r[g.i], r[g.j])
+            c.state["bonded"] = g.dn0 >= -self.param(ctx, "gap") * np.minimum(r[g.i], r[g.j])
             for name in _FIELDS:
                 c.state[name] = 0.0
 
@@ -220,7 +220,7 @@ class ParallelBond(CohesionLaw):
     def stored_energy(self, ctx):
         st = ctx.contacts.state.committed
         _, area, inertia = self.section(ctx)
-        kn, ks = self.params["normal_stiffness"], self.params["shear_stiffness"]
+        kn, ks = self.param(ctx, "normal_stiffness"), self.param(ctx, "shear_stiffness")
         un, us, theta = (st[name] for name in _FIELDS)
         return np.where(st["bonded"], 0.5 * (kn * area * un * un + ks * area * us * us
                                              + kn * inertia * theta * theta), 0.0)
@@ -231,7 +231,7 @@ class ParallelBond(CohesionLaw):
         -I kn_b theta (on disc i, as the shear laws' ``shear_force``)."""
         st = ctx.contacts.state.committed
         _, area, inertia = self.section(ctx)
-        kn, ks = self.params["normal_stiffness"], self.params["shear_stiffness"]
+        kn, ks = self.param(ctx, "normal_stiffness"), self.param(ctx, "shear_stiffness")
         b = st["bonded"]
         return {"bonded": b,
                 "bond_normal_force": np.where(b, kn * area * st["bond_normal_displacement"], 0.0),

@@ -71,11 +71,11 @@ class RollingResistance(RollingLaw):
 
     def rolling_stiffness(self, ctx) -> np.ndarray:
         """k_r = k_roll R*^2 (m,), kN m / rad."""
-        return self.params["stiffness"] * self.effective_radius(ctx) ** 2
+        return self.param(ctx, "stiffness") * self.effective_radius(ctx) ** 2
 
     def limit(self, ctx, normal) -> np.ndarray:
         """M_max = mu_r R* fn0 (m,), fn0 the start-of-step compressive normal force."""
-        return self.params["friction"] * self.effective_radius(ctx) * normal.compressive0
+        return self.param(ctx, "friction") * self.effective_radius(ctx) * normal.compressive0
 
     @staticmethod
     def rotation_increment(ctx, d) -> np.ndarray:

@@ -52,7 +52,7 @@ class ViscousDamping(DampingLaw):
         """c / dt of every contact (m,), zero where the normal law holds it open."""
         mass, g = ctx.discs.mass, ctx.contacts.geometry
         mi, mj = mass[g.i], mass[g.j]
-        log_e = np.log(self.params["restitution"])
+        log_e = np.log(self.param(ctx, "restitution"))
         zeta = -log_e / np.sqrt(np.pi**2 + log_e**2)            # damping ratio
         kn = np.maximum(normal.tangent, 0.0)                    # the normal law's tangent
         c = 2.0 * zeta * np.sqrt(kn * mi * mj / (mi + mj))

@@ -10,7 +10,7 @@ from ddaframe.errors import SceneError
 from ddaframe.terms import NormalContact, ShearLaw, StateField, Support, Phase, Term, register, registry
 from ddaframe.terms.contact_terms import CLOSE_TOLERANCE
 
-from conftest import pile_scene as _pile
+from conftest import PLUGIN_FILE, pile_scene as _pile
 
 
 def pile_scene(law="shear_contact", normal_law="normal_contact"):
@@ -166,3 +166,45 @@ def test_the_laws_other_outputs_are_columns_of_contacts_csv(tmp_path):
     plain.step(3)
     output.write_contacts(plain, tmp_path / "plain.csv")
     assert (tmp_path / "plain.csv").read_text().splitlines()[0].count(",") == 5
+
+
+def test_per_material_pair_parameters_reach_each_contact_of_the_pair():
+    """contact.pairs: the contacts between rock and soft take the pair's friction and
+    stiffness, the others the slot's; the shear stiffness follows the pair's normal one
+    where the scene gives no shear stiffness. Evaluated on arrays over the contacts."""
+    scene = pile_scene()
+    scene["contact"]["pairs"] = [{"materials": ["soft", "rock"], "normal": {"stiffness": 2.0e4},
+                                  "shear": {"friction": 0.05}}]
+    m = Model.from_dict(scene)
+    m.step(5)
+    ctx = m.context(m.contact_stage.current)
+    g, mat = ctx.contacts.geometry, m.state.material
+    names = m.scene.materials.names
+    mixed = (mat[g.i] != mat[g.j]) & np.isin(mat[g.i], [names.index("rock"), names.index("soft")])
+    assert mixed.any() and (~mixed).any()
+    normal, shear = m.contact_laws
+    np.testing.assert_array_equal(normal.param(ctx, "stiffness"), np.where(mixed, 2.0e4, 1.0e4))
+    np.testing.assert_array_equal(shear.param(ctx, "friction"), np.where(mixed, 0.05, 0.5))
+    np.testing.assert_array_equal(shear.param(ctx, "stiffness"), np.where(mixed, 2.0e4, 1.0e4))
+
+
+def test_a_pair_value_for_every_contact_equals_the_same_value_for_the_law():
+    """A glancing impact of a rock disc on a soft one: its one contact is of the pair, so
+    overriding the pair's friction is the same run, bit for bit, as giving the law that
+    friction (the per-contact values enter the same elementwise arithmetic)."""
+    scene = {"time": {"dt": 1e-4, "steps": 2000},
+             "materials": {"rock": {"density": 2.0, "young": 1e5, "poisson": 0.3},
+                           "soft": {"density": 1.8, "young": 5e4, "poisson": 0.25}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "rock", "velocity": [1.0, 0.0]},
+                       {"center": [1.05, 0.3], "radius": 0.5, "material": "soft"}],
+             "contact": {"normal": {"stiffness": 1e4}, "shear": {"law": "cundall_strack", "friction": 0.5}},
+             "plugins": [str(PLUGIN_FILE)]}
+    by_pair = {**scene, "contact": {**scene["contact"], "pairs": [
+        {"materials": ["rock", "soft"], "shear": {"friction": 0.2}}]}}
+    by_law = {**scene, "contact": {**scene["contact"], "shear": {"law": "cundall_strack", "friction": 0.2}}}
+    slipped = []
+    a = Model.from_dict(by_pair).run(callback=lambda m: slipped.append(m.last_stats.slipping))
+    b = Model.from_dict(by_law).run()
+    assert max(slipped) > 0                      # the friction value matters here
+    np.testing.assert_array_equal(a.state.position, b.state.position)
+    np.testing.assert_array_equal(a.state.rate, b.state.rate)

@@ -812,3 +812,34 @@ def test_base_scene_copy_is_independent():
     other = copy.deepcopy(data)
     data["time"]["dt"] = -1
     assert other["time"]["dt"] == 1e-4
+
+
+# ------------------------------------------------- per-material-pair law parameters
+
+
+def pairs_scene(pairs, shear=None) -> dict:
+    data = contact_scene(shear=shear if shear is not None else {"friction": 0.5})
+    data["materials"]["soft"] = dict(next(iter(data["materials"].values())))
+    data["contact"]["pairs"] = pairs
+    return data
+
+
+@pytest.mark.parametrize("pairs, shear, message", [
+    ([{"materials": ["sand", "mud"], "shear": {"friction": 0.1}}], None,
+     "contact.pairs[0].materials[1]: unknown material; got 'mud'"),
+    ([{"materials": ["sand", "soft"], "shear": {"friction": 0.1}},
+      {"materials": ["soft", "sand"], "normal": {"stiffness": 1e3}}], None,
+     "contact.pairs[1].materials: material pair listed twice (also contact.pairs[0])"),
+    ([{"materials": ["sand", "soft"], "rolling": {"friction": 0.1}}], None,
+     "contact.pairs[0].rolling: contact.rolling has no law to take these parameters"),
+    ([{"materials": ["sand", "soft"], "shear": {"friction": 0.1}}], {"friction": 0.0},
+     "contact.pairs[0].shear: contact.shear.friction is 0, so there is no shear law"),
+    ([{"materials": ["sand", "soft"], "shear": {"law": "coulomb_friction"}}], None,
+     "contact.pairs[0].shear.law: a material pair takes the slot's law with other parameters"),
+    ([{"materials": ["sand", "soft"], "shear": {"frction": 0.1}}], None,
+     "contact.pairs[0].shear.frction: not a parameter of law 'shear_contact'; got 0.1; allowed: friction, stiffness"),
+    ([{"materials": ["sand", "soft"], "normal": {"stiffness": -1.0}}], None,
+     "contact.pairs[0].normal.stiffness: must be > 0; got -1.0"),
+])
+def test_material_pair_mistakes_are_one_line_errors(pairs, shear, message):
+    assert scene_error(pairs_scene(pairs, shear)).startswith(message)
