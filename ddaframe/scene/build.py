@@ -79,6 +79,8 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     if not isinstance(data, dict):
         raise report.error((), "the top level must be a mapping of scene keys", data,
                            "a mapping with keys time, materials, discs, ...")
+    data, lines = _tangential_is_shear(data, lines or {}, report)
+    report = Reporter(source, lines, data)
     try:
         scene = schema.Scene.model_validate(data)
     except ValidationError as err:
@@ -321,6 +323,38 @@ def _contact(contact: schema.Contact | None, materials: Materials, report: Repor
     )
 
 
+
+
+def _tangential_is_shear(data: dict, lines: LineMap, report: Reporter) -> tuple[dict, LineMap]:
+    """``contact.tangential`` (and ``tangential`` in ``contact.pairs`` entries) is the other
+    name of the ``shear`` slot (LAMMPS and LIGGGHTS say tangential): renamed before
+    validation, with its line numbers; messages then name it ``shear``."""
+    contact = data.get("contact")
+    if not isinstance(contact, dict):
+        return data, lines
+    renamed = {}
+
+    def rename(mapping: dict, path: tuple) -> dict:
+        if "tangential" not in mapping:
+            return mapping
+        if "shear" in mapping:
+            raise report.error(path + ("tangential",), "given beside shear: they are one slot",
+                               Given("tangential, shear"), "one of tangential or shear")
+        renamed[path + ("tangential",)] = path + ("shear",)
+        return {("shear" if k == "tangential" else k): v for k, v in mapping.items()}
+
+    contact = rename(contact, ("contact",))
+    if isinstance(contact.get("pairs"), list):
+        contact = {**contact, "pairs": [rename(e, ("contact", "pairs", k)) if isinstance(e, dict) else e
+                                        for k, e in enumerate(contact["pairs"])]}
+    if not renamed:
+        return data, lines
+    moved = dict(lines)
+    for key, line in lines.items():
+        for old, new in renamed.items():
+            if key[:len(old)] == old:
+                moved[new + key[len(old):]] = line
+    return {**data, "contact": contact}, moved
 
 
 def _pair_overrides(contact: schema.Contact, materials: Materials, report: Reporter) -> tuple:

@@ -396,7 +396,9 @@ class Contact(StrictModel):
     normal: NormalLawInput = Field(description="Normal contact law.")
     damping: SubModelInput | None = Field(
         default=None, description="Damping law beside the normal law (e.g. viscous_damping); absent = none.")
-    shear: ShearLawInput | None = Field(default=None, description="Shear contact law; absent = frictionless.")
+    shear: ShearLawInput | None = Field(
+        default=None, description="Shear (tangential) contact law; absent = frictionless. The key "
+        "`tangential` is another name of this slot.")
     rolling: SubModelInput | None = Field(
         default=None, description="Rolling-resistance law (e.g. rolling_resistance); absent = none.")
     cohesion: SubModelInput | None = Field(

@@ -10,7 +10,7 @@ from ddaframe.errors import SceneError
 from ddaframe.terms import NormalContact, ShearLaw, StateField, Support, Phase, Term, register, registry
 from ddaframe.terms.contact_terms import CLOSE_TOLERANCE
 
-from conftest import PLUGIN_FILE, pile_scene as _pile
+from conftest import pile_scene as _pile
 
 
 def pile_scene(law="shear_contact", normal_law="normal_contact"):
@@ -191,14 +191,14 @@ def test_per_material_pair_parameters_reach_each_contact_of_the_pair():
 def test_a_pair_value_for_every_contact_equals_the_same_value_for_the_law():
     """A glancing impact of a rock disc on a soft one: its one contact is of the pair, so
     overriding the pair's friction is the same run, bit for bit, as giving the law that
-    friction (the per-contact values enter the same elementwise arithmetic)."""
+    friction (the per-contact values enter the same elementwise arithmetic). Needs the
+    cundall_strack plugin installed (the README's test command)."""
     scene = {"time": {"dt": 1e-4, "steps": 2000},
              "materials": {"rock": {"density": 2.0, "young": 1e5, "poisson": 0.3},
                            "soft": {"density": 1.8, "young": 5e4, "poisson": 0.25}},
              "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "rock", "velocity": [1.0, 0.0]},
                        {"center": [1.05, 0.3], "radius": 0.5, "material": "soft"}],
-             "contact": {"normal": {"stiffness": 1e4}, "shear": {"law": "cundall_strack", "friction": 0.5}},
-             "plugins": [str(PLUGIN_FILE)]}
+             "contact": {"normal": {"stiffness": 1e4}, "shear": {"law": "cundall_strack", "friction": 0.5}}}
     by_pair = {**scene, "contact": {**scene["contact"], "pairs": [
         {"materials": ["rock", "soft"], "shear": {"friction": 0.2}}]}}
     by_law = {**scene, "contact": {**scene["contact"], "shear": {"law": "cundall_strack", "friction": 0.2}}}

@@ -843,3 +843,21 @@ def pairs_scene(pairs, shear=None) -> dict:
 ])
 def test_material_pair_mistakes_are_one_line_errors(pairs, shear, message):
     assert scene_error(pairs_scene(pairs, shear)).startswith(message)
+
+
+def test_tangential_is_the_other_name_of_the_shear_slot(tmp_path):
+    """LAMMPS and LIGGGHTS call the slot tangential: the same scene either way, and both at
+    once is a one-line error; errors inside it keep their YAML line."""
+    shear = contact_scene(shear={"law": "coulomb_friction", "friction": 0.4})
+    tangential = contact_scene()
+    tangential["contact"]["tangential"] = {"law": "coulomb_friction", "friction": 0.4}
+    assert build_scene(shear).contact == build_scene(tangential).contact
+    both = contact_scene(shear={"friction": 0.4})
+    both["contact"]["tangential"] = {"friction": 0.4}
+    assert scene_error(both).startswith("contact.tangential: given beside shear: they are one slot")
+    path = write(tmp_path, "time: {dt: 1.0e-4, steps: 2}\n"
+                 "materials: {m: {density: 1.0, young: 1.0e+4, poisson: 0.3}}\n"
+                 "discs: [{center: [0, 0], radius: 0.5, material: m}]\n"
+                 "contact:\n  normal: {stiffness: 1.0e+4}\n  tangential: {friction: -1}\n")
+    with pytest.raises(SceneError, match=r"contact.shear.friction \(line 6\)"):
+        build_scene_from_file(path)
