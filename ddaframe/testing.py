@@ -341,3 +341,14 @@ def check_all(seed: int = 0) -> list[str]:
         check_term(cls, seed)
         names.append(name)
     return names
+
+
+def markdown_table(rows: list[dict]) -> str:
+    """A closed-form table as Markdown: rows with keys quantity, value, reference, error
+    (relative), dt and order (None when not measured), as the plugins' closed_forms.py give."""
+    out = ["| quantity | value | reference | error | dt (s) | order |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        order = "-" if r["order"] is None else f"{r['order']:.2f}"
+        out.append(f"| {r['quantity']} | {r['value']:.10g} | {r['reference']:.10g} | {r['error']:.3e} | "
+                   f"{r['dt']:g} | {order} |")
+    return "\n".join(out)

@@ -78,13 +78,9 @@ def table() -> list[dict]:
     return rows
 
 
-def markdown(rows) -> str:
-    out = ["| quantity | value | reference | error | dt | order |", "|---|---|---|---|---|---|"]
-    for r in rows:
-        order = "-" if r["order"] is None else f"{r['order']:.2f}"
-        out.append(f"| {r['quantity']} | {r['value']:.10g} | {r['reference']:.10g} | {r['error']:.3e} | "
-                   f"{r['dt']:g} | {order} |")
-    return "\n".join(out)
+def markdown(rows: list[dict]) -> str:
+    from ddaframe.testing import markdown_table
+    return markdown_table(rows)
 
 
 if __name__ == "__main__":

@@ -296,12 +296,8 @@ def table() -> list[dict]:
 
 
 def markdown(rows: list[dict]) -> str:
-    lines = ["| quantity | value | reference | error | dt (s) | order |", "|---|---|---|---|---|---|"]
-    for r in rows:
-        order = "-" if r["order"] is None else f"{r['order']:.2f}"
-        lines.append(f"| {r['quantity']} | {r['value']:.10g} | {r['reference']:.10g} | "
-                     f"{r['error']:.2e} | {r['dt']:g} | {order} |")
-    return "\n".join(lines)
+    from ddaframe.testing import markdown_table
+    return markdown_table(rows)
 
 
 if __name__ == "__main__":

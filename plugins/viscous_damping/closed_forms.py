@@ -186,12 +186,8 @@ def table(study_rows: list[dict] | None = None, dt: float = EXAMPLE_DT) -> list[
 
 
 def markdown(rows: list[dict]) -> str:
-    lines = ["| quantity | value | reference | error | dt | order |", "|---|---|---|---|---|---|"]
-    for r in rows:
-        order = "-" if r["order"] is None else f"{r['order']:.2f}"
-        lines.append(f"| {r['quantity']} | {r['value']:.6g} | {r['reference']:.6g} | "
-                     f"{r['error']:.2e} | {r['dt']:g} | {order} |")
-    return "\n".join(lines)
+    from ddaframe.testing import markdown_table
+    return markdown_table(rows)
 
 
 if __name__ == "__main__":

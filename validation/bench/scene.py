@@ -26,7 +26,9 @@ def bed_shape(discs: int) -> tuple[int, int]:
 LAWS = {
     "default": ({"normal": {"law": "normal_contact", "stiffness": 1.0e4},
                  "shear": {"law": "shear_contact", "friction": 0.5}}, ()),
-    "hertz_mindlin": ({"normal": {"law": "hertz"},
+    # Hertz with k = 1e5 kN/m^1.5: its tangent 1.5 k delta^0.5 is the linear law's 1e4 kN/m
+    # at delta = 4.4 mm (the sand's own E* would let the rock sink through the bed)
+    "hertz_mindlin": ({"normal": {"law": "hertz", "parameters": {"coefficient": 1.0e5}},
                        "shear": {"law": "mindlin", "friction": 0.5},
                        "rolling": {"law": "rolling_resistance",
                                    "parameters": {"stiffness": 1.0e4, "friction": 0.1}}},
