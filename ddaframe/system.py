@@ -204,4 +204,11 @@ def with_contact_parts(base: StepSystem, topology, geometry, frame_c, frame_f, p
     if pair_f is not None:
         rhs += topology.scatter_add(pair_f).reshape(base.n, 4)
     frame = Frame(topology, geometry, frame_c) if frame_c is not None else None
-    return base.with_parts(rhs, frame, [LocalBlocks(topology.pairs, k) for k in pair_blocks])
+    return base.with_parts(rhs, frame, [_active_blocks(topology.pairs, k) for k in pair_blocks])
+
+
+def _active_blocks(pairs: np.ndarray, k: np.ndarray) -> LocalBlocks:
+    """The 8x8 blocks of the contacts where they are not zero (a law's blocks are zero on its
+    open contacts, most of the candidates): every product then touches only those."""
+    active = np.flatnonzero(np.abs(k).reshape(k.shape[0], -1).max(axis=1, initial=0.0) > 0.0)
+    return LocalBlocks(pairs[active], k[active])
