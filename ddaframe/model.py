@@ -274,7 +274,6 @@ class Model:
 
     def _iterate(self, ctx, base, stats: StepStats) -> np.ndarray:
         """Solve the step, re-judging the contact states until they settle (open-close)."""
-        n = self.state.count
         stage, contacts = self.contact_stage, ctx.contacts
         has_contacts = contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1

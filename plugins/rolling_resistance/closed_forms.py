@@ -257,7 +257,7 @@ def quantities(results: dict) -> list[tuple[str, list[float], float]]:
     rows.append((f"stop distance from v0 = {V0} m/s on the flat (m): "
                  "v0^2 (1 + I/(m a^2)) / (2 g mu_r R*/a)",
                  [r["stop"]["distance"] for r in per_dt], stop_distance(V0, elastic_start=False)))
-    rows.append((f"stop distance, integrator trapezoidal (m): the same closed form",
+    rows.append(("stop distance, integrator trapezoidal (m): the same closed form",
                  [r["stop_trapezoidal"]["distance"] for r in per_dt],
                  stop_distance(V0, elastic_start=False)))
     return rows
