@@ -118,9 +118,9 @@ class ContactStage:
         keys = np.union1d(i.astype(np.int64) * n + j, keys)
         return keys // n, keys % n
 
-    def _pass_on(self, ctx, start: int = 0) -> None:
-        """Re-derive what the laws from ``start`` on are given (after a change of state)."""
-        for k in range(start, len(self.laws)):
+    def _pass_on(self, ctx) -> None:
+        """Re-derive what every law is given (after a change of state or linearisation)."""
+        for k in range(len(self.laws)):
             self._given[k + 1] = self.laws[k].pass_on(ctx, self._given[k])
 
     @property

@@ -78,6 +78,20 @@ class LawInputs:
     normal: NormalResponse | None = None
 
 
+def elastic_plastic_judge(closed, locked, old_plastic, old_sign, exceeds, total, increment):
+    """The state change of an elastic-plastic (stick/slip) spring after a trial solve, for
+    all contacts at once: elastic -> plastic where the spring's trial force ``exceeds`` its
+    cap (not on a contact ``locked`` by chattering), with the sign of the spring's ``total``
+    displacement; plastic -> elastic where the step's ``increment`` reverses the sliding.
+    Returns (plastic, sign, changed). Shared by the tangential and rolling laws."""
+    start = ~old_plastic & exceeds
+    stop = old_plastic & (old_sign * increment <= 0.0)
+    start &= ~locked                 # a chattering contact stays elastic (stuck)
+    plastic = closed & ((old_plastic & ~stop) | start)
+    sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
+    return plastic, sign, (plastic != old_plastic) | (plastic & (sign != old_sign))
+
+
 class ContactLaw(Term):
     """Base of contact laws: entities are the candidate pairs of ``ctx.contacts``.
 
@@ -393,15 +407,12 @@ class ShearLaw(ContactLaw):
         c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
-        old_slip, old_sign = c.state["slipping"].copy(), c.state["slip_sign"].copy()
-        start_slip = ~old_slip & (self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal))
-        stop_slip = old_slip & (old_sign * ds <= 0.0)
-        start_slip &= ~c.locked         # a chattering contact stays stuck
-        slip = normal.closed & ((old_slip & ~stop_slip) | start_slip)
-        sign = np.where(start_slip, np.where(s >= 0.0, 1.0, -1.0), old_sign)
+        exceeds = self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal)
+        slip, sign, changed = elastic_plastic_judge(normal.closed, c.locked, c.state["slipping"].copy(),
+                                                    c.state["slip_sign"].copy(), exceeds, s, ds)
         c.state["slipping"] = slip
         c.state["slip_sign"] = sign
-        return (slip != old_slip) | (slip & (sign != old_sign))
+        return changed
 
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal

@@ -20,7 +20,7 @@ the natural radii.
 """
 import numpy as np
 
-from ddaframe.terms import LawInputs, Param, RollingLaw, StateField, register
+from ddaframe.terms import LawInputs, Param, RollingLaw, StateField, elastic_plastic_judge, register
 
 
 @register
@@ -117,15 +117,13 @@ class RollingResistance(RollingLaw):
         c, normal = ctx.contacts, inputs.normal
         theta = self.rotation_increment(ctx, d)
         total = c.state["rolling_rotation"] + theta
-        old_plastic, old_sign = c.state["rolling_plastic"].copy(), c.state["rolling_sign"].copy()
-        start = ~old_plastic & (self.rolling_stiffness(ctx) * np.abs(total) > self.limit(ctx, normal))
-        start &= ~c.locked              # a chattering contact stays elastic
-        stop = old_plastic & (old_sign * theta <= 0.0)
-        plastic = normal.closed & ((old_plastic & ~stop) | start)
-        sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
+        exceeds = self.rolling_stiffness(ctx) * np.abs(total) > self.limit(ctx, normal)
+        plastic, sign, changed = elastic_plastic_judge(
+            normal.closed, c.locked, c.state["rolling_plastic"].copy(), c.state["rolling_sign"].copy(),
+            exceeds, total, theta)
         c.state["rolling_plastic"] = plastic
         c.state["rolling_sign"] = sign
-        return (plastic != old_plastic) | (plastic & (sign != old_sign))
+        return changed
 
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
