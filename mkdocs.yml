@@ -37,6 +37,8 @@ nav:
   - Plugin author guide: plugin-guide.md
   - Output and ParaView: output.md
   - Parameter sweeps: sweeps.md
+  - Packings and deposits: packings.md
+  - Walls, moving boundaries and quasi-static analysis: walls.md
   - Validation: validation.md
   - Accuracy: accuracy.md
   - Stability: stability.md

@@ -1,4 +1,4 @@
-"""Command line: ``ddaframe run | resume | plot | check | terms | validate | study | sweep | bench``.
+"""Command line: ``ddaframe run | resume | plot | check | pack | terms | validate | study | sweep | bench``.
 
 Invalid input (scene or arguments) prints one line ``ddaframe: error: ...`` and exits 2,
 writing nothing; a numerical failure exits 3.
@@ -36,8 +36,30 @@ def cmd_check(args) -> int:
           f"terms: {', '.join(model.active_terms)}"
           + (f", plugins: {', '.join(s.plugins)}" if s.plugins else "")
           + (f", installed plugin terms: {', '.join(installed)}" if installed else "")
-          + (f", probes: {', '.join(p.name for p in s.probes)}" if s.probes else ""))
+          + (f", probes: {', '.join(p.name for p in s.probes)}" if s.probes else "")
+          + "".join(f", {x}" for x in _uses(model)))
     return 0
+
+
+def _uses(model) -> list[str]:
+    """What else the scene uses, one phrase each (nothing for a scene without it)."""
+    s, out = model.scene, []
+    if s.walls.count:
+        moving = sum(m is not None for m in s.walls.motion)
+        out.append(f"walls: {len(s.walls.names)} ({s.walls.count} segments"
+                   + (f", {moving} moving)" if moving else ")"))
+    if s.prescribed_motion:
+        k = sum(m.discs.shape[0] for m in s.prescribed_motion)
+        out.append(f"prescribed motion: {k} discs in {len(s.prescribed_motion)} entries")
+    rigid = model.kinematics.rigid.shape[0]
+    if rigid:
+        out.append(f"rigid discs: {rigid} of {model.state.count}")
+    varying = getattr(s.point_loads, "varying", ())
+    if len(varying):
+        out.append(f"point loads varying in time: {len(varying)}")
+    if s.dynamics != 1.0:
+        out.append(f"dynamics: {s.dynamics:g}" + (" (quasi-static)" if s.dynamics == 0.0 else ""))
+    return out
 
 
 def cmd_terms(args) -> int:
@@ -310,6 +332,73 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def cmd_pack(args) -> int:
+    """Deposit a scene's discs under gravity until they settle, then write them as a disc
+    file (ddaframe.packing, docs/packings.md). Not settled within the steps: exit 3, nothing
+    written."""
+    if not 0 < args.kinetic_fraction < 1:
+        raise_input(f"--kinetic-fraction: must be > 0 and < 1; got {args.kinetic_fraction:g}")
+    if args.max_steps is not None and args.max_steps < 1:
+        raise_input(f"--max-steps: must be >= 1; got {args.max_steps}")
+    out = Path(args.out)
+    if out.is_dir():
+        raise_input(f"--out: {out} is a directory; allowed: a file path, e.g. deposit.csv")
+    if not out.resolve().parent.is_dir():
+        raise_input(f"--out: directory {out.resolve().parent} does not exist")
+    if out.exists() and not args.overwrite:
+        raise_input(f"--out: {out} exists; allowed: a new file, or --overwrite to replace it")
+    model = _load(args.scene)
+    import numpy as np
+    from . import packing
+    from .progress import Progress
+    select = None
+    if args.group:
+        known = sorted(set(model.state.group.tolist()) - {""})
+        for g in args.group:
+            if g not in known:
+                raise_input(f"--group: no disc in group {g!r}; allowed: "
+                            + (", ".join(map(repr, known)) if known else "none (no disc has a group)"))
+        select = np.flatnonzero(np.isin(model.state.group, args.group))
+    regions = packing.packing_regions(model.scene)
+    inside = regions[0][1].contains(model.state.position) if regions else None
+    steps = model.steps_planned if args.max_steps is None else args.max_steps
+    progress = Progress(steps, bar=not args.quiet)
+    try:
+        result = packing.deposit(model, args.kinetic_fraction, steps, callback=progress.step)
+    finally:
+        progress.close(model)
+    if not result.settled:
+        print(f"ddaframe: pack: not settled after {result.steps} steps (t = {model.time:.6g} s): "
+              f"kinetic fraction {result.kinetic_fraction:.3g} > --kinetic-fraction "
+              f"{args.kinetic_fraction:g}; nothing written; allowed: more steps (--max-steps, "
+              f"default the scene's) or a larger --kinetic-fraction", file=sys.stderr)
+        return EXIT_NUMERICAL
+    s = model.state
+    overlap, _ = packing.largest_overlap(*(a if select is None else a[select]
+                                           for a in (s.position, s.radius, s.strain)))
+    packing.write_disc_file(out, model, select=select, comment=(
+        f"ddaframe pack {Path(args.scene).name}: {result.steps} steps (t = {model.time:.6g} s), "
+        f"kinetic fraction {result.kinetic_fraction:.3g}"))
+    limit = model.scene.health.max_initial_overlap
+    if limit is not None and overlap > limit:
+        print(f"ddaframe: warning: {out.name}: its discs overlap by up to {overlap:.3g} of the "
+              f"smaller radius, above health.max_initial_overlap = {limit:g}: a scene starting "
+              f"from it needs health.max_initial_overlap >= {overlap:.3g} (or stiffer contacts)",
+              file=sys.stderr)
+    if not args.quiet:
+        fraction = "no packing region"
+        if regions:
+            phi = packing.deposit_solid_fraction(model, regions[0][1], inside)
+            fraction = (f"solid fraction {phi:.3f} in the region of discs[{regions[0][0]}] below "
+                        f"the top of the deposit" if phi is not None else "deposit too thin to measure")
+        count = s.count if select is None else select.size
+        print(f"packed: {count} discs written to {out}; settled in {result.steps} steps "
+              f"(t = {model.time:.6g} s), kinetic fraction {result.kinetic_fraction:.3g} of the "
+              f"largest (step {result.peak_step}); {fraction}; largest overlap {overlap:.3g} of "
+              f"the smaller radius; wall {result.wall_s:.2f} s")
+    return 0
+
+
 class _InputError(DdaError):
     pass
 
@@ -384,6 +473,22 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="validate a scene without running it")
     c.add_argument("scene")
     c.set_defaults(func=cmd_check)
+    pk = sub.add_parser("pack", help="deposit a scene's discs under gravity until they settle and "
+                                     "write them as a disc file ({file: ...} in a scene; "
+                                     "docs/packings.md)")
+    pk.add_argument("scene")
+    pk.add_argument("--out", required=True, metavar="FILE.csv", help="the disc file to write")
+    pk.add_argument("--kinetic-fraction", type=float, default=1e-3, metavar="F",
+                    help="settled when the kinetic energy is at most F times the largest seen, "
+                         "at 5 consecutive steps from step 10 on (default 1e-3)")
+    pk.add_argument("--max-steps", type=int, metavar="N",
+                    help="steps at most (default: the scene's); not settled by then: exit 3, "
+                         "nothing written")
+    pk.add_argument("--group", action="append", metavar="NAME",
+                    help="write only the discs of this group (repeatable; default all discs)")
+    pk.add_argument("--overwrite", action="store_true", help="replace an existing FILE.csv")
+    pk.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    pk.set_defaults(func=cmd_pack)
     t = sub.add_parser("terms", help="list the registered terms")
     t.add_argument("--json", action="store_true", help="full metadata of every term as JSON")
     t.set_defaults(func=cmd_terms)

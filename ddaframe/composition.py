@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .contact.bodies import Bodies
 from .contact.stage import ContactStage
 from .errors import SceneError
+from .motion import WallSet
 from .scene.resolved import ResolvedScene
 from .state import DiscState
 from .terms import SLOTS, ContactLaw, Phase, get_term, terms_reading
@@ -90,4 +92,11 @@ def pair_tables(law, scene: ResolvedScene) -> dict:
 def contact_stage(scene: ResolvedScene, state: DiscState) -> ContactStage | None:
     """The contact stage of the scene's laws, or None when the scene has no contact laws."""
     laws = contact_laws(scene, state)
-    return ContactStage(laws, scene.contact.detection, state.radius) if laws else None
+    if not laws:
+        if scene.walls.count:
+            raise SceneError("walls: a scene with walls needs contact laws (contact.normal); "
+                             "allowed: walls with a contact section")
+        return None
+    walls = WallSet(scene.walls) if scene.walls.count else None
+    bodies = Bodies.of(state, scene.walls, scene.materials)
+    return ContactStage(laws, scene.contact.detection, state.radius, walls, bodies)

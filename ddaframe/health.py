@@ -46,7 +46,8 @@ def penetration_ratio(state, contacts, d: np.ndarray):
         return 0.0, ()
     dn = contacts.geometry.dn0 + contacts.normal_increment(contacts.local(d))
     p = contacts.pairs
-    ratio = dn / np.minimum(state.radius[p[:, 0]], state.radius[p[:, 1]])
+    r = state.radius if contacts.bodies is None else contacts.bodies.radius   # walls: inf
+    ratio = dn / np.minimum(r[p[:, 0]], r[p[:, 1]])
     k = int(np.argmax(ratio))
     return max(float(ratio[k]), 0.0), tuple(int(x) for x in p[k])
 
@@ -107,10 +108,15 @@ def check_initial_overlap(contacts, radius: np.ndarray, limit: float | None) -> 
     if limit is None or contacts.count == 0:
         return
     g, t = contacts.geometry, contacts.topology
-    ratio = g.dn0 / np.minimum(radius[t.i], radius[t.j])
+    r = radius if contacts.bodies is None else contacts.bodies.radius    # walls: inf
+    ratio = g.dn0 / np.minimum(r[t.i], r[t.j])
     k = int(np.argmax(ratio))
     if ratio[k] > limit:
         i, j = int(t.i[k]), int(t.j[k])
+        if j >= radius.shape[0]:
+            raise SceneError(f"discs: disc {i} overlaps wall segment {j - radius.shape[0]} by "
+                             f"{g.dn0[k]:.4g} m ({ratio[k]:.3g} of its radius) at the start; allowed: "
+                             f"at most health.max_initial_overlap = {limit:g} (null: not checked)")
         many = int(np.count_nonzero(ratio > limit))
         raise SceneError(
             f"discs: discs {i} and {j} overlap by {g.dn0[k]:.4g} m ({ratio[k]:.3g} of the "

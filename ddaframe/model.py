@@ -25,6 +25,7 @@ import numpy as np
 
 from . import composition, health
 from .assembly import add_vector, gather
+from .constraints import Kinematics
 from .context import StepContext
 from .contact.report import ContactReport
 from .errors import NumericalError, SceneError
@@ -108,6 +109,7 @@ class Model:
         self._last_d = np.zeros((self.state.count, 4))     # the last step's increments
         self.step_terms = composition.step_terms(scene, self.state)
         self.contact_stage = composition.contact_stage(scene, self.state)
+        self.kinematics = Kinematics(scene, self.state)
         if self.contact_stage is not None:
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
@@ -241,15 +243,21 @@ class Model:
         """Contact stage, assembly, solve (or explicit update), checks, commit."""
         s, times, stage = self.state, self.times, self.contact_stage
         t0, measured0 = perf_counter(), times.measured()
+        if self.scene.dynamics != 1.0:      # Shi's dynamic ratio: 0 = each step from rest
+            s.rate = s.rate * self.scene.dynamics
+            s.accel = s.accel * self.scene.dynamics
         ctx = self.context(None, dt)
+        start_time = self.time
         with times.phase("detection"):
             contacts = stage.begin_step(ctx) if stage is not None else None
+        walls = stage.wall_increments if stage is not None else None
+        constraint = self.kinematics.step(start_time, start_time + dt, walls)
         if self.integrator.explicit:
-            d, loads, accel = self._explicit(ctx, stats)
+            d, loads, accel, system = self._explicit(ctx, stats, constraint)
         else:
             with times.phase("assembly"):
                 base, loads = fixed_system(s.count, self.step_terms, ctx)
-            d, accel = self._iterate(ctx, base, stats), None
+            (d, system), accel = self._iterate(ctx, base, stats, constraint), None
         stats.candidates = contacts.count if contacts is not None else 0
         failure = health.check_increments(d, self.scene.health, s, contacts, stats)
         if failure is not None:
@@ -262,7 +270,11 @@ class Model:
         for term, ents, f in loads:
             if term.does_work:
                 self.work_of_loads += float(np.sum(f * gather(d, ents)))
+        if constraint is not None:        # moving walls and discs put work in too
+            self.work_of_loads += constraint.work(system, d)
         self._update_discs(d, dt, accel)
+        if self.kinematics.active:
+            self.kinematics.set_rates(s, start_time, start_time + dt)
         if self.scene.health.max_energy_growth is not None:
             e = self.energy()
             self._energy_scale = max(self._energy_scale, health.energy_scale(e))
@@ -272,13 +284,17 @@ class Model:
                 raise _Failed(failure)
         times.seconds["update"] += perf_counter() - t0 - (times.measured() - measured0)
 
-    def _iterate(self, ctx, base, stats: StepStats) -> np.ndarray:
-        """Solve the step, re-judging the contact states until they settle (open-close)."""
+    def _iterate(self, ctx, base, stats: StepStats, constraint=None) -> np.ndarray:
+        """Solve the step, re-judging the contact states until they settle (open-close).
+        ``constraint``: the step's prescribed unknowns (``constraints.Constraint``), or None."""
         stage, contacts = self.contact_stage, ctx.contacts
         has_contacts = contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
         s = self.state           # warm start: the kinematic predictor dt V0 + dt^2/2 a0
         d = ctx.dt * s.rate + (0.5 * ctx.dt * ctx.dt) * s.accel
+        reduce = (lambda system: system) if constraint is None else constraint.reduce
+        if constraint is not None:
+            d = constraint.impose(d)
         newton = has_contacts and stage.nonlinear
         if newton:                 # nonlinear laws linearise at the predicted motion first
             stage.linearise(ctx, contacts.local(d))
@@ -286,11 +302,11 @@ class Model:
             stage.predict(ctx, contacts.local(d))
         for it in range(1, cap + 1):
             with self.times.phase("assembly"):
-                system = stage.system(base, ctx) if has_contacts else base
+                system = reduce(stage.system(base, ctx) if has_contacts else base)
             d = self._solve(system, d, stats)
             stats.contact_iterations += 1
             if newton and np.all(np.isfinite(d)):
-                d = self._newton(ctx, base, d, stats)
+                d = self._newton(ctx, base, d, stats, reduce)
             if not has_contacts or not np.all(np.isfinite(d)):
                 break
             changed = stage.judge(ctx, contacts.local(d))
@@ -298,37 +314,38 @@ class Model:
                 break
         else:
             stats.converged = False
-        return d
+        return d, system
 
     def _solve(self, system, d: np.ndarray, stats: StepStats) -> np.ndarray:
         """One linear solve of ``system`` (warm-started at d): the new increments (n, 4)."""
         try:
             with self.times.phase("solve"):
-                x, info = self.solver.solve(system, system.rhs.reshape(-1), d.reshape(-1))
+                x, info = self.solver.solve(system, system.rhs.reshape(-1), system.restrict(d))
         except NumericalError as exc:
             raise _Failed(health.Failure("solver", str(exc), float("nan"), None, "")) from None
         stats.solver_iterations += info.iterations
         stats.residual = max(stats.residual, info.residual)
         stats.backward_error = max(stats.backward_error, info.backward_error)
-        return x.reshape(self.state.count, 4)    # the same array object from here on (local() keeps it)
+        return system.expand(x)    # the same array object from here on (local() keeps it)
 
-    def _newton(self, ctx, base, d: np.ndarray, stats: StepStats) -> np.ndarray:
+    def _newton(self, ctx, base, d: np.ndarray, stats: StepStats, reduce=lambda system: system) -> np.ndarray:
         """Newton on the total energy at fixed contact states: re-linearise the nonlinear laws
         at d and solve again until the largest entry of the gradient K(d) d - F(d) is below
         ``contact.newton.tolerance`` times the largest contact force entry (docs/formulation.md §6.5). The linear terms' blocks are exact, so
         each solve is a Newton step of the whole system."""
         spec, stage, contacts = self.scene.contact.newton, self.contact_stage, ctx.contacts
+        fixed = reduce(base)          # the step-fixed part alone, for the contact forces' scale
         for k in range(spec.max_iterations + 1):
             with self.times.phase("assembly"):
                 stage.linearise(ctx, contacts.local(d))
-                system = stage.system(base, ctx)
-                x = d.reshape(-1)
+                system = reduce(stage.system(base, ctx))
+                x = system.restrict(d)
                 kd, f = system.matvec(x), system.rhs.reshape(-1)
                 gradient = float(np.abs(kd - f).max(initial=0.0))
                 # measured against the contact forces (the inertia's K D and F, far larger,
                 # would hide an unconverged contact force)
-                scale = max(float(np.abs(f - base.rhs.reshape(-1)).max(initial=0.0)),
-                            float(np.abs(kd - base.matvec(x)).max(initial=0.0)))
+                scale = max(float(np.abs(f - fixed.rhs.reshape(-1)).max(initial=0.0)),
+                            float(np.abs(kd - fixed.matvec(x)).max(initial=0.0)))
                 # ... or at what the linear solves resolve of the whole system (the solver's
                 # relative tolerance, round-off for a direct solve; no contact force left)
                 resolved = max(10.0 * self.scene.solver.tolerance, 64 * _EPS)
@@ -344,12 +361,15 @@ class Model:
             f"{gradient:.3g} of {scale:.3g})", gradient / scale if scale else float("inf"),
             spec.max_iterations, "contact.newton.max_iterations"))
 
-    def _explicit(self, ctx, stats: StepStats):
+    def _explicit(self, ctx, stats: StepStats, constraint=None):
         """Central differences: D from the start-of-step velocity and acceleration, the
         contact states judged once on that D, a1 = (F - K D) / (M S) of the non-inertial
-        terms; K D is applied matrix-free, no system is solved."""
+        terms; K D is applied matrix-free, no system is solved. Prescribed unknowns take
+        their values (their acceleration is not used)."""
         s, n = self.state, self.state.count
         d = self.integrator.increments(s.rate, s.accel, ctx.dt)
+        if constraint is not None:
+            d = constraint.impose(d)
         with self.times.phase("assembly"):
             system, loads = fixed_system(n, [t for t in self.step_terms if not t.inertial], ctx)
             contacts = ctx.contacts
@@ -359,9 +379,10 @@ class Model:
                 self.contact_stage.judge(ctx, contacts.local(d))
                 system = self.contact_stage.system(system, ctx)
         with self.times.phase("solve"):       # the explicit "solve": one product K D
-            force = system.rhs.reshape(-1) - system.matvec(d.reshape(-1))
+            x = d.reshape(-1) if system.n == n else constraint.full(d)     # walls: bodies n..
+            force = (system.rhs.reshape(-1) - system.matvec(x))[:4 * n]
         stats.contact_iterations += 1
-        return d, loads, force.reshape(n, 4) / s.mass_diagonal()
+        return d, loads, force.reshape(n, 4) / s.mass_diagonal(), system
 
     def _update_discs(self, d: np.ndarray, dt: float, accel=None) -> None:
         """Accept the increments: positions, rotations, strains and velocities."""

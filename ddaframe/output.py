@@ -95,11 +95,18 @@ def write_contacts(model, path: Path) -> None:
     extra = sorted(c.outputs)           # the laws' other outputs (rolling moment, bonds, ...)
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["i", "j", "state", "normal_force [kN]", "shear_force [kN]", "penetration [m]", *extra])
+        walls = [] if c.wall is None else ["wall", "segment"]   # j = -1 on a wall
+        w.writerow(["i", "j", *walls, "state", "normal_force [kN]", "shear_force [kN]", "penetration [m]",
+                    *extra])
         columns = [np.asarray(c.outputs[k], dtype=float) for k in extra]
+        names = model.scene.walls.names
         for k, row in enumerate(zip(c.pairs[:, 0], c.pairs[:, 1], c.state, c.normal_force, c.shear_force,
                                     c.penetration)):
-            w.writerow([int(row[0]), int(row[1]), row[2], repr(float(row[3])), repr(float(row[4])),
+            on = []
+            if c.wall is not None:
+                s = int(c.wall[k])
+                on = ["", -1] if s < 0 else [names[model.scene.walls.wall[s]], s]
+            w.writerow([int(row[0]), int(row[1]), *on, row[2], repr(float(row[3])), repr(float(row[4])),
                         repr(float(row[5])), *(repr(float(col[k])) for col in columns)])
 
 

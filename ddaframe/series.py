@@ -17,7 +17,11 @@ A frame is up to four VTU files in ``series/``, each a block of the PVD collecti
   its point on the disc, cell data ``disc``, ``stiffness``, ``stretch`` (3 components,
   point minus anchor, zero for increment springs) and ``force`` on the disc;
 * ``point_loads`` (when the scene has any): a vertex at each load's current point, point
-  data ``disc`` and ``force`` (3 components).
+  data ``disc`` and ``force`` (3 components);
+* ``walls`` (when the scene has any): one line cell per wall segment at the frame's time,
+  cell data ``wall`` (index into ``wall`` in ``legend.json``), ``segment`` and ``material``.
+  Disc-wall contacts are lines of ``contacts`` from the disc centre to the nearest point
+  of the segment, with ``disc_j`` = -1 and cell data ``wall_segment`` (-1 between discs).
 
 In ParaView, a Glyph filter on ``discs`` with glyph type Sphere, scale array
 ``radius`` and scale factor 2 (the sphere source has radius 0.5) draws the discs in scene
@@ -37,7 +41,7 @@ from pathlib import Path
 import numpy as np
 
 STATE_CODES = {"open": 0, "stick": 1, "slip": 2}
-BLOCKS = ("discs", "contacts", "fixed_springs", "point_loads")
+BLOCKS = ("discs", "contacts", "fixed_springs", "point_loads", "walls")
 
 
 def _xyz(a: np.ndarray) -> np.ndarray:
@@ -85,7 +89,31 @@ def contact_block(model):
                  "shear_force": [c.shear_force.astype(float)],
                  "state": [state], "penetration": [c.penetration.astype(float)],
                  "disc_i": [pairs[:, 0].copy()], "disc_j": [pairs[:, 1].copy()]}
-    return meshio.Mesh(_xyz(model.state.position), [("line", pairs)], cell_data=cell_data)
+    points, lines = model.state.position, pairs
+    if c.wall is not None:          # disc-wall contacts: a line to the nearest wall point
+        cell_data["wall_segment"] = [c.wall.astype(np.int64)]
+        on_wall = c.wall >= 0
+        n = model.state.count
+        points = np.concatenate([points, c.wall_point[on_wall]])
+        lines = pairs.copy()
+        lines[on_wall, 1] = n + np.arange(int(on_wall.sum()))
+    return meshio.Mesh(_xyz(points), [("line", lines)], cell_data=cell_data)
+
+
+def wall_block(model):
+    """meshio.Mesh of the walls (one line cell per segment, at the frame's time), or None."""
+    import meshio
+    walls = model.scene.walls
+    if walls.count == 0:
+        return None
+    from .motion import WallSet
+    start, end = WallSet(walls).segments(model.time)
+    s = walls.count
+    lines = np.column_stack([np.arange(s), np.arange(s, 2 * s)]).astype(np.int64)
+    return meshio.Mesh(_xyz(np.concatenate([start, end])), [("line", lines)],
+                       cell_data={"wall": [walls.wall.astype(np.int64)],
+                                  "segment": [np.arange(s, dtype=np.int64)],
+                                  "material": [walls.material.astype(np.int64)]})
 
 
 def spring_block(model):
@@ -116,7 +144,7 @@ def load_block(model):
     return meshio.Mesh(_xyz(term.point(model.context())),
                        [("vertex", np.arange(k, dtype=np.int64)[:, None])],
                        point_data={"disc": term.disc.astype(np.int64),
-                                   "force": _xyz(term.params["force"])})
+                                   "force": _xyz(term.force_at(model.time))})
 
 
 def _groups(model) -> np.ndarray:
@@ -152,6 +180,8 @@ class SeriesWriter:
                 f.unlink()
         legend = {"material": list(model.scene.materials.names), "group": _group_names(model),
                   "state": STATE_CODES}
+        if model.scene.walls.count:
+            legend["wall"] = list(model.scene.walls.names)
         (self.dir / "legend.json").write_text(json.dumps(legend, indent=2) + "\n")
 
     def write(self, model) -> None:
@@ -160,7 +190,8 @@ class SeriesWriter:
         if self.entries and self.entries[-1]["step"] == step:
             return                                   # this step's frame is written
         blocks = {"discs": disc_block(model), "contacts": contact_block(model),
-                  "fixed_springs": spring_block(model), "point_loads": load_block(model)}
+                  "fixed_springs": spring_block(model), "point_loads": load_block(model),
+                  "walls": wall_block(model)}
         for part, name in enumerate(BLOCKS):
             mesh = blocks[name]
             if mesh is None:

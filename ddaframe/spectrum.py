@@ -52,6 +52,10 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
         system, _ = fixed_system(s.count, [t for t in model.step_terms if t.name not in exclude], ctx)
         if with_contacts and ctx.contacts.count:
             system = stage.system(system, ctx, exclude=exclude)
+        walls = stage.wall_increments if stage is not None else None
+        constraint = model.kinematics.step(model.time, model.time + dt, walls)
+        if constraint is not None:          # prescribed unknowns (walls, rigid strains) are not modes
+            system = constraint.reduce(system)
         return system.assembled().tocsr()
     finally:
         model.load_state_dict(saved)

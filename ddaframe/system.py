@@ -80,6 +80,25 @@ class StepSystem:
     def size(self) -> int:
         return 4 * self.n
 
+    def padded(self, bodies: int) -> "StepSystem":
+        """This system on ``bodies`` >= n bodies: the extra ones (wall segments) with no
+        term of their own yet (zero rows; the contact parts couple them, the constraints
+        prescribe them)."""
+        extra = bodies - self.n
+        if extra <= 0:
+            return self
+        mass = None if self.mass is None else np.concatenate([self.mass, np.ones(4 * extra)])
+        return replace(self, n=bodies, kdiag=np.concatenate([self.kdiag, np.zeros(4 * extra)]),
+                       rhs=np.concatenate([self.rhs, np.zeros((extra, 4))]), mass=mass)
+
+    def restrict(self, d: np.ndarray) -> np.ndarray:
+        """The solver's unknowns (4n,) of increments d (n, 4) (all of them: no constraint)."""
+        return d.reshape(-1)
+
+    def expand(self, x: np.ndarray) -> np.ndarray:
+        """Increments (n, 4) of the solver's unknowns x."""
+        return x.reshape(self.n, 4)
+
     def with_parts(self, rhs: np.ndarray, frame: Frame | None = None, local=()) -> "StepSystem":
         """This system plus contact parts (the step-fixed parts are shared, not copied)."""
         return replace(self, rhs=rhs, frame=frame, local=self.local + tuple(local))

@@ -25,6 +25,12 @@ class Contacts:
     linearised_at: np.ndarray | None = field(default=None)
     #: the laws are judging the kinematic predictor (before any solve of the step)
     predicting: bool = False
+    #: both sides' properties (discs, then wall segments: ``contact.bodies``); None: the
+    #: discs' (contacts built outside a stage, e.g. by the property tests)
+    bodies: object = None
+    #: (S, 4) the step's increments of the wall segments (bodies n.. of the pairs), which
+    #: follow the discs' in every gather of local increments; None: no walls
+    prescribed: np.ndarray | None = None
     #: (local increments, their (dn - dn0, ds)) of the last frame_increments call
     _frame_cache: tuple = field(default=(None, None), repr=False, compare=False)
     #: (global increments, their local (m, 8) gather) of the last local() call
@@ -60,11 +66,18 @@ class Contacts:
         last result is kept (the solve's increments are gathered once for all users)."""
         last, dl = self._local_cache
         if d is not last:
-            dl = self.topology.gather(d)
+            x = self.with_walls(d)
+            dl = self.topology.gather(x)
             self._local_cache = (d, dl)
             # the laws will ask for (dn - dn0, ds) of these increments: one kernel pass
-            self._frame_cache = (dl, kernels.active().frame_displacements(self.topology, self.geometry, d))
+            self._frame_cache = (dl, kernels.active().frame_displacements(self.topology, self.geometry, x))
         return dl
+
+    def with_walls(self, d: np.ndarray) -> np.ndarray:
+        """Flat increments of all bodies: the discs' d, then the walls' prescribed ones."""
+        if self.prescribed is None:
+            return d
+        return np.concatenate([np.ascontiguousarray(d).reshape(-1), self.prescribed.reshape(-1)])
 
     def forget_increments(self) -> None:
         """Drop the kept local increments (after commit; they are not needed again)."""

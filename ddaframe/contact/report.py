@@ -9,13 +9,17 @@ import numpy as np
 
 @dataclass
 class ContactReport:
-    pairs: np.ndarray          # (m, 2) disc ids
+    pairs: np.ndarray          # (m, 2) disc ids; the second is -1 on a wall (see ``wall``)
     normal_force: np.ndarray   # (m,) compression positive
     shear_force: np.ndarray    # (m,) zero without a tangential law
     state: np.ndarray          # (m,) "open" | "stick" | "slip"
     penetration: np.ndarray    # (m,) dn at the end of the last step
     #: the laws' other committed outputs by name (e.g. rolling_moment, bonded), (m,) each
     outputs: dict = field(default_factory=dict)
+    #: (m,) the wall segment of a disc-wall contact, -1 for two discs; None: no walls
+    wall: np.ndarray | None = None
+    #: (m, 2) the nearest point of the wall segment to the disc centre (NaN for two discs)
+    wall_point: np.ndarray | None = None
 
     #: the outputs that have their own fields (and the state)
     STANDARD: ClassVar[tuple[str, ...]] = ("closed", "normal_force", "slipping", "shear_force")

@@ -36,12 +36,22 @@ from .geometry import ContactGeometry, contact_geometry
 from .report import ContactReport
 from .state import ContactState
 from .topology import PairTopology
+from .walls import WallList, nearest_point, wall_frame
 
 _NO_INPUTS = LawInputs()
 
 
+def _merged(i, j, wi, wj, bodies: int) -> tuple[np.ndarray, np.ndarray]:
+    """Disc-disc pairs (i, j) and disc-wall pairs (wi, wj) in one list sorted by key."""
+    keys = np.concatenate([i.astype(np.int64) * bodies + j, wi.astype(np.int64) * bodies + wj])
+    keys.sort()
+    return keys // bodies, keys % bodies
+
+
 class ContactStage:
-    def __init__(self, laws, detection, radius: np.ndarray | None = None):
+    def __init__(self, laws, detection, radius: np.ndarray | None = None, walls=None, bodies=None):
+        """``walls``: a ``motion.WallSet`` (None: no walls); ``bodies``: both sides'
+        properties (``contact.bodies.Bodies``; None: those of the discs in the step)."""
         laws = tuple(sorted(laws, key=lambda law: SLOTS.index(law.slot)))
         if not laws or not isinstance(laws[0], NormalLaw):
             raise SceneError("contact: a normal law is required before any other contact law")
@@ -68,7 +78,13 @@ class ContactStage:
         if skin is None:
             skin = 0.5 * float(np.median(radius)) if radius is not None and radius.size else 0.0
         self.verlet = VerletList(skin)
+        self.walls = walls if walls is not None and walls.count else None
+        self.wall_list = WallList(skin) if self.walls is not None else None
+        self.bodies = bodies
+        #: (S, 4) the current step's increments of the wall segments (None: no walls)
+        self.wall_increments: np.ndarray | None = None
         self._topology: PairTopology | None = None
+        self._active: tuple | None = None     # (listed topology, active mask, its subset)
 
     # --- one step ------------------------------------------------------------------
     def margin(self, discs, dt: float) -> float:
@@ -86,25 +102,72 @@ class ContactStage:
         ``ctx.contacts``."""
         discs = ctx.discs
         margin = max(self.margin(discs, ctx.dt), 1e-300)
-        i, j, rebuilt = self.verlet.pairs(discs.position, discs.current_radius, margin)
-        if rebuilt or self._topology is None or self._topology.n != discs.count:
-            i, j = self._with_kept(i, j, discs.count)
-            self._topology = PairTopology(discs.count, i, j)
+        radius = discs.current_radius
+        i, j, rebuilt = self.verlet.pairs(discs.position, radius, margin)
+        bodies = discs.count
+        if self.walls is not None:
+            start, end = self.walls.segments(ctx.time)
+            self.wall_increments = self.walls.increments(ctx.time, ctx.time + ctx.dt)
+            wi, ws, wall_rebuilt = self.wall_list.pairs(discs.position, radius, start, end, margin)
+            bodies += self.walls.count
+            if rebuilt or wall_rebuilt:
+                i, j = _merged(i, j, wi, discs.count + ws, bodies)
+            rebuilt |= wall_rebuilt
+        if rebuilt or self._topology is None or self._topology.n != bodies:
+            i, j = self._with_kept(i, j, bodies)
+            self._topology = PairTopology(bodies, i, j)
         topo = self._topology
-        geom = contact_geometry(discs.position, discs.radius, discs.strain, discs.length,
-                                topo.i, topo.j, topo.keys)
+        if self.walls is None:
+            geom, active = contact_geometry(discs.position, discs.radius, discs.strain, discs.length,
+                                            topo.i, topo.j, topo.keys), None
+        else:
+            geom, active = self._geometry_with_walls(discs, topo, start, end)
         if self.detection.policy == "paper":      # only the pairs overlapping now
-            keep = geom.dn0 >= 0.0
-            geom, topo = geom.subset(keep), topo.subset(keep)
+            active = (geom.dn0 >= 0.0) if active is None else active & (geom.dn0 >= 0.0)
+        if active is not None and not np.all(active):
+            geom, topo = geom.subset(active), self._subset(topo, active)
         if np.array_equal(self._committed.keys, topo.keys):
             state = self._committed.next_step()
         else:
             state = self._committed.carry_over(topo.keys)
-        self.current = ctx.contacts = Contacts(geom, state, topo)
+        self.current = ctx.contacts = Contacts(geom, state, topo, bodies=self.bodies,
+                                               prescribed=self.wall_increments)
         for k, law in enumerate(self.laws):
             law.start_step(ctx, self._given[k])
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
         return self.current
+
+    def _geometry_with_walls(self, discs, topo: PairTopology, start, end):
+        """The geometry of disc-disc and disc-wall candidates (pairs j >= n are walls),
+        and which candidates are active (a shared wall vertex counts once)."""
+        n = discs.count
+        wall = topo.j >= n
+        dd, dw = np.flatnonzero(~wall), np.flatnonzero(wall)
+        m = topo.count
+        dist, dn0, normal, arms = np.empty(m), np.empty(m), np.empty((m, 2)), np.empty((m, 4))
+        if dd.size:
+            g = contact_geometry(discs.position, discs.radius, discs.strain, discs.length,
+                                 topo.i[dd], topo.j[dd], topo.keys[dd])
+            dist[dd], dn0[dd], normal[dd], arms[dd] = g.distance, g.dn0, g.normal, g.arms
+        active = np.ones(m, dtype=bool)
+        if dw.size:
+            w = self.walls.walls
+            out = wall_frame(discs.position, discs.radius, discs.strain, discs.length, topo.i[dw],
+                             topo.j[dw] - n, start, end, w.previous, w.following)
+            dist[dw], dn0[dw], normal[dw], arms[dw], active[dw] = out
+        geom = ContactGeometry(i=topo.i, j=topo.j, distance=dist, dn0=dn0, normal=normal, arms=arms,
+                               keys=topo.keys)
+        return geom, active
+
+    def _subset(self, topo: PairTopology, active: np.ndarray) -> PairTopology:
+        """The listed pairs where ``active``, kept while the list and the mask are the same
+        (its scatter maps are then reused)."""
+        last = self._active
+        if last is not None and last[0] is topo and np.array_equal(last[1], active):
+            return last[2]
+        sub = topo.subset(active)
+        self._active = (topo, active, sub)
+        return sub
 
     def _with_kept(self, i: np.ndarray, j: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
         """The listed pairs plus the committed ones a law keeps listed (``keep_listed``),
@@ -171,6 +234,7 @@ class ContactStage:
         m = topo.count
         if m == 0:
             return base
+        base = base.padded(topo.n)         # wall segments are bodies n.. of the pairs
         c_sum, f_frame, f_local, local = None, np.zeros((m, 2)), None, []
         for law, inputs in zip(self.laws, self._given):
             if law.name in exclude:
@@ -196,8 +260,11 @@ class ContactStage:
         contacts = ctx.contacts
         if contacts is None or not contacts.count:
             return
+        out = np.zeros((contacts.topology.n, 4)) if contacts.topology.n > f.shape[0] else f
         for law, inputs in zip(self.laws, self._given):
-            add_vector(f, contacts.pairs, law.blocks(ctx, inputs)[1])
+            add_vector(out, contacts.pairs, law.blocks(ctx, inputs)[1])
+        if out is not f:
+            f += out[:f.shape[0]]          # the walls' reactions are not forces on discs
 
     def commit(self, ctx, d: np.ndarray) -> None:
         """Accept the step with the global increments d (n, 4)."""
@@ -250,11 +317,21 @@ class ContactStage:
         closed = out.get("closed", np.zeros(c.count, dtype=bool))
         slipping = out.get("slipping", np.zeros(c.count, dtype=bool))
         state = np.where(~closed, "open", np.where(slipping, "slip", "stick"))
-        dl = c.topology.gather(last_d)
+        dl = c.topology.gather(c.with_walls(last_d))
         extra = {k: v.copy() for k, v in out.items() if k not in ContactReport.STANDARD}
-        return ContactReport(c.pairs.copy(), out.get("normal_force", zero).copy(),
+        pairs, wall, point = c.pairs.copy(), None, None
+        if self.walls is not None:
+            n = ctx.discs.count
+            on_wall = pairs[:, 1] >= n
+            wall = np.where(on_wall, pairs[:, 1] - n, -1)
+            pairs[on_wall, 1] = -1
+            point = np.full((c.count, 2), np.nan)
+            start, end = self.walls.segments(ctx.time)
+            k, s = pairs[on_wall, 0], wall[on_wall]
+            point[on_wall] = nearest_point(ctx.discs.position[k], start[s], end[s])
+        return ContactReport(pairs, out.get("normal_force", zero).copy(),
                              out.get("shear_force", zero).copy(), state,
-                             c.geometry.dn0 + c.normal_increment(dl), extra)
+                             c.geometry.dn0 + c.normal_increment(dl), extra, wall, point)
 
     # --- state ------------------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -268,6 +345,10 @@ class ContactStage:
         if self.current is not None:
             g = self.current.geometry
             sd["current"] = {f.name: getattr(g, f.name) for f in dataclass_fields(ContactGeometry)}
+        if self.walls is not None:
+            sd["walls"] = self.wall_list.state_dict()
+            if self.wall_increments is not None:
+                sd["wall_increments"] = self.wall_increments
         return sd
 
     def load_state_dict(self, sd: dict, n_discs: int) -> None:
@@ -280,16 +361,22 @@ class ContactStage:
         st.revert()
         self._committed = st
         self.verlet.load_state_dict(sd["verlet"])
+        bodies = n_discs
+        if self.walls is not None:
+            self.wall_list.load_state_dict(sd["walls"])
+            w = sd.get("wall_increments")
+            self.wall_increments = None if w is None else np.asarray(w)
+            bodies += self.walls.count
         i, j = ((np.asarray(sd["listed"]["i"]), np.asarray(sd["listed"]["j"])) if "listed" in sd
                 else self.verlet.listed)
         t = self._topology
-        if t is None or t.n != n_discs or not (np.array_equal(t.i, i) and np.array_equal(t.j, j)):
-            self._topology = PairTopology(n_discs, i, j)
+        if t is None or t.n != bodies or not (np.array_equal(t.i, i) and np.array_equal(t.j, j)):
+            self._topology = PairTopology(bodies, i, j)
         self.current = None
         self._given = [_NO_INPUTS] * (len(self.laws) + 1)
         if "current" in sd:
             geom = ContactGeometry(**{k: np.asarray(v) for k, v in sd["current"].items()})
             listed = self._topology
             same = geom.count == listed.count and np.array_equal(geom.keys, listed.keys)
-            topo = listed if same else PairTopology(n_discs, geom.i, geom.j)
-            self.current = Contacts(geom, st, topo)
+            topo = listed if same else PairTopology(bodies, geom.i, geom.j)
+            self.current = Contacts(geom, st, topo, bodies=self.bodies, prescribed=self.wall_increments)

@@ -38,11 +38,17 @@ from ddaframe.scene.resolved import (
     ProbeSpec,
     PointLoads,
     SolverSpec,
+    Walls,
+    MotionSpec,
+    PrescribedMotion,
 )
 from ddaframe.scene.loader import LineMap, PathKey, load_yaml
 from ddaframe.scene.messages import Given, Reporter, validation_error
 from ddaframe.terms.contact_terms import SLOT_LAWS
+from ddaframe.timefunctions import TimeFunction, TimeFunctionError, VectorFunction, time_function, vector_function
 
+#: largest |x| or |y| of a disc centre, in m (squared distances stay finite)
+MAX_COORDINATE = 1e100
 #: discs a scene may hold (a guard against a typo asking for 10^12 discs)
 MAX_DISCS = 10_000_000
 
@@ -89,6 +95,9 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     materials = _materials(scene)
     discs = _discs(scene, materials, report)
     fixed_springs = _fixed_springs(scene, discs, report)
+    _check_rigid(discs, materials, report)
+    walls = _walls(scene, materials, report)
+    prescribed = _prescribed_motion(scene, discs, report)
     point_loads = _point_loads(scene, discs, report)
     probes = _probes(scene, discs, report)
     plugins = _plugins(scene, source, report)
@@ -104,6 +113,9 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         fixed_springs=fixed_springs,
         point_loads=point_loads,
         integrator=scene.integrator.name,
+        walls=walls,
+        prescribed_motion=prescribed,
+        dynamics=scene.integrator.dynamics,
         solver=SolverSpec(
             name=scene.solver.name,
             tolerance=scene.solver.tolerance,
@@ -161,6 +173,7 @@ def _materials(scene: schema.Scene) -> Materials:
         young=np.array([m.young for m in items], dtype=np.float64),
         poisson=np.array([m.poisson for m in items], dtype=np.float64),
         viscosity=np.array([m.viscosity for m in items], dtype=np.float64),
+        rigid=np.array([m.rigid for m in items], dtype=bool),
     )
 
 
@@ -176,11 +189,17 @@ class _Block:
     angular_velocity: float = 0.0
     strain: float = 0.0
     strain_rate: float = 0.0
+    per_disc: bool = False             # radius ... strain hold one value per disc (packings)
 
 
 def _discs(scene: schema.Scene, materials: Materials, report: Reporter) -> Discs:
     """Expand every `discs` entry, in order, into the disc arrays."""
     blocks = [_block(entry, index, materials, report) for index, entry in enumerate(scene.discs)]
+    for index, b in enumerate(blocks):
+        reach = float(np.max(np.abs(b.center), initial=0.0))
+        if not reach <= MAX_COORDINATE:       # distances of such points overflow
+            raise report.error(("discs", index), f"the entry puts a disc centre at {reach:.3g} m", reach,
+                               f"centres within {MAX_COORDINATE:g} m of the origin")
     blocks = [b for b in blocks if len(b.center)]
     if not blocks:  # cannot happen with the schema's minimums; kept as a guard
         raise report.error(("discs",), "no disc after expanding the generators", [], "at least one disc")
@@ -190,7 +209,11 @@ def _discs(scene: schema.Scene, materials: Materials, report: Reporter) -> Discs
                            f"at most {MAX_DISCS:,} discs in a scene")
 
     def per_disc(attr: str, dtype: Any) -> np.ndarray:
-        return np.repeat(np.array([getattr(b, attr) for b in blocks], dtype=dtype), counts, axis=0)
+        if not any(b.per_disc for b in blocks):
+            return np.repeat(np.array([getattr(b, attr) for b in blocks], dtype=dtype), counts, axis=0)
+        return np.concatenate([np.asarray(getattr(b, attr), dtype=dtype) if b.per_disc else
+                               np.repeat(np.array([getattr(b, attr)], dtype=dtype), len(b.center), axis=0)
+                               for b in blocks])
 
     return Discs(
         center=np.concatenate([b.center for b in blocks]).astype(np.float64),
@@ -218,6 +241,8 @@ def _block(entry: BaseModel, index: int, materials: Materials, report: Reporter)
             strain_rate=entry.strain_rate,
         )
     kind = schema.disc_entry_kind(entry)
+    if kind in schema.PACKING_KEYS:
+        return _packing_block(kind, getattr(entry, kind), index, materials, report)
     generator = getattr(entry, kind)
     count = generator.count if kind == "row" else generator.rows * generator.columns
     if count > MAX_DISCS:
@@ -234,12 +259,91 @@ def _block(entry: BaseModel, index: int, materials: Materials, report: Reporter)
     )
 
 
+def _packing_block(kind: str, spec: Any, index: int, materials: Materials, report: Reporter) -> _Block:
+    """The discs of a packing, a disc file or a series frame (``ddaframe.packing``, imported
+    only for a scene that has one); paths are relative to the scene file's folder."""
+    from ddaframe import packing
+    folder = report.source.resolve().parent if report.source is not None else Path.cwd()
+    try:
+        d = packing.entry_discs(kind, spec, folder, materials.names)
+    except packing.EntryProblem as p:
+        raise report.error(("discs", index, kind) + p.field, p.problem, p.value, p.allowed) from None
+    k = d.radius.shape[0]
+    return _Block(center=d.center, radius=d.radius, material=d.material, group=d.group,
+                  velocity=d.velocity, angular_velocity=d.angular_velocity, strain=d.strain,
+                  strain_rate=np.zeros(k), per_disc=True)
+
+
 def _material_index(name: str, path: PathKey, materials: Materials, report: Reporter) -> int:
     """Index of a material name, or a SceneError listing the names."""
     if name not in materials.names:
         raise report.error(path, "unknown material", name,
                            "one of " + ", ".join(repr(n) for n in materials.names))
     return materials.names.index(name)
+
+
+def _check_rigid(discs: Discs, materials: Materials, report: Reporter) -> None:
+    """Rigid discs have no strain unknown: their initial strain and strain rate are zero."""
+    rigid = materials.rigid[discs.material]
+    bad = np.flatnonzero(rigid & ((discs.strain != 0.0) | (discs.strain_rate != 0.0)))
+    if bad.size:
+        k = int(bad[0])
+        field = "strain" if discs.strain[k] != 0.0 else "strain_rate"
+        raise report.error(("discs",), f"disc {k} is of the rigid material "
+                           f"{materials.names[discs.material[k]]!r} but has {field} {getattr(discs, field)[k]:g}",
+                           float(getattr(discs, field)[k]), "0 for a rigid disc (or rigid: false)")
+
+
+def _walls(scene: schema.Scene, materials: Materials, report: Reporter) -> Walls:
+    """Every wall split into its segments, with each segment's neighbours at its vertices."""
+    if not scene.walls:
+        return Walls()
+    start, end, wall, material, previous, following, names = [], [], [], [], [], [], []
+    first, motions = 0, []
+    for w, spec in enumerate(scene.walls):
+        index = _material_index(spec.material, ("walls", w, "material"), materials, report)
+        pts = np.asarray(spec.points + (spec.points[:1] if spec.closed else []), dtype=float)
+        k = pts.shape[0] - 1
+        ids = first + np.arange(k)
+        first += k
+        prev, nxt = ids - 1, ids + 1
+        prev[0] = ids[-1] if spec.closed else -1
+        nxt[-1] = ids[0] if spec.closed else -1
+        start.append(pts[:-1]), end.append(pts[1:]), previous.append(prev), following.append(nxt)
+        wall.append(np.full(k, w)), material.append(np.full(k, index))
+        names.append(spec.name or f"wall{w}")
+        motions.append(_motion(spec.motion, ("walls", w, "motion"), report))
+    if len(set(names)) != len(names):
+        dup = next(n for n in names if names.count(n) > 1)
+        raise report.error(("walls", names.index(dup) + 1 + names[names.index(dup) + 1:].index(dup), "name"),
+                           "wall name used twice", dup, "a different name for every wall")
+    return Walls(names=tuple(names), start=np.concatenate(start), end=np.concatenate(end),
+                 wall=np.concatenate(wall).astype(np.int64), material=np.concatenate(material).astype(np.int64),
+                 previous=np.concatenate(previous).astype(np.int64),
+                 following=np.concatenate(following).astype(np.int64), motion=tuple(motions))
+
+
+def _motion(spec: schema.MotionInput | None, path: PathKey, report: Reporter) -> MotionSpec | None:
+    """The resolved motion of a ``motion``-like entry (None: at rest)."""
+    if spec is None:
+        return None
+    kind = "velocity" if spec.velocity is not None else "displacement"
+    return MotionSpec(kind, _time_vector(getattr(spec, kind), path + (kind,), report))
+
+
+def _prescribed_motion(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple:
+    """Every ``prescribed_motion`` entry with its discs (no disc in two entries)."""
+    out, seen = [], {}
+    for index, entry in enumerate(scene.prescribed_motion):
+        base = ("prescribed_motion", index)
+        selected = _selected_discs(entry, index, discs, report, base)
+        for k in selected.tolist():
+            if k in seen:
+                raise report.error(base, f"disc {k} is already prescribed by prescribed_motion[{seen[k]}]",
+                                   k, "each disc in at most one entry")
+            seen[k] = index
+        out.append(PrescribedMotion(selected, _motion(entry, base, report)))
+    return tuple(out)
 
 
 def _spacing(generator: schema._GeneratorBase) -> float:
@@ -514,9 +618,10 @@ def _check_disc_index(value: int, path: PathKey, count: int, report: Reporter) -
 
 
 def _selected_discs(spring: schema.FixedSpringInput, index: int, discs: Discs,
-                    report: Reporter) -> np.ndarray:
-    """Indices of the discs a fixed spring selects (non-empty)."""
-    base = ("fixed_springs", index)
+                    report: Reporter, base: PathKey | None = None) -> np.ndarray:
+    """Indices of the discs a fixed spring (or another entry with group / disc / discs at
+    ``base``) selects (non-empty)."""
+    base = ("fixed_springs", index) if base is None else base
     if spring.group is not None:
         selected = np.flatnonzero(discs.group == spring.group)
         if selected.size == 0:
@@ -564,18 +669,49 @@ def _fixed_springs(scene: schema.Scene, discs: Discs, report: Reporter) -> Fixed
 
 
 def _point_loads(scene: schema.Scene, discs: Discs, report: Reporter) -> PointLoads:
-    """Point loads; the point defaults to the disc centre."""
-    disc_rows, points, forces = [], [], []
+    """Point loads; the point defaults to the disc centre. A constant force is a plain row
+    of ``force``; a force varying in time also keeps its function (``PointLoads.varying``)."""
+    disc_rows, points, forces, varying, functions = [], [], [], [], []
     for index, load in enumerate(scene.point_loads):
         disc = _check_disc_index(load.disc, ("point_loads", index, "disc"), discs.count, report)
         disc_rows.append(disc)
         points.append(load.point if load.point is not None else discs.center[disc].tolist())
-        forces.append(load.force)
+        force = _time_vector(load.force, ("point_loads", index, "force"), report)
+        forces.append(force.value(0.0))
+        if not force.is_constant:
+            varying.append(index)
+            functions.append(force)
     return PointLoads(
         disc=np.array(disc_rows, dtype=np.int64),
         point=np.array(points, dtype=np.float64).reshape(-1, 2),
         force=np.array(forces, dtype=np.float64).reshape(-1, 2),
+        varying=np.array(varying, dtype=np.int64),
+        functions=tuple(functions),
     )
+
+
+def _time_folder(report: Reporter) -> Path:
+    """Folder of the files of functions of time (tables): the scene file's, else the working
+    directory."""
+    return report.source.resolve().parent if report.source is not None else Path.cwd()
+
+
+def _time_vector(spec: list, path: PathKey, report: Reporter) -> VectorFunction:
+    """The ``VectorFunction`` of a ``schema.TimeVector`` entry at ``path`` (a table file read
+    relative to the scene file's folder); a problem is a one-line SceneError naming the entry."""
+    try:
+        return vector_function(spec, base_dir=_time_folder(report))
+    except TimeFunctionError as exc:
+        raise report.error(path + exc.key, exc.problem, exc.value, exc.allowed) from None
+
+
+def _time_function(spec: Any, path: PathKey, report: Reporter) -> TimeFunction:
+    """The ``TimeFunction`` of a ``schema.TimeFunctionInput`` entry at ``path`` (as
+    ``_time_vector``)."""
+    try:
+        return time_function(spec, base_dir=_time_folder(report))
+    except TimeFunctionError as exc:
+        raise report.error(path + exc.key, exc.problem, exc.value, exc.allowed) from None
 
 
 def _join(parts: list[np.ndarray], dtype: Any, width: int | None = None) -> np.ndarray:

@@ -107,11 +107,12 @@ def validation_error(err: ValidationError, report: Reporter) -> SceneError:
 
 
 def _data_path(loc: tuple) -> PathKey:
-    """Pydantic loc -> path in the scene data: drop the union tag of a discs entry."""
+    """Pydantic loc -> path in the scene data: drop the union tag of a discs entry and of a
+    function of time."""
     if len(loc) > 2 and loc[0] == "discs" and isinstance(loc[1], int) \
             and loc[2] in schema.DISC_ENTRY_MODELS:
         loc = loc[:2] + loc[3:]
-    return tuple(part for part in loc if part != "[key]")
+    return tuple(part for part in loc if part != "[key]" and part not in schema.TIME_FUNCTION_TAGS)
 
 
 _BOUNDS = {
@@ -187,6 +188,8 @@ def _walk_schema(loc: tuple) -> tuple[Any, tuple]:
             annotation, constraints = typing.get_args(annotation)[1], ()
         elif part in schema.DISC_ENTRY_MODELS:
             annotation, constraints = schema.DISC_ENTRY_MODELS[part], ()
+        elif part in schema.TIME_FUNCTION_TAGS:
+            annotation, constraints = schema.TIME_FUNCTION_TAGS[part], ()
         else:
             return None, ()
     return annotation, constraints
@@ -263,7 +266,10 @@ def _describe(annotation: Any, constraints: tuple = ()) -> str:
     elif isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return "mapping with keys " + ", ".join(annotation.model_fields)
     elif origin in (typing.Union, types.UnionType):
-        return "a disc mapping or {square_lattice | hexagonal | row: {...}}"
+        if schema.ConstantFunctionItem in {_unwrap(a)[0] for a in typing.get_args(annotation)}:
+            return schema.TIME_FUNCTION_ALLOWED
+        return "a disc mapping or {square_lattice | hexagonal | row | packing: {...}}, " \
+            "{file: discs.csv} or {series: {path, frame}}"
     else:
         return ""
     bounds = [f"{sym} {_number(getattr(c, attr))}" for c in constraints

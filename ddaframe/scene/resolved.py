@@ -19,6 +19,7 @@ class Materials:
     young: np.ndarray        # (nmat,)
     poisson: np.ndarray      # (nmat,)
     viscosity: np.ndarray    # (nmat,) eta, force per unit area per unit velocity; 0 = none
+    rigid: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # (nmat,) no strain unknown
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,42 @@ class Discs:
     @property
     def count(self) -> int:
         return int(self.radius.shape[0])
+
+
+@dataclass(frozen=True)
+class Walls:
+    """Wall segments (each polyline split into its segments, in order)."""
+    names: tuple[str, ...] = ()   # (n_walls,)
+    start: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))   # (S, 2) at t = 0
+    end: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))     # (S, 2) at t = 0
+    wall: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))      # (S,) wall of each segment
+    material: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))  # (S,)
+    #: (S,) the segment whose end is this segment's start vertex (-1: a free end), and the
+    #: one whose start is its end vertex
+    previous: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    following: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    #: (n_walls,) each wall's prescribed motion (``MotionSpec``) or None (at rest)
+    motion: tuple = ()
+
+    @property
+    def count(self) -> int:
+        """Number of segments."""
+        return int(self.start.shape[0])
+
+
+@dataclass(frozen=True)
+class MotionSpec:
+    """A prescribed translation in time: ``kind`` 'velocity' (m/s) or 'displacement' (m from
+    the initial position), ``function`` a ``ddaframe.timefunctions.VectorFunction``."""
+    kind: str
+    function: object
+
+
+@dataclass(frozen=True)
+class PrescribedMotion:
+    """Discs whose translation follows ``motion``; their rotation is held."""
+    discs: np.ndarray            # (k,) int
+    motion: MotionSpec
 
 
 @dataclass(frozen=True)
@@ -93,9 +130,14 @@ class FixedSprings:
 
 @dataclass(frozen=True)
 class PointLoads:
+    """Point loads. A constant force is a plain row of ``force``; a force varying in time is
+    the ``timefunctions.VectorFunction`` in ``functions`` of its row in ``varying`` (its
+    ``force`` row holds its value at t = 0)."""
     disc: np.ndarray   # (k,) int
     point: np.ndarray  # (k, 2) absolute initial coordinates
     force: np.ndarray  # (k, 2)
+    varying: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))  # (m,) rows
+    functions: tuple = ()  # (m,) VectorFunction of each row in ``varying``
 
     @property
     def count(self) -> int:
@@ -156,6 +198,9 @@ class ResolvedScene:
     fixed_springs: FixedSprings
     point_loads: PointLoads
     integrator: str = "shi"               # "shi" | "trapezoidal" | "central_difference"
+    walls: Walls = Walls()
+    prescribed_motion: tuple[PrescribedMotion, ...] = ()
+    dynamics: float = 1.0                 # factor on the velocities carried into each step
     solver: SolverSpec = SolverSpec()
     output: OutputSpec = OutputSpec()
     health: HealthSpec = HealthSpec()

@@ -125,6 +125,11 @@ class Material(StrictModel):
         description="Viscosity eta in kN s/m^3 (force per unit area per unit velocity); 0 = none.",
         json_schema_extra=unit("kN s/m^3"),
     )
+    rigid: bool = Field(
+        default=False,
+        description="Rigid discs: no strain unknown (3 unknowns per disc instead of 4) and no "
+        "elastic term; young and poisson still enter contact laws that use them (Hertz).",
+    )
 
 
 # -------------------------------------------------------------------------- discs
@@ -240,6 +245,190 @@ class RowItem(StrictModel):
     row: Row = Field(description="Row generator.")
 
 
+# ----------------------------------------------- packings, disc files, series frames
+# (built by ddaframe/packing.py, imported only for a scene that has such an entry)
+
+
+class UniformRadii(StrictModel):
+    """Radii uniformly distributed (by number) between `min` and `max`."""
+
+    min: float = Field(gt=0, description="Smallest radius in m.", json_schema_extra=unit("m"))
+    max: float = Field(gt=0, description="Largest radius in m (>= min; equal to min: one size).",
+                       json_schema_extra=unit("m"))
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "UniformRadii":
+        if self.max < self.min:
+            raise rule_error("max is below min", "min <= max")
+        return self
+
+
+class LognormalRadii(StrictModel):
+    """Radii whose logarithm is normally distributed (by number), truncated to [min, max]
+    when given (drawn by the inverse of the truncated distribution function)."""
+
+    median: float = Field(gt=0, description="Median radius exp(mu) in m of the distribution "
+                          "before truncation.", json_schema_extra=unit("m"))
+    sigma: float = Field(gt=0, description="Standard deviation of ln(radius).", json_schema_extra=unit("-"))
+    min: float | None = Field(default=None, gt=0, description="Smallest radius in m; absent = no "
+                              "lower cut.", json_schema_extra=unit("m"))
+    max: float | None = Field(default=None, gt=0, description="Largest radius in m; absent = no "
+                              "upper cut (a radius too large for the region then fails the packing).",
+                              json_schema_extra=unit("m"))
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "LognormalRadii":
+        if self.min is not None and self.max is not None and not self.min < self.max:
+            raise rule_error("min is not below max", "min < max")
+        return self
+
+
+class RadiusTable(StrictModel):
+    """Given radii with their fractions. The counts are apportioned, not drawn: with `count`,
+    largest remainder of count x number fraction; with `solid_fraction`, the counts whose
+    area is closest to the target with the table's split."""
+
+    radii: list[Annotated[float, Field(gt=0)]] = Field(
+        min_length=1, description="The radii in m, each once.", json_schema_extra=unit("m"))
+    fractions: list[Annotated[float, Field(ge=0)]] = Field(
+        min_length=1, description="Fraction of each radius (>= 0, summing to 1 within 1e-6; "
+        "normalised).", json_schema_extra=unit("-"))
+    by: Literal["number", "area"] = Field(
+        default="number", description="'number': fraction of the discs; 'area': fraction of the "
+        "solid area (a sieve curve by mass).")
+
+    @field_validator("radii")
+    @classmethod
+    def _distinct(cls, value: list[float]) -> list[float]:
+        if len(set(value)) != len(value):
+            raise rule_error("a radius is listed twice", "each radius once")
+        return value
+
+    @field_validator("fractions")
+    @classmethod
+    def _sum_to_one(cls, value: list[float], info) -> list[float]:
+        radii = info.data.get("radii")
+        if radii is not None and len(radii) != len(value):
+            raise rule_error(f"{len(value)} fractions for {len(radii)} radii", "one fraction per radius")
+        if abs(math.fsum(value) - 1.0) > 1e-6:
+            raise rule_error(f"the fractions sum to {math.fsum(value):.9g}", "fractions >= 0 summing to 1 "
+                             "(within 1e-6)")
+        return value
+
+
+class RadiusDistribution(StrictModel):
+    """The radius distribution of a packing: exactly one of `uniform`, `lognormal`, `table`."""
+
+    uniform: UniformRadii | None = Field(default=None, description="{min, max}: uniform by number.")
+    lognormal: LognormalRadii | None = Field(
+        default=None, description="{median, sigma, min, max}: lognormal by number, truncated.")
+    table: RadiusTable | None = Field(
+        default=None, description="{radii, fractions, by}: given sizes with fractions by number or area.")
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> "RadiusDistribution":
+        if sum(x is not None for x in (self.uniform, self.lognormal, self.table)) != 1:
+            raise rule_error("give exactly one distribution",
+                             "{uniform: {min, max}} | {lognormal: {median, sigma, min, max}} | "
+                             "{table: {radii, fractions, by}}")
+        return self
+
+
+class Region(StrictModel):
+    """Where a packing's discs go: exactly one of `box` or `polygon`. Every disc lies
+    entirely inside (it may touch the boundary)."""
+
+    box: Annotated[list[float], Field(min_length=4, max_length=4)] | None = Field(
+        default=None, description="[x0, y0, x1, y1] in m: the corners, x1 > x0, y1 > y0.",
+        json_schema_extra=unit("m"))
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = Field(
+        default=None, description="Vertices [[x, y], ...] in m in order (either sense; closed "
+        "implicitly) of a simple polygon, convex or not (no edge may cross another).",
+        json_schema_extra=unit("m"))
+
+    @field_validator("box")
+    @classmethod
+    def _corners(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None and not (value[2] > value[0] and value[3] > value[1]):
+            raise rule_error("the box is empty", "[x0, y0, x1, y1] with x1 > x0 and y1 > y0")
+        return value
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> "Region":
+        if (self.box is None) == (self.polygon is None):
+            raise rule_error("give exactly one of 'box' or 'polygon'",
+                             "box: [x0, y0, x1, y1] | polygon: [[x, y], ...] (at least 3 vertices)")
+        return self
+
+
+class Packing(StrictModel):
+    """Random discs of a radius distribution in a region, by random sequential addition
+    (largest first, seeded): no disc overlaps another or crosses the region's boundary, so
+    `health.max_initial_overlap` holds whatever its value. Random placement reaches a solid
+    fraction of about 0.52 with discs of one size, 0.6-0.75 with wider size distributions
+    (docs/packings.md); deposit under gravity (`ddaframe pack`) for denser packings. The
+    discs are listed largest first."""
+
+    radius: RadiusDistribution = Field(description="Radius distribution: {uniform: ...}, "
+                                       "{lognormal: ...} or {table: ...}.")
+    region: Region = Field(description="The region: {box: [x0, y0, x1, y1]} or {polygon: [[x, y], ...]}.")
+    count: int | None = Field(default=None, ge=1, le=10_000_000,
+                              description="Number of discs (give this or `solid_fraction`).",
+                              json_schema_extra=unit("-"))
+    solid_fraction: float | None = Field(
+        default=None, gt=0, lt=1, description="Disc area over region area to reach, within half "
+        "a disc's area (give this or `count`).", json_schema_extra=unit("-"))
+    seed: int = Field(default=0, ge=0, description="Seed of the random generator: the same seed "
+                      "gives the same packing.", json_schema_extra=unit("-"))
+    min_gap: float = Field(default=0.0, ge=0, description="Smallest gap in m between two discs "
+                           "(not to the boundary).", json_schema_extra=unit("m"))
+    material: str = Field(description="Name of a material in `materials`.")
+    group: str = Field(default="", description="Group name of every disc; '' = none.")
+    velocity: Vec2 = Field(
+        default=[0.0, 0.0], description="Initial velocity [vx, vy] in m/s of every disc.",
+        json_schema_extra=unit("m/s"),
+    )
+
+    @model_validator(mode="after")
+    def _count_or_fraction(self) -> "Packing":
+        if (self.count is None) == (self.solid_fraction is None):
+            raise rule_error("give exactly one of 'count' or 'solid_fraction'",
+                             "count (integer >= 1) or solid_fraction (number > 0 and < 1), not both")
+        return self
+
+
+class SeriesFrame(StrictModel):
+    """A frame of a previous run's ParaView series (`output.series_every`): centres, radii,
+    velocities, angular velocities, strains, materials and groups of its discs (the names
+    from series/legend.json; every material must be in `materials`)."""
+
+    path: str = Field(min_length=1, description="The run's output directory, its series/ folder "
+                      "or its series.pvd (relative to the scene file).")
+    frame: int | None = Field(default=None, description="Index of the frame in series.pvd "
+                              "(0 = the first; negative counts from the end); default the last.",
+                              json_schema_extra=unit("-"))
+
+
+class PackingItem(StrictModel):
+    """A `discs` entry ``{packing: {...}}``."""
+
+    packing: Packing = Field(description="Random packing generator.")
+
+
+class DiscFileItem(StrictModel):
+    """A `discs` entry ``{file: discs.csv}``: a CSV file with the header x, y, radius,
+    material and optionally group, vx, vy, angular_velocity, strain (in any order; `#`
+    lines are comments), one disc per line, as `ddaframe pack` writes it."""
+
+    file: str = Field(min_length=1, description="Path of the disc file (relative to the scene file).")
+
+
+class SeriesItem(StrictModel):
+    """A `discs` entry ``{series: {path, frame}}``."""
+
+    series: SeriesFrame = Field(description="A frame of a previous run's series.")
+
+
 #: Tag of each kind of `discs` entry -> its model. A mapping holding one of the
 #: generator keys is that generator; any other mapping is an explicit disc.
 DISC_ENTRY_MODELS: dict[str, type[StrictModel]] = {
@@ -247,14 +436,19 @@ DISC_ENTRY_MODELS: dict[str, type[StrictModel]] = {
     "square_lattice": SquareLatticeItem,
     "hexagonal": HexagonalItem,
     "row": RowItem,
+    "packing": PackingItem,
+    "file": DiscFileItem,
+    "series": SeriesItem,
 }
 GENERATOR_KEYS = ("square_lattice", "hexagonal", "row")
+#: entries whose discs differ one from another (built by ddaframe/packing.py)
+PACKING_KEYS = ("packing", "file", "series")
 
 
 def disc_entry_kind(value: Any) -> str | None:
     """The tag of a `discs` entry (see ``DISC_ENTRY_MODELS``); None if not a mapping."""
     if isinstance(value, dict):
-        for key in GENERATOR_KEYS:
+        for key in GENERATOR_KEYS + PACKING_KEYS:
             if key in value:
                 return key
         return "disc"
@@ -270,6 +464,9 @@ DiscEntry = Annotated[
         Annotated[SquareLatticeItem, Tag("square_lattice")],
         Annotated[HexagonalItem, Tag("hexagonal")],
         Annotated[RowItem, Tag("row")],
+        Annotated[PackingItem, Tag("packing")],
+        Annotated[DiscFileItem, Tag("file")],
+        Annotated[SeriesItem, Tag("series")],
     ],
     Discriminator(
         disc_entry_kind,
@@ -277,7 +474,8 @@ DiscEntry = Annotated[
         custom_error_message="each entry of discs must be a mapping",
         custom_error_context={
             "allowed": "a disc {center, radius, material, ...} or one of "
-            "{square_lattice: ...}, {hexagonal: ...}, {row: ...}"
+            "{square_lattice: ...}, {hexagonal: ...}, {row: ...}, {packing: ...}, "
+            "{file: discs.csv}, {series: {path, frame}}"
         },
     ),
 ]
@@ -412,6 +610,175 @@ class Contact(StrictModel):
         "slots above are the defaults), e.g. [{materials: [rock, sand], shear: {friction: 0.3}}].")
 
 
+# -------------------------------------------------------------- functions of time
+# A quantity that may vary in time is a number (a constant) or a one-key mapping naming
+# its kind; ``ddaframe.timefunctions`` defines them and builds their functions.
+
+
+class ConstantFunctionItem(StrictModel):
+    """A function of time ``{constant: c}``: f(t) = c (the same as the number c)."""
+
+    constant: float = Field(description="The value c, in the unit of the quantity (e.g. kN for a force).",
+                            json_schema_extra=unit("of the quantity"))
+
+
+class RampFunction(StrictModel):
+    """Linear from `start_value` at `start_time` to `end_value` at `end_time`; `start_value`
+    before `start_time`, `end_value` after `end_time`."""
+
+    start_time: float = Field(default=0.0, description="Time in s where the ramp starts.",
+                              json_schema_extra=unit("s"))
+    end_time: float = Field(description="Time in s where the ramp ends (> start_time).",
+                            json_schema_extra=unit("s"))
+    start_value: float = Field(default=0.0, description="Value up to `start_time`, in the unit of the quantity.",
+                               json_schema_extra=unit("of the quantity"))
+    end_value: float = Field(description="Value from `end_time` on, in the unit of the quantity.",
+                             json_schema_extra=unit("of the quantity"))
+
+    @field_validator("end_time")
+    @classmethod
+    def _after_start(cls, value: float, info) -> float:
+        start = info.data.get("start_time")
+        if start is not None and not value > start:
+            raise rule_error(f"must be > start_time = {start:g}", f"a time > {start:g} s (start_time)")
+        return value
+
+
+class RampFunctionItem(StrictModel):
+    """A function of time ``{ramp: {...}}``."""
+
+    ramp: RampFunction = Field(description="Linear ramp between two values.")
+
+
+class SineFunction(StrictModel):
+    """f(t) = offset + amplitude sin(2 pi frequency (t - start_time) + phase) from
+    `start_time` on, f(t) = offset before (with a phase other than 0, f jumps by
+    amplitude sin(phase) at `start_time`)."""
+
+    amplitude: float = Field(description="Amplitude A, in the unit of the quantity.",
+                             json_schema_extra=unit("of the quantity"))
+    frequency: float = Field(gt=0, description="Frequency in Hz (cycles per second).", json_schema_extra=unit("Hz"))
+    phase: float = Field(default=0.0, description="Phase in rad at `start_time`.", json_schema_extra=unit("rad"))
+    offset: float = Field(default=0.0, description="Mean value, and the value before `start_time`, in the "
+                          "unit of the quantity.", json_schema_extra=unit("of the quantity"))
+    start_time: float = Field(default=0.0, description="Time in s where the sine starts.",
+                              json_schema_extra=unit("s"))
+
+
+class SineFunctionItem(StrictModel):
+    """A function of time ``{sine: {...}}``."""
+
+    sine: SineFunction = Field(description="Sine about an offset.")
+
+
+_TABLE_POINTS = "times: [...] with values: [...] (as many), or file: <csv file>"
+
+
+class TableFunction(StrictModel):
+    """Piecewise linear through points (time, value), given inline (`times` and `values`) or
+    read from a CSV file (`file`); the first value is held before the first time, the last
+    value after the last time."""
+
+    times: Annotated[list[float], Field(min_length=2)] | None = Field(
+        default=None, description="Times of the points in s, strictly increasing (with `values`; or give `file`).",
+        json_schema_extra=unit("s"))
+    values: Annotated[list[float], Field(min_length=2)] | None = Field(
+        default=None, description="Values at `times`, in the unit of the quantity (before `scale`).",
+        json_schema_extra=unit("of the quantity"))
+    file: str | None = Field(
+        default=None, min_length=1,
+        description="CSV file (comma separated, its first row naming the columns) holding the points, "
+        "relative to the scene file's folder; instead of `times` and `values`.")
+    time_column: str = Field(default="time", min_length=1,
+                             description="Name of the column of `file` holding the times in s.")
+    value_column: str = Field(default="value", min_length=1,
+                              description="Name of the column of `file` holding the values.")
+    scale: float = Field(default=1.0, description="Factor on the values (inline or from `file`), e.g. "
+                         "9.81 for an accelerogram written in g.", json_schema_extra=unit("-"))
+
+    @field_validator("times")
+    @classmethod
+    def _increasing(cls, value: list[float] | None) -> list[float] | None:
+        for k in range(1, len(value or ())):
+            if not value[k] > value[k - 1]:
+                raise rule_error(f"must be strictly increasing (times[{k}] = {value[k]:g} is not after "
+                                 f"times[{k - 1}] = {value[k - 1]:g})", "strictly increasing times in s")
+        return value
+
+    @model_validator(mode="after")
+    def _points(self) -> "TableFunction":
+        inline = self.times is not None or self.values is not None
+        if self.file is not None and inline:
+            raise rule_error("give times and values, or file, not both", _TABLE_POINTS)
+        if self.file is None:
+            if self.times is None or self.values is None:
+                raise rule_error("give both times and values (or file)", _TABLE_POINTS)
+            if len(self.times) != len(self.values):
+                raise rule_error(f"times and values differ in length ({len(self.times)} and "
+                                 f"{len(self.values)})", _TABLE_POINTS)
+            columns = {"time_column", "value_column"} & self.model_fields_set
+            if columns:
+                raise rule_error(f"{' and '.join(sorted(columns))}: only with a file, and no file "
+                                 "is given", "omit them, or give file")
+        return self
+
+
+class TableFunctionItem(StrictModel):
+    """A function of time ``{table: {...}}``."""
+
+    table: TableFunction = Field(description="Piecewise-linear table of points.")
+
+
+#: tag of each kind of time function (as pydantic puts it in an error's location; the
+#: scene messages drop it) -> its model; a number is a constant
+TIME_FUNCTION_TAGS: dict[str, Any] = {
+    "<number>": float,
+    "<constant>": ConstantFunctionItem,
+    "<ramp>": RampFunctionItem,
+    "<sine>": SineFunctionItem,
+    "<table>": TableFunctionItem,
+}
+TIME_FUNCTION_ALLOWED = ("a number or a mapping with one key: {constant: <number>}, {ramp: {...}}, "
+                         "{sine: {...}} or {table: {...}}")
+
+
+def time_function_kind(value: Any) -> str | None:
+    """The tag of a time function entry (see ``TIME_FUNCTION_TAGS``); None if it is neither
+    a number nor a mapping with exactly one key that is a kind."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return "<number>"
+    if isinstance(value, dict):
+        kinds = [key for key in ("constant", "ramp", "sine", "table") if key in value]
+        return f"<{kinds[0]}>" if len(value) == 1 and kinds else None
+    for tag, model in TIME_FUNCTION_TAGS.items():
+        if isinstance(model, type) and issubclass(model, BaseModel) and isinstance(value, model):
+            return tag
+    return None
+
+
+TimeFunctionInput = Annotated[
+    Union[
+        Annotated[float, Tag("<number>")],
+        Annotated[ConstantFunctionItem, Tag("<constant>")],
+        Annotated[RampFunctionItem, Tag("<ramp>")],
+        Annotated[SineFunctionItem, Tag("<sine>")],
+        Annotated[TableFunctionItem, Tag("<table>")],
+    ],
+    Discriminator(
+        time_function_kind,
+        custom_error_type=RULE_ERROR,
+        custom_error_message="must be a number or a function of time",
+        custom_error_context={"allowed": TIME_FUNCTION_ALLOWED},
+    ),
+]
+"""A quantity as a function of time: a number (constant) or ``{constant | ramp | sine | table: ...}``
+(``ddaframe.timefunctions.time_function`` builds it)."""
+
+TimeVector = Annotated[list[TimeFunctionInput], Field(min_length=2, max_length=2)]
+"""A 2-vector ``[x, y]`` whose components are functions of time (``TimeFunctionInput``)
+(``ddaframe.timefunctions.vector_function`` builds it)."""
+
+
 # ----------------------------------------------------------------- springs, loads
 
 
@@ -452,14 +819,94 @@ class FixedSpringInput(StrictModel):
 
 
 class PointLoadInput(StrictModel):
-    """A constant force applied to a point of a disc."""
+    """A force applied to a point of a disc, constant or varying in time (each component a
+    number or a function of time); in a step the force at the end of the step is applied."""
 
     disc: int = Field(description="Index of the loaded disc.", json_schema_extra=unit("-"))
     point: Vec2 | None = Field(
         default=None, description="Point of application [x, y] in m (absolute, initial); default the disc centre.",
         json_schema_extra=unit("m"),
     )
-    force: Vec2 = Field(description="Force [fx, fy] in kN.", json_schema_extra=unit("kN"))
+    force: TimeVector = Field(
+        description="Force [fx, fy] in kN; each component a number or a function of time, e.g. "
+        "[0, {ramp: {end_time: 1.0, end_value: -5.0}}].", json_schema_extra=unit("kN"))
+
+
+# ---------------------------------------------------------- walls, prescribed motion
+
+
+class MotionInput(StrictModel):
+    """A prescribed translation in time: exactly one of ``velocity`` or ``displacement``."""
+
+    velocity: TimeVector = Field(   # None: not given (no `| None`: the union cannot hash it)
+        default=None, description="Velocity [vx, vy] in m/s, each a number or a function of time.",
+        json_schema_extra=unit("m/s"),
+    )
+    displacement: TimeVector = Field(
+        default=None, description="Displacement [ux, uy] in m from the initial position, each a "
+        "number or a function of time.", json_schema_extra=unit("m"),
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _null_is_absent(cls, data: Any) -> Any:
+        """``velocity: null`` is no velocity (a dumped scene writes the absent one as null)."""
+        if isinstance(data, dict):
+            return {k: v for k, v in data.items() if not (k in ("velocity", "displacement") and v is None)}
+        return data
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> "MotionInput":
+        if (self.velocity is None) == (self.displacement is None):
+            raise rule_error("give exactly one of 'velocity' or 'displacement'",
+                             "velocity: [vx, vy] | displacement: [ux, uy]")
+        return self
+
+
+class PrescribedMotionInput(MotionInput):
+    """Discs whose translation follows a prescribed motion (their rotation is held, their
+    strain is free); select with exactly one of group / disc / discs."""
+
+    group: str | None = Field(default=None, description="Select every disc of this group.")
+    disc: int | None = Field(default=None, description="Select one disc by index.", json_schema_extra=unit("-"))
+    discs: list[int] | None = Field(
+        default=None, min_length=1, description="Select discs by index.", json_schema_extra=unit("-"),
+    )
+
+    @model_validator(mode="after")
+    def _one_selector(self) -> "PrescribedMotionInput":
+        if sum(x is not None for x in (self.group, self.disc, self.discs)) != 1:
+            raise rule_error("give exactly one of 'group', 'disc' or 'discs'",
+                             "group: <name> | disc: <index> | discs: [<index>, ...]")
+        return self
+
+
+class WallInput(StrictModel):
+    """A rigid wall: a polyline of straight segments (a floor, a slope profile, a box, a
+    funnel). Discs touch it through the same contact laws as each other; the wall's
+    material is the second material of those contacts (``contact.pairs``)."""
+
+    name: str = Field(default="", description="Name of the wall, for outputs; default 'wall<k>'.")
+    points: Annotated[list[Vec2], Field(min_length=2)] = Field(
+        description="Vertices [[x, y], ...] in m of the polyline (at least 2).",
+        json_schema_extra=unit("m"),
+    )
+    closed: bool = Field(default=False, description="Join the last vertex to the first (a box).")
+    material: str = Field(description="Name of a material in `materials` (its young and poisson "
+                          "enter the laws that use them, e.g. Hertz; density is not used).")
+    motion: MotionInput | None = Field(
+        default=None, description="Prescribed translation of the whole wall; absent = at rest.")
+
+    @model_validator(mode="after")
+    def _segments(self) -> "WallInput":
+        pts = self.points + (self.points[:1] if self.closed else [])
+        for k in range(len(pts) - 1):
+            if pts[k] == pts[k + 1]:
+                raise rule_error(f"vertices {k} and {(k + 1) % len(self.points)} coincide (a segment of "
+                                 "zero length)", "consecutive vertices that differ")
+        if self.closed and len(self.points) < 3:
+            raise rule_error("a closed wall needs at least 3 vertices", "at least 3 points with closed: true")
+        return self
 
 
 # ------------------------------------------------------------- integrator, solver
@@ -472,6 +919,12 @@ class Integrator(StrictModel):
         default="shi",
         description="'shi' (Shi's DDA scheme), 'trapezoidal', or 'central_difference' (explicit; "
         "stable only for dt < 2 / omega_max).",
+    )
+    dynamics: float = Field(
+        default=1.0, ge=0, le=1,
+        description="Factor on the velocities (and accelerations) carried into each step: 1 = "
+        "dynamic analysis, 0 = quasi-static (each step starts at rest; Shi's dynamic ratio).",
+        json_schema_extra=unit("-"),
     )
 
 
@@ -650,11 +1103,15 @@ class Scene(StrictModel):
     )
     discs: list[DiscEntry] = Field(
         min_length=1,
-        description="Discs, in order: explicit discs or generators {square_lattice | hexagonal | row: {...}}.",
+        description="Discs, in order: explicit discs or generators {square_lattice | hexagonal | row: {...}}, "
+        "random packings {packing: {...}}, disc files {file: discs.csv} and series frames {series: {...}}.",
     )
     contact: Contact | None = Field(default=None, description="Contact laws; absent = no contact.")
+    walls: list[WallInput] = Field(default_factory=list, description="Rigid walls (polylines of segments).")
+    prescribed_motion: list[PrescribedMotionInput] = Field(
+        default_factory=list, description="Discs whose translation is prescribed in time.")
     fixed_springs: list[FixedSpringInput] = Field(default_factory=list, description="Springs to fixed points.")
-    point_loads: list[PointLoadInput] = Field(default_factory=list, description="Constant point loads.")
+    point_loads: list[PointLoadInput] = Field(default_factory=list, description="Point loads, constant or varying in time.")
     integrator: Integrator = Field(
         default_factory=Integrator, description="Integrator: 'shi' | 'trapezoidal' or {name: ...}."
     )

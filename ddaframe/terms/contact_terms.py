@@ -155,8 +155,18 @@ class ContactLaw(Term):
         table = self.pair_tables.get(name)
         if table is None:
             return self.params[name]
-        g, material = ctx.contacts.geometry, ctx.discs.material
+        g, material = ctx.contacts.geometry, self.bodies(ctx).material
         return table[material[g.i], material[g.j]]
+
+    @staticmethod
+    def bodies(ctx):
+        """Both sides' properties of the contacts (``ddaframe.contact.bodies.Bodies``:
+        discs, then wall segments); the discs' when the contacts come without them."""
+        b = ctx.contacts.bodies
+        if b is None:
+            from ..contact.bodies import Bodies
+            b = Bodies.of(ctx.discs)
+        return b
 
     # --- the stage's hooks -----------------------------------------------------------
     def entities(self, ctx) -> np.ndarray:

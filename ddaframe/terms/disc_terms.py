@@ -63,6 +63,8 @@ class Elastic(_PerDisc):
     K44 = 2 pi r^2 E / ((1 - nu) l^2),   F4 = -2 pi r^2 E eps0 / ((1 - nu) l).
     The paper prints K44 = pi (r^2 / l) 2E/(1-nu) and F4 with a + sign; with that sign
     the strain grows without bound.
+
+    Rigid discs (``materials.<name>.rigid``) have no strain unknown and are left out.
     """
 
     name = "elastic"
@@ -70,20 +72,39 @@ class Elastic(_PerDisc):
     stored_energy_key = "strain"
     paper_equation = "7-9"
 
+    def __init__(self, discs: np.ndarray | None = None, **params):
+        super().__init__(**params)
+        #: the discs it acts on (None: every disc)
+        self.discs = None if discs is None else np.asarray(discs, dtype=np.int64)
+
+    @classmethod
+    def from_scene(cls, scene, state):
+        """Every disc that is not rigid carries it."""
+        rigid = scene.materials.rigid
+        rigid = rigid[state.material] if rigid.size else np.zeros(state.count, dtype=bool)
+        if not rigid.any():
+            return cls()
+        return None if rigid.all() else cls(np.flatnonzero(~rigid))
+
+    def entities(self, ctx) -> np.ndarray:
+        return ctx.discs.all_discs if self.discs is None else self.discs[:, None]
+
     def _modulus(self, ctx):
-        s = ctx.discs
-        return np.pi * s.radius**2 * s.young / (1.0 - s.poisson)
+        s, k = ctx.discs, slice(None) if self.discs is None else self.discs
+        return np.pi * s.radius[k]**2 * s.young[k] / (1.0 - s.poisson[k])
 
     def diagonal_blocks(self, ctx):
         c, l = self._modulus(ctx), ctx.length
-        diag = np.zeros((ctx.discs.count, 4))
+        k = slice(None) if self.discs is None else self.discs
+        diag = np.zeros((c.shape[0], 4))
         diag[:, 3] = 2.0 * c / l**2
-        f = np.zeros((ctx.discs.count, 4))
-        f[:, 3] = -2.0 * c * ctx.discs.strain / l
+        f = np.zeros((c.shape[0], 4))
+        f[:, 3] = -2.0 * c * ctx.discs.strain[k] / l
         return diag, f
 
     def energy(self, ctx, d):
-        eps = ctx.discs.strain + d[:, 3] / ctx.length
+        k = slice(None) if self.discs is None else self.discs
+        eps = ctx.discs.strain[k] + d[:, 3] / ctx.length
         return self._modulus(ctx) * eps**2
 
 

@@ -45,9 +45,17 @@ class _PointTerm(Term):
 
 @register
 class PointLoad(_PointTerm):
-    r"""A constant force f = (fx, fy) at a point p attached to a disc (eqs. 10-11).
+    r"""A force f = (fx, fy) at a point p attached to a disc (eqs. 10-11), constant or
+    varying in time.
 
     Pi_f = -f . u(p) = -D^T T(p)^T f,   F = T(p)^T f,   K = 0.
+
+    A force varying in time is taken at the end of the step, f(t + dt) with t = ``ctx.time``
+    the time at the start of the step (``force``), as the implicit step balances the forces
+    at its end (the inertia term uses the end-of-step acceleration); a constant force costs
+    nothing per step. ``varying`` are the rows whose force varies and ``functions`` their
+    ``ddaframe.timefunctions.VectorFunction`` (one evaluation per such load and step); the
+    parameter ``force`` holds the constant rows (and the others' value at t = 0).
     """
 
     name = "point_load"
@@ -57,20 +65,41 @@ class PointLoad(_PointTerm):
     parameters = {"force": Param("force [fx, fy] at the point", shape=(2,), per_entity=True,
                                  sample=(-10.0, 10.0), unit="kN")}
 
+    def __init__(self, disc, offset, varying=(), functions=(), **params):
+        super().__init__(disc, offset, **params)
+        self.varying = np.asarray(varying, dtype=np.int64).reshape(-1)
+        self.functions = tuple(functions)
+        if self.varying.size != len(self.functions):
+            raise ValueError(f"point_load: {self.varying.size} varying rows but {len(self.functions)} functions")
+
     @classmethod
     def from_scene(cls, scene, state):
         pl = scene.point_loads
         if not pl.count:
             return None
-        return cls(pl.disc, state.reference_offset(pl.disc, pl.point), force=pl.force)
+        return cls(pl.disc, state.reference_offset(pl.disc, pl.point), varying=pl.varying,
+                   functions=pl.functions, force=pl.force)
+
+    def force_at(self, t: float) -> np.ndarray:
+        """The forces (k, 2) at time t (the parameter ``force`` itself when none varies)."""
+        force = self.params["force"]
+        if not self.functions:
+            return force
+        force = force.copy()
+        force[self.varying] = [f.value(t) for f in self.functions]
+        return force
+
+    def force(self, ctx) -> np.ndarray:
+        """The forces (k, 2) of the step: at its end, ctx.time + ctx.dt."""
+        return self.force_at(ctx.time + ctx.dt)
 
     def blocks(self, ctx):
         t = self.t_matrix(ctx)
-        return None, np.einsum("kai,ka->ki", t, self.params["force"])
+        return None, np.einsum("kai,ka->ki", t, self.force(ctx))
 
     def energy(self, ctx, d):
         u = np.einsum("kai,ki->ka", self.t_matrix(ctx), d)
-        return -np.sum(self.params["force"] * u, axis=1)
+        return -np.sum(self.force(ctx) * u, axis=1)
 
 
 @register

@@ -31,7 +31,7 @@ def _pair_moduli(ctx):
     """(E*, G*, R*) of every candidate pair (m,): a function of the materials and the pairs
     only, so it is kept for the step's geometry (the laws ask for it several times a round)."""
     g = ctx.contacts.geometry
-    key = (id(g), id(ctx.discs))
+    key = (id(g), id(ctx.discs), id(ctx.contacts.bodies))
     hit = _MODULI_CACHE.get("last")
     if hit is not None and hit[0] == key and hit[1] is g:
         return hit[2]
@@ -41,12 +41,12 @@ def _pair_moduli(ctx):
 
 
 def _compute_moduli(ctx):
-    discs, g = ctx.discs, ctx.contacts.geometry
-    e, nu, r = discs.young, discs.poisson, discs.radius
+    bodies, g = NormalContact.bodies(ctx), ctx.contacts.geometry    # discs, then walls
+    e, nu = bodies.young, bodies.poisson
     ei, ej, ni, nj = e[g.i], e[g.j], nu[g.i], nu[g.j]
     e_star = 1.0 / ((1.0 - ni * ni) / ei + (1.0 - nj * nj) / ej)
     g_star = 1.0 / (2.0 * (2.0 - ni) * (1.0 + ni) / ei + 2.0 * (2.0 - nj) * (1.0 + nj) / ej)
-    r_star = r[g.i] * r[g.j] / (r[g.i] + r[g.j])
+    r_star = bodies.effective_radius(g)
     return e_star, g_star, r_star
 
 

@@ -100,6 +100,9 @@ class ParallelBond(CohesionLaw):
                                    sample=(0.1, 1.0), unit="-"),
         "gap": Param("pairs with dn0 >= -gap min(r_i, r_j) at the start are bonded",
                      default=1e-6, low=0.0, high=0.01, sample=(0.0, 1e-3), unit="-"),
+        "bond_walls": Param("1: discs touching a wall at the start are bonded to it too; 0: "
+                            "only discs to discs", default=0.0, low=0.0, high=1.0,
+                            sample=(0.0, 1.0), unit="-"),
     }
     state_fields = {
         "bonded": StateField("bool", False, values=(False, True),
@@ -128,7 +131,7 @@ class ParallelBond(CohesionLaw):
     # --- the bond's geometry and trial forces -----------------------------------------
     def section(self, ctx):
         """(R_b, A, I) per contact (m,): half-width, area and second moment of the bond."""
-        g, r = ctx.contacts.geometry, ctx.discs.radius
+        g, r = ctx.contacts.geometry, self.bodies(ctx).radius      # inf on a wall
         rb = self.param(ctx, "radius_multiplier") * np.minimum(r[g.i], r[g.j])
         return rb, 2.0 * rb, 2.0 * rb**3 / 3.0
 
@@ -168,8 +171,12 @@ class ParallelBond(CohesionLaw):
         c = ctx.contacts
         g = c.geometry
         if ctx.step == 0 and ctx.time == 0.0:
-            r = ctx.discs.radius
-            c.state["bonded"] = g.dn0 >= -self.param(ctx, "gap") * np.minimum(r[g.i], r[g.j])
+            bodies = self.bodies(ctx)
+            r = bodies.radius
+            bonded = g.dn0 >= -self.param(ctx, "gap") * np.minimum(r[g.i], r[g.j])
+            if self.params["bond_walls"] < 0.5:     # wall segments are the bodies n..
+                bonded &= g.j < bodies.n_discs
+            c.state["bonded"] = bonded
             for name in _FIELDS:
                 c.state[name] = 0.0
 

@@ -64,10 +64,8 @@ class RollingResistance(RollingLaw):
 
     # --- per-contact constants ---------------------------------------------------------
     def effective_radius(self, ctx) -> np.ndarray:
-        """R* = r_i r_j / (r_i + r_j) of the natural radii (m,)."""
-        g, r = ctx.contacts.geometry, ctx.discs.radius
-        ri, rj = r[g.i], r[g.j]
-        return ri * rj / (ri + rj)
+        """R* = r_i r_j / (r_i + r_j) of the natural radii (m,) (r_i on a wall)."""
+        return self.bodies(ctx).effective_radius(ctx.contacts.geometry)
 
     def rolling_stiffness(self, ctx) -> np.ndarray:
         """k_r = k_roll R*^2 (m,), kN m / rad."""

@@ -50,12 +50,14 @@ class ViscousDamping(DampingLaw):
 
     def dashpot_rate(self, ctx, normal):
         """c / dt of every contact (m,), zero where the normal law holds it open."""
-        mass, g = ctx.discs.mass, ctx.contacts.geometry
-        mi, mj = mass[g.i], mass[g.j]
+        mass, g = self.bodies(ctx).mass, ctx.contacts.geometry
+        mi, mj = mass[g.i], mass[g.j]          # mj infinite on a wall: the disc's mass
         log_e = np.log(self.param(ctx, "restitution"))
         zeta = -log_e / np.sqrt(np.pi**2 + log_e**2)            # damping ratio
         kn = np.maximum(normal.tangent, 0.0)                    # the normal law's tangent
-        c = 2.0 * zeta * np.sqrt(kn * mi * mj / (mi + mj))
+        with np.errstate(invalid="ignore"):
+            km = np.where(np.isinf(mj), kn * mi, kn * mi * mj / (mi + mj))
+        c = 2.0 * zeta * np.sqrt(km)
         return np.where(normal.closed, c / ctx.dt, 0.0)
 
     def pass_on(self, ctx, inputs):

@@ -159,7 +159,7 @@ def test_every_context_name_the_guide_names_exists(tmp_path, own_registry):
     scene (the guide's example, in contact after 20 steps)."""
     from ddaframe import Model
     names = set(re.findall(r"`(ctx(?:\.[A-Za-z_]\w*)+)", GUIDE.read_text(encoding="utf-8")))
-    assert {"ctx.contacts.geometry.dn0", "ctx.contacts.state.committed", "ctx.discs.mass",
+    assert {"ctx.contacts.geometry.dn0", "ctx.contacts.state.committed", "ctx.discs.radius",
             "ctx.dt", "ctx.time", "ctx.step"} <= names, names
     model = Model.from_yaml(write_guide_files(tmp_path) / SCENE).step(20)
     ctx = model.context(model.contact_stage.current)

@@ -85,18 +85,18 @@ def machine() -> dict:
 
 
 def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print,
-                laws: str = "default") -> dict:
+                laws: str = "default", rigid: bool = False) -> dict:
     from ddaframe import kernels
     fast = "numba" if "numba" in kernels.available() else "numpy"
     data = {"machine": machine(), "kernels": fast, "baseline_kernels": "numpy", "repeats": repeats,
-            "threads": {v: "1" for v in THREAD_VARIABLES}, "laws": laws, "runs": [], "case4": [], "lammps": []}
+            "threads": {v: "1" for v in THREAD_VARIABLES}, "laws": laws, "rigid": rigid, "runs": [], "case4": [], "lammps": []}
     plan = [(n, fast) for n in sizes]
     if fast != "numpy":
         plan += [(n, "numpy") for n in baseline_sizes]
     for n, kern in plan:
         steps = steps_for(n)
         r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kern,
-                        "--laws", laws])
+                        "--laws", laws] + (["--rigid"] if rigid else []))
         r["discs_requested"] = n
         data["runs"].append(r)
         log(f"  {kern:6s} {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
@@ -153,6 +153,8 @@ def main(argv=None) -> int:
     p.add_argument("--laws", default="default", choices=("default", "hertz_mindlin"),
                    help="contact laws of the rockfall scenes: the paper's linear laws, or hertz + "
                    "mindlin + rolling_resistance (plugins/)")
+    p.add_argument("--rigid", action="store_true",
+                   help="every disc of the rockfall scenes rigid (materials.*.rigid: 3 unknowns per disc)")
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     p.add_argument("--doc", metavar="FILE", help="write the performance page (Markdown)")
     p.add_argument("--plot", metavar="FILE", help="write the us/disc-step against size figure")
@@ -182,7 +184,8 @@ def main(argv=None) -> int:
         data = json.loads(Path(a.from_json).read_text())
     else:
         print(f"benchmark: one thread, {a.repeats} repeats, median")
-        data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws)
+        data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws,
+                           rigid=a.rigid)
         print(report.table(data))
     if a.json:
         Path(a.json).write_text(json.dumps(data, indent=1) + "\n")

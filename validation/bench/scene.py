@@ -45,9 +45,9 @@ def _plugin_files(names) -> list[str]:
 
 
 def rockfall_scene(discs: int, steps: int = 10, solver: str = "auto",
-                   integrator: str = "shi", laws: str = "default") -> dict:
+                   integrator: str = "shi", laws: str = "default", rigid: bool = False) -> dict:
     """The benchmark scene with about ``discs`` discs, as a scene mapping; ``laws`` a key of
-    ``LAWS``."""
+    ``LAWS``; ``rigid``: every material rigid (no strain unknowns)."""
     columns, rows = bed_shape(discs)
     s = 2.0 * RADIUS
     width = columns * s
@@ -58,9 +58,9 @@ def rockfall_scene(discs: int, steps: int = 10, solver: str = "auto",
         "time": {"dt": 1.0e-4, "steps": steps},
         "gravity": [0.0, -9.8],
         "materials": {
-            "rock": {"density": 2.0, "young": 1.0e6, "poisson": 0.25},
-            "sand": {"density": 1.8, "young": 1.0e4, "poisson": 0.35},
-            "lining": {"density": 2.5, "young": 3.0e6, "poisson": 0.20},
+            "rock": {"density": 2.0, "young": 1.0e6, "poisson": 0.25, "rigid": rigid},
+            "sand": {"density": 1.8, "young": 1.0e4, "poisson": 0.35, "rigid": rigid},
+            "lining": {"density": 2.5, "young": 3.0e6, "poisson": 0.20, "rigid": rigid},
         },
         "discs": [
             {"row": {"start": [-s, 0.0], "count": columns + 2, "radius": RADIUS,

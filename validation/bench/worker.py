@@ -28,7 +28,7 @@ def _current_rss_bytes() -> int:
 
 
 def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solver: str,
-            laws: str = "default") -> dict:
+            laws: str = "default", rigid: bool = False) -> dict:
     import numpy as np  # noqa: F401  (loaded here, after the thread counts are set)
 
     from ddaframe import kernels as kern
@@ -47,7 +47,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         if scene == "case4":      # the paper's Case 4 as validated, with the solver chosen here
             return validation_scenes.model(validation_scenes.changed(
                 validation_scenes.load("rockfall_case4"), {"solver": solver}))
-        return Model.from_dict(rockfall_scene(discs, steps, solver=solver, laws=laws))
+        return Model.from_dict(rockfall_scene(discs, steps, solver=solver, laws=laws, rigid=rigid))
 
     walls, setups, phases, solver_its, contact_its, builds = [], [], [], [], [], []
     for _ in range(repeats):      # each repeat: a fresh model, its first ``steps`` steps
@@ -75,7 +75,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     # thread; a peak is at least every resident size measured
     peak = max(_peak_rss_bytes(), _current_rss_bytes(), baseline)
     return {
-        "scene": scene, "laws": laws, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
+        "scene": scene, "laws": laws, "rigid": rigid, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
         "solver": solver, "setup_s": setup, "kernel_load_s": first,
         "wall_s": walls, "s_per_step": walls[k] / steps, "us_per_disc_step": walls[k] / steps / n * 1e6,
         "us_per_disc_step_min": min(walls) / steps / n * 1e6,
@@ -101,8 +101,9 @@ def main(argv=None) -> int:
     p.add_argument("--kernels", default="numba")
     p.add_argument("--solver", default="auto")
     p.add_argument("--laws", default="default")
+    p.add_argument("--rigid", action="store_true")
     a = p.parse_args(argv)
-    print(json.dumps(measure(a.scene, a.discs, a.steps, a.repeats, a.kernels, a.solver, a.laws)))
+    print(json.dumps(measure(a.scene, a.discs, a.steps, a.repeats, a.kernels, a.solver, a.laws, a.rigid)))
     return 0
 
 

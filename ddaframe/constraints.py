@@ -1,0 +1,197 @@
+"""Prescribed unknowns of a step, eliminated from the solve.
+
+Some unknowns of a step are known before it is solved:
+
+* every unknown of a wall segment (its prescribed translation, no rotation, no strain);
+* the translation and rotation of discs that follow a prescribed motion;
+* the strain of rigid discs (always zero: three unknowns per disc instead of four).
+
+With D = (D_f, D_p), D_p given, the step's minimum of the total energy solves
+K_ff D_f = F_f - K_fp D_p: ``ReducedSystem`` is that system (the same interface as
+``system.StepSystem``: matvec, diagonal, assembled, rhs), so the solvers see only the free
+unknowns and nothing else changes. ``Kinematics`` owns what is prescribed and makes the
+``Constraint`` of each step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from .motion import end_velocity, translation
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """The prescribed unknowns of one step: flat indices into the 4 N unknowns of all N
+    bodies (discs, then wall segments) and their increments."""
+    n_discs: int
+    bodies: int
+    index: np.ndarray       # (k,) sorted flat indices
+    value: np.ndarray       # (k,)
+
+    @cached_property
+    def free(self) -> np.ndarray:
+        """(4 n_discs - k_discs,) flat indices of the unknowns the solver finds."""
+        mask = np.ones(4 * self.n_discs, dtype=bool)
+        mask[self.index[self.index < 4 * self.n_discs]] = False
+        return np.flatnonzero(mask)
+
+    @cached_property
+    def free_columns(self) -> slice | None:
+        """slice(0, 3) when the free unknowns are the first three of every disc (an all-rigid
+        scene without prescribed discs): the reduced products then use strided views instead
+        of index gathers; None otherwise."""
+        mine = self.index[self.index < 4 * self.n_discs]
+        if mine.size == self.n_discs and np.array_equal(mine, 4 * np.arange(self.n_discs) + 3):
+            return slice(0, 3)
+        return None
+
+    def impose(self, d: np.ndarray) -> np.ndarray:
+        """Disc increments d (n, 4) with the prescribed entries set (a copy)."""
+        out = np.array(d, dtype=float)
+        mine = self.index < 4 * self.n_discs
+        out.reshape(-1)[self.index[mine]] = self.value[mine]
+        return out
+
+    def full(self, d: np.ndarray) -> np.ndarray:
+        """(4 N,) increments of all bodies: the discs' d (n, 4), then the walls' prescribed."""
+        x = np.empty(4 * self.bodies)
+        x[:4 * self.n_discs] = d.reshape(-1)
+        x[self.index] = self.value
+        return x
+
+    def reduce(self, system) -> ReducedSystem:
+        return ReducedSystem(system.padded(self.bodies), self)
+
+    def work(self, system, d: np.ndarray) -> float:
+        """Work the constraints do on the discs in a step solved with ``system`` (a
+        ``StepSystem`` or ``ReducedSystem``) and increments d (n, 4): R . D_p with the
+        reactions R = (K D - F)_p at the solution (the force that holds each prescribed
+        unknown at its value; zero for a rigid disc's strain, whose increment is zero)."""
+        if not np.any(self.value):
+            return 0.0
+        full = getattr(system, "full_system", system).padded(self.bodies)
+        x = self.full(d)
+        reaction = full.matvec(x)[self.index] - full.rhs.reshape(-1)[self.index]
+        return float(reaction @ self.value)
+
+
+class ReducedSystem:
+    """K_ff D_f = F_f - K_fp D_p of a ``StepSystem`` on all bodies and a ``Constraint``."""
+
+    def __init__(self, full, constraint: Constraint):
+        self.full_system, self.constraint = full, constraint
+        self.free = constraint.free
+        self.n = full.n
+        x = np.zeros(4 * full.n)
+        x[constraint.index] = constraint.value
+        self._prescribed = x
+        r = full.rhs.reshape(-1) - full.matvec(x) if np.any(constraint.value) else full.rhs.reshape(-1)
+        self.rhs = r[self.free]
+        self._buffer = np.zeros(4 * full.n)
+
+    @property
+    def size(self) -> int:
+        return int(self.free.shape[0])
+
+    @property
+    def mass(self):
+        m = self.full_system.mass
+        return None if m is None else m[self.free]
+
+    def restrict(self, d: np.ndarray) -> np.ndarray:
+        cols = self.constraint.free_columns
+        if cols is not None:
+            return np.ascontiguousarray(d.reshape(-1, 4)[:self.constraint.n_discs, cols]).reshape(-1)
+        return d.reshape(-1)[self.free]
+
+    def expand(self, x: np.ndarray) -> np.ndarray:
+        """Disc increments (n_discs, 4): the solved free unknowns and the prescribed ones."""
+        c = self.constraint
+        out = self._prescribed[:4 * c.n_discs].copy()
+        out[self.free] = x
+        return out.reshape(c.n_discs, 4)
+
+    def matvec(self, x: np.ndarray) -> np.ndarray:
+        cols, nd = self.constraint.free_columns, self.constraint.n_discs
+        if cols is not None:                 # strided views (all-rigid scenes); the buffer's
+            y = self._buffer                 # prescribed entries stay zero
+            y.reshape(-1, 4)[:nd, cols] = x.reshape(nd, -1)
+            return self.full_system.matvec(y).reshape(-1, 4)[:nd, cols].reshape(-1)
+        y = np.zeros(4 * self.n)
+        y[self.free] = x
+        return self.full_system.matvec(y)[self.free]
+
+    @cached_property
+    def diagonal_entries(self) -> np.ndarray:
+        return self.full_system.diagonal_entries[self.free]
+
+    def diagonal(self) -> np.ndarray:
+        return self.diagonal_entries.copy()
+
+    def norm_inf_bound(self) -> float:
+        return self.full_system.norm_inf_bound()
+
+    def stiffness_ratio(self) -> float:
+        m = self.mass
+        if m is None:
+            return np.inf
+        return max(float(np.max(self.diagonal_entries / m, initial=1.0)) - 1.0, 0.0)
+
+    def assembled(self) -> sp.csr_matrix:
+        a = self.full_system.assembled().tocsr()
+        return a[self.free][:, self.free]
+
+
+class Kinematics:
+    """What a scene prescribes of its discs: groups following a motion (translation given,
+    rotation held) and rigid discs (no strain unknown). Stateless: the prescribed values
+    are functions of time."""
+
+    def __init__(self, scene, state):
+        self.n = state.count
+        self.motions = tuple(scene.prescribed_motion)
+        rigid = scene.materials.rigid
+        self.rigid = (np.flatnonzero(rigid[state.material]) if rigid.size else np.zeros(0, dtype=np.int64))
+        index = [4 * self.rigid + 3]
+        for m in self.motions:
+            index += [4 * m.discs, 4 * m.discs + 1, 4 * m.discs + 2]
+        self._disc_index = np.concatenate(index).astype(np.int64) if index else np.zeros(0, np.int64)
+        if np.unique(self._disc_index).size != self._disc_index.size:
+            raise ValueError("prescribed_motion: a disc is prescribed twice")
+        self._order = np.argsort(self._disc_index)
+
+    @property
+    def active(self) -> bool:
+        return bool(self._disc_index.size)
+
+    def step(self, t0: float, t1: float, wall_increments: np.ndarray | None) -> Constraint | None:
+        """The constraint of the step [t0, t1], or None when nothing is prescribed."""
+        walls = 0 if wall_increments is None else wall_increments.shape[0]
+        if not self._disc_index.size and not walls:
+            return None
+        values = [np.zeros(self.rigid.shape[0])]
+        for m in self.motions:
+            du, dv = translation(m.motion, t0, t1)
+            k = m.discs.shape[0]
+            values += [np.full(k, du), np.full(k, dv), np.zeros(k)]
+        index = self._disc_index[self._order]
+        value = np.concatenate(values)[self._order] if values else np.zeros(0)
+        if walls:
+            index = np.concatenate([index, 4 * self.n + np.arange(4 * walls)])
+            value = np.concatenate([value, wall_increments.reshape(-1)])
+        return Constraint(self.n, self.n + walls, index, value)
+
+    def set_rates(self, state, t0: float, t1: float) -> None:
+        """After a step: the prescribed discs move with their motion's velocity at t1 and do
+        not rotate; rigid discs do not strain."""
+        for m in self.motions:
+            state.rate[m.discs, :2] = end_velocity(m.motion, t0, t1)
+            state.rate[m.discs, 2] = 0.0
+            state.accel[m.discs] = 0.0
+        if self.rigid.size:
+            state.rate[self.rigid, 3] = 0.0
+            state.accel[self.rigid, 3] = 0.0
