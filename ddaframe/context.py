@@ -16,6 +16,7 @@ class StepContext:
     policy: str = "open_close"
     time: float = 0.0      # simulated time at the start of the step (s)
     step: int = 0          # steps completed before this one (0: the first step, or the initial state)
+    alpha_m: float = 0.0   # Bossak's alpha_m of the integrator (0: Newmark)
 
     @property
     def length(self) -> float:

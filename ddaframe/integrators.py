@@ -7,6 +7,14 @@ The inertia term turns this into K and F; after the solve ``update`` gives V1 an
   stable, dissipative: a linear mode of frequency w keeps 1/(1 + (w dt)^2/2) of its
   energy each step. V1 = 2 D / dt - V0 (eq. 6, corrected).
 * ``trapezoidal``: beta = 1/4, gamma = 1/2; second order, no numerical dissipation.
+* ``generalized_alpha``: the Bossak member of Chung & Hulbert's generalized-alpha family
+  (alpha_f = 0): the inertia at the weighted acceleration (1 - alpha_m) a1 + alpha_m a0,
+  alpha_m = (rho - 1) / (rho + 1), gamma = 1/2 - alpha_m, beta = (1 - alpha_m)^2 / 4, with
+  rho = ``rho_infinity`` the spectral radius at w dt -> infinity (1: trapezoidal, 0: the
+  highest modes annihilated in one step); second order, unconditionally stable. A contact
+  that opens within the step does not carry its start-of-step force into the step through
+  a0 (``opening_free``: its share of a0 is taken out), which is what makes the trapezoidal
+  rule gain energy at stiff contacts (docs/formulation.md §5.6).
 * ``central_difference``: explicit (velocity Verlet form), the baseline of explicit DEM
   codes. Built on the same terms: the mass is the inertia term's M S, and the force at
   the end of the step is F - K D of all the other terms with D = dt V0 + dt^2/2 a0
@@ -27,11 +35,21 @@ class Newmark:
     name: str
     beta: float
     gamma: float
+    #: Bossak's alpha_m: the inertia acts at (1 - alpha_m) a1 + alpha_m a0 (0: Newmark)
+    alpha_m: float = 0.0
+    #: the start-of-step forces of contacts that open within the step are taken out of a0
+    opening_free: bool = False
     explicit = False
 
     @property
     def needs_initial_acceleration(self) -> bool:
         return not (self.beta == 0.5 and self.gamma == 1.0)
+
+    @property
+    def accel_coefficient(self) -> float:
+        """c such that the inertia's load holds c (M S) a0 (``terms.Inertia``)."""
+        b, am = self.beta, self.alpha_m
+        return (1.0 - am) * (0.5 - b) / b - am
 
     def update(self, d: np.ndarray, v0: np.ndarray, a0: np.ndarray, dt: float):
         """Velocities and accelerations at the end of the step from the increments."""
@@ -65,14 +83,30 @@ class CentralDifference:
         return v0 + 0.5 * dt * (a0 + a1), a1
 
 
+def generalized_alpha(rho_infinity: float = 0.0) -> Newmark:
+    """The Bossak (alpha_f = 0) member of the generalized-alpha family with spectral radius
+    ``rho_infinity`` in [0, 1] at w dt -> inf: alpha_m = (rho - 1) / (rho + 1),
+    gamma = 1/2 - alpha_m, beta = (1 - alpha_m)^2 / 4 (Wood, Bossak & Zienkiewicz 1980)."""
+    if not 0.0 <= rho_infinity <= 1.0:
+        raise SceneError(f"integrator.rho_infinity: must be in [0, 1]; got {rho_infinity!r}")
+    am = (rho_infinity - 1.0) / (rho_infinity + 1.0)
+    return Newmark("generalized_alpha", 0.25 * (1.0 - am) ** 2, 0.5 - am, am, True)
+
+
+#: the default rho_infinity of generalized_alpha
+RHO_INFINITY = 0.0
+
 INTEGRATORS = {
     "shi": Newmark("shi", 0.5, 1.0),
     "trapezoidal": Newmark("trapezoidal", 0.25, 0.5),
+    "generalized_alpha": generalized_alpha(RHO_INFINITY),
     "central_difference": CentralDifference(),
 }
 
 
-def make_integrator(name: str):
+def make_integrator(name: str, rho_infinity: float | None = None):
+    if name == "generalized_alpha":
+        return generalized_alpha(RHO_INFINITY if rho_infinity is None else rho_infinity)
     try:
         return INTEGRATORS[name]
     except KeyError:

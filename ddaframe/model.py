@@ -17,7 +17,7 @@ What the Model is made of comes from ``ddaframe.composition``; its whole state i
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from time import perf_counter
 
@@ -84,6 +84,11 @@ class _Failed(Exception):
 _EPS = float(np.finfo(float).eps)
 
 
+def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    """Both None, or equal arrays."""
+    return (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
+
+
 def _count(name: str, value) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
         raise SceneError(f"{name}: must be a whole number >= 0; got {value!r}")
@@ -97,7 +102,7 @@ class Model:
             load_plugin(spec)
         self.dt = float(scene.dt)
         self.steps_planned = int(scene.steps)
-        self.integrator = make_integrator(scene.integrator)
+        self.integrator = make_integrator(scene.integrator, scene.rho_infinity)
         self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations)
         self.state = composition.initial_state(scene)
         self.time = 0.0
@@ -109,6 +114,8 @@ class Model:
         self._last_d = np.zeros((self.state.count, 4))     # the last step's increments
         self.step_terms = composition.step_terms(scene, self.state)
         self.contact_stage = composition.contact_stage(scene, self.state)
+        if self.contact_stage is not None and getattr(self.integrator, "opening_free", False):
+            self.contact_stage.keep_start_forces = True
         self.kinematics = Kinematics(scene, self.state)
         if self.contact_stage is not None:
             contacts = self.contact_stage.initial(self.context())
@@ -159,7 +166,8 @@ class Model:
     def context(self, contacts=None, dt: float | None = None) -> StepContext:
         policy = self.scene.contact.detection.policy if self.scene.contact else "open_close"
         return StepContext(self.state, self.dt if dt is None else dt, self.integrator.beta,
-                           self.integrator.gamma, contacts, policy, self.time, self.step_count)
+                           self.integrator.gamma, contacts, policy, self.time, self.step_count,
+                           getattr(self.integrator, "alpha_m", 0.0))
 
     # state ---------------------------------------------------------------------------
     _DISC_FIELDS = ("position", "rotation", "strain", "rate", "accel")
@@ -296,11 +304,18 @@ class Model:
         if constraint is not None:
             d = constraint.impose(d)
         newton = has_contacts and stage.nonlinear
+        opening_free = has_contacts and getattr(self.integrator, "opening_free", False)
+        a0, start_base, opened = s.accel, base, None
         if newton:                 # nonlinear laws linearise at the predicted motion first
             stage.linearise(ctx, contacts.local(d))
         if has_contacts and ctx.policy != "paper":
             stage.predict(ctx, contacts.local(d))
         for it in range(1, cap + 1):
+            if opening_free:            # the opening contacts' start forces out of a0
+                f = stage.opening_forces(ctx)
+                if not _same(f, opened):
+                    opened = f
+                    base = self._without_opening(ctx, start_base, a0, f)
             with self.times.phase("assembly"):
                 system = reduce(stage.system(base, ctx) if has_contacts else base)
             d = self._solve(system, d, stats)
@@ -315,6 +330,16 @@ class Model:
         else:
             stats.converged = False
         return d, system
+
+    def _without_opening(self, ctx, base, a0: np.ndarray, forces: np.ndarray | None):
+        """``base`` with the start acceleration a0 less the share of ``forces`` (n, 4), the
+        start forces of the contacts that open in the trial state (None: none open): their
+        share of the algorithmic acceleration is f / ((1 - alpha_m) M S) (docs/formulation.md
+        §5.6). Sets the state's a0 to it (the update uses the same a0)."""
+        s = self.state
+        m = s.mass_diagonal()
+        s.accel = a0 if forces is None else a0 - forces / ((1.0 - ctx.alpha_m) * m)
+        return replace(base, rhs=base.rhs + self.integrator.accel_coefficient * m * (s.accel - a0))
 
     def _solve(self, system, d: np.ndarray, stats: StepStats) -> np.ndarray:
         """One linear solve of ``system`` (warm-started at d): the new increments (n, 4)."""

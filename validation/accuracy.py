@@ -21,7 +21,7 @@ HERE = Path(__file__).resolve().parent
 BUNDLED = Path(ddaframe.__file__).resolve().parent / "scenes"
 ROOT = HERE.parent          # the repository, when run from a checkout
 LADDER = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5)
-ALL_INTEGRATORS = ("shi", "trapezoidal", "central_difference")
+ALL_INTEGRATORS = ("shi", "trapezoidal", "generalized_alpha", "central_difference")
 
 #: name -> how the study is run and what the page says about the case
 STUDIES = {
@@ -231,7 +231,7 @@ def _setting(run) -> str:
 def advice(data: dict) -> str:
     """The recommendation, from the measured tables."""
     out = ["## Which integrator and dt", "",
-           "| case | median observed order shi / trapezoidal / central_difference | cheapest for error <= 1e-2 | "
+           "| case | median observed order " + " / ".join(ALL_INTEGRATORS) + " | cheapest for error <= 1e-2 | "
            "cheapest implicit for error <= 1e-2 | cheapest for error <= 1e-3 |",
            "|---|---|---|---|---|"]
     for name, study in data.items():
@@ -291,8 +291,10 @@ def advice(data: dict) -> str:
                    f"2e-5 {100 * shi[2e-5]:.1f} %. `central_difference` is bounded by dt_crit = 2/omega_max "
                    f"= {limit:.2g} s of the initial state (`ddaframe.spectrum`); it stopped at dt {_g(cd_stop)} and "
                    f"ran at dt {_g(cd_ok)}.")
-    out.append("- **Stiff contacts and springs, strong contrasts**: `shi`, which never adds energy "
-               "(docs/stability.md).")
+    out.append("- **Stiff contacts and springs, strong contrasts**: `shi` or `generalized_alpha` (default "
+               "rho_infinity 0), which added energy in no run of the stability campaign (docs/stability.md); "
+               "`generalized_alpha` is second order where `shi` is first. `trapezoidal` only where every "
+               "contact's omega dt is well below 1.")
     out.append("")
     return "\n".join(out)
 

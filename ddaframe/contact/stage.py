@@ -85,6 +85,10 @@ class ContactStage:
         self.wall_increments: np.ndarray | None = None
         self._topology: PairTopology | None = None
         self._active: tuple | None = None     # (listed topology, active mask, its subset)
+        #: keep each step's start forces per contact (``opening_forces``; the integrators
+        #: that take an opening contact's force out of a0 set it)
+        self.keep_start_forces = False
+        self._start: tuple | None = None      # (closed at the start (m,), local forces (m, 8))
 
     # --- one step ------------------------------------------------------------------
     def margin(self, discs, dt: float) -> float:
@@ -135,7 +139,28 @@ class ContactStage:
         for k, law in enumerate(self.laws):
             law.start_step(ctx, self._given[k])
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
+        if self.keep_start_forces and self.current.count:
+            local = sum(law.blocks(ctx, inputs)[1] for law, inputs in zip(self.laws, self._given))
+            self._start = (self.inputs.normal.closed.copy(), local)
+        else:
+            self._start = None
         return self.current
+
+    def opening_forces(self, ctx) -> np.ndarray | None:
+        """(n, 4) start-of-step forces on the discs of the contacts closed at the start of
+        the step that the trial state holds open (None when there are none): what an
+        integrator takes out of the start acceleration, so an opening contact's force does
+        not act on in the step it opens in (docs/formulation.md §5.6)."""
+        if self._start is None:
+            return None
+        closed0, local = self._start
+        opening = closed0 & ~self.inputs.normal.closed
+        if not opening.any():
+            return None
+        topo = ctx.contacts.topology
+        out = np.zeros((topo.n, 4))
+        add_vector(out, topo.pairs[opening], local[opening])
+        return out[:ctx.discs.count]
 
     def _geometry_with_walls(self, discs, topo: PairTopology, start, end):
         """The geometry of disc-disc and disc-wall candidates (pairs j >= n are walls),

@@ -116,6 +116,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         walls=walls,
         prescribed_motion=prescribed,
         dynamics=scene.integrator.dynamics,
+        rho_infinity=scene.integrator.rho_infinity,
         solver=SolverSpec(
             name=scene.solver.name,
             tolerance=scene.solver.tolerance,

@@ -201,6 +201,7 @@ class ResolvedScene:
     walls: Walls = Walls()
     prescribed_motion: tuple[PrescribedMotion, ...] = ()
     dynamics: float = 1.0                 # factor on the velocities carried into each step
+    rho_infinity: float = 0.0             # generalized_alpha's spectral radius at w dt -> inf
     solver: SolverSpec = SolverSpec()
     output: OutputSpec = OutputSpec()
     health: HealthSpec = HealthSpec()

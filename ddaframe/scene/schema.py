@@ -915,10 +915,18 @@ class WallInput(StrictModel):
 class Integrator(StrictModel):
     """Time integration scheme."""
 
-    name: Literal["shi", "trapezoidal", "central_difference"] = Field(
+    name: Literal["shi", "trapezoidal", "generalized_alpha", "central_difference"] = Field(
         default="shi",
-        description="'shi' (Shi's DDA scheme), 'trapezoidal', or 'central_difference' (explicit; "
-        "stable only for dt < 2 / omega_max).",
+        description="'shi' (Shi's DDA scheme, first order), 'trapezoidal' (second order, no "
+        "dissipation), 'generalized_alpha' (second order, high-frequency dissipation "
+        "rho_infinity; opening contacts do not carry their force into the step), or "
+        "'central_difference' (explicit; stable only for dt < 2 / omega_max).",
+    )
+    rho_infinity: float = Field(
+        default=0.0, ge=0, le=1,
+        description="Spectral radius of generalized_alpha at omega dt -> infinity: 1 keeps "
+        "the highest modes (trapezoidal), 0 removes them in one step. Only generalized_alpha "
+        "uses it.", json_schema_extra=unit("-"),
     )
     dynamics: float = Field(
         default=1.0, ge=0, le=1,

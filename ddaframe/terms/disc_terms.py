@@ -33,7 +33,10 @@ class Inertia(_PerDisc):
         Pi_i = (beta dt^2 / 2) a1^T (M S) a1          (so that dPi/dD = M S a1)
     K = M S / (beta dt^2),  F = M S (V0 / (beta dt) + (1 - 2 beta) / (2 beta) a0).
     The paper's scheme is beta = 1/2, gamma = 1: K = 2 M S / dt^2, F = 2 M S V0 / dt
-    (eq. 16), and a0 drops out.
+    (eq. 16), and a0 drops out. With Bossak's alpha_m (``generalized_alpha``) the inertia
+    acts at a = (1 - alpha_m) a1 + alpha_m a0:
+        Pi_i = beta dt^2 / (2 (1 - alpha_m)) a^T (M S) a,   K = (1 - alpha_m) M S / (beta dt^2),
+        F = M S ((1 - alpha_m) V0 / (beta dt) + ((1 - alpha_m)(1/2 - beta) / beta - alpha_m) a0).
     """
 
     name = "inertia"
@@ -42,15 +45,23 @@ class Inertia(_PerDisc):
 
     def diagonal_blocks(self, ctx):
         m = ctx.discs.mass_diagonal()
-        b, dt = ctx.beta, ctx.dt
+        b, dt, am = ctx.beta, ctx.dt, ctx.alpha_m
+        if am != 0.0:                              # Bossak: M S ((1 - am) a1 + am a0)
+            c = (1.0 - am) / (b * dt * dt)
+            f = m * ctx.discs.rate * ((1.0 - am) / (b * dt))
+            f += m * ctx.discs.accel * ((1.0 - am) * (0.5 - b) / b - am)
+            return m * c, f
         f = m * ctx.discs.rate * (1.0 / (b * dt))
         if b != 0.5:                               # the a0 term vanishes for beta = 1/2
             f += m * ctx.discs.accel * ((1.0 - 2.0 * b) / (2.0 * b))
         return m * (1.0 / (b * dt * dt)), f
 
     def energy(self, ctx, d):
-        s, b, dt = ctx.discs, ctx.beta, ctx.dt
+        s, b, dt, am = ctx.discs, ctx.beta, ctx.dt, ctx.alpha_m
         a1 = (d - dt * s.rate - dt * dt * (0.5 - b) * s.accel) / (b * dt * dt)
+        if am != 0.0:
+            a = (1.0 - am) * a1 + am * s.accel
+            return 0.5 * b * dt * dt / (1.0 - am) * np.sum(s.mass_diagonal() * a * a, axis=1)
         return 0.5 * b * dt * dt * np.sum(s.mass_diagonal() * a1 * a1, axis=1)
 
 

@@ -183,7 +183,7 @@ def test_defaults_are_filled():
     # raw: the validated scene with defaults filled
     assert built.raw["discs"][0]["velocity"] == [0.0, 0.0]
     assert built.raw["discs"][1]["square_lattice"]["spacing"] is None
-    assert built.raw["integrator"] == {"name": "shi", "dynamics": 1.0}
+    assert built.raw["integrator"] == {"name": "shi", "dynamics": 1.0, "rho_infinity": 0.0}
     assert built.raw["output"] == {"every": 1, "history": True, "final_state": True, "series_every": None}
 
 
