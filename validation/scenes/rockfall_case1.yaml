@@ -53,5 +53,5 @@ fixed_springs:
             240, 279, 280, 319, 320, 359, 360, 399]
 
 integrator: shi
-solver: direct
+solver: auto          # cg, and sparse LU for a system cg cannot solve well (docs/formulation.md §7)
 output: {every: 10}

@@ -54,7 +54,7 @@ fixed_springs:
             238, 276, 277, 316, 317, 355, 356, 395, 396, 434]
 
 integrator: shi
-solver: direct
+solver: auto          # cg, and sparse LU for a system cg cannot solve well (docs/formulation.md §7)
 output: {every: 10}
 
 # measured by `ddaframe study --end 0.025` (docs/accuracy.md); the paper reports 0.143 m

@@ -54,5 +54,5 @@ fixed_springs:
             440, 479, 480, 519]
 
 integrator: shi
-solver: direct
+solver: auto          # cg, and sparse LU for a system cg cannot solve well (docs/formulation.md §7)
 output: {every: 10}

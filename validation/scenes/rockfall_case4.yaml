@@ -55,5 +55,5 @@ fixed_springs:
             435, 474, 475, 513, 514, 553, 554, 592]
 
 integrator: shi
-solver: direct
+solver: auto          # cg, and sparse LU for a system cg cannot solve well (docs/formulation.md §7)
 output: {every: 10}
