@@ -54,9 +54,8 @@ def _uses(model) -> list[str]:
     rigid = model.kinematics.rigid.shape[0]
     if rigid:
         out.append(f"rigid discs: {rigid} of {model.state.count}")
-    varying = getattr(s.point_loads, "varying", ())
-    if len(varying):
-        out.append(f"point loads varying in time: {len(varying)}")
+    if s.point_loads.varying.size:
+        out.append(f"point loads varying in time: {s.point_loads.varying.size}")
     if s.dynamics != 1.0:
         out.append(f"dynamics: {s.dynamics:g}" + (" (quasi-static)" if s.dynamics == 0.0 else ""))
     return out

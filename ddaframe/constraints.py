@@ -29,7 +29,7 @@ class Constraint:
     bodies (discs, then wall segments) and their increments."""
     n_discs: int
     bodies: int
-    index: np.ndarray       # (k,) sorted flat indices
+    index: np.ndarray       # (k,) flat indices
     value: np.ndarray       # (k,)
 
     @cached_property
@@ -38,16 +38,6 @@ class Constraint:
         mask = np.ones(4 * self.n_discs, dtype=bool)
         mask[self.index[self.index < 4 * self.n_discs]] = False
         return np.flatnonzero(mask)
-
-    @cached_property
-    def free_columns(self) -> slice | None:
-        """slice(0, 3) when the free unknowns are the first three of every disc (an all-rigid
-        scene without prescribed discs): the reduced products then use strided views instead
-        of index gathers; None otherwise."""
-        mine = self.index[self.index < 4 * self.n_discs]
-        if mine.size == self.n_discs and np.array_equal(mine, 4 * np.arange(self.n_discs) + 3):
-            return slice(0, 3)
-        return None
 
     def impose(self, d: np.ndarray) -> np.ndarray:
         """Disc increments d (n, 4) with the prescribed entries set (a copy)."""
@@ -91,7 +81,6 @@ class ReducedSystem:
         self._prescribed = x
         r = full.rhs.reshape(-1) - full.matvec(x) if np.any(constraint.value) else full.rhs.reshape(-1)
         self.rhs = r[self.free]
-        self._buffer = np.zeros(4 * full.n)
 
     @property
     def size(self) -> int:
@@ -103,9 +92,6 @@ class ReducedSystem:
         return None if m is None else m[self.free]
 
     def restrict(self, d: np.ndarray) -> np.ndarray:
-        cols = self.constraint.free_columns
-        if cols is not None:
-            return np.ascontiguousarray(d.reshape(-1, 4)[:self.constraint.n_discs, cols]).reshape(-1)
         return d.reshape(-1)[self.free]
 
     def expand(self, x: np.ndarray) -> np.ndarray:
@@ -116,11 +102,6 @@ class ReducedSystem:
         return out.reshape(c.n_discs, 4)
 
     def matvec(self, x: np.ndarray) -> np.ndarray:
-        cols, nd = self.constraint.free_columns, self.constraint.n_discs
-        if cols is not None:                 # strided views (all-rigid scenes); the buffer's
-            y = self._buffer                 # prescribed entries stay zero
-            y.reshape(-1, 4)[:nd, cols] = x.reshape(nd, -1)
-            return self.full_system.matvec(y).reshape(-1, 4)[:nd, cols].reshape(-1)
         y = np.zeros(4 * self.n)
         y[self.free] = x
         return self.full_system.matvec(y)[self.free]
@@ -128,9 +109,6 @@ class ReducedSystem:
     @cached_property
     def diagonal_entries(self) -> np.ndarray:
         return self.full_system.diagonal_entries[self.free]
-
-    def diagonal(self) -> np.ndarray:
-        return self.diagonal_entries.copy()
 
     def norm_inf_bound(self) -> float:
         return self.full_system.norm_inf_bound()
@@ -159,10 +137,8 @@ class Kinematics:
         index = [4 * self.rigid + 3]
         for m in self.motions:
             index += [4 * m.discs, 4 * m.discs + 1, 4 * m.discs + 2]
-        self._disc_index = np.concatenate(index).astype(np.int64) if index else np.zeros(0, np.int64)
-        if np.unique(self._disc_index).size != self._disc_index.size:
-            raise ValueError("prescribed_motion: a disc is prescribed twice")
-        self._order = np.argsort(self._disc_index)
+        # a disc is in at most one prescribed_motion entry (scene/build.py checks it)
+        self._disc_index = np.concatenate(index).astype(np.int64)
 
     @property
     def active(self) -> bool:
@@ -178,8 +154,7 @@ class Kinematics:
             du, dv = translation(m.motion, t0, t1)
             k = m.discs.shape[0]
             values += [np.full(k, du), np.full(k, dv), np.zeros(k)]
-        index = self._disc_index[self._order]
-        value = np.concatenate(values)[self._order] if values else np.zeros(0)
+        index, value = self._disc_index, np.concatenate(values)
         if walls:
             index = np.concatenate([index, 4 * self.n + np.arange(4 * walls)])
             value = np.concatenate([value, wall_increments.reshape(-1)])

@@ -70,6 +70,8 @@ class CentralDifference:
 
     name: str = "central_difference"
     explicit = True
+    alpha_m = 0.0
+    opening_free = False
     needs_initial_acceleration = True
     beta = 0.5          # only used if a term asks; the inertia term is not assembled
     gamma = 0.5

@@ -114,7 +114,7 @@ class Model:
         self._last_d = np.zeros((self.state.count, 4))     # the last step's increments
         self.step_terms = composition.step_terms(scene, self.state)
         self.contact_stage = composition.contact_stage(scene, self.state)
-        if self.contact_stage is not None and getattr(self.integrator, "opening_free", False):
+        if self.contact_stage is not None and self.integrator.opening_free:
             self.contact_stage.keep_start_forces = True
         self.kinematics = Kinematics(scene, self.state)
         if self.contact_stage is not None:
@@ -167,7 +167,7 @@ class Model:
         policy = self.scene.contact.detection.policy if self.scene.contact else "open_close"
         return StepContext(self.state, self.dt if dt is None else dt, self.integrator.beta,
                            self.integrator.gamma, contacts, policy, self.time, self.step_count,
-                           getattr(self.integrator, "alpha_m", 0.0))
+                           self.integrator.alpha_m)
 
     # state ---------------------------------------------------------------------------
     _DISC_FIELDS = ("position", "rotation", "strain", "rate", "accel")
@@ -304,7 +304,7 @@ class Model:
         if constraint is not None:
             d = constraint.impose(d)
         newton = has_contacts and stage.nonlinear
-        opening_free = has_contacts and getattr(self.integrator, "opening_free", False)
+        opening_free = has_contacts and self.integrator.opening_free
         a0, start_base, opened = s.accel, base, None
         if newton:                 # nonlinear laws linearise at the predicted motion first
             stage.linearise(ctx, contacts.local(d))

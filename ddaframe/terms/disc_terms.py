@@ -100,22 +100,25 @@ class Elastic(_PerDisc):
     def entities(self, ctx) -> np.ndarray:
         return ctx.discs.all_discs if self.discs is None else self.discs[:, None]
 
+    @property
+    def _rows(self):
+        """Index of its discs in the disc arrays (every disc: a slice, no copy)."""
+        return slice(None) if self.discs is None else self.discs
+
     def _modulus(self, ctx):
-        s, k = ctx.discs, slice(None) if self.discs is None else self.discs
+        s, k = ctx.discs, self._rows
         return np.pi * s.radius[k]**2 * s.young[k] / (1.0 - s.poisson[k])
 
     def diagonal_blocks(self, ctx):
         c, l = self._modulus(ctx), ctx.length
-        k = slice(None) if self.discs is None else self.discs
         diag = np.zeros((c.shape[0], 4))
         diag[:, 3] = 2.0 * c / l**2
         f = np.zeros((c.shape[0], 4))
-        f[:, 3] = -2.0 * c * ctx.discs.strain[k] / l
+        f[:, 3] = -2.0 * c * ctx.discs.strain[self._rows] / l
         return diag, f
 
     def energy(self, ctx, d):
-        k = slice(None) if self.discs is None else self.discs
-        eps = ctx.discs.strain[k] + d[:, 3] / ctx.length
+        eps = ctx.discs.strain[self._rows] + d[:, 3] / ctx.length
         return self._modulus(ctx) * eps**2
 
 

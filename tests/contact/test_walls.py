@@ -16,10 +16,8 @@ import math
 
 import numpy as np
 import pytest
-from ddaframe_validation.walls import (  # noqa: F401
-    RHO,
+from ddaframe_validation.walls import (
     WEIGHT,
-    G,
     R,
     disc,
     incline,
