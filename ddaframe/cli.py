@@ -32,7 +32,10 @@ def cmd_check(args) -> int:
     # (entry-point group ddaframe.terms), named with where they come from
     installed = [f"{name} ({cls.origin})" for name, cls in registered_terms().items()
                  if cls.origin.startswith("entry point")]
-    print(f"ok: {args.scene}: {model.state.count} discs, {s.steps} steps of dt={s.dt:g}, "
+    steps = (f"{s.steps} steps of dt={s.dt:g}" if s.stepping is None else
+             f"steps to t={s.stepping.end:g} s chosen by tolerance {s.stepping.tolerance:g} "
+             f"(first dt={s.dt:g})")
+    print(f"ok: {args.scene}: {model.state.count} discs, {steps}, "
           f"terms: {', '.join(model.active_terms)}"
           + (f", plugins: {', '.join(s.plugins)}" if s.plugins else "")
           + (f", installed plugin terms: {', '.join(installed)}" if installed else "")
@@ -161,7 +164,8 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
     from .runner import run_to_directory
     if probes is None:
         probes = _probes(model)
-    progress = Progress(model.steps_planned - model.step_count, bar=not args.quiet,
+    left = None if model.steps_planned is None else model.steps_planned - model.step_count
+    progress = Progress(left, bar=not args.quiet,
                         log_json=Path(args.log_json) if args.log_json else None,
                         every=args.log_every or model.scene.output.every)
     outcome = run_to_directory(model, out, scene_path=scene_path, probes=probes, resumed=resumed,
@@ -277,7 +281,16 @@ def cmd_study(args) -> int:
     """Error against run time over a ladder of dt, integrators and solvers."""
     import importlib.util
     from . import study
-    dts = study.parse_list(args.dt, "--dt", number=True)
+    if args.dt is None and args.tolerance is None:
+        raise_input("--dt: give --dt or --tolerance (or both); allowed: comma-separated positive numbers")
+    dts = study.parse_list(args.dt, "--dt", number=True) if args.dt is not None else []
+    tolerances = (study.parse_list(args.tolerance, "--tolerance", number=True)
+                  if args.tolerance is not None else [])
+    if any(t >= 1 for t in tolerances):
+        raise_input(f"--tolerance: {max(tolerances):g} is not below 1; allowed: fractions of the "
+                    "mean radius in (0, 1)")
+    if args.first_dt is not None and not args.first_dt > 0:
+        raise_input(f"--first-dt: must be > 0; got {args.first_dt}")
     integrators = study.parse_list(args.integrator, "--integrator", study.allowed_integrators())
     solvers = study.parse_list(args.solver, "--solver", study.SOLVERS)
     if args.end is not None and not args.end > 0:
@@ -296,7 +309,8 @@ def cmd_study(args) -> int:
     study.Study(args.scene, args.end)          # validate the scene before running anything
     say = None if args.quiet else (lambda msg: print(f"running {msg}", file=sys.stderr, flush=True))
     result = study.run_study(args.scene, dts, integrators, solvers, end=args.end,
-                             reference_dt=args.reference_dt, progress=say)
+                             reference_dt=args.reference_dt, progress=say, tolerances=tolerances,
+                             tolerance_dt=args.first_dt)
     print(study.format_study(result))
     if args.json is not None:
         from . import output
@@ -508,9 +522,14 @@ def build_parser() -> argparse.ArgumentParser:
     st = sub.add_parser("study", help="error against run time over a ladder of time steps, "
                                       "integrators and solvers (work-precision)")
     st.add_argument("scene")
-    st.add_argument("--dt", required=True, help="comma-separated time steps, e.g. 1e-3,5e-4,2e-4")
+    st.add_argument("--dt", help="comma-separated time steps, e.g. 1e-3,5e-4,2e-4")
+    st.add_argument("--tolerance", help="comma-separated tolerances of error-controlled steps "
+                    "(time.tolerance), e.g. 1e-2,1e-3,1e-4; drawn beside the --dt ladder")
+    st.add_argument("--first-dt", type=float, help="first step of the --tolerance runs (default: "
+                    "the largest --dt, or the run time / 100)")
     st.add_argument("--integrator", default="shi",
-                    help="comma-separated: shi, trapezoidal, central_difference (default shi)")
+                    help="comma-separated: shi, trapezoidal, generalized_alpha, central_difference "
+                         "(default shi)")
     st.add_argument("--solver", default="direct", help="comma-separated: auto, direct, cg (default direct)")
     st.add_argument("--end", type=float, help="simulated time in s (default: the scene's)")
     st.add_argument("--reference-dt", type=float,

@@ -54,6 +54,9 @@ class StepStats:
     penetration_ratio: float = 0.0     # largest pair overlap / smaller radius
     displacement_ratio: float = 0.0    # largest |translation increment| / radius
     energy_growth: float = 0.0     # (total - total at start) / largest energy seen; 0 if not checked
+    dt: float = 0.0                # the step taken (error-controlled runs: as chosen)
+    rejected: int = 0              # error-controlled runs: attempts redone shorter
+    error_ratio: float = 0.0       # error-controlled runs: local error estimate / its share
 
     def add_work(self, other: "StepStats") -> None:
         """Count the iterations of an attempt (also of one that failed and was cut)."""
@@ -103,6 +106,9 @@ class Model:
         self.dt = float(scene.dt)
         self.steps_planned = int(scene.steps)
         self.integrator = make_integrator(scene.integrator, scene.rho_infinity)
+        self.stepper = None            # error-controlled steps (time.tolerance), see stepsize
+        self._grid_index: int | None = 0    # output-grid index of the time reached, if on it
+        self._a0_used = None           # the start acceleration of the last step's update
         self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations)
         self.state = composition.initial_state(scene)
         self.time = 0.0
@@ -120,8 +126,15 @@ class Model:
         if self.contact_stage is not None:
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
-        if self.integrator.needs_initial_acceleration:
-            self.state.accel = self._initial_acceleration()
+        if scene.stepping is not None:
+            from .stepsize import StepController
+            self.steps_planned = None      # the number follows from the error (a cap if set)
+            out = scene.output
+            grid = [self.dt * k for k in (out.every, out.series_every) if k]
+            self.stepper = StepController.for_model(scene.stepping, self.integrator, self.dt,
+                                                    float(np.min(self.state.radius)), grid)
+        if self.integrator.needs_initial_acceleration or self.stepper is not None:
+            self.state.accel = self._initial_acceleration()     # (the error estimate uses a0)
         e = self.energy()
         self._energy0 = e["total"]
         self._energy_scale = max(health.energy_scale(e), np.finfo(float).tiny)
@@ -184,6 +197,8 @@ class Model:
               "energy0": self._energy0, "energy_scale": self._energy_scale}
         if self.contact_stage is not None:
             sd["contacts"] = self.contact_stage.state_dict()
+        if self.stepper is not None:
+            sd["stepping"] = self.stepper.state_dict()
         return sd
 
     def load_state_dict(self, sd: dict) -> None:
@@ -199,12 +214,35 @@ class Model:
         self._energy_scale = float(sd["energy_scale"])
         if self.contact_stage is not None:
             self.contact_stage.load_state_dict(sd["contacts"], s.count)
+        if self.stepper is not None:
+            self.stepper.load_state_dict(sd["stepping"])
 
     # time stepping ---------------------------------------------------------------------
+    @property
+    def finished(self) -> bool:
+        """The planned steps are done (error-controlled: the end time is reached, or the
+        step cap ``steps_planned`` if one was set)."""
+        if self.stepper is None:
+            return self.step_count >= self.steps_planned
+        capped = self.steps_planned is not None and self.step_count >= self.steps_planned
+        return capped or self.time >= self.scene.stepping.end * (1.0 - 1e-12)
+
+    def on_grid(self, every: int) -> bool:
+        """The time reached is a multiple of ``every`` steps of dt (the output grid): for
+        steps of dt, the step count is a multiple of ``every``."""
+        if self.stepper is None:
+            return self.step_count % every == 0
+        return self._grid_index is not None and self._grid_index % every == 0
+
     def run(self, steps: int | None = None, callback=None) -> "Model":
-        """Run the scene's steps (or ``steps``); ``callback(model)`` after every step."""
-        steps = self.steps_planned if steps is None else _count("steps", steps)
-        for _ in range(steps):
+        """Run to the end of the scene (or ``steps`` steps); ``callback(model)`` after every step."""
+        if steps is None:
+            while not self.finished:
+                self._advance()
+                if callback is not None:
+                    callback(self)
+            return self
+        for _ in range(_count("steps", steps)):
             self._advance()
             if callback is not None:
                 callback(self)
@@ -218,6 +256,8 @@ class Model:
 
     def _advance(self) -> None:
         """One time step; on a failed health check cut it (if allowed) or stop cleanly."""
+        if self.stepper is not None:
+            return self._advance_controlled()
         start = self.state_dict()
         stats = StepStats()
         try:
@@ -227,6 +267,47 @@ class Model:
             raise failed.failure.stop(self.step_count + 1, self.time + self.dt, stats.cuts) from None
         self.step_count += 1
         self.time = self.step_count * self.dt
+        stats.dt = self.dt
+        self.last_stats = stats
+
+    def _advance_controlled(self) -> None:
+        """One error-controlled step: tried at the controller's step (landing on the next
+        output time), redone shorter while its error estimate exceeds its share or a
+        health check fails (``stepsize``)."""
+        c = self.stepper
+        start = self.state_dict()
+        stats, rejected = StepStats(), c.rejected
+        while True:
+            proposal = c.dt
+            dt, landing = c.span(self.time, proposal)
+            attempt = StepStats()
+            try:        # no step cuts: the controller shortens the step instead
+                self._span(dt, self.scene.health.step_cuts, attempt, start)
+            except _Failed as failed:
+                stats.add_work(attempt)
+                retry = c.failed(dt)
+                self.load_state_dict(start)
+                if retry is None:
+                    raise failed.failure.stop(self.step_count + 1, self.time + dt, stats.rejected) from None
+            else:
+                r = c.ratio(dt, self._a0_used, self.state.accel)
+                ok, retry = c.judge(dt, r, attempt.displacement_ratio,
+                                    proposal if landing is not None else None)
+                if ok:
+                    break
+                stats.add_work(attempt)
+                self.load_state_dict(start)
+            c.dt = retry               # (after the state of the start is back)
+            stats.rejected += 1
+        stats.merge(attempt)
+        stats.dt, stats.error_ratio = dt, r
+        c.dt, c.rejected = retry, rejected + stats.rejected
+        c.accepted += 1
+        self.step_count += 1
+        if landing is not None:        # exactly on the output time
+            self.time, self._grid_index = landing, int(round(landing / self.dt))
+        else:
+            self._grid_index = None
         self.last_stats = stats
 
     def _span(self, dt: float, depth: int, stats: "StepStats", start: dict | None = None) -> None:
@@ -412,6 +493,7 @@ class Model:
     def _update_discs(self, d: np.ndarray, dt: float, accel=None) -> None:
         """Accept the increments: positions, rotations, strains and velocities."""
         s = self.state
+        self._a0_used = s.accel
         if accel is None:
             s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, dt)
         else:

@@ -17,22 +17,27 @@ HISTORY_COLUMNS = [
     ("solver_iterations", "-"), ("newton_iterations", "-"), ("residual", "-"), ("backward_error", "-"), ("cuts", "-"), ("penetration_ratio", "-"),
     ("displacement_ratio", "-"), ("energy_growth", "-"),
 ]
+#: the extra columns of error-controlled runs (time.tolerance): the last step taken, the
+#: attempts redone before it was accepted, and its error estimate / its share (<= 1)
+STEPPING_COLUMNS = [("dt", "s"), ("rejected", "-"), ("error_ratio", "-")]
 
 
 class HistoryWriter:
     """history.csv: one header row ``name [unit]``, one row per reported step, flushed.
 
-    The columns are HISTORY_COLUMNS, then, with a ``probes`` recorder, the signal behind
-    each probe (``ProbeRecorder.signal_columns``), read from its last sample (so the
-    recorder is called before ``write``)."""
+    The columns are HISTORY_COLUMNS, then STEPPING_COLUMNS in error-controlled runs
+    (``stepping``), then, with a ``probes`` recorder, the signal behind each probe
+    (``ProbeRecorder.signal_columns``), read from its last sample (so the recorder is
+    called before ``write``)."""
 
-    def __init__(self, path: Path, append: bool = False, probes=None):
+    def __init__(self, path: Path, append: bool = False, probes=None, stepping: bool = False):
         """A new file with its header, or (``append``) more rows after the existing ones."""
         self._probes = probes
+        self._columns = HISTORY_COLUMNS + (STEPPING_COLUMNS if stepping else [])
         self._fh = open(path, "a" if append else "w", newline="")
         self._csv = csv.writer(self._fh)
         if not append:
-            cols = HISTORY_COLUMNS + (probes.signal_columns() if probes is not None else [])
+            cols = self._columns + (probes.signal_columns() if probes is not None else [])
             self._csv.writerow([f"{n} [{u}]" for n, u in cols])
 
     def write(self, model) -> None:
@@ -44,8 +49,9 @@ class HistoryWriter:
                "residual": s.residual,
                "backward_error": s.backward_error, "cuts": s.cuts,
                "penetration_ratio": s.penetration_ratio, "displacement_ratio": s.displacement_ratio,
-               "energy_growth": s.energy_growth}
-        values = [_fmt(row[n]) for n, _ in HISTORY_COLUMNS]
+               "energy_growth": s.energy_growth, "dt": s.dt, "rejected": s.rejected,
+               "error_ratio": s.error_ratio}
+        values = [_fmt(row[n]) for n, _ in self._columns]
         if self._probes is not None:
             values += [_fmt(v) for v in self._probes.signals()]
         self._csv.writerow(values)

@@ -191,7 +191,8 @@ STYLES = {"direct": "-", "cg": "--"}
 
 def work_precision(result, path: Path, title: str | None = None) -> Path:
     """Error against wall time, log-log, one panel per probe and one line per
-    integrator/solver (a work-precision diagram); points labelled with their dt."""
+    integrator/solver (a work-precision diagram); points labelled with their dt, the
+    lines of error-controlled runs (dotted, open markers) with their tolerance."""
     plt = _pyplot()
     names = result.probes
     cols = min(len(names), 3)
@@ -200,15 +201,19 @@ def work_precision(result, path: Path, title: str | None = None) -> Path:
     for ax, name in zip(axes.flat, names):
         ref = result.references[name]
         for line, runs in result.lines().items():
-            integ, solver = line.split("/")
-            pts = [(r.wall_s, r.errors[name], r.dt) for r in runs
+            integ, solver = line.split(" ")[0].split("/")
+            controlled = line.endswith("tolerance")
+            pts = [(r.wall_s, r.errors[name], r.tolerance if controlled else r.dt) for r in runs
                    if not r.stopped and np.isfinite(r.errors[name]) and r.errors[name] > 0]
             stopped = [r for r in runs if r.stopped]
             if pts:
                 w, e, dts = zip(*pts)
-                ax.loglog(w, e, STYLES.get(solver, "-"), marker=MARKERS.get(integ, "o"), label=line)
+                style = ":" if controlled else STYLES.get(solver, "-")
+                ax.loglog(w, e, style, marker=MARKERS.get(integ, "o"), label=line,
+                          mfc="none" if controlled else None)
                 for wi, ei, di in zip(w, e, dts):
-                    ax.annotate(f"{di:g}", (wi, ei), fontsize=6, xytext=(3, 2), textcoords="offset points")
+                    ax.annotate(f"tol {di:g}" if controlled else f"{di:g}", (wi, ei), fontsize=6,
+                                xytext=(3, 2), textcoords="offset points")
             if stopped:
                 ax.plot([], [], "x", color="k", label=f"{line}: {len(stopped)} stopped")
         ax.set_title(f"{name} ({'relative' if ref.relative else 'absolute'} error)", fontsize=9)

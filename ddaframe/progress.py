@@ -16,9 +16,11 @@ from pathlib import Path
 
 
 class Progress:
-    def __init__(self, total_steps: int, bar: bool = True, log_json: Path | None = None,
+    def __init__(self, total_steps: int | None, bar: bool = True, log_json: Path | None = None,
                  every: int = 1):
-        self.total, self.every = int(total_steps), max(1, int(every))
+        """``total_steps``: None when unknown (error-controlled steps): no ETA then."""
+        self.total = None if total_steps is None else int(total_steps)
+        self.every = max(1, int(every))
         self._bar = None
         if bar:
             try:
@@ -34,10 +36,10 @@ class Progress:
     def _record(self, model, event: str) -> dict:
         wall = time.perf_counter() - self._t0
         rate = self._done / wall if wall > 0 and self._done else None
-        left = max(self.total - self._done, 0)
+        left = None if self.total is None else max(self.total - self._done, 0)
         s = model.last_stats
         return {"event": event, "step": model.step_count, "time": model.time, "wall_s": wall,
-                "steps_per_s": rate, "eta_s": left / rate if rate else None,
+                "steps_per_s": rate, "eta_s": left / rate if rate and left is not None else None,
                 "contacts": s.closed, "candidates": s.candidates, "slipping": s.slipping,
                 "contact_iterations": s.contact_iterations,
                 "solver_iterations": s.solver_iterations}
@@ -53,7 +55,7 @@ class Progress:
     def step(self, model) -> None:
         """After every step."""
         self._done += 1
-        last = self._done == self.total
+        last = self._done == self.total if self.total is not None else model.finished
         if self._bar is not None:
             self._bar.update(1)
             if self._done % 10 == 0 or last:

@@ -69,7 +69,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     from . import checkpoint, kernels, output
     spec = model.scene.output
     every = spec.every
-    history = (output.HistoryWriter(out / "history.csv", append=resumed, probes=probes)
+    history = (output.HistoryWriter(out / "history.csv", append=resumed, probes=probes,
+                                    stepping=model.stepper is not None)
                if spec.history else None)
     series = None
     if spec.series_every is not None:
@@ -83,12 +84,12 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
         checkpoint.save(m, checkpoints, probes, keep=keep, extra={"scene_path": str(scene_path)})
 
     def after_step(m):
-        last = m.step_count == m.steps_planned
+        last = m.finished
         if probes is not None:
             probes(m)                  # before the history, which reads its last sample
-        if history and (m.step_count % every == 0 or last):
+        if history and (m.on_grid(every) or last):
             history.write(m)
-        if series and (m.step_count % spec.series_every == 0 or last):
+        if series and (m.on_grid(spec.series_every) or last):
             series.write(m)
         if checkpoint_every and m.step_count % checkpoint_every == 0:
             save_checkpoint(m)
@@ -107,12 +108,12 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
             progress.start(model)
         try:
             with signals:
-                model.run(model.steps_planned - model.step_count, callback=after_step)
+                model.run(callback=after_step)     # to the end (or the step cap)
         except HealthStop as exc:      # the model is at the last good state: write it below
             stop = exc
         except Signalled as exc:       # at the end of a step: write the state reached below
             signalled = exc
-            if history and model.step_count % every != 0:
+            if history and not model.on_grid(every):
                 history.write(model)   # the history ends at the step the outputs hold
             if series:
                 series.write(model)
@@ -131,6 +132,7 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     summary = {"scene": str(scene_path), "discs": model.state.count,
                "steps": steps, "time": model.time, "wall_s": wall,
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
+               "stepping": model.stepper.counts() if model.stepper is not None else None,
                "phases_s": dict(model.times.seconds), "kernels": kernels.name(),
                "solver": model.scene.solver.name, "energy": model.energy(), "stopped": None,
                "probes": probes.values() if probes is not None else {}}

@@ -10,7 +10,19 @@
   system (stiff contacts, large dt), or one cg does not solve in those iterations to
   its tolerance (true residual), is solved directly.
 
+  ``auto`` remembers a failure: consecutive systems (open-close rounds, Newton iterations,
+  steps) change little, so a system cg failed on is followed by more. After a failed cg
+  the next 1 solve that passes the forward-error test goes straight to the direct solve;
+  a further consecutive failure doubles that (2, 4, 8, ... at most ``AUTO_MAX_SKIP``
+  solves), and a success resets it. The memory only picks which of two acceptable
+  answers is computed (cg to its tolerance in the true residual, or LU to round-off);
+  it is solver state, not physics, and is not in checkpoints: a resumed run may choose
+  cg or direct differently on a solve, which changes results at the cg tolerance only.
+
 Every solve reports its iterations, relative residual and normwise backward error.
+Every solver counts its work, summed over its solves (``counters()``): ``solves``,
+``cg_attempts``, ``cg_failures``, ``cg_iterations`` (failed attempts included) and
+``factorizations`` (direct solves, one sparse LU each).
 """
 from __future__ import annotations
 
@@ -28,6 +40,8 @@ AUTO_CG_ITERATIONS = 100
 #: its relative error is up to tol * cond(K); with the inertia dominating the diagonal,
 #: cond(K) is about 1 + the system's stiffness ratio (see StepSystem.stiffness_ratio)
 AUTO_FORWARD_ERROR = 1e-6
+#: longest run of solves ``auto`` sends straight to the direct solve after cg failed
+AUTO_MAX_SKIP = 64
 
 
 @dataclass
@@ -38,26 +52,48 @@ class SolveInfo:
     method: str = ""        # what solved it: "direct" or "cg"
 
 
-def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float) -> tuple[float, float]:
-    """(relative residual, normwise backward error) of a solution x with residual r.
+def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float,
+             norms: tuple[float, float] | None = None) -> tuple[float, float]:
+    """(relative residual, normwise backward error) of a solution x with residual r;
+    ``norms``: (||r||, ||b||) when the caller has them (2-norms).
 
     The backward error is the smallest relative change of K and F that makes x exact
     (Rigal-Gaches); a stable solve has it near machine epsilon whatever the condition of
     K, while the relative residual grows with the condition.
     """
-    nb = np.linalg.norm(b)
-    rel = float(np.linalg.norm(r) / nb) if nb > 0 else float(np.linalg.norm(r))
+    nr, nb = (np.linalg.norm(r), np.linalg.norm(b)) if norms is None else norms
+    rel = float(nr / nb) if nb > 0 else float(nr)
     den = norm_a * float(np.abs(x).max(initial=0.0)) + float(np.abs(b).max(initial=0.0))
     back = float(np.abs(r).max(initial=0.0) / den) if den > 0 else 0.0
     return rel, back
 
 
-class DirectSolver:
+class Counted:
+    """The work counters of a solver, plain ints summed over its solves (module docstring)."""
+
+    COUNTERS = ("solves", "cg_attempts", "cg_failures", "cg_iterations", "factorizations")
+
+    def __init__(self):
+        self.solves = self.cg_attempts = self.cg_failures = self.cg_iterations = 0
+        self.factorizations = 0
+
+    def counters(self) -> dict[str, int]:
+        return {name: getattr(self, name) for name in self.COUNTERS}
+
+    def _count_cg(self, iterations: int, converged: bool) -> None:
+        self.cg_attempts += 1
+        self.cg_iterations += iterations
+        self.cg_failures += 0 if converged else 1
+
+
+class DirectSolver(Counted):
     """Sparse LU (SuperLU) of the assembled matrix with a symmetric fill-reducing ordering."""
 
     name = "direct"
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
+        self.solves += 1
+        self.factorizations += 1
         csc = system.assembled().tocsc()
         try:
             x = spla.spsolve(csc, b, permc_spec="MMD_AT_PLUS_A")
@@ -94,33 +130,43 @@ def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: 
     return x, max_iterations, False
 
 
-class CGSolver:
+class CGSolver(Counted):
     """Matrix-free conjugate gradients with a Jacobi preconditioner, warm-started."""
 
     name = "cg"
 
     def __init__(self, tolerance: float = 1e-10, max_iterations: int = 1000):
+        super().__init__()
         self.tolerance = tolerance
         self.max_iterations = max_iterations
 
     def attempt(self, system, b, x0, max_iterations):
         """(x, SolveInfo) and the iterations, or (None, iterations) when cg cannot deliver
         the tolerance (non-positive diagonal, no convergence, or a true residual above it)."""
+        out, its = self._run(system, b, x0, max_iterations)
+        self._count_cg(its, out is not None)
+        return out, its
+
+    def _run(self, system, b, x0, max_iterations):
         diag = system.diagonal_entries
-        if np.any(diag <= 0.0) or not np.all(np.isfinite(diag)):
+        # every entry > 0 and finite (a NaN fails the first test); two reductions, not four
+        if not (diag.min(initial=np.inf) > 0.0 and diag.max(initial=0.0) < np.inf):
             return None, 0
         x0 = np.zeros_like(b) if x0 is None else x0
         x, its, ok = pcg(system.matvec, b, x0, 1.0 / diag, self.tolerance, max_iterations)
         if not ok or not np.all(np.isfinite(x)):
             return None, its
         r = system.matvec(x) - b
-        if np.linalg.norm(r) > self.tolerance * np.linalg.norm(b):
+        nr, nb = np.linalg.norm(r), np.linalg.norm(b)
+        if nr > self.tolerance * nb:
             # the recursively updated residual drifted from the true one: on an
             # ill-conditioned system cg cannot deliver the tolerance
             return None, its
-        return (x, SolveInfo(its, *_measure(r, x, b, system.norm_inf_bound()), method="cg")), its
+        info = SolveInfo(its, *_measure(r, x, b, system.norm_inf_bound(), (nr, nb)), method="cg")
+        return (x, info), its
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
+        self.solves += 1
         out, its = self.attempt(system, b, x0, self.max_iterations)
         if out is None:
             raise NumericalError(f"cg did not reach the relative residual {self.tolerance:g} within "
@@ -128,22 +174,35 @@ class CGSolver:
         return out
 
 
-class AutoSolver:
-    """cg while it converges within AUTO_CG_ITERATIONS, else a direct solve."""
+class AutoSolver(Counted):
+    """cg while it converges within AUTO_CG_ITERATIONS, else a direct solve; after a failed
+    cg, the next ``skip`` solves are direct (the back-off of the module docstring)."""
 
     name = "auto"
 
     def __init__(self, tolerance: float = 1e-10, max_iterations: int = 1000):
+        super().__init__()
         self.cg = CGSolver(tolerance, max_iterations)
         self.direct = DirectSolver()
         self.cap = min(max_iterations, AUTO_CG_ITERATIONS)
+        self.skip = 0       # solves left that go straight to the direct solve
+        self.backoff = 0    # length of the last skip (0: cg did not fail since its last success)
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
+        self.solves += 1
         its = 0
         if self.cg.tolerance * (1.0 + system.stiffness_ratio()) <= AUTO_FORWARD_ERROR:
-            out, its = self.cg.attempt(system, b, x0, self.cap)
-            if out is not None:
-                return out
+            if self.skip > 0:
+                self.skip -= 1
+            else:
+                out, its = self.cg.attempt(system, b, x0, self.cap)
+                self._count_cg(its, out is not None)
+                if out is not None:
+                    self.backoff = 0
+                    return out
+                self.backoff = min(max(2 * self.backoff, 1), AUTO_MAX_SKIP)
+                self.skip = self.backoff
+        self.factorizations += 1
         x, info = self.direct.solve(system, b)
         info.iterations = its
         return x, info

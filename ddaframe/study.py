@@ -1,4 +1,5 @@
-"""Error against run time: a scene run over a ladder of time steps, integrators and solvers.
+"""Error against run time: a scene run over a ladder of time steps (and of tolerances of
+error-controlled steps), integrators and solvers.
 
 For every setting the scene's probes (plus the energy balance) are measured and compared
 with a reference:
@@ -14,7 +15,9 @@ solver reported as ``none``.
 
 The error is relative (|value - reference| / |reference|) unless the reference is 0,
 where it is absolute. The observed order is the least-squares slope of log(error)
-against log(dt) over the finished runs of one integrator/solver line.
+against log(dt) over the finished runs of one integrator/solver line; for a line of
+tolerances (``time.tolerance``, the first step ``tolerance_dt``) it is the slope against
+log(tolerance): 1 when the error follows the tolerance.
 Wall time counts the time loop only (scene set-up excluded).
 """
 from __future__ import annotations
@@ -52,6 +55,13 @@ class Run:
     values: dict[str, float]
     errors: dict[str, float] = field(default_factory=dict)
     newton_iterations: int = 0      # re-linearised solves of nonlinear contact laws
+    tolerance: float | None = None  # error-controlled steps (dt: the first step); None: fixed dt
+    rejected: int = 0               # error-controlled steps redone shorter
+
+    @property
+    def line(self) -> str:
+        """The integrator/solver line, with "tolerance" for error-controlled runs."""
+        return f"{self.integrator}/{self.solver}" + (" tolerance" if self.tolerance else "")
 
 
 @dataclass
@@ -78,7 +88,7 @@ class StudyResult:
     def lines(self) -> dict[str, list[Run]]:
         out: dict[str, list[Run]] = {}
         for r in self.runs:
-            out.setdefault(f"{r.integrator}/{r.solver}", []).append(r)
+            out.setdefault(r.line, []).append(r)
         return out
 
 
@@ -141,19 +151,22 @@ class Study:
         self.probes = probes
         self.conservative = conservative(self.data)
 
-    def model(self, dt: float, integrator: str, solver: str):
+    def model(self, dt: float, integrator: str, solver: str, tolerance: float | None = None):
         from .model import Model
         changes = {"time": {"dt": dt, "steps": max(1, round(self.end / dt))}, "integrator": integrator}
+        if tolerance is not None:       # output grid: the end only, so it does not bound the steps
+            changes["time"] = {"dt": dt, "steps": None, "end": self.end, "tolerance": tolerance}
+            changes["output"] = {"every": max(1, round(self.end / dt)), "series_every": None}
         if solver != "none":
             changes["solver"] = {"name": solver}
         data = with_changes(self.data, changes)
         scene = build_scene(data, source=self.path)
         return Model(scene)
 
-    def run(self, dt: float, integrator: str, solver: str) -> Run:
-        model = self.model(dt, integrator, solver)
+    def run(self, dt: float, integrator: str, solver: str, tolerance: float | None = None) -> Run:
+        model = self.model(dt, integrator, solver, tolerance)
         rec = ProbeRecorder(model, self.probes)
-        totals = {"contact": 0, "solver": 0, "newton": 0, "cuts": 0}
+        totals = {"contact": 0, "solver": 0, "newton": 0, "cuts": 0, "rejected": 0}
 
         def after(m):
             rec(m)
@@ -162,6 +175,7 @@ class Study:
             totals["solver"] += s.solver_iterations
             totals["newton"] += s.newton_iterations
             totals["cuts"] += s.cuts
+            totals["rejected"] += s.rejected
 
         stopped = None
         t0 = time.perf_counter()
@@ -171,8 +185,9 @@ class Study:
             stopped = str(exc)
         wall = time.perf_counter() - t0
         values = rec.values() if stopped is None else {p.name: float("nan") for p in self.probes}
-        return Run(integrator, solver, dt, model.steps_planned, wall, totals["contact"],
-                   totals["solver"], totals["cuts"], stopped, values, newton_iterations=totals["newton"])
+        return Run(integrator, solver, dt, model.step_count, wall, totals["contact"],
+                   totals["solver"], totals["cuts"], stopped, values, newton_iterations=totals["newton"],
+                   tolerance=tolerance, rejected=totals["rejected"])
 
 
 def observed_order(dts, errors) -> float:
@@ -185,9 +200,15 @@ def observed_order(dts, errors) -> float:
 
 
 def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=None,
-              reference_dt=None, progress=None) -> StudyResult:
+              reference_dt=None, progress=None, tolerances=(), tolerance_dt=None,
+              tolerance_lines=None) -> StudyResult:
+    """Every integrator/solver over ``dts`` (fixed steps) and over ``tolerances``
+    (error-controlled steps, first step ``tolerance_dt``, default the largest dt or
+    end / 100), the latter only on the (integrator, solver) pairs of ``tolerance_lines``
+    when given."""
     study = Study(scene_path, end)
     say = progress or (lambda msg: None)
+    first = tolerance_dt if tolerance_dt is not None else (max(dts) if dts else study.end / 100)
     runs = []
     for integ in integrators:
         explicit = INTEGRATORS[integ].explicit
@@ -195,6 +216,11 @@ def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=No
             for dt in dts:
                 say(f"{integ}/{solver} dt={dt:g}")
                 runs.append(study.run(dt, integ, solver))
+            if tolerance_lines is not None and (integ, solver) not in tolerance_lines:
+                continue
+            for tol in tolerances:
+                say(f"{integ}/{solver} tolerance={tol:g}")
+                runs.append(study.run(first, integ, solver, tol))
     references: dict[str, Reference] = {}
     need_finer = []
     for p in study.probes:
@@ -208,7 +234,9 @@ def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=No
             need_finer.append(p.name)
     ref_run = None
     if need_finer:
-        rdt = reference_dt if reference_dt is not None else min(dts) / 4
+        finest = [r.dt for r in runs if r.tolerance is None] or [   # else the mean steps
+            study.end / max(r.steps, 1) for r in runs]
+        rdt = reference_dt if reference_dt is not None else min(finest) / 4
         say(f"reference: trapezoidal/direct dt={rdt:g}")
         ref_run = study.run(rdt, "trapezoidal", "direct")
         if ref_run.stopped:
@@ -224,7 +252,8 @@ def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=No
     result = StudyResult(str(study.path), study.end, [p.name for p in study.probes],
                          {p.name: p.unit for p in study.probes}, references, runs, ref_run, {})
     for line, rs in result.lines().items():
-        result.orders[line] = {name: observed_order([r.dt for r in rs], [r.errors[name] for r in rs])
+        x = [r.tolerance if r.tolerance else r.dt for r in rs]
+        result.orders[line] = {name: observed_order(x, [r.errors[name] for r in rs])
                                for name in result.probes}
     return result
 
@@ -236,11 +265,13 @@ def _g(v: float) -> str:
 def format_study(result: StudyResult) -> str:
     """The runs as a text table, the references and the observed orders."""
     names = result.probes
-    head = ["integrator", "solver", "dt", "steps", "wall s", "contact it", "solver it", "newton it", "cuts"]
+    head = ["integrator", "solver", "dt", "tolerance", "steps", "rejected", "wall s", "contact it",
+            "solver it", "newton it", "cuts"]
     head += [f"err {n}" for n in names]
     rows = []
     for r in result.runs:
-        row = [r.integrator, r.solver, f"{r.dt:g}", str(r.steps), f"{r.wall_s:.3f}",
+        row = [r.integrator, r.solver, f"{r.dt:g}", f"{r.tolerance:g}" if r.tolerance else "-",
+               str(r.steps), str(r.rejected), f"{r.wall_s:.3f}",
                str(r.contact_iterations), str(r.solver_iterations), str(r.newton_iterations), str(r.cuts)]
         row += ["stopped" if r.stopped else _g(r.errors[n]) for n in names]
         rows.append(row)
@@ -253,10 +284,12 @@ def format_study(result: StudyResult) -> str:
         kind = "relative" if ref.relative else "absolute"
         out.append(f"reference {n} = {ref.value:.6g} {result.units.get(n, '')} ({ref.source}; {kind} error)")
     for line, orders in result.orders.items():
-        out.append(f"observed order {line}: " + ", ".join(f"{n} {_g(o)}" for n, o in orders.items()))
+        what = "error against tolerance, slope" if line.endswith("tolerance") else "observed order"
+        out.append(f"{what} {line}: " + ", ".join(f"{n} {_g(o)}" for n, o in orders.items()))
     for r in result.runs:
         if r.stopped:
-            out.append(f"stopped {r.integrator}/{r.solver} dt={r.dt:g}: {r.stopped}")
+            setting = f"tolerance={r.tolerance:g}" if r.tolerance else f"dt={r.dt:g}"
+            out.append(f"stopped {r.line} {setting}: {r.stopped}")
     return "\n".join(out)
 
 

@@ -22,28 +22,34 @@ BUNDLED = Path(ddaframe.__file__).resolve().parent / "scenes"
 ROOT = HERE.parent          # the repository, when run from a checkout
 LADDER = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5)
 ALL_INTEGRATORS = ("shi", "trapezoidal", "generalized_alpha", "central_difference")
+#: the lines also run with error-controlled steps (time.tolerance; first step the largest dt)
+TOLERANCE_LINES = (("generalized_alpha", "cg"),)
 
 #: name -> how the study is run and what the page says about the case
 STUDIES = {
     "two_disc_collision": dict(
         scene=BUNDLED / "two_disc_collision.yaml", dts=LADDER, end=None,
+        tolerances=(1e-3, 1e-4, 1e-5, 1e-6),
         title="Two-disc collision",
         about="Two equal discs (r 0.5 m, E 1e4, kp 1e4), head on at 1 m/s. Closed forms: the "
               "contact duration and the restitution of the linear contact with the discs' "
               "uniform strain (`validation/closed_forms.py`)."),
     "sliding_disc": dict(
         scene=HERE / "scenes" / "sliding_disc.yaml", dts=LADDER, end=None,
+        tolerances=(1e-1, 1e-2, 1e-3),
         title="Disc sliding to rolling",
         about="A disc started sliding at 1 m/s on a flat support (Coulomb friction 0.5, stick "
               "spring 1e10). Closed forms: the rolling speed v0 q/(1+q) and spin -v/l "
               "(q = 2 (l/r)^2, l the lever to the contact point), averaged from 0.08 s on."),
     "wave_1d": dict(
         scene=HERE / "scenes" / "wave_1d.yaml", dts=LADDER, end=None,
+        tolerances=(1e-2, 1e-3, 1e-4, 1e-5),
         title="1D wave (paper section 3.1, basic case)",
         about="Impact at 3 m/s on a row of 11 discs. No closed form for the discrete chain's "
               "arrival speed and peak strain: the reference is a finer run."),
     "rockfall_case2": dict(
         scene=HERE / "scenes" / "rockfall_case2.yaml", dts=LADDER + (2e-5,), end=0.025,
+        tolerances=(1e-1, 3e-2, 1e-2, 3e-3, 1e-3),
         title="Rockfall Case 2 (paper section 4): settlement at 25 ms",
         about="436 discs: rock at 10 m/s on a hexagonal sand bed over the lining. The reference "
               "is a finer run; the paper's 0.143 m is compared in docs/validation.md."),
@@ -56,7 +62,8 @@ def run_all(names, json_path: Path | None, figures: Path | None, progress=print)
         spec = STUDIES[name]
         progress(f"study {name}")
         result = run_study(spec["scene"], list(spec["dts"]), ALL_INTEGRATORS, ("direct", "cg"),
-                           end=spec["end"], progress=lambda m: progress(f"  {m}"))
+                           end=spec["end"], progress=lambda m: progress(f"  {m}"),
+                           tolerances=spec["tolerances"], tolerance_lines=TOLERANCE_LINES)
         out[name] = result.to_dict()
         out[name]["scene"] = _rel(out[name]["scene"])
         if figures is not None:
@@ -101,7 +108,12 @@ def _rel(path: str) -> str:
 
 
 def _line(r) -> str:
-    return f"{r['integrator']}/{r['solver']}"
+    return f"{r['integrator']}/{r['solver']}" + (" tolerance" if r.get("tolerance") else "")
+
+
+def _step(r) -> str:
+    """dt, or the tolerance of an error-controlled run."""
+    return f"tolerance {r['tolerance']:g}" if r.get("tolerance") else f"{r['dt']:g}"
 
 
 def probe_names(study: dict) -> list[str]:
@@ -109,9 +121,11 @@ def probe_names(study: dict) -> list[str]:
     return [p for p in study["probes"] if p != "energy_balance"]
 
 
-def cheapest(study: dict, level: float):
-    """The finished run of least wall time whose probe errors are all <= level."""
+def cheapest(study: dict, level: float, controlled: bool | None = None):
+    """The finished run of least wall time whose probe errors are all <= level (only the
+    error-controlled runs, or only the fixed-step ones, when ``controlled`` says so)."""
     ok = [r for r in study["runs"] if not r["stopped"]
+          and (controlled is None or bool(r.get("tolerance")) == controlled)
           and all(r["errors"][p] is not None and r["errors"][p] <= level for p in probe_names(study))]
     return min(ok, key=lambda r: r["wall_s"]) if ok else None
 
@@ -130,16 +144,17 @@ def study_section(name: str, study: dict) -> str:
         out.append(f"| `{p}` | {ref['value']:.6g} {unit} | {ref['source']} | "
                    f"{'relative' if ref['relative'] else 'absolute'} |")
     out.append("")
-    head = ["integrator/solver", "dt [s]", "steps", "wall [s]", "contact it.", "solver it."]
+    head = ["integrator/solver", "dt [s] or tolerance", "steps", "wall [s]", "contact it.", "solver it."]
     head += [f"err `{p}`" for p in names]
     out.append("| " + " | ".join(head) + " |")
     out.append("|" + "|".join("---" for _ in head) + "|")
     for r in study["runs"]:
         errs = ["stopped" if r["stopped"] else _g(r["errors"][p]) for p in names]
-        out.append(f"| {_line(r)} | {r['dt']:g} | {r['steps']} | {r['wall_s']:.3f} | "
+        out.append(f"| {_line(r)} | {_step(r)} | {r['steps']} | {r['wall_s']:.3f} | "
                    f"{r['contact_iterations']} | {r['solver_iterations']} | " + " | ".join(errs) + " |")
     out.append("")
-    out.append("Observed order (least-squares slope of log error against log dt, finished runs):")
+    out.append("Observed order (least-squares slope of log error against log dt, finished runs; "
+               "for a tolerance line, against log tolerance: 1 when the error follows it):")
     out.append("")
     out.append("| integrator/solver | " + " | ".join(f"`{p}`" for p in names) + " |")
     out.append("|---|" + "|".join("---" for _ in names) + "|")
@@ -151,19 +166,32 @@ def study_section(name: str, study: dict) -> str:
         out.append(f"Stopped runs ({len(stops)}), each with its health message:")
         out.append("")
         for r in stops:
-            out.append(f"- {_line(r)}, dt = {r['dt']:g}: {r['stopped']}")
+            setting = _step(r) if r.get("tolerance") else f"dt = {r['dt']:g}"
+            out.append(f"- {_line(r)}, {setting}: {r['stopped']}")
     out.append("")
     out.append("Cheapest setting that reaches a given error in every probe of the case:")
     out.append("")
-    out.append("| error at most | integrator/solver | dt [s] | wall [s] |")
+    out.append("| error at most | integrator/solver | dt [s] or tolerance | wall [s] |")
     out.append("|---|---|---|---|")
     for level in (1e-2, 1e-3, 1e-4):
         best = cheapest(study, level)
         if best is None:
             out.append(f"| {level:g} | none of the runs | - | - |")
         else:
-            out.append(f"| {level:g} | {_line(best)} | {best['dt']:g} | {best['wall_s']:.3f} |")
+            out.append(f"| {level:g} | {_line(best)} | {_step(best)} | {best['wall_s']:.3f} |")
     out.append("")
+    if any(r.get("tolerance") for r in study["runs"]):
+        out += ["Error-controlled against fixed steps (the cheapest run of each kind that reaches "
+                "the error; the ratio is fixed wall / error-controlled wall, > 1 when the "
+                "error-controlled run is cheaper):", "",
+                "| error at most | cheapest fixed dt | cheapest tolerance | ratio |", "|---|---|---|---|"]
+        for level in (1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4):
+            fixed, ctl = cheapest(study, level, False), cheapest(study, level, True)
+            if fixed is None and ctl is None:
+                continue
+            ratio = f"{fixed['wall_s'] / ctl['wall_s']:.2f}" if fixed and ctl else "-"
+            out.append(f"| {level:g} | {_setting(fixed)} | {_setting(ctl)} | {ratio} |")
+        out.append("")
     return "\n".join(out)
 
 
@@ -172,16 +200,22 @@ def _median(values):
     return v[len(v) // 2] if v else None
 
 
+def _fixed(study: dict) -> list[dict]:
+    """The runs with steps of dt (not error-controlled)."""
+    return [r for r in study["runs"] if not r.get("tolerance")]
+
+
 def _order(study: dict, integrator: str):
     """Median observed order of the case's probes over the lines of one integrator."""
-    return _median([o for line, od in study["orders"].items() if line.startswith(integrator + "/")
+    return _median([o for line, od in study["orders"].items()
+                    if line.startswith(integrator + "/") and not line.endswith("tolerance")
                     for p, o in od.items() if p in probe_names(study)])
 
 
 def _floor(study: dict):
     """The error level when no line improves by 3x over the dt ladder (else None)."""
     spans = []
-    for line in study["orders"]:
+    for line in (x for x in study["orders"] if not x.endswith("tolerance")):
         errs = [max(r["errors"][p] for p in probe_names(study)) for r in study["runs"]
                 if _line(r) == line and not r["stopped"]]
         if len(errs) >= 2:
@@ -193,7 +227,7 @@ def _floor(study: dict):
 
 def _cg_agreement(study: dict):
     """Largest relative difference of a probe value between cg and direct, same integrator and dt."""
-    by = {(r["integrator"], r["solver"], r["dt"]): r for r in study["runs"] if not r["stopped"]}
+    by = {(r["integrator"], r["solver"], r["dt"]): r for r in _fixed(study) if not r["stopped"]}
     diffs = []
     for (integ, solver, dt), r in by.items():
         other = by.get((integ, "direct", dt))
@@ -206,14 +240,14 @@ def _cg_agreement(study: dict):
 
 def _cg_speedup(study: dict):
     """Median wall-time ratio direct / cg over the runs of the same integrator and dt."""
-    by = {(r["integrator"], r["solver"], r["dt"]): r for r in study["runs"] if not r["stopped"]}
+    by = {(r["integrator"], r["solver"], r["dt"]): r for r in _fixed(study) if not r["stopped"]}
     return _median([by[(i, "direct", dt)]["wall_s"] / r["wall_s"] for (i, solver, dt), r in by.items()
                     if solver == "cg" and (i, "direct", dt) in by])
 
 
 def _largest_dt(study: dict, integrator: str, level: float):
     """Largest dt of an integrator's finished runs with every probe error <= level."""
-    ok = [r["dt"] for r in study["runs"] if r["integrator"] == integrator and not r["stopped"]
+    ok = [r["dt"] for r in _fixed(study) if r["integrator"] == integrator and not r["stopped"]
           and all(r["errors"][p] is not None and r["errors"][p] <= level for p in probe_names(study))]
     return max(ok) if ok else None
 
@@ -225,7 +259,10 @@ def explicit_limit(scene_path) -> float:
 
 
 def _setting(run) -> str:
-    return f"{_line(run)}, dt {run['dt']:g} ({run['wall_s']:.2f} s)" if run else "not reached"
+    if not run:
+        return "not reached"
+    step = _step(run) if run.get("tolerance") else f"dt {run['dt']:g}"
+    return f"{_line(run)}, {step} ({run['wall_s']:.2f} s)"
 
 
 def advice(data: dict) -> str:
@@ -307,11 +344,15 @@ do not edit by hand. The runs and the figures come from
 
     python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
 
-(about 6 minutes on 2 cores). Each case is one `ddaframe study` (see its `--help`): for
+(about 5 minutes on one core). Each case is one `ddaframe study` (see its `--help`): for
 example the first one is
 
     ddaframe study ddaframe/scenes/two_disc_collision.yaml --dt 1e-3,5e-4,2e-4,1e-4,5e-5 \\
-        --integrator shi,trapezoidal,central_difference --solver direct,cg --plot wp.png
+        --integrator shi,trapezoidal,generalized_alpha,central_difference --solver direct,cg \\
+        --tolerance 1e-3,1e-4,1e-5,1e-6 --plot wp.png
+
+(the study runs the `--tolerance` ladder on every line; the page's runs have it on
+`generalized_alpha/cg` only).
 
 Errors are against the reference named in each table: a closed form where the case has
 one, otherwise a finer run (trapezoidal, direct solver, the smallest dt / 4). Wall time is
@@ -322,8 +363,132 @@ dissipation.
 """
 
 
+#: the error-controlled studies' committed results (docs/accuracy.md's last sections)
+TOLERANCE_JSON = ROOT / "docs" / "tolerance.json"
+STIFF_JSON = ROOT / "docs" / "stiff_rockfall.json"
+
+
+def _read(path: Path):
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def _stiff_best(stiff: dict, level: float, controlled: bool):
+    """The stiff rockfall's cheapest run of one kind within ``level`` of the reference."""
+    ok = [r for r in stiff["runs"] if not r["stopped"] and bool(r.get("tolerance")) == controlled
+          and abs(r["uy"] - stiff["reference"]) <= level * abs(stiff["reference"])]
+    return min(ok, key=lambda r: r["wall_s"]) if ok else None
+
+
+def _stiff_setting(r) -> str:
+    if r is None:
+        return "not reached"
+    step = f"tolerance {r['tolerance']:g}" if r.get("tolerance") else f"dt {r['dt']:g}"
+    return f"{r['integrator']}, {step} ({r['wall_s']:.1f} s, {r['steps']} steps)"
+
+
+def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
+    from ddaframe_validation import tolerance as tolerance_study
+    out = ["## Error-controlled steps", "",
+           "`time: {dt, end, tolerance}` chooses every step from the local error estimate of the "
+           "scheme in use (derivation: docs/formulation.md §5.7): the tolerance is the displacement "
+           "error allowed at the end, as a fraction of the smallest disc radius. Each case below has a "
+           "`generalized_alpha/cg tolerance` line beside its fixed-dt lines (first step: the largest "
+           "dt of the ladder) and a table of the cheapest run of each kind at equal error.", ""]
+    if tol is not None:
+        out += ["**Does the error follow the tolerance?** The error the tolerance names (root mean "
+                "square over the discs of the position error at the end, / the smallest radius), "
+                "against a trapezoidal run with a fine fixed step; "
+                "`python -m ddaframe_validation.tolerance --json docs/tolerance.json` (about 20 s). "
+                "tests/step/test_stepsize.py checks these runs: error / tolerance within a factor 2 "
+                "of the measured range (0.13-1.5 for the second-order schemes, 0.06-0.1 for `shi`) "
+                "and a slope within 0.25 of 1.", "", tolerance_study.table(tol), "",
+                "The second-order schemes land between 1/8 and 1.5 times the tolerance over three decades "
+                "(the estimate is of the leading term only, and the local errors of an oscillation "
+                "partly cancel); `shi` lands 10-17 times below it (its velocity error is bounded as "
+                "if it acted for the whole rest of the run). The sliding disc's error stays below "
+                "the tolerance but does not follow it: its support disc's breathing mode (r = 1000 m), "
+                "which the estimate resolves like any other motion, sets the step at loose "
+                "tolerances, and at tight ones the error reaches the reference's own.", ""]
+    if stiff is not None:
+        out += ["**The stiff rockfall** (the shared `rockfall_case1_rigid_stiff.yaml`: 401 rigid discs, "
+                "contact springs 1e8, `cundall_strack`, rock at 10 m/s; the rock's rebound "
+                "displacement at 25 ms; explicit limit about 1.2e-5 s; reference "
+                f"{stiff['reference']:.5f} m, the mean of `trapezoidal` and `generalized_alpha` at dt "
+                "5e-6). `python -m ddaframe_validation.stiff_rockfall "
+                "../shared/scenes/rockfall_case1_rigid_stiff.yaml --json docs/stiff_rockfall.json` "
+                "(about 9 minutes, one thread):", "",
+                "| integrator | dt [s] or tolerance | steps (rejected) | wall [s] | open-close rounds / step | "
+                "error against the reference |", "|---|---|---|---|---|---|"]
+        for r in stiff["runs"] + stiff["reference_runs"]:
+            step = f"tolerance {r['tolerance']:g}" if r.get("tolerance") else f"{r['dt']:g}"
+            err = ("stopped: " + r["stopped"] if r["stopped"] else
+                   f"{100 * (r['uy'] - stiff['reference']) / abs(stiff['reference']):+.2f} %")
+            out.append(f"| {r['integrator']} | {step} | {r['steps']} ({r.get('rejected', 0)}) | "
+                       f"{r['wall_s']:.1f} | {r['rounds']:.2f} | {err} |")
+        out += ["", "| error at most | cheapest fixed dt | cheapest tolerance | ratio |", "|---|---|---|---|"]
+        for level in (0.05, 0.02, 0.005):
+            fixed, ctl = _stiff_best(stiff, level, False), _stiff_best(stiff, level, True)
+            ratio = f"{fixed['wall_s'] / ctl['wall_s']:.1f}" if fixed and ctl else "-"
+            out.append(f"| {100 * level:g} % | {_stiff_setting(fixed)} | {_stiff_setting(ctl)} | {ratio} |")
+        out += ["", "The error-controlled run takes large steps where the bed is quiet and short ones "
+                "through the impact; errors below about 0.3 % are within the spread of the two "
+                "reference runs.", ""]
+    return "\n".join(out)
+
+
+def scene_advice(data: dict, stiff: dict | None) -> str:
+    """Kind by kind: the integrator and tolerance to choose, each with its measured row."""
+    out = ["## Which integrator and tolerance, by kind of scene", "",
+           "Each row: the cheapest run that reaches the error, of all fixed-dt runs, of "
+           "`generalized_alpha` at a fixed dt, and of `generalized_alpha` with a tolerance; the "
+           "ratio is the wall time of the best fixed `generalized_alpha` run over the "
+           "error-controlled one (> 1: the tolerance is cheaper).", "",
+           "| kind of scene | choose | measured |", "|---|---|---|"]
+
+    def best(study, level, controlled, integrator=None):
+        runs = [r for r in study["runs"] if integrator is None or r["integrator"] == integrator]
+        return cheapest(dict(study, runs=runs), level, controlled)
+
+    def row(kind, choice, name, level):
+        study = data.get(name)
+        if study is None:
+            return
+        anyfixed = best(study, level, False)
+        fixed, ctl = best(study, level, False, "generalized_alpha"), best(study, level, True)
+        ratio = f"; ratio {fixed['wall_s'] / ctl['wall_s']:.2f}" if fixed and ctl else ""
+        out.append(f"| {kind} | {choice} | {STUDIES[name]['title']}, error <= {level:g}: "
+                   f"{_setting(anyfixed)}; {_setting(fixed)}; {_setting(ctl)}{ratio} |")
+
+    row("impact of a few bodies, smooth contact", "a second-order scheme; `generalized_alpha` with "
+        "`time.tolerance` (1e-4 to 1e-6) to ask for an accuracy instead of choosing dt, at somewhat "
+        "more than the cost of its best fixed dt (the ratio: rejected steps, and a displacement "
+        "tolerance is not the probes' error); `central_difference` is cheaper per step while dt is "
+        "below its limit", "two_disc_collision", 1e-3)
+    row("stress waves in a chain or bed", "the same: `generalized_alpha` with `time.tolerance`, or "
+        "a fixed dt from this page", "wave_1d", 1e-3)
+    row("granular impact with friction, soft contacts", "`generalized_alpha` or `shi` at a fixed dt "
+        "near the paper's: every scheme converges at order below 1 here and the bed is active "
+        "throughout, so the tolerance only adds rejected steps", "rockfall_case2", 2e-2)
+    if stiff is not None:
+        fixed, ctl = _stiff_best(stiff, 0.02, False), _stiff_best(stiff, 0.02, True)
+        ratio = f"; ratio {fixed['wall_s'] / ctl['wall_s']:.1f}" if fixed and ctl else ""
+        out.append("| stiff rock, stiff contacts (omega dt >> 1) | `generalized_alpha` with "
+                   "`time.tolerance` 1e-2 (`trapezoidal` stops on energy growth at large dt, `shi` "
+                   f"damps the rebound) | stiff rockfall (below), error <= 2 %: fixed "
+                   f"{_stiff_setting(fixed)}; {_stiff_setting(ctl)}{ratio} |")
+    out.append("| quasi-static (bring a packing or slope to rest) | `shi` with `integrator.dynamics: 0` "
+               "and a large fixed dt, no tolerance (the estimate measures transient accuracy, which "
+               "a relaxation does not need) | column of 5 discs on a floor: 5 steps to an unbalanced "
+               "force of 1e-6 W at dt 0.01 s, 2 at dt 0.1 s, against 82 dynamic steps at the best dt "
+               "(docs/walls.md, tests/step/test_quasi_static.py) |")
+    out.append("")
+    return "\n".join(out)
+
+
 def write_doc(data: dict, path: Path) -> None:
-    parts = [HEADER, advice(data)] + [study_section(n, s) for n, s in data.items()]
+    tol, stiff = _read(TOLERANCE_JSON), _read(STIFF_JSON)
+    parts = ([HEADER, advice(data), scene_advice(data, stiff)] + [study_section(n, s) for n, s in data.items()]
+             + [tolerance_section(tol, stiff)])
     path.write_text("\n".join(parts).rstrip() + "\n")
 
 

@@ -25,6 +25,7 @@ from ddaframe.errors import PluginError
 from ddaframe.scene import schema
 from ddaframe.scene.resolved import (
     ResolvedScene,
+    Stepping,
     ContactSpec,
     Detection,
     Discs,
@@ -105,6 +106,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     return ResolvedScene(
         dt=scene.time.dt,
         steps=_steps(scene.time),
+        stepping=_stepping(scene.time),
         gravity=_gravity(scene.gravity),
         characteristic_length=scene.characteristic_length,
         materials=materials,
@@ -140,6 +142,14 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
 # ===================================================================== building
 
 
+def _stepping(time: schema.Time) -> Stepping | None:
+    """Error-controlled steps, or None for steps of dt."""
+    if time.tolerance is None:
+        return None
+    return Stepping(time.tolerance, time.end, 1e-6 * time.dt if time.dt_min is None else time.dt_min,
+                    float("inf") if time.dt_max is None else time.dt_max)
+
+
 def _steps(time: schema.Time) -> int:
     """Number of steps: given, or round(end / dt)."""
     if time.steps is not None:
@@ -160,9 +170,15 @@ PHYSICAL_POISSON = 0.5
 
 
 def _warnings(scene: schema.Scene) -> tuple[str, ...]:
-    return tuple(f"materials.{name}.poisson = {m.poisson:g} is above {PHYSICAL_POISSON:g}, the largest "
-                 f"Poisson's ratio of an isotropic solid; the disc model accepts it (E / (1 - nu) is "
-                 f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON)
+    out = [f"materials.{name}.poisson = {m.poisson:g} is above {PHYSICAL_POISSON:g}, the largest "
+           f"Poisson's ratio of an isotropic solid; the disc model accepts it (E / (1 - nu) is "
+           f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON]
+    t = scene.time
+    if t.tolerance is not None and scene.output.history and scene.output.every == 1:
+        out.append(f"time.tolerance with output.every = 1: the steps land on every output time "
+                   f"(k dt = k {t.dt:g} s), so no step exceeds dt; set output.every to the output "
+                   f"spacing in steps of dt (e.g. output.every = 10 for rows every {10 * t.dt:g} s)")
+    return tuple(out)
 
 
 def _materials(scene: schema.Scene) -> Materials:

@@ -187,9 +187,18 @@ class ProbeSpec:
 
 
 @dataclass(frozen=True)
+class Stepping:
+    """Error-controlled steps (``time.tolerance``): see ``ddaframe.stepsize``."""
+    tolerance: float            # displacement error allowed at `end`, / mean radius
+    end: float                  # s
+    dt_min: float               # s
+    dt_max: float               # s (inf: only the output grid bounds the step)
+
+
+@dataclass(frozen=True)
 class ResolvedScene:
     dt: float
-    steps: int
+    steps: int                            # with a tolerance: round(end / dt), a guess
     gravity: np.ndarray | None            # (2,) or None when absent or zero
     characteristic_length: float | None
     materials: Materials
@@ -202,6 +211,7 @@ class ResolvedScene:
     prescribed_motion: tuple[PrescribedMotion, ...] = ()
     dynamics: float = 1.0                 # factor on the velocities carried into each step
     rho_infinity: float = 0.0             # generalized_alpha's spectral radius at w dt -> inf
+    stepping: "Stepping | None" = None    # error-controlled steps; None: fixed dt
     solver: SolverSpec = SolverSpec()
     output: OutputSpec = OutputSpec()
     health: HealthSpec = HealthSpec()

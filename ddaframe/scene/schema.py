@@ -80,12 +80,26 @@ the scene builder can refuse it with the range the law declares)."""
 
 
 class Time(StrictModel):
-    """Time stepping: the step ``dt`` and either ``steps`` or ``end``."""
+    """Time stepping: the step ``dt`` and either ``steps`` or ``end``; with a `tolerance`,
+    steps chosen from a local error estimate (docs/accuracy.md, "Error-controlled steps")."""
 
     dt: float = Field(
         ge=1e-12, description="Time step in s (at least 1e-12 s: with 20 step cuts a step stays "
-        "above 1e-18 s, so dt^2 in the inertia term stays a normal number).",
+        "above 1e-18 s, so dt^2 in the inertia term stays a normal number). With `tolerance`: "
+        "the first step, and the spacing of the output grid (output.every counts steps of dt).",
         json_schema_extra=unit("s"))
+    tolerance: float | None = Field(
+        default=None, gt=0, lt=1, description="Error-controlled steps: the displacement error "
+        "allowed at `end`, as a fraction of the smallest disc radius; each step is chosen from the "
+        "integrator's local error estimate and redone shorter when it exceeds its share. Needs "
+        "`end`. None: every step is dt.", json_schema_extra=unit("-"))
+    dt_min: float | None = Field(
+        default=None, ge=1e-12, description="Smallest step of an error-controlled run in s (a "
+        "step at dt_min is accepted whatever its error estimate, and counted). Default "
+        "1e-6 dt.", json_schema_extra=unit("s"))
+    dt_max: float | None = Field(
+        default=None, gt=0, description="Largest step of an error-controlled run in s. Default: "
+        "no bound but the output grid.", json_schema_extra=unit("s"))
     steps: int | None = Field(
         default=None, ge=0, description="Number of steps (give this or `end`).",
         json_schema_extra=unit("steps"),
@@ -104,6 +118,21 @@ class Time(StrictModel):
                 "give exactly one of 'steps' or 'end'",
                 "steps (integer >= 0) or end (number > 0, in s), not both",
             )
+        if self.tolerance is None:
+            for key in ("dt_min", "dt_max"):
+                if getattr(self, key) is not None:
+                    raise rule_error(f"{key} = {getattr(self, key):g} without tolerance",
+                                     f"{key} only with time.tolerance (error-controlled steps)")
+            return self
+        if self.end is None:
+            raise rule_error("tolerance needs end, not steps (the number of steps follows "
+                             "from the error)", "end (number > 0, in s) with tolerance")
+        low = self.dt_min if self.dt_min is not None else 0.0
+        if self.dt_max is not None and self.dt_max < low:
+            raise rule_error(f"dt_max = {self.dt_max:g} is below dt_min = {low:g}",
+                             "dt_max >= dt_min")
+        if low > self.dt:
+            raise rule_error(f"dt_min = {low:g} is above dt = {self.dt:g}", "dt_min <= dt")
         return self
 
 

@@ -116,7 +116,31 @@ def test_study_cli_writes_json_and_a_work_precision_plot(tmp_path):
     assert out_png.stat().st_size > 10_000
 
 
+def test_study_tolerance_ladder_beside_the_dt_ladder(tmp_path):
+    """--tolerance adds error-controlled runs on every line: their own line in the table, the
+    JSON and the orders (the slope against log tolerance), and on the one diagram."""
+    out_json, out_png = tmp_path / "s.json", tmp_path / "wp.png"
+    path = write_scene(tmp_path, breathing_scene())
+    proc = run_cli("study", path, "--dt", f"{PERIOD / 32},{PERIOD / 64}", "--tolerance", "1e-7,1e-8,1e-9",
+                   "--integrator", "trapezoidal", "--json", out_json, "--plot", out_png, "--quiet",
+                   timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "error against tolerance, slope trapezoidal/direct tolerance" in proc.stdout
+    data = json.loads(out_json.read_text())
+    controlled = [r for r in data["runs"] if r["tolerance"]]
+    assert [r["tolerance"] for r in controlled] == [1e-7, 1e-8, 1e-9]
+    assert set(data["orders"]) == {"trapezoidal/direct", "trapezoidal/direct tolerance"}
+    # a tighter tolerance takes more steps and gives a smaller error (the breathing amplitude
+    # l eps is about 1.5e-6 m = 3e-6 of the radius: these tolerances are its fractions)
+    steps = [r["steps"] for r in controlled]
+    errors = [r["errors"]["strain"] for r in controlled]
+    assert steps == sorted(steps) and steps[0] < steps[-1] and errors[-1] < errors[0]
+    assert out_png.stat().st_size > 10_000
+
+
 BAD = {
+    "no-ladder": ([], ["--dt", "--tolerance"]),
+    "tolerance-above-1": (["--tolerance", "2"], ["--tolerance", "below 1"]),
     "dt-not-a-number": (["--dt", "1e-3,abc"], ["--dt", "'abc'"]),
     "dt-negative": (["--dt=-1e-3"], ["--dt", "'-1e-3'", "> 0"]),
     "unknown-integrator": (["--dt", "1e-3", "--integrator", "shi,euler"], ["--integrator", "'euler'", "trapezoidal"]),

@@ -49,7 +49,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
                 validation_scenes.load("rockfall_case4"), {"solver": solver}))
         return Model.from_dict(rockfall_scene(discs, steps, solver=solver, laws=laws, rigid=rigid))
 
-    walls, setups, phases, solver_its, contact_its, builds = [], [], [], [], [], []
+    walls, setups, phases, solver_its, contact_its, builds, work = [], [], [], [], [], [], []
     for _ in range(repeats):      # each repeat: a fresh model, its first ``steps`` steps
         t0 = perf_counter()
         model = build()
@@ -67,6 +67,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         solver_its.append(counts[0] / steps)
         contact_its.append(counts[1] / steps)
         builds.append(model.contact_stage.verlet.builds)
+        work.append({k: v / steps for k, v in model.solver.counters().items()})
         setup = statistics.median(setups)
     k = walls.index(statistics.median_low(walls))       # the median repeat, whole
     n = model.state.count
@@ -81,6 +82,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         "us_per_disc_step_min": min(walls) / steps / n * 1e6,
         "phases_s_per_step": {p: v / steps for p, v in phases[k].items()},
         "solver_iterations_per_step": solver_its[k], "contact_iterations_per_step": contact_its[k],
+        "solver_work_per_step": work[k],    # solves, cg attempts / failures / iterations, factorizations
         "list_builds": builds[k], "contacts": int(model.last_stats.candidates),
         "closed": int(model.last_stats.closed),
         "peak_rss_bytes": peak, "baseline_rss_bytes": baseline,

@@ -1,0 +1,178 @@
+"""Error-controlled time steps (``time: {tolerance, dt_min, dt_max}``).
+
+**Estimate.** For the Newmark family with Bossak's alpha_m (``integrators``), the leading
+local error of one step taken from exact start values is, with a0 and a1 the algorithmic
+accelerations at the two ends of the step (docs/accuracy.md, "Error-controlled steps",
+derives it):
+
+    e_D = (beta + alpha_m / 2 - 1/6) dt^2 (a1 - a0)       displacement
+    e_V = (gamma + alpha_m - 1/2) dt (a1 - a0)            velocity
+
+For alpha_m = 0, e_D is Zienkiewicz & Xie's (1991) estimate; e_V vanishes for the
+second-order schemes (trapezoidal, generalized_alpha, central differences) and is
+dt / 2 (a1 - a0) for ``shi``, whose first-order error is its velocity's. Both come from
+the step's own a0 and a1: no extra solve (step doubling would cost two more steps per
+step). At a contact closing or opening, a1 - a0 holds the contact force's jump, so an
+impact shortens the steps around it.
+
+**Norm.** The tolerance is the displacement error allowed at the end time T, as a fraction
+of the smallest disc radius R (the length contacts are resolved on): E = tolerance R. It
+is shared among the steps in proportion to their length (error per unit step, so that
+the global error follows the tolerance rather than the number of steps): a step of dt may
+make the displacement error E dt / T and the velocity error E dt / T^2 (a velocity
+error, acting for the rest of the run, at most T, moves the discs by that times T). The
+step's error ratio is
+
+    r = max(||e_D|| / (E dt / T), ||e_V|| / (E dt / T^2))
+
+with ||.|| the root mean square over the discs of the length of each disc's four
+unknowns (the scaled l phi and l eps are lengths too), the norm of ODE codes.
+
+**Controller.** The elementary controller of ODE codes (Hairer, Norsett & Wanner, II.4):
+a step with r <= 1 is accepted, one with r > 1 is redone from its start state; either way
+the next step is dt min(GROW, max(SHRINK, SAFETY r^(-1/q))), with q the order of r in dt
+(2 when e_V vanishes, 1 for ``shi``), within [dt_min, dt_max]. A step at dt_min is
+accepted whatever r (and counted). A step whose health checks fail is redone at dt / 4.
+
+**Contact events.** A contact that closes or opens within a step puts its force's jump
+into a1 - a0, so a step whose closing or opening makes a larger error than its share is
+redone shorter, like any other. A step in which a disc travels more than ``MAX_TRAVEL`` of
+its radius is redone shorter too: two approaching discs then close their gap by at most
+half the smaller radius per step, so a closing is always seen at the end of a step,
+never jumped over.
+
+**Output grid.** Steps land on the output times k ``output.every`` dt (and the series'
+k ``output.series_every`` dt, and ``end``): a step that would pass one ends on it, and
+a step that would leave less than a step before it is split in two equal ones. The records
+are then at the same times as in a run with steps of dt.
+
+The controller's state (the next step, the counts) is in ``state_dict``, and so in
+checkpoints: a resumed run takes the same steps.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+#: controller constants (Hairer, Norsett & Wanner II.4: facmax 1.5-5, fac 0.8-0.9)
+SAFETY, GROW, SHRINK = 0.9, 2.0, 0.2
+#: largest translation per step in radii before a step is redone shorter (the event rule)
+MAX_TRAVEL = 0.25
+#: step factor after a failed health check
+FAILED = 0.25
+
+
+def error_coefficients(integrator) -> tuple[float, float]:
+    """(c_D, c_V): e_D = c_D dt^2 (a1 - a0), e_V = c_V dt (a1 - a0) (module docstring)."""
+    am = integrator.alpha_m
+    return (integrator.beta + 0.5 * am - 1.0 / 6.0, integrator.gamma + am - 0.5)
+
+
+@dataclass
+class StepController:
+    """Chooses each step from the last step's error ratio; one per error-controlled Model."""
+
+    tolerance: float        # error allowed at `end` / smallest radius
+    end: float              # s
+    dt_min: float
+    dt_max: float
+    length: float           # smallest disc radius R
+    grid: tuple[float, ...]     # output spacings in s (landing times k * spacing)
+    coef_d: float
+    coef_v: float
+    dt: float               # the next step to try
+    accepted: int = 0
+    rejected: int = 0
+    at_minimum: int = 0     # steps accepted at dt_min with r > 1
+    largest_ratio: float = 0.0      # of the accepted steps
+
+    @classmethod
+    def for_model(cls, stepping, integrator, dt: float, length: float, grid) -> "StepController":
+        coef_d, coef_v = error_coefficients(integrator)
+        return cls(stepping.tolerance, stepping.end, stepping.dt_min, stepping.dt_max,
+                   float(length), tuple(float(g) for g in grid), coef_d, coef_v,
+                   min(max(dt, stepping.dt_min), stepping.dt_max))
+
+    @property
+    def order(self) -> int:
+        """q: the error ratio r scales as dt^q."""
+        return 1 if abs(self.coef_v) > 1e-12 else 2
+
+    # --- the estimate --------------------------------------------------------------------
+    def ratio(self, dt: float, a0: np.ndarray, a1: np.ndarray) -> float:
+        """r of a step of dt with algorithmic accelerations a0 -> a1 (n, 4) (module
+        docstring), in the root-mean-square norm over the discs."""
+        diff = a1 - a0
+        jump = math.sqrt(float(np.einsum("ij,ij->", diff, diff)) / max(diff.shape[0], 1))
+        allowed = self.tolerance * self.length * dt / self.end
+        r = abs(self.coef_d) * dt * dt * jump / allowed
+        if self.coef_v:
+            r = max(r, abs(self.coef_v) * dt * jump / (allowed / self.end))
+        return r if math.isfinite(r) else math.inf
+
+    def factor(self, r: float) -> float:
+        if r <= 0.0:
+            return GROW
+        return min(GROW, max(SHRINK, SAFETY * r ** (-1.0 / self.order)))
+
+    # --- the next span -------------------------------------------------------------------
+    def next_target(self, time: float) -> float:
+        """The first output time (or the end) after ``time``."""
+        target = self.end
+        for h in self.grid:
+            k = math.floor(time / h * (1.0 + 1e-12) + 1e-9) + 1
+            target = min(target, k * h)
+        return target
+
+    def span(self, time: float, dt: float) -> tuple[float, float | None]:
+        """(step, landing time or None) for a step of about ``dt`` from ``time``."""
+        target = self.next_target(time)
+        left = target - time
+        if left <= 1.05 * dt:
+            return left, target
+        if left < 2.0 * dt:
+            return 0.5 * left, None
+        return dt, None
+
+    # --- verdicts --------------------------------------------------------------------------
+    def judge(self, dt: float, r: float, travel: float,
+              proposal: float | None = None) -> tuple[bool, float]:
+        """(accept, next step) after a step of dt with error ratio r and a largest travel
+        of ``travel`` radii. ``proposal``: the
+        step the controller asked for, when the step was shortened to land on an output
+        time (the next step then starts again from the proposal, not the short step)."""
+        if travel > MAX_TRAVEL and dt > self.dt_min:
+            return False, self._clip(dt * max(SHRINK, 0.9 * MAX_TRAVEL / travel))
+        f = self.factor(r)
+        if r > 1.0 and dt > self.dt_min:
+            return False, self._clip(dt * f)
+        if r > 1.0:
+            self.at_minimum += 1
+        self.largest_ratio = max(self.largest_ratio, r)
+        after = dt * f
+        if proposal is not None and proposal > dt:
+            after = max(after, proposal * min(f, 1.0))
+        return True, self._clip(after)
+
+    def failed(self, dt: float) -> float | None:
+        """The step to retry after a failed health check, or None at dt_min."""
+        return None if dt <= self.dt_min else self._clip(dt * FAILED)
+
+    def _clip(self, dt: float) -> float:
+        return min(max(dt, self.dt_min), self.dt_max)
+
+    # --- state ---------------------------------------------------------------------------
+    _STATE = ("dt", "accepted", "rejected", "at_minimum", "largest_ratio")
+
+    def state_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self._STATE}
+
+    def load_state_dict(self, sd: dict) -> None:
+        for k in self._STATE:
+            setattr(self, k, type(getattr(self, k))(sd[k]))
+
+    def counts(self) -> dict:
+        return {"accepted": self.accepted, "rejected": self.rejected,
+                "at_dt_min": self.at_minimum, "largest_error_ratio": self.largest_ratio}

@@ -1,0 +1,165 @@
+"""Error-controlled time steps (``time.tolerance``, ``ddaframe.stepsize``).
+
+* The global error follows the tolerance over three decades. The error is the one the
+  tolerance names: the root mean square over the discs of the position error at the end,
+  divided by the smallest radius, against a run with a 4-20 times finer fixed step of the
+  trapezoidal rule (its own error, from the fixed-step orders of docs/accuracy.md, is
+  below 1/10 of the smallest error measured here). The bands are measured (the
+  convergence study in docs/accuracy.md, "Error-controlled steps", gives every ratio):
+  error / tolerance lies in 0.13-1.5 for the second-order schemes and 0.06-0.1 for
+  ``shi``; the tests allow a factor 2 around the measured range, and a slope of
+  log(error) against log(tolerance) within 0.25 of 1.
+* The sliding disc's error stays below its tolerance but does not follow it: its support
+  disc's breathing mode, which the error estimate resolves, sets the step at loose
+  tolerances (docs/accuracy.md).
+* Steps land on the output grid; a step with too large an error is redone; a step at
+  dt_min is accepted and counted; checkpoints resume to the same steps, bit for bit.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import SCENES, run_cli
+from ddaframe import Model
+from ddaframe.errors import SceneError
+from ddaframe_validation import tolerance as tolerance_study
+
+TWO_DISCS = SCENES / "two_disc_collision.yaml"
+# the bands below: error / tolerance measured by ddaframe_validation.tolerance (docs/accuracy.md)
+SECOND_ORDER_BAND = (0.13 / 2, 1.5 * 2)
+SHI_BAND = (0.06 / 2, 0.1 * 2)
+
+
+def _controlled(scene, integrator: str, tolerance: float, end: float, **changes) -> Model:
+    every = changes.pop("every", None)
+    sets = [(k.replace("__", "."), v) for k, v in changes.items()]
+    if every is not None:
+        sets.append(("output.every", every))
+    return tolerance_study.controlled(scene, integrator, tolerance, end, sets)
+
+
+@pytest.fixture(scope="module")
+def references():
+    return {case: tolerance_study.reference(scene, end, dt)
+            for case, (scene, end, dt, _) in tolerance_study.CASES.items()}
+
+
+@pytest.mark.parametrize("case,integrator,band", [
+    ("two_disc_collision", "generalized_alpha", SECOND_ORDER_BAND),
+    ("two_disc_collision", "trapezoidal", SECOND_ORDER_BAND),
+    ("two_disc_collision", "shi", SHI_BAND),
+    ("wave_1d", "generalized_alpha", SECOND_ORDER_BAND),
+])
+def test_the_error_follows_the_tolerance(references, case, integrator, band):
+    scene, end, _, ladders = tolerance_study.CASES[case]
+    rows = tolerance_study.follow(scene, integrator, ladders[integrator], end, references[case])
+    assert len(rows) >= 3 and max(r["tolerance"] for r in rows) >= 100 * min(r["tolerance"] for r in rows)
+    for r in rows:
+        assert r["end"] == pytest.approx(end, rel=1e-12) and r["at_dt_min"] == 0
+    ratios = [r["ratio"] for r in rows]
+    assert all(band[0] <= x <= band[1] for x in ratios), ratios
+    assert abs(tolerance_study.slope(rows) - 1.0) <= 0.25, ratios
+
+
+def test_sliding_disc_error_stays_below_the_tolerance(references):
+    scene, end, _, ladders = tolerance_study.CASES["sliding_disc"]
+    rows = tolerance_study.follow(scene, "generalized_alpha", ladders["generalized_alpha"], end,
+                                  references["sliding_disc"])
+    assert all(r["ratio"] <= 1.0 for r in rows), [r["ratio"] for r in rows]
+
+
+# --- the controller ----------------------------------------------------------------------
+def test_steps_land_on_the_output_grid_and_the_end():
+    every, dt = 25, 1e-4
+    m = _controlled(TWO_DISCS, "generalized_alpha", 1e-4, 0.0503, every=every)
+    landed = []
+    while not m.finished:
+        m.step()
+        if m.on_grid(every):
+            landed.append(m.time)
+    grid = [k * every * dt for k in range(1, 21)]
+    assert landed == pytest.approx(grid, rel=0, abs=1e-15)       # the grid times exactly
+    assert m.time == 0.0503
+    assert m.step_count < 0.05 / dt / 2            # and steps larger than dt between them
+
+
+def test_a_step_with_too_large_an_error_is_redone_shorter():
+    m = _controlled(TWO_DISCS, "trapezoidal", 1e-6, 0.05, time__dt=2e-3)
+    m.step()
+    s = m.last_stats
+    assert s.rejected >= 1 and s.dt < 2e-3 and s.error_ratio <= 1.0
+    assert m.stepper.rejected == s.rejected
+
+
+def test_a_step_at_dt_min_is_accepted_and_counted():
+    m = _controlled(TWO_DISCS, "trapezoidal", 1e-9, 0.05, time__dt=1e-4, time__dt_min=1e-4)
+    m.step(30)
+    assert m.stepper.at_minimum > 0
+    assert m.time == pytest.approx(30 * 1e-4, rel=1e-12)
+
+
+def test_dt_max_bounds_the_steps():
+    m = _controlled(TWO_DISCS, "generalized_alpha", 1e-1, 0.05, time__dt_max=2e-3)
+    dts = []
+    while not m.finished:
+        m.step()
+        dts.append(m.last_stats.dt)
+    assert max(dts) <= 2e-3 * (1 + 1e-12) and max(dts) > 1.5e-3
+
+
+def test_a_state_dict_resumes_to_the_same_steps_bit_for_bit():
+    straight = _controlled(TWO_DISCS, "generalized_alpha", 1e-5, 0.05).step(60)
+    cut = _controlled(TWO_DISCS, "generalized_alpha", 1e-5, 0.05).step(30)
+    again = _controlled(TWO_DISCS, "generalized_alpha", 1e-5, 0.05)
+    again.load_state_dict(cut.state_dict())
+    again.step(30)
+    assert again.time == straight.time
+    np.testing.assert_array_equal(again.state.position, straight.state.position)
+    np.testing.assert_array_equal(again.state.rate, straight.state.rate)
+    assert again.stepper.state_dict() == straight.stepper.state_dict()
+
+
+def test_resume_from_a_checkpoint_writes_the_same_history(tmp_path):
+    scene = tmp_path / "scene.yaml"
+    text = TWO_DISCS.read_text().replace("time: {dt: 1.0e-4, steps: 500}",
+                                         "time: {dt: 1.0e-4, end: 0.05, tolerance: 1.0e-5}\n"
+                                         "output: {every: 20}\nintegrator: {name: generalized_alpha}")
+    assert "tolerance" in text
+    scene.write_text(text)
+    straight, resumed = tmp_path / "straight", tmp_path / "resumed"
+    assert run_cli("run", str(scene), "--out", str(straight), "--quiet").returncode == 0
+    first = run_cli("run", str(scene), "--out", str(resumed), "--quiet", "--checkpoint-every", "40",
+                    "--keep", "100")
+    assert first.returncode == 0, first.stderr
+    kept = sorted((resumed / "checkpoints").glob("step_*.json"))
+    assert len(kept) >= 2
+    for later in kept[1:]:            # resume from the first checkpoint (step 40)
+        later.unlink()
+        later.with_suffix(".npz").unlink()
+    (resumed / "final_state.csv").unlink()
+    again = run_cli("resume", str(resumed), "--quiet")
+    assert again.returncode == 0, again.stderr
+    for name in ("history.csv", "final_state.csv"):
+        assert (resumed / name).read_text() == (straight / name).read_text(), name
+    times = [float(line.split(",")[1]) for line in (straight / "history.csv").read_text().splitlines()[1:]]
+    assert times == pytest.approx([k * 20 * 1e-4 for k in range(len(times))], rel=0, abs=1e-15)
+
+
+# --- input -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("time,needle", [
+    ({"dt": 1e-4, "steps": 10, "tolerance": 1e-3}, "tolerance needs end"),
+    ({"dt": 1e-4, "end": 0.01, "dt_min": 1e-6}, "dt_min = 1e-06 without tolerance"),
+    ({"dt": 1e-4, "end": 0.01, "tolerance": 1e-3, "dt_min": 1e-3}, "dt_min = 0.001 is above dt"),
+    ({"dt": 1e-4, "end": 0.01, "tolerance": 1e-3, "dt_min": 1e-5, "dt_max": 1e-6}, "dt_max = 1e-06 is below"),
+    ({"dt": 1e-4, "end": 0.01, "tolerance": 2.0}, "time.tolerance"),
+])
+def test_bad_stepping_input_is_one_line_naming_the_field(time, needle):
+    from ddaframe.scene.build import build_scene
+    from ddaframe.scene.loader import load_yaml
+    data, _ = load_yaml(TWO_DISCS)
+    data["time"] = time
+    with pytest.raises(SceneError) as err:
+        build_scene(data)
+    msg = str(err.value)
+    assert "\n" not in msg and needle in msg and "time" in msg, msg
