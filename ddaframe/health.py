@@ -61,8 +61,8 @@ def displacement_ratio(state, d: np.ndarray):
 
 def check_increments(d: np.ndarray, health, state, contacts, stats):
     """Checks on the solved increments of a step, before anything is committed."""
-    bad = ~np.all(np.isfinite(d), axis=1)
-    if bad.any():
+    if not np.isfinite(d).all():       # (the discs are named only when one is not finite)
+        bad = ~np.all(np.isfinite(d), axis=1)
         return Failure("non_finite", "non-finite increments", float("nan"), None, "",
                        tuple(np.flatnonzero(bad)))
     if health.max_backward_error is not None and stats.backward_error > health.max_backward_error:

@@ -31,21 +31,22 @@ class LocalBlocks:
     entities: np.ndarray
     k: np.ndarray
 
-    @property
+    @cached_property
     def dofs(self) -> np.ndarray:
+        """(n_e, 4k) unknowns of each entity (formed once: every matvec of cg uses them)."""
         n_e, kk = self.entities.shape
         return (4 * self.entities[:, :, None] + np.arange(4)).reshape(n_e, 4 * kk)
 
     def add_product(self, x: np.ndarray, y: np.ndarray) -> None:
         """y += (these blocks) x, for flat x and y (4n,)."""
         dofs = self.dofs
-        np.add.at(y, dofs.reshape(-1), np.einsum("eij,ej->ei", self.k, x[dofs]).reshape(-1))
+        kernels.active().scatter_local(dofs, np.einsum("eij,ej->ei", self.k, x[dofs]), y)
 
     def add_diagonal(self, y: np.ndarray) -> None:
-        np.add.at(y, self.dofs.reshape(-1), np.diagonal(self.k, axis1=1, axis2=2).reshape(-1))
+        kernels.active().scatter_local(self.dofs, np.diagonal(self.k, axis1=1, axis2=2), y)
 
     def add_abs_row_sums(self, y: np.ndarray) -> None:
-        np.add.at(y, self.dofs.reshape(-1), np.abs(self.k).sum(axis=2).reshape(-1))
+        kernels.active().scatter_local(self.dofs, np.abs(self.k).sum(axis=2), y)
 
 
 @dataclass(frozen=True)

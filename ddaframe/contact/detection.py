@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .. import kernels
+
 
 def candidate_pairs(position: np.ndarray, radius: np.ndarray, margin: float):
     """Pairs (i, j), i < j, with gap = |x_j - x_i| - r_i - r_j < margin, sorted by (i, j).
@@ -71,11 +73,11 @@ class VerletList:
         largest |x - x_build| + |r - r_build| over the discs."""
         if self._position is None or self._position.shape != position.shape:
             return np.inf
-        dx = position - self._position
-        moved = np.sqrt(dx[:, 0] ** 2 + dx[:, 1] ** 2) + np.abs(radius - self._radius)
-        if moved.shape[0] < 2:
+        if position.shape[0] < 2:
+            dx = position - self._position
+            moved = np.sqrt(dx[:, 0] ** 2 + dx[:, 1] ** 2) + np.abs(radius - self._radius)
             return float(moved.sum())
-        return float(np.sum(np.partition(moved, moved.shape[0] - 2)[-2:]))
+        return float(kernels.active().largest_two_moves(position, self._position, radius, self._radius))
 
     @property
     def listed(self) -> tuple[np.ndarray, np.ndarray]:

@@ -27,6 +27,7 @@ from dataclasses import fields as dataclass_fields
 
 import numpy as np
 
+from .. import kernels
 from ..assembly import add_vector
 from ..errors import SceneError
 from ..terms.contact_terms import SLOTS, LawInputs, NormalLaw
@@ -89,6 +90,7 @@ class ContactStage:
         #: that take an opening contact's force out of a0 set it)
         self.keep_start_forces = False
         self._start: tuple | None = None      # (closed at the start (m,), local forces (m, 8))
+        self._radius_mean: tuple | None = None    # (radius array, its mean), see margin
 
     # --- one step ------------------------------------------------------------------
     def margin(self, discs, dt: float) -> float:
@@ -97,9 +99,15 @@ class ContactStage:
             return 0.0
         if self.detection.search_distance is not None:
             return self.detection.search_distance
-        rate = discs.rate
-        speed = np.hypot(rate[:, 0], rate[:, 1]) + np.abs(rate[:, 3]) * (discs.radius / discs.length)
-        return 4.0 * dt * float(speed.max(initial=0.0)) + 0.01 * float(discs.radius.mean())
+        speed = float(kernels.active().max_speed(discs.rate, discs.radius, float(discs.length)))
+        return 4.0 * dt * speed + 0.01 * self._mean_radius(discs.radius)
+
+    def _mean_radius(self, radius: np.ndarray) -> float:
+        """The mean natural radius (kept: the radii do not change in a run)."""
+        kept = self._radius_mean
+        if kept is None or kept[0] is not radius:
+            kept = self._radius_mean = (radius, float(radius.mean()))
+        return kept[1]
 
     def begin_step(self, ctx) -> Contacts:
         """The step's contact set, with every law's start-of-step trial state; sets

@@ -64,6 +64,63 @@ def pair_frame(position, radius, strain, length: float, i, j):
     return dist, dn0, normal, arms
 
 
+# The two per-step scans of the Verlet list in one pass each, with numpy's arithmetic
+# (hypot, x*x + y*y then sqrt; no FMA without fastmath), so the same numbers: about 1 us
+# each against 6-9 us of array passes at 400 discs.
+@_jit
+def max_speed(rate, radius, length):
+    best = 0.0
+    for k in range(rate.shape[0]):
+        s = np.hypot(rate[k, 0], rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
+        if s > best or s != s:          # NaN propagates, as in numpy's max
+            best = s
+            if s != s:
+                break
+    return best
+
+
+@_jit
+def largest_two_moves(position, position0, radius, radius0):
+    first = -np.inf                     # the largest and the second largest so far
+    second = -np.inf
+    for k in range(position.shape[0]):
+        dx = position[k, 0] - position0[k, 0]
+        dy = position[k, 1] - position0[k, 1]
+        m = np.sqrt(dx * dx + dy * dy) + abs(radius[k] - radius0[k])
+        if m != m:                      # NaN: numpy's partition puts it last
+            return m
+        if m > first:
+            second = first
+            first = m
+        elif m > second:
+            second = m
+    return second + first
+
+
+@_jit
+def _spring_blocks(offset, length, kf, w0, k, f):
+    for e in range(offset.shape[0]):
+        dx, dy = offset[e, 0] / length, offset[e, 1] / length
+        t0 = (1.0, 0.0, -dy, dx)        # the rows of T (eq. 1)
+        t1 = (0.0, 1.0, dx, dy)
+        for a in range(4):
+            # the sums over T's two rows have one addition each: numpy's einsum gives the
+            # same numbers (up to the sign of an exact zero)
+            for b in range(4):
+                k[e, a, b] = kf[e] * (t0[a] * t0[b] + t1[a] * t1[b])
+            f[e, a] = -kf[e] * (t0[a] * w0[e, 0] + t1[a] * w0[e, 1])
+
+
+def spring_blocks(offset, length: float, kf, w0):
+    # T, T^T T and T^T w0 in one pass: ~2 us against ~12 us of array passes for the ~60
+    # springs of a small scene
+    m = offset.shape[0]
+    k, f = np.empty((m, 4, 4)), np.empty((m, 4))
+    _spring_blocks(np.ascontiguousarray(offset), float(length), np.ascontiguousarray(kf, dtype=np.float64),
+                   np.ascontiguousarray(w0), k, f)
+    return k, f
+
+
 @_jit
 def _gather_pairs(dofs, x, out):
     for c in range(dofs.shape[0]):
@@ -88,6 +145,19 @@ def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     y = np.zeros(4 * topology.n)
     _scatter_pairs(topology.dofs, local, y)
     return y
+
+
+@_jit
+def _scatter_local(dofs, local, y):
+    for e in range(dofs.shape[0]):
+        for k in range(dofs.shape[1]):
+            y[dofs[e, k]] += local[e, k]
+
+
+def scatter_local(dofs: np.ndarray, local: np.ndarray, out: np.ndarray) -> None:
+    # the same additions in the same order as np.add.at (bitwise equal), without its
+    # per-call overhead: 1 us against 5-10 us for the ~100 springs of a small scene
+    _scatter_local(dofs, local, out)
 
 
 @_jit

@@ -25,6 +25,31 @@ def pair_frame(position, radius, strain, length: float, i, j):
     return dist, dn0, normal, arms
 
 
+def max_speed(rate, radius, length: float) -> float:
+    """Largest |(V1, V2)| + |V4| r / l over the discs (0 for none; NaN if any is NaN):
+    a bound of how fast any disc's surface moves (the search margin of a step)."""
+    speed = np.hypot(rate[:, 0], rate[:, 1]) + np.abs(rate[:, 3]) * (radius / length)
+    return float(speed.max(initial=0.0))
+
+
+def largest_two_moves(position, position0, radius, radius0) -> float:
+    """Sum of the two largest |x - x0| + |r - r0| over the discs (at least two discs)."""
+    dx = position - position0
+    moved = np.sqrt(dx[:, 0] ** 2 + dx[:, 1] ** 2) + np.abs(radius - radius0)
+    return float(np.sum(np.partition(moved, moved.shape[0] - 2)[-2:]))
+
+
+def spring_blocks(offset, length: float, kf, w0):
+    """Fixed springs at points of current offsets (k, 2) from their discs' centres, of
+    stiffness kf (k,) and stretch w0 (k, 2): K = kf T^T T (k, 4, 4), F = -kf T^T w0 (k, 4)
+    with T (k, 2, 4) of eq. (1) (``state.displacement_matrix``)."""
+    from ..state import displacement_matrix
+    t = displacement_matrix(offset, length)
+    k = kf[:, None, None] * np.einsum("kai,kaj->kij", t, t)
+    f = -kf[:, None] * np.einsum("kai,ka->ki", t, w0)
+    return k, f
+
+
 def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     """(m, 8) values of the flat (4n,) x at each pair's unknowns."""
     return x[topology.dofs]
@@ -33,6 +58,12 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     """(4n,) sum of local (m, 8) pair vectors into the discs' unknowns."""
     return topology.scatter @ local.reshape(-1)
+
+
+def scatter_local(dofs: np.ndarray, local: np.ndarray, out: np.ndarray) -> None:
+    """out (flat) += local values (n_e, p) at the unknowns dofs (n_e, p), in entity order
+    (repeated unknowns summed one after the other)."""
+    np.add.at(out, dofs.reshape(-1), local.reshape(-1))
 
 
 def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:

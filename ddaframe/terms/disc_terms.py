@@ -121,6 +121,10 @@ class Elastic(_PerDisc):
         eps = ctx.discs.strain[self._rows] + d[:, 3] / ctx.length
         return self._modulus(ctx) * eps**2
 
+    def stored_energy(self, ctx):
+        """The energy at D = 0 (no zero increments formed: the energy check runs every step)."""
+        return self._modulus(ctx) * ctx.discs.strain[self._rows]**2
+
 
 @register
 class Viscosity(_PerDisc):
@@ -174,10 +178,17 @@ class BodyForce(_PerDisc):
         return cls(gravity=g) if g is not None and np.any(g != 0) else None
 
     def diagonal_blocks(self, ctx):
-        g = np.asarray(self.params["gravity"], float)
-        f = np.zeros((ctx.discs.count, 4))
-        f[:, :2] = ctx.discs.mass[:, None] * g[None, :]
-        return None, f
+        # F depends only on the masses: formed once and kept (read-only) while the discs'
+        # mass array is the same (``DiscState.mass_diagonal`` is itself kept); ~6 us a step
+        m, gravity = ctx.discs.mass_diagonal(), self.params["gravity"]
+        kept = self.__dict__.get("_kept_load")
+        if kept is None or kept[0] is not m or kept[1] is not gravity:
+            g = np.asarray(self.params["gravity"], float)
+            f = np.zeros((ctx.discs.count, 4))
+            f[:, :2] = ctx.discs.mass[:, None] * g[None, :]
+            f.flags.writeable = False
+            kept = self.__dict__["_kept_load"] = (m, gravity, f)
+        return None, kept[2]
 
     def energy(self, ctx, d):
         g = np.asarray(self.params["gravity"], float)

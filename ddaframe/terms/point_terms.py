@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import kernels
 from ..state import displacement_matrix
 from .base import Param, Phase, Support, Term
 from .registry import register
@@ -137,18 +138,27 @@ class FixedSpring(_PointTerm):
         return cls(fs.disc, state.reference_offset(fs.disc, fs.point), restoring=fs.restoring,
                    stiffness=fs.stiffness, anchor=fs.point)
 
-    def stretch(self, ctx) -> np.ndarray:
-        """w0 (k, 2): displacement of each point from its anchor (0 for increment springs)."""
-        w = self.point(ctx) - self.params["anchor"]
+    def stretch(self, ctx, offset: np.ndarray | None = None) -> np.ndarray:
+        """w0 (k, 2): displacement of each point from its anchor (0 for increment springs);
+        ``offset``: the points' current offsets, when the caller has them."""
+        if offset is None:
+            offset = ctx.discs.attached_offset(self.disc, self.offset)
+        w = ctx.discs.position[self.disc] + offset - self.params["anchor"]
         return np.where(self.restoring[:, None], w, 0.0)
 
     def blocks(self, ctx):
-        t = self.t_matrix(ctx)
-        kf = self.params["stiffness"]
-        k = kf[:, None, None] * np.einsum("kai,kaj->kij", t, t)
-        f = -kf[:, None] * np.einsum("kai,ka->ki", t, self.stretch(ctx))
-        return k, f
+        # the current offsets once for T and w0 (each costs a few small-array passes)
+        offset = ctx.discs.attached_offset(self.disc, self.offset)
+        # K = kf T^T T, F = -kf T^T w0
+        return kernels.active().spring_blocks(offset, ctx.discs.length, self.params["stiffness"],
+                                              self.stretch(ctx, offset))
 
     def energy(self, ctx, d):
-        w = self.stretch(ctx) + np.einsum("kai,ki->ka", self.t_matrix(ctx), d)
+        offset = ctx.discs.attached_offset(self.disc, self.offset)
+        w = self.stretch(ctx, offset) + np.einsum("kai,ki->ka", displacement_matrix(offset, ctx.discs.length), d)
+        return 0.5 * self.params["stiffness"] * np.sum(w * w, axis=1)
+
+    def stored_energy(self, ctx):
+        """The energy at D = 0: kf/2 |w0|^2 (the energy check evaluates it every step)."""
+        w = self.stretch(ctx)
         return 0.5 * self.params["stiffness"] * np.sum(w * w, axis=1)
