@@ -374,7 +374,8 @@ def _read(path: Path):
 
 def _stiff_best(stiff: dict, level: float, controlled: bool):
     """The stiff rockfall's cheapest run of one kind within ``level`` of the reference."""
-    ok = [r for r in stiff["runs"] if not r["stopped"] and bool(r.get("tolerance")) == controlled
+    ok = [r for r in stiff["runs"] + stiff["reference_runs"]     # (these define the reference)
+          if not r["stopped"] and bool(r.get("tolerance")) == controlled
           and abs(r["uy"] - stiff["reference"]) <= level * abs(stiff["reference"])]
     return min(ok, key=lambda r: r["wall_s"]) if ok else None
 

@@ -163,3 +163,24 @@ def test_bad_stepping_input_is_one_line_naming_the_field(time, needle):
         build_scene(data)
     msg = str(err.value)
     assert "\n" not in msg and needle in msg and "time" in msg, msg
+
+
+def test_a_fast_disc_does_not_jump_over_an_impact():
+    """A loose tolerance and a first step of 10 radii of travel: the travel bound
+    (stepsize.MAX_TRAVEL = 1/4 radius per step) keeps every accepted step short enough that
+    the closing is seen, so the discs collide instead of passing through each other."""
+    scene = {"time": {"dt": 0.5, "end": 1.0, "tolerance": 0.5},
+             "integrator": {"name": "generalized_alpha"}, "output": {"every": 2},
+             "materials": {"m": {"density": 2.0, "young": 1e6, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "velocity": [10.0, 0.0]},
+                       {"center": [3.0, 0.0], "radius": 0.5, "material": "m"}],
+             "contact": {"normal": {"stiffness": 1e6}}}
+    m = Model.from_dict(scene)
+    travel = []
+    while not m.finished:
+        m.step()
+        travel.append(m.last_stats.displacement_ratio)
+    # (without the bound, measured: accepted steps of 4.3 radii of travel at this tolerance)
+    assert max(travel) <= 0.25
+    assert m.state.position[0, 0] < m.state.position[1, 0] - 0.9      # not passed through
+    assert m.state.velocity[1, 0] > 5.0                                 # the momentum went over
