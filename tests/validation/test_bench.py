@@ -41,6 +41,31 @@ def test_worker_record_is_consistent():
     assert r["peak_rss_bytes"] >= r["baseline_rss_bytes"] > 0
 
 
+def test_loaded_bed_is_settled_with_its_weight_on_closed_contacts(tmp_path):
+    """loaded_scene: after the settling, every vertical contact of the square lattice carries
+    weight (closed, the overlap of a column's load), the bed starts at rest and the rock at
+    its 10 m/s; the open bed has only the contacts the rock and the lining touch closed."""
+    from ddaframe.model import Model
+    from ddaframe_validation.bench.scene import loaded_scene
+    columns = rows = 8
+    loaded = Model.from_dict(loaded_scene(100, tmp_path, 3))
+    opened = Model.from_dict(rockfall_scene(100, 3))
+    assert loaded.state.count == opened.state.count == 91
+    rock = loaded.state.count - 1
+    assert loaded.state.rate[rock, 1] == -10.0 and not np.any(loaded.state.rate[:rock])
+    # each of the 8 columns: 8 sand-sand or sand-lining contacts under load (the initial
+    # contacts, committed with the force of their overlap), plus the rock's
+    pos, pairs = loaded.state.position, loaded.contacts.pairs
+    d = pos[pairs[:, 1]] - pos[pairs[:, 0]]
+    vertical = np.abs(d[:, 1]) > 0.99 * np.hypot(d[:, 0], d[:, 1])
+    loaded_vertical = vertical & (loaded.contacts.normal_force > 0)
+    assert np.count_nonzero(loaded_vertical) >= columns * rows
+    assert np.count_nonzero(opened.contacts.normal_force > 0) < columns
+    sand = loaded.state.group == "sand"
+    y = loaded.state.position[sand, 1]
+    assert y.max() < opened.state.position[sand, 1].max() - 1e-4      # compressed under the weight
+
+
 def test_targets_are_judged_from_the_records():
     def rec(n, us, peak=1000.0):
         return {"kernels": "numba", "discs_requested": n, "us_per_disc_step": us, "peak_bytes_per_disc": peak}

@@ -126,6 +126,27 @@ def page(data, figure: str | None) -> str:
     ]
     if figure:
         lines += [f"![microseconds per disc-step against size]({figure})", ""]
+    loaded = data.get("loaded") or []
+    if loaded:
+        open_runs = {r["discs"]: r for r in runs}
+        body = []
+        for r in loaded:
+            o = open_runs.get(r["discs"])
+            body.append([f"{r['discs']:,}", f"{r['closed']:,} of {r['contacts']:,}",
+                         f"{o['closed']:,}" if o else "-", f"{r['s_per_step'] * 1e3:.3g}",
+                         f"{r['us_per_disc_step']:.3f}", f"{o['us_per_disc_step']:.3f}" if o else "-",
+                         f"{r['us_per_disc_step'] / o['us_per_disc_step']:.2f}" if o else "-",
+                         f"{r['contact_iterations_per_step']:.2f}", f"{r['solver_iterations_per_step']:.2f}"])
+        lines += ["## A settled, loaded bed", "",
+                  "The same scene with its bed settled under gravity first (`loaded_scene` in "
+                  "`validation/bench/scene.py`: quasi-static steps with the rock at rest, then the rock given "
+                  "its 10 m/s), so that every contact that carries weight is closed and pre-loaded, as a long "
+                  "run sees the bed (the side contacts of the square lattice carry no weight and stay open). "
+                  "The settling is not timed; the peak memory of these runs includes it, so it is not "
+                  "reported.", "",
+                  _md(["discs", "closed contacts (of candidates) after the run", "closed, open bed",
+                       "ms/step", "us/disc-step", "us/disc-step, open bed", "loaded / open",
+                       "open-close rounds/step", "CG iterations/step"], body), ""]
     c4 = data.get("case4", [])
     if c4:
         lines += ["## The paper's Case 4", "",

@@ -85,11 +85,12 @@ def machine() -> dict:
 
 
 def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print,
-                laws: str = "default", rigid: bool = False) -> dict:
+                laws: str = "default", rigid: bool = False, loaded_sizes=()) -> dict:
     from ddaframe import kernels
     fast = "numba" if "numba" in kernels.available() else "numpy"
     data = {"machine": machine(), "kernels": fast, "baseline_kernels": "numpy", "repeats": repeats,
-            "threads": {v: "1" for v in THREAD_VARIABLES}, "laws": laws, "rigid": rigid, "runs": [], "case4": [], "lammps": []}
+            "threads": {v: "1" for v in THREAD_VARIABLES}, "laws": laws, "rigid": rigid, "runs": [], "case4": [],
+            "lammps": [], "loaded": []}
     plan = [(n, fast) for n in sizes]
     if fast != "numpy":
         plan += [(n, "numpy") for n in baseline_sizes]
@@ -101,6 +102,14 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
         data["runs"].append(r)
         log(f"  {kern:6s} {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
             f"({r['s_per_step'] * 1e3:.2f} ms/step, {steps} steps x {repeats})")
+    for n in loaded_sizes:        # the settled, loaded bed beside the open one
+        steps = steps_for(n)
+        r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", fast,
+                        "--laws", laws, "--bed", "loaded"] + (["--rigid"] if rigid else []))
+        r["discs_requested"] = n
+        data["loaded"].append(r)
+        log(f"  loaded {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
+            f"({r['s_per_step'] * 1e3:.2f} ms/step, {r['closed']} of {r['contacts']} contacts closed)")
     if case4:
         for kern, solver in [(fast, "auto"), (fast, "direct")] + ([("numpy", "auto")] if fast != "numpy" else []):
             r = run_worker(["--scene", "case4", "--steps", str(CASE4_STEPS), "--repeats", str(repeats),
@@ -150,6 +159,9 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=5, help="repeats per size; the median is reported")
     p.add_argument("--no-case4", action="store_true", help="skip the paper's Case 4 (553 sand discs)")
     p.add_argument("--lammps", default="", help="sizes to time LAMMPS on, if installed (e.g. 4k,40k)")
+    p.add_argument("--loaded-sizes", default="4k,40k",
+                   help="sizes also run with the bed settled under gravity first (every contact that "
+                        "carries weight closed); '' for none")
     p.add_argument("--laws", default="default", choices=("default", "hertz_mindlin"),
                    help="contact laws of the rockfall scenes: the paper's linear laws, or hertz + "
                    "mindlin + rolling_resistance (plugins/)")
@@ -164,6 +176,7 @@ def main(argv=None) -> int:
         sizes = parse_sizes(a.sizes, "--sizes")
         baseline = parse_sizes(a.baseline_sizes, "--baseline-sizes")
         lammps_sizes = parse_sizes(a.lammps, "--lammps")
+        loaded_sizes = parse_sizes(a.loaded_sizes, "--loaded-sizes")
         if a.repeats < 1:
             raise BenchError(f"--repeats: must be >= 1; got {a.repeats}")
         for opt, path in (("--json", a.json), ("--doc", a.doc), ("--plot", a.plot)):
@@ -185,7 +198,7 @@ def main(argv=None) -> int:
     else:
         print(f"benchmark: one thread, {a.repeats} repeats, median")
         data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws,
-                           rigid=a.rigid)
+                           rigid=a.rigid, loaded_sizes=loaded_sizes)
         print(report.table(data))
     if a.json:
         Path(a.json).write_text(json.dumps(data, indent=1) + "\n")

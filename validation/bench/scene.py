@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 RADIUS = 0.05
 ROCK_RADIUS = 0.3            # the paper's rock (diameter 0.6 m)
 SIZES = {"400": 400, "4k": 4_000, "40k": 40_000, "160k": 160_000}
@@ -84,3 +86,69 @@ def rockfall_scene(discs: int, steps: int = 10, solver: str = "auto",
         "solver": solver,
         "output": {"every": 1000000, "history": False, "final_state": False},
     }
+
+
+#: quasi-static steps (integrator.dynamics 0, dt 1e-2) that settle the loaded bed from its
+#: column pre-load (below): measured at 4k and 40k discs, the closed contacts do not change
+#: after the first (every contact that carries weight closed; the side contacts of the square
+#: lattice carry none and stay open). From the touching lattice instead, the weight reaches one
+#: row further down per open-close round: a 200-row bed needs 200 rounds to settle.
+SETTLE_STEPS = 3
+SETTLE_DT = 1.0e-2
+GRAVITY = 9.8
+
+
+def _preloaded_bed(base: dict, folder, discs: int):
+    """The sand lattice and the rock of ``base`` with each column's contacts pre-compressed by
+    the weight above them (linear normal springs: overlap = weight / stiffness), as a disc
+    file; the first guess the settling starts from."""
+    from pathlib import Path
+    lattice, rock = base["discs"][3]["square_lattice"], base["discs"][4]
+    rows, columns, r = lattice["rows"], lattice["columns"], lattice["radius"]
+    k = base["contact"]["normal"]["stiffness"]
+    mats = base["materials"]
+    weight = mats["sand"]["density"] * math.pi * r * r * GRAVITY
+    rock_weight = mats["rock"]["density"] * math.pi * ROCK_RADIUS ** 2 * GRAVITY
+    x0, y0 = lattice["origin"]
+    i = np.arange(rows)                               # row 0 at the bottom
+    column = np.arange(columns)
+    carried = (rows - i)[None, :] * weight + np.where(
+        np.isclose(x0 + 2 * r * column, rock["center"][0])[:, None], rock_weight, 0.0)
+    y = y0 + 2 * r * i[None, :] - np.cumsum(carried / k, axis=1)       # (columns, rows)
+    x = np.broadcast_to((x0 + 2 * r * column)[:, None], y.shape)
+    rock_y = y.max() + r + ROCK_RADIUS - rock_weight / k
+    path = Path(folder) / f"preloaded_bed_{discs}.csv"
+    lines = ["x,y,radius,material,group"]
+    lines += [f"{a!r},{b!r},{r!r},sand,sand" for a, b in zip(x.ravel().tolist(), y.ravel().tolist())]
+    lines.append(f"{float(rock['center'][0])!r},{float(rock_y)!r},{ROCK_RADIUS!r},rock,rock")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def loaded_scene(discs: int, folder, steps: int = 10, solver: str = "auto", integrator: str = "shi",
+                 laws: str = "default", rigid: bool = False) -> dict:
+    """The benchmark scene with its bed settled under gravity and the rock at rest on it,
+    then given its 10 m/s: every contact that carries weight closed and pre-loaded, as a
+    long run sees the bed. The lattice is pre-compressed by each column's weight
+    (``_preloaded_bed``, the paper's linear normal law) and settled by ``SETTLE_STEPS``
+    quasi-static steps with the rock at rest; the sand and the rock start from the settled
+    positions and strains (a disc file written into ``folder``), the lining and the side
+    columns from their own (where their fixed springs are anchored). Needs the default laws."""
+    from pathlib import Path
+
+    from ddaframe.model import Model
+    from ddaframe.packing import write_disc_file
+    if laws != "default":
+        raise ValueError(f"loaded_scene: laws must be 'default' (its pre-load is the linear law's); got {laws!r}")
+    base = rockfall_scene(discs, steps, solver, integrator, laws, rigid)
+    health = {"max_initial_overlap": 0.5}     # the pre-load overlaps, a few % of r
+    settle = dict(base, time={"dt": SETTLE_DT, "steps": SETTLE_STEPS}, health=health,
+                  integrator={"name": "shi", "dynamics": 0.0},
+                  discs=base["discs"][:3] + [{"file": str(_preloaded_bed(base, folder, discs))}])
+    model = Model.from_dict(settle).run()
+    model.state.rate = np.zeros_like(model.state.rate)     # the bed at rest, the rock at 10 m/s
+    model.state.rate[-1, :2] = base["discs"][-1]["velocity"]
+    moving = [k for k, g in enumerate(model.state.group) if g in ("sand", "rock")]
+    path = write_disc_file(Path(folder) / f"loaded_bed_{discs}.csv", model, select=moving,
+                           comment=f"rockfall_scene({discs}) settled by {SETTLE_STEPS} quasi-static steps")
+    return dict(base, discs=base["discs"][:3] + [{"file": str(path)}], health=health)

@@ -28,13 +28,15 @@ def _current_rss_bytes() -> int:
 
 
 def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solver: str,
-            laws: str = "default", rigid: bool = False) -> dict:
+            laws: str = "default", rigid: bool = False, bed: str = "open") -> dict:
+    """``bed``: "open" (the bed as built, mostly unloaded) or "loaded" (settled under gravity
+    first, ``scene.loaded_scene``; the settling is not timed)."""
     import numpy as np  # noqa: F401  (loaded here, after the thread counts are set)
 
     from ddaframe import kernels as kern
     from ddaframe.model import Model
     from ddaframe_validation import scenes as validation_scenes
-    from .scene import rockfall_scene
+    from .scene import loaded_scene, rockfall_scene
 
     kern.use(kernels)
     t0 = perf_counter()
@@ -43,10 +45,18 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     gc.collect()
     baseline = _current_rss_bytes()     # the interpreter and the libraries, kernels loaded
 
+    import shutil
+    import tempfile
+    folder = tempfile.mkdtemp(prefix="ddaframe-bench-")   # the loaded bed's disc file
+    settled = (loaded_scene(discs, folder, steps, solver=solver, laws=laws, rigid=rigid)
+               if bed == "loaded" else None)    # (its peak memory then includes the settling)
+
     def build():
         if scene == "case4":      # the paper's Case 4 as validated, with the solver chosen here
             return validation_scenes.model(validation_scenes.changed(
                 validation_scenes.load("rockfall_case4"), {"solver": solver}))
+        if settled is not None:
+            return Model.from_dict(settled)
         return Model.from_dict(rockfall_scene(discs, steps, solver=solver, laws=laws, rigid=rigid))
 
     walls, setups, phases, solver_its, contact_its, builds, work = [], [], [], [], [], [], []
@@ -75,8 +85,9 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     # SPLIT_RSS_COUNTING), so it may lag a resident size read earlier by up to 64 pages per
     # thread; a peak is at least every resident size measured
     peak = max(_peak_rss_bytes(), _current_rss_bytes(), baseline)
+    shutil.rmtree(folder, ignore_errors=True)
     return {
-        "scene": scene, "laws": laws, "rigid": rigid, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
+        "scene": scene, "bed": bed, "laws": laws, "rigid": rigid, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
         "solver": solver, "setup_s": setup, "kernel_load_s": first,
         "wall_s": walls, "s_per_step": walls[k] / steps, "us_per_disc_step": walls[k] / steps / n * 1e6,
         "us_per_disc_step_min": min(walls) / steps / n * 1e6,
@@ -104,8 +115,10 @@ def main(argv=None) -> int:
     p.add_argument("--solver", default="auto")
     p.add_argument("--laws", default="default")
     p.add_argument("--rigid", action="store_true")
+    p.add_argument("--bed", default="open", choices=("open", "loaded"))
     a = p.parse_args(argv)
-    print(json.dumps(measure(a.scene, a.discs, a.steps, a.repeats, a.kernels, a.solver, a.laws, a.rigid)))
+    print(json.dumps(measure(a.scene, a.discs, a.steps, a.repeats, a.kernels, a.solver, a.laws, a.rigid,
+                             a.bed)))
     return 0
 
 
