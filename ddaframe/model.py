@@ -132,7 +132,7 @@ class Model:
             out = scene.output
             grid = [self.dt * k for k in (out.every, out.series_every) if k]
             self.stepper = StepController.for_model(scene.stepping, self.integrator, self.dt,
-                                                    float(np.min(self.state.radius)), grid)
+                                                    self.state.radius, self.state.length, grid)
         if self.integrator.needs_initial_acceleration or self.stepper is not None:
             self.state.accel = self._initial_acceleration()     # (the error estimate uses a0)
         e = self.energy()

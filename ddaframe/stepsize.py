@@ -26,7 +26,9 @@ step's error ratio is
     r = max(||e_D|| / (E dt / T), ||e_V|| / (E dt / T^2))
 
 with ||.|| the root mean square over the discs of the length of each disc's four
-unknowns (the scaled l phi and l eps are lengths too), the norm of ODE codes.
+unknowns taken as displacements of its rim: u, v, r phi and r eps (the unknowns l phi and
+l eps scaled by r / l, so that a small disc's breathing in a scene of large l is not
+weighted by l / r), the norm of ODE codes.
 
 **Controller.** The elementary controller of ODE codes (Hairer, Norsett & Wanner, II.4):
 a step with r <= 1 is accepted, one with r > 1 is redone from its start state; either way
@@ -80,6 +82,7 @@ class StepController:
     dt_max: float
     length: float           # smallest disc radius R
     grid: tuple[float, ...]     # output spacings in s (landing times k * spacing)
+    rim: np.ndarray             # (n, 4) factors of the unknowns to rim displacements: 1, 1, r/l, r/l
     coef_d: float
     coef_v: float
     dt: float               # the next step to try
@@ -89,10 +92,14 @@ class StepController:
     largest_ratio: float = 0.0      # of the accepted steps
 
     @classmethod
-    def for_model(cls, stepping, integrator, dt: float, length: float, grid) -> "StepController":
+    def for_model(cls, stepping, integrator, dt: float, radius: np.ndarray, length: float,
+                  grid) -> "StepController":
+        """``radius`` (n,) the discs' radii, ``length`` the characteristic length l."""
         coef_d, coef_v = error_coefficients(integrator)
+        rim = np.ones((radius.shape[0], 4))
+        rim[:, 2:] = (radius / length)[:, None]
         return cls(stepping.tolerance, stepping.end, stepping.dt_min, stepping.dt_max,
-                   float(length), tuple(float(g) for g in grid), coef_d, coef_v,
+                   float(radius.min()), tuple(float(g) for g in grid), rim, coef_d, coef_v,
                    min(max(dt, stepping.dt_min), stepping.dt_max))
 
     @property
@@ -104,7 +111,7 @@ class StepController:
     def ratio(self, dt: float, a0: np.ndarray, a1: np.ndarray) -> float:
         """r of a step of dt with algorithmic accelerations a0 -> a1 (n, 4) (module
         docstring), in the root-mean-square norm over the discs."""
-        diff = a1 - a0
+        diff = (a1 - a0) * self.rim
         jump = math.sqrt(float(np.einsum("ij,ij->", diff, diff)) / max(diff.shape[0], 1))
         allowed = self.tolerance * self.length * dt / self.end
         r = abs(self.coef_d) * dt * dt * jump / allowed

@@ -407,9 +407,9 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
                 "(the estimate is of the leading term only, and the local errors of an oscillation "
                 "partly cancel); `shi` lands 10-17 times below it (its velocity error is bounded as "
                 "if it acted for the whole rest of the run). The sliding disc's error stays below "
-                "the tolerance but does not follow it: its support disc's breathing mode (r = 1000 m), "
-                "which the estimate resolves like any other motion, sets the step at loose "
-                "tolerances, and at tight ones the error reaches the reference's own.", ""]
+                "the tolerance but does not follow it: the friction's stick-slip switch on a stiff stick "
+                "spring (1e10) makes its error jump with the step (error / tolerance 0.01 to 0.1 here; "
+                "at 1e-4 and 1e-6, measured once, 0.25 and 5, the latter the reference's own error).", ""]
     if stiff is not None:
         out += ["**The stiff rockfall** (the shared `rockfall_case1_rigid_stiff.yaml`: 401 rigid discs, "
                 "contact springs 1e8, `cundall_strack`, rock at 10 m/s; the rock's rebound "

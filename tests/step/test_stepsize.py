@@ -9,9 +9,9 @@
   error / tolerance lies in 0.13-1.5 for the second-order schemes and 0.06-0.1 for
   ``shi``; the tests allow a factor 2 around the measured range, and a slope of
   log(error) against log(tolerance) within 0.25 of 1.
-* The sliding disc's error stays below its tolerance but does not follow it: its support
-  disc's breathing mode, which the error estimate resolves, sets the step at loose
-  tolerances (docs/accuracy.md).
+* The sliding disc's error stays below its tolerance but does not follow it: the friction's
+  stick-slip switch on a stiff stick spring makes its error jump with the step (measured
+  error / tolerance 0.01 to 0.1, docs/accuracy.md).
 * Steps land on the output grid; a step with too large an error is redone; a step at
   dt_min is accepted and counted; checkpoints resume to the same steps, bit for bit.
 """
