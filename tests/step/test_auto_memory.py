@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ddaframe.solvers import (AUTO_CG_ITERATIONS, AUTO_MAX_SKIP, AutoSolver, CGSolver,
-                              DirectSolver)
+from ddaframe.solvers import (AUTO_CG_ITERATIONS, AUTO_FORWARD_ERROR, AUTO_MAX_SKIP, AutoSolver,
+                              CGSolver, DirectSolver)
 from ddaframe.system import LocalBlocks, StepSystem
 
 N = 400
@@ -35,7 +35,19 @@ def solve(solver, system):
 
 
 def test_the_chains_are_what_the_tests_need():
-    assert 1e-10 * (1 + chain(HARD).stiffness_ratio()) <= 1e-6 < 1e-10 * (1 + chain(STIFF).stiffness_ratio())
+    # The other tests are only meaningful if their systems sit on the intended side of the
+    # solver's own forward-error test, tol (1 + stiffness ratio) <= AUTO_FORWARD_ERROR: HARD
+    # and EASY must pass it (so auto tries cg), STIFF must fail it (so auto goes to LU without
+    # trying cg). This checks that against the solver's constants, so a change of the
+    # tolerance, the threshold or StepSystem.stiffness_ratio that moves a chain across the
+    # test fails here instead of silently turning the back-off tests into LU-only runs.
+    tol = CGSolver().tolerance
+
+    def forward_error_bound(s):
+        return tol * (1.0 + chain(s).stiffness_ratio())
+
+    assert forward_error_bound(EASY) <= forward_error_bound(HARD) <= AUTO_FORWARD_ERROR
+    assert forward_error_bound(STIFF) > AUTO_FORWARD_ERROR
     cg = CGSolver()
     assert cg.attempt(chain(HARD), chain(HARD).rhs.reshape(-1), None, AUTO_CG_ITERATIONS)[0] is None
     assert cg.attempt(chain(EASY), chain(EASY).rhs.reshape(-1), None, AUTO_CG_ITERATIONS)[0] is not None
