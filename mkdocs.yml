@@ -43,4 +43,5 @@ nav:
   - Accuracy: accuracy.md
   - Stability: stability.md
   - Performance: performance.md
+  - Time to solution: time-to-solution.md
   - Reliability: reliability.md

@@ -35,6 +35,7 @@ class BlockPattern:
         self.indptr = np.cumsum(self.indptr)
         self.nnzb = keys.shape[0]
         self._maps: dict[int, np.ndarray] = {}
+        self._upper = None
 
     def block_index(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Position in the data array of blocks (a, b); the blocks must be in the pattern."""
@@ -70,7 +71,33 @@ class BlockPattern:
 
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
         size = self.n * BLOCK
-        return sp.bsr_matrix((data, self.col, self.indptr), shape=(size, size))
+        m = sp.bsr_matrix((data, self.col, self.indptr), shape=(size, size))
+        m.block_pattern = self           # the direct solver's upper-triangle layout (below)
+        return m
+
+    def upper_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(indptr, indices, take): the upper triangle of the scalar matrix, every entry of
+        the pattern's blocks kept (zeros too, so the layout is that of the pattern, not of
+        the values), in CSC order; its data is ``data.reshape(-1)[take]``. Computed once."""
+        if self._upper is None:
+            i = np.arange(BLOCK)
+            rows = (self.row[:, None, None] * BLOCK + i[None, :, None]).repeat(BLOCK, axis=2)
+            cols = (self.col[:, None, None] * BLOCK + i[None, None, :]).repeat(BLOCK, axis=1)
+            rows, cols = rows.reshape(-1), cols.reshape(-1)
+            keep = np.flatnonzero(rows <= cols)
+            order = keep[np.lexsort((rows[keep], cols[keep]))]
+            size = self.n * BLOCK
+            indptr = np.zeros(size + 1, dtype=np.int64)
+            np.add.at(indptr, cols[order] + 1, 1)
+            self._upper = (np.cumsum(indptr), rows[order], order)
+        return self._upper
+
+    def row_abs_sum_max(self, data: np.ndarray) -> float:
+        """max over rows of the sum of |entries|: ||K||_inf of ``matrix(data)``."""
+        if not self.nnzb:
+            return 0.0
+        per_block = np.abs(data).sum(axis=2)               # (nnzb, 4): each block's row sums
+        return float(np.add.reduceat(per_block, self.indptr[:-1], axis=0).max())
 
 
 def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:

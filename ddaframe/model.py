@@ -506,18 +506,38 @@ class Model:
 
     def _initial_acceleration(self) -> np.ndarray:
         """a0 = (M S)^-1 (forces of all non-inertial terms at the initial state)."""
-        s = self.state
         contacts = self.contact_stage.current if self.contact_stage else None
-        ctx = self.context(contacts)
-        f = np.zeros((s.count, 4))
+        return self._forces(self.context(contacts)) / self.state.mass_diagonal()
+
+    def _forces(self, ctx) -> np.ndarray:
+        """(n, 4) the forces of all non-inertial terms and the contact laws at D = 0 of the
+        step ``ctx`` (its contacts as begun): at D = 0 the K blocks contribute nothing, so
+        the loads F of the other terms (elastic restoring force at eps0, gravity, springs,
+        point loads, contacts) are the force."""
+        f = np.zeros((self.state.count, 4))
         for term in self.step_terms:
             if not term.inertial:
                 add_vector(f, term.entities(ctx), term.blocks(ctx)[1])
-        if contacts is not None:
+        if ctx.contacts is not None:
             self.contact_stage.start_forces(ctx, f)
-        # at D = 0 the K blocks contribute nothing: the loads F of the other terms (elastic
-        # restoring force at eps0, gravity, springs, point loads, contacts) are the force
-        return f / s.mass_diagonal()
+        return f
+
+    def unbalanced_forces(self) -> np.ndarray:
+        """(n, 4) the net generalised force on each disc in the current state, without the
+        inertia: the force and moment of gravity, loads, springs, the disc's own strain and
+        every contact law, as the next step would begin them (the contact geometry of the
+        current positions, the committed contact history). Columns: force x, force y,
+        moment / l, strain force / l (the unknowns' work conjugates, l = the disc's length
+        scale), so ``np.hypot(f[:, 0], f[:, 1])`` is the out-of-balance force of a
+        quasi-static relaxation. Changes nothing: the state is restored afterwards."""
+        start = self.state_dict()
+        try:
+            ctx = self.context(None, self.dt)
+            if self.contact_stage is not None:
+                ctx = self.context(self.contact_stage.begin_step(ctx), self.dt)
+            return self._forces(ctx)
+        finally:
+            self.load_state_dict(start)
 
     # results -------------------------------------------------------------------------
     def energy(self) -> dict:

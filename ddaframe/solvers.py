@@ -1,6 +1,7 @@
 """Linear solvers for the step system K D = F (a ``system.StepSystem``).
 
-* ``direct``: sparse LU (SuperLU) of the assembled matrix; for stiff or small systems.
+* ``direct``: sparse L D L^T (``qdldl``, when installed) or LU (SuperLU) of the assembled
+  matrix; for stiff or small systems.
 * ``cg``: conjugate gradients, matrix-free (K applied in pieces, see system.py), with a
   Jacobi preconditioner, warm-started from the predicted increments. The inertia term
   makes K strongly diagonally dominant at the paper's time steps, so it converges in a
@@ -22,13 +23,14 @@
 Every solve reports its iterations, relative residual and normwise backward error.
 Every solver counts its work, summed over its solves (``counters()``): ``solves``,
 ``cg_attempts``, ``cg_failures``, ``cg_iterations`` (failed attempts included) and
-``factorizations`` (direct solves, one sparse LU each).
+``factorizations`` (direct solves, one sparse factorisation each).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import kernels
@@ -40,6 +42,10 @@ AUTO_CG_ITERATIONS = 100
 #: its relative error is up to tol * cond(K); with the inertia dominating the diagonal,
 #: cond(K) is about 1 + the system's stiffness ratio (see StepSystem.stiffness_ratio)
 AUTO_FORWARD_ERROR = 1e-6
+#: largest backward error the L D L^T solve (no pivoting) may leave before the direct solver
+#: redoes the system with SuperLU's pivoted LU: 1e4 x machine epsilon (a stable
+#: factorisation of these systems measures 1e-20 to 1e-16, tests/step/test_direct_ldl.py)
+LDL_BACKWARD_ERROR = 1e4 * float(np.finfo(float).eps)
 #: longest run of solves ``auto`` sends straight to the direct solve after cg failed
 AUTO_MAX_SKIP = 64
 
@@ -86,22 +92,104 @@ class Counted:
         self.cg_failures += 0 if converged else 1
 
 
+def _load_qdldl():
+    """The ``qdldl`` package (sparse LDL^T with AMD ordering, from the OSQP project), or None;
+    ``DDAFRAME_LDL=0`` turns it off (SuperLU for every direct solve)."""
+    import os
+    if os.environ.get("DDAFRAME_LDL", "1") == "0":
+        return None
+    try:
+        import qdldl
+    except ImportError:
+        return None
+    return qdldl
+
+
 class DirectSolver(Counted):
-    """Sparse LU (SuperLU) of the assembled matrix with a symmetric fill-reducing ordering."""
+    """Sparse direct solve of the assembled matrix.
+
+    The step matrix is symmetric (every term's blocks are: tests/terms) and, with the
+    inertia term, positive definite, so when the ``qdldl`` package is installed (the
+    ``fast`` extra) it is factorised as L D L^T (AMD fill-reducing ordering) from its upper
+    triangle; the ordering and the symbolic factorisation are kept while the matrix pattern
+    is unchanged (the open-close rounds and the steps between Verlet rebuilds), only the
+    numeric factorisation is redone. On small systems this is 3 to 6 times faster than
+    SuperLU, whose set-up dominates there (docs/formulation.md §7). Without the package, or
+    when the L D L^T meets a zero or non-finite pivot or leaves a backward error above
+    ``LDL_BACKWARD_ERROR`` (a system that is not positive definite), SuperLU's LU with a
+    symmetric fill-reducing ordering (MMD on A^T + A) solves it. Either way the backward
+    error of the solution is measured and reported.
+    """
 
     name = "direct"
+
+    def __init__(self, ldl: bool = True):
+        super().__init__()
+        self._qdldl = _load_qdldl() if ldl else None
+        self._ldl = None                 # the qdldl.Solver of the last pattern
+        self._pattern = None             # that pattern: a BlockPattern, or (indptr, indices)
+        self.ldl_analyses = 0            # symbolic analyses (new patterns) so far
+
+    @property
+    def method(self) -> str:
+        """What factorises: "ldl" (qdldl) or "lu" (SuperLU)."""
+        return "ldl" if self._qdldl is not None else "lu"
+
+    def _block_pattern(self, a):
+        """a's block pattern (None if it has none); the last one when it is equal to it (a
+        system with non-frame contact blocks builds its pattern anew for every solve)."""
+        pattern = getattr(a, "block_pattern", None)
+        last = self._pattern
+        if (pattern is not None and last is not None and last is not pattern
+                and not isinstance(last, tuple) and last.n == pattern.n
+                and np.array_equal(last.keys, pattern.keys)):
+            return last
+        return pattern
+
+    def _ldl_solve(self, a, b: np.ndarray):
+        """x from the L D L^T of a's upper triangle, or None when it cannot be had."""
+        pattern = self._block_pattern(a)
+        if pattern is not None:         # a fixed layout: the same pattern object means the same
+            indptr, indices, take = pattern.upper_layout()
+            upper = sp.csc_matrix((a.data.reshape(-1)[take], indices, indptr), shape=a.shape)
+            same = self._pattern is pattern
+        else:
+            upper = sp.triu(a, format="csc")
+            same = (isinstance(self._pattern, tuple) and np.array_equal(self._pattern[0], upper.indptr)
+                    and np.array_equal(self._pattern[1], upper.indices))
+        try:
+            if same:
+                self._ldl.update(upper, upper=True)
+            else:
+                self._ldl = self._qdldl.Solver(upper, upper=True)
+                self._pattern = pattern if pattern is not None else (upper.indptr.copy(), upper.indices.copy())
+                self.ldl_analyses += 1
+            x = self._ldl.solve(b)
+        except (ValueError, RuntimeError):   # a zero pivot: not positive definite
+            self._ldl = self._pattern = None
+            return None
+        return x if np.all(np.isfinite(x)) else None
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
         self.solves += 1
         self.factorizations += 1
-        csc = system.assembled().tocsc()
+        a = system.assembled()
+        pattern = getattr(a, "block_pattern", None)
+        norm_a = (pattern.row_abs_sum_max(a.data) if pattern is not None
+                  else float(abs(a).sum(axis=1).max()) if a.shape[0] else 0.0)
+        if self._qdldl is not None and a.shape[0]:
+            x = self._ldl_solve(a, b)
+            if x is not None:
+                rel, back = _measure(a @ x - b, x, b, norm_a)
+                if back <= LDL_BACKWARD_ERROR:   # else unstable without pivoting: LU below
+                    return x, SolveInfo(0, rel, back, method="direct")
+        csc = a.tocsc()
         try:
             x = spla.spsolve(csc, b, permc_spec="MMD_AT_PLUS_A")
         except RuntimeError as exc:  # singular factor
             raise NumericalError(f"direct solve failed: {exc}") from exc
         if not np.all(np.isfinite(x)):
             raise NumericalError("direct solve gave a non-finite solution (singular system?)")
-        norm_a = float(abs(csc).sum(axis=1).max()) if csc.shape[0] else 0.0
         return x, SolveInfo(0, *_measure(csc @ x - b, x, b, norm_a), method="direct")
 
 

@@ -416,7 +416,7 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
                 "displacement at 25 ms; explicit limit about 1.2e-5 s; reference "
                 f"{stiff['reference']:.5f} m, the mean of `trapezoidal` and `generalized_alpha` at dt "
                 "5e-6). `python -m ddaframe_validation.stiff_rockfall "
-                "../shared/scenes/rockfall_case1_rigid_stiff.yaml --json docs/stiff_rockfall.json` "
+                "validation/scenes/rockfall_case1_rigid_stiff.yaml --json docs/stiff_rockfall.json` "
                 "(about 9 minutes, one thread):", "",
                 "| integrator | dt [s] or tolerance | steps (rejected) | wall [s] | open-close rounds / step | "
                 "error against the reference |", "|---|---|---|---|---|---|"]

@@ -971,7 +971,7 @@ class Solver(StrictModel):
     name: Literal["auto", "direct", "cg"] = Field(
         default="auto",
         description="'auto' (cg, and a direct solve for a system cg does not solve in 100 iterations), "
-        "'direct' (sparse LU) or 'cg' (matrix-free conjugate gradients, Jacobi preconditioner).",
+        "'direct' (sparse L D L^T with qdldl installed, else LU) or 'cg' (matrix-free conjugate gradients, Jacobi preconditioner).",
     )
     tolerance: float = Field(
         default=1e-10, gt=0, description="CG relative residual tolerance.",

@@ -184,7 +184,8 @@ class ContactLaw(Term):
             raise NotImplementedError
         c, f = self.frame_blocks(ctx, inputs)
         u = ctx.contacts.geometry.U
-        k = None if c is None else np.einsum("mai,mab,mbj->mij", u, c, u)
+        # U^T C U as two batched matrix products (a three-operand einsum is 20x slower)
+        k = None if c is None else np.swapaxes(u, 1, 2) @ (c @ u)
         return k, np.einsum("mai,ma->mi", u, f)
 
     def energy(self, ctx, d: np.ndarray, inputs: LawInputs = LawInputs()) -> np.ndarray:

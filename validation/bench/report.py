@@ -147,6 +147,26 @@ def page(data, figure: str | None) -> str:
                   _md(["discs", "closed contacts (of candidates) after the run", "closed, open bed",
                        "ms/step", "us/disc-step", "us/disc-step, open bed", "loaded / open",
                        "open-close rounds/step", "CG iterations/step"], body), ""]
+    stiff = data.get("stiff") or []
+    if stiff:
+        base = {r["scene"]: r for r in stiff if not r.get("ldl", True)}
+        body = []
+        for r in stiff:
+            w, b = r["solver_work_per_step"], base.get(r["scene"])
+            body.append([r["scene"], f"{r['discs']:,}", r.get("direct_method") or "-",
+                         f"{r['s_per_step'] * 1e3:.3g}",
+                         f"{b['s_per_step'] / r['s_per_step']:.2f}" if b else "-",
+                         f"{r['contact_iterations_per_step']:.2f}", f"{w['factorizations']:.2f}",
+                         f"{w['cg_attempts']:.2f}", f"{w['cg_iterations']:.1f}"])
+        lines += ["## Stiff contacts", "",
+                  "The two shared stiff-contact scenes (`validation/scenes/`, contact springs 1e8, `shi` at "
+                  "dt 1e-4, solver `auto`): the rigid-disc rockfall Case 1 from the impact, and the 20 x 20 "
+                  "column collapse from t = 0.1 s (mid-collapse; its state after 1,000 untimed steps), "
+                  f"{stiff[0]['steps']} timed steps each. The stiffness ratio sends every solve to the direct "
+                  "solver; *ldl* is its L D L^T (`qdldl`, docs/formulation.md §7), *lu* SuperLU's LU, the "
+                  "baseline, in the same run.", "",
+                  _md(["scene", "discs", "direct solve", "ms/step", "speed-up over lu", "open-close rounds/step",
+                       "factorisations/step", "cg attempts/step", "cg iterations/step"], body), ""]
     c4 = data.get("case4", [])
     if c4:
         lines += ["## The paper's Case 4", "",
@@ -160,7 +180,9 @@ def page(data, figure: str | None) -> str:
     names = {"us_per_disc_step_at_40k": "whole step at 40,000 discs, us/disc-step",
              "scaling_160k_over_4k": "us/disc-step at 160,000 over 4,000 discs",
              "peak_bytes_per_disc_at_160k": "peak resident memory at 160,000 discs, bytes/disc",
-             "case4_250_steps_s": f"Case 4, {CASE4_STEPS} steps, s (solver auto)"}
+             "case4_250_steps_s": f"Case 4, {CASE4_STEPS} steps, s (solver auto)",
+             "stiff_rockfall_ms_per_step": "stiff rockfall, ms/step",
+             "stiff_column_ms_per_step": "stiff column mid-collapse, ms/step"}
     lines += ["## Targets", "",
               _md(["target", "limit", "measured", "met"],
                   [[names[k], f"{v['limit']:g}", _f(v["value"]),

@@ -85,12 +85,12 @@ def machine() -> dict:
 
 
 def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print,
-                laws: str = "default", rigid: bool = False, loaded_sizes=()) -> dict:
+                laws: str = "default", rigid: bool = False, loaded_sizes=(), stiff_steps: int = 0) -> dict:
     from ddaframe import kernels
     fast = "numba" if "numba" in kernels.available() else "numpy"
     data = {"machine": machine(), "kernels": fast, "baseline_kernels": "numpy", "repeats": repeats,
             "threads": {v: "1" for v in THREAD_VARIABLES}, "laws": laws, "rigid": rigid, "runs": [], "case4": [],
-            "lammps": [], "loaded": []}
+            "lammps": [], "loaded": [], "stiff": []}
     plan = [(n, fast) for n in sizes]
     if fast != "numpy":
         plan += [(n, "numpy") for n in baseline_sizes]
@@ -110,6 +110,17 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
         data["loaded"].append(r)
         log(f"  loaded {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
             f"({r['s_per_step'] * 1e3:.2f} ms/step, {r['closed']} of {r['contacts']} contacts closed)")
+    if stiff_steps:              # the shared stiff scenes, beside SuperLU's LU for the direct solves
+        from .worker import STIFF_SCENES
+        for name in STIFF_SCENES:
+            for ldl in (True, False):
+                r = run_worker(["--scene", name, "--steps", str(stiff_steps), "--repeats",
+                                str(min(repeats, 3)), "--kernels", fast] + ([] if ldl else ["--no-ldl"]))
+                data["stiff"].append(r)
+                w = r["solver_work_per_step"]
+                log(f"  {name} ({r['direct_method']}): {r['s_per_step'] * 1e3:.2f} ms/step, "
+                    f"{r['contact_iterations_per_step']:.2f} rounds, {w['factorizations']:.2f} factorizations, "
+                    f"{w['cg_attempts']:.2f} cg attempts per step")
     if case4:
         for kern, solver in [(fast, "auto"), (fast, "direct")] + ([("numpy", "auto")] if fast != "numpy" else []):
             r = run_worker(["--scene", "case4", "--steps", str(CASE4_STEPS), "--repeats", str(repeats),
@@ -151,7 +162,15 @@ def _lammps(sizes, log) -> list:
 
 
 def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--solution" in argv:            # time to solution against LAMMPS: its own options
+        from . import solution
+        argv.remove("--solution")
+        return solution.main(argv)
     p = argparse.ArgumentParser(prog="ddaframe bench", description=__doc__.split("\n\n")[0])
+    p.add_argument("--solution", action="store_true",
+                   help="time to solution against LAMMPS on the same physics instead "
+                        "(validation/bench/solution.py; ddaframe bench --solution --help)")
     p.add_argument("--sizes", default="400,4k,40k,160k",
                    help="comma-separated disc counts (400, 4k, 40k, 160k or numbers)")
     p.add_argument("--baseline-sizes", default="400,4k,40k",
@@ -162,6 +181,10 @@ def main(argv=None) -> int:
     p.add_argument("--loaded-sizes", default="4k,40k",
                    help="sizes also run with the bed settled under gravity first (every contact that "
                         "carries weight closed); '' for none")
+    p.add_argument("--stiff-steps", type=int, default=100,
+                   help="timed steps of each shared stiff scene (validation/scenes/: the stiff rockfall "
+                        "from the impact, the stiff column mid-collapse), with and without the L D L^T "
+                        "direct solve; 0 for none")
     p.add_argument("--laws", default="default", choices=("default", "hertz_mindlin"),
                    help="contact laws of the rockfall scenes: the paper's linear laws, or hertz + "
                    "mindlin + rolling_resistance (plugins/)")
@@ -179,6 +202,8 @@ def main(argv=None) -> int:
         loaded_sizes = parse_sizes(a.loaded_sizes, "--loaded-sizes")
         if a.repeats < 1:
             raise BenchError(f"--repeats: must be >= 1; got {a.repeats}")
+        if a.stiff_steps < 0:
+            raise BenchError(f"--stiff-steps: must be >= 0; got {a.stiff_steps}")
         for opt, path in (("--json", a.json), ("--doc", a.doc), ("--plot", a.plot)):
             if path and not Path(path).resolve().parent.is_dir():
                 raise BenchError(f"{opt}: directory of {path!r} does not exist")
@@ -198,7 +223,7 @@ def main(argv=None) -> int:
     else:
         print(f"benchmark: one thread, {a.repeats} repeats, median")
         data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws,
-                           rigid=a.rigid, loaded_sizes=loaded_sizes)
+                           rigid=a.rigid, loaded_sizes=loaded_sizes, stiff_steps=a.stiff_steps)
         print(report.table(data))
     if a.json:
         Path(a.json).write_text(json.dumps(data, indent=1) + "\n")

@@ -7,6 +7,8 @@ TARGETS = {
     "scaling_160k_over_4k": 1.5,
     "peak_bytes_per_disc_at_160k": 2000.0,
     "case4_250_steps_s": 1.0,
+    "stiff_rockfall_ms_per_step": 3.0,     # the shared stiff scenes (worker.STIFF_SCENES)
+    "stiff_column_ms_per_step": 5.0,
 }
 
 
@@ -28,4 +30,9 @@ def evaluate(data: dict) -> dict:
     c4 = [r for r in data.get("case4", []) if r["kernels"] == data["kernels"] and r["solver"] == "auto"]
     v = c4[0]["s_per_step"] * CASE4_STEPS if c4 else None
     put("case4_250_steps_s", v, None if v is None else v < TARGETS["case4_250_steps_s"])
+    for name in ("stiff_rockfall", "stiff_column"):
+        key = f"{name}_ms_per_step"
+        rs = [r for r in data.get("stiff", []) if r["scene"] == name and r.get("ldl", True)]
+        v = rs[0]["s_per_step"] * 1e3 if rs else None
+        put(key, v, None if v is None else v <= TARGETS[key])
     return out

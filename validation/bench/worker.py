@@ -27,10 +27,19 @@ def _current_rss_bytes() -> int:
         return _peak_rss_bytes()
 
 
+#: the shared stiff-contact scenes (validation/scenes/), and the steps run untimed before the
+#: timed ones: the column is timed mid-collapse (t = 0.1 s), the rockfall from the impact
+STIFF_SCENES = {"stiff_rockfall": ("rockfall_case1_rigid_stiff.yaml", 0),
+                "stiff_column": ("column_collapse_stiff.yaml", 1000)}
+
+
 def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solver: str,
-            laws: str = "default", rigid: bool = False, bed: str = "open") -> dict:
+            laws: str = "default", rigid: bool = False, bed: str = "open", ldl: bool = True) -> dict:
     """``bed``: "open" (the bed as built, mostly unloaded) or "loaded" (settled under gravity
-    first, ``scene.loaded_scene``; the settling is not timed)."""
+    first, ``scene.loaded_scene``; the settling is not timed). ``ldl``: False makes the direct
+    solves SuperLU's LU (the baseline of the stiff scenes)."""
+    if not ldl:
+        os.environ["DDAFRAME_LDL"] = "0"
     import numpy as np  # noqa: F401  (loaded here, after the thread counts are set)
 
     from ddaframe import kernels as kern
@@ -51,7 +60,19 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     settled = (loaded_scene(discs, folder, steps, solver=solver, laws=laws, rigid=rigid)
                if bed == "loaded" else None)    # (its peak memory then includes the settling)
 
+    start = None
+    if scene in STIFF_SCENES:           # its state after the untimed steps, for every repeat
+        from pathlib import Path
+        file, warm = STIFF_SCENES[scene]
+        stiff_path = Path(__file__).resolve().parents[1] / "scenes" / file
+        start = Model.from_yaml(stiff_path).step(warm).state_dict() if warm else None
+
     def build():
+        if scene in STIFF_SCENES:
+            m = Model.from_yaml(stiff_path)
+            if start is not None:
+                m.load_state_dict(start)
+            return m
         if scene == "case4":      # the paper's Case 4 as validated, with the solver chosen here
             return validation_scenes.model(validation_scenes.changed(
                 validation_scenes.load("rockfall_case4"), {"solver": solver}))
@@ -87,7 +108,8 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     peak = max(_peak_rss_bytes(), _current_rss_bytes(), baseline)
     shutil.rmtree(folder, ignore_errors=True)
     return {
-        "scene": scene, "bed": bed, "laws": laws, "rigid": rigid, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
+        "scene": scene, "bed": bed, "ldl": ldl, "direct_method": model.solver.direct.method
+        if hasattr(model.solver, "direct") else getattr(model.solver, "method", None), "laws": laws, "rigid": rigid, "discs": n, "steps": steps, "repeats": repeats, "kernels": kernels,
         "solver": solver, "setup_s": setup, "kernel_load_s": first,
         "wall_s": walls, "s_per_step": walls[k] / steps, "us_per_disc_step": walls[k] / steps / n * 1e6,
         "us_per_disc_step_min": min(walls) / steps / n * 1e6,
@@ -107,7 +129,7 @@ THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--scene", default="lattice", choices=("lattice", "case4"))
+    p.add_argument("--scene", default="lattice", choices=("lattice", "case4", *STIFF_SCENES))
     p.add_argument("--discs", type=int, default=4000)
     p.add_argument("--steps", type=int, default=20)
     p.add_argument("--repeats", type=int, default=3)
@@ -116,9 +138,10 @@ def main(argv=None) -> int:
     p.add_argument("--laws", default="default")
     p.add_argument("--rigid", action="store_true")
     p.add_argument("--bed", default="open", choices=("open", "loaded"))
+    p.add_argument("--no-ldl", action="store_true", help="direct solves by SuperLU's LU")
     a = p.parse_args(argv)
     print(json.dumps(measure(a.scene, a.discs, a.steps, a.repeats, a.kernels, a.solver, a.laws, a.rigid,
-                             a.bed)))
+                             a.bed, not a.no_ldl)))
     return 0
 
 

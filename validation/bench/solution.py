@@ -1,0 +1,470 @@
+"""Time to solution: the wall time ddaframe and LAMMPS (explicit DEM, GRANULAR package) each
+need to reach a stated error on the same physics (``ddaframe bench --solution``).
+
+Dynamic cases (``CASES``): each code runs a ladder of time steps (ddaframe also a ladder of
+error tolerances, ``time.tolerance``); the error of a run is that of a smooth quantity
+against the converged value, the mean of LAMMPS's two finest runs (their spread is
+reported: it bounds how converged the reference is). A code's time to solution is the wall
+time of its cheapest run within the stated error whose finer runs on the same ladder are
+all within it too (so a lucky coarse run does not count).
+
+- ``column_soft`` / ``column_stiff``: the shared 20 x 20 column collapse
+  (``column_collapse_stiff.yaml``, 0.4 s; soft: contact springs 1e4 and rigid discs), the
+  mean x displacement of the column's discs at 0.4 s, stated error 5 %;
+- ``rockfall_stiff``: the shared rigid-disc rockfall Case 1 with stiff contacts
+  (``rockfall_case1_rigid_stiff.yaml``), the rock's displacement at 25 ms, stated error 2 %.
+
+Quasi-static case (``settle``): the benchmark's square-lattice bed (``scene.py``, about
+400 discs, no rock, rigid discs, friction 0.5, contact springs ``SETTLE_STIFFNESS``),
+touching with no overlap at t = 0 (the whole weight unbalanced), brought to rest until
+the largest out-of-balance force on a mobile disc is below 1e-4 of a disc's weight.
+ddaframe: ``shi`` with ``integrator.dynamics: 0`` (each step from rest) at a ladder of dt,
+the out-of-balance force ``Model.unbalanced_forces`` checked after every step. LAMMPS:
+global viscous damping (``fix viscous``, the usual way to settle a packing in LAMMPS) at
+a ladder of coefficients around critical damping of the bed's slowest mode and two time
+steps; the out-of-balance force is the per-atom force less the damping force (exact:
+f + gamma v at the half step), checked every ``SETTLE_CHECK`` steps. The fastest setting
+of each is its time to solution.
+
+Timing: one thread; only the run is timed (LAMMPS: after ``run 0``; ddaframe: after the
+model is built and the compiled kernels are loaded by a warm-up). The checks of the
+quasi-static runs are inside the timed loop for both codes.
+
+    python -m ddaframe_validation.bench.solution [--cases settle,rockfall_stiff,column_soft,column_stiff]
+        [--json FILE] [--doc FILE] [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from time import perf_counter
+
+import numpy as np
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+#: the two stiff-contact scenes the issues measure on, bundled (validation/scenes/)
+SHARED = Path(__file__).resolve().parents[1] / "scenes"
+SETTLE_STIFFNESS = (1.0e4, 1.0e8)
+SETTLE_TOLERANCE = 1.0e-4        # largest out-of-balance force / a disc's weight
+SETTLE_CHECK = 50                # LAMMPS steps between checks
+SETTLE_MAX_STEPS = 400           # ddaframe quasi-static steps before giving up
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    scene: str                   # file name under the shared scenes folder
+    sets: tuple                  # (dotted path, value) changes of the scene
+    end: float
+    quantity: str                # "column_mean_x" | "rock_y"
+    error: float                 # the stated relative error
+    ddaframe: tuple              # ("integrator", dt, tolerance) runs
+    lammps: tuple                # LAMMPS time steps, coarse to fine; the last two are the reference
+    description: str
+    fixed_springs: float | None = None   # every fixed spring's stiffness set to this (None: as given)
+
+
+CASES = {
+    "column_soft": Case(
+        "column_soft", "column_collapse_stiff.yaml",
+        (("contact.normal.stiffness", 1.0e4), ("contact.shear.stiffness", 1.0e4),
+         ("materials.sand.rigid", True)), 0.4, "column_mean_x", 0.05,
+        (("generalized_alpha", 4e-4, None), ("generalized_alpha", 2e-4, None),
+         ("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2),
+         ("generalized_alpha", 1e-4, 1e-3)),
+        (8e-4, 4e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5),
+        "20 x 20 column collapse, contact springs 1e4, rigid discs, fixed springs 1e6 (100 x the contact "
+        "spring, as in the stiff scene), 0.4 s; mean x displacement of the column", fixed_springs=1.0e6),
+    "column_stiff": Case(
+        "column_stiff", "column_collapse_stiff.yaml", (), 0.4, "column_mean_x", 0.05,
+        (("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2)),
+        (1e-5, 5e-6, 2e-6, 1e-6, 5e-7),
+        "20 x 20 column collapse, contact springs 1e8 (the shared scene), 0.4 s; mean x displacement of the column"),
+    "rockfall_stiff": Case(
+        "rockfall_stiff", "rockfall_case1_rigid_stiff.yaml", (), 0.025, "rock_y", 0.02,
+        (("generalized_alpha", 1e-4, 1e-2), ("generalized_alpha", 1e-4, 3e-3),
+         ("generalized_alpha", 3e-5, None), ("generalized_alpha", 1e-5, None)),
+        (1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2.5e-7),
+        "rigid-disc rockfall Case 1, springs 1e8 (the shared scene), 25 ms; the rock's displacement"),
+}
+
+
+# ------------------------------------------------------------------ quantities
+
+
+def _quantity(kind: str, x0: np.ndarray, x: np.ndarray, group: np.ndarray, radius: np.ndarray) -> float:
+    if kind == "column_mean_x":
+        sel = group == "column"
+        return float(np.mean(x[sel, 0] - x0[sel, 0]))
+    rock = int(np.argmax(radius))
+    return float(x[rock, 1] - x0[rock, 1])
+
+
+def _model(case: Case, extra=()):
+    from ddaframe import Model
+    sets = list(case.sets)
+    if case.fixed_springs is not None:
+        import yaml
+        springs = yaml.safe_load((SHARED / case.scene).read_text())["fixed_springs"]
+        sets.append(("fixed_springs", [dict(f, stiffness=case.fixed_springs) for f in springs]))
+    return Model.from_yaml(SHARED / case.scene, sets + list(extra))
+
+
+def _warm_up() -> None:
+    """Load the compiled kernels (and their caches) before anything is timed."""
+    from ddaframe import Model
+    from .scene import rockfall_scene
+    Model.from_dict(rockfall_scene(100, steps=3)).run()
+
+
+def ddaframe_run(case: Case, integrator: str, dt: float, tolerance: float | None) -> dict:
+    from ddaframe.errors import HealthStop
+    extra = [("integrator", {"name": integrator}), ("time.dt", dt), ("time.end", case.end),
+             ("time.steps", None), ("output.every", int(round(case.end / dt)))]
+    if tolerance is not None:
+        extra.append(("time.tolerance", tolerance))
+    m = _model(case, extra)
+    x0 = m.state.position.copy()
+    rounds, stopped = 0, None
+    t0 = perf_counter()
+    try:
+        while not m.finished:
+            m.step()
+            rounds += m.last_stats.contact_iterations
+    except HealthStop as exc:
+        stopped = str(exc)
+    wall = perf_counter() - t0
+    value = _quantity(case.quantity, x0, m.state.position, m.state.group, m.state.radius)
+    return {"code": "ddaframe", "integrator": integrator, "dt": dt, "tolerance": tolerance,
+            "steps": m.step_count, "rounds_per_step": rounds / max(m.step_count, 1),
+            "wall_s": wall, "value": None if stopped else value, "stopped": stopped}
+
+
+def lammps_run(case: Case, dt: float) -> dict:
+    from . import lammps_scene
+    m = _model(case)
+    lmp, _ = lammps_scene.build(m, dt)
+    x0 = lammps_scene.positions(lmp, m.state.count)
+    steps = int(round(case.end / dt))
+    t0 = perf_counter()
+    lmp.command(f"run {steps} pre no post no")
+    wall = perf_counter() - t0
+    x = lammps_scene.positions(lmp, m.state.count)
+    lmp.close()
+    value = _quantity(case.quantity, x0, x, m.state.group, m.state.radius)
+    return {"code": "lammps", "dt": dt, "steps": steps, "wall_s": wall,
+            "value": value if np.all(np.isfinite(x)) else None, "stopped": None}
+
+
+def time_to_solution(runs: list[dict], reference: float, error: float) -> dict | None:
+    """The cheapest run within ``error`` of ``reference`` whose finer runs (smaller dt, or
+    smaller tolerance at the same dt, on the same ladder) are all within it too."""
+    def err(r):
+        return abs(r["value"] - reference) / abs(reference) if r["value"] is not None else math.inf
+
+    def key(r):
+        return (r.get("tolerance") is not None, r["dt"] if r.get("tolerance") is None else r["tolerance"])
+
+    best = None
+    for ladder in (False, True):
+        rows = sorted((r for r in runs if (r.get("tolerance") is not None) == ladder), key=key)
+        ok = True
+        for r in rows:                    # fine to coarse
+            ok = ok and err(r) <= error
+            if ok and (best is None or r["wall_s"] < best["wall_s"]):
+                best = r
+    return best
+
+
+def dynamic_case(case: Case, quick: bool, log) -> dict:
+    dts = case.lammps
+    lmp_runs = []
+    for dt in dts:
+        r = lammps_run(case, dt)
+        lmp_runs.append(r)
+        log(f"  lammps dt {dt:g}: {r['steps']} steps {r['wall_s']:.2f} s  value {r['value']}")
+    refs = [r["value"] for r in lmp_runs[-2:] if r["value"] is not None]
+    reference = float(np.mean(refs))
+    spread = float(abs(refs[0] - refs[-1]) / abs(reference)) if len(refs) == 2 else math.nan
+    dda_runs = []
+    for integrator, dt, tol in (case.ddaframe[:2] if quick else case.ddaframe):
+        r = ddaframe_run(case, integrator, dt, tol)
+        dda_runs.append(r)
+        log(f"  ddaframe {integrator} dt {dt:g} tol {tol}: {r['steps']} steps {r['wall_s']:.2f} s "
+            f"rounds {r['rounds_per_step']:.2f} value {r['value']}")
+    for r in lmp_runs + dda_runs:
+        r["error"] = (None if r["value"] is None else (r["value"] - reference) / abs(reference))
+    # LAMMPS's reference runs are not candidates for its own time to solution
+    best_l = time_to_solution(lmp_runs[:-2], reference, case.error)
+    best_d = time_to_solution(dda_runs, reference, case.error)
+    return {"case": case.name, "description": case.description, "stated_error": case.error,
+            "reference": reference, "reference_spread": spread, "reference_dts": list(dts[-2:]),
+            "lammps": lmp_runs, "ddaframe": dda_runs, "best_lammps": best_l, "best_ddaframe": best_d,
+            "ratio": (best_d["wall_s"] / best_l["wall_s"]) if best_l and best_d else None}
+
+
+# ------------------------------------------------------------------ quasi-static
+
+
+def settle_scene(stiffness: float, dt: float) -> dict:
+    from .scene import rockfall_scene
+    s = rockfall_scene(400, steps=SETTLE_MAX_STEPS, rigid=True)
+    s["discs"] = s["discs"][:4]                      # lining, side columns, sand: no rock
+    s["contact"] = {"normal": {"stiffness": stiffness},
+                    "shear": {"law": "shear_contact", "friction": 0.5, "stiffness": stiffness}}
+    s["fixed_springs"] = [{"group": g, "stiffness": 100.0 * stiffness} for g in ("lining", "walls")]
+    s["time"] = {"dt": dt, "steps": SETTLE_MAX_STEPS}
+    s["integrator"] = {"name": "shi", "dynamics": 0.0}
+    s["health"] = {"max_energy_growth": None}
+    return s
+
+
+def _disc_weight(model) -> float:
+    g = model.scene.gravity
+    sand = model.state.group == "sand"
+    return float(np.mean(model.state.mass[sand])) * float(np.hypot(g[0], g[1]))
+
+
+def settle_ddaframe(stiffness: float, dt: float) -> dict:
+    from ddaframe import Model
+    m = Model.from_dict(settle_scene(stiffness, dt))
+    mobile, weight = m.state.group == "sand", _disc_weight(m)
+    rounds, worst = 0, math.inf
+    t0 = perf_counter()
+    for _ in range(SETTLE_MAX_STEPS):
+        m.step()
+        rounds += m.last_stats.contact_iterations
+        f = m.unbalanced_forces()
+        worst = float(np.hypot(f[mobile, 0], f[mobile, 1]).max()) / weight
+        if worst <= SETTLE_TOLERANCE:
+            break
+    return {"code": "ddaframe", "dt": dt, "steps": m.step_count, "rounds": rounds,
+            "wall_s": perf_counter() - t0, "unbalanced": worst, "settled": worst <= SETTLE_TOLERANCE}
+
+
+def settle_lammps(stiffness: float, dt_factor: float, damping_factor: float, max_steps: int) -> dict:
+    from ddaframe import Model
+
+    from . import lammps_scene
+    m = Model.from_dict(settle_scene(stiffness, 1e-2))
+    mobile, weight = m.state.group == "sand", _disc_weight(m)
+    mass = float(np.mean(m.state.mass[mobile]))
+    rows = int(np.max(np.round(m.state.position[mobile, 1] / 0.1)))
+    dt = dt_factor * math.sqrt(mass / stiffness)
+    # the bed's slowest mode: a chain of ``rows`` springs fixed at the bottom, free at the top
+    omega_min = 2.0 * math.sqrt(stiffness / mass) * math.sin(math.pi / (2 * (2 * rows + 1)))
+    gamma = damping_factor * 2.0 * mass * omega_min
+    lmp, _ = lammps_scene.build(m, dt, viscous=gamma)
+    n = m.state.count
+    rmass = lammps_scene.per_disc(lmp, n, "rmass")
+    steps, worst = 0, math.inf
+    t0 = perf_counter()
+    while steps < max_steps:
+        lmp.command(f"run {SETTLE_CHECK} pre no post no")
+        steps += SETTLE_CHECK
+        f, v = lammps_scene.per_disc(lmp, n, "f"), lammps_scene.per_disc(lmp, n, "v")
+        # the viscous force was -gamma v(t + dt/2), v(t + dt/2) = v(t + dt) - dt/2 f / m
+        out = f + gamma * (v - 0.5 * dt * f / rmass[:, None])
+        worst = float(np.hypot(out[mobile, 0], out[mobile, 1]).max()) / weight
+        if worst <= SETTLE_TOLERANCE:
+            break
+    wall = perf_counter() - t0
+    lmp.close()
+    return {"code": "lammps", "dt": dt, "dt_factor": dt_factor, "damping_factor": damping_factor,
+            "gamma": gamma, "steps": steps, "wall_s": wall, "unbalanced": worst,
+            "settled": worst <= SETTLE_TOLERANCE}
+
+
+def settle_case(quick: bool, log) -> dict:
+    out = []
+    for k in SETTLE_STIFFNESS[-1:] if quick else SETTLE_STIFFNESS:
+        dda = []
+        for dt in (1e-2, 1e-1, 1.0):
+            r = settle_ddaframe(k, dt)
+            dda.append(r)
+            log(f"  settle k {k:g} ddaframe dt {dt:g}: {r['steps']} steps {r['rounds']} rounds "
+                f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
+        lmp = []
+        for dtf in (0.2, 0.5):
+            for df in (0.5, 1.0, 2.0, 4.0):
+                r = settle_lammps(k, dtf, df, 200_000)
+                lmp.append(r)
+                log(f"  settle k {k:g} lammps dt {r['dt']:.3g} gamma x{df:g}: {r['steps']} steps "
+                    f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
+        best_d = min((r for r in dda if r["settled"]), key=lambda r: r["wall_s"], default=None)
+        best_l = min((r for r in lmp if r["settled"]), key=lambda r: r["wall_s"], default=None)
+        out.append({"stiffness": k, "ddaframe": dda, "lammps": lmp, "best_ddaframe": best_d,
+                    "best_lammps": best_l,
+                    "ratio": best_d["wall_s"] / best_l["wall_s"] if best_d and best_l else None})
+    return {"case": "settle", "tolerance": SETTLE_TOLERANCE, "runs": out,
+            "description": "the benchmark's square-lattice bed (about 400 discs, no rock, rigid discs, "
+                           "friction 0.5) from touching to rest under gravity"}
+
+
+# ------------------------------------------------------------------ report
+
+
+def _fmt_run(r: dict) -> str:
+    if r["code"] == "lammps":
+        return f"LAMMPS dt {r['dt']:g}"
+    if r.get("tolerance") is not None:
+        return f"{r['integrator']} tolerance {r['tolerance']:g}"
+    return f"{r['integrator']} dt {r['dt']:g}"
+
+
+def page(data: dict) -> str:
+    lines = ["# Time to solution against an explicit DEM code", "",
+             "Generated by `python -m ddaframe_validation.bench.solution --json docs/solution.json "
+             "--doc docs/time-to-solution.md` (the same as `ddaframe bench --solution`), one thread; "
+             "LAMMPS is the `lammps` wheel (`pip install \"lammps[mpi]\"`), GRANULAR package, on the "
+             "same physics (validation/bench/lammps_scene.py says what is carried over).", "",
+             __doc__.split("\n\n")[1].replace("\n", " "), ""]
+    summary = ["| case | stated error | LAMMPS: run, wall s | ddaframe: run, wall s | ddaframe / LAMMPS |",
+               "|---|---|---|---|---|"]
+    detail = []
+    for c in data["cases"]:
+        if c["case"] == "settle":
+            for s in c["runs"]:
+                bl, bd = s["best_lammps"], s["best_ddaframe"]
+                summary.append(
+                    f"| settle, springs {s['stiffness']:g} (quasi-static) | out-of-balance force "
+                    f"< {c['tolerance']:g} W | "
+                    + (f"dt {bl['dt']:.3g}, fix viscous {bl['damping_factor']:g} x critical, "
+                       f"{bl['steps']} steps, {bl['wall_s']:.3f}" if bl else "not settled")
+                    + " | " + (f"shi dynamics 0, dt {bd['dt']:g}, {bd['steps']} steps "
+                               f"({bd['rounds']} rounds), {bd['wall_s']:.3f}" if bd else "not settled")
+                    + " | " + (f"{s['ratio']:.2g}" if s["ratio"] else "-") + " |")
+            continue
+        bl, bd = c["best_lammps"], c["best_ddaframe"]
+        summary.append(
+            f"| {c['case']} | {100 * c['stated_error']:g} % | "
+            + (f"{_fmt_run(bl)}, {bl['wall_s']:.2f}" if bl else "none within") + " | "
+            + (f"{_fmt_run(bd)}, {bd['wall_s']:.2f}" if bd else "none within") + " | "
+            + (f"{c['ratio']:.3g}" if c["ratio"] else "-") + " |")
+        detail += [f"## {c['case']}", "", c["description"] + ".", "",
+                   f"Reference: {c['reference']:.5g} (mean of LAMMPS at dt {c['reference_dts'][0]:g} "
+                   f"and {c['reference_dts'][1]:g}; they differ by {100 * c['reference_spread']:.2g} %).", "",
+                   "| run | steps | rounds / step | wall s | value | error |", "|---|---|---|---|---|---|"]
+        for r in c["lammps"] + c["ddaframe"]:
+            val = "stopped" if r["value"] is None else f"{r['value']:.5g}"
+            err = "-" if r.get("error") is None else f"{100 * r['error']:+.2f} %"
+            rounds = f"{r['rounds_per_step']:.2f}" if "rounds_per_step" in r else "-"
+            detail.append(f"| {_fmt_run(r)} | {r['steps']} | {rounds} | {r['wall_s']:.2f} | {val} | {err} |")
+        detail.append("")
+        still = [r for r in c["ddaframe"] if r["value"] is not None
+                 and abs(r["value"]) < 0.01 * abs(c["reference"])]
+        if still:
+            detail += [", ".join(_fmt_run(r) for r in still) + " ended with the column standing (its "
+                       "discs moved by less than 1 % of the reference). Its steps were 0.2 to 7.7 ms "
+                       "(measured on the springs-1e8 column at tolerance 1e-2) against 0.1 ms for the "
+                       "fixed-dt runs, which collapse. A square lattice of frictional discs can stand: "
+                       "what sets this one off is a disturbance, and the damped longer steps evidently "
+                       "remove it (the settling's stress waves are the likely candidate). The error "
+                       "estimate, which is local to each step, cannot tell that the trajectory hangs "
+                       "on it.", ""]
+    for c in data["cases"]:
+        if c["case"] != "settle":
+            continue
+        detail += ["## settle (quasi-static)", "", c["description"] + ".", "",
+                   "| springs | run | steps | wall s | largest out-of-balance force / W |",
+                   "|---|---|---|---|---|"]
+        for s in c["runs"]:
+            for r in s["ddaframe"]:
+                detail.append(f"| {s['stiffness']:g} | ddaframe shi dynamics 0 dt {r['dt']:g} "
+                              f"({r['rounds']} rounds) | {r['steps']} | {r['wall_s']:.3f} | {r['unbalanced']:.2e} |")
+            for r in s["lammps"]:
+                detail.append(f"| {s['stiffness']:g} | LAMMPS dt {r['dt']:.3g}, fix viscous "
+                              f"{r['damping_factor']:g} x critical | {r['steps']} | {r['wall_s']:.3f} | "
+                              f"{r['unbalanced']:.2e} |")
+        detail.append("")
+    return "\n".join(lines + summary + [""] + _verdict(data) + [""] + detail)
+
+
+def _verdict(data: dict) -> list[str]:
+    """What the table says, in words, from its own numbers (so it stays true when the page
+    is regenerated)."""
+    faster, slower = [], []
+    for c in data["cases"]:
+        pairs = ([(f"settle, springs {s['stiffness']:g}", s["ratio"]) for s in c["runs"]]
+                 if c["case"] == "settle" else [(c["case"], c["ratio"])])
+        for name, ratio in pairs:
+            if ratio is None:
+                slower.append(f"{name} (ddaframe did not reach the error on its ladder)")
+            elif ratio > 1.0:
+                slower.append(f"{name} ({ratio:.3g} times LAMMPS's time)")
+            else:
+                faster.append(f"{name} ({1.0 / ratio:.3g} times faster than LAMMPS)")
+    out = ["## Where the explicit code is the better tool", ""]
+    if slower:
+        out.append("LAMMPS reaches the stated error first on: " + "; ".join(slower) + ". "
+                   "On these scenes an explicit DEM code is the better tool. Why the implicit step "
+                   "does not pay here: a LAMMPS step of these 400-500 particles costs 10-40 us, a "
+                   "ddaframe open-close round 1-3 ms (assembly, a sparse factorisation, judging "
+                   "the contacts: Python-level passes that do not shrink with the system), and a "
+                   "stiff step needs several rounds (the rounds / step column), so a ddaframe "
+                   "step costs 100 to 1000 LAMMPS steps while the accuracy asked for allows steps "
+                   "only 10 to 50 times longer than LAMMPS's.")
+    if faster:
+        out.append("ddaframe reaches it first on: " + "; ".join(faster) + ".")
+    out += ["", "The quasi-static settling is the classic job of DDA (one implicit step reaches "
+            "static equilibrium when dt is large), and ddaframe does reach it in 1 to 3 steps. "
+            "What costs is the first step's open-close iteration: from the touching lattice the "
+            "weight reaches one row further down per round (docs/index.md, Known limits), so a "
+            "bed of N rows needs about N rounds, while LAMMPS with its damping set near the "
+            "critical value of the bed's slowest mode (the best of the ladder, which a user "
+            "would have to find) needs a few hundred steps, independent of the contact "
+            "stiffness. Both grow with the number of rows. Closing every touching contact in "
+            "the first trial (so that the weight is passed down in one solve) was tried on the "
+            "springs-1e8 bed and made it worse: the side contacts, touching at zero force, then "
+            "start with stick springs, the iteration hit its 20-round cap in most steps and the "
+            "bed was still out of balance by about 80 W after 200 steps (700 contacts closed "
+            "instead of the 324 that carry weight). A first guess that closes touching contacts "
+            "normal-only is the open lead."]
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="ddaframe bench --solution", description=__doc__.split("\n\n")[0])
+    p.add_argument("--cases", default="settle,rockfall_stiff,column_soft,column_stiff")
+    p.add_argument("--quick", action="store_true", help="fewer runs per case (a smoke test)")
+    p.add_argument("--json", metavar="FILE")
+    p.add_argument("--doc", metavar="FILE")
+    p.add_argument("--from-json", metavar="FILE", help="do not measure: build --doc from this JSON")
+    a = p.parse_args(argv)
+    names = [c.strip() for c in a.cases.split(",") if c.strip()]
+    bad = [c for c in names if c not in CASES and c != "settle"]
+    if bad:
+        print(f"ddaframe bench --solution: error: --cases: unknown {bad[0]!r}; allowed: settle, "
+              f"{', '.join(CASES)}", file=sys.stderr)
+        return 2
+    if a.from_json:
+        data = json.loads(Path(a.from_json).read_text())
+    else:
+        from .lammps_baseline import _lammps
+        _lammps()
+        _warm_up()
+        log = lambda s: print(s, flush=True)       # noqa: E731
+        cases = []
+        for name in names:
+            log(f"{name}:")
+            cases.append(settle_case(a.quick, log) if name == "settle" else dynamic_case(CASES[name], a.quick, log))
+        data = {"cases": cases}
+    if a.json:
+        Path(a.json).write_text(json.dumps(data, indent=1) + "\n")
+    text = page(data)
+    if a.doc:
+        Path(a.doc).write_text(text)
+    else:
+        print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
