@@ -25,6 +25,10 @@ class Contacts:
     linearised_at: np.ndarray | None = field(default=None)
     #: the laws are judging the kinematic predictor (before any solve of the step)
     predicting: bool = False
+    #: (m,) the contacts the first trial closes only because they touch (to within the
+    #: closing band; the normal law's ``judge`` under ``predicting``): closed for the normal
+    #: law, open for the laws after it, until the next judgement; None: none
+    touching: np.ndarray | None = None
     #: both sides' properties (discs, then wall segments: ``contact.bodies``); None: the
     #: discs' (contacts built outside a stage, e.g. by the property tests)
     bodies: object = None

@@ -281,6 +281,9 @@ class NormalContact(NormalLaw):
     state_fields = {
         "closed": StateField("bool", False, values=(False, True), description="normal spring active"),
         "normal_force": StateField("float64", 0.0, description="kp * dn at the end of the step"),
+        "touched_open": StateField("bool", False, values=(False, True),
+                                   description="judged open on the step's last solve: the next first trial "
+                                               "does not close it for touching"),
     }
     contact_frame = True
 
@@ -295,6 +298,8 @@ class NormalContact(NormalLaw):
     def response(self, ctx):
         c = ctx.contacts
         kp, closed = self.param(ctx, "stiffness"), c.state["closed"].copy()
+        if c.touching is not None:         # closed for this law only (``judge``)
+            closed &= ~c.touching
         return NormalResponse(closed, np.where(closed, kp * c.geometry.dn0, 0.0), np.where(closed, kp, 0.0))
 
     def frame_blocks(self, ctx, inputs=LawInputs()):
@@ -316,7 +321,25 @@ class NormalContact(NormalLaw):
         closed = c.state["closed"]
         if ctx.policy == "paper":
             return np.zeros(c.count, dtype=bool)
-        new = c.geometry.dn0 + c.normal_increment(d) > CLOSE_TOLERANCE * c.geometry.distance
+        band = CLOSE_TOLERANCE * c.geometry.distance
+        dn = c.geometry.dn0 + c.normal_increment(d)
+        new = dn > band
+        c.touching = None
+        if not c.predicting:       # judged on a solve: remembered for the next first trial
+            c.state["touched_open"] = ~new
+        else:
+            # the first trial also closes the contacts that touch to within the band at the
+            # start of the step and in the prediction (they carry no force, closed or open),
+            # unless a solve found them open in an earlier step: normal-only, so that a load
+            # on touching discs (a lattice under gravity) passes down in the first solve
+            # instead of one contact further per round; the laws after this one see them
+            # open (no stick spring between touching neighbours that carry nothing) until
+            # the next judgement
+            dn0 = c.geometry.dn0        # touching at the start of the step, not on the way
+            touching = (np.abs(dn0) <= band) & (dn > -band) & ~new & ~c.state.committed["touched_open"]
+            if touching.any():
+                c.touching = touching
+                new = new | touching
         new |= c.locked & closed      # a chattering contact stays closed
         changed = new != closed
         c.state["closed"] = new

@@ -209,3 +209,52 @@ def test_converged_static_forces_do_not_depend_on_dt():
     np.testing.assert_allclose(column_forces(a), column_forces(b), rtol=0, atol=tol)
     np.testing.assert_allclose(column_forces(a), STATIC, rtol=0, atol=tol)
     np.testing.assert_allclose(a.state.velocity, 0.0, atol=1e-12)
+
+
+# ================================================================ touching lattice, first trial
+
+def lattice_scene(rows, columns, dt, steps):
+    """A touching square lattice of rigid discs on a floor between two walls, friction 0.5
+    (the history shear spring): at t = 0 nothing is closed and the whole weight is unbalanced."""
+    return {
+        "time": {"dt": dt, "steps": steps}, "gravity": [0.0, -G], "materials": materials(),
+        "discs": [{"square_lattice": {"origin": [R, R], "rows": rows, "columns": columns,
+                                      "radius": R, "material": "rock"}}],
+        "walls": [{"name": "floor", "points": [[-1.0, 0.0], [2 * R * columns + 1.0, 0.0]], "material": "steel"},
+                  {"name": "left", "points": [[0.0, 0.0], [0.0, 2 * R * rows + 1.0]], "material": "steel"},
+                  {"name": "right", "points": [[2 * R * columns, 2 * R * rows + 1.0], [2 * R * columns, 0.0]],
+                   "material": "steel"}],
+        "contact": {"normal": {"stiffness": KN},
+                    "shear": {"law": "cundall_strack", "friction": 0.5, "stiffness": KS}},
+        "integrator": {"name": "shi", "dynamics": 0.0}, "solver": "direct",
+        "health": {"max_energy_growth": None},
+    }
+
+
+def test_a_touching_lattice_takes_its_weight_in_the_first_solve():
+    # The first trial closes the contacts that touch (normal only, ``NormalContact.judge``):
+    # the weight reaches the floor in the first solve, and the side contacts, which carry
+    # nothing, open in the second round. Without it the weight moves one row per round
+    # (rows + 1 rounds; docs/index.md, Known limits). Measured: 2 rounds, then 1 per step
+    # (the side contacts are remembered as judged open, ``touched_open``).
+    rows, columns = 12, 4
+    m = Model.from_dict(lattice_scene(rows, columns, 1.0, 3))
+    m.step()
+    assert m.last_stats.contact_iterations == 2 < rows
+    m.step()
+    assert m.last_stats.contact_iterations == 1
+    # the static answer: each column a chain, contact q from the top carrying q W; the side
+    # contacts (and the walls' sides) open. dt = 1 s: c = 2 m / dt^2 = 3.1 against the
+    # chain's slowest mode lambda = 2 kn (1 - cos(pi / 25)) = 3.2e5, so each step leaves
+    # 1e-5 of the error: after 2 steps the forces are within 1e-9 of q W (measured 5e-10)
+    c = m.contacts
+    x = m.state.position
+    floor = (c.pairs[:, 1] == -1) & (c.wall == 0)          # the floor is wall segment 0
+    discs = c.pairs[:, 1] >= 0
+    vertical = floor | discs & np.isclose(x[c.pairs[:, 0], 0], x[np.maximum(c.pairs[:, 1], 0), 0], atol=0.01)
+    assert np.all((c.normal_force > 0) == vertical) and np.all(c.state[~vertical] == "open")
+    # rows above a vertical contact: its upper disc's row counted from the top, plus itself
+    lower = np.where(floor, -1, np.round((np.minimum(x[c.pairs[:, 0], 1], x[np.maximum(c.pairs[:, 1], 0), 1]) - R)
+                                         / (2 * R)))
+    above = rows - 1 - lower[vertical]
+    np.testing.assert_allclose(c.normal_force[vertical], above * WEIGHT, rtol=2e-9)

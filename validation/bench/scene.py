@@ -91,8 +91,10 @@ def rockfall_scene(discs: int, steps: int = 10, solver: str = "auto",
 #: quasi-static steps (integrator.dynamics 0, dt 1e-2) that settle the loaded bed from its
 #: column pre-load (below): measured at 4k and 40k discs, the closed contacts do not change
 #: after the first (every contact that carries weight closed; the side contacts of the square
-#: lattice carry none and stay open). From the touching lattice instead, the weight reaches one
-#: row further down per open-close round: a 200-row bed needs 200 rounds to settle.
+#: lattice carry none and stay open). The pre-load dates from when the weight of a touching
+#: lattice reached one row further down per open-close round (a 200-row bed needed 200
+#: rounds); the first trial now closes touching contacts (formulation.md §6.2), and the
+#: pre-load is kept so that the loaded bed stays the same scene.
 SETTLE_STEPS = 3
 SETTLE_DT = 1.0e-2
 GRAVITY = 9.8

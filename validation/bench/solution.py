@@ -15,7 +15,8 @@ all within it too (so a lucky coarse run does not count).
   (``rockfall_case1_rigid_stiff.yaml``), the rock's displacement at 25 ms, stated error 2 %.
 
 Quasi-static case (``settle``): the benchmark's square-lattice bed (``scene.py``, about
-400 discs, no rock, rigid discs, friction 0.5, contact springs ``SETTLE_STIFFNESS``),
+400 and 4,000 discs: ``SETTLE_SIZES``; no rock, rigid discs, friction 0.5, contact springs
+``SETTLE_STIFFNESS``),
 touching with no overlap at t = 0 (the whole weight unbalanced), brought to rest until
 the largest out-of-balance force on a mobile disc is below 1e-4 of a disc's weight.
 ddaframe: ``shi`` with ``integrator.dynamics: 0`` (each step from rest) at a ladder of dt,
@@ -52,9 +53,13 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
 #: the two stiff-contact scenes the issues measure on, bundled (validation/scenes/)
 SHARED = Path(__file__).resolve().parents[1] / "scenes"
 SETTLE_STIFFNESS = (1.0e4, 1.0e8)
+SETTLE_SIZES = (400, 4000)       # the benchmark bed's disc counts (18 and 60 rows)
+SETTLE_DTS = (0.1, 1.0)          # ddaframe's quasi-static steps (a fictitious time: dt only sets
+                                 # the inertia spring 2 m / dt^2 that ties a disc to its start)
 SETTLE_TOLERANCE = 1.0e-4        # largest out-of-balance force / a disc's weight
 SETTLE_CHECK = 50                # LAMMPS steps between checks
 SETTLE_MAX_STEPS = 400           # ddaframe quasi-static steps before giving up
+SETTLE_LAMMPS_MAX_STEPS = 200_000
 
 
 @dataclass(frozen=True)
@@ -213,9 +218,9 @@ def dynamic_case(case: Case, quick: bool, log) -> dict:
 # ------------------------------------------------------------------ quasi-static
 
 
-def settle_scene(stiffness: float, dt: float) -> dict:
+def settle_scene(stiffness: float, dt: float, discs: int = 400) -> dict:
     from .scene import rockfall_scene
-    s = rockfall_scene(400, steps=SETTLE_MAX_STEPS, rigid=True)
+    s = rockfall_scene(discs, steps=SETTLE_MAX_STEPS, rigid=True)
     s["discs"] = s["discs"][:4]                      # lining, side columns, sand: no rock
     s["contact"] = {"normal": {"stiffness": stiffness},
                     "shear": {"law": "shear_contact", "friction": 0.5, "stiffness": stiffness}}
@@ -232,28 +237,34 @@ def _disc_weight(model) -> float:
     return float(np.mean(model.state.mass[sand])) * float(np.hypot(g[0], g[1]))
 
 
-def settle_ddaframe(stiffness: float, dt: float) -> dict:
+def settle_ddaframe(stiffness: float, dt: float, discs: int = 400) -> dict:
     from ddaframe import Model
-    m = Model.from_dict(settle_scene(stiffness, dt))
+    m = Model.from_dict(settle_scene(stiffness, dt, discs))
     mobile, weight = m.state.group == "sand", _disc_weight(m)
-    rounds, worst = 0, math.inf
+    from ddaframe.errors import HealthStop
+    rounds, worst, stopped = 0, math.inf, None
     t0 = perf_counter()
-    for _ in range(SETTLE_MAX_STEPS):
-        m.step()
-        rounds += m.last_stats.contact_iterations
-        f = m.unbalanced_forces()
-        worst = float(np.hypot(f[mobile, 0], f[mobile, 1]).max()) / weight
-        if worst <= SETTLE_TOLERANCE:
-            break
+    try:
+        for _ in range(SETTLE_MAX_STEPS):
+            m.step()
+            rounds += m.last_stats.contact_iterations
+            f = m.unbalanced_forces()
+            worst = float(np.hypot(f[mobile, 0], f[mobile, 1]).max()) / weight
+            if worst <= SETTLE_TOLERANCE:
+                break
+    except HealthStop as exc:
+        stopped = str(exc)
     return {"code": "ddaframe", "dt": dt, "steps": m.step_count, "rounds": rounds,
-            "wall_s": perf_counter() - t0, "unbalanced": worst, "settled": worst <= SETTLE_TOLERANCE}
+            "wall_s": perf_counter() - t0, "unbalanced": worst, "stopped": stopped,
+            "settled": stopped is None and worst <= SETTLE_TOLERANCE}
 
 
-def settle_lammps(stiffness: float, dt_factor: float, damping_factor: float, max_steps: int) -> dict:
+def settle_lammps(stiffness: float, dt_factor: float, damping_factor: float, max_steps: int,
+                  discs: int = 400) -> dict:
     from ddaframe import Model
 
     from . import lammps_scene
-    m = Model.from_dict(settle_scene(stiffness, 1e-2))
+    m = Model.from_dict(settle_scene(stiffness, 1e-2, discs))
     mobile, weight = m.state.group == "sand", _disc_weight(m)
     mass = float(np.mean(m.state.mass[mobile]))
     rows = int(np.max(np.round(m.state.position[mobile, 1] / 0.1)))
@@ -284,28 +295,36 @@ def settle_lammps(stiffness: float, dt_factor: float, damping_factor: float, max
 
 def settle_case(quick: bool, log) -> dict:
     out = []
-    for k in SETTLE_STIFFNESS[-1:] if quick else SETTLE_STIFFNESS:
+    # the 4,000-disc bed with the stiff springs only: with springs 1e4 its 60-row lattice does
+    # not come to rest in LAMMPS (still 104 W out of balance after 200,000 steps, 159 s, at 1 x
+    # critical damping), nor in ddaframe at dt 0.1 (a penetration stop at step 31); probably
+    # the tall soft lattice is not a stable equilibrium (not examined further)
+    combos = [(400, k) for k in SETTLE_STIFFNESS] + [(n, SETTLE_STIFFNESS[-1]) for n in SETTLE_SIZES[1:]]
+    for n, k in combos[-1:] if quick else combos:
         dda = []
-        for dt in (1e-2, 1e-1, 1.0):
-            r = settle_ddaframe(k, dt)
+        for dt in SETTLE_DTS:
+            r = settle_ddaframe(k, dt, n)
             dda.append(r)
-            log(f"  settle k {k:g} ddaframe dt {dt:g}: {r['steps']} steps {r['rounds']} rounds "
+            log(f"  settle {n} discs k {k:g} ddaframe dt {dt:g}: {r['steps']} steps {r['rounds']} rounds "
                 f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
         lmp = []
-        for dtf in (0.2, 0.5):
-            for df in (0.5, 1.0, 2.0, 4.0):
-                r = settle_lammps(k, dtf, df, 200_000)
-                lmp.append(r)
-                log(f"  settle k {k:g} lammps dt {r['dt']:.3g} gamma x{df:g}: {r['steps']} steps "
-                    f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
+        # the full ladder on the 400-disc bed; on the 4,000-disc one its best dt and damping
+        # there and their neighbours (each LAMMPS run there is up to a minute or two)
+        ladder = ([(dtf, df) for dtf in (0.2, 0.5) for df in (0.5, 1.0, 2.0, 4.0)] if n <= 400
+                  else [(0.5, 1.0), (0.5, 2.0)])
+        for dtf, df in ladder:
+            r = settle_lammps(k, dtf, df, SETTLE_LAMMPS_MAX_STEPS, n)
+            lmp.append(r)
+            log(f"  settle {n} discs k {k:g} lammps dt {r['dt']:.3g} gamma x{df:g}: {r['steps']} steps "
+                f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
         best_d = min((r for r in dda if r["settled"]), key=lambda r: r["wall_s"], default=None)
         best_l = min((r for r in lmp if r["settled"]), key=lambda r: r["wall_s"], default=None)
-        out.append({"stiffness": k, "ddaframe": dda, "lammps": lmp, "best_ddaframe": best_d,
+        out.append({"discs": n, "stiffness": k, "ddaframe": dda, "lammps": lmp, "best_ddaframe": best_d,
                     "best_lammps": best_l,
                     "ratio": best_d["wall_s"] / best_l["wall_s"] if best_d and best_l else None})
     return {"case": "settle", "tolerance": SETTLE_TOLERANCE, "runs": out,
-            "description": "the benchmark's square-lattice bed (about 400 discs, no rock, rigid discs, "
-                           "friction 0.5) from touching to rest under gravity"}
+            "description": "the benchmark's square-lattice bed (about 400 and 4,000 discs: 18 and 60 rows; no "
+                           "rock, rigid discs, friction 0.5) from touching to rest under gravity"}
 
 
 # ------------------------------------------------------------------ report
@@ -334,11 +353,11 @@ def page(data: dict) -> str:
             for s in c["runs"]:
                 bl, bd = s["best_lammps"], s["best_ddaframe"]
                 summary.append(
-                    f"| settle, springs {s['stiffness']:g} (quasi-static) | out-of-balance force "
+                    f"| settle, {s.get('discs', 400):,} discs, springs {s['stiffness']:g} (quasi-static) | out-of-balance force "
                     f"< {c['tolerance']:g} W | "
                     + (f"dt {bl['dt']:.3g}, fix viscous {bl['damping_factor']:g} x critical, "
                        f"{bl['steps']} steps, {bl['wall_s']:.3f}" if bl else "not settled")
-                    + " | " + (f"shi dynamics 0, dt {bd['dt']:g}, {bd['steps']} steps "
+                    + " | " + (f"shi dynamics 0, dt {bd['dt']:g}, {bd['steps']} step{'s' if bd['steps'] != 1 else ''} "
                                f"({bd['rounds']} rounds), {bd['wall_s']:.3f}" if bd else "not settled")
                     + " | " + (f"{s['ratio']:.2g}" if s["ratio"] else "-") + " |")
             continue
@@ -361,10 +380,10 @@ def page(data: dict) -> str:
         still = [r for r in c["ddaframe"] if r["value"] is not None
                  and abs(r["value"]) < 0.01 * abs(c["reference"])]
         if still:
+            mean = ", ".join(f"{1e3 * CASES[c['case']].end / r['steps']:.2g} ms" for r in still)
             detail += [", ".join(_fmt_run(r) for r in still) + " ended with the column standing (its "
-                       "discs moved by less than 1 % of the reference). Its steps were 0.2 to 7.7 ms "
-                       "(measured on the springs-1e8 column at tolerance 1e-2) against 0.1 ms for the "
-                       "fixed-dt runs, which collapse. A square lattice of frictional discs can stand: "
+                       f"discs moved by less than 1 % of the reference). Its mean step was {mean}, against "
+                       "0.1 ms for the fixed-dt run, which collapses. A square lattice of frictional discs can stand: "
                        "what sets this one off is a disturbance, and the damped longer steps evidently "
                        "remove it (the settling's stress waves are the likely candidate). The error "
                        "estimate, which is local to each step, cannot tell that the trajectory hangs "
@@ -373,17 +392,23 @@ def page(data: dict) -> str:
         if c["case"] != "settle":
             continue
         detail += ["## settle (quasi-static)", "", c["description"] + ".", "",
-                   "| springs | run | steps | wall s | largest out-of-balance force / W |",
-                   "|---|---|---|---|---|"]
+                   "| discs | springs | run | steps | wall s | largest out-of-balance force / W |",
+                   "|---|---|---|---|---|---|"]
         for s in c["runs"]:
             for r in s["ddaframe"]:
-                detail.append(f"| {s['stiffness']:g} | ddaframe shi dynamics 0 dt {r['dt']:g} "
-                              f"({r['rounds']} rounds) | {r['steps']} | {r['wall_s']:.3f} | {r['unbalanced']:.2e} |")
+                state = (f"{r['unbalanced']:.2e}" if not r.get("stopped")
+                         else f"stopped at step {r['steps'] + 1}: " + r["stopped"].split(": ", 1)[-1].split(";")[0])
+                detail.append(f"| {s.get('discs', 400):,} | {s['stiffness']:g} | ddaframe shi dynamics 0 dt {r['dt']:g} "
+                              f"({r['rounds']} rounds) | {r['steps']} | {r['wall_s']:.3f} | {state} |")
             for r in s["lammps"]:
-                detail.append(f"| {s['stiffness']:g} | LAMMPS dt {r['dt']:.3g}, fix viscous "
+                detail.append(f"| {s.get('discs', 400):,} | {s['stiffness']:g} | LAMMPS dt {r['dt']:.3g}, fix viscous "
                               f"{r['damping_factor']:g} x critical | {r['steps']} | {r['wall_s']:.3f} | "
                               f"{r['unbalanced']:.2e} |")
-        detail.append("")
+        detail += ["", "The 4,000-disc bed is measured with springs 1e8 only. With springs 1e4 its 60-row "
+                   "lattice did not come to rest in LAMMPS (still 104 W out of balance after 200,000 steps, "
+                   "159 s, at 1 x critical damping), and ddaframe at dt 0.1 stopped on a penetration check "
+                   "at step 31 (at dt 1 it settles in 2 steps); probably the tall soft lattice is not a "
+                   "stable equilibrium. This was not examined further.", ""]
     return "\n".join(lines + summary + [""] + _verdict(data) + [""] + detail)
 
 
@@ -392,7 +417,7 @@ def _verdict(data: dict) -> list[str]:
     is regenerated)."""
     faster, slower = [], []
     for c in data["cases"]:
-        pairs = ([(f"settle, springs {s['stiffness']:g}", s["ratio"]) for s in c["runs"]]
+        pairs = ([(f"settle, {s.get('discs', 400):,} discs, springs {s['stiffness']:g}", s["ratio"]) for s in c["runs"]]
                  if c["case"] == "settle" else [(c["case"], c["ratio"])])
         for name, ratio in pairs:
             if ratio is None:
@@ -413,20 +438,25 @@ def _verdict(data: dict) -> list[str]:
                    "only 10 to 50 times longer than LAMMPS's.")
     if faster:
         out.append("ddaframe reaches it first on: " + "; ".join(faster) + ".")
-    out += ["", "The quasi-static settling is the classic job of DDA (one implicit step reaches "
-            "static equilibrium when dt is large), and ddaframe does reach it in 1 to 3 steps. "
-            "What costs is the first step's open-close iteration: from the touching lattice the "
-            "weight reaches one row further down per round (docs/index.md, Known limits), so a "
-            "bed of N rows needs about N rounds, while LAMMPS with its damping set near the "
-            "critical value of the bed's slowest mode (the best of the ladder, which a user "
-            "would have to find) needs a few hundred steps, independent of the contact "
-            "stiffness. Both grow with the number of rows. Closing every touching contact in "
-            "the first trial (so that the weight is passed down in one solve) was tried on the "
-            "springs-1e8 bed and made it worse: the side contacts, touching at zero force, then "
-            "start with stick springs, the iteration hit its 20-round cap in most steps and the "
-            "bed was still out of balance by about 80 W after 200 steps (700 contacts closed "
-            "instead of the 324 that carry weight). A first guess that closes touching contacts "
-            "normal-only is the open lead."]
+    out += ["", "The quasi-static settling is the classic job of DDA: one implicit step with a large dt "
+            "is one relaxation step towards static equilibrium, whatever the contact stiffness. The first "
+            "trial of a step closes the contacts that touch, for the normal law only (docs/formulation.md "
+            "§6.2), so the weight of a touching bed reaches its floor in the first solve; without that it "
+            "moved one row further down per round (a bed of N rows needed N + 1 rounds). LAMMPS, with its "
+            "damping set near the critical value of the bed's slowest mode (the best of the ladder, which "
+            "a user would have to find), needs a number of steps that does not depend on the stiffness "
+            "but grows with the number of rows: "]
+    rows = []
+    for c in data["cases"]:
+        if c["case"] != "settle":
+            continue
+        for s in c["runs"]:
+            bl, bd = s["best_lammps"], s["best_ddaframe"]
+            if bl and bd:
+                rows.append(f"{s.get('discs', 400):,} discs, springs {s['stiffness']:g}: LAMMPS {bl['steps']} "
+                            f"steps, ddaframe {bd['steps']} step{'s' if bd['steps'] != 1 else ''} and "
+                            f"{bd['rounds']} rounds")
+    out[-1] += "; ".join(rows) + "."
     return out
 
 
