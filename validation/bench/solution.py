@@ -437,7 +437,7 @@ def _verdict(data: dict) -> list[str]:
                    "step costs 100 to 1000 LAMMPS steps while the accuracy asked for allows steps "
                    "only 10 to 50 times longer than LAMMPS's.")
     if faster:
-        out.append("ddaframe reaches it first on: " + "; ".join(faster) + ".")
+        out += ["", "ddaframe reaches it first on: " + "; ".join(faster) + "."]
     out += ["", "The quasi-static settling is the classic job of DDA: one implicit step with a large dt "
             "is one relaxation step towards static equilibrium, whatever the contact stiffness. The first "
             "trial of a step closes the contacts that touch, for the normal law only (docs/formulation.md "
