@@ -100,6 +100,13 @@ class BlockPattern:
         return float(np.add.reduceat(per_block, self.indptr[:-1], axis=0).max())
 
 
+def frame_to_local(u: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """(m, 8, 8) local blocks U^T C U of contact-frame stiffnesses C (m, 2, 2) with the
+    frame rows U (m, 2, 8), as two batched matrix products (a three-operand einsum, which
+    numpy runs as a plain loop, is 20 times slower)."""
+    return np.swapaxes(u, 1, 2) @ (c @ u)
+
+
 def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:
     """Scatter local load vectors (n_e, 4k) into the global (n, 4) load."""
     n_e, k = discs.shape

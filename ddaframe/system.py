@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import kernels
-from .assembly import BlockPattern
+from .assembly import BlockPattern, frame_to_local
 from .terms.base import diagonal_matrices
 
 
@@ -57,8 +57,7 @@ class Frame:
     C: np.ndarray             # (m, 2, 2)
 
     def local_blocks(self) -> np.ndarray:
-        u = self.geometry.U           # U^T (C U) as two batched matrix products (a
-        return np.swapaxes(u, 1, 2) @ (self.C @ u)     # three-operand einsum is 20x slower)
+        return frame_to_local(self.geometry.U, self.C)
 
 
 @dataclass(frozen=True)

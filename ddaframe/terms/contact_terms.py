@@ -30,6 +30,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..assembly import frame_to_local
 from .base import Param, Phase, StateField, Support, Term
 from .registry import register
 
@@ -184,8 +185,7 @@ class ContactLaw(Term):
             raise NotImplementedError
         c, f = self.frame_blocks(ctx, inputs)
         u = ctx.contacts.geometry.U
-        # U^T C U as two batched matrix products (a three-operand einsum is 20x slower)
-        k = None if c is None else np.swapaxes(u, 1, 2) @ (c @ u)
+        k = None if c is None else frame_to_local(u, c)
         return k, np.einsum("mai,ma->mi", u, f)
 
     def energy(self, ctx, d: np.ndarray, inputs: LawInputs = LawInputs()) -> np.ndarray:
@@ -281,7 +281,7 @@ class NormalContact(NormalLaw):
     state_fields = {
         "closed": StateField("bool", False, values=(False, True), description="normal spring active"),
         "normal_force": StateField("float64", 0.0, description="kp * dn at the end of the step"),
-        "touched_open": StateField("bool", False, values=(False, True),
+        "judged_open": StateField("bool", False, values=(False, True),
                                    description="judged open on the step's last solve: the next first trial "
                                                "does not close it for touching"),
     }
@@ -326,7 +326,7 @@ class NormalContact(NormalLaw):
         new = dn > band
         c.touching = None
         if not c.predicting:       # judged on a solve: remembered for the next first trial
-            c.state["touched_open"] = ~new
+            c.state["judged_open"] = ~new
         else:
             # the first trial also closes the contacts that touch to within the band at the
             # start of the step and in the prediction (they carry no force, closed or open),
@@ -336,7 +336,7 @@ class NormalContact(NormalLaw):
             # open (no stick spring between touching neighbours that carry nothing) until
             # the next judgement
             dn0 = c.geometry.dn0        # touching at the start of the step, not on the way
-            touching = (np.abs(dn0) <= band) & (dn > -band) & ~new & ~c.state.committed["touched_open"]
+            touching = (np.abs(dn0) <= band) & (dn > -band) & ~new & ~c.state.committed["judged_open"]
             if touching.any():
                 c.touching = touching
                 new = new | touching

@@ -236,7 +236,7 @@ def test_a_touching_lattice_takes_its_weight_in_the_first_solve():
     # the weight reaches the floor in the first solve, and the side contacts, which carry
     # nothing, open in the second round. Without it the weight moves one row per round
     # (rows + 1 rounds; docs/index.md, Known limits). Measured: 2 rounds, then 1 per step
-    # (the side contacts are remembered as judged open, ``touched_open``).
+    # (the side contacts are remembered as judged open, ``judged_open``).
     rows, columns = 12, 4
     m = Model.from_dict(lattice_scene(rows, columns, 1.0, 3))
     m.step()

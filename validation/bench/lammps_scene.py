@@ -5,8 +5,10 @@ What is carried over from the resolved scene (a ``ddaframe.Model``): every disc'
 radius, mass (the scene's mass per unit thickness, m = rho pi r^2, set as LAMMPS's per-atom
 mass) and velocity; gravity; the linear normal spring k_n (``hooke``, no damping unless
 asked), the history tangential spring k_t and friction mu (``linear_history``: the
-``cundall_strack`` law) or, for the paper's ``shear_contact`` law (no history), the same
-spring. Discs that carry fixed springs are frozen (not integrated, their mutual pairs
+``cundall_strack`` law). The paper's ``shear_contact`` law, whose stick spring acts on the
+step's shear displacement only (no history), has no LAMMPS counterpart: it is run with the
+same ``linear_history`` spring, which matters in transients and not at rest (the
+quasi-static ``settle`` case of ``solution.py`` uses it). Discs that carry fixed springs are frozen (not integrated, their mutual pairs
 excluded): in the scene they are held by springs 50 to 100 times stiffer than the contacts.
 Discs are rigid (``nve/sphere disc``, I = m r^2 / 2); a ddaframe scene that makes its discs
 stiff by a large E instead (the shared stiff scenes) is the same physics to within the
@@ -36,20 +38,20 @@ def frozen_mask(model) -> np.ndarray:
     return mask
 
 
-def contact_parameters(model) -> tuple[float, float, float, bool]:
-    """(k_n, k_t, mu, history) of the scene's linear contact laws."""
+def contact_parameters(model) -> tuple[float, float, float]:
+    """(k_n, k_t, mu) of the scene's linear contact laws (k_t = mu = 0 without a shear law)."""
     c = model.scene.contact
     if c.normal.law != "normal_contact":
         raise ValueError(f"contact.normal.law: {c.normal.law!r} has no LAMMPS counterpart here; "
                          "only the linear normal_contact")
     kn = float(c.normal.stiffness)
     if c.shear is None:
-        return kn, 0.0, 0.0, False
+        return kn, 0.0, 0.0
     if c.shear.law not in ("cundall_strack", "shear_contact"):
         raise ValueError(f"contact.shear.law: {c.shear.law!r} has no LAMMPS counterpart here; "
                          "only cundall_strack and shear_contact")
     kt = float(c.shear.stiffness if c.shear.stiffness is not None else kn)
-    return kn, kt, float(c.shear.friction), c.shear.law == "cundall_strack"
+    return kn, kt, float(c.shear.friction)
 
 
 def build(model, dt: float, *, normal_damping: float = 0.0, viscous: float = 0.0,
@@ -61,7 +63,7 @@ def build(model, dt: float, *, normal_damping: float = 0.0, viscous: float = 0.0
     lammps = _lammps()
     s = model.state
     frozen = frozen_mask(model)
-    kn, kt, mu, _ = contact_parameters(model)
+    kn, kt, mu = contact_parameters(model)
     r = np.asarray(s.radius, dtype=float)
     x = np.asarray(s.position, dtype=float)
     pad = 4.0 * r.max()
