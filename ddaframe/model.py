@@ -292,11 +292,13 @@ class Model:
             else:
                 r = c.ratio(dt, self._a0_used, self.state.accel)
                 ok, retry = c.judge(dt, r, attempt.displacement_ratio,
-                                    proposal if landing is not None else None)
+                                    proposal if landing is not None else None, self._event(dt, start))
                 if ok:
                     break
                 stats.add_work(attempt)
+                kept = c.located, c.resume      # what this verdict set, not the start's
                 self.load_state_dict(start)
+                c.located, c.resume = kept
             c.dt = retry               # (after the state of the start is back)
             stats.rejected += 1
         stats.merge(attempt)
@@ -309,6 +311,16 @@ class Model:
         else:
             self._grid_index = None
         self.last_stats = stats
+
+    def _event(self, dt: float, start: dict) -> float | None:
+        """The step to redo the step just taken (of dt from ``start``) with, to end at a
+        contact event (``stepsize``, "Slip stops"), or None."""
+        stage = self.contact_stage
+        if stage is None or stage.current is None or not stage.current.count:
+            return None
+        events = stage.events(self.context(stage.current, dt), start["discs"]["rate"],
+                              self._a0_used, self.state.rate)
+        return self.stepper.locate(events, stage.current.pairs, self.state.count, dt)
 
     def _span(self, dt: float, depth: int, stats: "StepStats", start: dict | None = None) -> None:
         """Advance by dt: one step, or (after a failure, within ``health.step_cuts``) two of dt/2.

@@ -43,6 +43,16 @@ its radius is redone shorter too: two approaching discs then close their gap by 
 half the smaller radius per step, so a closing is always seen at the end of a step,
 never jumped over.
 
+**Slip stops.** A sliding contact that stops changes its friction force at once; the
+scheme puts the stop at a step's end, which makes an error of first order in the distance
+to the true stop time, and a1 - a0 does not see all of it (a contact that slides through
+its stop leaves a1 close to a0). The shear laws report each stop with the error it makes
+there (``ContactLaw.events``, ``contact.events``); an event whose error alone, on its
+discs in the root-mean-square norm over the discs, exceeds the step's share (displacement
+E dt / T, velocity E dt / T^2) is located: the step is redone ending at the event's
+estimated time, and the step after it starts again from the step that was tried. Events
+whose errors are each within the share are left where the scheme puts them.
+
 **Output grid.** Steps land on the output times k ``output.every`` dt (and the series'
 k ``output.series_every`` dt, and ``end``): a step that would pass one ends on it, and
 a step that would leave less than a step before it is split in two equal ones. The records
@@ -64,6 +74,8 @@ SAFETY, GROW, SHRINK = 0.9, 2.0, 0.2
 MAX_TRAVEL = 0.25
 #: step factor after a failed health check
 FAILED = 0.25
+#: an event this close to a step's end (fraction of the step) counts as located there
+EVENT_SLACK = 1e-3
 
 
 def error_coefficients(integrator) -> tuple[float, float]:
@@ -90,6 +102,8 @@ class StepController:
     rejected: int = 0
     at_minimum: int = 0     # steps accepted at dt_min with r > 1
     largest_ratio: float = 0.0      # of the accepted steps
+    located: int = 0        # steps redone to end at a contact event
+    resume: float = 0.0     # the step tried before an event shortened it (0: none)
 
     @classmethod
     def for_model(cls, stepping, integrator, dt: float, radius: np.ndarray, length: float,
@@ -124,6 +138,22 @@ class StepController:
             return GROW
         return min(GROW, max(SHRINK, SAFETY * r ** (-1.0 / self.order)))
 
+    def locate(self, events, pairs: np.ndarray, discs: int, dt: float) -> float | None:
+        """The step to redo a step of dt with, so that it ends at its earliest contact event
+        whose error alone exceeds the step's share (module docstring, "Slip stops"), or
+        None. ``events``: ``contact.events.ContactEvents``; ``pairs``: the step's (m, 2)
+        pairs (bodies >= ``discs`` are walls)."""
+        if not events.count or dt <= self.dt_min:
+            return None
+        allowed = self.tolerance * self.length * dt / self.end
+        sides = np.count_nonzero(pairs[events.index] < discs, axis=1)
+        rms = np.sqrt(sides / max(discs, 1))       # one event's share of the norm
+        r = np.maximum(events.displacement * rms / allowed, events.velocity * rms * self.end / allowed)
+        due = (r > 1.0) & (events.time < (1.0 - EVENT_SLACK) * dt)
+        if not due.any():
+            return None
+        return max(float(events.time[due].min()), self.dt_min)
+
     # --- the next span -------------------------------------------------------------------
     def next_target(self, time: float) -> float:
         """The first output time (or the end) after ``time``."""
@@ -145,13 +175,18 @@ class StepController:
 
     # --- verdicts --------------------------------------------------------------------------
     def judge(self, dt: float, r: float, travel: float,
-              proposal: float | None = None) -> tuple[bool, float]:
+              proposal: float | None = None, event: float | None = None) -> tuple[bool, float]:
         """(accept, next step) after a step of dt with error ratio r and a largest travel
         of ``travel`` radii. ``proposal``: the
         step the controller asked for, when the step was shortened to land on an output
-        time (the next step then starts again from the proposal, not the short step)."""
+        time (the next step then starts again from the proposal, not the short step).
+        ``event``: the step to redo it with so that it ends at a contact event (``locate``)."""
         if travel > MAX_TRAVEL and dt > self.dt_min:
             return False, self._clip(dt * max(SHRINK, 0.9 * MAX_TRAVEL / travel))
+        if event is not None and dt > self.dt_min:
+            self.located += 1
+            self.resume = max(self.resume, proposal or dt, dt)
+            return False, self._clip(event)
         f = self.factor(r)
         if r > 1.0 and dt > self.dt_min:
             return False, self._clip(dt * f)
@@ -161,6 +196,9 @@ class StepController:
         after = dt * f
         if proposal is not None and proposal > dt:
             after = max(after, proposal * min(f, 1.0))
+        if self.resume > dt:                 # this step ended at a located event
+            after = max(after, self.resume * min(f, 1.0))
+        self.resume = 0.0
         return True, self._clip(after)
 
     def failed(self, dt: float) -> float | None:
@@ -171,15 +209,16 @@ class StepController:
         return min(max(dt, self.dt_min), self.dt_max)
 
     # --- state ---------------------------------------------------------------------------
-    _STATE = ("dt", "accepted", "rejected", "at_minimum", "largest_ratio")
+    _STATE = ("dt", "accepted", "rejected", "at_minimum", "largest_ratio", "located", "resume")
 
     def state_dict(self) -> dict:
         return {k: getattr(self, k) for k in self._STATE}
 
     def load_state_dict(self, sd: dict) -> None:
-        for k in self._STATE:
-            setattr(self, k, type(getattr(self, k))(sd[k]))
+        for k in self._STATE:       # (checkpoints written before event location lack the last two)
+            setattr(self, k, type(getattr(self, k))(sd.get(k, type(self).__dataclass_fields__[k].default)))
 
     def counts(self) -> dict:
         return {"accepted": self.accepted, "rejected": self.rejected,
-                "at_dt_min": self.at_minimum, "largest_error_ratio": self.largest_ratio}
+                "at_dt_min": self.at_minimum, "largest_error_ratio": self.largest_ratio,
+                "located_events": self.located}

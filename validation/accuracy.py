@@ -366,6 +366,8 @@ dissipation.
 #: the error-controlled studies' committed results (docs/accuracy.md's last sections)
 TOLERANCE_JSON = ROOT / "docs" / "tolerance.json"
 STIFF_JSON = ROOT / "docs" / "stiff_rockfall.json"
+#: time to solution against LAMMPS (``ddaframe bench --solution``, docs/time-to-solution.md)
+SOLUTION_JSON = ROOT / "docs" / "solution.json"
 
 
 def _read(path: Path):
@@ -398,18 +400,28 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
     if tol is not None:
         out += ["**Does the error follow the tolerance?** The error the tolerance names (root mean "
                 "square over the discs of the position error at the end, / the smallest radius), "
-                "against a trapezoidal run with a fine fixed step; "
+                "against a trapezoidal run with a fine fixed step (for the sliding disc, whose "
+                "fixed steps converge at first order because its slip stop lands on a step's end, "
+                "Richardson's extrapolation of two such runs); "
                 "`python -m ddaframe_validation.tolerance --json docs/tolerance.json` (about 20 s). "
                 "tests/step/test_stepsize.py checks these runs: error / tolerance within a factor 2 "
                 "of the measured range (0.13-1.5 for the second-order schemes, 0.06-0.1 for `shi`) "
-                "and a slope within 0.25 of 1.", "", tolerance_study.table(tol), "",
+                "and a slope within 0.25 of 1; for the sliding disc, error <= tolerance, a ratio above "
+                "half its smallest measured one (0.018) and a slope of at least 1/2.", "",
+                tolerance_study.table(tol), "",
                 "The second-order schemes land between 1/8 and 1.5 times the tolerance over three decades "
                 "(the estimate is of the leading term only, and the local errors of an oscillation "
                 "partly cancel); `shi` lands 10-17 times below it (its velocity error is bounded as "
-                "if it acted for the whole rest of the run). The sliding disc's error stays below "
-                "the tolerance but does not follow it: the friction's stick-slip switch on a stiff stick "
-                "spring (1e10) makes its error jump with the step (error / tolerance 0.01 to 0.1 here; "
-                "at 1e-4 and 1e-6, measured once, 0.25 and 5, the latter the reference's own error).", ""]
+                "if it acted for the whole rest of the run). The sliding disc's error stays below the "
+                "tolerance at every tolerance because its slip stop is located (docs/formulation.md §5.7, "
+                "\"Slip stops\"): the step is redone to end where the slip velocity reaches 0 when the "
+                "stop's error alone exceeds the step's share. It falls with the tolerance less regularly "
+                "than in the smooth cases (slope 0.59): where the stop's error is within the share, the "
+                "stop stays where the scheme puts it, and a slide through the stop and the slide back "
+                "that follows partly cancel (error / tolerance 0.018 at 1e-3). Without location the "
+                "error jumps with the step, to 6 times the tolerance at 3e-5 (the same ladder with "
+                "`Model._event` returning None). Before the reference was extrapolated, a trapezoidal "
+                "run at dt 2.5e-5, its own first-order error (5.9e-6 radii) hid everything below 1e-5.", ""]
     if stiff is not None:
         out += ["**The stiff rockfall** (the shared `rockfall_case1_rigid_stiff.yaml`: 401 rigid discs, "
                 "contact springs 1e8, `cundall_strack`, rock at 10 m/s; the rock's rebound "
@@ -437,7 +449,28 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
     return "\n".join(out)
 
 
-def scene_advice(data: dict, stiff: dict | None) -> str:
+def _instability_row(solution: dict | None) -> str | None:
+    """The advice row for flows that an instability sets off, from the stiff column of
+    docs/solution.json (a fixed-dt run that collapses beside an error-controlled one that
+    stands), or None when that file has no such pair."""
+    case = next((c for c in (solution or {}).get("cases", []) if c.get("case") == "column_stiff"), None)
+    if case is None:
+        return None
+    runs = [r for r in case.get("ddaframe", []) if r.get("stopped") is None]
+    fixed = next((r for r in runs if r.get("tolerance") is None), None)
+    ctl = next((r for r in runs if r.get("tolerance") is not None), None)
+    if fixed is None or ctl is None or abs(ctl["value"]) >= 0.01 * abs(case["reference"]):
+        return None
+    return ("| flow set off by an instability (a lattice column or slope that may stand) | a fixed dt, "
+            "checked against a second, smaller one: the error estimate is local to each step and "
+            "cannot tell that the trajectory hangs on a disturbance, which longer, damped steps remove "
+            f"| {case['description'].split(';')[0]}: `{fixed['integrator']}` at dt {fixed['dt']:g} "
+            f"collapses (mean x displacement {fixed['value']:.3g} m, converged runs {case['reference']:.3g} m), "
+            f"`{ctl['integrator']}` at tolerance {ctl['tolerance']:g} stands ({ctl['value']:.2g} m) "
+            "(docs/time-to-solution.md) |")
+
+
+def scene_advice(data: dict, stiff: dict | None, solution: dict | None = None) -> str:
     """Kind by kind: the integrator and tolerance to choose, each with its measured row."""
     out = ["## Which integrator and tolerance, by kind of scene", "",
            "Each row: the cheapest run that reaches the error, of all fixed-dt runs, of "
@@ -482,13 +515,16 @@ def scene_advice(data: dict, stiff: dict | None) -> str:
                "a relaxation does not need) | column of 5 discs on a floor: 5 steps to an unbalanced "
                "force of 1e-6 W at dt 0.01 s, 2 at dt 0.1 s, against 82 dynamic steps at the best dt "
                "(docs/walls.md, tests/step/test_quasi_static.py) |")
+    instability = _instability_row(solution)
+    if instability is not None:
+        out.append(instability)
     out.append("")
     return "\n".join(out)
 
 
 def write_doc(data: dict, path: Path) -> None:
     tol, stiff = _read(TOLERANCE_JSON), _read(STIFF_JSON)
-    parts = ([HEADER, advice(data), scene_advice(data, stiff)] + [study_section(n, s) for n, s in data.items()]
+    parts = ([HEADER, advice(data), scene_advice(data, stiff, _read(SOLUTION_JSON))] + [study_section(n, s) for n, s in data.items()]
              + [tolerance_section(tol, stiff)])
     path.write_text("\n".join(parts).rstrip() + "\n")
 

@@ -34,8 +34,15 @@ CASES = {
     "wave_1d": (HERE / "scenes" / "wave_1d.yaml", 0.2, 2e-5,
                 {"generalized_alpha": (1e-2, 1e-3, 1e-4, 1e-5)}),
     "sliding_disc": (HERE / "scenes" / "sliding_disc.yaml", 0.1, 2.5e-5,
-                     {"generalized_alpha": (1e-1, 1e-2, 1e-3)}),
+                     {"generalized_alpha": (1e-2, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5)}),
 }
+#: cases whose fixed-step reference converges at this order (measured), so that the
+#: reference is Richardson's extrapolation of the steps 2 dt and dt: the sliding disc's
+#: slip stop lands on a step's end, an error of first order in dt (against an
+#: error-controlled run at tolerance 1e-8, the differences at dt 5e-5, 2.5e-5, 1.25e-5,
+#: 6.25e-6 are 1.18e-5, 5.88e-6, 2.92e-6, 1.43e-6 radii; the extrapolation from 5e-5 and
+#: 2.5e-5, 3.4e-8: docs/accuracy.md, "Error-controlled steps")
+EXTRAPOLATED = {"sliding_disc": 1}
 
 
 def controlled(scene, integrator: str, tolerance: float, end: float, changes=()):
@@ -52,6 +59,17 @@ def reference(scene, end: float, dt: float) -> np.ndarray:
     m = Model.from_yaml(scene, [("integrator.name", "trapezoidal"), ("time.end", None),
                                 ("time.dt", dt), ("time.steps", int(round(end / dt)))])
     return m.run().state.position.copy()
+
+
+def case_reference(case: str) -> np.ndarray:
+    """The reference positions of a case of ``CASES`` (extrapolated where ``EXTRAPOLATED``)."""
+    scene, end, dt, _ = CASES[case]
+    fine = reference(scene, end, dt)
+    order = EXTRAPOLATED.get(case)
+    if order is None:
+        return fine
+    coarse = reference(scene, end, 2.0 * dt)
+    return fine + (fine - coarse) / (2.0 ** order - 1.0)
 
 
 def error(model, ref: np.ndarray) -> float:
@@ -85,8 +103,8 @@ def run_all(progress=print) -> dict:
     out = {}
     for case, (scene, end, ref_dt, ladders) in CASES.items():
         progress(f"tolerance study {case}")
-        ref = reference(scene, end, ref_dt)
-        out[case] = {"reference_dt": ref_dt, "end": end,
+        ref = case_reference(case)
+        out[case] = {"reference_dt": ref_dt, "end": end, "reference_extrapolated": case in EXTRAPOLATED,
                      "runs": [r for integ, tols in ladders.items() for r in follow(scene, integ, tols, end, ref)]}
     return out
 
@@ -100,7 +118,9 @@ def table(data: dict) -> str:
                          f"{r['wall_s']:.2f} | {r['error']:.3g} | {r['ratio']:.3g} |")
     lines.append("")
     for case, block in data.items():
-        lines.append(f"- {case}: reference trapezoidal, dt {block['reference_dt']:g}; slope of log(error) "
+        how = (f"Richardson's extrapolation of dt {2 * block['reference_dt']:g} and {block['reference_dt']:g}"
+               if block.get("reference_extrapolated") else f"dt {block['reference_dt']:g}")
+        lines.append(f"- {case}: reference trapezoidal, {how}; slope of log(error) "
                      "against log(tolerance): " + ", ".join(
                          f"`{i}` {slope([r for r in block['runs'] if r['integrator'] == i]):.2f}"
                          for i in dict.fromkeys(r["integrator"] for r in block["runs"])))

@@ -33,6 +33,7 @@ from ..errors import SceneError
 from ..terms.contact_terms import SLOTS, LawInputs, NormalLaw
 from .contacts import Contacts
 from .detection import VerletList
+from .events import ContactEvents, FrameMotion
 from .geometry import ContactGeometry, contact_geometry
 from .report import ContactReport
 from .state import ContactState
@@ -91,6 +92,7 @@ class ContactStage:
         self.keep_start_forces = False
         self._start: tuple | None = None      # (closed at the start (m,), local forces (m, 8))
         self._radius_mean: tuple | None = None    # (radius array, its mean), see margin
+        self._start_fields: dict = {}       # the committed state fields at the step's start
 
     # --- one step ------------------------------------------------------------------
     def margin(self, discs, dt: float) -> float:
@@ -144,6 +146,7 @@ class ContactStage:
             state = self._committed.carry_over(topo.keys)
         self.current = ctx.contacts = Contacts(geom, state, topo, bodies=self.bodies,
                                                prescribed=self.wall_increments)
+        self._start_fields = state.committed      # (shared: commit replaces, never mutates)
         for k, law in enumerate(self.laws):
             law.start_step(ctx, self._given[k])
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
@@ -298,6 +301,27 @@ class ContactStage:
             add_vector(out, contacts.pairs, law.blocks(ctx, inputs)[1])
         if out is not f:
             f += out[:f.shape[0]]          # the walls' reactions are not forces on discs
+
+    def events(self, ctx, rate0: np.ndarray, accel0: np.ndarray, rate1: np.ndarray) -> ContactEvents:
+        """The step's contact events (``contact.events``), after its commit: the laws'
+        switches that change a force at once, from the discs' rates (n, 4) at the start and
+        the end and the start acceleration the step used (walls move at their step's mean
+        velocity)."""
+        contacts = ctx.contacts
+        if contacts is None or not contacts.count:
+            return ContactEvents.none()
+        topo, geom, dt = contacts.topology, contacts.geometry, ctx.dt
+        walls = None if contacts.prescribed is None else contacts.prescribed.reshape(-1) / dt
+
+        def frame(x, wall):
+            x = np.ascontiguousarray(x).reshape(-1)
+            if walls is not None:
+                x = np.concatenate([x, walls if wall else np.zeros_like(walls)])
+            return kernels.active().frame_displacements(topo, geom, x)
+
+        motion = FrameMotion(frame, rate0, accel0, rate1)
+        return ContactEvents.merged(law.events(ctx, self._start_fields, motion, dt, inputs)
+                                    for law, inputs in zip(self.laws, self._given))
 
     def commit(self, ctx, d: np.ndarray) -> None:
         """Accept the step with the global increments d (n, 4)."""

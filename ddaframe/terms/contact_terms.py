@@ -214,6 +214,13 @@ class ContactLaw(Term):
         ``shear_force``; any other name becomes an extra column of ``contacts.csv``."""
         return {}
 
+    def events(self, ctx, start: dict, motion, dt: float, inputs: LawInputs):
+        """The step's switches that change this law's force at once, for the error control
+        to locate (``ddaframe.contact.events.ContactEvents``), or None: none. ``start``: the
+        committed state fields at the start of the step; ``motion``: the contacts' relative
+        ``FrameMotion`` of the step; the trial state is the step's end state."""
+        return None
+
     def keep_listed(self, committed: dict) -> np.ndarray | None:
         """(m,) bool: contacts (of the committed state) the pair list must keep when it is
         rebuilt, however far apart their discs have moved (e.g. bonds); None: none."""
@@ -455,6 +462,42 @@ class ShearLaw(ContactLaw):
         slip = -c.state["slip_sign"] * self.limit(ctx, d, normal)
         c.state["shear_force"] = np.where(self._stick_mask(c, normal), stick,
                                           np.where(self._slip_mask(c, normal), slip, 0.0))
+
+    def events(self, ctx, start, motion, dt, inputs):
+        r"""Slip stops. A contact sliding at the start of the step (sign s, slip velocity
+        w0 = s G.V0 > 0) stops when its slip velocity reaches 0: at t_c = w0 / -alpha0 with
+        alpha0 = s G.A0 < 0 if the friction decelerates it as at the start. The scheme puts
+        the stop at a step's end:
+
+        * stopped in the step (stuck at its end): stuck from the step's start, so the
+          contact misses the slide w0 t_c / 2 before t_c (the stick impulse still stops the
+          slip, so the end velocities are right): displacement error w0 t_c / 2, at t_c;
+        * slid through the stop (still sliding at the end with w1 = s G.V1 < 0): it slides
+          back from t_c = dt w0 / (w0 - w1) (the secant of the slip velocity) to the end,
+          |w1| (dt - t_c) / 2, and the next step, which sticks from its start, takes the
+          slide back out over about as long again: displacement error |w1| (dt - t_c), no
+          lasting velocity error.
+        """
+        c, normal = ctx.contacts, inputs.normal
+        sliding, sign = start.get("slipping"), start.get("slip_sign")
+        if sliding is None or not sliding.any():
+            return None
+        w0, alpha0, w1 = (sign * x[:, 1] for x in (motion.rate0, motion.accel0, motion.rate1))
+        was = sliding & normal.closed & (w0 > 0.0)
+        stopped = was & ~c.state["slipping"]
+        through = was & c.state["slipping"] & (w1 < 0.0)
+        where = np.flatnonzero(stopped | through)
+        if not where.size:
+            return None
+        w0, alpha0, w1, stop = w0[where], alpha0[where], w1[where], stopped[where]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_start = np.where(alpha0 < 0.0, w0 / -alpha0, dt)
+            t_secant = dt * w0 / (w0 - w1)
+        time = np.clip(np.where(stop, t_start, t_secant), 0.0, dt)
+        back = np.maximum(-w1, 0.0)
+        displacement = np.where(stop, 0.5 * w0 * time, back * (dt - time))
+        from ..contact.events import ContactEvents
+        return ContactEvents(where, time, displacement, np.zeros_like(time))
 
     def stick_energy(self, ctx, d, normal: NormalResponse):
         c = ctx.contacts

@@ -9,9 +9,16 @@
   error / tolerance lies in 0.13-1.5 for the second-order schemes and 0.06-0.1 for
   ``shi``; the tests allow a factor 2 around the measured range, and a slope of
   log(error) against log(tolerance) within 0.25 of 1.
-* The sliding disc's error stays below its tolerance but does not follow it: the friction's
-  stick-slip switch on a stiff stick spring makes its error jump with the step (measured
-  error / tolerance 0.01 to 0.1, docs/accuracy.md).
+* The sliding disc's slip stop is an event the controller locates (``stepsize``, "Slip
+  stops"): its error then stays below the tolerance at every tolerance of the ladder
+  (without location it is 6 times the tolerance at 3e-5) and falls with it, though less
+  regularly than in the smooth cases: measured error / tolerance 0.018-0.67 over 1e-2 to
+  1e-5, slope 0.59 (a slide through the stop and the slide back that follows partly cancel
+  where the stop's error is within the share and it is left unlocated). The reference is
+  Richardson's extrapolation of the fixed-step trapezoidal rule, whose own first-order
+  error it removes (``tolerance.EXTRAPOLATED``: 3.4e-8 radii from an error-controlled run
+  at 1e-8, below 1/10 of the smallest error measured). The test asks for error <=
+  tolerance, a factor 2 below the smallest measured ratio, and a slope of at least 1/2.
 * Steps land on the output grid; a step with too large an error is redone; a step at
   dt_min is accepted and counted; checkpoints resume to the same steps, bit for bit.
 """
@@ -29,6 +36,7 @@ TWO_DISCS = SCENES / "two_disc_collision.yaml"
 # the bands below: error / tolerance measured by ddaframe_validation.tolerance (docs/accuracy.md)
 SECOND_ORDER_BAND = (0.13 / 2, 1.5 * 2)
 SHI_BAND = (0.06 / 2, 0.1 * 2)
+SLIDING_BAND = (0.018 / 2, 1.0)
 
 
 def _controlled(scene, integrator: str, tolerance: float, end: float, **changes) -> Model:
@@ -41,8 +49,7 @@ def _controlled(scene, integrator: str, tolerance: float, end: float, **changes)
 
 @pytest.fixture(scope="module")
 def references():
-    return {case: tolerance_study.reference(scene, end, dt)
-            for case, (scene, end, dt, _) in tolerance_study.CASES.items()}
+    return {case: tolerance_study.case_reference(case) for case in tolerance_study.CASES}
 
 
 @pytest.mark.parametrize("case,integrator,band", [
@@ -62,14 +69,68 @@ def test_the_error_follows_the_tolerance(references, case, integrator, band):
     assert abs(tolerance_study.slope(rows) - 1.0) <= 0.25, ratios
 
 
-def test_sliding_disc_error_stays_below_the_tolerance(references):
+def test_sliding_disc_error_follows_the_tolerance(references):
     scene, end, _, ladders = tolerance_study.CASES["sliding_disc"]
     rows = tolerance_study.follow(scene, "generalized_alpha", ladders["generalized_alpha"], end,
                                   references["sliding_disc"])
-    assert all(r["ratio"] <= 1.0 for r in rows), [r["ratio"] for r in rows]
+    tolerances = [r["tolerance"] for r in rows]
+    assert max(tolerances) >= 1000 * min(tolerances)         # three decades
+    ratios = [r["ratio"] for r in rows]
+    assert all(SLIDING_BAND[0] <= x <= SLIDING_BAND[1] for x in ratios), ratios
+    assert tolerance_study.slope(rows) >= 0.5, ratios
+
+
+def test_a_slip_stop_is_located():
+    """The step in which the slide ends starts at the closed form's stop time, to 0.5 %
+    (measured 0.12 % at tolerance 1e-4: the located step ends where the slip velocity,
+    extrapolated from its start acceleration, reaches 0, exact for a constant deceleration;
+    the normal force oscillates a little about the weight). Without location, at this
+    tolerance the disc slides through the stop, back, and sticks twice, in steps that
+    start 2.6 % and 3.8 % after it."""
+    from ddaframe_validation.closed_forms import sliding_to_rolling
+    scene, end, _, _ = tolerance_study.CASES["sliding_disc"]
+    _, _, t_stop = sliding_to_rolling(0.5, 2.0, 1e4, 0.5, 9.8, 1.0)
+    m = _controlled(scene, "generalized_alpha", 1e-4, end)
+    starts = []          # the start of each step that ends a slide
+    while not m.finished:
+        sliding = m.contacts.state[0] == "slip"
+        m.step()
+        if sliding and m.contacts.state[0] != "slip":
+            starts.append(m.time - m.last_stats.dt)
+    assert m.stepper.located >= 1 and m.stepper.counts()["located_events"] == m.stepper.located
+    assert len(starts) == 1 and starts[0] == pytest.approx(t_stop, rel=5e-3)
 
 
 # --- the controller ----------------------------------------------------------------------
+def test_an_event_is_located_only_when_its_error_alone_exceeds_the_share():
+    from ddaframe.contact.events import ContactEvents
+    from ddaframe.stepsize import StepController
+    # share of a step of dt: E dt / T = 1e-3 * 0.5 * 1e-2 / 1.0 = 5e-6 (displacement)
+    c = StepController(1e-3, 1.0, 1e-6, 1.0, 0.5, (), np.ones((2, 4)), 1 / 12, 0.0, 1e-2)
+    pairs = np.array([[0, 1], [0, 2]])       # body 2 is a wall: the second event has one disc
+
+    def events(time, displacement, velocity=0.0, index=0):
+        return ContactEvents(np.array([index]), np.array([time]), np.array([displacement]),
+                             np.array([velocity]))
+
+    assert c.locate(events(4e-3, 6e-6), pairs, 2, 1e-2) == 4e-3          # r = 1.2
+    assert c.locate(events(4e-3, 4e-6), pairs, 2, 1e-2) is None          # r = 0.8
+    # the velocity share E dt / T^2: 5e-6 / s
+    assert c.locate(events(4e-3, 0.0, 6e-6), pairs, 2, 1e-2) == 4e-3
+    # one disc of two: its error counts sqrt(1/2) in the root mean square over the discs
+    assert c.locate(events(4e-3, 6e-6, index=1), pairs, 2, 1e-2) is None
+    assert c.locate(events(4e-3, 8e-6, index=1), pairs, 2, 1e-2) == 4e-3
+    # at the step's end (within EVENT_SLACK of it) the event counts as located there
+    assert c.locate(events(1e-2 * (1 - 1e-4), 1.0), pairs, 2, 1e-2) is None
+    # a verdict to locate rejects the step; the step after the located one starts again
+    # from the step that was tried
+    ok, retry = c.judge(1e-2, 0.5, 0.0, None, 4e-3)
+    assert not ok and retry == 4e-3 and c.located == 1 and c.resume == 1e-2
+    ok, after = c.judge(4e-3, 0.5, 0.0)
+    assert ok and after >= 1e-2 * min(c.factor(0.5), 1.0) and c.resume == 0.0
+
+
+
 def test_steps_land_on_the_output_grid_and_the_end():
     every, dt = 25, 1e-4
     m = _controlled(TWO_DISCS, "generalized_alpha", 1e-4, 0.0503, every=every)
