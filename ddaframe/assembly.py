@@ -34,8 +34,26 @@ class BlockPattern:
         np.add.at(self.indptr, self.row + 1, 1)
         self.indptr = np.cumsum(self.indptr)
         self.nnzb = keys.shape[0]
-        self._maps: dict[int, np.ndarray] = {}
+        # derived index arrays of entity and scatter-map arrays, by the array's identity
+        # (the array is kept with its entry, so its id cannot be reused while cached)
+        self._maps: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._diagonal: np.ndarray | None = None
         self._upper = None
+
+    #: how many entity arrays' index arrays a pattern keeps (the contact pairs, each term's
+    #: entities and their flat scatter indices: a handful per step)
+    KEPT_MAPS = 16
+
+    def _kept(self, key: np.ndarray, tag: str, make):
+        """``make()`` for the array ``key``, computed once while ``key`` is kept."""
+        entry = self._maps.get((id(key), tag))
+        if entry is not None and entry[0] is key:
+            return entry[1]
+        value = make()
+        if len(self._maps) >= self.KEPT_MAPS:
+            self._maps.pop(next(iter(self._maps)))
+        self._maps[(id(key), tag)] = (key, value)
+        return value
 
     def block_index(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Position in the data array of blocks (a, b); the blocks must be in the pattern."""
@@ -46,16 +64,21 @@ class BlockPattern:
         return pos
 
     def diagonal_index(self) -> np.ndarray:
-        """(n,) positions of the diagonal blocks."""
-        d = np.arange(self.n, dtype=np.int64)
-        return self.block_index(d, d)
+        """(n,) positions of the diagonal blocks (computed once)."""
+        if self._diagonal is None:
+            d = np.arange(self.n, dtype=np.int64)
+            self._diagonal = self.block_index(d, d)
+        return self._diagonal
 
     def scatter_map(self, discs: np.ndarray) -> np.ndarray:
-        """(n_e, k, k) block positions for entities with discs (n_e, k)."""
-        k = discs.shape[1]
-        a = np.repeat(discs[:, :, None], k, axis=2)
-        b = np.repeat(discs[:, None, :], k, axis=1)
-        return self.block_index(a.reshape(-1), b.reshape(-1)).reshape(discs.shape[0], k, k)
+        """(n_e, k, k) block positions for entities with discs (n_e, k) (computed once for
+        the same ``discs`` array)."""
+        def make():
+            k = discs.shape[1]
+            a = np.repeat(discs[:, :, None], k, axis=2)
+            b = np.repeat(discs[:, None, :], k, axis=1)
+            return self.block_index(a.reshape(-1), b.reshape(-1)).reshape(discs.shape[0], k, k)
+        return self._kept(discs, "map", make)
 
     def zeros(self) -> np.ndarray:
         return np.zeros((self.nnzb, BLOCK, BLOCK))
@@ -66,7 +89,8 @@ class BlockPattern:
         if n_e == 0:
             return
         blocks = local_k.reshape(n_e, k, BLOCK, k, BLOCK).transpose(0, 1, 3, 2, 4)
-        flat = (smap.reshape(-1, 1) * (BLOCK * BLOCK) + np.arange(BLOCK * BLOCK)).reshape(-1)
+        flat = self._kept(smap, "flat", lambda: (smap.reshape(-1, 1) * (BLOCK * BLOCK)
+                                                 + np.arange(BLOCK * BLOCK)).reshape(-1))
         data.reshape(-1)[...] += np.bincount(flat, weights=blocks.reshape(-1), minlength=data.size)
 
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:

@@ -128,6 +128,7 @@ class DirectSolver(Counted):
         self._qdldl = _load_qdldl() if ldl else None
         self._ldl = None                 # the qdldl.Solver of the last pattern
         self._pattern = None             # that pattern: a BlockPattern, or (indptr, indices)
+        self._upper = None               # its upper triangle (CSC), values replaced per solve
         self.ldl_analyses = 0            # symbolic analyses (new patterns) so far
 
     @property
@@ -151,8 +152,12 @@ class DirectSolver(Counted):
         pattern = self._block_pattern(a)
         if pattern is not None:         # a fixed layout: the same pattern object means the same
             indptr, indices, take = pattern.upper_layout()
-            upper = sp.csc_matrix((a.data.reshape(-1)[take], indices, indptr), shape=a.shape)
             same = self._pattern is pattern
+            if same:                    # the kept upper triangle, its values replaced
+                upper = self._upper
+                np.take(a.data.reshape(-1), take, out=upper.data)
+            else:
+                upper = sp.csc_matrix((a.data.reshape(-1)[take], indices, indptr), shape=a.shape)
         else:
             upper = sp.triu(a, format="csc")
             same = (isinstance(self._pattern, tuple) and np.array_equal(self._pattern[0], upper.indptr)
@@ -163,10 +168,11 @@ class DirectSolver(Counted):
             else:
                 self._ldl = self._qdldl.Solver(upper, upper=True)
                 self._pattern = pattern if pattern is not None else (upper.indptr.copy(), upper.indices.copy())
+                self._upper = upper if pattern is not None else None
                 self.ldl_analyses += 1
             x = self._ldl.solve(b)
         except (ValueError, RuntimeError):   # a zero pivot: not positive definite
-            self._ldl = self._pattern = None
+            self._ldl = self._pattern = self._upper = None
             return None
         return x if np.all(np.isfinite(x)) else None
 

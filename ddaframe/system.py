@@ -39,8 +39,7 @@ class LocalBlocks:
 
     def add_product(self, x: np.ndarray, y: np.ndarray) -> None:
         """y += (these blocks) x, for flat x and y (4n,)."""
-        dofs = self.dofs
-        kernels.active().scatter_local(dofs, np.einsum("eij,ej->ei", self.k, x[dofs]), y)
+        kernels.active().local_product(self.dofs, self.k, x, y)
 
     def add_diagonal(self, y: np.ndarray) -> None:
         kernels.active().scatter_local(self.dofs, np.diagonal(self.k, axis1=1, axis2=2), y)

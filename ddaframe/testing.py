@@ -190,6 +190,9 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
                 f"{cls.name}: rigid motion changes the energy (max change {err:.3e})")
 
     if cls.support is Support.PAIR:
+        loads = term.loads(ctx, inputs)       # the stage's start forces: F without K
+        err = np.max(np.abs(loads - f), initial=0.0)
+        assert err <= RTOL * _scale(f), f"{cls.name}: loads() differs from the F of blocks() (max {err:.3e})"
         net = f[:, 0:2] + f[:, 4:6]
         assert np.max(np.abs(net)) <= RTOL * _scale(f), f"{cls.name}: contact forces do not balance"
         t = np.zeros((n_e, m))

@@ -151,7 +151,7 @@ class ContactStage:
             law.start_step(ctx, self._given[k])
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
         if self.keep_start_forces and self.current.count:
-            local = sum(law.blocks(ctx, inputs)[1] for law, inputs in zip(self.laws, self._given))
+            local = sum(law.loads(ctx, inputs) for law, inputs in zip(self.laws, self._given))
             self._start = (self.inputs.normal.closed.copy(), local)
         else:
             self._start = None
@@ -298,7 +298,7 @@ class ContactStage:
             return
         out = np.zeros((contacts.topology.n, 4)) if contacts.topology.n > f.shape[0] else f
         for law, inputs in zip(self.laws, self._given):
-            add_vector(out, contacts.pairs, law.blocks(ctx, inputs)[1])
+            add_vector(out, contacts.pairs, law.loads(ctx, inputs))
         if out is not f:
             f += out[:f.shape[0]]          # the walls' reactions are not forces on discs
 

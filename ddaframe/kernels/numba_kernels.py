@@ -161,6 +161,23 @@ def scatter_local(dofs: np.ndarray, local: np.ndarray, out: np.ndarray) -> None:
 
 
 @_jit
+def _local_product(dofs, k, x, y):
+    for e in range(dofs.shape[0]):
+        p = dofs.shape[1]
+        for a in range(p):
+            acc = 0.0
+            for b in range(p):
+                acc += k[e, a, b] * x[dofs[e, b]]
+            y[dofs[e, a]] += acc
+
+
+def local_product(dofs: np.ndarray, k: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:
+    # one pass for gather, product and scatter: about 2 us against 25 us for the einsum
+    # and scatter of the ~100 fixed springs of a small scene, called by every cg iteration
+    _local_product(dofs, k, x, out)
+
+
+@_jit
 def _frame_loads(dofs, normal, arms, f, y):
     for c in range(dofs.shape[0]):
         fn, fs = f[c, 0], f[c, 1]

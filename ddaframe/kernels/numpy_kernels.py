@@ -66,6 +66,12 @@ def scatter_local(dofs: np.ndarray, local: np.ndarray, out: np.ndarray) -> None:
     np.add.at(out, dofs.reshape(-1), local.reshape(-1))
 
 
+def local_product(dofs: np.ndarray, k: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:
+    """out (flat) += local matrices k (n_e, p, p) times x gathered at the unknowns dofs
+    (n_e, p), scattered back to them."""
+    scatter_local(dofs, np.einsum("eij,ej->ei", k, x[dofs]), out)
+
+
 def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:
     """out (4n,) += sum over contacts of U^T f, f (m, 2) the contact-frame loads."""
     U = geom.U

@@ -188,6 +188,13 @@ class ContactLaw(Term):
         k = None if c is None else frame_to_local(u, c)
         return k, np.einsum("mai,ma->mi", u, f)
 
+    def loads(self, ctx, inputs: LawInputs = LawInputs()) -> np.ndarray:
+        """(m, 8) the F of ``blocks`` alone (the laws' forces at D = 0), without forming K."""
+        if not self.contact_frame:
+            return self.blocks(ctx, inputs)[1]
+        _, f = self.frame_blocks(ctx, inputs)
+        return np.einsum("mai,ma->mi", ctx.contacts.geometry.U, f)
+
     def energy(self, ctx, d: np.ndarray, inputs: LawInputs = LawInputs()) -> np.ndarray:
         raise NotImplementedError
 

@@ -21,6 +21,7 @@ class _PointTerm(Term):
     def __init__(self, disc, offset, **params):
         self.disc = np.asarray(disc, dtype=np.int64).reshape(-1)
         self.offset = np.asarray(offset, dtype=float).reshape(-1, 2)
+        self._entities = self.disc[:, None]
         super().__init__(**params)
         for key, spec in self.parameters.items():
             if spec.per_entity:
@@ -32,7 +33,9 @@ class _PointTerm(Term):
         return int(self.disc.shape[0])
 
     def entities(self, ctx) -> np.ndarray:
-        return self.disc[:, None]
+        """(k, 1) the discs of the points: the same array every step (the assembly keeps
+        its scatter maps by the array)."""
+        return self._entities
 
     def point(self, ctx) -> np.ndarray:
         """Current coordinates (k, 2) of the points."""

@@ -92,6 +92,14 @@ def test_compiled_kernels_equal_the_numpy_kernels(seed):
     _close(numba_kernels.scatter_pairs(topo, local), numpy_kernels.scatter_pairs(topo, local),
            8 * np.abs(local).max())
     np.testing.assert_array_equal(numba_kernels.gather_pairs(topo, x), numpy_kernels.gather_pairs(topo, x))
+    # local blocks (fixed springs, 8x8 laws): gather, product, scatter
+    k = rng.normal(0, 1, (topo.count, 8, 8))
+    outs = []
+    for mod in (numba_kernels, numpy_kernels):
+        out = np.zeros(4 * s.count)
+        mod.local_product(topo.dofs, k, x, out)
+        outs.append(out)
+    _close(outs[0], outs[1], 8 * np.abs(k).max() * np.abs(x).max() * np.bincount(topo.dofs.reshape(-1)).max())
     # the fused CG updates
     vecs = [rng.normal(0, 1, 50) for _ in range(5)]
     a = [v.copy() for v in vecs]

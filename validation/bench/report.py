@@ -175,7 +175,7 @@ def page(data, figure: str | None) -> str:
                       [[str(c["discs"]), c["kernels"], c["solver"], f"{c['s_per_step'] * CASE4_STEPS:.3f}",
                         f"{c['s_per_step'] * 1e3:.3g}", f"{c['solver_iterations_per_step']:.2f}",
                         f"{c['contact_iterations_per_step']:.2f}"] for c in c4]),
-                  "", "`validation/scenes/rockfall_case4.yaml` as validated (it names `solver: direct`), run "
+                  "", "`validation/scenes/rockfall_case4.yaml` as validated (it names `solver: auto`), run "
                   "from its start with the solver shown.", ""]
     names = {"us_per_disc_step_at_40k": "whole step at 40,000 discs, us/disc-step",
              "scaling_160k_over_4k": "us/disc-step at 160,000 over 4,000 discs",
