@@ -509,7 +509,7 @@ def build_parser() -> argparse.ArgumentParser:
                                         "one table with error and run time",
                        epilog_from=_validate_epilog)
     v.add_argument("--quick", action="store_true",
-                   help="baseline of every case only (no variants); about 15 to 25 s on 2 cores")
+                   help="baseline of every case only (no variants); about 10 to 25 s on 2 cores")
     v.add_argument("--case", action="append", metavar="NAME",
                    help="run only this case (repeatable; the cases are listed below)")
     v.add_argument("--json", metavar="FILE", help="write the records as a JSON list")
