@@ -36,7 +36,7 @@ class BlockPattern:
         self.nnzb = keys.shape[0]
         # derived index arrays of entity and scatter-map arrays, by the array's identity
         # (the array is kept with its entry, so its id cannot be reused while cached)
-        self._maps: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._maps: dict[tuple[int, str], tuple[np.ndarray, np.ndarray]] = {}
         self._diagonal: np.ndarray | None = None
         self._upper = None
 

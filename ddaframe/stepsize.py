@@ -185,7 +185,7 @@ class StepController:
             return False, self._clip(dt * max(SHRINK, 0.9 * MAX_TRAVEL / travel))
         if event is not None and dt > self.dt_min:
             self.located += 1
-            self.resume = max(self.resume, proposal or dt, dt)
+            self.resume = max(self.resume, proposal or 0.0, dt)   # the step tried
             return False, self._clip(event)
         f = self.factor(r)
         if r > 1.0 and dt > self.dt_min:

@@ -12,6 +12,7 @@ located; the step controller redoes a step that ends past such an event, at the 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -19,33 +20,26 @@ import numpy as np
 class FrameMotion:
     """Relative motion of each contact's two sides in its (normal, shear) frame, from the
     discs' rates and accelerations of one step: (E . x, G . x) of each pair, each (m, 2),
-    computed when a law first asks for it. ``frame(x, walls)``: the frame values of the
-    discs' x (n, 4), the walls moving (True) or not."""
+    computed when a law first asks for it. ``frame(x, walls_move)``: the frame values of
+    the discs' x (n, 4), with the walls moving at their step's velocity or at rest."""
 
     def __init__(self, frame, rate0: np.ndarray, accel0: np.ndarray, rate1: np.ndarray):
-        self._frame, self._x = frame, {"rate0": (rate0, True), "accel0": (accel0, False),
-                                       "rate1": (rate1, True)}
+        self._frame, self._rate0, self._accel0, self._rate1 = frame, rate0, accel0, rate1
 
-    def _get(self, name: str) -> np.ndarray:
-        x = self._x[name]
-        if isinstance(x, tuple):
-            x = self._x[name] = self._frame(*x)
-        return x
-
-    @property
+    @cached_property
     def rate0(self) -> np.ndarray:
         """(m, 2) at the start of the step."""
-        return self._get("rate0")
+        return self._frame(self._rate0, True)
 
-    @property
+    @cached_property
     def accel0(self) -> np.ndarray:
         """(m, 2) of the start acceleration the step used (the algorithmic a0)."""
-        return self._get("accel0")
+        return self._frame(self._accel0, False)
 
-    @property
+    @cached_property
     def rate1(self) -> np.ndarray:
         """(m, 2) at the end of the step."""
-        return self._get("rate1")
+        return self._frame(self._rate1, True)
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..assembly import frame_to_local
+from ..contact.events import ContactEvents
 from .base import Param, Phase, StateField, Support, Term
 from .registry import register
 
@@ -503,7 +504,6 @@ class ShearLaw(ContactLaw):
         time = np.clip(np.where(stop, t_start, t_secant), 0.0, dt)
         back = np.maximum(-w1, 0.0)
         displacement = np.where(stop, 0.5 * w0 * time, back * (dt - time))
-        from ..contact.events import ContactEvents
         return ContactEvents(where, time, displacement, np.zeros_like(time))
 
     def stick_energy(self, ctx, d, normal: NormalResponse):
