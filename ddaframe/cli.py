@@ -556,6 +556,11 @@ def build_parser() -> argparse.ArgumentParser:
                          "number of CPUs, at most the number of runs to do)")
     sw.add_argument("--quiet", action="store_true", help="no progress lines or summary line")
     sw.set_defaults(func=cmd_sweep)
+    for parser in (r, rs, v, st, pk):
+        parser.add_argument("--threads", type=int, metavar="N",
+                            help="threads of the compiled kernels (default: NUMBA_NUM_THREADS, else "
+                                 "OMP_NUM_THREADS, else every core); the results are the same for "
+                                 "every count")
     return p
 
 
@@ -573,7 +578,12 @@ def main(argv=None) -> int:
     if argv and argv[0] == "bench":              # its own options (validation/bench/run.py)
         return cmd_bench(argv[1:])
     args = build_parser().parse_args(argv)
+    from .memory import keep_freed_memory
+    keep_freed_memory()        # freed arrays stay in the process for the next step (memory.py)
     try:
+        if getattr(args, "threads", None) is not None:
+            from . import kernels
+            kernels.set_threads(args.threads)
         return args.func(args)
     except NumericalError as exc:
         print(f"ddaframe: numerical stop: {exc}", file=sys.stderr)

@@ -133,7 +133,7 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
                "steps": steps, "time": model.time, "wall_s": wall,
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
                "stepping": model.stepper.counts() if model.stepper is not None else None,
-               "phases_s": dict(model.times.seconds), "kernels": kernels.name(),
+               "phases_s": dict(model.times.seconds), "kernels": kernels.name(), "threads": kernels.threads(),
                "solver": model.scene.solver.name, "energy": model.energy(), "stopped": None,
                "probes": probes.values() if probes is not None else {}}
     if stop is not None:

@@ -58,6 +58,12 @@ class SolveInfo:
     method: str = ""        # what solved it: "direct" or "cg"
 
 
+def _norm(v: np.ndarray) -> float:
+    """The 2-norm by the kernels' dot product (numpy's up to a block, then block sums: the
+    same for every thread count of the kernels and of OpenBLAS)."""
+    return float(np.sqrt(kernels.active().dot(v, v)))
+
+
 def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float,
              norms: tuple[float, float] | None = None) -> tuple[float, float]:
     """(relative residual, normwise backward error) of a solution x with residual r;
@@ -67,7 +73,7 @@ def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float,
     (Rigal-Gaches); a stable solve has it near machine epsilon whatever the condition of
     K, while the relative residual grows with the condition.
     """
-    nr, nb = (np.linalg.norm(r), np.linalg.norm(b)) if norms is None else norms
+    nr, nb = (_norm(r), _norm(b)) if norms is None else norms
     rel = float(nr / nb) if nb > 0 else float(nr)
     den = norm_a * float(np.abs(x).max(initial=0.0)) + float(np.abs(b).max(initial=0.0))
     back = float(np.abs(r).max(initial=0.0) / den) if den > 0 else 0.0
@@ -206,14 +212,14 @@ def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: 
     kern = kernels.active()
     x = np.array(x0, dtype=float, copy=True)
     r = b - matvec(x)
-    goal = tolerance * tolerance * float(b @ b)          # on squared norms
-    if float(r @ r) <= goal:
+    goal = tolerance * tolerance * kern.dot(b, b)        # on squared norms
+    if kern.dot(r, r) <= goal:
         return x, 0, True
     p = inv_diag * r
-    rz = float(r @ p)
+    rz = kern.dot(r, p)
     for it in range(1, max_iterations + 1):
         q = matvec(p)
-        pq = float(p @ q)
+        pq = kern.dot(p, q)
         if not pq > 0.0:                   # not positive definite (or NaN)
             return x, it, False
         rr, rz_new = kern.cg_update(x, r, p, q, inv_diag, rz / pq)
@@ -251,7 +257,7 @@ class CGSolver(Counted):
         if not ok or not np.all(np.isfinite(x)):
             return None, its
         r = system.matvec(x) - b
-        nr, nb = np.linalg.norm(r), np.linalg.norm(b)
+        nr, nb = _norm(r), _norm(b)
         if nr > self.tolerance * nb:
             # the recursively updated residual drifted from the true one: on an
             # ill-conditioned system cg cannot deliver the tolerance

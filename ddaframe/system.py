@@ -105,7 +105,7 @@ class StepSystem:
     # matrix-free ------------------------------------------------------------------
     def matvec(self, x: np.ndarray) -> np.ndarray:
         """K x for x of shape (4n,)."""
-        y = self.kdiag * x
+        y = kernels.active().diagonal_product(self.kdiag, x)
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
             kernels.active().frame_product(t, self.frame.geometry, self.frame.C, x, y)

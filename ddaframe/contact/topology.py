@@ -48,6 +48,15 @@ class PairTopology:
     def subset(self, mask: np.ndarray) -> "PairTopology":
         return PairTopology(self.n, self.i[mask], self.j[mask])
 
+    def chunks(self, parts: int):
+        """The pairs cut into ``parts`` runs of whole discs for the threaded scatter kernels
+        (kernels/chunks.py), kept while the list is."""
+        runs = self.__dict__.setdefault("_runs", {})
+        if parts not in runs:
+            from ..kernels.chunks import plan
+            runs[parts] = plan(self.i, self.j, self.n, parts)
+        return runs[parts]
+
     @cached_property
     def block_pattern(self):
         """The BSR pattern (diagonal plus both blocks of every pair), for assembled solves."""

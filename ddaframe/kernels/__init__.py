@@ -7,12 +7,23 @@ numbers up to the order of floating-point summation; tests/step/test_kernels.py 
 
 The backend is chosen once: the environment variable ``DDAFRAME_KERNELS`` (``numpy`` or
 ``numba``) if set, else numba when it imports, else numpy. ``use(name)`` switches it.
+
+Threads: the compiled kernels run their large loops on numba's thread pool, with the same
+numbers for every thread count (numba_kernels.py says how). The count is
+``set_threads(n)`` (the CLI's ``--threads``), else the environment's: NUMBA_NUM_THREADS
+(numba's pool; by default every core), else OMP_NUM_THREADS if it is smaller. The numpy
+kernels run on one thread.
 """
 from __future__ import annotations
 
 import os
 
+from ..errors import DdaError
 from . import numpy_kernels
+
+
+class ThreadsError(DdaError, ValueError):
+    """A thread count that cannot be run."""
 
 BACKENDS = ("numpy", "numba")
 _active = None
@@ -41,6 +52,7 @@ def use(name: str) -> None:
     """Select the kernel backend ("numpy" or "numba")."""
     global _active
     _active = _load(name)
+    _apply_threads()
 
 
 def active():
@@ -55,8 +67,54 @@ def active():
                 _active = _load("numba")
             except ImportError:
                 _active = numpy_kernels
+        _apply_threads()
     return _active
 
 
 def name() -> str:
     return active().NAME
+
+
+_threads_asked: int | None = None
+
+
+def _default_threads(pool: int) -> int:
+    if os.environ.get("NUMBA_NUM_THREADS", "").strip():
+        return pool
+    omp = os.environ.get("OMP_NUM_THREADS", "").strip()
+    try:
+        return max(1, min(pool, int(omp))) if omp else pool
+    except ValueError:
+        return pool
+
+
+def set_threads(count: int | None) -> int:
+    """Threads of the compiled kernels: ``count`` (1 up to numba's pool size), or None for
+    the environment's (module docstring). Returns the count in use; ThreadsError (nothing
+    changed) for a count the kernels in use cannot run."""
+    global _threads_asked
+    if count is not None and (isinstance(count, bool) or not isinstance(count, int) or count < 1):
+        raise ThreadsError(f"threads: {count!r} is not allowed; allowed: a whole number >= 1")
+    mod = active()
+    pool = mod.pool_size()
+    if count is not None and count > pool:
+        if mod is numpy_kernels:
+            raise ThreadsError(f"threads: {count} needs the compiled kernels (pip install "
+                               f"'ddaframe[fast]'; the numpy kernels in use run on one thread); allowed: 1")
+        raise ThreadsError(f"threads: {count} is more than this process can run; allowed: 1 to "
+                           f"{pool} (numba's pool: NUMBA_NUM_THREADS, by default the core count)")
+    _threads_asked = count
+    _apply_threads()
+    return threads()
+
+
+def _apply_threads() -> None:
+    """Give the backend in use the asked thread count (at most its pool), or the default."""
+    mod = _active
+    pool = mod.pool_size()
+    mod.set_threads(_default_threads(pool) if _threads_asked is None else min(_threads_asked, pool))
+
+
+def threads() -> int:
+    """The thread count of the kernels in use."""
+    return active().threads()

@@ -5,14 +5,67 @@ temporaries (see ddaframe/kernels/__init__.py). Import fails without numba.
 For contact c with n = (cs, sn) and arms a = [r_i, r_j, l_i, l_j] / l:
     E = ( cs,  sn,  0,  a0, -cs, -sn,  0,  a1)
     G = (-sn,  cs,  a2, 0,   sn, -cs,  a3, 0 )
+
+Threads (``ddaframe.kernels.set_threads``). The per-contact loops that only gather run
+on numba's thread pool as they are (``prange``). The loops that add contacts into the
+discs' unknowns run on runs of whole discs (``chunks.plan``): each thread adds, for the
+discs of its run, first the contacts of earlier runs that reach them and then its own
+contacts, in contact order, which is the order of the one-thread loop; the vector
+reductions of conjugate gradients sum fixed blocks of ``BLOCK`` entries, then the
+blocks in order. Every result is therefore bit for bit the same for every thread count
+(tests/step/test_threads.py).
 """
 from __future__ import annotations
+
+import types
 
 import numba
 import numpy as np
 
 NAME = "numba"
-_jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")   # x / 0 -> inf, as numpy
+_OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")   # x / 0 -> inf, as numpy
+_jit = numba.njit(**_OPTIONS)
+_pjit = numba.njit(parallel=True, **_OPTIONS)
+
+#: contacts (or entries) below which a loop runs on one thread: a parallel region costs a
+#: few microseconds to start, more than it saves on a small scene (measured:
+#: docs/performance.md, "Threads")
+PARALLEL_MIN = 4096
+#: entries per block of the vector reductions; at most this many, one block: the one-thread
+#: sums of earlier releases, and numpy's dot below OpenBLAS's threading threshold (10,000)
+BLOCK = 8192
+
+_threads = 1
+
+
+def set_threads(count: int) -> None:
+    """The threads the kernels use (1 up to numba's pool size, ``numba.config.NUMBA_NUM_THREADS``)."""
+    global _threads
+    numba.set_num_threads(count)
+    _threads = count
+
+
+def threads() -> int:
+    return _threads
+
+
+def pool_size() -> int:
+    return numba.config.NUMBA_NUM_THREADS
+
+
+def _parts(size: int) -> int:
+    """Runs to split a loop of ``size`` items into: the thread count, or 1 when small."""
+    return _threads if _threads > 1 and size >= PARALLEL_MIN else 1
+
+
+def _both(f):
+    """(f compiled for one thread, f compiled for the pool): prange is range in the first.
+    The second is a copy of f under its own name, so that the two have their own cache
+    files (numba's cache is named by the function, not by the compile options)."""
+    threaded = types.FunctionType(f.__code__, f.__globals__, f.__name__ + "_threads", f.__defaults__,
+                                  f.__closure__)
+    threaded.__qualname__ = f.__qualname__ + "_threads"
+    return _jit(f), _pjit(threaded)
 
 
 @_jit
@@ -41,9 +94,8 @@ def _is_open(C, c):
     return C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0
 
 
-@_jit
 def _pair_frame(position, radius, strain, length, i, j, dist, dn0, normal, arms):
-    for c in range(i.shape[0]):
+    for c in numba.prange(i.shape[0]):
         a, b = i[c], j[c]
         vx = position[b, 0] - position[a, 0]
         vy = position[b, 1] - position[a, 1]
@@ -57,10 +109,13 @@ def _pair_frame(position, radius, strain, length, i, j, dist, dn0, normal, arms)
         arms[c, 2], arms[c, 3] = (ri - 0.5 * d0) / length, (rj - 0.5 * d0) / length
 
 
+_pair_frame = _both(_pair_frame)
+
+
 def pair_frame(position, radius, strain, length: float, i, j):
     m = i.shape[0]
     dist, dn0, normal, arms = np.empty(m), np.empty(m), np.empty((m, 2)), np.empty((m, 4))
-    _pair_frame(position, radius, strain, length, i, j, dist, dn0, normal, arms)
+    _pair_frame[_parts(m) > 1](position, radius, strain, length, i, j, dist, dn0, normal, arms)
     return dist, dn0, normal, arms
 
 
@@ -121,29 +176,83 @@ def spring_blocks(offset, length: float, kf, w0):
     return k, f
 
 
-@_jit
 def _gather_pairs(dofs, x, out):
-    for c in range(dofs.shape[0]):
+    for c in numba.prange(dofs.shape[0]):
         for k in range(8):
             out[c, k] = x[dofs[c, k]]
 
 
+_gather_pairs = _both(_gather_pairs)
+
+
 def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     out = np.empty((topology.count, 8))
-    _gather_pairs(topology.dofs, x, out)
+    _gather_pairs[_parts(topology.count) > 1](topology.dofs, x, out)
     return out
 
 
+# The scatters, each as a pair (plain loop over contacts, threaded runs): on the pool, for
+# each run u of the plan (chunks.py), the contacts of earlier runs that reach its discs
+# (their j side), then its own contacts (their i side, and their j side where j is in the
+# run), each in contact order: the additions of the plain loop, in its order.
 @_jit
-def _scatter_pairs(dofs, local, y):
+def _add(dofs, y, c, v, lo, hi, own):
+    """y += v (an 8-tuple) at contact c's unknowns in [lo, hi): disc i's if ``own``, and
+    disc j's if they are in the range."""
+    if own:
+        for k in range(4):
+            y[dofs[c, k]] += v[k]
+    d = dofs[c, 4]
+    if lo <= d and d < hi:
+        for k in range(4, 8):
+            y[dofs[c, k]] += v[k]
+
+
+@_jit
+def _run_bounds(cstart, first, u):
+    return 4 * first[u], 4 * first[u + 1], cstart[u], cstart[u + 1]
+
+
+def _scatter_pairs(dofs, local, y, cstart, first, dptr, dlist):
+    for u in numba.prange(cstart.shape[0] - 1):
+        lo, hi, c0, c1 = _run_bounds(cstart, first, u)
+        for q in range(dptr[u], dptr[u + 1]):
+            c = dlist[q]
+            v = (local[c, 0], local[c, 1], local[c, 2], local[c, 3],
+                 local[c, 4], local[c, 5], local[c, 6], local[c, 7])
+            _add(dofs, y, c, v, lo, hi, False)
+        for c in range(c0, c1):
+            v = (local[c, 0], local[c, 1], local[c, 2], local[c, 3],
+                 local[c, 4], local[c, 5], local[c, 6], local[c, 7])
+            _add(dofs, y, c, v, lo, hi, True)
+
+
+@_jit
+def _scatter_pairs_loop(dofs, local, y):
     for c in range(dofs.shape[0]):
         for k in range(8):
             y[dofs[c, k]] += local[c, k]
 
 
+_scatter_pairs = _scatter_pairs_loop, _pjit(_scatter_pairs)
+
+
+def _plan(topology):
+    """(threaded, the topology's runs for the thread count in use): one thread runs the
+    plain loop over contacts (``*_loop``), the same additions in the same order."""
+    parts = _parts(topology.count)
+    if parts == 1:
+        return False, None
+    return True, topology.chunks(parts)
+
+
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     y = np.zeros(4 * topology.n)
-    _scatter_pairs(topology.dofs, local, y)
+    threaded, runs = _plan(topology)
+    if threaded:
+        _scatter_pairs[1](topology.dofs, local, y, *runs)
+    else:
+        _scatter_pairs[0](topology.dofs, local, y)
     return y
 
 
@@ -178,7 +287,27 @@ def local_product(dofs: np.ndarray, k: np.ndarray, x: np.ndarray, out: np.ndarra
 
 
 @_jit
-def _frame_loads(dofs, normal, arms, f, y):
+def _load_contribution(normal, arms, f, c):
+    e, g = _rows(normal, arms, c)
+    fn, fs = f[c, 0], f[c, 1]
+    return (e[0] * fn + g[0] * fs, e[1] * fn + g[1] * fs, e[2] * fn + g[2] * fs, e[3] * fn + g[3] * fs,
+            e[4] * fn + g[4] * fs, e[5] * fn + g[5] * fs, e[6] * fn + g[6] * fs, e[7] * fn + g[7] * fs)
+
+
+def _frame_loads(dofs, normal, arms, f, y, cstart, first, dptr, dlist):
+    for u in numba.prange(cstart.shape[0] - 1):
+        lo, hi, c0, c1 = _run_bounds(cstart, first, u)
+        for q in range(dptr[u], dptr[u + 1]):
+            c = dlist[q]
+            if f[c, 0] != 0.0 or f[c, 1] != 0.0:
+                _add(dofs, y, c, _load_contribution(normal, arms, f, c), lo, hi, False)
+        for c in range(c0, c1):
+            if f[c, 0] != 0.0 or f[c, 1] != 0.0:
+                _add(dofs, y, c, _load_contribution(normal, arms, f, c), lo, hi, True)
+
+
+@_jit
+def _frame_loads_loop(dofs, normal, arms, f, y):
     for c in range(dofs.shape[0]):
         fn, fs = f[c, 0], f[c, 1]
         if fn == 0.0 and fs == 0.0:
@@ -188,25 +317,57 @@ def _frame_loads(dofs, normal, arms, f, y):
             y[dofs[c, k]] += e[k] * fn + g[k] * fs
 
 
+_frame_loads = _frame_loads_loop, _pjit(_frame_loads)
+
+
 def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:
-    _frame_loads(topology.dofs, geom.normal, geom.arms, f, out)
+    threaded, runs = _plan(topology)
+    if threaded:
+        _frame_loads[1](topology.dofs, geom.normal, geom.arms, f, out, *runs)
+    else:
+        _frame_loads[0](topology.dofs, geom.normal, geom.arms, f, out)
 
 
-@_jit
 def _frame_displacements(dofs, normal, arms, x, z):
-    for c in range(dofs.shape[0]):
+    for c in numba.prange(dofs.shape[0]):
         e, g = _rows(normal, arms, c)
         z[c, 0], z[c, 1] = _project(dofs, e, g, x, c)
 
 
+_frame_displacements = _both(_frame_displacements)
+
+
 def frame_displacements(topology, geom, x: np.ndarray) -> np.ndarray:
     z = np.empty((topology.count, 2))
-    _frame_displacements(topology.dofs, geom.normal, geom.arms, x.reshape(-1), z)
+    _frame_displacements[_parts(topology.count) > 1](topology.dofs, geom.normal, geom.arms,
+                                                      x.reshape(-1), z)
     return z
 
 
 @_jit
-def _frame_product(dofs, normal, arms, C, x, y):
+def _product_contribution(dofs, normal, arms, C, x, c):
+    e, g = _rows(normal, arms, c)
+    zn, zs = _project(dofs, e, g, x, c)
+    wn = C[c, 0, 0] * zn + C[c, 0, 1] * zs
+    ws = C[c, 1, 0] * zn + C[c, 1, 1] * zs
+    return (e[0] * wn + g[0] * ws, e[1] * wn + g[1] * ws, e[2] * wn + g[2] * ws, e[3] * wn + g[3] * ws,
+            e[4] * wn + g[4] * ws, e[5] * wn + g[5] * ws, e[6] * wn + g[6] * ws, e[7] * wn + g[7] * ws)
+
+
+def _frame_product(dofs, normal, arms, C, x, y, cstart, first, dptr, dlist):
+    for u in numba.prange(cstart.shape[0] - 1):
+        lo, hi, c0, c1 = _run_bounds(cstart, first, u)
+        for q in range(dptr[u], dptr[u + 1]):
+            c = dlist[q]
+            if not _is_open(C, c):             # an open contact: nothing to add
+                _add(dofs, y, c, _product_contribution(dofs, normal, arms, C, x, c), lo, hi, False)
+        for c in range(c0, c1):
+            if not _is_open(C, c):
+                _add(dofs, y, c, _product_contribution(dofs, normal, arms, C, x, c), lo, hi, True)
+
+
+@_jit
+def _frame_product_loop(dofs, normal, arms, C, x, y):
     for c in range(dofs.shape[0]):
         if _is_open(C, c):
             continue                       # an open contact: nothing to add
@@ -218,12 +379,45 @@ def _frame_product(dofs, normal, arms, C, x, y):
             y[dofs[c, k]] += e[k] * wn + g[k] * ws
 
 
+_frame_product = _frame_product_loop, _pjit(_frame_product)
+
+
 def frame_product(topology, geom, C, x: np.ndarray, out: np.ndarray) -> None:
-    _frame_product(topology.dofs, geom.normal, geom.arms, C, x, out)
+    threaded, runs = _plan(topology)
+    if threaded:
+        _frame_product[1](topology.dofs, geom.normal, geom.arms, C, x, out, *runs)
+    else:
+        _frame_product[0](topology.dofs, geom.normal, geom.arms, C, x, out)
 
 
 @_jit
-def _frame_diagonal(dofs, normal, arms, C, y):
+def _diagonal_contribution(normal, arms, C, c):
+    e, g = _rows(normal, arms, c)
+    cnn, cx, css = C[c, 0, 0], C[c, 0, 1] + C[c, 1, 0], C[c, 1, 1]
+    return (cnn * e[0] * e[0] + cx * e[0] * g[0] + css * g[0] * g[0],
+            cnn * e[1] * e[1] + cx * e[1] * g[1] + css * g[1] * g[1],
+            cnn * e[2] * e[2] + cx * e[2] * g[2] + css * g[2] * g[2],
+            cnn * e[3] * e[3] + cx * e[3] * g[3] + css * g[3] * g[3],
+            cnn * e[4] * e[4] + cx * e[4] * g[4] + css * g[4] * g[4],
+            cnn * e[5] * e[5] + cx * e[5] * g[5] + css * g[5] * g[5],
+            cnn * e[6] * e[6] + cx * e[6] * g[6] + css * g[6] * g[6],
+            cnn * e[7] * e[7] + cx * e[7] * g[7] + css * g[7] * g[7])
+
+
+def _frame_diagonal(dofs, normal, arms, C, y, cstart, first, dptr, dlist):
+    for u in numba.prange(cstart.shape[0] - 1):
+        lo, hi, c0, c1 = _run_bounds(cstart, first, u)
+        for q in range(dptr[u], dptr[u + 1]):
+            c = dlist[q]
+            if not _is_open(C, c):
+                _add(dofs, y, c, _diagonal_contribution(normal, arms, C, c), lo, hi, False)
+        for c in range(c0, c1):
+            if not _is_open(C, c):
+                _add(dofs, y, c, _diagonal_contribution(normal, arms, C, c), lo, hi, True)
+
+
+@_jit
+def _frame_diagonal_loop(dofs, normal, arms, C, y):
     for c in range(dofs.shape[0]):
         if _is_open(C, c):
             continue
@@ -233,12 +427,47 @@ def _frame_diagonal(dofs, normal, arms, C, y):
             y[dofs[c, k]] += cnn * e[k] * e[k] + cx * e[k] * g[k] + css * g[k] * g[k]
 
 
+_frame_diagonal = _frame_diagonal_loop, _pjit(_frame_diagonal)
+
+
 def frame_diagonal(topology, geom, C, out: np.ndarray) -> None:
-    _frame_diagonal(topology.dofs, geom.normal, geom.arms, C, out)
+    threaded, runs = _plan(topology)
+    if threaded:
+        _frame_diagonal[1](topology.dofs, geom.normal, geom.arms, C, out, *runs)
+    else:
+        _frame_diagonal[0](topology.dofs, geom.normal, geom.arms, C, out)
 
 
 @_jit
-def _frame_abs_row_sums(dofs, normal, arms, C, y):
+def _abs_row_contribution(normal, arms, C, c):
+    e, g = _rows(normal, arms, c)
+    sn = 0.0
+    ss = 0.0
+    for k in range(8):
+        sn += abs(e[k])
+        ss += abs(g[k])
+    wn = abs(C[c, 0, 0]) * sn + abs(C[c, 0, 1]) * ss
+    ws = abs(C[c, 1, 0]) * sn + abs(C[c, 1, 1]) * ss
+    return (abs(e[0]) * wn + abs(g[0]) * ws, abs(e[1]) * wn + abs(g[1]) * ws,
+            abs(e[2]) * wn + abs(g[2]) * ws, abs(e[3]) * wn + abs(g[3]) * ws,
+            abs(e[4]) * wn + abs(g[4]) * ws, abs(e[5]) * wn + abs(g[5]) * ws,
+            abs(e[6]) * wn + abs(g[6]) * ws, abs(e[7]) * wn + abs(g[7]) * ws)
+
+
+def _frame_abs_row_sums(dofs, normal, arms, C, y, cstart, first, dptr, dlist):
+    for u in numba.prange(cstart.shape[0] - 1):
+        lo, hi, c0, c1 = _run_bounds(cstart, first, u)
+        for q in range(dptr[u], dptr[u + 1]):
+            c = dlist[q]
+            if not _is_open(C, c):
+                _add(dofs, y, c, _abs_row_contribution(normal, arms, C, c), lo, hi, False)
+        for c in range(c0, c1):
+            if not _is_open(C, c):
+                _add(dofs, y, c, _abs_row_contribution(normal, arms, C, c), lo, hi, True)
+
+
+@_jit
+def _frame_abs_row_sums_loop(dofs, normal, arms, C, y):
     for c in range(dofs.shape[0]):
         if _is_open(C, c):
             continue
@@ -254,12 +483,28 @@ def _frame_abs_row_sums(dofs, normal, arms, C, y):
             y[dofs[c, k]] += abs(e[k]) * wn + abs(g[k]) * ws
 
 
+_frame_abs_row_sums = _frame_abs_row_sums_loop, _pjit(_frame_abs_row_sums)
+
+
 def frame_abs_row_sums(topology, geom, C, out: np.ndarray) -> None:
-    _frame_abs_row_sums(topology.dofs, geom.normal, geom.arms, C, out)
+    threaded, runs = _plan(topology)
+    if threaded:
+        _frame_abs_row_sums[1](topology.dofs, geom.normal, geom.arms, C, out, *runs)
+    else:
+        _frame_abs_row_sums[0](topology.dofs, geom.normal, geom.arms, C, out)
+
+
+# The vector loops of conjugate gradients. Up to BLOCK entries: plain loops (and numpy's
+# dot), the sums of earlier releases. Longer vectors: blocks of BLOCK entries, each block
+# summed by one compiled function (``_sums``: fastmath "reassoc" lets LLVM keep several
+# partial sums in a vector register; no FMA), then the blocks' sums in block order. Every
+# block is summed by the same machine code whichever thread (and whichever driver, one
+# thread or the pool) calls it, so the results are the same for every thread count.
+_sums = numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
 
 
 @_jit
-def _cg_update(x, r, p, q, inv_diag, alpha):
+def _cg_update_loop(x, r, p, q, inv_diag, alpha):
     rr = 0.0
     rz = 0.0
     for k in range(x.shape[0]):
@@ -271,15 +516,104 @@ def _cg_update(x, r, p, q, inv_diag, alpha):
     return rr, rz
 
 
+@_sums
+def _cg_update_part(x, r, p, q, inv_diag, alpha):
+    rr = 0.0
+    rz = 0.0
+    for k in range(x.shape[0]):
+        x[k] += alpha * p[k]
+        rk = r[k] - alpha * q[k]
+        r[k] = rk
+        rr += rk * rk
+        rz += rk * inv_diag[k] * rk
+    return rr, rz
+
+
+def _cg_update_blocks(x, r, p, q, inv_diag, alpha, partial):
+    n = x.shape[0]
+    for b in numba.prange(partial.shape[0]):
+        lo, hi = b * BLOCK, min((b + 1) * BLOCK, n)
+        partial[b, 0], partial[b, 1] = _cg_update_part(x[lo:hi], r[lo:hi], p[lo:hi], q[lo:hi],
+                                                       inv_diag[lo:hi], alpha)
+    total_rr = partial[0, 0]
+    total_rz = partial[0, 1]
+    for b in range(1, partial.shape[0]):
+        total_rr += partial[b, 0]
+        total_rz += partial[b, 1]
+    return total_rr, total_rz
+
+
+_cg_update_blocks = _both(_cg_update_blocks)
+
+
+def _blocks(n: int) -> int:
+    return -(-n // BLOCK)
+
+
 def cg_update(x, r, p, q, inv_diag, alpha: float) -> tuple[float, float]:
-    return _cg_update(x, r, p, q, inv_diag, alpha)
+    n = x.shape[0]
+    if n <= BLOCK:
+        return _cg_update_loop(x, r, p, q, inv_diag, alpha)
+    return _cg_update_blocks[_threads > 1](x, r, p, q, inv_diag, alpha, np.empty((_blocks(n), 2)))
 
 
 @_jit
-def _cg_direction(p, r, inv_diag, beta):
+def _cg_direction_loop(p, r, inv_diag, beta):
     for k in range(p.shape[0]):
         p[k] = inv_diag[k] * r[k] + beta * p[k]
 
 
+@_pjit
+def _cg_direction_blocks(p, r, inv_diag, beta):
+    for k in numba.prange(p.shape[0]):
+        p[k] = inv_diag[k] * r[k] + beta * p[k]
+
+
 def cg_direction(p, r, inv_diag, beta: float) -> None:
-    _cg_direction(p, r, inv_diag, beta)
+    threaded = p.shape[0] > BLOCK and _threads > 1
+    (_cg_direction_blocks if threaded else _cg_direction_loop)(p, r, inv_diag, beta)
+
+
+@_pjit
+def _diagonal_product_blocks(d, x, y):
+    for k in numba.prange(x.shape[0]):
+        y[k] = d[k] * x[k]
+
+
+def diagonal_product(d: np.ndarray, x: np.ndarray) -> np.ndarray:
+    if x.shape[0] <= BLOCK or _threads == 1:
+        return d * x
+    y = np.empty_like(x)
+    _diagonal_product_blocks(d, x, y)
+    return y
+
+
+@_sums
+def _sum_products(a, b):
+    s = 0.0
+    for k in range(a.shape[0]):
+        s += a[k] * b[k]
+    return s
+
+
+def _dot_blocks(a, b, partial):
+    n = a.shape[0]
+    for u in numba.prange(partial.shape[0]):
+        lo, hi = u * BLOCK, min((u + 1) * BLOCK, n)
+        partial[u] = _sum_products(a[lo:hi], b[lo:hi])
+    total = partial[0]
+    for u in range(1, partial.shape[0]):
+        total += partial[u]
+    return total
+
+
+_dot_blocks = _both(_dot_blocks)
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> float:
+    """a . b: numpy's (one thread) up to BLOCK entries, else block sums (the same for every
+    thread count, where OpenBLAS's threaded dot is not)."""
+    n = a.shape[0]
+    if n <= BLOCK:
+        return float(a @ b)
+    return _dot_blocks[_threads > 1](a, b, np.empty(_blocks(n)))

@@ -119,3 +119,25 @@ def cg_direction(p, r, inv_diag, beta: float) -> None:
     """p = inv_diag r + beta p in place."""
     p *= beta
     p += inv_diag * r
+
+
+def diagonal_product(d: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """d * x of flat vectors (a new array)."""
+    return d * x
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> float:
+    """a . b of flat vectors."""
+    return float(a @ b)
+
+
+def set_threads(count: int) -> None:
+    """The numpy kernels run on one thread (``count`` 1)."""
+
+
+def threads() -> int:
+    return 1
+
+
+def pool_size() -> int:
+    return 1

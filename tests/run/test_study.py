@@ -86,8 +86,11 @@ def test_probe_kinds_on_the_two_disc_collision():
     duration, e = two_disc_collision(0.5, 0.5, 2.0, 2.0, 1e4, 1e4, 0.3, 0.3, 1e4, 1.0, 0.0)
     path = REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml"
     result = run_study(path, [2e-4, 1e-4], ["shi"], ["direct"])
-    assert result.references["contact_duration"].value == duration
-    assert result.references["restitution"].value == e
+    # the scene states the closed form's values as computed once; expm's matrix products
+    # round by the CPU's BLAS kernel (two CPUs measured 4e-16 apart on the restitution),
+    # so the values agree to 1e-13, not to the bit
+    assert result.references["contact_duration"].value == pytest.approx(duration, rel=1e-13)
+    assert result.references["restitution"].value == pytest.approx(e, rel=1e-13)
     by = {r.dt: r for r in result.runs}
     assert by[1e-4].errors["contact_duration"] < 2 * 0.0022
     assert by[1e-4].errors["restitution"] < 2 * 0.0069

@@ -105,7 +105,9 @@ def page(data, figure: str | None) -> str:
         f"{', numba with its LLVM and the loaded kernels' if fast == 'numba' else ''} included); *of which "
         "libraries* is the resident memory before the scene is built, after a 100-disc warm-up that loads "
         "the kernels, and *peak above libraries* what the scene itself adds, per disc. The baseline measured in the same run is "
-        "the pure-numpy kernel path (`DDAFRAME_KERNELS=numpy`) on the same scenes.",
+        "the pure-numpy kernel path (`DDAFRAME_KERNELS=numpy`) on the same scenes. Each process keeps "
+        "its freed memory for reuse (`ddaframe/memory.py`, as the `ddaframe` command does), which spares "
+        "the large scenes the page faults of fresh arrays at every step.",
         "",
         f"Machine: {m.get('cpu', '?')}, {m['cpus']} cores; Python {m['python']}, numpy {m['numpy']}, "
         f"scipy {m['scipy']}, numba {m.get('numba') or 'not installed'}; kernels used: `{fast}`.",
@@ -177,12 +179,15 @@ def page(data, figure: str | None) -> str:
                         f"{c['contact_iterations_per_step']:.2f}"] for c in c4]),
                   "", "`validation/scenes/rockfall_case4.yaml` as validated (it names `solver: auto`), run "
                   "from its start with the solver shown.", ""]
+    lines += _threads_section(data)
     names = {"us_per_disc_step_at_40k": "whole step at 40,000 discs, us/disc-step",
              "scaling_160k_over_4k": "us/disc-step at 160,000 over 4,000 discs",
              "peak_bytes_per_disc_at_160k": "peak resident memory at 160,000 discs, bytes/disc",
              "case4_250_steps_s": f"Case 4, {CASE4_STEPS} steps, s (solver auto)",
              "stiff_rockfall_ms_per_step": "stiff rockfall, ms/step",
-             "stiff_column_ms_per_step": "stiff column mid-collapse, ms/step"}
+             "stiff_column_ms_per_step": "stiff column mid-collapse, ms/step",
+             "thread_speedup_at_160k_on_2": "speed-up of 2 threads at 160,000 discs, the same results",
+             "ratio_to_lammps_multi_at_40k": "us/disc-step at 40,000 discs over LAMMPS multi (alternating processes)"}
     lines += ["## Targets", "",
               _md(["target", "limit", "measured", "met"],
                   [[names[k], f"{v['limit']:g}", _f(v["value"]),
@@ -208,6 +213,14 @@ def page(data, figure: str | None) -> str:
                         f"{r['s_per_step'] * 1e3:.3g}", f"{r['us_per_particle_step']:.3f}"] for r in lam]), "",
                   "With `bin` the bins are sized by the largest pair cut-off (rock plus disc); `multi` sizes "
                   "them per particle type.", ""]
+        lp = data.get("lammps_pairs")
+        if lp:
+            lines += [f"The ratio to LAMMPS is judged on processes run one after the other at "
+                      f"{lp['discs_requested']:,} discs, ddaframe then LAMMPS `multi`, twice (the machine's speed "
+                      f"drifts within a run, which the tables above, minutes apart, do not cancel): ddaframe "
+                      + ", ".join(f"{v:.3f}" for v in lp["ddaframe_us_per_disc_step"]) + " us/disc-step, LAMMPS "
+                      + ", ".join(f"{v:.3f}" for v in lp["lammps_multi_us_per_particle_step"])
+                      + f" us/particle-step: ddaframe takes {lp['ratio']:.2f} times as long per disc-step.", ""]
     lines += ["Reported in the performance issue for this scene on this machine (3 unknowns per particle, "
               "no strain unknown, no linear solve), not measured by this benchmark: "
               + "; ".join(f"{name} {v} us/particle-step" for name, v in QUOTED_DEM)
@@ -226,6 +239,50 @@ def page(data, figure: str | None) -> str:
                   f"At the largest size ({big['discs']:,} discs) a step takes {big['s_per_step'] * 1e3:.3g} ms: "
                   + ", ".join(f"{p} {ph[p] * 1e3:.3g} ms" for p in PHASES) + ".", ""]
     return "\n".join(lines)
+
+
+def serial_fraction(speedup: float, threads: int) -> float:
+    """Amdahl's serial fraction f of a measured speed-up S on p threads: S = 1 / (f + (1 - f) / p)."""
+    return (threads / speedup - 1.0) / (threads - 1.0)
+
+
+def amdahl(f: float, threads: int) -> float:
+    return 1.0 / (f + (1.0 - f) / threads)
+
+
+def _threads_section(data) -> list[str]:
+    rows = data.get("thread_runs") or []
+    if not rows:
+        return []
+    cores = (8, 16, 64)
+    body = []
+    for r in rows:
+        t1 = sum(r["s_per_step_1"]) / len(r["s_per_step_1"])
+        tn = sum(r["s_per_step_n"]) / len(r["s_per_step_n"])
+        f = min(max(serial_fraction(r["speedup"], r["threads"]), 0.0), 1.0)
+        body.append([f"{r['discs']:,}", str(r["threads"]), f"{t1 * 1e3:.3g}", f"{tn * 1e3:.3g}",
+                     f"{r['speedup']:.2f}",
+                     " / ".join(f"{r['phases_1'][p] / r['phases_n'][p]:.2f}" if r["phases_n"][p] else "-"
+                                for p in PHASES),
+                     "yes" if r["identical"] else "NO", f"{f:.2f}",
+                     " / ".join(f"{amdahl(f, c):.2f}" for c in cores)])
+    n = rows[0]["threads"]
+    return ["## Threads", "",
+            f"The sizes below run on one thread and on {n} threads (`--threads`; NUMBA_NUM_THREADS = {n}, "
+            "every other thread variable 1) in alternating worker processes (1, N, 1, N), each the median of "
+            f"{data['repeats']} repeats; the speed-up is the ratio of the two pairs' mean times. On the pool run "
+            "the compiled kernels' loops over contacts and the vector loops of conjugate gradients "
+            "(`ddaframe/kernels/numba_kernels.py`, `chunks.py`): the gathering loops split the contacts, the "
+            "loops that add contacts into the discs' unknowns split the list into runs of whole discs, and "
+            "the reductions sum fixed blocks, so that the results are the same to the bit for every thread "
+            "count (*identical*: the four runs' end states have one SHA-256). Everything else of the step "
+            "is numpy array code on one thread: the contact laws' trial forces, judgements and blocks, the "
+            "health checks, the disc update and the allocation of the step's arrays. *Serial fraction* f is "
+            f"Amdahl's, from the measured speed-up S on p = {n}: f = (p / S - 1) / (p - 1); the expected "
+            "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared).", "",
+            _md(["discs", "threads", "ms/step, 1 thread", f"ms/step, {n} threads", "speed-up",
+                 "detection / assembly / solve / update speed-up", "identical", "serial fraction",
+                 "expected speed-up on " + " / ".join(str(c) for c in cores) + " cores"], body), ""]
 
 
 def plot(data, path: str) -> None:

@@ -56,8 +56,11 @@ def steps_for(discs: int) -> int:
     return int(min(250, max(10, 4_000_000 // max(discs, 1))))
 
 
-def run_worker(args: list[str]) -> dict:
+def run_worker(args: list[str], threads: int = 1) -> dict:
+    """One measurement in its own process: every thread variable 1, except NUMBA_NUM_THREADS
+    (the compiled kernels' pool) = ``threads``."""
     env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
+    env["NUMBA_NUM_THREADS"] = str(threads)
     proc = subprocess.run([sys.executable, "-m", "ddaframe_validation.bench.worker", *args],
                           capture_output=True, text=True, env=env)
     if proc.returncode != 0:
@@ -84,8 +87,46 @@ def machine() -> dict:
     return info
 
 
+def cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def measure_threads(sizes, threads: int, repeats: int, kernels: str, laws: str, rigid: bool, log=print) -> list:
+    """One thread against ``threads`` threads at each size, in alternating worker processes
+    (1, N, 1, N: the machine's drift falls on both), each the median of ``repeats``; the
+    speed-up is the ratio of the medians of the two pairs' times."""
+    out = []
+    for n in sizes:
+        steps = steps_for(n)
+        args = ["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kernels,
+                "--laws", laws] + (["--rigid"] if rigid else [])
+        runs = {1: [], threads: []}
+        for _ in range(2):
+            for t in (1, threads):
+                runs[t].append(run_worker(args, threads=t))
+        one, many = (min(runs[t], key=lambda r: r["s_per_step"]) for t in (1, threads))
+        t1 = sorted(r["s_per_step"] for r in runs[1])
+        tn = sorted(r["s_per_step"] for r in runs[threads])
+        row = {"discs": one["discs"], "discs_requested": n, "threads": threads, "steps": steps,
+               "s_per_step_1": t1, "s_per_step_n": tn,
+               "speedup": (sum(t1) / len(t1)) / (sum(tn) / len(tn)),
+               "phases_1": one["phases_s_per_step"], "phases_n": many["phases_s_per_step"],
+               "kernel_threads": [one["kernel_threads"], many["kernel_threads"]],
+               "identical": len({r["state_sha256"] for r in runs[1] + runs[threads]}) == 1}
+        out.append(row)
+        log(f"  threads {threads} at {row['discs']:>7d} discs: speed-up {row['speedup']:.2f} "
+            f"({row['s_per_step_1'][0] * 1e3:.1f} -> {row['s_per_step_n'][0] * 1e3:.1f} ms/step), "
+            f"state {'identical' if row['identical'] else 'DIFFERS'}")
+    return out
+
+
 def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, log=print,
-                laws: str = "default", rigid: bool = False, loaded_sizes=(), stiff_steps: int = 0) -> dict:
+                laws: str = "default", rigid: bool = False, loaded_sizes=(), stiff_steps: int = 0,
+                thread_sizes=(), threads: int = 1) -> dict:
     from ddaframe import kernels
     fast = "numba" if "numba" in kernels.available() else "numpy"
     data = {"machine": machine(), "kernels": fast, "baseline_kernels": "numpy", "repeats": repeats,
@@ -127,10 +168,55 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
                             "--kernels", kern, "--solver", solver])
             data["case4"].append(r)
             log(f"  case 4 {kern}/{solver}: {r['s_per_step'] * CASE4_STEPS:.3f} s for {CASE4_STEPS} steps")
+    data["thread_runs"] = []
+    if thread_sizes and threads > 1 and fast != "numpy":
+        data["thread_runs"] = measure_threads(thread_sizes, threads, repeats, fast, laws, rigid, log)
+    elif thread_sizes:
+        log(f"  threads: not measured ({'one core' if threads <= 1 else 'no compiled kernels'})")
     if lammps_sizes:
         data["lammps"] = _lammps(lammps_sizes, log)
+        if 40_000 in lammps_sizes and data["lammps"]:
+            data["lammps_pairs"] = lammps_pairs(40_000, 2, repeats, fast, laws, rigid, log)
     data["targets"] = evaluate(data)
     return data
+
+
+def _lammps_run(sizes, neighbor: str) -> list | None:
+    """LAMMPS at ``sizes`` in its own process (one thread), or None when it failed."""
+    import tempfile
+    env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "lammps.json"
+        proc = subprocess.run([sys.executable, "-m", "ddaframe_validation.bench.lammps_baseline",
+                               "--sizes", ",".join(str(n) for n in sizes), "--neighbor", neighbor,
+                               "--json", str(path)], capture_output=True, text=True, env=env)
+        if proc.returncode != 0 or not path.is_file():
+            return None
+        return json.loads(path.read_text())
+
+
+def lammps_pairs(discs: int, pairs: int, repeats: int, kernels: str, laws: str, rigid: bool, log=print) -> dict | None:
+    """ddaframe and LAMMPS (``multi``) at one size in alternating processes (D, L, D, L):
+    the machine's drift within a run falls on both, so their ratio is the one to judge."""
+    try:
+        import lammps  # noqa: F401
+    except ImportError:
+        return None
+    steps = steps_for(discs)
+    ours, theirs = [], []
+    for _ in range(pairs):
+        r = run_worker(["--discs", str(discs), "--steps", str(steps), "--repeats", str(repeats),
+                        "--kernels", kernels, "--laws", laws] + (["--rigid"] if rigid else []))
+        ours.append(r["us_per_disc_step"])
+        rows = _lammps_run([discs], "multi")
+        if rows is None:
+            return None
+        theirs.append(rows[0]["us_per_particle_step"])
+    ratio = (sum(ours) / len(ours)) / (sum(theirs) / len(theirs))
+    log(f"  alternating at {discs} discs: ddaframe {', '.join(f'{v:.3f}' for v in ours)}, LAMMPS multi "
+        f"{', '.join(f'{v:.3f}' for v in theirs)} us per disc-step: ratio {ratio:.2f}")
+    return {"discs_requested": discs, "ddaframe_us_per_disc_step": ours,
+            "lammps_multi_us_per_particle_step": theirs, "ratio": ratio}
 
 
 def _lammps(sizes, log) -> list:
@@ -141,19 +227,12 @@ def _lammps(sizes, log) -> list:
     except ImportError:
         log("  lammps: not installed (pip install 'lammps[mpi]'); no explicit-DEM baseline")
         return []
-    import tempfile
     out = []
-    env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
     for neighbor in ("bin", "multi"):
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "lammps.json"
-            proc = subprocess.run([sys.executable, "-m", "ddaframe_validation.bench.lammps_baseline",
-                                   "--sizes", ",".join(str(n) for n in sizes), "--neighbor", neighbor,
-                                   "--json", str(path)], capture_output=True, text=True, env=env)
-            if proc.returncode != 0 or not path.is_file():
-                log(f"  lammps ({neighbor}): failed: {proc.stderr.strip().splitlines()[-1:]}")
-                continue
-            rows = json.loads(path.read_text())
+        rows = _lammps_run(sizes, neighbor)
+        if rows is None:
+            log(f"  lammps ({neighbor}): failed")
+            continue
         for r, n in zip(rows, sizes):
             r["neighbor"], r["discs_requested"] = neighbor, n
             out.append(r)
@@ -190,6 +269,10 @@ def main(argv=None) -> int:
                    "mindlin + rolling_resistance (plugins/)")
     p.add_argument("--rigid", action="store_true",
                    help="every disc of the rockfall scenes rigid (materials.*.rigid: 3 unknowns per disc)")
+    p.add_argument("--thread-sizes", default="40k,160k",
+                   help="sizes also run on --threads threads, alternating with one-thread runs; '' for none")
+    p.add_argument("--threads", type=int, default=cores(),
+                   help=f"threads of the --thread-sizes runs (default: the cores, here {cores()})")
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     p.add_argument("--doc", metavar="FILE", help="write the performance page (Markdown)")
     p.add_argument("--plot", metavar="FILE", help="write the us/disc-step against size figure")
@@ -200,6 +283,9 @@ def main(argv=None) -> int:
         baseline = parse_sizes(a.baseline_sizes, "--baseline-sizes")
         lammps_sizes = parse_sizes(a.lammps, "--lammps")
         loaded_sizes = parse_sizes(a.loaded_sizes, "--loaded-sizes")
+        thread_sizes = parse_sizes(a.thread_sizes, "--thread-sizes")
+        if a.threads < 1:
+            raise BenchError(f"--threads: must be >= 1; got {a.threads}")
         if a.repeats < 1:
             raise BenchError(f"--repeats: must be >= 1; got {a.repeats}")
         if a.stiff_steps < 0:
@@ -221,9 +307,10 @@ def main(argv=None) -> int:
     if a.from_json:
         data = json.loads(Path(a.from_json).read_text())
     else:
-        print(f"benchmark: one thread, {a.repeats} repeats, median")
+        print(f"benchmark: one thread ({a.threads} for --thread-sizes), {a.repeats} repeats, median")
         data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws,
-                           rigid=a.rigid, loaded_sizes=loaded_sizes, stiff_steps=a.stiff_steps)
+                           rigid=a.rigid, loaded_sizes=loaded_sizes, stiff_steps=a.stiff_steps,
+                           thread_sizes=thread_sizes, threads=a.threads)
         print(report.table(data))
     if a.json:
         Path(a.json).write_text(json.dumps(data, indent=1) + "\n")

@@ -123,9 +123,12 @@ def _model(case: Case, extra=()):
 
 
 def _warm_up() -> None:
-    """Load the compiled kernels (and their caches) before anything is timed."""
+    """Load the compiled kernels (and their caches) before anything is timed; keep freed
+    memory for reuse, as the ddaframe command does (ddaframe/memory.py)."""
     from ddaframe import Model
+    from ddaframe.memory import keep_freed_memory
     from .scene import rockfall_scene
+    keep_freed_memory()
     Model.from_dict(rockfall_scene(100, steps=3)).run()
 
 

@@ -9,6 +9,8 @@ TARGETS = {
     "case4_250_steps_s": 1.0,
     "stiff_rockfall_ms_per_step": 3.0,     # the shared stiff scenes (worker.STIFF_SCENES)
     "stiff_column_ms_per_step": 5.0,
+    "thread_speedup_at_160k_on_2": 1.7,    # 2 threads against 1, the same results
+    "ratio_to_lammps_multi_at_40k": 2.5,   # us/disc-step over LAMMPS multi, alternating processes
 }
 
 
@@ -35,4 +37,11 @@ def evaluate(data: dict) -> dict:
         rs = [r for r in data.get("stiff", []) if r["scene"] == name and r.get("ldl", True)]
         v = rs[0]["s_per_step"] * 1e3 if rs else None
         put(key, v, None if v is None else v <= TARGETS[key])
+    tr = [r for r in data.get("thread_runs", []) if r["discs_requested"] == 160_000 and r["threads"] == 2]
+    v = tr[0]["speedup"] if tr else None
+    put("thread_speedup_at_160k_on_2", v, None if v is None else v >= TARGETS["thread_speedup_at_160k_on_2"]
+        and tr[0]["identical"])
+    lp = data.get("lammps_pairs")
+    v = lp["ratio"] if lp else None
+    put("ratio_to_lammps_multi_at_40k", v, None if v is None else v <= TARGETS["ratio_to_lammps_multi_at_40k"])
     return out

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import hashlib
 import json
 import os
 import resource
@@ -40,14 +41,16 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     solves SuperLU's LU (the baseline of the stiff scenes)."""
     if not ldl:
         os.environ["DDAFRAME_LDL"] = "0"
-    import numpy as np  # noqa: F401  (loaded here, after the thread counts are set)
+    import numpy as np      # (loaded here, after the thread counts are set)
 
     from ddaframe import kernels as kern
+    from ddaframe.memory import keep_freed_memory
     from ddaframe.model import Model
     from ddaframe_validation import scenes as validation_scenes
     from .scene import loaded_scene, rockfall_scene
 
     kern.use(kernels)
+    keep_freed_memory()         # as the ddaframe command does (ddaframe/memory.py)
     t0 = perf_counter()
     Model.from_dict(rockfall_scene(100, 2, solver=solver)).run()   # compiles (or loads) the kernels
     first = perf_counter() - t0
@@ -106,6 +109,9 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     # SPLIT_RSS_COUNTING), so it may lag a resident size read earlier by up to 64 pages per
     # thread; a peak is at least every resident size measured
     peak = max(_peak_rss_bytes(), _current_rss_bytes(), baseline)
+    st = model.state      # the median repeat's end state, to the bit (threads change nothing)
+    digest = hashlib.sha256(b"".join(np.ascontiguousarray(a).tobytes() for a in (
+        st.position, st.rotation, st.strain, st.rate))).hexdigest()
     shutil.rmtree(folder, ignore_errors=True)
     return {
         "scene": scene, "bed": bed, "ldl": ldl, "direct_method": model.solver.direct.method
@@ -121,6 +127,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         "peak_rss_bytes": peak, "baseline_rss_bytes": baseline,
         "peak_bytes_per_disc": peak / n, "model_bytes_per_disc": (peak - baseline) / n,
         "threads": {v: os.environ.get(v, "") for v in THREAD_VARIABLES},
+        "kernel_threads": kern.threads(), "state_sha256": digest,
     }
 
 

@@ -1,0 +1,198 @@
+"""The compiled kernels give the same numbers, to the bit, for every thread count.
+
+The claim (ddaframe/kernels/numba_kernels.py) rests on two constructions, each tested
+here on its own and then on a whole trajectory:
+
+* the scatters over contacts run on runs of whole discs (kernels/chunks.py), each run
+  adding first the contacts of earlier runs that reach its discs, then its own, so every
+  unknown gets its terms in the order of the one-thread loop: the run plan is checked
+  against its definition, and the threaded kernels against the plain loops for 2 to 8
+  runs (whatever the pool's size: the run split, not the thread count, decides the order);
+* the vector reductions of conjugate gradients sum fixed blocks, then the blocks in
+  order: checked for the pool's size against one thread.
+
+Needs numba (the ``test`` extra). Equality is exact (assert_array_equal): no tolerance.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import run_cli, small_scene, write_scene
+from ddaframe import kernels
+from ddaframe.contact.geometry import contact_geometry
+from ddaframe.contact.topology import PairTopology
+from ddaframe.kernels import numba_kernels
+from ddaframe.kernels.chunks import plan
+from ddaframe.model import Model
+from ddaframe.testing import random_discs
+from ddaframe_validation.bench.scene import rockfall_scene
+
+
+@pytest.fixture(autouse=True)
+def _restore():
+    before = kernels.active()
+    yield
+    kernels.use(before.NAME)
+    kernels.set_threads(None)
+
+
+def _pairs(rng, n: int, m: int, walls: int = 0):
+    """Sorted candidate pairs i < j of n discs plus ``walls`` wall bodies (j >= n), with a
+    few discs of many contacts (a rock), as the contact stage lists them."""
+    a = rng.integers(0, n, m)
+    b = np.where(rng.random(m) < 0.2, rng.integers(0, n + walls, m), a + rng.integers(1, 12, m))
+    b[0:8] = 5 + np.arange(8)                     # disc 0... a hub
+    a[0:8] = 0
+    i, j = np.minimum(a, b), np.maximum(a, b)
+    keep = (i < j) & (j < n + walls) & (i < n)
+    keys = np.unique(i[keep] * (n + walls) + j[keep])
+    return keys // (n + walls), keys % (n + walls)
+
+
+@pytest.mark.parametrize("parts", [2, 3, 5, 8])
+@pytest.mark.parametrize("walls", [0, 3])
+def test_the_run_plan_cuts_at_disc_boundaries_and_lists_every_reach(parts, walls):
+    rng = np.random.default_rng(parts + 10 * walls)
+    n = 60
+    i, j = _pairs(rng, n, 300, walls)
+    bodies = n + walls
+    r = plan(i, j, bodies, parts)
+    m = i.shape[0]
+    assert r.cstart[0] == 0 and r.cstart[-1] == m and np.all(np.diff(r.cstart) >= 0)
+    assert r.first[0] == 0 and r.first[-1] == bodies and np.all(np.diff(r.first) >= 0)
+    own = np.searchsorted(r.cstart, np.arange(m), side="right") - 1
+    assert np.all((r.first[own] <= i) & (i < r.first[own + 1]))       # i side: always its own run
+    reach = np.searchsorted(r.first, j, side="right") - 1
+    assert np.all((r.first[reach] <= j) & (j < r.first[reach + 1]))
+    expected = [np.flatnonzero((reach == u) & (own != u)) for u in range(parts)]   # in contact order
+    got = [r.dlist[r.dptr[u]:r.dptr[u + 1]] for u in range(parts)]
+    for e, g in zip(expected, got):
+        np.testing.assert_array_equal(g, e)
+    assert sum(len(e) for e in expected) > 0          # the case is not trivial: some contacts reach on
+
+
+def test_an_unsorted_list_gets_one_run():
+    r = plan(np.array([3, 1]), np.array([4, 2]), 5, 4)
+    assert list(r.cstart) == [0, 2] and list(r.first) == [0, 5] and r.dlist.size == 0
+
+
+def _frame(seed: int, walls: int = 0):
+    rng = np.random.default_rng(seed)
+    n = 80
+    s = random_discs(rng, n + walls)
+    i, j = _pairs(rng, n, 400, walls)
+    topo = PairTopology(n + walls, i, j)
+    g = contact_geometry(s.position, s.radius, s.strain, s.length, i, j)
+    c = rng.normal(0, 1e4, (topo.count, 2, 2))
+    c[rng.random(topo.count) < 0.3] = 0.0            # open contacts
+    return rng, topo, g, c
+
+
+@pytest.mark.parametrize("parts", [2, 3, 8])
+@pytest.mark.parametrize("walls", [0, 4])
+def test_threaded_scatters_add_in_the_one_thread_order(parts, walls):
+    rng, topo, g, c = _frame(parts + walls, walls)
+    kernels.use("numba")
+    runs = plan(topo.i, topo.j, topo.n, parts)
+    size = 4 * topo.n
+    x, y0 = rng.normal(0, 1, size), rng.normal(0, 1, size)
+    f = rng.normal(0, 1, (topo.count, 2))
+    f[rng.random(topo.count) < 0.3] = 0.0
+    local = rng.normal(0, 1, (topo.count, 8))
+    frame = (topo.dofs, g.normal, g.arms)
+    cases = {"frame_product": (*frame, c, x), "frame_diagonal": (*frame, c),
+             "frame_abs_row_sums": (*frame, c), "frame_loads": (*frame, f), "scatter_pairs": (topo.dofs, local)}
+    for name, args in cases.items():
+        loop, threaded = getattr(numba_kernels, "_" + name)
+        a, b = y0.copy(), y0.copy()
+        loop(*args, a)
+        threaded(*args, b, *runs)
+        np.testing.assert_array_equal(b, a, err_msg=name)
+
+
+def test_block_reductions_are_the_same_for_every_thread_count():
+    kernels.use("numba")
+    rng = np.random.default_rng(7)
+    n = 3 * numba_kernels.BLOCK + 17
+    vecs = [rng.normal(0, 1, n) for _ in range(5)]
+    vecs[4] = np.abs(vecs[4])
+    out = {}
+    for t in sorted({1, numba_kernels.pool_size()}):
+        kernels.set_threads(t)
+        v = [a.copy() for a in vecs]
+        rr = numba_kernels.cg_update(v[0], v[1], v[2], v[3], v[4], 0.3)
+        numba_kernels.cg_direction(v[2], v[1], v[4], 0.7)
+        out[t] = (rr, numba_kernels.dot(v[0], v[3]), v)
+    first = out[1]
+    for rr, d, v in out.values():
+        assert rr == first[0] and d == first[1]
+        for a, b in zip(v, first[2]):
+            np.testing.assert_array_equal(a, b)
+    # the block sums are a dot product: within n eps sum |a b| of numpy's (Higham's bound
+    # for any summation order)
+    a, b = first[2][0], vecs[3]
+    assert abs(first[1] - float(a @ b)) <= n * np.finfo(float).eps * float(np.abs(a) @ np.abs(b))
+    # up to one block: numpy's own dot (the sums of earlier releases)
+    short = vecs[0][:numba_kernels.BLOCK]
+    assert numba_kernels.dot(short, short) == float(short @ short)
+
+
+def _end_state(threads: int, parts, monkeypatch) -> np.ndarray:
+    kernels.use("numba")
+    kernels.set_threads(threads)
+    if parts is not None:     # every contact loop split into ``parts`` runs, even a small one
+        monkeypatch.setattr(numba_kernels, "_parts", lambda size: parts)
+    m = Model.from_dict(rockfall_scene(300, 120, solver="auto")).run()
+    assert m.last_stats.closed > 100 and m.last_stats.slipping > 0   # a non-trivial run
+    monkeypatch.undo()
+    s = m.state
+    return np.concatenate([s.position.ravel(), s.rate.ravel(), s.strain, s.rotation])
+
+
+def test_a_trajectory_is_the_same_to_the_bit_on_the_pool(monkeypatch):
+    one = _end_state(1, None, monkeypatch)
+    pool = numba_kernels.pool_size()
+    np.testing.assert_array_equal(_end_state(pool, 3, monkeypatch), one)
+
+
+def test_bad_thread_counts_are_refused_and_change_nothing():
+    kernels.use("numba")
+    before = kernels.set_threads(1)
+    pool = numba_kernels.pool_size()
+    for bad, text in ((0, "threads: 0 is not allowed; allowed: a whole number >= 1"),
+                      ("2", "threads: '2' is not allowed"), (True, "threads: True is not allowed"),
+                      (pool + 1, f"threads: {pool + 1} is more than this process can run; allowed: 1 to {pool}")):
+        with pytest.raises(kernels.ThreadsError, match=text.replace("(", r"\(")):
+            kernels.set_threads(bad)
+        assert kernels.threads() == before
+    kernels.use("numpy")
+    with pytest.raises(kernels.ThreadsError, match="threads: 2 needs the compiled kernels"):
+        kernels.set_threads(2)
+    assert kernels.threads() == 1
+
+
+def test_the_cli_takes_a_thread_count_and_refuses_a_bad_one(tmp_path):
+    scene = write_scene(tmp_path, small_scene())
+    bad = run_cli("run", scene, "--out", tmp_path / "bad", "--threads", "0", "--quiet")
+    assert bad.returncode == 2 and not (tmp_path / "bad").exists()
+    assert bad.stderr.strip().splitlines() == [
+        "ddaframe: error: threads: 0 is not allowed; allowed: a whole number >= 1"]
+    ok = run_cli("run", scene, "--out", tmp_path / "ok", "--threads", "1", "--quiet")
+    assert ok.returncode == 0, ok.stderr
+    import json
+    assert json.loads((tmp_path / "ok" / "summary.json").read_text())["threads"] == 1
+
+
+@pytest.mark.parametrize("env, expected", [({"OMP_NUM_THREADS": "1"}, 1), ({"NUMBA_NUM_THREADS": "1"}, 1),
+                                           ({"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "4"}, 1)])
+def test_the_default_count_follows_the_usual_variables(env, expected):
+    import os
+    import subprocess
+    import sys
+    clean = {k: v for k, v in os.environ.items() if k not in ("OMP_NUM_THREADS", "NUMBA_NUM_THREADS")}
+    proc = subprocess.run([sys.executable, "-c", "from ddaframe import kernels; kernels.use('numba'); "
+                           "print(kernels.threads())"], capture_output=True, text=True, timeout=120,
+                          env={**clean, **env})
+    assert proc.returncode == 0, proc.stderr
+    assert int(proc.stdout.strip()) == expected
