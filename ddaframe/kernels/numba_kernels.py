@@ -58,14 +58,17 @@ def _parts(size: int) -> int:
     return _threads if _threads > 1 and size >= PARALLEL_MIN else 1
 
 
-def _both(f):
-    """(f compiled for one thread, f compiled for the pool): prange is range in the first.
-    The second is a copy of f under its own name, so that the two have their own cache
+def _renamed(f, suffix: str):
+    """A copy of f under its own name: compiled with other options, it gets its own cache
     files (numba's cache is named by the function, not by the compile options)."""
-    threaded = types.FunctionType(f.__code__, f.__globals__, f.__name__ + "_threads", f.__defaults__,
-                                  f.__closure__)
-    threaded.__qualname__ = f.__qualname__ + "_threads"
-    return _jit(f), _pjit(threaded)
+    g = types.FunctionType(f.__code__, f.__globals__, f.__name__ + suffix, f.__defaults__, f.__closure__)
+    g.__qualname__ = f.__qualname__ + suffix
+    return g
+
+
+def _both(f):
+    """(f compiled for one thread, f compiled for the pool): prange is range in the first."""
+    return _jit(f), _pjit(_renamed(f, "_threads"))
 
 
 @_jit
@@ -503,8 +506,7 @@ def frame_abs_row_sums(topology, geom, C, out: np.ndarray) -> None:
 _sums = numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
 
 
-@_jit
-def _cg_update_loop(x, r, p, q, inv_diag, alpha):
+def _cg_update_range(x, r, p, q, inv_diag, alpha):
     rr = 0.0
     rz = 0.0
     for k in range(x.shape[0]):
@@ -516,17 +518,8 @@ def _cg_update_loop(x, r, p, q, inv_diag, alpha):
     return rr, rz
 
 
-@_sums
-def _cg_update_part(x, r, p, q, inv_diag, alpha):
-    rr = 0.0
-    rz = 0.0
-    for k in range(x.shape[0]):
-        x[k] += alpha * p[k]
-        rk = r[k] - alpha * q[k]
-        r[k] = rk
-        rr += rk * rk
-        rz += rk * inv_diag[k] * rk
-    return rr, rz
+#: one vector in entry order; one block of a long vector (its sums vectorised)
+_cg_update_loop, _cg_update_part = _jit(_cg_update_range), _sums(_renamed(_cg_update_range, "_block"))
 
 
 def _cg_update_blocks(x, r, p, q, inv_diag, alpha, partial):
@@ -557,21 +550,16 @@ def cg_update(x, r, p, q, inv_diag, alpha: float) -> tuple[float, float]:
     return _cg_update_blocks[_threads > 1](x, r, p, q, inv_diag, alpha, np.empty((_blocks(n), 2)))
 
 
-@_jit
-def _cg_direction_loop(p, r, inv_diag, beta):
-    for k in range(p.shape[0]):
-        p[k] = inv_diag[k] * r[k] + beta * p[k]
-
-
-@_pjit
-def _cg_direction_blocks(p, r, inv_diag, beta):
+def _cg_direction(p, r, inv_diag, beta):
     for k in numba.prange(p.shape[0]):
         p[k] = inv_diag[k] * r[k] + beta * p[k]
 
 
+_cg_direction = _both(_cg_direction)
+
+
 def cg_direction(p, r, inv_diag, beta: float) -> None:
-    threaded = p.shape[0] > BLOCK and _threads > 1
-    (_cg_direction_blocks if threaded else _cg_direction_loop)(p, r, inv_diag, beta)
+    _cg_direction[p.shape[0] > BLOCK and _threads > 1](p, r, inv_diag, beta)
 
 
 @_pjit
