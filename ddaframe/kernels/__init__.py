@@ -79,13 +79,16 @@ _threads_asked: int | None = None
 
 
 def _default_threads(pool: int) -> int:
-    if os.environ.get("NUMBA_NUM_THREADS", "").strip():
-        return pool
-    omp = os.environ.get("OMP_NUM_THREADS", "").strip()
-    try:
-        return max(1, min(pool, int(omp))) if omp else pool
-    except ValueError:
-        return pool
+    """NUMBA_NUM_THREADS, else OMP_NUM_THREADS, as they are now (at most the pool numba
+    started with), else the pool."""
+    for var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS"):
+        value = os.environ.get(var, "").strip()
+        if value:
+            try:
+                return max(1, min(pool, int(value)))
+            except ValueError:
+                pass
+    return pool
 
 
 def set_threads(count: int | None) -> int:

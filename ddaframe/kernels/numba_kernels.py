@@ -36,12 +36,14 @@ PARALLEL_MIN = 4096
 BLOCK = 8192
 
 _threads = 1
+_pool_threads = 0       # the count numba's pool was last given (0: the pool is not started)
 
 
 def set_threads(count: int) -> None:
-    """The threads the kernels use (1 up to numba's pool size, ``numba.config.NUMBA_NUM_THREADS``)."""
+    """The threads the kernels use (1 up to numba's pool size, ``numba.config.NUMBA_NUM_THREADS``).
+    Numba's pool starts at the first loop that runs on it, so a scene too small for threads
+    never starts it."""
     global _threads
-    numba.set_num_threads(count)
     _threads = count
 
 
@@ -53,9 +55,23 @@ def pool_size() -> int:
     return numba.config.NUMBA_NUM_THREADS
 
 
+def _pool() -> bool:
+    """Give numba's pool the thread count in use (starting it the first time); True."""
+    global _pool_threads
+    if _pool_threads != _threads:
+        numba.set_num_threads(_threads)
+        _pool_threads = _threads
+    return True
+
+
 def _parts(size: int) -> int:
     """Runs to split a loop of ``size`` items into: the thread count, or 1 when small."""
-    return _threads if _threads > 1 and size >= PARALLEL_MIN else 1
+    return _threads if _threads > 1 and size >= PARALLEL_MIN and _pool() else 1
+
+
+def _long(n: int) -> bool:
+    """Whether a vector loop of n entries runs on the pool."""
+    return n > BLOCK and _threads > 1 and _pool()
 
 
 def _renamed(f, suffix: str):
@@ -547,7 +563,7 @@ def cg_update(x, r, p, q, inv_diag, alpha: float) -> tuple[float, float]:
     n = x.shape[0]
     if n <= BLOCK:
         return _cg_update_loop(x, r, p, q, inv_diag, alpha)
-    return _cg_update_blocks[_threads > 1](x, r, p, q, inv_diag, alpha, np.empty((_blocks(n), 2)))
+    return _cg_update_blocks[_long(n)](x, r, p, q, inv_diag, alpha, np.empty((_blocks(n), 2)))
 
 
 def _cg_direction(p, r, inv_diag, beta):
@@ -559,7 +575,7 @@ _cg_direction = _both(_cg_direction)
 
 
 def cg_direction(p, r, inv_diag, beta: float) -> None:
-    _cg_direction[p.shape[0] > BLOCK and _threads > 1](p, r, inv_diag, beta)
+    _cg_direction[_long(p.shape[0])](p, r, inv_diag, beta)
 
 
 @_pjit
@@ -569,7 +585,7 @@ def _diagonal_product_blocks(d, x, y):
 
 
 def diagonal_product(d: np.ndarray, x: np.ndarray) -> np.ndarray:
-    if x.shape[0] <= BLOCK or _threads == 1:
+    if not _long(x.shape[0]):
         return d * x
     y = np.empty_like(x)
     _diagonal_product_blocks(d, x, y)
@@ -604,4 +620,4 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
     n = a.shape[0]
     if n <= BLOCK:
         return float(a @ b)
-    return _dot_blocks[_threads > 1](a, b, np.empty(_blocks(n)))
+    return _dot_blocks[_long(n)](a, b, np.empty(_blocks(n)))

@@ -142,7 +142,7 @@ def _end_state(threads: int, parts, monkeypatch) -> np.ndarray:
     kernels.use("numba")
     kernels.set_threads(threads)
     if parts is not None:     # every contact loop split into ``parts`` runs, even a small one
-        monkeypatch.setattr(numba_kernels, "_parts", lambda size: parts)
+        monkeypatch.setattr(numba_kernels, "_parts", lambda size: parts if numba_kernels._pool() else 1)
     m = Model.from_dict(rockfall_scene(300, 120, solver="auto")).run()
     assert m.last_stats.closed > 100 and m.last_stats.slipping > 0   # a non-trivial run
     monkeypatch.undo()
@@ -196,3 +196,17 @@ def test_the_default_count_follows_the_usual_variables(env, expected):
                           env={**clean, **env})
     assert proc.returncode == 0, proc.stderr
     assert int(proc.stdout.strip()) == expected
+
+
+def test_a_small_scene_does_not_start_the_pool():
+    """Numba's pool starts at the first loop that runs on it (a few MB and threads that a
+    small scene never needs)."""
+    import subprocess
+    import sys
+    code = ("from ddaframe import kernels; from ddaframe.kernels import numba_kernels as nk; "
+            "from ddaframe.model import Model; from ddaframe_validation.bench.scene import rockfall_scene; "
+            "kernels.use('numba'); kernels.set_threads(nk.pool_size()); "
+            "Model.from_dict(rockfall_scene(300, 5)).run(); print(nk._pool_threads)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().splitlines()[-1] == "0"

@@ -99,3 +99,15 @@ def test_bad_cases_give_one_line_and_write_nothing(tmp_path, capsys):
 def test_committed_page_matches_the_committed_measurements():
     data = json.loads((ROOT / "docs" / "solution.json").read_text())
     assert (ROOT / "docs" / "time-to-solution.md").read_text() == solution.page(data)
+
+
+def test_importing_the_benchmark_leaves_the_environment_alone():
+    """It once set the thread variables at import: numba, which reads them again at each
+    compile, then refused to run once its pool had started with another count."""
+    import subprocess
+    import sys
+    code = ("import os; before = dict(os.environ); import ddaframe_validation.bench.solution; "
+            "print(dict(os.environ) == before)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().splitlines()[-1] == "True"

@@ -47,9 +47,6 @@ from time import perf_counter
 
 import numpy as np
 
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
-
 #: the two stiff-contact scenes the issues measure on, bundled (validation/scenes/)
 SHARED = Path(__file__).resolve().parents[1] / "scenes"
 SETTLE_STIFFNESS = (1.0e4, 1.0e8)
@@ -480,6 +477,12 @@ def main(argv=None) -> int:
     if a.from_json:
         data = json.loads(Path(a.from_json).read_text())
     else:
+        # one thread: LAMMPS and OpenMP read these when they start (numpy's OpenBLAS has
+        # read them already: run as the page says, with them set); the kernels are told
+        for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+            os.environ.setdefault(var, "1")
+        from ddaframe import kernels
+        kernels.set_threads(1)
         from .lammps_baseline import _lammps
         _lammps()
         _warm_up()
