@@ -10,8 +10,9 @@ The backend is chosen once: the environment variable ``DDAFRAME_KERNELS`` (``num
 
 Threads: the compiled kernels run their large loops on numba's thread pool, with the same
 numbers for every thread count (numba_kernels.py says how). The count is
-``set_threads(n)`` (the CLI's ``--threads``), else the environment's: NUMBA_NUM_THREADS
-(numba's pool; by default every core), else OMP_NUM_THREADS if it is smaller. The numpy
+``set_threads(n)`` (the CLI's ``--threads``), else the environment's: NUMBA_NUM_THREADS,
+else OMP_NUM_THREADS, else numba's pool (by default every core); never more than the pool
+numba started with. Numba's pool starts at the first loop that runs on it. The numpy
 kernels run on one thread.
 """
 from __future__ import annotations
@@ -24,6 +25,7 @@ from . import numpy_kernels
 
 class ThreadsError(DdaError, ValueError):
     """A thread count that cannot be run."""
+
 
 BACKENDS = ("numpy", "numba")
 _active = None
