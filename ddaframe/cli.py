@@ -517,8 +517,8 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--quiet", action="store_true", help="no progress lines")
     v.set_defaults(func=cmd_validate)
     sub.add_parser("bench", add_help=False,
-                   help="performance benchmark: scaled rockfall scenes and Case 4, one thread "
-                        "(ddaframe bench --help)")
+                   help="performance benchmark: scaled rockfall scenes and Case 4 on one thread, "
+                        "the large beds also on every core (ddaframe bench --help)")
     st = sub.add_parser("study", help="error against run time over a ladder of time steps, "
                                       "integrators and solvers (work-precision)")
     st.add_argument("scene")

@@ -12,7 +12,9 @@ so each size's peak memory is its own. Only the time loop is timed (the scene's 
 and the first step, which compiles or loads the kernels, are reported separately); each
 repeat is a fresh model, and the repeat with the median wall time is reported whole
 (its phase split and iteration counts). The baseline, measured in the same run, is the
-pure-numpy kernel path on the same scenes.
+pure-numpy kernel path on the same scenes. The ``--thread-sizes`` beds run once more with
+NUMBA_NUM_THREADS = ``--threads`` (every other variable 1), alternating with one-thread
+runs, and the end states of all of them are compared by their SHA-256.
 """
 from __future__ import annotations
 
