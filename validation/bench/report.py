@@ -270,8 +270,8 @@ def _threads_section(data) -> list[str]:
     return ["## Threads", "",
             f"The sizes below run on one thread and on {n} threads (`--threads`; NUMBA_NUM_THREADS = {n}, "
             "every other thread variable 1) in alternating worker processes (1, N, 1, N), each the median of "
-            f"{data['repeats']} repeats; the speed-up is the ratio of the two pairs' mean times. On the pool run "
-            "the compiled kernels' loops over contacts and the vector loops of conjugate gradients "
+            f"{data['repeats']} repeats; the speed-up is the ratio of the two pairs' mean times. The compiled "
+            "kernels' loops over contacts and the vector loops of conjugate gradients run on the pool "
             "(`ddaframe/kernels/numba_kernels.py`, `chunks.py`): the gathering loops split the contacts, the "
             "loops that add contacts into the discs' unknowns split the list into runs of whole discs, and "
             "the reductions sum fixed blocks, so that the results are the same to the bit for every thread "
