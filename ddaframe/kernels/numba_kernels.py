@@ -27,10 +27,13 @@ _OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")   #
 _jit = numba.njit(**_OPTIONS)
 _pjit = numba.njit(parallel=True, **_OPTIONS)
 
-#: contacts (or entries) below which a loop runs on one thread: a parallel region costs a
-#: few microseconds to start, more than it saves on a small scene (measured:
-#: docs/performance.md, "Threads")
-PARALLEL_MIN = 4096
+#: contacts, and vector entries, below which a loop runs on one thread. The pool's threads
+#: fall asleep during the step's numpy passes, so every parallel region pays their wake-up
+#: (tens of microseconds): measured on 2 cores, 2 threads made a 4,000-disc step (8,000
+#: contacts) 5 to 30 % slower with no threshold, and broke even at 10,000 discs; the frame
+#: product alone broke even at 20,000 contacts and saved 40 % at 40,000
+PARALLEL_CONTACTS = 32768
+PARALLEL_ENTRIES = 131072
 #: entries per block of the vector reductions; at most this many, one block: the one-thread
 #: sums of earlier releases, and numpy's dot below OpenBLAS's threading threshold (10,000)
 BLOCK = 8192
@@ -66,12 +69,12 @@ def _pool() -> bool:
 
 def _parts(size: int) -> int:
     """Runs to split a loop of ``size`` items into: the thread count, or 1 when small."""
-    return _threads if _threads > 1 and size >= PARALLEL_MIN and _pool() else 1
+    return _threads if _threads > 1 and size >= PARALLEL_CONTACTS and _pool() else 1
 
 
 def _long(n: int) -> bool:
-    """Whether a vector loop of n entries runs on the pool."""
-    return n > BLOCK and _threads > 1 and _pool()
+    """Whether a vector loop of n entries (more than one block) runs on the pool."""
+    return n > BLOCK and n >= PARALLEL_ENTRIES and _threads > 1 and _pool()
 
 
 def _renamed(f, suffix: str):
@@ -210,10 +213,12 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     return out
 
 
-# The scatters, each as a pair (plain loop over contacts, threaded runs): on the pool, for
-# each run u of the plan (chunks.py), the contacts of earlier runs that reach its discs
-# (their j side), then its own contacts (their i side, and their j side where j is in the
-# run), each in contact order: the additions of the plain loop, in its order.
+# The scatters, each as a pair (plain loop over contacts, threaded runs) adding one
+# contribution function's 8 values per contact: on the pool, for each run u of the plan
+# (chunks.py), the contacts of earlier runs that reach its discs (their j side), then its
+# own contacts (their i side, and their j side where j is in the run), each in contact
+# order: the additions of the plain loop, in its order. (The plain loop is kept beside the
+# runs: the runs' driver on a single run is 25 % slower.)
 @_jit
 def _add(dofs, y, c, v, lo, hi, own):
     """y += v (an 8-tuple) at contact c's unknowns in [lo, hi): disc i's if ``own``, and
@@ -256,22 +261,19 @@ def _scatter_pairs_loop(dofs, local, y):
 _scatter_pairs = _scatter_pairs_loop, _pjit(_scatter_pairs)
 
 
-def _plan(topology):
-    """(threaded, the topology's runs for the thread count in use): one thread runs the
-    plain loop over contacts (``*_loop``), the same additions in the same order."""
+def _scatter(pair, topology, *args) -> None:
+    """Run a scatter ``pair`` (plain loop, threaded runs) on ``args``: the plain loop on one
+    thread or a small list, else the threaded runs on the topology's plan (kept on it)."""
     parts = _parts(topology.count)
     if parts == 1:
-        return False, None
-    return True, topology.chunks(parts)
+        pair[0](*args)
+    else:
+        pair[1](*args, *topology.chunks(parts))
 
 
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     y = np.zeros(4 * topology.n)
-    threaded, runs = _plan(topology)
-    if threaded:
-        _scatter_pairs[1](topology.dofs, local, y, *runs)
-    else:
-        _scatter_pairs[0](topology.dofs, local, y)
+    _scatter(_scatter_pairs, topology, topology.dofs, local, y)
     return y
 
 
@@ -328,23 +330,17 @@ def _frame_loads(dofs, normal, arms, f, y, cstart, first, dptr, dlist):
 @_jit
 def _frame_loads_loop(dofs, normal, arms, f, y):
     for c in range(dofs.shape[0]):
-        fn, fs = f[c, 0], f[c, 1]
-        if fn == 0.0 and fs == 0.0:
-            continue
-        e, g = _rows(normal, arms, c)
-        for k in range(8):
-            y[dofs[c, k]] += e[k] * fn + g[k] * fs
+        if f[c, 0] != 0.0 or f[c, 1] != 0.0:
+            v = _load_contribution(normal, arms, f, c)
+            for k in range(8):
+                y[dofs[c, k]] += v[k]
 
 
 _frame_loads = _frame_loads_loop, _pjit(_frame_loads)
 
 
 def frame_loads(topology, geom, f: np.ndarray, out: np.ndarray) -> None:
-    threaded, runs = _plan(topology)
-    if threaded:
-        _frame_loads[1](topology.dofs, geom.normal, geom.arms, f, out, *runs)
-    else:
-        _frame_loads[0](topology.dofs, geom.normal, geom.arms, f, out)
+    _scatter(_frame_loads, topology, topology.dofs, geom.normal, geom.arms, f, out)
 
 
 def _frame_displacements(dofs, normal, arms, x, z):
@@ -388,25 +384,17 @@ def _frame_product(dofs, normal, arms, C, x, y, cstart, first, dptr, dlist):
 @_jit
 def _frame_product_loop(dofs, normal, arms, C, x, y):
     for c in range(dofs.shape[0]):
-        if _is_open(C, c):
-            continue                       # an open contact: nothing to add
-        e, g = _rows(normal, arms, c)
-        zn, zs = _project(dofs, e, g, x, c)
-        wn = C[c, 0, 0] * zn + C[c, 0, 1] * zs
-        ws = C[c, 1, 0] * zn + C[c, 1, 1] * zs
-        for k in range(8):
-            y[dofs[c, k]] += e[k] * wn + g[k] * ws
+        if not _is_open(C, c):             # an open contact: nothing to add
+            v = _product_contribution(dofs, normal, arms, C, x, c)
+            for k in range(8):
+                y[dofs[c, k]] += v[k]
 
 
 _frame_product = _frame_product_loop, _pjit(_frame_product)
 
 
 def frame_product(topology, geom, C, x: np.ndarray, out: np.ndarray) -> None:
-    threaded, runs = _plan(topology)
-    if threaded:
-        _frame_product[1](topology.dofs, geom.normal, geom.arms, C, x, out, *runs)
-    else:
-        _frame_product[0](topology.dofs, geom.normal, geom.arms, C, x, out)
+    _scatter(_frame_product, topology, topology.dofs, geom.normal, geom.arms, C, x, out)
 
 
 @_jit
@@ -438,23 +426,17 @@ def _frame_diagonal(dofs, normal, arms, C, y, cstart, first, dptr, dlist):
 @_jit
 def _frame_diagonal_loop(dofs, normal, arms, C, y):
     for c in range(dofs.shape[0]):
-        if _is_open(C, c):
-            continue
-        e, g = _rows(normal, arms, c)
-        cnn, cx, css = C[c, 0, 0], C[c, 0, 1] + C[c, 1, 0], C[c, 1, 1]
-        for k in range(8):
-            y[dofs[c, k]] += cnn * e[k] * e[k] + cx * e[k] * g[k] + css * g[k] * g[k]
+        if not _is_open(C, c):
+            v = _diagonal_contribution(normal, arms, C, c)
+            for k in range(8):
+                y[dofs[c, k]] += v[k]
 
 
 _frame_diagonal = _frame_diagonal_loop, _pjit(_frame_diagonal)
 
 
 def frame_diagonal(topology, geom, C, out: np.ndarray) -> None:
-    threaded, runs = _plan(topology)
-    if threaded:
-        _frame_diagonal[1](topology.dofs, geom.normal, geom.arms, C, out, *runs)
-    else:
-        _frame_diagonal[0](topology.dofs, geom.normal, geom.arms, C, out)
+    _scatter(_frame_diagonal, topology, topology.dofs, geom.normal, geom.arms, C, out)
 
 
 @_jit
@@ -488,29 +470,17 @@ def _frame_abs_row_sums(dofs, normal, arms, C, y, cstart, first, dptr, dlist):
 @_jit
 def _frame_abs_row_sums_loop(dofs, normal, arms, C, y):
     for c in range(dofs.shape[0]):
-        if _is_open(C, c):
-            continue
-        e, g = _rows(normal, arms, c)
-        sn = 0.0
-        ss = 0.0
-        for k in range(8):
-            sn += abs(e[k])
-            ss += abs(g[k])
-        wn = abs(C[c, 0, 0]) * sn + abs(C[c, 0, 1]) * ss
-        ws = abs(C[c, 1, 0]) * sn + abs(C[c, 1, 1]) * ss
-        for k in range(8):
-            y[dofs[c, k]] += abs(e[k]) * wn + abs(g[k]) * ws
+        if not _is_open(C, c):
+            v = _abs_row_contribution(normal, arms, C, c)
+            for k in range(8):
+                y[dofs[c, k]] += v[k]
 
 
 _frame_abs_row_sums = _frame_abs_row_sums_loop, _pjit(_frame_abs_row_sums)
 
 
 def frame_abs_row_sums(topology, geom, C, out: np.ndarray) -> None:
-    threaded, runs = _plan(topology)
-    if threaded:
-        _frame_abs_row_sums[1](topology.dofs, geom.normal, geom.arms, C, out, *runs)
-    else:
-        _frame_abs_row_sums[0](topology.dofs, geom.normal, geom.arms, C, out)
+    _scatter(_frame_abs_row_sums, topology, topology.dofs, geom.normal, geom.arms, C, out)
 
 
 # The vector loops of conjugate gradients. Up to BLOCK entries: plain loops (and numpy's

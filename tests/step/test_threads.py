@@ -114,7 +114,7 @@ def test_threaded_scatters_add_in_the_one_thread_order(parts, walls):
 def test_block_reductions_are_the_same_for_every_thread_count():
     kernels.use("numba")
     rng = np.random.default_rng(7)
-    n = 3 * numba_kernels.BLOCK + 17
+    n = numba_kernels.PARALLEL_ENTRIES + 3 * numba_kernels.BLOCK + 17     # on the pool, in 20 blocks
     vecs = [rng.normal(0, 1, n) for _ in range(5)]
     vecs[4] = np.abs(vecs[4])
     out = {}

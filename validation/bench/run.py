@@ -97,15 +97,19 @@ def cores() -> int:
         return os.cpu_count() or 1
 
 
+def bed_args(discs: int, repeats: int, kernels: str, laws: str, rigid: bool, *extra: str) -> list[str]:
+    """The worker's arguments for the rockfall bed of ``discs`` discs (its steps_for steps)."""
+    return (["--discs", str(discs), "--steps", str(steps_for(discs)), "--repeats", str(repeats),
+             "--kernels", kernels, "--laws", laws] + (["--rigid"] if rigid else []) + list(extra))
+
+
 def measure_threads(sizes, threads: int, repeats: int, kernels: str, laws: str, rigid: bool, log=print) -> list:
     """One thread against ``threads`` threads at each size, in alternating worker processes
     (1, N, 1, N: the machine's drift falls on both), each the median of ``repeats``; the
-    speed-up is the ratio of the medians of the two pairs' times."""
+    speed-up is the ratio of the means of the two pairs' times."""
     out = []
     for n in sizes:
-        steps = steps_for(n)
-        args = ["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kernels,
-                "--laws", laws] + (["--rigid"] if rigid else [])
+        args = bed_args(n, repeats, kernels, laws, rigid)
         runs = {1: [], threads: []}
         for _ in range(2):
             for t in (1, threads):
@@ -113,7 +117,7 @@ def measure_threads(sizes, threads: int, repeats: int, kernels: str, laws: str, 
         one, many = (min(runs[t], key=lambda r: r["s_per_step"]) for t in (1, threads))
         t1 = sorted(r["s_per_step"] for r in runs[1])
         tn = sorted(r["s_per_step"] for r in runs[threads])
-        row = {"discs": one["discs"], "discs_requested": n, "threads": threads, "steps": steps,
+        row = {"discs": one["discs"], "discs_requested": n, "threads": threads, "steps": one["steps"],
                "s_per_step_1": t1, "s_per_step_n": tn,
                "speedup": (sum(t1) / len(t1)) / (sum(tn) / len(tn)),
                "phases_1": one["phases_s_per_step"], "phases_n": many["phases_s_per_step"],
@@ -138,17 +142,13 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
     if fast != "numpy":
         plan += [(n, "numpy") for n in baseline_sizes]
     for n, kern in plan:
-        steps = steps_for(n)
-        r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", kern,
-                        "--laws", laws] + (["--rigid"] if rigid else []))
+        r = run_worker(bed_args(n, repeats, kern, laws, rigid))
         r["discs_requested"] = n
         data["runs"].append(r)
         log(f"  {kern:6s} {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
-            f"({r['s_per_step'] * 1e3:.2f} ms/step, {steps} steps x {repeats})")
+            f"({r['s_per_step'] * 1e3:.2f} ms/step, {r['steps']} steps x {repeats})")
     for n in loaded_sizes:        # the settled, loaded bed beside the open one
-        steps = steps_for(n)
-        r = run_worker(["--discs", str(n), "--steps", str(steps), "--repeats", str(repeats), "--kernels", fast,
-                        "--laws", laws, "--bed", "loaded"] + (["--rigid"] if rigid else []))
+        r = run_worker(bed_args(n, repeats, fast, laws, rigid, "--bed", "loaded"))
         r["discs_requested"] = n
         data["loaded"].append(r)
         log(f"  loaded {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
@@ -204,11 +204,9 @@ def lammps_pairs(discs: int, pairs: int, repeats: int, kernels: str, laws: str, 
         import lammps  # noqa: F401
     except ImportError:
         return None
-    steps = steps_for(discs)
     ours, theirs = [], []
     for _ in range(pairs):
-        r = run_worker(["--discs", str(discs), "--steps", str(steps), "--repeats", str(repeats),
-                        "--kernels", kernels, "--laws", laws] + (["--rigid"] if rigid else []))
+        r = run_worker(bed_args(discs, repeats, kernels, laws, rigid))
         ours.append(r["us_per_disc_step"])
         rows = _lammps_run([discs], "multi")
         if rows is None:

@@ -477,8 +477,8 @@ def main(argv=None) -> int:
     if a.from_json:
         data = json.loads(Path(a.from_json).read_text())
     else:
-        # one thread: LAMMPS and OpenMP read these when they start (numpy's OpenBLAS has
-        # read them already: run as the page says, with them set); the kernels are told
+        # one thread: LAMMPS (in this process) and OpenMP read these when they start; the
+        # kernels are told directly (numpy's OpenBLAS read its variable at import)
         for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
             os.environ.setdefault(var, "1")
         from ddaframe import kernels

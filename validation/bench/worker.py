@@ -109,7 +109,7 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
     # SPLIT_RSS_COUNTING), so it may lag a resident size read earlier by up to 64 pages per
     # thread; a peak is at least every resident size measured
     peak = max(_peak_rss_bytes(), _current_rss_bytes(), baseline)
-    st = model.state      # the median repeat's end state, to the bit (threads change nothing)
+    st = model.state      # the end state (every repeat runs the same steps), to compare runs by
     digest = hashlib.sha256(b"".join(np.ascontiguousarray(a).tobytes() for a in (
         st.position, st.rotation, st.strain, st.rate))).hexdigest()
     shutil.rmtree(folder, ignore_errors=True)
