@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import kernels
 from .errors import HealthStop, SceneError
 
 
@@ -44,19 +45,17 @@ def penetration_ratio(state, contacts, d: np.ndarray):
     the step (linearised, dn0 + E.D) over the smaller natural radius; and that pair."""
     if contacts is None or contacts.count == 0:
         return 0.0, ()
-    dn = contacts.geometry.dn0 + contacts.normal_increment(contacts.local(d))
-    p = contacts.pairs
+    g, t = contacts.geometry, contacts.topology
     r = state.radius if contacts.bodies is None else contacts.bodies.radius   # walls: inf
-    ratio = dn / np.minimum(r[p[:, 0]], r[p[:, 1]])
-    k = int(np.argmax(ratio))
-    return max(float(ratio[k]), 0.0), tuple(int(x) for x in p[k])
+    k, ratio = kernels.active().largest_overlap(g.dn0, contacts.frame_increments(contacts.local(d)),
+                                                t.i, t.j, r)
+    return max(float(ratio), 0.0), (int(t.i[k]), int(t.j[k]))
 
 
 def displacement_ratio(state, d: np.ndarray):
     """Largest |(D1, D2)| / r of the step, and that disc."""
-    r = np.hypot(d[:, 0], d[:, 1]) / state.radius
-    k = int(np.argmax(r))
-    return float(r[k]), (k,)
+    k, ratio = kernels.active().largest_move(d, state.radius)
+    return float(ratio), (int(k),)
 
 
 def check_increments(d: np.ndarray, health, state, contacts, stats):

@@ -109,6 +109,7 @@ class Model:
         self.stepper = None            # error-controlled steps (time.tolerance), see stepsize
         self._grid_index: int | None = 0    # output-grid index of the time reached, if on it
         self._a0_used = None           # the start acceleration of the last step's update
+        self._fixed_kept = {}          # what fixed_system reuses between steps (solver-like cache)
         self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations)
         self.state = composition.initial_state(scene)
         self.time = 0.0
@@ -357,7 +358,7 @@ class Model:
             d, loads, accel, system = self._explicit(ctx, stats, constraint)
         else:
             with times.phase("assembly"):
-                base, loads = fixed_system(s.count, self.step_terms, ctx)
+                base, loads = fixed_system(s.count, self.step_terms, ctx, self._fixed_kept)
             (d, system), accel = self._iterate(ctx, base, stats, constraint), None
         stats.candidates = contacts.count if contacts is not None else 0
         failure = health.check_increments(d, self.scene.health, s, contacts, stats)

@@ -184,32 +184,57 @@ def _add_rows(target: np.ndarray, discs: np.ndarray, values: np.ndarray, all_dis
         np.add.at(target, discs.reshape(-1), values)
 
 
-def fixed_system(n: int, terms, ctx) -> tuple[StepSystem, list]:
+def fixed_system(n: int, terms, ctx, kept: dict | None = None) -> tuple[StepSystem, list]:
     """The step-fixed part: every term's blocks and loads, added once per step.
 
     Returns (system, [(term, entities, F)]) -- the loads are kept for the work of loads.
+    ``kept``: a dict the caller keeps between steps; the summed diagonal and mass are then
+    reused while every diagonal term returns the same (kept, read-only) K array as at the
+    last step (the inertia and elastic terms keep theirs while dt does not change).
     """
-    kdiag, rhs, local, loads = np.zeros((n, 4)), np.zeros((n, 4)), [], []
-    mass, every = None, ctx.discs.all_discs
+    rhs, local, loads, diagonal = np.zeros((n, 4)), [], [], []
+    every = ctx.discs.all_discs
     for term in terms:
         ents = term.entities(ctx)
         if term.diagonal:
             kd, f = term.diagonal_blocks(ctx)
             if kd is not None:
-                _add_rows(kdiag, ents, kd, every)
-                if term.inertial:
-                    mass = np.zeros((n, 4)) if mass is None else mass
-                    _add_rows(mass, ents, kd, every)
+                diagonal.append((term, ents, kd))
         else:
             k, f = term.blocks(ctx)
             if k is not None:
                 local.append(LocalBlocks(ents, k))
         _add_rows(rhs, ents, f, every)
         loads.append((term, ents, f))
+    last = None if kept is None else kept.get("diagonal")
+    if last is not None and last[0] == n and len(last[1]) == len(diagonal) and all(
+            a[0] is b[0] and a[1] is b[1] and a[2] is b[2] and not b[2].flags.writeable
+            for a, b in zip(last[1], diagonal)):
+        kdiag, mass = last[2], last[3]
+    else:
+        kdiag, mass = _diagonal_sum(n, diagonal, every)
+        if kept is not None:
+            kept["diagonal"] = (n, diagonal, kdiag, mass)
+    return StepSystem(n, kdiag, rhs, local=tuple(local), mass=mass), loads
+
+
+def _diagonal_sum(n: int, diagonal, every) -> tuple[np.ndarray, np.ndarray | None]:
+    """(4n,) the summed K diagonal of the diagonal terms, and that of the inertial ones
+    (None without inertia, or when a disc has no mass); read-only."""
+    kdiag, mass = np.zeros((n, 4)), None
+    for term, ents, kd in diagonal:
+        _add_rows(kdiag, ents, kd, every)
+        if term.inertial:
+            mass = np.zeros((n, 4)) if mass is None else mass
+            _add_rows(mass, ents, kd, every)
     if mass is not None and not np.all(mass > 0.0):
         mass = None                            # a disc without mass: no inertia to compare with
-    return StepSystem(n, kdiag.reshape(-1), rhs, local=tuple(local),
-                      mass=None if mass is None else mass.reshape(-1)), loads
+    kdiag = kdiag.reshape(-1)
+    kdiag.flags.writeable = False
+    if mass is not None:
+        mass = mass.reshape(-1)
+        mass.flags.writeable = False
+    return kdiag, mass
 
 
 def with_contact_parts(base: StepSystem, topology, geometry, frame_c, frame_f, pair_blocks=(),

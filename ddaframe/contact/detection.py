@@ -1,9 +1,11 @@
 """Broad phase: candidate pairs of discs whose gap is below a margin.
 
-``candidate_pairs`` is one query on a k-d tree (scipy.spatial.cKDTree, O(n log n)) over
-the centres. Discs much larger than the typical one (boundary discs, radius ratios up to
-1:100) are queried separately with their own radius so that one big disc does not
-inflate the search radius of all others.
+``candidate_pairs`` asks the active kernels (``close_pairs``): the numpy kernels query a
+k-d tree (scipy.spatial.cKDTree, O(n log n)) over the centres, the compiled ones sort the
+discs into square cells of the typical disc's search diameter (O(n), as LAMMPS' bins).
+Discs much larger than the typical one (boundary discs, radius ratios up to 1:100) are
+searched separately with their own radius, so that one big disc does not inflate the
+search radius of all others.
 
 ``VerletList`` keeps the pairs within ``margin + skin`` and rebuilds them only when the
 discs have moved (or swollen) far enough that a pair outside the list could have come
@@ -14,7 +16,6 @@ largest movements.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .. import kernels
 
@@ -22,33 +23,15 @@ from .. import kernels
 def candidate_pairs(position: np.ndarray, radius: np.ndarray, margin: float):
     """Pairs (i, j), i < j, with gap = |x_j - x_i| - r_i - r_j < margin, sorted by (i, j).
 
-    ``radius`` is the current radius r(1 + eps). Returns two int64 arrays.
+    ``radius`` is the current radius r(1 + eps). Returns two int64 arrays. The search is
+    the active kernels' ``close_pairs`` (a k-d tree, or compiled cells); both give the
+    same pairs.
     """
-    n = radius.shape[0]
-    empty = np.zeros(0, dtype=np.int64)
-    if n < 2:
+    if radius.shape[0] < 2:
+        empty = np.zeros(0, dtype=np.int64)
         return empty, empty
-    tree = cKDTree(position, balanced_tree=False, compact_nodes=False)   # faster to build here
-    big = radius > 4.0 * np.median(radius)
-    r_small = radius[~big].max() if np.any(~big) else 0.0
-    pairs = tree.query_pairs(2.0 * r_small + margin, output_type="ndarray").astype(np.int64).reshape(-1, 2)
-    if np.any(big):
-        bi = np.flatnonzero(big)
-        lists = tree.query_ball_point(position[bi], radius[bi] + radius.max() + margin)
-        counts = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
-        others = np.concatenate([np.asarray(x, dtype=np.int64) for x in lists]) if counts.sum() else empty
-        owners = np.repeat(bi, counts)
-        extra = np.stack([np.minimum(owners, others), np.maximum(owners, others)], axis=1)
-        pairs = np.concatenate([pairs, extra[owners != others]])
-    if pairs.size == 0:
-        return empty, empty
-    keys = np.sort(pairs[:, 0] * n + pairs[:, 1])      # sorted by (i, j) ...
-    if keys.size > 1:
-        keys = keys[np.concatenate([[True], keys[1:] != keys[:-1]])]   # ... duplicates removed
-    i, j = keys // n, keys % n
-    gap = np.linalg.norm(position[j] - position[i], axis=1) - radius[i] - radius[j]
-    keep = gap < margin
-    return i[keep], j[keep]
+    return kernels.active().close_pairs(np.ascontiguousarray(position, dtype=np.float64),
+                                        np.ascontiguousarray(radius, dtype=np.float64), float(margin))
 
 
 class VerletList:

@@ -145,6 +145,129 @@ def pair_frame(position, radius, strain, length: float, i, j):
 # (hypot, x*x + y*y then sqrt; no FMA without fastmath), so the same numbers: about 1 us
 # each against 6-9 us of array passes at 400 discs.
 @_jit
+def _gap_below(position, radius, a, b, margin):
+    """|x_b - x_a| - r_a - r_b < margin, in the numpy kernels' order of operations; the
+    pairs clearly apart (squared distance above (r_a + r_b + margin)^2 by more than
+    round-off) are told without the square root."""
+    dx = position[b, 0] - position[a, 0]
+    dy = position[b, 1] - position[a, 1]
+    q = dx * dx + dy * dy
+    reach = radius[a] + radius[b] + margin
+    if q > reach * reach * (1.0 + 1e-9):
+        return False
+    return np.sqrt(q) - radius[a] - radius[b] < margin
+
+
+@_jit
+def _cell_pairs(position, radius, small, margin, x0, y0, h, nx, ny, capacity):
+    """The small-small pairs with gap < margin, sorted by (i, j): the small discs binned
+    into nx x ny cells of side h (>= the largest small search diameter), each disc i
+    tested against the discs j > i of its cell and the 8 around it. The partners are
+    written into ``capacity`` places; when there are more, a second pass writes them into
+    as many as were counted."""
+    n = position.shape[0]
+    cell = np.full(n, -1, dtype=np.int64)
+    count = np.zeros(nx * ny + 1, dtype=np.int64)
+    for k in range(n):
+        if small[k]:
+            cx = min(int((position[k, 0] - x0) / h), nx - 1)
+            cy = min(int((position[k, 1] - y0) / h), ny - 1)
+            cell[k] = cy * nx + cx
+            count[cell[k] + 1] += 1
+    start = np.cumsum(count)
+    fill = start[:-1].copy()
+    members = np.empty(start[-1], dtype=np.int64)
+    for k in range(n):                     # each cell's discs in index order
+        if cell[k] >= 0:
+            members[fill[cell[k]]] = k
+            fill[cell[k]] += 1
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    out = np.empty(capacity, dtype=np.int64)
+    for sweep in range(2):
+        w = 0
+        for i in range(n):
+            offsets[i] = w
+            if cell[i] < 0:
+                continue
+            cx, cy = cell[i] % nx, cell[i] // nx
+            for yy in range(max(cy - 1, 0), min(cy + 2, ny)):
+                for xx in range(max(cx - 1, 0), min(cx + 2, nx)):
+                    c = yy * nx + xx
+                    for q in range(start[c], start[c + 1]):
+                        j = members[q]
+                        if j > i and _gap_below(position, radius, i, j, margin):
+                            if w < out.shape[0]:
+                                out[w] = j
+                            w += 1
+            if w <= out.shape[0]:          # insertion sort of i's few partners
+                for a in range(offsets[i] + 1, w):
+                    v, b = out[a], a - 1
+                    while b >= offsets[i] and out[b] > v:
+                        out[b + 1] = out[b]
+                        b -= 1
+                    out[b + 1] = v
+        offsets[n] = w
+        if w <= out.shape[0]:
+            break
+        out = np.empty(w, dtype=np.int64)  # more than the capacity: again, into as many
+    i_out = np.empty(w, dtype=np.int64)
+    for i in range(n):
+        i_out[offsets[i]:offsets[i + 1]] = i
+    return i_out, out[:w].copy()
+
+
+@_jit
+def _big_pairs(position, radius, big_index, margin):
+    """Keys i n + j (i < j) of the pairs of a big disc with any other disc, gap < margin."""
+    n = position.shape[0]
+    keys = []
+    for b in big_index:
+        for k in range(n):
+            if k != b and _gap_below(position, radius, min(b, k), max(b, k), margin):
+                keys.append(min(b, k) * n + max(b, k))
+    return np.array(keys, dtype=np.int64)
+
+
+@_jit
+def _small_bounds(position, radius, big):
+    """(largest radius, x0, y0, x1, y1) of the small discs (not ``big``); NaN bounds when a
+    centre or radius is not finite."""
+    r, x0, y0, x1, y1 = 0.0, np.inf, np.inf, -np.inf, -np.inf
+    for k in range(position.shape[0]):
+        if not big[k]:
+            x, y, rk = position[k, 0], position[k, 1], radius[k]
+            if not (np.isfinite(x) and np.isfinite(y) and np.isfinite(rk)):
+                return np.nan, np.nan, np.nan, np.nan, np.nan
+            r = max(r, rk)
+            x0, x1 = min(x0, x), max(x1, x)
+            y0, y1 = min(y0, y), max(y1, y)
+    return r, x0, y0, x1, y1
+
+
+def close_pairs(position, radius, margin: float):
+    n = radius.shape[0]
+    big = radius > 4.0 * np.median(radius)
+    big_index = np.flatnonzero(big)
+    r_small, x0, y0, x1, y1 = _small_bounds(position, radius, big)
+    h = 2.0 * r_small + margin                 # (as the numpy kernels' query radius)
+    with np.errstate(over="ignore", invalid="ignore"):
+        nx, ny = np.floor((x1 - x0) / h) + 1.0, np.floor((y1 - y0) / h) + 1.0
+    # cells for scenes that fill their box; a sparse or huge box (few discs, far apart;
+    # no finite search radius or centre), no small disc, or many big discs go to the k-d tree
+    if (big_index.size == n or not (h > 0.0 and np.isfinite(h) and nx * ny <= 4.0 * n + 64)
+            or big_index.size * n > 64 * n):
+        from . import numpy_kernels
+        return numpy_kernels.close_pairs(position, radius, margin)
+    i, j = _cell_pairs(position, radius, ~big, float(margin), x0, y0, float(h), int(nx), int(ny),
+                       4 * n)          # (a packing of equal discs has about 2 pairs a disc)
+    if big_index.size:       # their pairs are not among the cells' (those are small-small)
+        extra = np.unique(_big_pairs(position, radius, big_index, float(margin)))
+        at = np.searchsorted(i * n + j, extra)
+        i, j = np.insert(i, at, extra // n), np.insert(j, at, extra % n)
+    return i, j
+
+
+@_jit
 def max_speed(rate, radius, length):
     best = 0.0
     for k in range(rate.shape[0]):
@@ -172,6 +295,45 @@ def largest_two_moves(position, position0, radius, radius0):
         elif m > second:
             second = m
     return second + first
+
+
+@_jit
+def _first_largest(ratio, c, best, k):
+    """(c, best) after ratio k: numpy's argmax keeps the first largest, or the first NaN."""
+    if best != best:
+        return c, best
+    if ratio > best or ratio != ratio:
+        return k, ratio
+    return c, best
+
+
+@_jit
+def largest_overlap(dn0, dz, i, j, radius):
+    c, best = 0, -np.inf
+    for k in range(dn0.shape[0]):
+        ratio = (dn0[k] + dz[k, 0]) / min(radius[i[k]], radius[j[k]])
+        c, best = _first_largest(ratio, c, best, k)
+    return c, (dn0[c] + dz[c, 0]) / min(radius[i[c]], radius[j[c]])
+
+
+@_jit
+def largest_move(d, radius):
+    # hypot (libm's, as numpy's) is slow: a first pass finds the largest squared ratio, and
+    # hypot decides among the discs within 1e-9 of it, relatively (sqrt(x^2 + y^2) and
+    # hypot differ by a few ulps); non-finite squares (NaN, overflow) and squares near
+    # the underflow go to hypot too
+    top = 0.0
+    for k in range(d.shape[0]):
+        q = (d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1]) / (radius[k] * radius[k])
+        if not q <= top:
+            top = q
+    below = top * (1.0 - 1e-9) if top > 1e-280 and top < np.inf else -1.0
+    c, best = 0, -np.inf
+    for k in range(d.shape[0]):
+        q = (d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1]) / (radius[k] * radius[k])
+        if not q < below:
+            c, best = _first_largest(np.hypot(d[k, 0], d[k, 1]) / radius[k], c, best, k)
+    return c, np.hypot(d[c, 0], d[c, 1]) / radius[c]
 
 
 @_jit
@@ -211,6 +373,38 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     out = np.empty((topology.count, 8))
     _gather_pairs[_parts(topology.count) > 1](topology.dofs, x, out)
     return out
+
+
+def _elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment,
+                     plastic, sign, changed):
+    # the flags as bytes 0/1 and no branch but selects, so that the loop vectorises
+    for c in numba.prange(closed.shape[0]):
+        was, old = old_plastic[c], old_sign[c]
+        start = (1 - was) & exceeds[c] & (1 - locked[c])
+        stop = was & (old * increment[c] <= 0.0)
+        now = closed[c] & ((was & (1 - stop)) | start)
+        s = (1.0 if total[c] >= 0.0 else -1.0) if start else old
+        plastic[c], sign[c] = now, s
+        changed[c] = (now ^ was) | (now & (s != old))
+
+
+_elastic_plastic = _both(_elastic_plastic)
+
+
+def _flags(a, m: int) -> np.ndarray:
+    """(m,) bytes 0/1 of a boolean array or value (a view, no copy, where it can be)."""
+    return np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=np.bool_).view(np.uint8)
+
+
+def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment):
+    m = closed.shape[0]
+    plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
+    sign = np.empty(m)
+    values = [np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=np.float64) for a in (old_sign, total, increment)]
+    _elastic_plastic[_parts(m) > 1](_flags(closed, m), _flags(locked, m), _flags(old_plastic, m), values[0],
+                                   _flags(exceeds, m), values[1], values[2], plastic.view(np.uint8), sign,
+                                   changed.view(np.uint8))
+    return plastic, sign, changed
 
 
 # The scatters, each as a pair (plain loop over contacts, threaded runs) adding one

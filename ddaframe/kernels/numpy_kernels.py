@@ -8,6 +8,7 @@ contact-frame stiffness, vectors flat (4n,).
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 NAME = "numpy"
 
@@ -25,6 +26,37 @@ def pair_frame(position, radius, strain, length: float, i, j):
     return dist, dn0, normal, arms
 
 
+def close_pairs(position, radius, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs (i, j), i < j, with gap = |x_j - x_i| - r_i - r_j < margin, sorted by (i, j),
+    of n >= 2 discs; two int64 arrays. One query on a k-d tree over the centres, with the
+    search radius of the typical disc; discs more than 4 times the median radius (the
+    "big" ones) are queried separately with their own radius, so that one big disc does
+    not inflate the search radius of all others."""
+    n = radius.shape[0]
+    empty = np.zeros(0, dtype=np.int64)
+    tree = cKDTree(position, balanced_tree=False, compact_nodes=False)   # faster to build here
+    big = radius > 4.0 * np.median(radius)
+    r_small = radius[~big].max() if np.any(~big) else 0.0
+    pairs = tree.query_pairs(2.0 * r_small + margin, output_type="ndarray").astype(np.int64).reshape(-1, 2)
+    if np.any(big):
+        bi = np.flatnonzero(big)
+        lists = tree.query_ball_point(position[bi], radius[bi] + radius.max() + margin)
+        counts = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
+        others = np.concatenate([np.asarray(x, dtype=np.int64) for x in lists]) if counts.sum() else empty
+        owners = np.repeat(bi, counts)
+        extra = np.stack([np.minimum(owners, others), np.maximum(owners, others)], axis=1)
+        pairs = np.concatenate([pairs, extra[owners != others]])
+    if pairs.size == 0:
+        return empty, empty
+    keys = np.sort(pairs[:, 0] * n + pairs[:, 1])      # sorted by (i, j) ...
+    if keys.size > 1:
+        keys = keys[np.concatenate([[True], keys[1:] != keys[:-1]])]   # ... duplicates removed
+    i, j = keys // n, keys % n
+    gap = np.linalg.norm(position[j] - position[i], axis=1) - radius[i] - radius[j]
+    keep = gap < margin
+    return i[keep], j[keep]
+
+
 def max_speed(rate, radius, length: float) -> float:
     """Largest |(V1, V2)| + |V4| r / l over the discs (0 for none; NaN if any is NaN):
     a bound of how fast any disc's surface moves (the search margin of a step)."""
@@ -37,6 +69,22 @@ def largest_two_moves(position, position0, radius, radius0) -> float:
     dx = position - position0
     moved = np.sqrt(dx[:, 0] ** 2 + dx[:, 1] ** 2) + np.abs(radius - radius0)
     return float(np.sum(np.partition(moved, moved.shape[0] - 2)[-2:]))
+
+
+def largest_overlap(dn0, dz, i, j, radius) -> tuple[int, float]:
+    """(c, ratio) of the pair c with the largest (dn0 + dz[:, 0]) / min(radius[i], radius[j])
+    (the first of equal ones; the first NaN, if any, as numpy's argmax); at least one pair."""
+    ratio = (dn0 + dz[:, 0]) / np.minimum(radius[i], radius[j])
+    c = int(np.argmax(ratio))
+    return c, float(ratio[c])
+
+
+def largest_move(d, radius) -> tuple[int, float]:
+    """(k, ratio) of the disc k with the largest |(d_k1, d_k2)| / radius_k (as
+    ``largest_overlap``); at least one disc."""
+    ratio = np.hypot(d[:, 0], d[:, 1]) / radius
+    k = int(np.argmax(ratio))
+    return k, float(ratio[k])
 
 
 def spring_blocks(offset, length: float, kf, w0):
@@ -53,6 +101,18 @@ def spring_blocks(offset, length: float, kf, w0):
 def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     """(m, 8) values of the flat (4n,) x at each pair's unknowns."""
     return x[topology.dofs]
+
+
+def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment):
+    """(plastic, sign, changed) of an elastic-plastic spring's trial judgement, per contact
+    (``ddaframe.terms.contact_terms.elastic_plastic_judge``): elastic -> plastic where it
+    ``exceeds`` its cap and is not ``locked``, sign that of ``total``; plastic -> elastic
+    where ``old_sign * increment <= 0``; plastic only where ``closed``."""
+    start = ~old_plastic & exceeds & ~locked
+    stop = old_plastic & (old_sign * increment <= 0.0)
+    plastic = closed & ((old_plastic & ~stop) | start)
+    sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
+    return plastic, sign, (plastic != old_plastic) | (plastic & (sign != old_sign))
 
 
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:

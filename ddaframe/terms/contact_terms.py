@@ -30,6 +30,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from .. import kernels
 from ..assembly import frame_to_local
 from ..contact.events import ContactEvents
 from .base import Param, Phase, StateField, Support, Term
@@ -85,13 +86,9 @@ def elastic_plastic_judge(closed, locked, old_plastic, old_sign, exceeds, total,
     all contacts at once: elastic -> plastic where the spring's trial force ``exceeds`` its
     cap (not on a contact ``locked`` by chattering), with the sign of the spring's ``total``
     displacement; plastic -> elastic where the step's ``increment`` reverses the sliding.
-    Returns (plastic, sign, changed). Shared by the tangential and rolling laws."""
-    start = ~old_plastic & exceeds
-    stop = old_plastic & (old_sign * increment <= 0.0)
-    start &= ~locked                 # a chattering contact stays elastic (stuck)
-    plastic = closed & ((old_plastic & ~stop) | start)
-    sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
-    return plastic, sign, (plastic != old_plastic) | (plastic & (sign != old_sign))
+    Returns new arrays (plastic, sign, changed); the inputs are not changed. Shared by the
+    tangential and rolling laws; one pass of the active kernels (``elastic_plastic``)."""
+    return kernels.active().elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment)
 
 
 class ContactLaw(Term):
@@ -457,8 +454,8 @@ class ShearLaw(ContactLaw):
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
         exceeds = self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal)
-        slip, sign, changed = elastic_plastic_judge(normal.closed, c.locked, c.state["slipping"].copy(),
-                                                    c.state["slip_sign"].copy(), exceeds, s, ds)
+        slip, sign, changed = elastic_plastic_judge(normal.closed, c.locked, c.state["slipping"],
+                                                    c.state["slip_sign"], exceeds, s, ds)
         c.state["slipping"] = slip
         c.state["slip_sign"] = sign
         return changed

@@ -22,6 +22,19 @@ class _PerDisc(Term):
     def entities(self, ctx) -> np.ndarray:
         return ctx.discs.all_discs
 
+    def _kept(self, name: str, key: tuple, make):
+        """``make()``, formed once and kept (read-only) while ``key`` is the same: its arrays
+        the same objects (the discs' property arrays do not change during a run; the
+        mass diagonal is kept the same way) and its numbers equal (dt, beta, ...)."""
+        kept = self.__dict__.get(name)
+        if kept is None or len(kept[0]) != len(key) or not all(
+                a is b if isinstance(b, np.ndarray) else (not isinstance(a, np.ndarray) and a == b)
+                for a, b in zip(kept[0], key)):
+            value = make()
+            value.flags.writeable = False
+            kept = self.__dict__[name] = (key, value)
+        return kept[1]
+
 
 @register
 class Inertia(_PerDisc):
@@ -50,11 +63,11 @@ class Inertia(_PerDisc):
             c = (1.0 - am) / (b * dt * dt)
             f = m * ctx.discs.rate * ((1.0 - am) / (b * dt))
             f += m * ctx.discs.accel * ((1.0 - am) * (0.5 - b) / b - am)
-            return m * c, f
+            return self._kept("_kept_k", (m, b, dt, am), lambda: m * c), f
         f = m * ctx.discs.rate * (1.0 / (b * dt))
         if b != 0.5:                               # the a0 term vanishes for beta = 1/2
             f += m * ctx.discs.accel * ((1.0 - 2.0 * b) / (2.0 * b))
-        return m * (1.0 / (b * dt * dt)), f
+        return self._kept("_kept_k", (m, b, dt, am), lambda: m * (1.0 / (b * dt * dt))), f
 
     def energy(self, ctx, d):
         s, b, dt, am = ctx.discs, ctx.beta, ctx.dt, ctx.alpha_m
@@ -87,6 +100,7 @@ class Elastic(_PerDisc):
         super().__init__(**params)
         #: the discs it acts on (None: every disc)
         self.discs = None if discs is None else np.asarray(discs, dtype=np.int64)
+        self._entities = None if discs is None else self.discs[:, None]
 
     @classmethod
     def from_scene(cls, scene, state):
@@ -98,7 +112,7 @@ class Elastic(_PerDisc):
         return None if rigid.all() else cls(np.flatnonzero(~rigid))
 
     def entities(self, ctx) -> np.ndarray:
-        return ctx.discs.all_discs if self.discs is None else self.discs[:, None]
+        return ctx.discs.all_discs if self.discs is None else self._entities
 
     @property
     def _rows(self):
@@ -106,16 +120,22 @@ class Elastic(_PerDisc):
         return slice(None) if self.discs is None else self.discs
 
     def _modulus(self, ctx):
+        """pi r^2 E / (1 - nu) of its discs (kept: radius, Young's modulus and Poisson's
+        ratio do not change during a run)."""
         s, k = ctx.discs, self._rows
-        return np.pi * s.radius[k]**2 * s.young[k] / (1.0 - s.poisson[k])
+        return self._kept("_kept_modulus", (s.radius, s.young, s.poisson),
+                          lambda: np.pi * s.radius[k]**2 * s.young[k] / (1.0 - s.poisson[k]))
 
     def diagonal_blocks(self, ctx):
         c, l = self._modulus(ctx), ctx.length
-        diag = np.zeros((c.shape[0], 4))
-        diag[:, 3] = 2.0 * c / l**2
+
+        def stiffness():
+            diag = np.zeros((c.shape[0], 4))
+            diag[:, 3] = 2.0 * c / l**2
+            return diag
         f = np.zeros((c.shape[0], 4))
         f[:, 3] = -2.0 * c * ctx.discs.strain[self._rows] / l
-        return diag, f
+        return self._kept("_kept_k", (c, l), stiffness), f
 
     def energy(self, ctx, d):
         eps = ctx.discs.strain[self._rows] + d[:, 3] / ctx.length
@@ -145,11 +165,14 @@ class Viscosity(_PerDisc):
         return cls() if np.any(state.viscosity > 0) else None
 
     def _s(self, ctx):
-        s = ctx.discs
-        return s.mass_diagonal() / s.density[:, None] * (s.viscosity / ctx.dt)[:, None]
+        s, dt = ctx.discs, ctx.dt
+        m = s.mass_diagonal()
+        return self._kept("_kept_k", (m, s.density, s.viscosity, dt),
+                          lambda: m / s.density[:, None] * (s.viscosity / dt)[:, None])
 
     def diagonal_blocks(self, ctx):
-        return self._s(ctx), np.zeros((ctx.discs.count, 4))
+        return self._s(ctx), self._kept("_kept_load", (ctx.discs.mass_diagonal(),),
+                                        lambda: np.zeros((ctx.discs.count, 4)))
 
     def energy(self, ctx, d):
         return 0.5 * np.sum(self._s(ctx) * d * d, axis=1)
@@ -180,15 +203,11 @@ class BodyForce(_PerDisc):
     def diagonal_blocks(self, ctx):
         # F depends only on the masses: formed once and kept (read-only) while the discs'
         # mass array is the same (``DiscState.mass_diagonal`` is itself kept); ~6 us a step
-        m, gravity = ctx.discs.mass_diagonal(), self.params["gravity"]
-        kept = self.__dict__.get("_kept_load")
-        if kept is None or kept[0] is not m or kept[1] is not gravity:
-            g = np.asarray(self.params["gravity"], float)
+        def load():
             f = np.zeros((ctx.discs.count, 4))
-            f[:, :2] = ctx.discs.mass[:, None] * g[None, :]
-            f.flags.writeable = False
-            kept = self.__dict__["_kept_load"] = (m, gravity, f)
-        return None, kept[2]
+            f[:, :2] = ctx.discs.mass[:, None] * np.asarray(self.params["gravity"], float)[None, :]
+            return f
+        return None, self._kept("_kept_load", (ctx.discs.mass_diagonal(), self.params["gravity"]), load)
 
     def energy(self, ctx, d):
         g = np.asarray(self.params["gravity"], float)

@@ -3,6 +3,7 @@ only when the discs have moved far enough."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from ddaframe.contact.detection import VerletList, candidate_pairs
 from ddaframe.model import Model
@@ -69,3 +70,44 @@ def test_the_rebuild_bound_is_the_two_largest_movements():
     assert not v.pairs(moved, r, 0.05)[2]             # 0.05 + 0.05 < 0.15: kept
     moved[1, 1] += 0.06                               # two largest: 0.06 + 0.03
     assert v.pairs(moved, r, 0.07)[2]                 # 0.09 + 0.07 >= 0.15: rebuilt
+
+
+def _brute_force(position, radius, margin):
+    """Every pair with gap < margin, by testing all n (n - 1) / 2 pairs."""
+    i, j = np.triu_indices(radius.shape[0], 1)
+    gap = np.linalg.norm(position[j] - position[i], axis=1) - radius[i] - radius[j]
+    return i[gap < margin], j[gap < margin]
+
+
+@pytest.mark.parametrize("case", ["packing", "big discs", "dense", "sparse", "line", "equal centres"])
+def test_both_searches_find_exactly_the_pairs_within_the_margin(case):
+    """The compiled cells and the k-d tree give the same sorted pairs as testing every pair:
+    a random packing, with big discs (1:20, searched on their own), a margin so wide that
+    the cells' first guess of places overflows (about 11 pairs a disc; it guesses 4), a
+    box too sparse for cells (the tree then), discs on a line (one row of cells), and
+    discs at the same centre."""
+    from ddaframe.kernels import numba_kernels, numpy_kernels
+    rng = np.random.default_rng(7)
+    n = 900
+    position = rng.uniform(0.0, 3.0, (n, 2))
+    radius = rng.uniform(0.04, 0.06, n)
+    margin = 0.02
+    if case == "big discs":
+        radius[[3, 500, 501]] = 1.0
+    if case == "dense":
+        margin = 0.12
+    if case == "sparse":
+        position[:10] *= 1e4
+    if case == "line":
+        position[:, 1] = 0.0
+        position[:, 0] *= 30.0
+    if case == "equal centres":
+        position[100:110] = position[99]
+    expected = _brute_force(position, radius, margin)
+    for mod in (numba_kernels, numpy_kernels):
+        got = mod.close_pairs(position, radius, margin)
+        for a, b in zip(got, expected):
+            np.testing.assert_array_equal(a, b)
+            assert a.dtype == np.int64
+    if case == "dense":
+        assert expected[0].shape[0] > 4 * n

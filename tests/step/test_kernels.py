@@ -114,6 +114,61 @@ def test_compiled_kernels_equal_the_numpy_kernels(seed):
     _close(a[2], b[2], 16.0)
 
 
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_elastic_plastic_judgement_is_the_same_in_both_backends(seed):
+    """Logic and sign choices only (no arithmetic but a product's sign): equal to the bit,
+    every combination of the boolean inputs drawn, NaN and signed zeros included."""
+    rng = np.random.default_rng(seed)
+    m = 4000
+    flags = [rng.random(m) < 0.5 for _ in range(4)]           # closed, locked, plastic, exceeds
+    old_sign = rng.choice([-1.0, 1.0], m)
+    total, increment = (rng.choice([-1.0, -0.0, 0.0, 1.0, np.nan], m) * rng.random(m) for _ in range(2))
+    args = (flags[0], flags[1], flags[2], old_sign, flags[3], total, increment)
+    for a, b in zip(numba_kernels.elastic_plastic(*args), numpy_kernels.elastic_plastic(*args)):
+        np.testing.assert_array_equal(a, b)
+    # and with a single locked value for all (a scalar is broadcast)
+    for a, b in zip(numba_kernels.elastic_plastic(*args[:1], False, *args[2:]),
+                    numpy_kernels.elastic_plastic(*args[:1], False, *args[2:])):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("case", ["plain", "ties", "near", "nan", "walls", "tiny"])
+def test_the_largest_ratios_of_the_health_checks_are_the_same_in_both_backends(case):
+    """The pair and disc numpy's argmax picks (the first largest; the first NaN) and the
+    same ratio to the bit."""
+    rng = np.random.default_rng(3)
+    n, m = 300, 900
+    radius = rng.uniform(0.5, 1.5, n + 2)
+    if case == "walls":
+        radius[n:] = np.inf
+    i, j = np.sort(rng.integers(0, n + 2 if case == "walls" else n, (2, m)), axis=0)
+    dn0, dz, d = rng.normal(0, 1, m), rng.normal(0, 1, (m, 2)), rng.normal(0, 1, (n, 4))
+    if case == "ties":
+        dn0[[5, 700]] = dn0.max() + 10.0
+        dz[[5, 700], 0] = 0.0
+        i[700], j[700] = i[5], j[5]                 # the same ratio twice: the first counts
+        radius[200] = radius[7]
+        d[[7, 200], :2] = 50.0
+    if case == "near":           # moves an ulp apart: the compiled kernel's first pass on
+        d[[7, 200], :2] = 50.0   # squares must not decide between them (hypot does)
+        d[200, 0] = np.nextafter(50.0, 100.0)
+        radius[200] = radius[7]
+    if case == "tiny":           # squares below the underflow
+        d *= 1e-160
+    if case == "nan":
+        dz[[300, 400], 0] = np.nan
+        d[[9, 100], 1] = np.nan
+    pair = [mod.largest_overlap(dn0, dz, i, j, radius) for mod in (numba_kernels, numpy_kernels)]
+    disc = [mod.largest_move(d, radius[:n]) for mod in (numba_kernels, numpy_kernels)]
+    for a, b in (pair, disc):
+        assert a[0] == b[0]
+        np.testing.assert_array_equal(a[1], b[1])
+    if case == "ties":
+        assert pair[0][0] == 5 and disc[0][0] == 7
+    if case == "nan":
+        assert pair[0][0] == 300 and disc[0][0] == 9
+
+
 def test_both_backends_offer_the_same_kernels():
     def public(mod):
         return {k for k, v in vars(mod).items() if callable(v) and not k.startswith("_")
