@@ -13,6 +13,29 @@ from .state import ContactState
 from .topology import PairTopology
 
 
+class FrameOnly:
+    """What ``Contacts.local`` gives for the local increments (m, 8) of a solve when no law
+    of the step reads them itself (``ContactLaw.reads_local_increments``): a key to their
+    contact-frame components (``Contacts.frame_increments``, ``normal_increment``,
+    ``shear_increment``), which it carries; the (m, 8) gather is not formed."""
+
+    __slots__ = ("shape", "frame")
+
+    def __init__(self, frame: np.ndarray):
+        self.frame = frame                   # (m, 2): E . d, G . d
+        self.shape = (frame.shape[0], 8)
+
+    def __len__(self) -> int:
+        return self.shape[0]
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("the local increments (m, 8) were not gathered: a contact law that reads "
+                        "them itself (not only through normal_increment / shear_increment) must "
+                        "set reads_local_increments = True")
+
+    __getitem__ = __array__ = __iter__ = _refuse
+
+
 @dataclass
 class Contacts:
     geometry: ContactGeometry
@@ -35,6 +58,9 @@ class Contacts:
     #: (S, 4) the step's increments of the wall segments (bodies n.. of the pairs), which
     #: follow the discs' in every gather of local increments; None: no walls
     prescribed: np.ndarray | None = None
+    #: gather the local increments (m, 8) of a solve: some law reads them itself; else
+    #: ``local`` gives a ``FrameOnly`` stand-in and only their (dn - dn0, ds) are formed
+    gathers_local: bool = True
     #: (local increments, their (dn - dn0, ds)) of the last frame_increments call
     _frame_cache: tuple = field(default=(None, None), repr=False, compare=False)
     #: (global increments, their local (m, 8) gather) of the last local() call
@@ -70,11 +96,12 @@ class Contacts:
         last result is kept (the solve's increments are gathered once for all users)."""
         last, dl = self._local_cache
         if d is not last:
-            x = self.with_walls(d)
-            dl = self.topology.gather(x)
-            self._local_cache = (d, dl)
+            x = np.ascontiguousarray(self.with_walls(d)).reshape(-1)
             # the laws will ask for (dn - dn0, ds) of these increments: one kernel pass
-            self._frame_cache = (dl, kernels.active().frame_displacements(self.topology, self.geometry, x))
+            z = kernels.active().frame_displacements(self.topology, self.geometry, x)
+            dl = self.topology.gather(x) if self.gathers_local else FrameOnly(z)
+            self._local_cache = (d, dl)
+            self._frame_cache = (dl, z)
         return dl
 
     def with_walls(self, d: np.ndarray) -> np.ndarray:
@@ -93,6 +120,8 @@ class Contacts:
         last result is kept (local increment arrays are never modified in place)."""
         last, z = self._frame_cache
         if d is not last:
+            if isinstance(d, FrameOnly):
+                return d.frame
             z = np.einsum("mki,mi->mk", self.geometry.U, d)
             self._frame_cache = (d, z)
         return z

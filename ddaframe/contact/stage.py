@@ -62,6 +62,8 @@ class ContactStage:
         self.normal, self.laws = laws[0], laws
         #: a law's energy is not quadratic in the step: the step runs Newton (``linearise``)
         self.nonlinear = any(law.nonlinear for law in laws)
+        #: some law reads the local increments (m, 8) themselves: the solves' are gathered
+        self.gathers_local = self.nonlinear or any(law.reads_local_increments for law in laws)
         self.detection = detection
         self._fields = {}
         for law in laws:
@@ -145,7 +147,8 @@ class ContactStage:
         else:
             state = self._committed.carry_over(topo.keys)
         self.current = ctx.contacts = Contacts(geom, state, topo, bodies=self.bodies,
-                                               prescribed=self.wall_increments)
+                                               prescribed=self.wall_increments,
+                                               gathers_local=self.gathers_local)
         self._start_fields = state.committed      # (shared: commit replaces, never mutates)
         for k, law in enumerate(self.laws):
             law.start_step(ctx, self._given[k])
@@ -436,4 +439,5 @@ class ContactStage:
             listed = self._topology
             same = geom.count == listed.count and np.array_equal(geom.keys, listed.keys)
             topo = listed if same else PairTopology(bodies, geom.i, geom.j)
-            self.current = Contacts(geom, st, topo, bodies=self.bodies, prescribed=self.wall_increments)
+            self.current = Contacts(geom, st, topo, bodies=self.bodies, prescribed=self.wall_increments,
+                                    gathers_local=self.gathers_local)

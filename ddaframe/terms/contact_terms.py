@@ -116,6 +116,11 @@ class ContactLaw(Term):
     #: gradient's linearisation; the step runs Newton on the total energy (docs/formulation.md §6.5)
     nonlinear: ClassVar[bool] = False
     slot: ClassVar[str] = ""
+    #: capability flag: the law's hooks read the local increments d (m, 8) themselves (e.g.
+    #: the rotations d[:, 2], d[:, 6]). Laws that use d only through its contact-frame
+    #: components (``ctx.contacts.normal_increment(d)``, ``shear_increment(d)``) set it
+    #: False; when every law of a scene does, the step forms only those components
+    reads_local_increments: ClassVar[bool] = True
     #: the parameters the slot's own scene keys give (``contact.<slot>.stiffness``, ...);
     #: the others come from ``contact.<slot>.parameters``
     slot_keys: ClassVar[tuple[str, ...]] = ()
@@ -288,6 +293,7 @@ class NormalContact(NormalLaw):
 
     name = "normal_contact"
     paper_equation = "24-26"
+    reads_local_increments = False
     parameters = {"stiffness": Param("contact spring constant kp", low=0.0, open_low=True,
                                      sample=(1.0, 1e4), unit="kN/m")}
     state_fields = {
@@ -385,6 +391,7 @@ class ShearLaw(ContactLaw):
     role = "shear"
     slot = "shear"
     slot_keys = ("friction", "stiffness")
+    reads_local_increments = False
     coefficient_factor = 1.0
     parameters = {
         "friction": Param("friction coefficient mu", low=0.0, sample=(0.0, 1.0)),

@@ -208,3 +208,37 @@ def test_a_pair_value_for_every_contact_equals_the_same_value_for_the_law():
     assert max(slipped) > 0                      # the friction value matters here
     np.testing.assert_array_equal(a.state.position, b.state.position)
     np.testing.assert_array_equal(a.state.rate, b.state.rate)
+
+
+@pytest.mark.parametrize("law", ["shear_contact", "coulomb_friction"])
+def test_the_local_increments_are_gathered_only_for_a_law_that_reads_them(law):
+    """The built-in laws read a solve's increments only through their contact-frame
+    components, so the stage forms only those (``FrameOnly``); a run that gathers the
+    (m, 8) increments all the same is the same to the bit."""
+    lean = Model.from_dict(pile_scene(law))
+    assert not lean.contact_stage.gathers_local
+    full = Model.from_dict(pile_scene(law))
+    full.contact_stage.gathers_local = True
+    lean.step(20)
+    full.step(20)
+    assert lean.contact_stage.current.count > 0 and lean.last_stats.closed > 0
+    for key in ("position", "rotation", "strain", "rate"):
+        np.testing.assert_array_equal(getattr(lean.state, key), getattr(full.state, key))
+
+
+def test_a_law_that_reads_the_increments_without_saying_so_gets_a_clear_error():
+    with registry.isolated():
+        @register
+        class Rotating(NormalContact):
+            """Reads the rotations of d (not declared). Pi K F as normal_contact."""
+            name = "rotating_for_test"
+
+            def judge(self, ctx, d, inputs):
+                _ = d[:, 2]
+                return super().judge(ctx, d, inputs)
+
+        m = Model.from_dict(pile_scene(normal_law="rotating_for_test"))
+        with pytest.raises(TypeError, match="reads_local_increments = True"):
+            m.step(5)
+        Rotating.reads_local_increments = True          # declared: gathered, and it runs
+        Model.from_dict(pile_scene(normal_law="rotating_for_test")).step(5)
