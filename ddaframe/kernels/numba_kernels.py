@@ -377,7 +377,8 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
 
 def _elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment,
                      plastic, sign, changed):
-    # the flags as bytes 0/1 and no branch but selects, so that the loop vectorises
+    # the flags as bytes 0/1 (views of the bool arrays) and no branch but selects, so that
+    # the loop vectorises
     for c in numba.prange(closed.shape[0]):
         was, old = old_plastic[c], old_sign[c]
         start = (1 - was) & exceeds[c] & (1 - locked[c])
@@ -391,19 +392,21 @@ def _elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, incr
 _elastic_plastic = _both(_elastic_plastic)
 
 
-def _flags(a, m: int) -> np.ndarray:
-    """(m,) bytes 0/1 of a boolean array or value (a view, no copy, where it can be)."""
-    return np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=np.bool_).view(np.uint8)
+def _as(a, m: int, dtype) -> np.ndarray:
+    """a as an (m,) array of dtype: itself when it is one (no copy; a strided view too)."""
+    if type(a) is np.ndarray and a.dtype == dtype and a.shape == (m,):
+        return a
+    return np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=dtype)
 
 
 def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment):
     m = closed.shape[0]
     plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
     sign = np.empty(m)
-    values = [np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=np.float64) for a in (old_sign, total, increment)]
-    _elastic_plastic[_parts(m) > 1](_flags(closed, m), _flags(locked, m), _flags(old_plastic, m), values[0],
-                                   _flags(exceeds, m), values[1], values[2], plastic.view(np.uint8), sign,
-                                   changed.view(np.uint8))
+    flags = [np.ascontiguousarray(_as(a, m, np.bool_)).view(np.uint8) for a in (closed, locked, old_plastic, exceeds)]
+    values = [_as(a, m, np.float64) for a in (old_sign, total, increment)]
+    _elastic_plastic[_parts(m) > 1](flags[0], flags[1], flags[2], values[0], flags[3], values[1], values[2],
+                                   plastic.view(np.uint8), sign, changed.view(np.uint8))
     return plastic, sign, changed
 
 
