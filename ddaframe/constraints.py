@@ -162,7 +162,9 @@ class Kinematics:
 
     def set_rates(self, state, t0: float, t1: float) -> None:
         """After a step: the prescribed discs move with their motion's velocity at t1 and do
-        not rotate; rigid discs do not strain."""
+        not rotate; rigid discs do not strain. The velocities and accelerations are
+        replaced by changed copies (a state_dict shares them: ``Model.state_dict``)."""
+        state.rate, state.accel = state.rate.copy(), state.accel.copy()
         for m in self.motions:
             state.rate[m.discs, :2] = end_velocity(m.motion, t0, t1)
             state.rate[m.discs, 2] = 0.0

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels
 from .errors import SceneError
 
 
@@ -52,15 +53,10 @@ class Newmark:
         return (1.0 - am) * (0.5 - b) / b - am
 
     def update(self, d: np.ndarray, v0: np.ndarray, a0: np.ndarray, dt: float):
-        """Velocities and accelerations at the end of the step from the increments."""
-        a1 = d - dt * v0
-        if self.beta != 0.5:                       # shi: beta = 1/2, gamma = 1 drop these terms
-            a1 -= dt * dt * (0.5 - self.beta) * a0
-        a1 /= self.beta * dt * dt
-        v1 = v0 + (dt * self.gamma) * a1
-        if self.gamma != 1.0:
-            v1 += (dt * (1.0 - self.gamma)) * a0
-        return v1, a1
+        """Velocities and accelerations at the end of the step from the increments:
+        a1 = (D - dt V0 - dt^2 (1/2 - beta) a0) / (beta dt^2), V1 = V0 + dt (gamma a1 +
+        (1 - gamma) a0) (one pass of the active kernels, ``newmark_update``)."""
+        return kernels.active().newmark_update(d, v0, a0, dt, self.beta, self.gamma)
 
 
 @dataclass(frozen=True)

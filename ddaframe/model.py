@@ -23,7 +23,7 @@ from time import perf_counter
 
 import numpy as np
 
-from . import composition, health
+from . import composition, health, kernels
 from .assembly import add_vector, gather
 from .constraints import Kinematics
 from .context import StepContext
@@ -184,15 +184,20 @@ class Model:
                            self.integrator.alpha_m)
 
     # state ---------------------------------------------------------------------------
-    _DISC_FIELDS = ("position", "rotation", "strain", "rate", "accel")
+    #: the disc fields a step changes in place (copied by ``state_dict``), and those it
+    #: replaces by new arrays and never changes in place (shared)
+    _DISC_FIELDS_IN_PLACE = ("position", "rotation", "strain")
+    _DISC_FIELDS_REPLACED = ("rate", "accel")
 
     def state_dict(self) -> dict:
         """Everything a step changes, as nested dicts of arrays and numbers: the one
         serialisation of the state (step cuts, checkpoints, resume). Arrays the model
-        changes in place are copied; those it replaces (the contact state, the last
-        increments) are shared."""
+        changes in place are copied; those it replaces (velocities and accelerations, the
+        contact state, the last increments) are shared."""
         s = self.state
-        sd = {"discs": {k: getattr(s, k).copy() for k in self._DISC_FIELDS},
+        discs = {k: getattr(s, k).copy() for k in self._DISC_FIELDS_IN_PLACE}
+        discs.update((k, getattr(s, k)) for k in self._DISC_FIELDS_REPLACED)
+        sd = {"discs": discs,
               "initial_position": self._initial_position, "last_d": self._last_d,
               "time": self.time, "step": self.step_count, "work_of_loads": self.work_of_loads,
               "energy0": self._energy0, "energy_scale": self._energy_scale}
@@ -511,9 +516,7 @@ class Model:
             s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, dt)
         else:
             s.rate, s.accel = self.integrator.update(d, s.rate, s.accel, accel, dt)
-        s.position += d[:, :2]
-        s.rotation += d[:, 2] / s.length
-        s.strain += d[:, 3] / s.length
+        kernels.active().advance_discs(s.position, s.rotation, s.strain, d, s.length)
         self._last_d = d
         self.time += dt
 

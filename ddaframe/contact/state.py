@@ -14,24 +14,38 @@ from ..terms.base import StateField
 
 
 class ContactState:
+    """The trial arrays are copied from the committed ones when they are first read or
+    written after a ``revert`` (copy on write); ``commit`` hands the trial arrays over as
+    the committed ones, which are never changed after that."""
+
     def __init__(self, fields: dict[str, StateField], keys: np.ndarray):
         self.fields = dict(fields)
         self.keys = keys
         m = keys.shape[0]
         self.committed = {k: np.full(m, f.initial, dtype=f.dtype) for k, f in self.fields.items()}
-        self.trial = {k: v.copy() for k, v in self.committed.items()}
+        self.revert()
+
+    def _own(self) -> dict:
+        """The trial arrays, copied from the committed ones first if they are shared."""
+        if self._trial is None:
+            self._trial = {k: v.copy() for k, v in self.committed.items()}
+        return self._trial
+
+    @property
+    def trial(self) -> dict:
+        return self._own()
 
     def __getitem__(self, name: str) -> np.ndarray:
-        return self.trial[name]
+        return self._own()[name]
 
     def __setitem__(self, name: str, value) -> None:
-        self.trial[name][...] = value
+        self._own()[name][...] = value
 
     def commit(self) -> None:
-        self.committed = {k: v.copy() for k, v in self.trial.items()}
+        self.committed, self._trial = self._own(), None
 
     def revert(self) -> None:
-        self.trial = {k: v.copy() for k, v in self.committed.items()}
+        self._trial = None
 
     def next_step(self) -> "ContactState":
         """State for the next step on the same pairs: the committed arrays are shared (commit

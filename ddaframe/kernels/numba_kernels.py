@@ -337,6 +337,38 @@ def largest_move(d, radius):
 
 
 @_jit
+def _newmark_update(d, v0, a0, dt, beta, gamma, v1, a1):
+    # the numpy kernels' operations in their order (no FMA: the same numbers)
+    c0, c1, c2 = dt * dt * (0.5 - beta), beta * dt * dt, dt * gamma
+    c3 = dt * (1.0 - gamma)
+    for k in range(d.shape[0]):
+        for u in range(4):
+            a = d[k, u] - dt * v0[k, u]
+            if beta != 0.5:
+                a = a - c0 * a0[k, u]
+            a = a / c1
+            v = v0[k, u] + c2 * a
+            if gamma != 1.0:
+                v = v + c3 * a0[k, u]
+            a1[k, u], v1[k, u] = a, v
+
+
+def newmark_update(d, v0, a0, dt: float, beta: float, gamma: float):
+    v1, a1 = np.empty_like(v0), np.empty_like(v0)
+    _newmark_update(d, v0, a0, float(dt), float(beta), float(gamma), v1, a1)
+    return v1, a1
+
+
+@_jit
+def advance_discs(position, rotation, strain, d, length):
+    for k in range(d.shape[0]):
+        position[k, 0] += d[k, 0]
+        position[k, 1] += d[k, 1]
+        rotation[k] += d[k, 2] / length
+        strain[k] += d[k, 3] / length
+
+
+@_jit
 def _spring_blocks(offset, length, kf, w0, k, f):
     for e in range(offset.shape[0]):
         dx, dy = offset[e, 0] / length, offset[e, 1] / length

@@ -87,6 +87,27 @@ def largest_move(d, radius) -> tuple[int, float]:
     return k, float(ratio[k])
 
 
+def newmark_update(d, v0, a0, dt: float, beta: float, gamma: float):
+    """(v1, a1) of Newmark's scheme from the step's increments d and the start v0, a0 (all
+    (n, 4)): a1 = (d - dt v0 - dt^2 (1/2 - beta) a0) / (beta dt^2), v1 = v0 + dt (gamma a1
+    + (1 - gamma) a0); the a0 terms are not formed where their coefficient is 0."""
+    a1 = d - dt * v0
+    if beta != 0.5:                            # shi: beta = 1/2, gamma = 1 drop these terms
+        a1 -= dt * dt * (0.5 - beta) * a0
+    a1 /= beta * dt * dt
+    v1 = v0 + (dt * gamma) * a1
+    if gamma != 1.0:
+        v1 += (dt * (1.0 - gamma)) * a0
+    return v1, a1
+
+
+def advance_discs(position, rotation, strain, d, length: float) -> None:
+    """In place: position += d[:, :2], rotation += d[:, 2] / l, strain += d[:, 3] / l."""
+    position += d[:, :2]
+    rotation += d[:, 2] / length
+    strain += d[:, 3] / length
+
+
 def spring_blocks(offset, length: float, kf, w0):
     """Fixed springs at points of current offsets (k, 2) from their discs' centres, of
     stiffness kf (k,) and stretch w0 (k, 2): K = kf T^T T (k, 4, 4), F = -kf T^T w0 (k, 4)

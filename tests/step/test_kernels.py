@@ -169,6 +169,23 @@ def test_the_largest_ratios_of_the_health_checks_are_the_same_in_both_backends(c
         assert pair[0][0] == 300 and disc[0][0] == 9
 
 
+@pytest.mark.parametrize("beta, gamma", [(0.5, 1.0), (0.25, 0.5), (0.3025, 0.6)])
+def test_the_disc_update_is_the_same_in_both_backends(beta, gamma):
+    """Newmark's update and the position update: the same operations in the same order,
+    so the same bits (shi, the trapezoidal rule, a Bossak-like pair)."""
+    rng = np.random.default_rng(5)
+    d, v0, a0 = (rng.normal(0, 1, (500, 4)) for _ in range(3))
+    for a, b in zip(numba_kernels.newmark_update(d, v0, a0, 1e-4, beta, gamma),
+                    numpy_kernels.newmark_update(d, v0, a0, 1e-4, beta, gamma)):
+        np.testing.assert_array_equal(a, b)
+    discs = [(rng.normal(0, 1, (500, 2)), rng.normal(0, 1, 500), rng.normal(0, 1, 500)) for _ in range(2)]
+    discs[1] = tuple(x.copy() for x in discs[0])
+    numba_kernels.advance_discs(*discs[0], d, 0.05)
+    numpy_kernels.advance_discs(*discs[1], d, 0.05)
+    for a, b in zip(*discs):
+        np.testing.assert_array_equal(a, b)
+
+
 def test_both_backends_offer_the_same_kernels():
     def public(mod):
         return {k for k, v in vars(mod).items() if callable(v) and not k.startswith("_")
