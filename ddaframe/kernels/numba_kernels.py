@@ -269,8 +269,19 @@ def close_pairs(position, radius, margin: float):
 
 @_jit
 def max_speed(rate, radius, length):
+    # as largest_move: a first pass with sqrt(x^2 + y^2) for hypot (a few ulps apart, and
+    # exact in the order of the sums), hypot only within 1e-9 of the largest
+    top = 0.0
+    for k in range(rate.shape[0]):
+        s = np.sqrt(rate[k, 0] * rate[k, 0] + rate[k, 1] * rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
+        if not s <= top:
+            top = s
+    below = top * (1.0 - 1e-9) if top > 1e-140 and top < 1e140 else -1.0
     best = 0.0
     for k in range(rate.shape[0]):
+        approx = np.sqrt(rate[k, 0] * rate[k, 0] + rate[k, 1] * rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
+        if approx < below:
+            continue
         s = np.hypot(rate[k, 0], rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
         if s > best or s != s:          # NaN propagates, as in numpy's max
             best = s
@@ -336,12 +347,11 @@ def largest_move(d, radius):
     return c, np.hypot(d[c, 0], d[c, 1]) / radius[c]
 
 
-@_jit
 def _newmark_update(d, v0, a0, dt, beta, gamma, v1, a1):
     # the numpy kernels' operations in their order (no FMA: the same numbers)
     c0, c1, c2 = dt * dt * (0.5 - beta), beta * dt * dt, dt * gamma
     c3 = dt * (1.0 - gamma)
-    for k in range(d.shape[0]):
+    for k in numba.prange(d.shape[0]):
         for u in range(4):
             a = d[k, u] - dt * v0[k, u]
             if beta != 0.5:
@@ -353,19 +363,28 @@ def _newmark_update(d, v0, a0, dt, beta, gamma, v1, a1):
             a1[k, u], v1[k, u] = a, v
 
 
+_newmark_update = _both(_newmark_update)
+
+
 def newmark_update(d, v0, a0, dt: float, beta: float, gamma: float):
     v1, a1 = np.empty_like(v0), np.empty_like(v0)
-    _newmark_update(d, v0, a0, float(dt), float(beta), float(gamma), v1, a1)
+    _newmark_update[_long(v0.size)](d, v0, a0, float(dt), float(beta), float(gamma), v1, a1)
     return v1, a1
 
 
-@_jit
-def advance_discs(position, rotation, strain, d, length):
-    for k in range(d.shape[0]):
+def _advance_discs(position, rotation, strain, d, length):
+    for k in numba.prange(d.shape[0]):
         position[k, 0] += d[k, 0]
         position[k, 1] += d[k, 1]
         rotation[k] += d[k, 2] / length
         strain[k] += d[k, 3] / length
+
+
+_advance_discs = _both(_advance_discs)
+
+
+def advance_discs(position, rotation, strain, d, length: float) -> None:
+    _advance_discs[_long(d.size)](position, rotation, strain, d, float(length))
 
 
 @_jit

@@ -60,3 +60,17 @@ def test_spring_blocks_are_the_einsum_ones(seed):
     ka, fa = ref.spring_blocks(offset, 0.3, kf, w0)
     kb, fb = nb.spring_blocks(offset, 0.3, kf, w0)
     assert np.array_equal(ka, kb) and np.array_equal(fa, fb)
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-160, 1e160])
+def test_the_largest_speed_is_numpys_near_ties_and_at_extreme_scales(scale):
+    """The compiled scan decides among the discs near the largest speed with hypot, as
+    numpy does: discs an ulp apart, and speeds whose squares underflow or overflow."""
+    rng = np.random.default_rng(11)
+    rate = rng.standard_normal((300, 4))
+    rate[[10, 200], :2] = 40.0
+    rate[200, 0] = np.nextafter(40.0, 50.0)
+    rate[:, 3] = 0.0
+    rate *= scale
+    radius = np.full(300, 0.05)
+    assert nb.max_speed(rate, radius, 0.7) == ref.max_speed(rate, radius, 0.7)

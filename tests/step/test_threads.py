@@ -138,6 +138,24 @@ def test_block_reductions_are_the_same_for_every_thread_count():
     assert numba_kernels.dot(short, short) == float(short @ short)
 
 
+def test_the_disc_updates_are_the_same_on_the_pool():
+    """Newmark's update and the position update, per disc, above the pool's threshold."""
+    kernels.use("numba")
+    rng = np.random.default_rng(8)
+    n = numba_kernels.PARALLEL_ENTRIES // 4 + 5
+    d, v0, a0 = (rng.normal(0, 1, (n, 4)) for _ in range(3))
+    start = (rng.normal(0, 1, (n, 2)), rng.normal(0, 1, n), rng.normal(0, 1, n))
+    out = {}
+    for t in sorted({1, numba_kernels.pool_size()}):
+        kernels.set_threads(t)
+        discs = tuple(x.copy() for x in start)
+        numba_kernels.advance_discs(*discs, d, 0.05)
+        out[t] = (*numba_kernels.newmark_update(d, v0, a0, 1e-4, 0.25, 0.5), *discs)
+    for v in out.values():
+        for a, b in zip(v, out[1]):
+            np.testing.assert_array_equal(a, b)
+
+
 def _end_state(threads: int, parts, monkeypatch) -> np.ndarray:
     kernels.use("numba")
     kernels.set_threads(threads)
