@@ -426,21 +426,40 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     return out
 
 
+@_jit
+def _judge_one(closed, locked, was, old, exceeds, total, increment):
+    """(plastic, sign, changed) of one contact (``elastic_plastic``), on bytes 0/1 and with
+    no branch but selects."""
+    start = (1 - was) & exceeds & (1 - locked)
+    stop = was & (old * increment <= 0.0)
+    now = closed & ((was & (1 - stop)) | start)
+    s = (1.0 if total >= 0.0 else -1.0) if start else old
+    return now, s, (now ^ was) | (now & (s != old))
+
+
 def _elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment,
                      plastic, sign, changed):
-    # the flags as bytes 0/1 (views of the bool arrays) and no branch but selects, so that
-    # the loop vectorises
+    # the flags as bytes 0/1 (views of the bool arrays), so that the loop vectorises
     for c in numba.prange(closed.shape[0]):
-        was, old = old_plastic[c], old_sign[c]
-        start = (1 - was) & exceeds[c] & (1 - locked[c])
-        stop = was & (old * increment[c] <= 0.0)
-        now = closed[c] & ((was & (1 - stop)) | start)
-        s = (1.0 if total[c] >= 0.0 else -1.0) if start else old
-        plastic[c], sign[c] = now, s
-        changed[c] = (now ^ was) | (now & (s != old))
+        plastic[c], sign[c], changed[c] = _judge_one(closed[c], locked[c], old_plastic[c], old_sign[c],
+                                                     exceeds[c], total[c], increment[c])
 
 
 _elastic_plastic = _both(_elastic_plastic)
+
+
+def _friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign,
+                    plastic, sign, changed):
+    # the numpy kernels' arithmetic: fn = fn0 + kn dn where closed, limit = (c mu) max(fn, 0)
+    for c in numba.prange(closed.shape[0]):
+        fn = force0[c] + tangent[c] * dn[c] if closed[c] else 0.0
+        limit = factor[c] * (0.0 if fn < 0.0 else fn)       # NaN stays NaN, as np.maximum
+        exceeds = np.uint8(ks[c] * abs(s[c]) > limit)
+        plastic[c], sign[c], changed[c] = _judge_one(closed[c], locked[c], old_plastic[c], old_sign[c],
+                                                     exceeds, s[c], ds[c])
+
+
+_friction_judge = _both(_friction_judge)
 
 
 def _as(a, m: int, dtype) -> np.ndarray:
@@ -450,11 +469,34 @@ def _as(a, m: int, dtype) -> np.ndarray:
     return np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=dtype)
 
 
+def _values(a, m: int) -> np.ndarray:
+    """(m,) float64 of a number or an (m,) array, without a copy (a number: a view of stride 0)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (m,):
+        return a
+    a = np.asarray(a, dtype=np.float64)
+    return np.broadcast_to(a, (m,)) if a.ndim == 0 else np.ascontiguousarray(np.broadcast_to(a, (m,)))
+
+
+def _bytes(a, m: int) -> np.ndarray:
+    return np.ascontiguousarray(_as(a, m, np.bool_)).view(np.uint8)
+
+
+def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):
+    m = closed.shape[0]
+    plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
+    sign = np.empty(m)
+    _friction_judge[_parts(m) > 1](_bytes(closed, m), _values(force0, m), _values(tangent, m), _values(dn, m),
+                                   _values(factor, m), _values(ks, m), _values(s, m), _values(ds, m),
+                                   _bytes(locked, m), _bytes(old_plastic, m), _values(old_sign, m),
+                                   plastic.view(np.uint8), sign, changed.view(np.uint8))
+    return plastic, sign, changed
+
+
 def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment):
     m = closed.shape[0]
     plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
     sign = np.empty(m)
-    flags = [np.ascontiguousarray(_as(a, m, np.bool_)).view(np.uint8) for a in (closed, locked, old_plastic, exceeds)]
+    flags = [_bytes(a, m) for a in (closed, locked, old_plastic, exceeds)]
     values = [_as(a, m, np.float64) for a in (old_sign, total, increment)]
     _elastic_plastic[_parts(m) > 1](flags[0], flags[1], flags[2], values[0], flags[3], values[1], values[2],
                                    plastic.view(np.uint8), sign, changed.view(np.uint8))

@@ -136,6 +136,15 @@ def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, incre
     return plastic, sign, (plastic != old_plastic) | (plastic & (sign != old_sign))
 
 
+def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):
+    """``elastic_plastic`` of a friction spring ks on s, capped at factor max(fn, 0) with the
+    normal law's linearised fn = force0 + tangent dn on ``closed`` contacts (zero on the
+    others); ds the step's shear increment (``ShearLaw.judge``). factor, ks: numbers or (m,)."""
+    fn = np.where(closed, force0 + tangent * dn, 0.0)
+    exceeds = ks * np.abs(s) > factor * np.maximum(fn, 0.0)
+    return elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, s, ds)
+
+
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     """(4n,) sum of local (m, 8) pair vectors into the discs' unknowns."""
     return topology.scatter @ local.reshape(-1)

@@ -460,9 +460,15 @@ class ShearLaw(ContactLaw):
         c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
-        exceeds = self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal)
-        slip, sign, changed = elastic_plastic_judge(normal.closed, c.locked, c.state["slipping"],
-                                                    c.state["slip_sign"], exceeds, s, ds)
+        if type(self).limit is ShearLaw.limit:     # the Coulomb cap: one pass of the kernels
+            slip, sign, changed = kernels.active().friction_judge(
+                normal.closed, normal.force0, normal.tangent, c.normal_increment(d),
+                self.coefficient_factor * self.param(ctx, "friction"), self.stiffness(ctx), s, ds,
+                c.locked, c.state["slipping"], c.state["slip_sign"])
+        else:
+            exceeds = self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal)
+            slip, sign, changed = elastic_plastic_judge(normal.closed, c.locked, c.state["slipping"],
+                                                        c.state["slip_sign"], exceeds, s, ds)
         c.state["slipping"] = slip
         c.state["slip_sign"] = sign
         return changed

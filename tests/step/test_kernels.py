@@ -132,6 +132,26 @@ def test_the_elastic_plastic_judgement_is_the_same_in_both_backends(seed):
         np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.parametrize("per_contact", [False, True])
+def test_the_friction_judgement_is_the_same_in_both_backends(per_contact):
+    """The tangential laws' judgement (Coulomb cap on the linearised normal force, then the
+    stick/slip change): the same bits, with the friction and stiffness one number or one
+    per contact (material pairs), forces of both signs, zeros of both signs and NaN."""
+    rng = np.random.default_rng(4)
+    m = 5000
+    closed, locked, slipping = (rng.random(m) < p for p in (0.7, 0.1, 0.3))
+    force0 = rng.choice([-1.0, -0.0, 0.0, 1.0, np.nan], m) * rng.random(m)
+    tangent, dn = rng.random(m) * 1e4, rng.normal(0, 1e-4, m)
+    s, ds = rng.normal(0, 1e-3, m), rng.choice([-1.0, -0.0, 0.0, 1.0], m) * rng.random(m)
+    sign = rng.choice([-1.0, 1.0], m)
+    factor, ks = (rng.random(m), rng.random(m) * 1e4) if per_contact else (0.25, 5e3)
+    args = (closed, force0, tangent, dn, factor, ks, s, ds, locked, slipping, sign)
+    a, b = numba_kernels.friction_judge(*args), numpy_kernels.friction_judge(*args)
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+    assert 0 < np.count_nonzero(a[2]) < m          # some change, not all
+
+
 @pytest.mark.parametrize("case", ["plain", "ties", "near", "nan", "walls", "tiny"])
 def test_the_largest_ratios_of_the_health_checks_are_the_same_in_both_backends(case):
     """The pair and disc numpy's argmax picks (the first largest; the first NaN) and the
