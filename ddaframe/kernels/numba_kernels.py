@@ -474,7 +474,9 @@ def _values(a, m: int) -> np.ndarray:
     if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (m,):
         return a
     a = np.asarray(a, dtype=np.float64)
-    return np.broadcast_to(a, (m,)) if a.ndim == 0 else np.ascontiguousarray(np.broadcast_to(a, (m,)))
+    if a.ndim == 0:               # (np.broadcast_to's checks cost more than this kernel at 1,000)
+        return np.ndarray((m,), np.float64, buffer=a.reshape(1), strides=(0,))
+    return np.ascontiguousarray(np.broadcast_to(a, (m,)))
 
 
 def _bytes(a, m: int) -> np.ndarray:

@@ -271,13 +271,15 @@ def _threads_section(data) -> list[str]:
             f"The sizes below run on one thread and on {n} threads (`--threads`; NUMBA_NUM_THREADS = {n}, "
             "every other thread variable 1) in alternating worker processes (1, N, 1, N), each the median of "
             f"{data['repeats']} repeats; the speed-up is the ratio of the two pairs' mean times. The compiled "
-            "kernels' loops over contacts and the vector loops of conjugate gradients run on the pool "
+            "kernels' loops over contacts (geometry, products, loads, the tangential laws' judgement), the "
+            "per-disc updates and the vector loops of conjugate gradients run on the pool "
             "(`ddaframe/kernels/numba_kernels.py`, `chunks.py`): the gathering loops split the contacts, the "
             "loops that add contacts into the discs' unknowns split the list into runs of whole discs, and "
             "the reductions sum fixed blocks, so that the results are the same to the bit for every thread "
             "count (*identical*: the four runs' end states have one SHA-256). Everything else of the step "
-            "is numpy array code on one thread: the contact laws' trial forces, judgements and blocks, the "
-            "health checks, the disc update and the allocation of the step's arrays. *Serial fraction* f is "
+            "runs on one thread: numpy array code (the normal law's judgement, the laws' blocks, forces and "
+            "commits, the energy, the allocation of the step's arrays) and the one-thread compiled scans "
+            "(broad phase, health checks, search distance). *Serial fraction* f is "
             f"Amdahl's, from the measured speed-up S on p = {n}: f = (p / S - 1) / (p - 1); the expected "
             "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared).", "",
             _md(["discs", "threads", "ms/step, 1 thread", f"ms/step, {n} threads", "speed-up",
