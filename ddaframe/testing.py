@@ -166,7 +166,12 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
         quad = 0.5 * np.einsum("ni,nij,nj->n", d, kk, d)
         e = energy(d)
         err = np.max(np.abs(e - (e0 - lin + quad)))
-        assert err <= RTOL * _scale(e, e0, lin, quad), (
+        # the sums F.D and D.K.D round by about (m^2 eps) times the sums of their terms'
+        # magnitudes, which exceed the results where the terms cancel (a contact-frame K
+        # on a D mostly along the contact: (|d| / |E.d|)^2 times)
+        terms = (np.einsum("ni,ni->n", np.abs(f), np.abs(d)),
+                 0.5 * np.einsum("ni,nij,nj->n", np.abs(d), np.abs(kk), np.abs(d)))
+        assert err <= RTOL * _scale(e, e0, lin, quad, *terms), (
             f"{cls.name}: Pi(D) != Pi(0) - F.D + 1/2 D.K.D (max error {err:.3e})")
 
     if not nonlinear:

@@ -24,13 +24,14 @@ declares the state fields it keeps; the stage owns the arrays.
 from __future__ import annotations
 
 from dataclasses import fields as dataclass_fields
+from functools import partial
 
 import numpy as np
 
 from .. import kernels
 from ..assembly import add_vector
 from ..errors import SceneError
-from ..terms.contact_terms import SLOTS, LawInputs, NormalLaw
+from ..terms.contact_terms import SLOTS, ContactLaw, LawInputs, NormalLaw, adds_frame_blocks
 from .contacts import Contacts
 from .detection import VerletList
 from .events import ContactEvents, FrameMotion
@@ -274,21 +275,21 @@ class ContactStage:
         if m == 0:
             return base
         base = base.padded(topo.n)         # wall segments are bodies n.. of the pairs
-        c_sum, f_frame, f_local, local = None, np.zeros((m, 2)), None, []
+        # the contact-frame laws add their C and f into the sums, in slot order
+        c_sum, f_frame, f_local, local = np.zeros((m, 2, 2)), np.zeros((m, 2)), None, []
+        has_c = False
         for law, inputs in zip(self.laws, self._given):
             if law.name in exclude:
                 continue
-            if law.contact_frame:
-                c, f = law.frame_blocks(ctx, inputs)
-                if c is not None:
-                    c_sum = c if c_sum is None else c_sum + c
-                f_frame += f
+            if law.contact_frame:       # (its own frame_blocks where a subclass defines one)
+                add = law.add_frame_blocks if adds_frame_blocks(law) else partial(ContactLaw.add_frame_blocks, law)
+                has_c |= bool(add(ctx, inputs, c_sum, f_frame))
             else:
                 k, f = law.blocks(ctx, inputs)
                 if k is not None:
                     local.append(k)
                 f_local = f if f_local is None else f_local + f
-        return with_contact_parts(base, topo, geom, c_sum, f_frame, local, f_local)
+        return with_contact_parts(base, topo, geom, c_sum if has_c else None, f_frame, local, f_local)
 
     def energy(self, ctx, d: np.ndarray) -> np.ndarray:
         """(m,) summed energy of the laws for local increments d (m, 8) of the trial state."""

@@ -91,6 +91,20 @@ def elastic_plastic_judge(closed, locked, old_plastic, old_sign, exceeds, total,
     return kernels.active().elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment)
 
 
+def adds_frame_blocks(law) -> bool:
+    """Whether the law's contact-frame blocks come from its ``add_frame_blocks`` (the first
+    class of its MRO that defines one of the two defines that), not from a
+    ``frame_blocks`` of its own (e.g. a plugin that subclasses a built-in law)."""
+    for cls in type(law).__mro__:
+        if cls is ContactLaw:
+            return False
+        if "add_frame_blocks" in vars(cls):
+            return True
+        if "frame_blocks" in vars(cls):
+            return False
+    return False
+
+
 class ContactLaw(Term):
     """Base of contact laws: entities are the candidate pairs of ``ctx.contacts``.
 
@@ -180,8 +194,26 @@ class ContactLaw(Term):
         """Set the trial state at the start of a step (before any solve)."""
 
     def frame_blocks(self, ctx, inputs: LawInputs) -> tuple[np.ndarray | None, np.ndarray]:
-        """(C (m, 2, 2) or None, f (m, 2)) in the (normal, shear) frame of each contact."""
-        raise NotImplementedError
+        """(C (m, 2, 2) or None, f (m, 2)) in the (normal, shear) frame of each contact.
+        A law implements this or ``add_frame_blocks``; from the latter it is derived (also
+        for a subclass's ``super().frame_blocks``)."""
+        if type(self).add_frame_blocks is ContactLaw.add_frame_blocks:
+            raise NotImplementedError
+        m = ctx.contacts.count
+        c, f = np.zeros((m, 2, 2)), np.zeros((m, 2))
+        has = self.add_frame_blocks(ctx, inputs, c, f)
+        return (c if has else None), f
+
+    def add_frame_blocks(self, ctx, inputs: LawInputs, c: np.ndarray, f: np.ndarray) -> bool:
+        """Add this law's contact-frame C and f (``frame_blocks``) into c (m, 2, 2) and f
+        (m, 2), the sums over the laws that the contact stage forms; return whether the
+        law has a C. The built-in laws add in place (no arrays of their own); by default
+        ``frame_blocks`` is added."""
+        own_c, own_f = self.frame_blocks(ctx, inputs)
+        if own_c is not None:
+            c += own_c
+        f += own_f
+        return own_c is not None
 
     def blocks(self, ctx, inputs: LawInputs = LawInputs()):
         if not self.contact_frame:
@@ -320,14 +352,12 @@ class NormalContact(NormalLaw):
             closed &= ~c.touching
         return NormalResponse(closed, np.where(closed, kp * c.geometry.dn0, 0.0), np.where(closed, kp, 0.0))
 
-    def frame_blocks(self, ctx, inputs=LawInputs()):
+    def add_frame_blocks(self, ctx, inputs, c, f):
         g, closed = ctx.contacts.geometry, ctx.contacts.state["closed"]
         kp = self.param(ctx, "stiffness") * closed
-        c = np.zeros((g.count, 2, 2))
-        c[:, 0, 0] = kp
-        f = np.zeros((g.count, 2))
-        f[:, 0] = -kp * g.dn0
-        return c, f
+        c[:, 0, 0] += kp
+        f[:, 0] += -kp * g.dn0
+        return True
 
     def energy(self, ctx, d, inputs=LawInputs()):
         c = ctx.contacts
@@ -444,10 +474,14 @@ class ShearLaw(ContactLaw):
 
     def stick_frame(self, ctx, normal: NormalResponse) -> np.ndarray:
         """(m, 2, 2) contact-frame stiffness of the stick spring: C_ss = ks on sticking contacts."""
-        c = ctx.contacts
-        out = np.zeros((c.count, 2, 2))
-        out[:, 1, 1] = self.stiffness(ctx) * self._stick_mask(c, normal)
+        out = np.zeros((ctx.contacts.count, 2, 2))
+        self.add_stick_frame(ctx, normal, out)
         return out
+
+    def add_stick_frame(self, ctx, normal: NormalResponse, c: np.ndarray) -> None:
+        """c (m, 2, 2) += the contact-frame stiffness of the stick spring: C_ss = ks on
+        sticking contacts."""
+        c[:, 1, 1] += self.stiffness(ctx) * self._stick_mask(ctx.contacts, normal)
 
     def spring_displacement(self, c, d) -> np.ndarray:
         """Displacement the stick spring acts on: the step's ds (laws with history add s0)."""
@@ -550,14 +584,15 @@ class ShearContact(ShearLaw):
         c = ctx.contacts
         return self._slip_mask(c, normal) * c.state["slip_sign"] * 0.5 * self.param(ctx, "friction")
 
-    def frame_blocks(self, ctx, inputs):
-        c, normal = ctx.contacts, inputs.normal
+    def add_frame_blocks(self, ctx, inputs, c, f):
+        normal = inputs.normal
         a = self._slip_factor(ctx, normal)
-        k = self.stick_frame(ctx, normal)
-        k[:, 0, 1] = k[:, 1, 0] = a * normal.tangent
-        f = np.zeros((c.count, 2))
-        f[:, 1] = -a * normal.force0
-        return k, f
+        self.add_stick_frame(ctx, normal, c)
+        coupling = a * normal.tangent
+        c[:, 0, 1] += coupling
+        c[:, 1, 0] += coupling
+        f[:, 1] += -a * normal.force0
+        return True
 
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
@@ -584,11 +619,11 @@ class CoulombFriction(ShearLaw):
         c = ctx.contacts
         return self._slip_mask(c, normal) * c.state["slip_sign"] * self.param(ctx, "friction")
 
-    def frame_blocks(self, ctx, inputs):
-        c, normal = ctx.contacts, inputs.normal
-        f = np.zeros((c.count, 2))
-        f[:, 1] = -self._slip_factor(ctx, normal) * normal.compressive0
-        return self.stick_frame(ctx, normal), f
+    def add_frame_blocks(self, ctx, inputs, c, f):
+        normal = inputs.normal
+        f[:, 1] += -self._slip_factor(ctx, normal) * normal.compressive0
+        self.add_stick_frame(ctx, normal, c)
+        return True
 
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
@@ -626,14 +661,14 @@ class HistoryShearLaw(ShearLaw):
     def _s0(self, c):
         return c.state["tangential_displacement"]
 
-    def frame_blocks(self, ctx, inputs):
-        c, normal = ctx.contacts, inputs.normal
-        stick = self._stick_mask(c, normal)
-        slip = self._slip_mask(c, normal) * c.state["slip_sign"] * self.param(ctx, "friction")
+    def add_frame_blocks(self, ctx, inputs, c, f):
+        contacts, normal = ctx.contacts, inputs.normal
+        stick = self._stick_mask(contacts, normal)
+        slip = self._slip_mask(contacts, normal) * contacts.state["slip_sign"] * self.param(ctx, "friction")
         ks = self.stiffness(ctx)
-        f = np.zeros((c.count, 2))
-        f[:, 1] = -((stick * ks * self._s0(c)) + slip * normal.compressive0)
-        return self.stick_frame(ctx, normal), f
+        f[:, 1] += -((stick * ks * self._s0(contacts)) + slip * normal.compressive0)
+        self.add_stick_frame(ctx, normal, c)
+        return True
 
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
