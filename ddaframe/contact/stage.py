@@ -65,6 +65,10 @@ class ContactStage:
         self.nonlinear = any(law.nonlinear for law in laws)
         #: some law reads the local increments (m, 8) themselves: the solves' are gathered
         self.gathers_local = self.nonlinear or any(law.reads_local_increments for law in laws)
+        #: how each contact-frame law adds its C and f into the stage's sums: its own
+        #: add_frame_blocks, or its frame_blocks added (where a subclass defines that nearer)
+        self._add_frame = [law.add_frame_blocks if adds_frame_blocks(law)
+                           else partial(ContactLaw.add_frame_blocks, law) for law in laws]
         self.detection = detection
         self._fields = {}
         for law in laws:
@@ -278,11 +282,10 @@ class ContactStage:
         # the contact-frame laws add their C and f into the sums, in slot order
         c_sum, f_frame, f_local, local = np.zeros((m, 2, 2)), np.zeros((m, 2)), None, []
         has_c = False
-        for law, inputs in zip(self.laws, self._given):
+        for law, inputs, add in zip(self.laws, self._given, self._add_frame):
             if law.name in exclude:
                 continue
-            if law.contact_frame:       # (its own frame_blocks where a subclass defines one)
-                add = law.add_frame_blocks if adds_frame_blocks(law) else partial(ContactLaw.add_frame_blocks, law)
+            if law.contact_frame:
                 has_c |= bool(add(ctx, inputs, c_sum, f_frame))
             else:
                 k, f = law.blocks(ctx, inputs)

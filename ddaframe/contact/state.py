@@ -31,10 +31,6 @@ class ContactState:
             self._trial = {k: v.copy() for k, v in self.committed.items()}
         return self._trial
 
-    @property
-    def trial(self) -> dict:
-        return self._own()
-
     def __getitem__(self, name: str) -> np.ndarray:
         return self._own()[name]
 

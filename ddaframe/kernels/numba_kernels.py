@@ -462,13 +462,6 @@ def _friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_
 _friction_judge = _both(_friction_judge)
 
 
-def _as(a, m: int, dtype) -> np.ndarray:
-    """a as an (m,) array of dtype: itself when it is one (no copy; a strided view too)."""
-    if type(a) is np.ndarray and a.dtype == dtype and a.shape == (m,):
-        return a
-    return np.ascontiguousarray(np.broadcast_to(a, (m,)), dtype=dtype)
-
-
 def _values(a, m: int) -> np.ndarray:
     """(m,) float64 of a number or an (m,) array, without a copy (a number: a view of stride 0)."""
     if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (m,):
@@ -480,7 +473,10 @@ def _values(a, m: int) -> np.ndarray:
 
 
 def _bytes(a, m: int) -> np.ndarray:
-    return np.ascontiguousarray(_as(a, m, np.bool_)).view(np.uint8)
+    """(m,) bytes 0/1 of a boolean (m,) array (a view, no copy, when contiguous) or value."""
+    if not (type(a) is np.ndarray and a.dtype == np.bool_ and a.shape == (m,)):
+        a = np.broadcast_to(np.asarray(a, dtype=np.bool_), (m,))
+    return np.ascontiguousarray(a).view(np.uint8)
 
 
 def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):
@@ -499,7 +495,7 @@ def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, incre
     plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
     sign = np.empty(m)
     flags = [_bytes(a, m) for a in (closed, locked, old_plastic, exceeds)]
-    values = [_as(a, m, np.float64) for a in (old_sign, total, increment)]
+    values = [_values(a, m) for a in (old_sign, total, increment)]
     _elastic_plastic[_parts(m) > 1](flags[0], flags[1], flags[2], values[0], flags[3], values[1], values[2],
                                    plastic.view(np.uint8), sign, changed.view(np.uint8))
     return plastic, sign, changed
