@@ -528,7 +528,7 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--first-dt", type=float, help="first step of the --tolerance runs (default: "
                     "the largest --dt, or the run time / 100)")
     st.add_argument("--integrator", default="shi",
-                    help="comma-separated: shi, trapezoidal, generalized_alpha, central_difference "
+                    help="comma-separated: shi, trapezoidal, generalized_alpha, conserving, central_difference "
                          "(default shi)")
     st.add_argument("--solver", default="direct", help="comma-separated: auto, direct, cg (default direct)")
     st.add_argument("--end", type=float, help="simulated time in s (default: the scene's)")

@@ -15,6 +15,12 @@ The inertia term turns this into K and F; after the solve ``update`` gives V1 an
   that opens within the step does not carry its start-of-step force into the step through
   a0 (``opening_free``: its share of a0 is taken out), which is what makes the trapezoidal
   rule gain energy at stiff contacts (docs/formulation.md §5.6).
+* ``conserving``: the trapezoidal rule with energy-consistent contacts. a0 is the force of
+  the step's start state (recomputed each step), and each contact law acts with a force
+  averaged over the step whose work is its energy change (normal spring: the discrete
+  gradient (V(dn1) - V(dn0)) / (dn1 - dn0), also where the contact opens or closes) or a
+  loss (sliding friction, implicit): no contact event gains energy. Second order; only the
+  laws with the capability flag ``conserving`` (docs/formulation.md §5.8).
 * ``central_difference``: explicit (velocity Verlet form), the baseline of explicit DEM
   codes. Built on the same terms: the mass is the inertia term's M S, and the force at
   the end of the step is F - K D of all the other terms with D = dt V0 + dt^2/2 a0
@@ -40,6 +46,9 @@ class Newmark:
     alpha_m: float = 0.0
     #: the start-of-step forces of contacts that open within the step are taken out of a0
     opening_free: bool = False
+    #: the contact laws take their energy-consistent form and a0 is the start state's force
+    #: at every step (``conserving``; docs/formulation.md §5.8)
+    discrete_gradient: bool = False
     explicit = False
 
     @property
@@ -68,6 +77,7 @@ class CentralDifference:
     explicit = True
     alpha_m = 0.0
     opening_free = False
+    discrete_gradient = False
     needs_initial_acceleration = True
     beta = 0.5          # only used if a term asks; the inertia term is not assembled
     gamma = 0.5
@@ -98,6 +108,7 @@ INTEGRATORS = {
     "shi": Newmark("shi", 0.5, 1.0),
     "trapezoidal": Newmark("trapezoidal", 0.25, 0.5),
     "generalized_alpha": generalized_alpha(RHO_INFINITY),
+    "conserving": Newmark("conserving", 0.25, 0.5, discrete_gradient=True),
     "central_difference": CentralDifference(),
 }
 

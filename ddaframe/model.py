@@ -123,11 +123,17 @@ class Model:
         self.contact_stage = composition.contact_stage(scene, self.state)
         if self.contact_stage is not None and self.integrator.opening_free:
             self.contact_stage.keep_start_forces = True
+        if self.contact_stage is not None and self.integrator.discrete_gradient:
+            self.contact_stage.use_conserving()
         self.kinematics = Kinematics(scene, self.state)
         if self.contact_stage is not None:
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
         if scene.stepping is not None:
+            if self.integrator.discrete_gradient:
+                raise SceneError(f"time.tolerance: {scene.stepping.tolerance!r} needs an error estimate, which "
+                                 "the conserving integrator has not (its end acceleration holds the step's "
+                                 "average contact forces); allowed: shi, trapezoidal, generalized_alpha")
             from .stepsize import StepController
             self.steps_planned = None      # the number follows from the error (a cap if set)
             out = scene.output
@@ -357,6 +363,8 @@ class Model:
         start_time = self.time
         with times.phase("detection"):
             contacts = stage.begin_step(ctx) if stage is not None else None
+        if self.integrator.discrete_gradient:     # a0: the force of the start state (§5.8)
+            s.accel = self._forces(ctx) * (self.scene.dynamics / s.mass_diagonal())
         walls = stage.wall_increments if stage is not None else None
         constraint = self.kinematics.step(start_time, start_time + dt, walls)
         if self.integrator.explicit:
@@ -452,33 +460,51 @@ class Model:
         stats.backward_error = max(stats.backward_error, info.backward_error)
         return system.expand(x)    # the same array object from here on (local() keeps it)
 
+    def _residual(self, ctx, base, fixed, d: np.ndarray, reduce):
+        """The step system linearised at d and its convergence measure: (system, the largest
+        entry of the gradient K(d) d - F(d), the contact forces' scale, the round-off floor)."""
+        stage, contacts = self.contact_stage, ctx.contacts
+        with self.times.phase("assembly"):
+            stage.linearise(ctx, contacts.local(d))
+            system = reduce(stage.system(base, ctx))
+            x = system.restrict(d)
+            kd, f = system.matvec(x), system.rhs.reshape(-1)
+            gradient = float(np.abs(kd - f).max(initial=0.0))
+            # measured against the contact forces (the inertia's K D and F, far larger,
+            # would hide an unconverged contact force)
+            scale = max(float(np.abs(f - fixed.rhs.reshape(-1)).max(initial=0.0)),
+                        float(np.abs(kd - fixed.matvec(x)).max(initial=0.0)))
+            # ... or at what the linear solves resolve of the whole system (the solver's
+            # relative tolerance, round-off for a direct solve; no contact force left)
+            resolved = max(10.0 * self.scene.solver.tolerance, 64 * _EPS)
+            floor = resolved * max(float(np.abs(f).max(initial=0.0)), float(np.abs(kd).max(initial=0.0)))
+        return system, gradient, scale, floor
+
+    @staticmethod
+    def _stalled(gradient: float, best: float, d: np.ndarray, last: np.ndarray) -> bool:
+        """At the round-off floor: the gradient is no longer falling (above half the best one
+        so far) and the update moved d by less than 1e-6 of it. A very stiff contact's
+        round-off, of |K| |d|, can stay above the floor, which is of |K d|: the conserving
+        integrator's springs of kp / E = 1e10 to 1e12 at dt 1e-3 cycle between two d 7e-8
+        apart with gradients 1e-6 to 3e-5 of the contact forces (the stability campaign's map)."""
+        return gradient >= 0.5 * best and np.abs(d - last).max(initial=0.0) <= 1e-6 * np.abs(d).max(initial=0.0)
+
     def _newton(self, ctx, base, d: np.ndarray, stats: StepStats, reduce=lambda system: system) -> np.ndarray:
         """Newton on the total energy at fixed contact states: re-linearise the nonlinear laws
         at d and solve again until the largest entry of the gradient K(d) d - F(d) is below
         ``contact.newton.tolerance`` times the largest contact force entry (docs/formulation.md §6.5). The linear terms' blocks are exact, so
         each solve is a Newton step of the whole system."""
-        spec, stage, contacts = self.scene.contact.newton, self.contact_stage, ctx.contacts
+        spec = self.scene.contact.newton
         fixed = reduce(base)          # the step-fixed part alone, for the contact forces' scale
+        best, last = float("inf"), None
         for k in range(spec.max_iterations + 1):
-            with self.times.phase("assembly"):
-                stage.linearise(ctx, contacts.local(d))
-                system = reduce(stage.system(base, ctx))
-                x = system.restrict(d)
-                kd, f = system.matvec(x), system.rhs.reshape(-1)
-                gradient = float(np.abs(kd - f).max(initial=0.0))
-                # measured against the contact forces (the inertia's K D and F, far larger,
-                # would hide an unconverged contact force)
-                scale = max(float(np.abs(f - fixed.rhs.reshape(-1)).max(initial=0.0)),
-                            float(np.abs(kd - fixed.matvec(x)).max(initial=0.0)))
-                # ... or at what the linear solves resolve of the whole system (the solver's
-                # relative tolerance, round-off for a direct solve; no contact force left)
-                resolved = max(10.0 * self.scene.solver.tolerance, 64 * _EPS)
-                floor = resolved * max(float(np.abs(f).max(initial=0.0)), float(np.abs(kd).max(initial=0.0)))
-            if gradient <= max(spec.tolerance * scale, floor) or not np.isfinite(gradient):
+            system, gradient, scale, floor = self._residual(ctx, base, fixed, d, reduce)
+            if (gradient <= max(spec.tolerance * scale, floor) or not np.isfinite(gradient)
+                    or (last is not None and self._stalled(gradient, best, d, last))):
                 return d
             if k == spec.max_iterations:
                 break
-            d = self._solve(system, d, stats)
+            best, last, d = min(best, gradient), d, self._solve(system, d, stats)
             stats.newton_iterations += 1
         raise _Failed(health.Failure(
             "newton", f"Newton did not converge in {spec.max_iterations} iterations (gradient "

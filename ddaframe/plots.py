@@ -185,7 +185,7 @@ def run_figures(run_dir: Path, out: Path) -> list[Path]:
     return written
 
 
-MARKERS = {"shi": "o", "trapezoidal": "s", "central_difference": "^"}
+MARKERS = {"shi": "o", "trapezoidal": "s", "conserving": "v", "central_difference": "^"}
 STYLES = {"direct": "-", "cg": "--"}
 
 

@@ -190,9 +190,16 @@ class Study:
                    tolerance=tolerance, rejected=totals["rejected"])
 
 
+#: errors at or below this are of what the solves and Newton resolve (the solver's relative
+#: tolerance 1e-10, Newton's 1e-8), not of the scheme: no order is fitted through them (the
+#: ``conserving`` integrator's energy balance is of that size at every dt)
+RESOLVED_ERROR = 1e-8
+
+
 def observed_order(dts, errors) -> float:
-    """Least-squares slope of log(error) against log(dt); nan with fewer than 2 points."""
-    pts = [(d, e) for d, e in zip(dts, errors) if np.isfinite(e) and e > 0]
+    """Least-squares slope of log(error) against log(dt) over the errors above
+    ``RESOLVED_ERROR``; nan with fewer than 2 such points."""
+    pts = [(d, e) for d, e in zip(dts, errors) if np.isfinite(e) and e > RESOLVED_ERROR]
     if len(pts) < 2:
         return float("nan")
     x, y = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])

@@ -21,7 +21,7 @@ HERE = Path(__file__).resolve().parent
 BUNDLED = Path(ddaframe.__file__).resolve().parent / "scenes"
 ROOT = HERE.parent          # the repository, when run from a checkout
 LADDER = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5)
-ALL_INTEGRATORS = ("shi", "trapezoidal", "generalized_alpha", "central_difference")
+ALL_INTEGRATORS = ("shi", "trapezoidal", "generalized_alpha", "conserving", "central_difference")
 #: the lines also run with error-controlled steps (time.tolerance; first step the largest dt)
 TOLERANCE_LINES = (("generalized_alpha", "cg"),)
 
@@ -328,10 +328,14 @@ def advice(data: dict) -> str:
                    f"2e-5 {100 * shi[2e-5]:.1f} %. `central_difference` is bounded by dt_crit = 2/omega_max "
                    f"= {limit:.2g} s of the initial state (`ddaframe.spectrum`); it stopped at dt {_g(cd_stop)} and "
                    f"ran at dt {_g(cd_ok)}.")
-    out.append("- **Stiff contacts and springs, strong contrasts**: `shi` or `generalized_alpha` (default "
-               "rho_infinity 0), which added energy in no run of the stability campaign (docs/stability.md); "
-               "`generalized_alpha` is second order where `shi` is first. `trapezoidal` only where every "
-               "contact's omega dt is well below 1.")
+    out.append("- **Stiff contacts and springs, strong contrasts**: `shi`, `generalized_alpha` (default "
+               "rho_infinity 0) or `conserving`, which added energy in no run of the stability campaign "
+               "(docs/stability.md); `generalized_alpha` and `conserving` are second order where `shi` is "
+               "first. `conserving` damps nothing (its contacts do their energy change or a frictional "
+               "loss), so at a fixed dt well above the explicit limit it keeps more of an impact's rebound "
+               "than `generalized_alpha` (the stiff rockfall below), at the price of Newton iterations in "
+               "every step where contacts open or close. `trapezoidal` only where every contact's omega dt "
+               "is well below 1.")
     out.append("")
     return "\n".join(out)
 
@@ -429,7 +433,7 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
                 f"{stiff['reference']:.5f} m, the mean of `trapezoidal` and `generalized_alpha` at dt "
                 "5e-6). `python -m ddaframe_validation.stiff_rockfall "
                 "validation/scenes/rockfall_case1_rigid_stiff.yaml --json docs/stiff_rockfall.json` "
-                "(about 9 minutes, one thread):", "",
+                "(about 7 minutes, one thread):", "",
                 "| integrator | dt [s] or tolerance | steps (rejected) | wall [s] | open-close rounds / step | "
                 "error against the reference |", "|---|---|---|---|---|---|"]
         for r in stiff["runs"] + stiff["reference_runs"]:
@@ -506,10 +510,18 @@ def scene_advice(data: dict, stiff: dict | None, solution: dict | None = None) -
     if stiff is not None:
         fixed, ctl = _stiff_best(stiff, 0.02, False), _stiff_best(stiff, 0.02, True)
         ratio = f"; ratio {fixed['wall_s'] / ctl['wall_s']:.1f}" if fixed and ctl else ""
+        cons = sorted((r for r in stiff["runs"] if r["integrator"] == "conserving" and not r["stopped"]
+                       and not r.get("tolerance")), key=lambda r: -r["dt"])
+        cons_text = "".join(f"; `conserving` at dt {r['dt']:g}: "
+                            f"{100 * (r['uy'] - stiff['reference']) / abs(stiff['reference']):+.1f} % "
+                            f"({r['wall_s']:.1f} s)" for r in cons[:2])
         out.append("| stiff rock, stiff contacts (omega dt >> 1) | `generalized_alpha` with "
                    "`time.tolerance` 1e-2 (`trapezoidal` stops on energy growth at large dt, `shi` "
-                   f"damps the rebound) | stiff rockfall (below), error <= 2 %: fixed "
-                   f"{_stiff_setting(fixed)}; {_stiff_setting(ctl)}{ratio} |")
+                   "damps the rebound); at a fixed dt above the explicit limit, `conserving` keeps "
+                   "the most of the rebound, but its Newton iterations (where contacts open or close) "
+                   "make it dearer than `trapezoidal` at a 3 times smaller dt "
+                   f"| stiff rockfall (below), error <= 2 %: fixed "
+                   f"{_stiff_setting(fixed)}; {_stiff_setting(ctl)}{ratio}{cons_text} |")
     out.append("| quasi-static (bring a packing or slope to rest) | `shi` with `integrator.dynamics: 0` "
                "and a large fixed dt, no tolerance (the estimate measures transient accuracy, which "
                "a relaxation does not need) | column of 5 discs on a floor: 5 steps to an unbalanced "

@@ -48,7 +48,7 @@ from ddaframe.scene.schema import ContactDetection, Health, Solver
 
 from . import scenes
 
-INTEGRATORS = ("shi", "trapezoidal", "generalized_alpha", "central_difference")
+INTEGRATORS = ("shi", "trapezoidal", "generalized_alpha", "conserving", "central_difference")
 #: the schema's health thresholds, used unchanged by every run of the campaign
 DEFAULTS = Health().model_dump()
 

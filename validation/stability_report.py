@@ -15,8 +15,9 @@ import math
 import numpy as np
 
 EPS = float(np.finfo(float).eps)
-SHORT = {"shi": "shi", "trapezoidal": "trap", "generalized_alpha": "GA", "central_difference": "CD"}
-IMPLICIT = ("shi", "trapezoidal", "generalized_alpha")
+SHORT = {"shi": "shi", "trapezoidal": "trap", "generalized_alpha": "GA", "conserving": "cons",
+         "central_difference": "CD"}
+IMPLICIT = ("shi", "trapezoidal", "generalized_alpha", "conserving")
 #: letter of each HealthStop check in the matrices of the map and limit families
 LETTERS = {"energy_growth": ("E", "energy growth"), "penetration_ratio": ("P", "penetration"),
            "backward_error": ("B", "backward error"), "solver": ("S", "solver failure"),
@@ -550,11 +551,13 @@ integrator, dt, steps=None, health=None, **params)` in `validation/stability.py`
 them and returns its record (a row of the JSON).
 
 **What is run.** Small scenes ({min(discs)}-{max(discs)} discs, described in each section) with
-each of the four integrators: `shi` (Newmark 1/2, 1: the paper's, first order,
+each of the five integrators: `shi` (Newmark 1/2, 1: the paper's, first order,
 dissipative), `trapezoidal` (Newmark 1/4, 1/2: second order, no numerical dissipation),
 `generalized_alpha` (GA below; Bossak's generalized-alpha at its default rho_infinity = 0:
 second order, the highest modes damped out, the force of a contact opening within a step
-taken out of the start acceleration; docs/formulation.md §5.6)
+taken out of the start acceleration; docs/formulation.md §5.6), `conserving` (cons below;
+the trapezoidal rule with a0 from the start state and the contacts' energy-consistent forms:
+the discrete gradient of the normal springs, implicit friction; docs/formulation.md §5.8)
 and `central_difference` (CD below; explicit velocity Verlet on the same terms: no
 solve, stable only for dt < 2 / omega_max). The health monitors keep the schema's
 **defaults** (nothing is tuned for this page): max_penetration_ratio =

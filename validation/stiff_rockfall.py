@@ -84,8 +84,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m ddaframe_validation.stiff_rockfall",
                                 description=__doc__.split("\n\n")[0])
     p.add_argument("scene")
-    p.add_argument("--runs", default="shi:1e-4,trapezoidal:1e-4,generalized_alpha:1e-4,trapezoidal:3e-5,"
-                   "generalized_alpha:3e-5,generalized_alpha:2e-5,shi:1e-5,trapezoidal:1e-5,generalized_alpha:1e-5")
+    p.add_argument("--runs", default="shi:1e-4,trapezoidal:1e-4,generalized_alpha:1e-4,conserving:1e-4,"
+                   "trapezoidal:3e-5,generalized_alpha:3e-5,conserving:3e-5,generalized_alpha:2e-5,conserving:2e-5,"
+                   "shi:1e-5,trapezoidal:1e-5,generalized_alpha:1e-5,conserving:1e-5,conserving:5e-6")
     p.add_argument("--tolerances", default="generalized_alpha@2e-2,generalized_alpha@1e-2,"
                    "generalized_alpha@5e-3,generalized_alpha@2e-3",
                    help="error-controlled runs, integrator@tolerance, comma-separated")

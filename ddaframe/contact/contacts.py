@@ -58,6 +58,9 @@ class Contacts:
     #: (S, 4) the step's increments of the wall segments (bodies n.. of the pairs), which
     #: follow the discs' in every gather of local increments; None: no walls
     prescribed: np.ndarray | None = None
+    #: the step is the ``conserving`` integrator's: the laws give their energy-consistent
+    #: end shares and start forces (docs/formulation.md §5.8)
+    conserving: bool = False
     #: gather the local increments (m, 8) of a solve: some law reads them itself; else
     #: ``local`` gives a ``FrameOnly`` stand-in and only their (dn - dn0, ds) are formed
     gathers_local: bool = True

@@ -31,7 +31,9 @@ import numpy as np
 from .. import kernels
 from ..assembly import add_vector
 from ..errors import SceneError
-from ..terms.contact_terms import SLOTS, ContactLaw, LawInputs, NormalLaw, adds_frame_blocks
+from ..terms.registry import registered_terms
+from ..terms.contact_terms import (SLOTS, ContactLaw, LawInputs, NormalLaw, adds_frame_blocks,
+                                   has_conserving_form)
 from .contacts import Contacts
 from .detection import VerletList
 from .events import ContactEvents, FrameMotion
@@ -98,6 +100,8 @@ class ContactStage:
         #: that take an opening contact's force out of a0 set it)
         self.keep_start_forces = False
         self._start: tuple | None = None      # (closed at the start (m,), local forces (m, 8))
+        #: the laws take their energy-consistent form (``use_conserving``)
+        self.conserving = False
         self._radius_mean: tuple | None = None    # (radius array, its mean), see margin
         self._start_fields: dict = {}       # the committed state fields at the step's start
 
@@ -153,7 +157,8 @@ class ContactStage:
             state = self._committed.carry_over(topo.keys)
         self.current = ctx.contacts = Contacts(geom, state, topo, bodies=self.bodies,
                                                prescribed=self.wall_increments,
-                                               gathers_local=self.gathers_local)
+                                               gathers_local=self.gathers_local,
+                                               conserving=self.conserving)
         self._start_fields = state.committed      # (shared: commit replaces, never mutates)
         for k, law in enumerate(self.laws):
             law.start_step(ctx, self._given[k])
@@ -164,6 +169,19 @@ class ContactStage:
         else:
             self._start = None
         return self.current
+
+    def use_conserving(self) -> None:
+        """The laws take their energy-consistent form (the ``conserving`` integrator;
+        docs/formulation.md §5.8): each gives its end share of a force averaged over the step
+        and its physical start force; the normal spring's is nonlinear in D, so the step runs
+        Newton. A law without that form (capability flag ``conserving``) is refused."""
+        refused = [law.name for law in self.laws if not has_conserving_form(law)]
+        if refused:
+            allowed = sorted(name for name, cls in registered_terms().items()
+                             if issubclass(cls, ContactLaw) and has_conserving_form(cls))
+            raise SceneError(f"integrator: 'conserving' has no energy-consistent form of the contact "
+                             f"law(s) {', '.join(refused)}; allowed: {', '.join(allowed)}")
+        self.conserving = self.nonlinear = True
 
     def opening_forces(self, ctx) -> np.ndarray | None:
         """(n, 4) start-of-step forces on the discs of the contacts closed at the start of
@@ -305,7 +323,11 @@ class ContactStage:
             return
         out = np.zeros((contacts.topology.n, 4)) if contacts.topology.n > f.shape[0] else f
         for law, inputs in zip(self.laws, self._given):
-            add_vector(out, contacts.pairs, law.loads(ctx, inputs))
+            if contacts.conserving:     # the physical force of the start state (§5.8)
+                local = np.einsum("mai,ma->mi", contacts.geometry.U, law.start_frame_force(ctx, inputs))
+            else:
+                local = law.loads(ctx, inputs)
+            add_vector(out, contacts.pairs, local)
         if out is not f:
             f += out[:f.shape[0]]          # the walls' reactions are not forces on discs
 
@@ -444,4 +466,4 @@ class ContactStage:
             same = geom.count == listed.count and np.array_equal(geom.keys, listed.keys)
             topo = listed if same else PairTopology(bodies, geom.i, geom.j)
             self.current = Contacts(geom, st, topo, bodies=self.bodies, prescribed=self.wall_increments,
-                                    gathers_local=self.gathers_local)
+                                    gathers_local=self.gathers_local, conserving=self.conserving)

@@ -612,7 +612,9 @@ class Newton(StrictModel):
         json_schema_extra=unit("-"),
     )
     max_iterations: int = Field(
-        default=25, ge=1, description="Newton iterations per solve before the step fails (health check 'newton').",
+        default=60, ge=1, description="Newton iterations per solve before the step fails (health check "
+        "'newton'). The conserving integrator's closing contacts take up to 45 at kp / E = 1e12 and "
+        "dt 1e-2 (the stability campaign's map).",
         json_schema_extra=unit("-"),
     )
 
@@ -944,12 +946,15 @@ class WallInput(StrictModel):
 class Integrator(StrictModel):
     """Time integration scheme."""
 
-    name: Literal["shi", "trapezoidal", "generalized_alpha", "central_difference"] = Field(
+    name: Literal["shi", "trapezoidal", "generalized_alpha", "conserving", "central_difference"] = Field(
         default="shi",
         description="'shi' (Shi's DDA scheme, first order), 'trapezoidal' (second order, no "
         "dissipation), 'generalized_alpha' (second order, high-frequency dissipation "
-        "rho_infinity; opening contacts do not carry their force into the step), or "
-        "'central_difference' (explicit; stable only for dt < 2 / omega_max).",
+        "rho_infinity; opening contacts do not carry their force into the step), "
+        "'conserving' (second order; the contacts' work over each step is their energy change "
+        "or a frictional loss, also where they open or close: no energy gained at any dt; "
+        "normal_contact with or without cundall_strack), or 'central_difference' (explicit; "
+        "stable only for dt < 2 / omega_max).",
     )
     rho_infinity: float = Field(
         default=0.0, ge=0, le=1,

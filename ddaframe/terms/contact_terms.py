@@ -91,6 +91,14 @@ def elastic_plastic_judge(closed, locked, old_plastic, old_sign, exceeds, total,
     return kernels.active().elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment)
 
 
+def has_conserving_form(law_or_class) -> bool:
+    """Whether the law's own class declares the ``conserving`` capability: a subclass that
+    changes the physics (a Hertz spring on ``normal_contact``, a varying ks on a history law)
+    must declare it again, so it does not inherit a form that is not its own."""
+    cls = law_or_class if isinstance(law_or_class, type) else type(law_or_class)
+    return bool(vars(cls).get("conserving", False))
+
+
 def adds_frame_blocks(law) -> bool:
     """Whether the law's contact-frame blocks come from its ``add_frame_blocks`` (the first
     class of its MRO that defines one of the two defines that), not from a
@@ -263,10 +271,45 @@ class ContactLaw(Term):
         ``FrameMotion`` of the step; the trial state is the step's end state."""
         return None
 
+    #: capability flag: the law has the energy-consistent form of the ``conserving``
+    #: integrator (``ctx.contacts.conserving``; docs/formulation.md §5.8): its blocks give
+    #: the end share 2 f_avg - f_start of a force f_avg averaged over the step whose work is
+    #: the law's energy change or a loss, and ``start_frame_force`` gives f_start. Not
+    #: inherited: each class declares it (``has_conserving_form``)
+    conserving: ClassVar[bool] = False
+
+    def start_frame_force(self, ctx, inputs: LawInputs) -> np.ndarray:
+        """(m, 2) under the ``conserving`` integrator: the contact-frame force on the discs of
+        the committed start state (the load convention of ``frame_blocks``' f), from which
+        the step's a0 is formed."""
+        raise NotImplementedError
+
     def keep_listed(self, committed: dict) -> np.ndarray | None:
         """(m,) bool: contacts (of the committed state) the pair list must keep when it is
         rebuilt, however far apart their discs have moved (e.g. bonds); None: none."""
         return None
+
+
+def discrete_gradient_share(kp, dn0, dn1):
+    """(2 f_avg, d(2 f_avg)/d dn1) of the spring V(dn) = kp/2 max(dn, 0)^2 over a step from
+    the penetration dn0 to dn1: f_avg = (V(dn1) - V(dn0)) / (dn1 - dn0), the discrete
+    gradient, whose work f_avg (dn1 - dn0) is the energy change exactly, also where the
+    contact opens or closes in the step (docs/formulation.md §5.8). Case by case so that no
+    difference cancels: both closed kp (dn0 + dn1); opening (dn0 > 0 >= dn1) kp dn0 r with
+    r = dn0 / (dn0 - dn1); closing (dn0 <= 0 < dn1) kp dn1 r with r = dn1 / (dn1 - dn0)."""
+    kp = np.broadcast_to(kp, np.shape(dn0))
+    share, tangent = np.zeros_like(dn0), np.zeros_like(dn0)
+    both = (dn0 > 0.0) & (dn1 > 0.0)
+    share[both], tangent[both] = kp[both] * (dn0[both] + dn1[both]), kp[both]
+    opening = (dn0 > 0.0) & (dn1 <= 0.0)
+    a, b, k = dn0[opening], dn1[opening], kp[opening]
+    r = a / (a - b)
+    share[opening], tangent[opening] = k * a * r, k * r * r
+    closing = (dn0 <= 0.0) & (dn1 > 0.0)
+    a, b, k = dn0[closing], dn1[closing], kp[closing]
+    r = b / (b - a)
+    share[closing], tangent[closing] = k * b * r, k * r * (2.0 - r)
+    return share, tangent
 
 
 class NormalLaw(ContactLaw):
@@ -336,6 +379,7 @@ class NormalContact(NormalLaw):
                                                "does not close it for touching"),
     }
     contact_frame = True
+    conserving = True
 
     def start_step(self, ctx, inputs):
         c, g = ctx.contacts, ctx.contacts.geometry
@@ -353,11 +397,27 @@ class NormalContact(NormalLaw):
         return NormalResponse(closed, np.where(closed, kp * c.geometry.dn0, 0.0), np.where(closed, kp, 0.0))
 
     def add_frame_blocks(self, ctx, inputs, c, f):
-        g, closed = ctx.contacts.geometry, ctx.contacts.state["closed"]
-        kp = self.param(ctx, "stiffness") * closed
+        cs = ctx.contacts
+        g = cs.geometry
+        if cs.conserving:
+            # every candidate: the end share 2 f_avg - kp max(dn0, 0) of the discrete gradient,
+            # whatever its state, linearised at d_k (Newton; docs/formulation.md §5.8)
+            kp = self.param(ctx, "stiffness")
+            x = cs.normal_increment(cs.linearisation())
+            share, tangent = discrete_gradient_share(kp, g.dn0, g.dn0 + x)
+            c[:, 0, 0] += tangent
+            f[:, 0] += tangent * x - share + kp * np.maximum(g.dn0, 0.0)
+            return True
+        kp = self.param(ctx, "stiffness") * cs.state["closed"]
         c[:, 0, 0] += kp
         f[:, 0] += -kp * g.dn0
         return True
+
+    def start_frame_force(self, ctx, inputs):
+        dn0 = ctx.contacts.geometry.dn0
+        out = np.zeros((dn0.shape[0], 2))
+        out[:, 0] = -self.param(ctx, "stiffness") * np.maximum(dn0, 0.0)
+        return out
 
     def energy(self, ctx, d, inputs=LawInputs()):
         c = ctx.contacts
@@ -396,6 +456,9 @@ class NormalContact(NormalLaw):
     def commit(self, ctx, d, inputs):
         c = ctx.contacts
         dn = c.geometry.dn0 + c.normal_increment(d)
+        if c.conserving:        # the force of the energy kp/2 max(dn, 0)^2, whatever the state
+            c.state["normal_force"] = self.param(ctx, "stiffness") * np.maximum(dn, 0.0)
+            return
         c.state["normal_force"] = np.where(c.state["closed"], self.param(ctx, "stiffness") * dn, 0.0)
 
     def stored_energy(self, ctx):
@@ -478,10 +541,23 @@ class ShearLaw(ContactLaw):
         self.add_stick_frame(ctx, normal, out)
         return out
 
-    def add_stick_frame(self, ctx, normal: NormalResponse, c: np.ndarray) -> None:
+    def add_stick_frame(self, ctx, normal: NormalResponse, c: np.ndarray, factor: float = 1.0) -> None:
         """c (m, 2, 2) += the contact-frame stiffness of the stick spring: C_ss = ks on
-        sticking contacts."""
-        c[:, 1, 1] += self.stiffness(ctx) * self._stick_mask(ctx.contacts, normal)
+        sticking contacts (times ``factor``)."""
+        c[:, 1, 1] += (factor * self.stiffness(ctx)) * self._stick_mask(ctx.contacts, normal)
+
+    def add_memoryless_conserving(self, ctx, normal: NormalResponse, c: np.ndarray, f: np.ndarray,
+                                  slip_factor: np.ndarray) -> None:
+        """The ``conserving`` form of a law that keeps no force from step to step (its start
+        force is 0; docs/formulation.md §5.8): the end share is twice the force it acts with
+        over the step, the stick spring's -ks ds and the slide's constant -s c mu fn0 (the
+        start normal force; no coupling to the normal increment): C_ss = 2 ks, f_s = -2 s c mu fn0."""
+        self.add_stick_frame(ctx, normal, c, 2.0)
+        f[:, 1] += -2.0 * slip_factor * normal.compressive0
+
+    def start_frame_force(self, ctx, inputs):
+        """A law without tangential history holds no force at the start of a step."""
+        return np.zeros((ctx.contacts.count, 2))
 
     def spring_displacement(self, c, d) -> np.ndarray:
         """Displacement the stick spring acts on: the step's ds (laws with history add s0)."""
@@ -494,9 +570,11 @@ class ShearLaw(ContactLaw):
         c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
-        if type(self).limit is ShearLaw.limit:     # the Coulomb cap: one pass of the kernels
+        if c.conserving or type(self).limit is ShearLaw.limit:   # the Coulomb cap: one kernel pass
+            # (the conserving step caps at the start normal force: no tangent; §5.8)
+            tangent = np.zeros_like(normal.tangent) if c.conserving else normal.tangent
             slip, sign, changed = kernels.active().friction_judge(
-                normal.closed, normal.force0, normal.tangent, c.normal_increment(d),
+                normal.closed, normal.force0, tangent, c.normal_increment(d),
                 self.coefficient_factor * self.param(ctx, "friction"), self.stiffness(ctx), s, ds,
                 c.locked, c.state["slipping"], c.state["slip_sign"])
         else:
@@ -584,9 +662,14 @@ class ShearContact(ShearLaw):
         c = ctx.contacts
         return self._slip_mask(c, normal) * c.state["slip_sign"] * 0.5 * self.param(ctx, "friction")
 
+    conserving = True
+
     def add_frame_blocks(self, ctx, inputs, c, f):
         normal = inputs.normal
         a = self._slip_factor(ctx, normal)
+        if ctx.contacts.conserving:
+            self.add_memoryless_conserving(ctx, normal, c, f, a)
+            return True
         self.add_stick_frame(ctx, normal, c)
         coupling = a * normal.tangent
         c[:, 0, 1] += coupling
@@ -619,8 +702,13 @@ class CoulombFriction(ShearLaw):
         c = ctx.contacts
         return self._slip_mask(c, normal) * c.state["slip_sign"] * self.param(ctx, "friction")
 
+    conserving = True
+
     def add_frame_blocks(self, ctx, inputs, c, f):
         normal = inputs.normal
+        if ctx.contacts.conserving:
+            self.add_memoryless_conserving(ctx, normal, c, f, self._slip_factor(ctx, normal))
+            return True
         f[:, 1] += -self._slip_factor(ctx, normal) * normal.compressive0
         self.add_stick_frame(ctx, normal, c)
         return True
@@ -661,14 +749,27 @@ class HistoryShearLaw(ShearLaw):
     def _s0(self, c):
         return c.state["tangential_displacement"]
 
+    conserving = True
+
     def add_frame_blocks(self, ctx, inputs, c, f):
         contacts, normal = ctx.contacts, inputs.normal
         stick = self._stick_mask(contacts, normal)
         slip = self._slip_mask(contacts, normal) * contacts.state["slip_sign"] * self.param(ctx, "friction")
         ks = self.stiffness(ctx)
-        f[:, 1] += -((stick * ks * self._s0(contacts)) + slip * normal.compressive0)
+        if contacts.conserving:
+            # end share 2 f_avg - f_start, f_start = -ks s0: stick f_avg = -ks (s0 + ds/2) (the
+            # usual end force -ks (s0 + ds)); slip f_avg = -s mu fn0 (implicit); open f_avg = 0
+            s0 = self._s0(contacts)
+            f[:, 1] += np.where(stick, -ks * s0, 2.0 * -slip * normal.compressive0 + ks * s0)
+        else:
+            f[:, 1] += -((stick * ks * self._s0(contacts)) + slip * normal.compressive0)
         self.add_stick_frame(ctx, normal, c)
         return True
+
+    def start_frame_force(self, ctx, inputs):
+        out = np.zeros((ctx.contacts.count, 2))
+        out[:, 1] = -self.stiffness(ctx) * ctx.contacts.state.committed["tangential_displacement"]
+        return out
 
     def energy(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
@@ -686,10 +787,15 @@ class HistoryShearLaw(ShearLaw):
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         ks = self.stiffness(ctx)
-        limit = self.limit(ctx, d, normal)
+        trial = self._s0(c) + c.shear_increment(d)
+        if c.conserving:      # the cap judged on (start normal force); a slide under it keeps its spring
+            limit = self.coefficient_factor * self.param(ctx, "friction") * normal.compressive0
+        else:
+            limit = self.limit(ctx, d, normal)
         cap = c.state["slip_sign"] * np.divide(limit, ks, out=np.zeros_like(limit), where=ks > 0)
-        s = np.where(self._stick_mask(c, normal), self._s0(c) + c.shear_increment(d),
-                     np.where(self._slip_mask(c, normal), cap, 0.0))
+        if c.conserving:
+            cap = np.where(np.abs(trial) < np.abs(cap), trial, cap)
+        s = np.where(self._stick_mask(c, normal), trial, np.where(self._slip_mask(c, normal), cap, 0.0))
         s = np.where(ks > 0, s, 0.0)        # no spring (ks = 0, e.g. no overlap yet): no history
         c.state["tangential_displacement"] = s
         c.state["shear_force"] = -ks * s

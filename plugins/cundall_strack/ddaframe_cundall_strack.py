@@ -20,4 +20,6 @@ class CundallStrack(HistoryShearLaw):
     """
 
     name = "cundall_strack"
+    #: the history law's energy-consistent form holds: ks is constant (docs/formulation.md §5.8)
+    conserving = True
     paper_equation = "replaces 31-33 (stick spring with history)"

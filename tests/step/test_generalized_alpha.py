@@ -1,5 +1,6 @@
-"""``generalized_alpha`` (Bossak, rho_infinity): second order on a smooth impact, and where
-the trapezoidal rule gains energy at a stiff contact that opens inside a step, it does not.
+"""``generalized_alpha`` (Bossak, rho_infinity) and ``conserving``: second order on a smooth
+impact, and where the trapezoidal rule gains energy at a stiff contact that opens inside a
+step, they do not.
 
 Orders: the two-disc collision's restitution (closed form in the scene,
 validation/closed_forms.py) at dt = 2e-4 ... 2.5e-5; the test asks >= 1.9 (the issue's
@@ -28,29 +29,31 @@ def collision(integrator, dt):
     return {p.name: (values[p.name], p.reference) for p in m.scene.probes}
 
 
-@pytest.mark.parametrize("rho", [0.0, 0.5, 0.9])
-def test_second_order_on_the_two_disc_collision(rho):
+@pytest.mark.parametrize("integrator", [{"name": "generalized_alpha", "rho_infinity": rho} for rho in (0.0, 0.5, 0.9)]
+                         + ["conserving"])
+def test_second_order_on_the_two_disc_collision(integrator):
     # the restitution (the rebound velocity against the closed form) at dt = 2e-4 ... 2.5e-5:
-    # measured slopes 2.0 (rho 0), 2.03 (rho 0.5); the contact duration, which the probe
+    # measured slopes 2.0 (rho 0), 2.03 (rho 0.5), 2.0 (conserving); the contact duration, which the probe
     # takes from the closing and opening crossings, scatters about its trend (slopes 1.5
     # to 1.9 over these dts for every scheme), so it is not the order measure here
     dts = [2e-4, 1e-4, 5e-5, 2.5e-5]
     errors = []
     for dt in dts:
-        value, reference = collision({"name": "generalized_alpha", "rho_infinity": rho}, dt)["restitution"]
+        value, reference = collision(integrator, dt)["restitution"]
         errors.append(abs(value - reference) / abs(reference))
     slope = np.polyfit(np.log(dts), np.log(errors), 1)[0]
     assert slope >= 1.9, (errors, slope)
 
 
+@pytest.mark.parametrize("integrator", ["generalized_alpha", "conserving"])
 @pytest.mark.parametrize("params, dt", [({"speed": 30.0, "stiffness_ratio": 1e4}, 1e-4),
                                         ({"speed": 10.0, "stiffness_ratio": 100.0}, 1e-3)])
-def test_it_finishes_the_stiff_impacts_where_trapezoidal_gains_energy(params, dt):
+def test_it_finishes_the_stiff_impacts_where_trapezoidal_gains_energy(params, dt, integrator):
     # two cases of the stability campaign (family impact) where trapezoidal stops at step 2
     # on energy growth: the contact force in a0 acts on after the contact opens
     with pytest.raises(HealthStop, match="energy grew"):
         stability.scenes.model(stability.scene("impact", "trapezoidal", dt, **params)).run()
-    record = stability.run_case("impact", "generalized_alpha", dt, diagnose=False, **params)
+    record = stability.run_case("impact", integrator, dt, diagnose=False, **params)
     assert record["finished"] and record["stable"], record["message"]
     assert record["max_energy_growth"] <= 1e-6
     assert math.isfinite(record["max_penetration_ratio"])

@@ -1,0 +1,144 @@
+"""``conserving``: the trapezoidal rule with a0 from the start state and the contact laws'
+energy-consistent forms (docs/formulation.md §5.8).
+
+* The normal spring's share: its trapezoidal work equals the energy change exactly
+  (V(dn1) - V(dn0) = share (dn1 - dn0) / 2), its derivative is the tangent Newton uses, and a
+  contact closed at both ends gets the trapezoidal kp (dn0 + dn1).
+* A frictionless impact keeps its energy (to Newton's tolerance) where the contact opens
+  inside a step (the trapezoidal rule gains energy there; measured +3.4 % at dt 5e-3).
+* With friction (each built-in tangential law and ``cundall_strack``) no step gains energy.
+* Second order, and the campaign's stiff impacts: tests/step/test_generalized_alpha.py.
+* A law whose class does not declare the form itself, and error-controlled steps, are
+  refused with a one-line error.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from ddaframe_validation import stability
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import SCENES
+from ddaframe import Model
+from ddaframe.errors import SceneError
+from ddaframe.terms.contact_terms import NormalContact, discrete_gradient_share, has_conserving_form
+from ddaframe.terms.registry import isolated, register
+
+gaps = st.floats(-1e-2, 1e-2, allow_nan=False)
+
+
+def spring_energy(kp, dn):
+    return 0.5 * kp * np.maximum(dn, 0.0) ** 2
+
+
+@settings(max_examples=200, deadline=None)
+@given(dn0=gaps, dn1=gaps, kp=st.floats(1.0, 1e9))
+def test_the_share_is_the_discrete_gradient(dn0, dn1, kp):
+    a, b = np.array([dn0]), np.array([dn1])
+    share, tangent = discrete_gradient_share(kp, a, b)
+    work = share[0] * (dn1 - dn0) / 2.0
+    change = spring_energy(kp, dn1) - spring_energy(kp, dn0)
+    # round-off: a few operations on numbers of the size of kp dn^2
+    assert abs(work - change) <= 1e-12 * kp * (dn0 * dn0 + dn1 * dn1) + 1e-300
+    if dn0 > 0.0 and dn1 > 0.0:
+        assert share[0] == pytest.approx(kp * (dn0 + dn1), rel=1e-14) and tangent[0] == kp
+    # the tangent is d share / d dn1 (central difference; its error is h^2 / 6 share''')
+    h = 1e-7 * (abs(dn0) + abs(dn1)) + 1e-12
+    if min(abs(dn1 - h), abs(dn1 + h)) > 0 and (dn1 - h) * (dn1 + h) > 0:      # not across dn1 = 0
+        up, _ = discrete_gradient_share(kp, a, b + h)
+        down, _ = discrete_gradient_share(kp, a, b - h)
+        assert tangent[0] == pytest.approx((up[0] - down[0]) / (2 * h), rel=1e-5, abs=1e-9 * kp)
+
+
+def collision(integrator, dt, steps=None):
+    steps = steps or int(round(0.05 / dt))
+    m = Model.from_yaml(SCENES / "two_disc_collision.yaml", [("integrator", integrator), ("time.dt", dt),
+                                                              ("time.steps", steps)])
+    from ddaframe.probes import ProbeRecorder
+    rec = ProbeRecorder(m)
+    e0 = m.energy()["total"]
+    m.run(callback=rec)
+    values = rec.values()
+    return m, e0, {p.name: (values[p.name], p.reference) for p in m.scene.probes}
+
+
+def test_a_frictionless_impact_keeps_its_energy_where_the_trapezoidal_rule_gains():
+    # dt 5e-3: the contact (duration 0.0304 s) lasts 6 steps and opens inside one
+    # the balance is exact up to Newton's stopping gradient (contact.newton.tolerance 1e-8 of
+    # the contact forces) times the step's displacement, over the 6 contact steps: bounded
+    # by 10 x 1e-8 of the energy (measured 7.6e-10)
+    m, e0, _ = collision("conserving", 5e-3, 20)
+    assert m.last_stats.closed == 0                   # the discs have parted
+    assert abs(m.energy()["total"] - e0) <= 10 * 1e-8 * e0
+    t, e0t, _ = collision("trapezoidal", 5e-3, 20)
+    assert t.energy()["total"] - e0t > 1e-2 * e0t    # measured +3.4 %
+
+
+@pytest.mark.parametrize("law", ["shear_contact", "coulomb_friction", "cundall_strack"])
+@pytest.mark.parametrize("dt", [1e-3, 1e-4, 1e-5])
+def test_with_friction_no_step_gains_energy(law, dt):
+    # the campaign's rock on a lining and sand bed (contrast 300, gravity, mu 0.5), with each
+    # friction law: per step the energy may rise only by what Newton leaves (its stopping
+    # gradient, 1e-8 of the contact forces, times the step's displacement: below 1e-8 of
+    # the energy; measured at most 6.0e-11), and the run loses energy to friction
+    scene = stability.contrast_scene(300.0)
+    scene["contact"]["shear"]["law"] = law
+    if law == "cundall_strack":
+        scene["plugins"] = ["ddaframe_cundall_strack"]
+    scene["time"], scene["integrator"] = {"dt": dt, "steps": min(400, int(round(0.01 / dt)))}, "conserving"
+    m = Model.from_dict(scene)
+    e0 = previous = m.energy()["total"]
+    rises = []
+    for _ in range(scene["time"]["steps"]):
+        m.step()
+        e = m.energy()["total"]
+        rises.append(e - previous)
+        previous = e
+    assert max(rises) <= 1e-8 * e0, max(rises) / e0
+    assert previous < e0
+
+
+def test_a_law_without_its_own_form_is_refused_with_a_one_line_error():
+    # a subclass of normal_contact (a Hertz spring, say) does not inherit the conserving form
+    class Stiffer(NormalContact):
+        name = "stiffer_contact_for_the_test"
+    assert has_conserving_form(NormalContact) and not has_conserving_form(Stiffer)
+    with isolated():
+        register(Stiffer)
+        scene = {"time": {"dt": 1e-3, "steps": 1}, "integrator": "conserving",
+                 "materials": {"e": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+                 "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "e"},
+                           {"center": [1.0, 0.0], "radius": 0.5, "material": "e"}],
+                 "contact": {"normal": {"law": "stiffer_contact_for_the_test", "stiffness": 1e4}}}
+        with pytest.raises(SceneError) as info:
+            Model.from_dict(scene)
+    message = str(info.value)
+    assert "\n" not in message and "stiffer_contact_for_the_test" in message
+    assert "allowed:" in message and "normal_contact" in message and "cundall_strack" not in message.split("allowed:")[0]
+
+
+def test_error_control_is_refused_with_a_one_line_error():
+    # the step-size estimate reads the end acceleration, which under conserving holds the
+    # step's average contact forces, not the end state's: no estimate is derived for it
+    with pytest.raises(SceneError) as info:
+        Model.from_yaml(SCENES / "two_disc_collision.yaml",
+                        [("integrator", "conserving"), ("time.tolerance", 1e-3), ("time.steps", None),
+                         ("time.end", 0.05)])
+    message = str(info.value)
+    assert "\n" not in message and "time.tolerance" in message and "allowed: shi" in message
+
+
+def test_a_restored_state_continues_as_the_straight_run():
+    # a0 is formed from the state at every step, so a checkpoint's state_dict is all a
+    # restart needs: the same arithmetic, bit for bit
+    sets = [("integrator", "conserving"), ("time.steps", 40)]
+    straight = Model.from_yaml(SCENES / "rockfall_case2.yaml", sets)
+    straight.step(20)
+    saved = straight.state_dict()
+    straight.step(20)
+    resumed = Model.from_yaml(SCENES / "rockfall_case2.yaml", sets)
+    resumed.load_state_dict(saved)
+    resumed.step(20)
+    assert resumed.state.position.tobytes() == straight.state.position.tobytes()
+    assert resumed.state.rate.tobytes() == straight.state.rate.tobytes()
