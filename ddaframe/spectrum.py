@@ -47,6 +47,8 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
         with_contacts = stage is not None and stage.normal.name not in exclude
         if with_contacts:
             contacts = stage.begin_step(ctx)
+            # the laws' linear springs (not the conserving integrator's step averages)
+            contacts.conserving = False
             # every candidate that overlaps or is within the search distance, judged closed
             stage.close(ctx, -contacts.geometry.dn0 < stage.margin(s, dt))
         system, _ = fixed_system(s.count, [t for t in model.step_terms if t.name not in exclude], ctx)

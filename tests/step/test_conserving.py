@@ -142,3 +142,14 @@ def test_a_restored_state_continues_as_the_straight_run():
     resumed.step(20)
     assert resumed.state.position.tobytes() == straight.state.position.tobytes()
     assert resumed.state.rate.tobytes() == straight.state.rate.tobytes()
+
+
+def test_the_explicit_limit_is_the_scenes_not_the_integrators():
+    # ddaframe.spectrum judges every touching contact closed with its linear spring; the
+    # conserving step's average of a contact that touches (dn0 = 0) has no stiffness at D = 0
+    from ddaframe import spectrum
+    scene = stability.map_scene(1.0)
+    scene["time"] = {"dt": 1e-4, "steps": 1}
+    omega = {name: spectrum.max_frequency(Model.from_dict(dict(scene, integrator=name)))
+             for name in ("shi", "conserving")}
+    assert omega["conserving"] == omega["shi"]
