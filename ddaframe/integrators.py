@@ -48,7 +48,7 @@ class Newmark:
     opening_free: bool = False
     #: the contact laws take their energy-consistent form and a0 is the start state's force
     #: at every step (``conserving``; docs/formulation.md §5.8)
-    discrete_gradient: bool = False
+    energy_consistent: bool = False
     explicit = False
 
     @property
@@ -77,7 +77,7 @@ class CentralDifference:
     explicit = True
     alpha_m = 0.0
     opening_free = False
-    discrete_gradient = False
+    energy_consistent = False
     needs_initial_acceleration = True
     beta = 0.5          # only used if a term asks; the inertia term is not assembled
     gamma = 0.5
@@ -108,7 +108,7 @@ INTEGRATORS = {
     "shi": Newmark("shi", 0.5, 1.0),
     "trapezoidal": Newmark("trapezoidal", 0.25, 0.5),
     "generalized_alpha": generalized_alpha(RHO_INFINITY),
-    "conserving": Newmark("conserving", 0.25, 0.5, discrete_gradient=True),
+    "conserving": Newmark("conserving", 0.25, 0.5, energy_consistent=True),
     "central_difference": CentralDifference(),
 }
 

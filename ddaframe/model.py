@@ -123,14 +123,14 @@ class Model:
         self.contact_stage = composition.contact_stage(scene, self.state)
         if self.contact_stage is not None and self.integrator.opening_free:
             self.contact_stage.keep_start_forces = True
-        if self.contact_stage is not None and self.integrator.discrete_gradient:
+        if self.contact_stage is not None and self.integrator.energy_consistent:
             self.contact_stage.use_conserving()
         self.kinematics = Kinematics(scene, self.state)
         if self.contact_stage is not None:
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
         if scene.stepping is not None:
-            if self.integrator.discrete_gradient:
+            if self.integrator.energy_consistent:
                 raise SceneError(f"time.tolerance: {scene.stepping.tolerance!r} needs an error estimate, which "
                                  "the conserving integrator has not (its end acceleration holds the step's "
                                  "average contact forces); allowed: shi, trapezoidal, generalized_alpha")
@@ -363,7 +363,7 @@ class Model:
         start_time = self.time
         with times.phase("detection"):
             contacts = stage.begin_step(ctx) if stage is not None else None
-        if self.integrator.discrete_gradient:     # a0: the force of the start state (§5.8)
+        if self.integrator.energy_consistent:     # a0: the force of the start state (§5.8)
             s.accel = self._forces(ctx) * (self.scene.dynamics / s.mass_diagonal())
         walls = stage.wall_increments if stage is not None else None
         constraint = self.kinematics.step(start_time, start_time + dt, walls)

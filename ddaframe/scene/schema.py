@@ -953,7 +953,8 @@ class Integrator(StrictModel):
         "rho_infinity; opening contacts do not carry their force into the step), "
         "'conserving' (second order; the contacts' work over each step is their energy change "
         "or a frictional loss, also where they open or close: no energy gained at any dt; "
-        "normal_contact with or without cundall_strack), or 'central_difference' (explicit; "
+        "normal_contact with shear_contact, coulomb_friction or cundall_strack; fixed dt only), or "
+        "'central_difference' (explicit; "
         "stable only for dt < 2 / omega_max).",
     )
     rho_infinity: float = Field(

@@ -364,6 +364,10 @@ class NormalContact(NormalLaw):
     Policy ``open_close``: closed at the start when dn0 > 1e-10 L; after each solve, closed
     iff dn > 1e-10 L (Shi's open-close check); a contact that has changed state
     ``Contacts.LOCK_AFTER`` times in the step stays closed.
+    Under the ``conserving`` integrator (docs/formulation.md §5.8) every candidate, whatever
+    its state, gives the end share 2 f_avg - kp max(dn0, 0) of the discrete gradient
+    f_avg = (V(dn) - V(dn0)) / (dn - dn0), V = kp/2 max(., 0)^2 (``discrete_gradient_share``),
+    linearised at the Newton iterate; its start force is kp max(dn0, 0).
     """
 
     name = "normal_contact"
@@ -734,6 +738,11 @@ class HistoryShearLaw(ShearLaw):
       F_a = -s mu fn0 G_a^T, K = 0 (Shi-type friction load), and on commit s0 = s mu fn / ks,
       the spring at the cap;
     * when the contact opens, s0 = 0.
+
+    Under the ``conserving`` integrator (docs/formulation.md §5.8): start force -ks s0; stick
+    f_avg = -ks (s0 + ds/2) (end share -ks (s0 + ds), as above); slip f_avg = -s mu fn0 (end
+    share -2 s mu fn0 + ks s0), judged and committed at the cap of the start normal force
+    (a slide still under it keeps its spring); open at the end: end share ks s0.
 
     ks is ``stiffness(ctx)`` (the parameter, or one per contact for laws that derive it).
     """
