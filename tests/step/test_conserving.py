@@ -67,7 +67,7 @@ def test_a_frictionless_impact_keeps_its_energy_where_the_trapezoidal_rule_gains
     # dt 5e-3: the contact (duration 0.0304 s) lasts 6 steps and opens inside one
     # the balance is exact up to Newton's stopping gradient (contact.newton.tolerance 1e-8 of
     # the contact forces) times the step's displacement, over the 6 contact steps: bounded
-    # by 10 x 1e-8 of the energy (measured 7.6e-10)
+    # by 10 x 1e-8 of the energy (measured -3.8e-10)
     m, e0, _ = collision("conserving", 5e-3, 20)
     assert m.last_stats.closed == 0                   # the discs have parted
     assert abs(m.energy()["total"] - e0) <= 10 * 1e-8 * e0
