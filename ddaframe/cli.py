@@ -292,6 +292,12 @@ def cmd_study(args) -> int:
     if args.first_dt is not None and not args.first_dt > 0:
         raise_input(f"--first-dt: must be > 0; got {args.first_dt}")
     integrators = study.parse_list(args.integrator, "--integrator", study.allowed_integrators())
+    if tolerances:          # the ladder runs on every line: each needs an error estimate
+        from .integrators import with_error_estimate
+        without = [name for name in integrators if name not in with_error_estimate()]
+        if without:
+            raise_input(f"--tolerance: integrator {without[0]} has no error estimate; allowed with "
+                        f"--tolerance: {', '.join(with_error_estimate())}")
     solvers = study.parse_list(args.solver, "--solver", study.SOLVERS)
     if args.end is not None and not args.end > 0:
         raise_input(f"--end: must be > 0; got {args.end}")

@@ -52,6 +52,13 @@ class Newmark:
     explicit = False
 
     @property
+    def has_error_estimate(self) -> bool:
+        """Whether error-controlled steps (``stepsize``) can estimate the scheme's local error
+        from a1 - a0: not under ``energy_consistent``, whose a1 holds the step's average
+        contact forces, not the end state's."""
+        return not self.energy_consistent
+
+    @property
     def needs_initial_acceleration(self) -> bool:
         return not (self.beta == 0.5 and self.gamma == 1.0)
 
@@ -78,6 +85,7 @@ class CentralDifference:
     alpha_m = 0.0
     opening_free = False
     energy_consistent = False
+    has_error_estimate = True
     needs_initial_acceleration = True
     beta = 0.5          # only used if a term asks; the inertia term is not assembled
     gamma = 0.5
@@ -111,6 +119,11 @@ INTEGRATORS = {
     "conserving": Newmark("conserving", 0.25, 0.5, energy_consistent=True),
     "central_difference": CentralDifference(),
 }
+
+
+def with_error_estimate() -> list[str]:
+    """The integrators error-controlled steps (``time.tolerance``) work with."""
+    return [name for name, integ in INTEGRATORS.items() if integ.has_error_estimate]
 
 
 def make_integrator(name: str, rho_infinity: float | None = None):

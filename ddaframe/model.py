@@ -29,7 +29,7 @@ from .constraints import Kinematics
 from .context import StepContext
 from .contact.report import ContactReport
 from .errors import NumericalError, SceneError
-from .integrators import make_integrator
+from .integrators import make_integrator, with_error_estimate
 from .scene.resolved import ResolvedScene
 from .solvers import make_solver
 from .system import fixed_system
@@ -130,10 +130,11 @@ class Model:
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
         if scene.stepping is not None:
-            if self.integrator.energy_consistent:
+            if not self.integrator.has_error_estimate:
                 raise SceneError(f"time.tolerance: {scene.stepping.tolerance!r} needs an error estimate, which "
-                                 "the conserving integrator has not (its end acceleration holds the step's "
-                                 "average contact forces); allowed: shi, trapezoidal, generalized_alpha")
+                                 f"the {self.integrator.name} integrator has not (its end acceleration holds the "
+                                 f"step's average contact forces); allowed: "
+                                 f"{', '.join(with_error_estimate())}")
             from .stepsize import StepController
             self.steps_planned = None      # the number follows from the error (a cap if set)
             out = scene.output

@@ -356,7 +356,9 @@ example the first one is
         --tolerance 1e-3,1e-4,1e-5,1e-6 --plot wp.png
 
 (the study runs the `--tolerance` ladder on every line; the page's runs have it on
-`generalized_alpha/cg` only).
+`generalized_alpha/cg` only). The page's `conserving` lines are the same study with
+`--integrator conserving` and no `--tolerance`: that integrator has no error estimate, and a
+study that asks for one with it is refused.
 
 Errors are against the reference named in each table: a closed form where the case has
 one, otherwise a finer run (trapezoidal, direct solver, the smallest dt / 4). Wall time is

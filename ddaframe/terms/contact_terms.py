@@ -535,8 +535,10 @@ class ShearLaw(ContactLaw):
         return normal.closed & c.state["slipping"]
 
     def limit(self, ctx, d, normal: NormalResponse) -> np.ndarray:
-        """Friction limit c mu fn of the trial solution."""
-        fn = normal.trial_force(ctx.contacts.normal_increment(d))
+        """Friction limit c mu fn of the trial solution: fn the linearised fn0 + kn E.D, or
+        under the ``conserving`` integrator the start force fn0 (docs/formulation.md §5.8)."""
+        c = ctx.contacts
+        fn = normal.force0 if c.conserving else normal.trial_force(c.normal_increment(d))
         return self.coefficient_factor * self.param(ctx, "friction") * np.maximum(fn, 0.0)
 
     def stick_frame(self, ctx, normal: NormalResponse) -> np.ndarray:
@@ -574,8 +576,8 @@ class ShearLaw(ContactLaw):
         c, normal = ctx.contacts, inputs.normal
         ds = c.shear_increment(d)
         s = self.spring_displacement(c, d)
-        if c.conserving or type(self).limit is ShearLaw.limit:   # the Coulomb cap: one kernel pass
-            # (the conserving step caps at the start normal force: no tangent; §5.8)
+        if type(self).limit is ShearLaw.limit:     # the Coulomb cap: one pass of the kernels
+            # (as ``limit``: under conserving at the start normal force, no tangent)
             tangent = np.zeros_like(normal.tangent) if c.conserving else normal.tangent
             slip, sign, changed = kernels.active().friction_judge(
                 normal.closed, normal.force0, tangent, c.normal_increment(d),
@@ -797,12 +799,9 @@ class HistoryShearLaw(ShearLaw):
         c, normal = ctx.contacts, inputs.normal
         ks = self.stiffness(ctx)
         trial = self._s0(c) + c.shear_increment(d)
-        if c.conserving:      # the cap judged on (start normal force); a slide under it keeps its spring
-            limit = self.coefficient_factor * self.param(ctx, "friction") * normal.compressive0
-        else:
-            limit = self.limit(ctx, d, normal)
+        limit = self.limit(ctx, d, normal)
         cap = c.state["slip_sign"] * np.divide(limit, ks, out=np.zeros_like(limit), where=ks > 0)
-        if c.conserving:
+        if c.conserving:      # a slide still under the cap keeps its spring (§5.8)
             cap = np.where(np.abs(trial) < np.abs(cap), trial, cap)
         s = np.where(self._stick_mask(c, normal), trial, np.where(self._slip_mask(c, normal), cap, 0.0))
         s = np.where(ks > 0, s, 0.0)        # no spring (ks = 0, e.g. no overlap yet): no history

@@ -148,6 +148,8 @@ BAD = {
     "dt-negative": (["--dt=-1e-3"], ["--dt", "'-1e-3'", "> 0"]),
     "unknown-integrator": (["--dt", "1e-3", "--integrator", "shi,euler"], ["--integrator", "'euler'", "trapezoidal"]),
     "unknown-solver": (["--dt", "1e-3", "--solver", "lu"], ["--solver", "'lu'", "direct, cg"]),
+    "tolerance-without-estimate": (["--tolerance", "1e-3", "--integrator", "shi,conserving"],
+                                   ["--tolerance", "conserving", "generalized_alpha"]),
     "json-dir-missing": (["--dt", "1e-3", "--json", "NOWHERE/x.json"], ["--json", "does not exist"]),
 }
 
