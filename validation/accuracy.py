@@ -519,9 +519,9 @@ def scene_advice(data: dict, stiff: dict | None, solution: dict | None = None) -
                             f"({r['wall_s']:.1f} s)" for r in cons[:2])
         out.append("| stiff rock, stiff contacts (omega dt >> 1) | `generalized_alpha` with "
                    "`time.tolerance` 1e-2 (`trapezoidal` stops on energy growth at large dt, `shi` "
-                   "damps the rebound); at a fixed dt above the explicit limit, `conserving` keeps "
-                   "the most of the rebound, but its Newton iterations (where contacts open or close) "
-                   "make it dearer than `trapezoidal` at a 3 times smaller dt "
+                   "damps the rebound); for a fixed dt far above the explicit limit, `conserving` "
+                   "(the cheapest fixed dt within 2 % here, at about twice the tolerance run's cost: "
+                   "Newton where contacts open, close or slide; no error estimate) "
                    f"| stiff rockfall (below), error <= 2 %: fixed "
                    f"{_stiff_setting(fixed)}; {_stiff_setting(ctl)}{ratio}{cons_text} |")
     out.append("| quasi-static (bring a packing or slope to rest) | `shi` with `integrator.dynamics: 0` "

@@ -312,6 +312,25 @@ def discrete_gradient_share(kp, dn0, dn1):
     return share, tangent
 
 
+
+def slide_share(ks, s0, ds, sigma, cap):
+    """(2 f_avg - f_start, -d/d ds of it) of a tangential spring with history that slides
+    in direction sigma (+-1) over a step of shear displacement ds: from s0 the spring is
+    loaded to the Coulomb cap (force ``cap`` >= 0), then the contact slides, so that f_avg ds
+    is the work of that path exactly: with the force gap a = max(cap - sigma ks s0, 0) and
+    W = sigma ks ds, f_avg = -sigma (cap - a^2 / (2 W)) for W >= a (f_start = -ks s0,
+    docs/formulation.md §5.8). For W < a the spring has not reached the cap: the stick
+    spring's share -ks (s0 + ds), slope ks, which it meets with value and slope at W = a. With
+    a = 0 (sliding from the cap, or the cap fell below the spring) it is the constant slide
+    -2 sigma cap + ks s0 for every ds. The derivative is ks (a / W)^2, between 0 and ks."""
+    gap = np.maximum(cap - sigma * ks * s0, 0.0)
+    w = sigma * ks * ds
+    width = np.maximum(w, gap)
+    r = np.divide(gap, width, out=np.zeros_like(width), where=width > 0.0)      # in [0, 1]
+    spring = (w < gap) & (gap > 0.0)          # still on the spring's path to the cap
+    share = np.where(spring, -ks * (s0 + ds), -2.0 * sigma * cap + ks * s0 + sigma * gap * r)
+    return share, ks * r * r
+
 class NormalLaw(ContactLaw):
     """Base of normal laws: the closing rule and the linearised normal force."""
 
@@ -742,9 +761,11 @@ class HistoryShearLaw(ShearLaw):
     * when the contact opens, s0 = 0.
 
     Under the ``conserving`` integrator (docs/formulation.md §5.8): start force -ks s0; stick
-    f_avg = -ks (s0 + ds/2) (end share -ks (s0 + ds), as above); slip f_avg = -s mu fn0 (end
-    share -2 s mu fn0 + ks s0), judged and committed at the cap of the start normal force
-    (a slide still under it keeps its spring); open at the end: end share ks s0.
+    f_avg = -ks (s0 + ds/2) (end share -ks (s0 + ds), as above); slip: the spring's path to
+    the cap of the start normal force, then the slide, f_avg = -s (mu fn0 - a^2 / (2 ks s ds))
+    with a = max(mu fn0 - s ks s0, 0) (end share 2 f_avg + ks s0, nonlinear in ds: Newton),
+    judged and committed at that cap (a slide still under it keeps its spring); open at the
+    end: end share ks s0.
 
     ks is ``stiffness(ctx)`` (the parameter, or one per contact for laws that derive it).
     """
@@ -769,9 +790,15 @@ class HistoryShearLaw(ShearLaw):
         ks = self.stiffness(ctx)
         if contacts.conserving:
             # end share 2 f_avg - f_start, f_start = -ks s0: stick f_avg = -ks (s0 + ds/2) (the
-            # usual end force -ks (s0 + ds)); slip f_avg = -s mu fn0 (implicit); open f_avg = 0
+            # usual end force -ks (s0 + ds)); slip: the spring's path to the cap, then the
+            # slide (``slide_share``), linearised at the Newton iterate; open f_avg = 0
             s0 = self._s0(contacts)
-            f[:, 1] += np.where(stick, -ks * s0, 2.0 * -slip * normal.compressive0 + ks * s0)
+            sliding = self._slip_mask(contacts, normal)
+            ds = contacts.shear_increment(contacts.linearisation())     # the Newton iterate
+            share, tangent = slide_share(ks, s0, ds, contacts.state["slip_sign"],
+                                         self.param(ctx, "friction") * normal.compressive0)
+            f[:, 1] += np.where(stick, -ks * s0, np.where(sliding, share + tangent * ds, ks * s0))
+            c[:, 1, 1] += np.where(sliding, tangent, 0.0)
         else:
             f[:, 1] += -((stick * ks * self._s0(contacts)) + slip * normal.compressive0)
         self.add_stick_frame(ctx, normal, c)

@@ -4,6 +4,9 @@ energy-consistent forms (docs/formulation.md §5.8).
 * The normal spring's share: its trapezoidal work equals the energy change exactly
   (V(dn1) - V(dn0) = share (dn1 - dn0) / 2), its derivative is the tangent Newton uses, and a
   contact closed at both ends gets the trapezoidal kp (dn0 + dn1).
+* The history spring's slide: its work is that of the path (the spring loaded to the cap,
+  then Coulomb's slide), it meets the stick share with value and slope, and its derivative
+  is the tangent Newton uses.
 * A frictionless impact keeps its energy (to Newton's tolerance) where the contact opens
   inside a step (the trapezoidal rule gains energy there; measured +3.4 % at dt 5e-3).
 * With friction (each built-in tangential law and ``cundall_strack``) no step gains energy.
@@ -22,7 +25,8 @@ from hypothesis import strategies as st
 from conftest import SCENES
 from ddaframe import Model
 from ddaframe.errors import SceneError
-from ddaframe.terms.contact_terms import NormalContact, discrete_gradient_share, has_conserving_form
+from ddaframe.terms.contact_terms import (NormalContact, discrete_gradient_share, has_conserving_form,
+                                         slide_share)
 from ddaframe.terms.registry import isolated, register
 
 gaps = st.floats(-1e-2, 1e-2, allow_nan=False)
@@ -50,6 +54,41 @@ def test_the_share_is_the_discrete_gradient(dn0, dn1, kp):
         down, _ = discrete_gradient_share(kp, a, b - h)
         assert tangent[0] == pytest.approx((up[0] - down[0]) / (2 * h), rel=1e-5, abs=1e-9 * kp)
 
+
+
+@settings(max_examples=300, deadline=None)
+@given(s0=st.floats(-1e-2, 1e-2), ds=st.floats(-1e-2, 1e-2), sigma=st.sampled_from([-1.0, 1.0]),
+       cap=st.just(0.0) | st.floats(1e-6, 1e3), ks=st.floats(1.0, 1e9))
+def test_the_slide_share_is_the_work_of_the_path(s0, ds, sigma, cap, ks):
+    def a(x):
+        return np.array([x])
+    share, tangent = (float(x[0]) for x in slide_share(ks, a(s0), a(ds), sigma, cap))
+    work = 0.5 * (share - ks * s0) * ds              # f_avg ds, f_avg = (share + f_start) / 2
+    gap = max(cap - sigma * ks * s0, 0.0)
+    w = sigma * ks * ds
+    # round-off: a few operations on the spring's energy and the cap's work
+    tol = 1e-12 * (ks * (s0 * s0 + ds * ds) + cap * abs(ds)) + 1e-300
+    if gap == 0.0:                 # sliding from the cap (or the cap fell below the spring)
+        assert work == pytest.approx(-sigma * cap * ds, abs=tol)
+    elif w < gap:                  # not at the cap yet: the stick spring, exactly
+        assert share == -ks * (s0 + ds) and tangent == ks
+    else:                          # loaded to the cap sigma cap / ks, then slides the rest
+        q = sigma * cap / ks
+        path = -0.5 * ks * (q * q - s0 * s0) - cap * (sigma * ds - gap / ks)
+        assert work == pytest.approx(path, abs=tol)
+        assert 0.0 <= tangent <= ks
+        # the tangent is -d share / d ds (central difference on the slide's side of W = a;
+        # its relative error is of order (h / ds)^2)
+        h = 1e-6 * abs(ds)
+        if sigma * ks * (ds - sigma * h) > gap:
+            up, _ = slide_share(ks, a(s0), a(ds + h), sigma, cap)
+            down, _ = slide_share(ks, a(s0), a(ds - h), sigma, cap)
+            assert -(up[0] - down[0]) / (2 * h) == pytest.approx(tangent, rel=1e-4, abs=1e-9 * ks)
+    if gap > 0.0:                  # where the spring reaches the cap: the value and slope of stick
+        at = sigma * gap / ks
+        value, slope = slide_share(ks, a(s0), a(at), sigma, cap)
+        assert value[0] == pytest.approx(-ks * (s0 + at), rel=1e-12, abs=1e-12 * (cap + ks * abs(s0)))
+        assert slope[0] == pytest.approx(ks, rel=1e-12)
 
 def collision(integrator, dt, steps=None):
     steps = steps or int(round(0.05 / dt))
