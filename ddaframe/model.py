@@ -412,6 +412,11 @@ class Model:
         if constraint is not None:
             d = constraint.impose(d)
         newton = has_contacts and stage.nonlinear
+        loose = None              # Newton's tolerance in rounds that still change states
+        if newton:
+            spec = self.scene.contact.newton
+            rt = spec.round_tolerance
+            loose = rt if rt is not None and rt > spec.tolerance else None
         opening_free = has_contacts and self.integrator.opening_free
         a0, start_base, opened = s.accel, base, None
         if newton:                 # nonlinear laws linearise at the predicted motion first
@@ -428,11 +433,15 @@ class Model:
                 system = reduce(stage.system(base, ctx) if has_contacts else base)
             d = self._solve(system, d, stats)
             stats.contact_iterations += 1
+            spent = stats.newton_iterations
             if newton and np.all(np.isfinite(d)):
-                d = self._newton(ctx, base, d, stats, reduce)
+                d = self._newton(ctx, base, d, stats, reduce, loose)
             if not has_contacts or not np.all(np.isfinite(d)):
                 break
             changed = stage.judge(ctx, contacts.local(d))
+            if not changed and loose is not None:   # converge the settled round, judge again
+                d = self._newton(ctx, base, d, stats, reduce, spent=stats.newton_iterations - spent)
+                changed = np.all(np.isfinite(d)) and stage.judge(ctx, contacts.local(d))
             if ctx.policy == "paper" or not changed:
                 break
         else:
@@ -490,17 +499,21 @@ class Model:
         apart with gradients 1e-6 to 3e-5 of the contact forces (the stability campaign's map)."""
         return gradient >= 0.5 * best and np.abs(d - last).max(initial=0.0) <= 1e-6 * np.abs(d).max(initial=0.0)
 
-    def _newton(self, ctx, base, d: np.ndarray, stats: StepStats, reduce=lambda system: system) -> np.ndarray:
+    def _newton(self, ctx, base, d: np.ndarray, stats: StepStats, reduce=lambda system: system,
+                tolerance: float | None = None, spent: int = 0) -> np.ndarray:
         """Newton on the total energy at fixed contact states: re-linearise the nonlinear laws
         at d and solve again until the largest entry of the gradient K(d) d - F(d) is below
-        ``contact.newton.tolerance`` times the largest contact force entry (docs/formulation.md §6.5). The linear terms' blocks are exact, so
-        each solve is a Newton step of the whole system."""
+        ``tolerance`` (default ``contact.newton.tolerance``) times the largest contact force
+        entry (docs/formulation.md §6.5). The linear terms' blocks are exact, so each solve is
+        a Newton step of the whole system. ``spent``: iterations this round has already taken
+        (``contact.newton.max_iterations`` caps the round's total)."""
         spec = self.scene.contact.newton
+        tolerance = spec.tolerance if tolerance is None else tolerance
         fixed = reduce(base)          # the step-fixed part alone, for the contact forces' scale
         best, last = float("inf"), None
-        for k in range(spec.max_iterations + 1):
+        for k in range(spent, spec.max_iterations + 1):
             system, gradient, scale, floor = self._residual(ctx, base, fixed, d, reduce)
-            if (gradient <= max(spec.tolerance * scale, floor) or not np.isfinite(gradient)
+            if (gradient <= max(tolerance * scale, floor) or not np.isfinite(gradient)
                     or (last is not None and self._stalled(gradient, best, d, last))):
                 return d
             if k == spec.max_iterations:

@@ -3,6 +3,7 @@ converged run, with steps and wall time.
 
     python -m ddaframe_validation.stiff_rockfall SCENE.yaml [--runs shi:1e-4,generalized_alpha:3e-5,...]
         [--tolerances generalized_alpha@1e-2,...] [--reference trapezoidal:5e-6,generalized_alpha:5e-6]
+        [--set KEY=VALUE ...]
 
 SCENE is the rigid-disc rockfall Case 1 with stiff contacts (the shared
 rockfall_case1_rigid_stiff.yaml: 401 discs, springs 1e8, the cundall_strack law, rock of
@@ -10,7 +11,8 @@ r = 0.3 at 10 m/s); the rock is the last disc and its rebound displacement at 25
 measured value. ``integrator:dt`` is a run with steps of dt, ``integrator@tolerance`` one
 with error-controlled steps (``time.tolerance``, first step 1e-4 s, no output time in
 between to land on). The reference is the mean of the reference runs (their spread says
-how far they are converged). One thread; a run that stops on a health check is reported with its
+how far they are converged). ``--set`` changes the scene of every run, as ``ddaframe run
+--set`` does. One thread; a run that stops on a health check is reported with its
 step and check. Prints a Markdown table.
 """
 from __future__ import annotations
@@ -25,17 +27,18 @@ END = 0.025
 FIRST_DT = 1e-4
 
 
-def run(scene: str, integrator: str, dt: float | None, tolerance: float | None = None) -> dict:
+def run(scene: str, integrator: str, dt: float | None, tolerance: float | None = None,
+        extra=()) -> dict:
     """One run to 25 ms (steps of dt, or error-controlled with ``tolerance``): the rock's
     upward displacement, steps, rejected steps, wall time, open-close rounds per step, or
-    where it stopped."""
+    where it stopped. ``extra``: more (key, value) assignments of the scene."""
     from ddaframe import Model
     from ddaframe.errors import HealthStop
     sets = [("integrator", {"name": integrator}), ("time.dt", dt), ("time.end", END)]
     if tolerance is not None:
         sets = [("integrator", {"name": integrator}), ("time.dt", FIRST_DT), ("time.end", END),
                 ("time.tolerance", tolerance), ("output.every", int(round(END / FIRST_DT)))]
-    m = Model.from_yaml(scene, sets)
+    m = Model.from_yaml(scene, sets + list(extra))
     y0 = float(m.state.position[-1, 1])
     rounds, rejected, stopped = 0, 0, None
     t0 = perf_counter()
@@ -92,14 +95,22 @@ def main(argv=None) -> int:
                    help="error-controlled runs, integrator@tolerance, comma-separated")
     p.add_argument("--reference", default="trapezoidal:5e-6,generalized_alpha:5e-6")
     p.add_argument("--json", help="also write the runs and the reference as JSON here")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="change the scene of every run (repeatable), e.g. contact.newton.round_tolerance=1e-3")
     a = p.parse_args(argv)
-    refs = [run(a.scene, *spec) for spec in _pairs(a.reference)]
+    from ddaframe.errors import SceneError
+    from ddaframe.scene.overrides import parse_assignment
+    try:
+        extra = [parse_assignment(text) for text in a.set]
+    except SceneError as exc:
+        p.error(str(exc))
+    refs = [run(a.scene, *spec, extra=extra) for spec in _pairs(a.reference)]
     good = [r["uy"] for r in refs if not r["stopped"]]
     if not good:
         print("every reference run stopped", file=sys.stderr)
         return 3
     reference = sum(good) / len(good)
-    rows = [run(a.scene, *spec) for spec in _pairs(a.runs) + _pairs(a.tolerances)]
+    rows = [run(a.scene, *spec, extra=extra) for spec in _pairs(a.runs) + _pairs(a.tolerances)]
     used = ", ".join(f"{r['integrator']} dt {r['dt']:g}: {r['uy']:.5f}" for r in refs)
     print(f"reference: {reference:.5f} m (mean of {used})\n")
     print(table(rows + refs, reference))

@@ -433,7 +433,8 @@ def _contact(contact: schema.Contact | None, materials: Materials, report: Repor
         normal=normal,
         shear=shear,
         **others,
-        newton=NewtonSpec(tolerance=contact.newton.tolerance, max_iterations=contact.newton.max_iterations),
+        newton=NewtonSpec(tolerance=contact.newton.tolerance, max_iterations=contact.newton.max_iterations,
+                          round_tolerance=contact.newton.round_tolerance),
         pairs=_pair_overrides(contact, materials, report),
         detection=Detection(
             policy=contact.detection.policy,

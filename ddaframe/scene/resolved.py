@@ -93,7 +93,8 @@ class Detection:
 @dataclass(frozen=True)
 class NewtonSpec:
     tolerance: float = 1e-8       # |K D - F|_max <= tolerance * max(|F|_max, |K D|_max)
-    max_iterations: int = 25
+    max_iterations: int = 60
+    round_tolerance: float | None = None  # the same in open-close rounds (None: tolerance)
 
 
 @dataclass(frozen=True)

@@ -612,9 +612,20 @@ class Newton(StrictModel):
         json_schema_extra=unit("-"),
     )
     max_iterations: int = Field(
-        default=60, ge=1, description="Newton iterations per solve before the step fails (health check "
-        "'newton'). The conserving integrator's closing contacts take up to 45 at kp / E = 1e12 and "
+        default=60, ge=1, description="Newton iterations per open-close round (at `round_tolerance` and "
+        "then at `tolerance` together) before the step fails (health check 'newton'). The conserving integrator's closing contacts take up to 45 at kp / E = 1e12 and "
         "dt 1e-2 (the stability campaign's map).",
+        json_schema_extra=unit("-"),
+    )
+    round_tolerance: float | None = Field(
+        default=None, gt=0, lt=1,
+        description="Newton's tolerance in the open-close rounds, or none (the default): every round "
+        "converges to `tolerance`. Set (above `tolerance`), each round's Newton stops at this fraction "
+        "and the contacts are judged; the round whose judgement changes nothing is then converged to "
+        "`tolerance` and judged again, so an accepted step meets `tolerance` with states that the "
+        "judgement keeps. 1e-3 made `conserving` 1.2 to 1.3 times faster on the stiff rockfall, but "
+        "one run of the stability campaign (kp / E = 1e12) then stopped on `newton` "
+        "(docs/formulation.md §6.5).",
         json_schema_extra=unit("-"),
     )
 

@@ -192,3 +192,32 @@ def test_the_explicit_limit_is_the_scenes_not_the_integrators():
     omega = {name: spectrum.max_frequency(Model.from_dict(dict(scene, integrator=name)))
              for name in ("shi", "conserving")}
     assert omega["conserving"] == omega["shi"]
+
+
+@pytest.mark.parametrize("law,dt,steps", [("cundall_strack", 1e-3, 10), ("shear_contact", 1e-4, 100)])
+def test_loose_newton_in_unsettled_rounds_keeps_the_accepted_states(law, dt, steps):
+    # contact.newton.round_tolerance: a round whose judgement changes states stops Newton at
+    # 1e-3; the settled round is converged to contact.newton.tolerance (1e-8) and judged
+    # again. Both runs accept converged states the judgement keeps, so their end positions
+    # agree to the order of that tolerance (measured at most 6.3e-9 of the displacement in
+    # these and the two other combinations; bound 1e-7), with fewer Newton iterations
+    # (measured 11 against 30 and 11 against 29)
+    runs = {}
+    for rt in (1e-3, 1e-8):
+        scene = stability.contrast_scene(300.0)
+        scene["contact"]["shear"]["law"] = law
+        if law == "cundall_strack":
+            scene["plugins"] = ["ddaframe_cundall_strack"]
+        scene["contact"]["newton"] = {"round_tolerance": rt}
+        scene["time"], scene["integrator"] = {"dt": dt, "steps": steps}, "conserving"
+        m = Model.from_dict(scene)
+        x0, newton, multi = m.state.position.copy(), 0, 0
+        for _ in range(steps):
+            m.step()
+            newton += m.last_stats.newton_iterations
+            multi += m.last_stats.contact_iterations > 1
+        runs[rt] = (m.state.position - x0, newton, multi)
+    (loose, n_loose, _), (tight, n_tight, multi) = runs[1e-3], runs[1e-8]
+    assert multi > 0                        # some steps needed more than one round
+    assert np.abs(loose - tight).max() <= 1e-7 * np.abs(tight).max()
+    assert n_loose < n_tight
