@@ -102,9 +102,9 @@ def main(argv=None) -> int:
     from ddaframe.scene.overrides import parse_assignment
     try:
         extra = [parse_assignment(text) for text in a.set]
-    except SceneError as exc:
+        refs = [run(a.scene, *spec, extra=extra) for spec in _pairs(a.reference)]
+    except SceneError as exc:         # (a bad value stops the first run, before any output)
         p.error(str(exc))
-    refs = [run(a.scene, *spec, extra=extra) for spec in _pairs(a.reference)]
     good = [r["uy"] for r in refs if not r["stopped"]]
     if not good:
         print("every reference run stopped", file=sys.stderr)
