@@ -612,9 +612,10 @@ class Newton(StrictModel):
         json_schema_extra=unit("-"),
     )
     max_iterations: int = Field(
-        default=60, ge=1, description="Newton iterations per open-close round (at `round_tolerance` and "
-        "then at `tolerance` together) before the step fails (health check 'newton'). The conserving integrator's closing contacts take up to 45 at kp / E = 1e12 and "
-        "dt 1e-2 (the stability campaign's map).",
+        default=60, ge=1, description="Newton iterations per open-close round (at `round_tolerance` "
+        "and then at `tolerance` together) before the step fails (health check 'newton'). The "
+        "conserving integrator's closing contacts take up to 45 at kp / E = 1e12 and dt 1e-2 (the "
+        "stability campaign's map).",
         json_schema_extra=unit("-"),
     )
     round_tolerance: float | None = Field(

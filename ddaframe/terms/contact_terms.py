@@ -312,7 +312,6 @@ def discrete_gradient_share(kp, dn0, dn1):
     return share, tangent
 
 
-
 def slide_share(ks, s0, ds, sigma, cap):
     """(2 f_avg - f_start, -d/d ds of it) of a tangential spring with history that slides
     in direction sigma (+-1) over a step of shear displacement ds: from s0 the spring is
@@ -330,6 +329,7 @@ def slide_share(ks, s0, ds, sigma, cap):
     spring = (w < gap) & (gap > 0.0)          # still on the spring's path to the cap
     share = np.where(spring, -ks * (s0 + ds), -2.0 * sigma * cap + ks * s0 + sigma * gap * r)
     return share, ks * r * r
+
 
 class NormalLaw(ContactLaw):
     """Base of normal laws: the closing rule and the linearised normal force."""
@@ -794,9 +794,9 @@ class HistoryShearLaw(ShearLaw):
             # slide (``slide_share``), linearised at the Newton iterate; open f_avg = 0
             s0 = self._s0(contacts)
             sliding = self._slip_mask(contacts, normal)
-            ds = contacts.shear_increment(contacts.linearisation())     # the Newton iterate
-            share, tangent = slide_share(ks, s0, ds, contacts.state["slip_sign"],
-                                         self.param(ctx, "friction") * normal.compressive0)
+            at = contacts.linearisation()                  # the Newton iterate
+            ds = contacts.shear_increment(at)
+            share, tangent = slide_share(ks, s0, ds, contacts.state["slip_sign"], self.limit(ctx, at, normal))
             f[:, 1] += np.where(stick, -ks * s0, np.where(sliding, share + tangent * ds, ks * s0))
             c[:, 1, 1] += np.where(sliding, tangent, 0.0)
         else:
