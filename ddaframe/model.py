@@ -497,7 +497,12 @@ class Model:
         round-off, of |K| |d|, can stay above the floor, which is of |K d|: the conserving
         integrator's springs of kp / E = 1e10 to 1e12 at dt 1e-3 cycle between two d 7e-8
         apart with gradients 1e-6 to 3e-5 of the contact forces (the stability campaign's map)."""
-        return gradient >= 0.5 * best and np.abs(d - last).max(initial=0.0) <= 1e-6 * np.abs(d).max(initial=0.0)
+        return gradient >= 0.5 * best and Model._near(d, last)
+
+    @staticmethod
+    def _near(d: np.ndarray, other: np.ndarray) -> bool:
+        """d and ``other`` differ by at most 1e-6 of d's largest entry."""
+        return np.abs(d - other).max(initial=0.0) <= 1e-6 * np.abs(d).max(initial=0.0)
 
     def _newton(self, ctx, base, d: np.ndarray, stats: StepStats, reduce=lambda system: system,
                 tolerance: float | None = None, spent: int = 0) -> np.ndarray:
@@ -506,7 +511,13 @@ class Model:
         ``tolerance`` (default ``contact.newton.tolerance``) times the largest contact force
         entry (docs/formulation.md §6.5). The linear terms' blocks are exact, so each solve is
         a Newton step of the whole system. ``spent``: iterations this round has already taken
-        (``contact.newton.max_iterations`` caps the round's total)."""
+        (``contact.newton.max_iterations`` caps the round's total).
+
+        An iterate equal to the one two iterations back, farther from the last one than the
+        stall rule accepts, is a 2-cycle that Newton, a function of d, would repeat to the cap:
+        the next iterate is then the midpoint of the two (met where closing contacts at
+        kp / E = 1e12 alternate between two branches, §6.5). A run that converges without it
+        never meets one, so it changes nothing else."""
         spec = self.scene.contact.newton
         tolerance = spec.tolerance if tolerance is None else tolerance
         fixed = reduce(base)          # the step-fixed part alone, for the contact forces' scale
@@ -518,8 +529,11 @@ class Model:
                 return d
             if k == spec.max_iterations:
                 break
-            best, last, d = min(best, gradient), d, self._solve(system, d, stats)
+            new = self._solve(system, d, stats)
             stats.newton_iterations += 1
+            if last is not None and np.array_equal(new, last) and not self._near(new, d):
+                new = 0.5 * (d + last)                 # a 2-cycle: go between the two
+            best, last, d = min(best, gradient), d, new
         raise _Failed(health.Failure(
             "newton", f"Newton did not converge in {spec.max_iterations} iterations (gradient "
             f"{gradient:.3g} of {scale:.3g})", gradient / scale if scale else float("inf"),

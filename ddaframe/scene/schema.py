@@ -625,8 +625,8 @@ class Newton(StrictModel):
         "and the contacts are judged; the round whose judgement changes nothing is then converged to "
         "`tolerance` and judged again, so an accepted step meets `tolerance` with states that the "
         "judgement keeps. 1e-3 made `conserving` 1.2 to 1.3 times faster on the stiff rockfall, but "
-        "one run of the stability campaign (kp / E = 1e12) then stopped on `newton` "
-        "(docs/formulation.md §6.5).",
+        "the stiffest runs of the stability campaign (kp / E = 1e10 and 1e12) then gained more "
+        "energy (docs/formulation.md §6.5).",
         json_schema_extra=unit("-"),
     )
 

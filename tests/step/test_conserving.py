@@ -221,3 +221,15 @@ def test_loose_newton_in_unsettled_rounds_keeps_the_accepted_states(law, dt, ste
     assert multi > 0                        # some steps needed more than one round
     assert np.abs(loose - tight).max() <= 1e-7 * np.abs(tight).max()
     assert n_loose < n_tight
+
+
+def test_newton_leaves_an_exact_two_cycle():
+    # the campaign's map column at kp / E = 1e12, dt 1e-3, with a loose Newton in unsettled
+    # rounds: at step 6 the tight Newton alternated bit for bit between two iterates 5.9e-9
+    # apart (gradients 7.2e-5 and 3.8e-5 of the contact forces) and stopped at
+    # max_iterations; from the cycle's midpoint it converges
+    scene = stability.map_scene(1e12)
+    scene["integrator"], scene["time"] = "conserving", {"dt": 1e-3, "steps": 10}
+    scene.setdefault("contact", {})["newton"] = {"round_tolerance": 1e-3}
+    m = Model.from_dict(scene).run()
+    assert m.step_count == 10
