@@ -785,22 +785,20 @@ class HistoryShearLaw(ShearLaw):
 
     def add_frame_blocks(self, ctx, inputs, c, f):
         contacts, normal = ctx.contacts, inputs.normal
-        stick = self._stick_mask(contacts, normal)
-        slip = self._slip_mask(contacts, normal) * contacts.state["slip_sign"] * self.param(ctx, "friction")
-        ks = self.stiffness(ctx)
+        stick, sliding = self._stick_mask(contacts, normal), self._slip_mask(contacts, normal)
+        ks, s0, sign = self.stiffness(ctx), self._s0(contacts), contacts.state["slip_sign"]
         if contacts.conserving:
             # end share 2 f_avg - f_start, f_start = -ks s0: stick f_avg = -ks (s0 + ds/2) (the
             # usual end force -ks (s0 + ds)); slip: the spring's path to the cap, then the
             # slide (``slide_share``), linearised at the Newton iterate; open f_avg = 0
-            s0 = self._s0(contacts)
-            sliding = self._slip_mask(contacts, normal)
             at = contacts.linearisation()                  # the Newton iterate
             ds = contacts.shear_increment(at)
-            share, tangent = slide_share(ks, s0, ds, contacts.state["slip_sign"], self.limit(ctx, at, normal))
+            share, tangent = slide_share(ks, s0, ds, sign, self.limit(ctx, at, normal))
             f[:, 1] += np.where(stick, -ks * s0, np.where(sliding, share + tangent * ds, ks * s0))
             c[:, 1, 1] += np.where(sliding, tangent, 0.0)
         else:
-            f[:, 1] += -((stick * ks * self._s0(contacts)) + slip * normal.compressive0)
+            slip = sliding * sign * self.param(ctx, "friction")
+            f[:, 1] += -((stick * ks * s0) + slip * normal.compressive0)
         self.add_stick_frame(ctx, normal, c)
         return True
 
