@@ -54,8 +54,9 @@ class Newmark:
     @property
     def has_error_estimate(self) -> bool:
         """Whether error-controlled steps (``stepsize``) can estimate the scheme's local error
-        from a1 - a0: not under ``energy_consistent``, whose a1 holds the step's average
-        contact forces, not the end state's."""
+        from a1 - a0: not under ``energy_consistent``, which damps no mode, so that the
+        estimate of its unresolved stiff oscillations asks for steps that resolve them
+        (measured, docs/formulation.md §5.8)."""
         return not self.energy_consistent
 
     @property

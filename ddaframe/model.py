@@ -132,8 +132,9 @@ class Model:
         if scene.stepping is not None:
             if not self.integrator.has_error_estimate:
                 raise SceneError(f"time.tolerance: {scene.stepping.tolerance!r} needs an error estimate, which "
-                                 f"the {self.integrator.name} integrator has not (its end acceleration holds the "
-                                 f"step's average contact forces); allowed: "
+                                 f"the {self.integrator.name} integrator has not (it damps no mode, and the estimate "
+                                 f"of its undamped stiff oscillations asks for steps that resolve them, "
+                                 f"docs/formulation.md §5.8); allowed: "
                                  f"{', '.join(with_error_estimate())}")
             from .stepsize import StepController
             self.steps_planned = None      # the number follows from the error (a cap if set)

@@ -1,9 +1,9 @@
-"""Error against run time for the four cases of docs/accuracy.md, and the page itself.
+"""Error against run time for the five cases of docs/accuracy.md, and the page itself.
 
     python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
     python -m ddaframe_validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json
 
-The first command runs the studies (about 6 minutes on 2 cores) and draws one
+The first command runs the studies (about 8 minutes on one core) and draws one
 work-precision diagram per case; the second writes the page from the JSON only, so
 every number in it is a measured one (a test regenerates it and compares).
 """
@@ -53,10 +53,21 @@ STUDIES = {
         title="Rockfall Case 2 (paper section 4): settlement at 25 ms",
         about="436 discs: rock at 10 m/s on a hexagonal sand bed over the lining. The reference "
               "is a finer run; the paper's 0.143 m is compared in docs/validation.md."),
+    "rockfall_case2_history": dict(
+        scene=HERE / "scenes" / "rockfall_case2_history.yaml", dts=LADDER + (2e-5,), end=0.025,
+        tolerances=(1e-1, 1e-2, 1e-3),
+        title="Rockfall Case 2 with a history shear law",
+        about="Case 2 with `cundall_strack` (a stick spring kept from step to step, ks = kn, "
+              "friction 0.5) in place of the paper's `shear_contact`, whose stick spring acts on "
+              "each step's increment only (section *What dt changes in Case 2* below). The "
+              "reference is a finer run."),
 }
 
 
-def run_all(names, json_path: Path | None, figures: Path | None, progress=print) -> dict:
+def run_all(names, json_path: Path | None, figures: Path | None, progress=print,
+            merge: bool = False) -> dict:
+    """Run the studies ``names``; with ``merge`` the other cases of an existing ``json_path``
+    are kept (in the order of ``STUDIES``), so that one case can be run again alone."""
     out = {}
     for name in names:
         spec = STUDIES[name]
@@ -71,6 +82,10 @@ def run_all(names, json_path: Path | None, figures: Path | None, progress=print)
             figures.mkdir(parents=True, exist_ok=True)
             plots.work_precision(result, figures / f"accuracy_{name}.png", title=spec["title"])
     out = _jsonable(out)        # NaN -> null, as in the file
+    if merge and json_path is not None and json_path.is_file():
+        kept = json.loads(json_path.read_text())
+        kept.update(out)
+        out = {n: kept[n] for n in STUDIES if n in kept}
     if json_path is not None:
         json_path.write_text(json.dumps(out, indent=1) + "\n")
     return out
@@ -322,12 +337,32 @@ def advice(data: dict) -> str:
         cd = [r for r in rock["runs"] if r["integrator"] == "central_difference"]
         cd_stop = min((r["dt"] for r in cd if r["stopped"]), default=None)
         cd_ok = max((r["dt"] for r in cd if not r["stopped"]), default=None)
+        hist = data.get("rockfall_case2_history")
+        law = ""
+        if hist is not None:
+            herr = {r["integrator"]: r["errors"]["settlement_25ms"] for r in hist["runs"]
+                    if _line(r) in ("trapezoidal/cg", "generalized_alpha/cg") and r["dt"] == 1e-4 and not r["stopped"]}
+            rerr = {r["integrator"]: r["errors"]["settlement_25ms"] for r in rock["runs"]
+                    if _line(r) in ("trapezoidal/cg", "generalized_alpha/cg") and r["dt"] == 1e-4 and not r["stopped"]}
+            spread = {i: [r["errors"]["settlement_25ms"] for r in hist["runs"] if _line(r) == f"{i}/cg"
+                          and not r["stopped"]] for i in ("generalized_alpha", "conserving")}
+            law = (" With a shear law that keeps its spring the same scene is " + ", ".join(
+                f"{100 * herr[i]:.2f} % off at dt 1e-4 with `{i}` (paper's law {100 * rerr[i]:.2f} %)"
+                for i in ("trapezoidal", "generalized_alpha") if i in herr and i in rerr)
+                + f" (*Rockfall Case 2 with a history shear law*); its order with `trapezoidal` is "
+                f"{_g(_order(hist, 'trapezoidal'))}, and " + " and ".join(
+                    f"`{i}` is {100 * min(e):.2f} to {100 * max(e):.2f} % off"
+                    for i, e in spread.items() if e)
+                + f" at every dt from {max(r['dt'] for r in hist['runs']):g} to "
+                f"{min(r['dt'] for r in hist['runs']):g}, not falling with dt (the bed's path; their "
+                "observed orders there mean nothing).")
         out.append("- **Impact on a granular bed with friction** (the rockfall): every scheme converges "
-                   "at order below 1 (contacts open, close and slip inside steps), so the second order "
-                   f"buys little. `shi` at the paper's dt 1e-4 is {100 * shi[1e-4]:.1f} % off the settlement, at "
-                   f"2e-5 {100 * shi[2e-5]:.1f} %. `central_difference` is bounded by dt_crit = 2/omega_max "
-                   f"= {limit:.2g} s of the initial state (`ddaframe.spectrum`); it stopped at dt {_g(cd_stop)} and "
-                   f"ran at dt {_g(cd_ok)}.")
+                   "at order below 1 with the paper's shear law, because that law's stick spring is a "
+                   "dashpot ks dt that changes with dt (section *What dt changes in Case 2*), so the "
+                   f"second order buys little. `shi` at the paper's dt 1e-4 is {100 * shi[1e-4]:.1f} % off the "
+                   f"settlement, at 2e-5 {100 * shi[2e-5]:.1f} %.{law} `central_difference` is bounded by "
+                   f"dt_crit = 2/omega_max = {limit:.2g} s of the initial state (`ddaframe.spectrum`); it "
+                   f"stopped at dt {_g(cd_stop)} and ran at dt {_g(cd_ok)}.")
     out.append("- **Stiff contacts and springs, strong contrasts**: `shi`, `generalized_alpha` (default "
                "rho_infinity 0) or `conserving`, which added energy in no run of the stability campaign "
                "(docs/stability.md); `generalized_alpha` and `conserving` are second order where `shi` is "
@@ -348,7 +383,7 @@ do not edit by hand. The runs and the figures come from
 
     python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
 
-(about 5 minutes on one core). Each case is one `ddaframe study` (see its `--help`): for
+(about 8 minutes on one core). Each case is one `ddaframe study` (see its `--help`): for
 example the first one is
 
     ddaframe study ddaframe/scenes/two_disc_collision.yaml --dt 1e-3,5e-4,2e-4,1e-4,5e-5 \\
@@ -374,6 +409,8 @@ TOLERANCE_JSON = ROOT / "docs" / "tolerance.json"
 STIFF_JSON = ROOT / "docs" / "stiff_rockfall.json"
 #: time to solution against LAMMPS (``ddaframe bench --solution``, docs/time-to-solution.md)
 SOLUTION_JSON = ROOT / "docs" / "solution.json"
+#: what dt changes in Case 2 (``python -m ddaframe_validation.case2_law``)
+CASE2_LAW_JSON = ROOT / "docs" / "case2_law.json"
 
 
 def _read(path: Path):
@@ -506,9 +543,15 @@ def scene_advice(data: dict, stiff: dict | None, solution: dict | None = None) -
         "below its limit", "two_disc_collision", 1e-3)
     row("stress waves in a chain or bed", "the same: `generalized_alpha` with `time.tolerance`, or "
         "a fixed dt from this page", "wave_1d", 1e-3)
-    row("granular impact with friction, soft contacts", "`generalized_alpha` or `shi` at a fixed dt "
-        "near the paper's: every scheme converges at order below 1 here and the bed is active "
-        "throughout, so the tolerance only adds rejected steps", "rockfall_case2", 2e-2)
+    row("granular impact with friction, soft contacts (the paper's shear law)", "`generalized_alpha` "
+        "or `shi` at a fixed dt near the paper's, and the dt reported with the result: the paper's "
+        "`shear_contact` makes the scene depend on dt (its stick spring is a dashpot ks dt, section "
+        "*What dt changes in Case 2*), which no error estimate sees, so the tolerance only adds "
+        "rejected steps", "rockfall_case2", 2e-2)
+    row("granular impact with friction, a history shear law (`cundall_strack`)", "`generalized_alpha` "
+        "or `conserving` at a coarse fixed dt: the cheapest run within the error is the coarsest step "
+        "of the ladder, which a tolerance cannot undercut (its first steps are rejected ones)",
+        "rockfall_case2_history", 1e-2)
     if stiff is not None:
         fixed, ctl = _stiff_best(stiff, 0.02, False), _stiff_best(stiff, 0.02, True)
         ratio = f"; ratio {fixed['wall_s'] / ctl['wall_s']:.1f}" if fixed and ctl else ""
@@ -538,7 +581,10 @@ def scene_advice(data: dict, stiff: dict | None, solution: dict | None = None) -
 
 def write_doc(data: dict, path: Path) -> None:
     tol, stiff = _read(TOLERANCE_JSON), _read(STIFF_JSON)
-    parts = ([HEADER, advice(data), scene_advice(data, stiff, _read(SOLUTION_JSON))] + [study_section(n, s) for n, s in data.items()]
+    from ddaframe_validation import case2_law
+    law = case2_law.section(_read(CASE2_LAW_JSON), data.get("rockfall_case2_history"))
+    parts = ([HEADER, advice(data), scene_advice(data, stiff, _read(SOLUTION_JSON))]
+             + [study_section(n, s) for n, s in data.items()] + ([law] if law else [])
              + [tolerance_section(tol, stiff)])
     path.write_text("\n".join(parts).rstrip() + "\n")
 
@@ -547,14 +593,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m ddaframe_validation.accuracy")
     ap.add_argument("--json", type=Path, help="run the studies and write their JSON here")
     ap.add_argument("--figures", type=Path, help="write the work-precision diagrams here")
-    ap.add_argument("--case", action="append", choices=list(STUDIES), help="only this case (repeatable)")
+    ap.add_argument("--case", action="append", choices=list(STUDIES),
+                    help="only this case (repeatable); with --json, the file's other cases are kept")
     ap.add_argument("--doc", type=Path, help="write the page (from --from-json or the runs)")
     ap.add_argument("--from-json", type=Path, help="JSON of an earlier run for --doc")
     args = ap.parse_args(argv)
     if args.from_json is not None:
         data = json.loads(args.from_json.read_text())
     else:
-        data = run_all(args.case or list(STUDIES), args.json, args.figures)
+        data = run_all(args.case or list(STUDIES), args.json, args.figures, merge=bool(args.case))
     if args.doc is not None:
         write_doc(data, args.doc)
     return 0

@@ -158,8 +158,8 @@ def test_a_law_without_its_own_form_is_refused_with_a_one_line_error():
 
 
 def test_error_control_is_refused_with_a_one_line_error():
-    # the step-size estimate reads the end acceleration, which under conserving holds the
-    # step's average contact forces, not the end state's: no estimate is derived for it
+    # conserving damps no mode, and the step-size estimate of its unresolved stiff
+    # oscillations asks for steps that resolve them (measured, docs/formulation.md §5.8)
     with pytest.raises(SceneError) as info:
         Model.from_yaml(SCENES / "two_disc_collision.yaml",
                         [("integrator", "conserving"), ("time.tolerance", 1e-3), ("time.steps", None),
