@@ -39,6 +39,7 @@ class BlockPattern:
         self._maps: dict[tuple[int, str], tuple[np.ndarray, np.ndarray]] = {}
         self._diagonal: np.ndarray | None = None
         self._upper = None
+        self._reduced: ScalarPattern | None = None
 
     #: how many entity arrays' index arrays a pattern keeps (the contact pairs, each term's
     #: entities and their flat scatter indices: a handful per step)
@@ -96,8 +97,30 @@ class BlockPattern:
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
         size = self.n * BLOCK
         m = sp.bsr_matrix((data, self.col, self.indptr), shape=(size, size))
-        m.block_pattern = self           # the direct solver's upper-triangle layout (below)
+        m.layout = self                  # the direct solver's upper-triangle layout (below)
         return m
+
+    def reduced(self, free: np.ndarray) -> "ScalarPattern":
+        """The pattern of the rows and columns ``free`` (flat indices of scalar unknowns,
+        increasing) of ``matrix(data)``, as a CSR layout into ``data.reshape(-1)``: every
+        entry of the pattern's blocks in those rows and columns, zeros too. The last one is
+        kept while ``free`` holds the same indices (a scene's free unknowns change only with
+        its kinematics), so the open-close rounds and steps between Verlet rebuilds reuse it."""
+        last = self._reduced
+        if last is not None and np.array_equal(last.free, free):
+            return last
+        size = self.n * BLOCK
+        inverse = np.full(size, -1, dtype=np.int64)
+        inverse[free] = np.arange(free.shape[0])
+        i = np.arange(BLOCK)
+        rows = inverse[(self.row[:, None, None] * BLOCK + i[None, :, None]).repeat(BLOCK, axis=2)].reshape(-1)
+        cols = inverse[(self.col[:, None, None] * BLOCK + i[None, None, :]).repeat(BLOCK, axis=1)].reshape(-1)
+        keep = np.flatnonzero((rows >= 0) & (cols >= 0))
+        take = keep[np.lexsort((cols[keep], rows[keep]))]       # CSR order: by row, then column
+        indptr = np.zeros(free.shape[0] + 1, dtype=np.int64)
+        np.add.at(indptr, rows[take] + 1, 1)
+        self._reduced = ScalarPattern(np.cumsum(indptr), cols[take], take, free.copy())
+        return self._reduced
 
     def upper_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(indptr, indices, take): the upper triangle of the scalar matrix, every entry of
@@ -122,6 +145,46 @@ class BlockPattern:
             return 0.0
         per_block = np.abs(data).sum(axis=2)               # (nnzb, 4): each block's row sums
         return float(np.add.reduceat(per_block, self.indptr[:-1], axis=0).max())
+
+
+class ScalarPattern:
+    """A symmetric CSR pattern cut from a ``BlockPattern`` (``BlockPattern.reduced``): the
+    matrix of the free unknowns, with the layout the direct solver asks a matrix for (the
+    upper triangle in CSC order and the row sums, as ``BlockPattern`` gives them)."""
+
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray, take: np.ndarray, free: np.ndarray):
+        self.indptr, self.indices = indptr, indices
+        self.take = take                 # positions of the entries in the block data, flat
+        self.free = free                 # the block matrix's rows and columns kept
+        self.n = indptr.shape[0] - 1
+        #: what makes two patterns equal (the direct solver keeps its analysis for an equal one)
+        self.keys = np.concatenate([indptr, indices])
+        self._upper = None
+
+    def matrix(self, block_data: np.ndarray) -> sp.csr_matrix:
+        """The free rows and columns of ``BlockPattern.matrix(block_data)``."""
+        m = sp.csr_matrix((block_data.reshape(-1)[self.take], self.indices, self.indptr),
+                          shape=(self.n, self.n))
+        m.layout = self
+        return m
+
+    def upper_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(indptr, indices, take): the upper triangle in CSC order; its data is
+        ``data[take]`` of ``matrix(...)``'s data. Computed once."""
+        if self._upper is None:
+            rows = np.repeat(np.arange(self.n), np.diff(self.indptr))
+            keep = np.flatnonzero(rows <= self.indices)
+            order = keep[np.lexsort((rows[keep], self.indices[keep]))]
+            indptr = np.zeros(self.n + 1, dtype=np.int64)
+            np.add.at(indptr, self.indices[order] + 1, 1)
+            self._upper = (np.cumsum(indptr), rows[order], order)
+        return self._upper
+
+    def row_abs_sum_max(self, data: np.ndarray) -> float:
+        """max over rows of the sum of |entries| (every row holds its diagonal entry)."""
+        if not self.n:
+            return 0.0
+        return float(np.add.reduceat(np.abs(data), self.indptr[:-1]).max())
 
 
 def frame_to_local(u: np.ndarray, c: np.ndarray) -> np.ndarray:

@@ -20,6 +20,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from .assembly import BlockPattern
 from .motion import end_velocity, translation
 
 
@@ -120,7 +121,13 @@ class ReducedSystem:
         return max(float(np.max(self.diagonal_entries / m, initial=1.0)) - 1.0, 0.0)
 
     def assembled(self) -> sp.csr_matrix:
-        a = self.full_system.assembled().tocsr()
+        """K_ff: cut from the full matrix's block data by a layout kept with its pattern
+        (``BlockPattern.reduced``), or sliced where the matrix has no block pattern."""
+        full = self.full_system.assembled()
+        layout = getattr(full, "layout", None)
+        if isinstance(layout, BlockPattern):
+            return layout.reduced(self.free).matrix(full.data)
+        a = full.tocsr()
         return a[self.free][:, self.free]
 
 

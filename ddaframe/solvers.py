@@ -133,7 +133,7 @@ class DirectSolver(Counted):
         super().__init__()
         self._qdldl = _load_qdldl() if ldl else None
         self._ldl = None                 # the qdldl.Solver of the last pattern
-        self._pattern = None             # that pattern: a BlockPattern, or (indptr, indices)
+        self._pattern = None             # that layout: a BlockPattern or ScalarPattern, or (indptr, indices)
         self._upper = None               # its upper triangle (CSC), values replaced per solve
         self.ldl_analyses = 0            # symbolic analyses (new patterns) so far
 
@@ -142,20 +142,21 @@ class DirectSolver(Counted):
         """What factorises: "ldl" (qdldl) or "lu" (SuperLU)."""
         return "ldl" if self._qdldl is not None else "lu"
 
-    def _block_pattern(self, a):
-        """a's block pattern (None if it has none); the last one when it is equal to it (a
-        system with non-frame contact blocks builds its pattern anew for every solve)."""
-        pattern = getattr(a, "block_pattern", None)
+    def _layout(self, a):
+        """a's layout (``assembly.BlockPattern`` or ``ScalarPattern``; None if it has none);
+        the last one when it is equal to it (a system with non-frame contact blocks builds
+        its pattern anew for every solve)."""
+        pattern = getattr(a, "layout", None)
         last = self._pattern
         if (pattern is not None and last is not None and last is not pattern
-                and not isinstance(last, tuple) and last.n == pattern.n
+                and type(last) is type(pattern) and last.n == pattern.n
                 and np.array_equal(last.keys, pattern.keys)):
             return last
         return pattern
 
     def _ldl_solve(self, a, b: np.ndarray):
         """x from the L D L^T of a's upper triangle, or None when it cannot be had."""
-        pattern = self._block_pattern(a)
+        pattern = self._layout(a)
         if pattern is not None:         # a fixed layout: the same pattern object means the same
             indptr, indices, take = pattern.upper_layout()
             same = self._pattern is pattern
@@ -186,7 +187,7 @@ class DirectSolver(Counted):
         self.solves += 1
         self.factorizations += 1
         a = system.assembled()
-        pattern = getattr(a, "block_pattern", None)
+        pattern = getattr(a, "layout", None)
         norm_a = (pattern.row_abs_sum_max(a.data) if pattern is not None
                   else float(abs(a).sum(axis=1).max()) if a.shape[0] else 0.0)
         if self._qdldl is not None and a.shape[0]:

@@ -143,3 +143,31 @@ def test_fixed_spring_modes(mode, moves_back):
         assert m.state.position[0, 0] < -0.005
     else:
         assert m.state.position[0, 0] == 0.0
+
+
+def test_the_reduced_layout_cuts_the_sliced_matrix_and_is_kept():
+    # ReducedSystem.assembled (rigid discs, prescribed motions, walls) cuts K_ff from the
+    # block data by BlockPattern.reduced instead of slicing a CSR copy each round: the same
+    # pattern (explicit zeros included), values and upper triangle, so the L D L^T is the
+    # same to the bit; the layout is computed once while the free set is unchanged.
+    import scipy.sparse as sp
+    rng = np.random.default_rng(3)
+    n = 6
+    pat = BlockPattern(n, np.array([[0, 1], [1, 2], [2, 5], [3, 4], [0, 5]]))
+    data = pat.zeros()
+    data[:] = rng.normal(size=data.shape)
+    data[rng.random(pat.nnzb) < 0.3] = 0.0          # whole zero blocks stay in the pattern
+    data += np.swapaxes(data, 1, 2)[np.argsort(pat.col * n + pat.row)]   # symmetric
+    full = pat.matrix(data)
+    free = np.setdiff1d(np.arange(4 * n), [3, 7, 8, 9, 10, 23])
+    layout = pat.reduced(free)
+    cut, sliced = layout.matrix(full.data), full.tocsr()[free][:, free]
+    assert np.array_equal(cut.indptr, sliced.indptr) and np.array_equal(cut.indices, sliced.indices)
+    assert np.array_equal(cut.data, sliced.data)
+    indptr, indices, take = layout.upper_layout()
+    upper = sp.triu(sliced, format="csc")
+    assert np.array_equal(indptr, upper.indptr) and np.array_equal(indices, upper.indices)
+    assert np.array_equal(cut.data[take], upper.data)
+    assert layout.row_abs_sum_max(cut.data) == pytest.approx(abs(sliced).sum(axis=1).max(), rel=1e-15)
+    assert pat.reduced(free.copy()) is layout                  # kept for the same free set
+    assert pat.reduced(free[1:]) is not layout
