@@ -13,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from . import kernels
+
 BLOCK = 4
 
 
@@ -92,7 +94,7 @@ class BlockPattern:
         blocks = local_k.reshape(n_e, k, BLOCK, k, BLOCK).transpose(0, 1, 3, 2, 4)
         flat = self._kept(smap, "flat", lambda: (smap.reshape(-1, 1) * (BLOCK * BLOCK)
                                                  + np.arange(BLOCK * BLOCK)).reshape(-1))
-        data.reshape(-1)[...] += np.bincount(flat, weights=blocks.reshape(-1), minlength=data.size)
+        kernels.active().add_blocks(data, flat, blocks)
 
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
         size = self.n * BLOCK
@@ -143,8 +145,7 @@ class BlockPattern:
         """max over rows of the sum of |entries|: ||K||_inf of ``matrix(data)``."""
         if not self.nnzb:
             return 0.0
-        per_block = np.abs(data).sum(axis=2)               # (nnzb, 4): each block's row sums
-        return float(np.add.reduceat(per_block, self.indptr[:-1], axis=0).max())
+        return kernels.active().block_row_abs_sum_max(data, self.indptr)
 
 
 class ScalarPattern:

@@ -566,6 +566,49 @@ def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
 
 
 @_jit
+def _add_blocks(data, flat, blocks):
+    buf = np.zeros(data.shape[0])
+    q = 0
+    n_e, k = blocks.shape[0], blocks.shape[1]
+    for e in range(n_e):                # in flat's order: the same sums as np.bincount
+        for a in range(k):
+            for b in range(k):
+                for i in range(4):
+                    for j in range(4):
+                        buf[flat[q]] += blocks[e, a, b, i, j]
+                        q += 1
+    for q in range(data.shape[0]):
+        data[q] += buf[q]
+
+
+def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:
+    # the numpy kernel's bincount and addition, bitwise equal, without the copy of the
+    # (strided) blocks into its weights: 0.05 against 0.19 ms for the 752 contacts of the
+    # stiff rockfall
+    _add_blocks(data.reshape(-1), flat, blocks)
+
+
+@_jit
+def _block_row_abs_sum_max(data, indptr):
+    best = 0.0
+    for r in range(indptr.shape[0] - 1):
+        for i in range(4):
+            s = 0.0
+            for b in range(indptr[r], indptr[r + 1]):
+                t = abs(data[b, i, 0]) + abs(data[b, i, 1]) + abs(data[b, i, 2]) + abs(data[b, i, 3])
+                s = t if b == indptr[r] else s + t
+            best = max(best, s)
+    return best
+
+
+def block_row_abs_sum_max(data: np.ndarray, indptr: np.ndarray) -> float:
+    # positive terms summed in row order (numpy's reduceat sums in its own order: the two
+    # agree to a few ulps); 0.01 against 0.2 ms on the stiff rockfall's 1,905 blocks. The
+    # norm only scales the reported backward error of a direct solve.
+    return _block_row_abs_sum_max(data, indptr)
+
+
+@_jit
 def _scatter_local(dofs, local, y):
     for e in range(dofs.shape[0]):
         for k in range(dofs.shape[1]):

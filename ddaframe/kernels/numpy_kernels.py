@@ -145,6 +145,20 @@ def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_p
     return elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, s, ds)
 
 
+def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:
+    """data (nnzb, 4, 4) += the local blocks ``blocks`` (n_e, k, k, 4, 4), their entries
+    summed into the flat positions ``flat`` (n_e k k 16,) of the data, in that order
+    (``assembly.BlockPattern.add``): the contributions are summed first, then added."""
+    data.reshape(-1)[...] += np.bincount(flat, weights=blocks.reshape(-1), minlength=data.size)
+
+
+def block_row_abs_sum_max(data: np.ndarray, indptr: np.ndarray) -> float:
+    """max over the scalar rows of a BSR matrix (4x4 blocks ``data``, block rows ``indptr``,
+    every block row non-empty) of the sum of |entries|."""
+    per_block = np.abs(data).sum(axis=2)               # (nnzb, 4): each block's row sums
+    return float(np.add.reduceat(per_block, indptr[:-1], axis=0).max())
+
+
 def scatter_pairs(topology, local: np.ndarray) -> np.ndarray:
     """(4n,) sum of local (m, 8) pair vectors into the discs' unknowns."""
     return topology.scatter @ local.reshape(-1)

@@ -206,6 +206,32 @@ def test_the_disc_update_is_the_same_in_both_backends(beta, gamma):
         np.testing.assert_array_equal(a, b)
 
 
+def test_the_block_assembly_and_its_norm_are_the_same_in_both_backends():
+    """BlockPattern.add's scatter (contributions summed in order, then added): the same
+    operations in the same order, so the same bits, on a pattern with repeated blocks
+    (pairs sharing discs) and a non-contiguous block view. The matrix's infinity norm sums
+    positive terms in numpy's reduceat order, which is not the loop's: within the module's
+    64 eps of the sum (it only scales the reported backward error)."""
+    from ddaframe.assembly import BlockPattern
+    rng = np.random.default_rng(11)
+    n = 30
+    pairs = np.unique(np.sort(rng.integers(0, n, (80, 2)), axis=1), axis=0)
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    pattern = BlockPattern(n, pairs)
+    smap = pattern.scatter_map(np.concatenate([pairs, pairs[:7]]))     # some blocks twice
+    local_k = rng.normal(0, 1e8, (smap.shape[0], 8, 8))
+    blocks = local_k.reshape(smap.shape[0], 2, 4, 2, 4).transpose(0, 1, 3, 2, 4)
+    flat = (smap.reshape(-1, 1) * 16 + np.arange(16)).reshape(-1)
+    start = rng.normal(0, 1e4, (pattern.nnzb, 4, 4))
+    a, b = start.copy(), start.copy()
+    numba_kernels.add_blocks(a, flat, blocks)
+    numpy_kernels.add_blocks(b, flat, blocks)
+    np.testing.assert_array_equal(a, b)
+    compiled = numba_kernels.block_row_abs_sum_max(a, pattern.indptr)
+    reference = numpy_kernels.block_row_abs_sum_max(a, pattern.indptr)
+    assert abs(compiled - reference) <= 64 * EPS * reference
+
+
 def test_both_backends_offer_the_same_kernels():
     def public(mod):
         return {k for k, v in vars(mod).items() if callable(v) and not k.startswith("_")
