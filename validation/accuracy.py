@@ -563,8 +563,8 @@ def scene_advice(data: dict, stiff: dict | None, solution: dict | None = None) -
         out.append("| stiff rock, stiff contacts (omega dt >> 1) | `generalized_alpha` with "
                    "`time.tolerance` 1e-2 (`trapezoidal` stops on energy growth at large dt, `shi` "
                    "damps the rebound); for a fixed dt far above the explicit limit, `conserving` "
-                   "(the cheapest fixed dt within 2 % here, at about twice the tolerance run's cost: "
-                   "Newton where contacts open, close or slide; no error estimate) "
+                   "(the cheapest fixed dt within 2 % here, costlier than the tolerance run by the "
+                   "ratio shown: Newton where contacts open, close or slide; no error estimate) "
                    f"| stiff rockfall (below), error <= 2 %: fixed "
                    f"{_stiff_setting(fixed)}; {_stiff_setting(ctl)}{ratio}{cons_text} |")
     out.append("| quasi-static (bring a packing or slope to rest) | `shi` with `integrator.dynamics: 0` "
