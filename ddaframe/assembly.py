@@ -18,6 +18,24 @@ from . import kernels
 BLOCK = 4
 
 
+def _entry_rows_cols(row: np.ndarray, col: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scalar row and column of every entry of the blocks at (row, col), in the order of
+    the block data flattened (block, then entry row, then entry column)."""
+    i = np.arange(BLOCK)
+    rows = (row[:, None, None] * BLOCK + i[None, :, None]).repeat(BLOCK, axis=2).reshape(-1)
+    cols = (col[:, None, None] * BLOCK + i[None, None, :]).repeat(BLOCK, axis=1).reshape(-1)
+    return rows, cols
+
+
+def _compressed(major: np.ndarray, minor: np.ndarray, keep: np.ndarray, size: int):
+    """(indptr, indices, order): the entries ``keep`` sorted by ``major``, then ``minor``
+    index, as a compressed layout of ``size`` major lines (CSR: major = row; CSC: column)."""
+    order = keep[np.lexsort((minor[keep], major[keep]))]
+    indptr = np.zeros(size + 1, dtype=np.int64)
+    np.add.at(indptr, major[order] + 1, 1)
+    return np.cumsum(indptr), minor[order], order
+
+
 class BlockPattern:
     def __init__(self, n_discs: int, pairs: np.ndarray):
         """Pattern with the diagonal blocks and both (i, j) and (j, i) for each pair."""
@@ -111,17 +129,12 @@ class BlockPattern:
         last = self._reduced
         if last is not None and np.array_equal(last.free, free):
             return last
-        size = self.n * BLOCK
-        inverse = np.full(size, -1, dtype=np.int64)
+        inverse = np.full(self.n * BLOCK, -1, dtype=np.int64)
         inverse[free] = np.arange(free.shape[0])
-        i = np.arange(BLOCK)
-        rows = inverse[(self.row[:, None, None] * BLOCK + i[None, :, None]).repeat(BLOCK, axis=2)].reshape(-1)
-        cols = inverse[(self.col[:, None, None] * BLOCK + i[None, None, :]).repeat(BLOCK, axis=1)].reshape(-1)
+        rows, cols = (inverse[x] for x in _entry_rows_cols(self.row, self.col))
         keep = np.flatnonzero((rows >= 0) & (cols >= 0))
-        take = keep[np.lexsort((cols[keep], rows[keep]))]       # CSR order: by row, then column
-        indptr = np.zeros(free.shape[0] + 1, dtype=np.int64)
-        np.add.at(indptr, rows[take] + 1, 1)
-        self._reduced = ScalarPattern(np.cumsum(indptr), cols[take], take, free.copy())
+        indptr, indices, take = _compressed(rows, cols, keep, free.shape[0])
+        self._reduced = ScalarPattern(indptr, indices, take, free.copy())
         return self._reduced
 
     def upper_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -129,16 +142,8 @@ class BlockPattern:
         the pattern's blocks kept (zeros too, so the layout is that of the pattern, not of
         the values), in CSC order; its data is ``data.reshape(-1)[take]``. Computed once."""
         if self._upper is None:
-            i = np.arange(BLOCK)
-            rows = (self.row[:, None, None] * BLOCK + i[None, :, None]).repeat(BLOCK, axis=2)
-            cols = (self.col[:, None, None] * BLOCK + i[None, None, :]).repeat(BLOCK, axis=1)
-            rows, cols = rows.reshape(-1), cols.reshape(-1)
-            keep = np.flatnonzero(rows <= cols)
-            order = keep[np.lexsort((rows[keep], cols[keep]))]
-            size = self.n * BLOCK
-            indptr = np.zeros(size + 1, dtype=np.int64)
-            np.add.at(indptr, cols[order] + 1, 1)
-            self._upper = (np.cumsum(indptr), rows[order], order)
+            rows, cols = _entry_rows_cols(self.row, self.col)
+            self._upper = _compressed(cols, rows, np.flatnonzero(rows <= cols), self.n * BLOCK)
         return self._upper
 
     def row_abs_sum_max(self, data: np.ndarray) -> float:
@@ -174,11 +179,7 @@ class ScalarPattern:
         ``data[take]`` of ``matrix(...)``'s data. Computed once."""
         if self._upper is None:
             rows = np.repeat(np.arange(self.n), np.diff(self.indptr))
-            keep = np.flatnonzero(rows <= self.indices)
-            order = keep[np.lexsort((rows[keep], self.indices[keep]))]
-            indptr = np.zeros(self.n + 1, dtype=np.int64)
-            np.add.at(indptr, self.indices[order] + 1, 1)
-            self._upper = (np.cumsum(indptr), rows[order], order)
+            self._upper = _compressed(self.indices, rows, np.flatnonzero(rows <= self.indices), self.n)
         return self._upper
 
     def row_abs_sum_max(self, data: np.ndarray) -> float:

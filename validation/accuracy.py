@@ -4,8 +4,9 @@
     python -m ddaframe_validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json
 
 The first command runs the studies (about 8 minutes on one core) and draws one
-work-precision diagram per case; the second writes the page from the JSON only, so
-every number in it is a measured one (a test regenerates it and compares).
+work-precision diagram per case (``--case NAME``, repeatable, runs only those and keeps the
+JSON file's other cases); the second writes the page from the JSON only, so every number
+in it is a measured one (a test regenerates it and compares).
 """
 from __future__ import annotations
 

@@ -15,11 +15,12 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from time import perf_counter
+
+from ddaframe_validation import stiff_rockfall
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE / "scenes" / "rockfall_case2.yaml"
-END = 0.025
+END = stiff_rockfall.END        # 25 ms, the paper's settlement time
 INTEGRATOR = "trapezoidal"
 #: the paper's dt and shear stiffness (= the normal one, 1e4 kN/m)
 DT, KS = 1e-4, 1e4
@@ -28,16 +29,13 @@ PRODUCTS = (10.0, 0.5, 0.2, 0.1)
 
 
 def settlement(dt: float, ks: float, scene: Path = SCENE, integrator: str = INTEGRATOR) -> dict:
-    """The rock's vertical displacement at 25 ms of Case 2 at dt with shear stiffness ks."""
-    from ddaframe import Model
-    m = Model.from_yaml(scene, [("integrator", {"name": integrator}), ("time", {"dt": dt, "end": END}),
-                                ("solver", "cg"), ("contact.shear.stiffness", ks)])
-    y0 = float(m.state.position[-1, 1])
-    t0 = perf_counter()
-    while not m.finished:
-        m.step()
-    return {"dt": dt, "ks": ks, "ks_dt": ks * dt, "uy": float(m.state.position[-1, 1]) - y0,
-            "wall_s": perf_counter() - t0}
+    """The rock's (the last disc's) vertical displacement at 25 ms of Case 2 at dt with shear
+    stiffness ks (``stiff_rockfall.run`` on this scene)."""
+    r = stiff_rockfall.run(str(scene), integrator, dt, extra=[("time.steps", None), ("solver", "cg"),
+                                                              ("contact.shear.stiffness", ks)])
+    if r["stopped"]:
+        raise RuntimeError(f"Case 2 at dt {dt:g}, ks {ks:g} stopped: {r['stopped']}")
+    return {"dt": dt, "ks": ks, "ks_dt": ks * dt, "uy": r["uy"], "wall_s": r["wall_s"]}
 
 
 def run(progress=print) -> dict:

@@ -595,8 +595,7 @@ def _block_row_abs_sum_max(data, indptr):
         for i in range(4):
             s = 0.0
             for b in range(indptr[r], indptr[r + 1]):
-                t = abs(data[b, i, 0]) + abs(data[b, i, 1]) + abs(data[b, i, 2]) + abs(data[b, i, 3])
-                s = t if b == indptr[r] else s + t
+                s += abs(data[b, i, 0]) + abs(data[b, i, 1]) + abs(data[b, i, 2]) + abs(data[b, i, 3])
             best = max(best, s)
     return best
 
