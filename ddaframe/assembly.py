@@ -30,10 +30,11 @@ def _entry_rows_cols(row: np.ndarray, col: np.ndarray) -> tuple[np.ndarray, np.n
 def _compressed(major: np.ndarray, minor: np.ndarray, keep: np.ndarray, size: int):
     """(indptr, indices, order): the entries ``keep`` sorted by ``major``, then ``minor``
     index, as a compressed layout of ``size`` major lines (CSR: major = row; CSC: column)."""
-    order = keep[np.lexsort((minor[keep], major[keep]))]
+    # one key per entry (an entry's (major, minor) is unique): one sort, not lexsort's two
+    order = keep[np.argsort(major[keep] * size + minor[keep], kind="stable")]
     indptr = np.zeros(size + 1, dtype=np.int64)
-    np.add.at(indptr, major[order] + 1, 1)
-    return np.cumsum(indptr), minor[order], order
+    np.cumsum(np.bincount(major[order], minlength=size), out=indptr[1:])
+    return indptr, minor[order], order
 
 
 class BlockPattern:
@@ -104,14 +105,19 @@ class BlockPattern:
     def zeros(self) -> np.ndarray:
         return np.zeros((self.nnzb, BLOCK, BLOCK))
 
-    def add(self, data: np.ndarray, smap: np.ndarray, local_k: np.ndarray) -> None:
-        """Scatter local matrices (n_e, 4k, 4k) into the block data."""
-        n_e, k, _ = smap.shape
+    def add(self, data: np.ndarray, smap: np.ndarray, local_k: np.ndarray,
+            entities: np.ndarray | None = None) -> None:
+        """Scatter local matrices (n_e, 4k, 4k) into the block data; ``entities``: the
+        (increasing) rows of ``smap`` they belong to (None: all)."""
+        n_all, k, _ = smap.shape
+        n_e = n_all if entities is None else entities.shape[0]
         if n_e == 0:
             return
         blocks = local_k.reshape(n_e, k, BLOCK, k, BLOCK).transpose(0, 1, 3, 2, 4)
         flat = self._kept(smap, "flat", lambda: (smap.reshape(-1, 1) * (BLOCK * BLOCK)
                                                  + np.arange(BLOCK * BLOCK)).reshape(-1))
+        if entities is not None:
+            flat = flat.reshape(n_all, -1)[entities].reshape(-1)
         kernels.active().add_blocks(data, flat, blocks)
 
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
@@ -134,7 +140,11 @@ class BlockPattern:
         rows, cols = (inverse[x] for x in _entry_rows_cols(self.row, self.col))
         keep = np.flatnonzero((rows >= 0) & (cols >= 0))
         indptr, indices, take = _compressed(rows, cols, keep, free.shape[0])
-        self._reduced = ScalarPattern(indptr, indices, take, free.copy())
+        has = np.zeros(self.n, dtype=bool)
+        has[free // BLOCK] = True
+        upper = (self.row < self.col) & has[self.row] & has[self.col]
+        graph = (self.n, np.stack([self.row[upper], self.col[upper]], axis=1))
+        self._reduced = ScalarPattern(indptr, indices, take, free.copy(), graph)
         return self._reduced
 
     def upper_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -142,9 +152,26 @@ class BlockPattern:
         the pattern's blocks kept (zeros too, so the layout is that of the pattern, not of
         the values), in CSC order; its data is ``data.reshape(-1)[take]``. Computed once."""
         if self._upper is None:
-            rows, cols = _entry_rows_cols(self.row, self.col)
-            self._upper = _compressed(cols, rows, np.flatnonzero(rows <= cols), self.n * BLOCK)
+            rows, cols, take = self.upper_entries()
+            indptr, indices, order = _compressed(cols, rows, np.arange(take.shape[0]), self.n * BLOCK)
+            self._upper = indptr, indices, take[order]
         return self._upper
+
+    def upper_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rows, cols, take): every entry of the upper triangle (rows <= cols) of the scalar
+        matrix, in no particular order, and its position in ``data.reshape(-1)``."""
+        rows, cols = _entry_rows_cols(self.row, self.col)
+        take = np.flatnonzero(rows <= cols)
+        return rows[take], cols[take], take
+
+    def unknown_nodes(self) -> np.ndarray:
+        """The disc of every scalar unknown (the nodes of the direct solver's ordering)."""
+        return np.arange(self.n * BLOCK) // BLOCK
+
+    def node_graph(self) -> tuple[int, np.ndarray]:
+        """(discs, pairs (m, 2)): the graph of the pattern's off-diagonal blocks, each pair once."""
+        upper = self.row < self.col
+        return self.n, np.stack([self.row[upper], self.col[upper]], axis=1)
 
     def row_abs_sum_max(self, data: np.ndarray) -> float:
         """max over rows of the sum of |entries|: ||K||_inf of ``matrix(data)``."""
@@ -158,10 +185,12 @@ class ScalarPattern:
     matrix of the free unknowns, with the layout the direct solver asks a matrix for (the
     upper triangle in CSC order and the row sums, as ``BlockPattern`` gives them)."""
 
-    def __init__(self, indptr: np.ndarray, indices: np.ndarray, take: np.ndarray, free: np.ndarray):
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray, take: np.ndarray, free: np.ndarray,
+                 graph: tuple[int, np.ndarray]):
         self.indptr, self.indices = indptr, indices
         self.take = take                 # positions of the entries in the block data, flat
         self.free = free                 # the block matrix's rows and columns kept
+        self.graph = graph               # (discs, pairs): the graph of its discs' blocks
         self.n = indptr.shape[0] - 1
         #: what makes two patterns equal (the direct solver keeps its analysis for an equal one)
         self.keys = np.concatenate([indptr, indices])
@@ -178,9 +207,25 @@ class ScalarPattern:
         """(indptr, indices, take): the upper triangle in CSC order; its data is
         ``data[take]`` of ``matrix(...)``'s data. Computed once."""
         if self._upper is None:
-            rows = np.repeat(np.arange(self.n), np.diff(self.indptr))
-            self._upper = _compressed(self.indices, rows, np.flatnonzero(rows <= self.indices), self.n)
+            rows, cols, take = self.upper_entries()
+            indptr, indices, order = _compressed(cols, rows, np.arange(take.shape[0]), self.n)
+            self._upper = indptr, indices, take[order]
         return self._upper
+
+    def upper_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rows, cols, take): every entry of the upper triangle (rows <= cols), in no
+        particular order, and its position in ``matrix(...)``'s data."""
+        rows = np.repeat(np.arange(self.n), np.diff(self.indptr))
+        take = np.flatnonzero(rows <= self.indices)
+        return rows[take], self.indices[take], take
+
+    def unknown_nodes(self) -> np.ndarray:
+        """The disc of every free unknown (the nodes of the direct solver's ordering)."""
+        return self.free // BLOCK
+
+    def node_graph(self) -> tuple[int, np.ndarray]:
+        """(discs, pairs (m, 2)): the graph of the discs' blocks that hold free unknowns."""
+        return self.graph
 
     def row_abs_sum_max(self, data: np.ndarray) -> float:
         """max over rows of the sum of |entries| (every row holds its diagonal entry)."""

@@ -23,7 +23,9 @@
 Every solve reports its iterations, relative residual and normwise backward error.
 Every solver counts its work, summed over its solves (``counters()``): ``solves``,
 ``cg_attempts``, ``cg_failures``, ``cg_iterations`` (failed attempts included) and
-``factorizations`` (direct solves, one sparse factorisation each).
+``factorizations`` (direct solves, one sparse factorisation each) and ``factor_entries``
+(the entries of L summed over the L D L^T factorisations: divided by the factorisations,
+the size of a factor; SuperLU's LU counts none).
 """
 from __future__ import annotations
 
@@ -83,11 +85,12 @@ def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float,
 class Counted:
     """The work counters of a solver, plain ints summed over its solves (module docstring)."""
 
-    COUNTERS = ("solves", "cg_attempts", "cg_failures", "cg_iterations", "factorizations")
+    COUNTERS = ("solves", "cg_attempts", "cg_failures", "cg_iterations", "factorizations",
+                "factor_entries")
 
     def __init__(self):
         self.solves = self.cg_attempts = self.cg_failures = self.cg_iterations = 0
-        self.factorizations = 0
+        self.factorizations = self.factor_entries = 0
 
     def counters(self) -> dict[str, int]:
         return {name: getattr(self, name) for name in self.COUNTERS}
@@ -135,7 +138,9 @@ class DirectSolver(Counted):
         self._ldl = None                 # the qdldl.Solver of the last pattern
         self._pattern = None             # that layout: a BlockPattern or ScalarPattern, or (indptr, indices)
         self._upper = None               # its upper triangle (CSC), values replaced per solve
+        self._masked = None              # or the sparse_ldl.MaskedLDL of that layout (numba kernels)
         self.ldl_analyses = 0            # symbolic analyses (new patterns) so far
+        self._layout_entries = 0         # nnz(L) of qdldl's factor of the kept layout
 
     @property
     def method(self) -> str:
@@ -157,9 +162,11 @@ class DirectSolver(Counted):
     def _ldl_solve(self, a, b: np.ndarray):
         """x from the L D L^T of a's upper triangle, or None when it cannot be had."""
         pattern = self._layout(a)
+        if pattern is not None and kernels.name() == "numba":
+            return self._masked_solve(a, b, pattern)
         if pattern is not None:         # a fixed layout: the same pattern object means the same
             indptr, indices, take = pattern.upper_layout()
-            same = self._pattern is pattern
+            same = self._pattern is pattern and self._masked is None
             if same:                    # the kept upper triangle, its values replaced
                 upper = self._upper
                 np.take(a.data.reshape(-1), take, out=upper.data)
@@ -176,11 +183,29 @@ class DirectSolver(Counted):
                 self._ldl = self._qdldl.Solver(upper, upper=True)
                 self._pattern = pattern if pattern is not None else (upper.indptr.copy(), upper.indices.copy())
                 self._upper = upper if pattern is not None else None
+                self._masked = None
                 self.ldl_analyses += 1
+                self._layout_entries = int(self._ldl.factors()[0].nnz)   # nnz(L) of the layout
+            self.factor_entries += self._layout_entries
             x = self._ldl.solve(b)
         except (ValueError, RuntimeError):   # a zero pivot: not positive definite
             self._ldl = self._pattern = self._upper = None
             return None
+        return x if np.all(np.isfinite(x)) else None
+
+    def _masked_solve(self, a, b: np.ndarray, pattern):
+        """x from the L D L^T of a's nonzero entries in the ordering kept with its layout
+        (``sparse_ldl``, with the compiled kernels), or None on a zero pivot."""
+        if self._pattern is not pattern or self._masked is None:
+            from . import sparse_ldl
+            self._masked = sparse_ldl.MaskedLDL(pattern)
+            self._pattern, self._ldl, self._upper = pattern, None, None
+            self.ldl_analyses += 1
+        ok = self._masked.factor(a.data)
+        self.factor_entries += self._masked.factor_entries
+        if not ok:
+            return None
+        x = self._masked.solve(b)
         return x if np.all(np.isfinite(x)) else None
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
@@ -304,7 +329,9 @@ class AutoSolver(Counted):
                 self.backoff = min(max(2 * self.backoff, 1), AUTO_MAX_SKIP)
                 self.skip = self.backoff
         self.factorizations += 1
+        entries = self.direct.factor_entries
         x, info = self.direct.solve(system, b)
+        self.factor_entries += self.direct.factor_entries - entries
         info.iterations = its
         return x, info
 

@@ -58,6 +58,13 @@ class Frame:
     def local_blocks(self) -> np.ndarray:
         return frame_to_local(self.geometry.U, self.C)
 
+    def active(self) -> np.ndarray | None:
+        """The contacts whose C is not zero (None: all of them): an open contact's blocks
+        are zero, so the assembly skips them (the same sums)."""
+        m = self.C.shape[0]
+        rows = np.flatnonzero(self.C.reshape(m, 4).any(axis=1))
+        return None if rows.shape[0] == m else rows
+
 
 @dataclass(frozen=True)
 class StepSystem:
@@ -153,7 +160,12 @@ class StepSystem:
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
             smap = t.block_map if pattern is t.block_pattern else pattern.scatter_map(t.pairs)
-            pattern.add(data, smap, self.frame.local_blocks())
+            rows = self.frame.active()
+            if rows is None:
+                pattern.add(data, smap, self.frame.local_blocks())
+            else:
+                g = self.frame.geometry
+                pattern.add(data, smap, frame_to_local(g.U[rows], self.frame.C[rows]), rows)
         for part in self.local:
             pattern.add(data, pattern.scatter_map(part.entities), part.k)
         return pattern.matrix(data)

@@ -34,6 +34,15 @@ def solve(solver, system):
     return solver.solve(system, system.rhs.reshape(-1), np.zeros(system.size))
 
 
+def direct_entries(system) -> int:
+    """nnz(L) of one direct solve of ``system`` (each solve factorises the same matrix, so a
+    solver's ``factor_entries`` is its factorisations times this; the value itself is checked
+    in tests/step/test_sparse_ldl.py)."""
+    solver = DirectSolver()
+    solve(solver, system)
+    return solver.factor_entries
+
+
 def test_the_chains_are_what_the_tests_need():
     # The other tests are only meaningful if their systems sit on the intended side of the
     # solver's own forward-error test, tol (1 + stiffness ratio) <= AUTO_FORWARD_ERROR: HARD
@@ -59,7 +68,8 @@ def test_after_a_failed_cg_the_next_solve_is_direct_and_cg_is_retried_after_the_
     assert info.method == "direct" and info.iterations == AUTO_CG_ITERATIONS
     x, info = solve(auto, system)
     assert auto.counters() == {"solves": 2, "cg_attempts": 1, "cg_failures": 1,
-                               "cg_iterations": AUTO_CG_ITERATIONS, "factorizations": 2}
+                               "cg_iterations": AUTO_CG_ITERATIONS, "factorizations": 2,
+                               "factor_entries": 2 * direct_entries(system)}
     assert info.method == "direct" and info.iterations == 0      # no cg run at all
     solve(auto, system)                                           # the back-off of 1 is over
     assert auto.cg_attempts == 2 and auto.cg_failures == 2 and auto.factorizations == 3
@@ -126,8 +136,9 @@ def test_every_solver_counts_its_work():
     solve(direct, chain(EASY))
     solve(cg, chain(EASY))
     assert direct.counters() == {"solves": 1, "cg_attempts": 0, "cg_failures": 0,
-                                 "cg_iterations": 0, "factorizations": 1}
+                                 "cg_iterations": 0, "factorizations": 1,
+                                 "factor_entries": direct_entries(chain(EASY))}
     c = cg.counters()
     assert c["solves"] == c["cg_attempts"] == 1 and c["cg_iterations"] > 0
-    assert c["cg_failures"] == c["factorizations"] == 0
+    assert c["cg_failures"] == c["factorizations"] == c["factor_entries"] == 0
     assert all(type(v) is int for v in c.values())

@@ -159,16 +159,21 @@ def page(data, figure: str | None) -> str:
                          f"{r['s_per_step'] * 1e3:.3g}",
                          f"{b['s_per_step'] / r['s_per_step']:.2f}" if b else "-",
                          f"{r['contact_iterations_per_step']:.2f}", f"{w['factorizations']:.2f}",
-                         f"{w['cg_attempts']:.2f}", f"{w['cg_iterations']:.1f}"])
+                         f"{w['cg_attempts']:.2f}", f"{w['cg_iterations']:.1f}",
+                         f"{w['factor_entries'] / w['factorizations']:,.0f}"
+                         if w.get("factor_entries") and w["factorizations"] else "-"])
         lines += ["## Stiff contacts", "",
                   "The two shared stiff-contact scenes (`validation/scenes/`, contact springs 1e8, `shi` at "
                   "dt 1e-4, solver `auto`): the rigid-disc rockfall Case 1 from the impact, and the 20 x 20 "
                   "column collapse from t = 0.1 s (mid-collapse; its state after 1,000 untimed steps), "
                   f"{stiff[0]['steps']} timed steps each. The stiffness ratio sends every solve to the direct "
-                  "solver; *ldl* is its L D L^T (`qdldl`, docs/formulation.md §7), *lu* SuperLU's LU, the "
-                  "baseline, in the same run.", "",
+                  "solver; *ldl* is its L D L^T (of the matrix's nonzero entries with the compiled kernels, "
+                  "`ddaframe/sparse_ldl.py`; docs/formulation.md §7), *lu* SuperLU's LU, the "
+                  "baseline, in the same run; *entries of L* is the mean size of an L D L^T factor "
+                  "(SuperLU's is not counted).", "",
                   _md(["scene", "discs", "direct solve", "ms/step", "speed-up over lu", "open-close rounds/step",
-                       "factorisations/step", "cg attempts/step", "cg iterations/step"], body), ""]
+                       "factorisations/step", "cg attempts/step", "cg iterations/step",
+                       "entries of L/factorisation"], body), ""]
     c4 = data.get("case4", [])
     if c4:
         lines += ["## The paper's Case 4", "",
