@@ -500,6 +500,9 @@ class Model:
         apart with gradients 1e-6 to 3e-5 of the contact forces (the stability campaign's map)."""
         return gradient >= 0.5 * best and Model._near(d, last)
 
+    #: how many earlier Newton iterates a new one is compared with (cycles up to this period)
+    CYCLE_MEMORY = 8
+
     @staticmethod
     def _near(d: np.ndarray, other: np.ndarray) -> bool:
         """d and ``other`` differ by at most 1e-6 of d's largest entry."""
@@ -514,15 +517,17 @@ class Model:
         a Newton step of the whole system. ``spent``: iterations this round has already taken
         (``contact.newton.max_iterations`` caps the round's total).
 
-        An iterate equal to the one two iterations back, farther from the last one than the
-        stall rule accepts, is a 2-cycle that Newton, a function of d, would repeat to the cap:
-        the next iterate is then the midpoint of the two (met where closing contacts at
-        kp / E = 1e12 alternate between two branches, §6.5). A run that converges without it
-        never meets one, so it changes nothing else."""
+        An iterate back at one of the last ``CYCLE_MEMORY`` iterates (within the stall rule's
+        1e-6 of it) while farther than that from the last one is a cycle that Newton, a
+        function of d, would repeat to the cap, exactly or to round-off: the next iterate is
+        then the mean of the cycle's iterates (for a 2-cycle, the midpoint of the two). Met
+        where closing contacts at kp / E = 1e12 alternate between branches (§6.5); a run
+        that converges without it never meets one, so it changes nothing else."""
         spec = self.scene.contact.newton
         tolerance = spec.tolerance if tolerance is None else tolerance
         fixed = reduce(base)          # the step-fixed part alone, for the contact forces' scale
         best, last = float("inf"), None
+        earlier: list[np.ndarray] = []     # the last iterates before d, oldest first
         for k in range(spent, spec.max_iterations + 1):
             system, gradient, scale, floor = self._residual(ctx, base, fixed, d, reduce)
             if (gradient <= max(tolerance * scale, floor) or not np.isfinite(gradient)
@@ -532,8 +537,12 @@ class Model:
                 break
             new = self._solve(system, d, stats)
             stats.newton_iterations += 1
-            if last is not None and np.array_equal(new, last) and not self._near(new, d):
-                new = 0.5 * (d + last)                 # a 2-cycle: go between the two
+            if not self._near(new, d):
+                for back, x in enumerate(reversed(earlier)):
+                    if self._near(new, x):          # a cycle: new, ..., d; go to its mean
+                        new = np.mean(earlier[len(earlier) - back - 1:] + [d], axis=0)
+                        break
+            earlier = (earlier + [d])[-self.CYCLE_MEMORY:]
             best, last, d = min(best, gradient), d, new
         raise _Failed(health.Failure(
             "newton", f"Newton did not converge in {spec.max_iterations} iterations (gradient "
