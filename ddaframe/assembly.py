@@ -164,9 +164,9 @@ class BlockPattern:
         take = np.flatnonzero(rows <= cols)
         return rows[take], cols[take], take
 
-    def unknown_nodes(self) -> np.ndarray:
-        """The disc of every scalar unknown (the nodes of the direct solver's ordering)."""
-        return np.arange(self.n * BLOCK) // BLOCK
+    def block_unknowns(self) -> np.ndarray:
+        """The unknown of the block matrix (disc * 4 + slot) of every scalar unknown."""
+        return np.arange(self.n * BLOCK)
 
     def node_graph(self) -> tuple[int, np.ndarray]:
         """(discs, pairs (m, 2)): the graph of the pattern's off-diagonal blocks, each pair once."""
@@ -219,9 +219,9 @@ class ScalarPattern:
         take = np.flatnonzero(rows <= self.indices)
         return rows[take], self.indices[take], take
 
-    def unknown_nodes(self) -> np.ndarray:
-        """The disc of every free unknown (the nodes of the direct solver's ordering)."""
-        return self.free // BLOCK
+    def block_unknowns(self) -> np.ndarray:
+        """The unknown of the block matrix (disc * 4 + slot) of every free unknown."""
+        return self.free
 
     def node_graph(self) -> tuple[int, np.ndarray]:
         """(discs, pairs (m, 2)): the graph of the discs' blocks that hold free unknowns."""

@@ -198,7 +198,7 @@ class DirectSolver(Counted):
         (``sparse_ldl``, with the compiled kernels), or None on a zero pivot."""
         if self._pattern is not pattern or self._masked is None:
             from . import sparse_ldl
-            self._masked = sparse_ldl.MaskedLDL(pattern)
+            self._masked = sparse_ldl.NonzeroLDL(pattern)
             self._pattern, self._ldl, self._upper = pattern, None, None
             self.ldl_analyses += 1
         ok = self._masked.factor(a.data)

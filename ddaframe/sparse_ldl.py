@@ -4,17 +4,23 @@ The step matrix's layout holds every candidate pair's blocks (``assembly.BlockPa
 so that it is kept while the Verlet list is; the blocks of the open contacts are zero.
 A factorisation of the whole layout (``qdldl.Solver.update``) pays for them: on the
 400-disc settling bed, whose side and diagonal neighbours are candidates but carry
-nothing, L has 28,869 entries where the nonzero entries need 2,150. This factorisation
-skips the zero entries: its elimination tree and column counts are those of the matrix's
-nonzero entries, computed at every factorisation (O(nnz(L)), a fraction of the numeric
-work), in an ordering kept with the layout.
+nothing, L has 28,869 entries where the nonzero entries need 2,150. These factorisations
+skip the zeros: their elimination tree and column counts are those of the matrix's
+nonzero entries, computed at every factorisation (a fraction of the numeric work), in an
+ordering kept with the layout.
 
-* Ordering: AMD (qdldl's, from its factors' permutation) of the layout's graph of nodes
-  (discs: the four unknowns of a disc are one node), the unknowns of a node kept together
-  in their order. Of the whole layout, so that the fill of any active set is at most that
-  of today's ``qdldl`` factorisation of the layout in the same ordering.
-* Numeric: the up-looking algorithm of QDLDL (Stellato, Banjac, Goulart et al., the OSQP
-  project; the same arithmetic, compiled with numba) on the nonzero entries.
+* Ordering (``DiscOrdering``): AMD (qdldl's, from its factors' permutation) of the
+  layout's graph of discs, the unknowns of a disc kept together in their order. Of the
+  whole layout, so that the fill of any active set is at most that of the whole layout
+  in the same ordering.
+* ``MaskedLDL``: the up-looking algorithm of QDLDL (Stellato, Banjac, Goulart et al., the
+  OSQP project; the same arithmetic, compiled with numba) on the nonzero entries.
+* ``BlockLDL``: the same algorithm on the nonzero 4x4 blocks (a disc's unknowns; a disc
+  with fewer free unknowns padded with unit pivots), each pivot block inverted from its
+  own unpivoted L D L^T: the scalar factorisation with the zeros inside a nonzero block
+  kept, in dense 4x4 products (about twice as fast per multiply-add).
+* ``NonzeroLDL``: the direct solver's; each factorisation takes the one of the two whose
+  symbolic analysis counts fewer (weighted) multiply-adds.
 
 The factor of a symmetric positive definite matrix needs no pivoting (backward stable); a
 zero or non-finite pivot returns failure and the caller solves with a pivoted LU, as it
@@ -136,11 +142,10 @@ def _solve(n, lp, li, lx, dinv, order, b):
     return out
 
 
-def node_ordering(nodes: int, pairs: np.ndarray, node: np.ndarray) -> np.ndarray:
-    """A fill-reducing order (new -> old) of unknowns: AMD of the graph of ``nodes`` nodes
-    with the edges ``pairs`` (m, 2), each node's unknowns (``node[i]``: the node of
-    unknown i, e.g. its disc) together in increasing order. AMD is qdldl's, run on a
-    diagonally dominant matrix of that graph (the ordering depends on the pattern only)."""
+def amd_order(nodes: int, pairs: np.ndarray) -> np.ndarray:
+    """A fill-reducing order (new -> old) of the ``nodes`` nodes of the graph with the edges
+    ``pairs`` (m, 2): qdldl's AMD, run on a diagonally dominant matrix of that graph (the
+    ordering depends on the pattern only)."""
     import qdldl
     lo, hi = np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
     degree = np.bincount(lo, minlength=nodes) + np.bincount(hi, minlength=nodes)
@@ -148,24 +153,44 @@ def node_ordering(nodes: int, pairs: np.ndarray, node: np.ndarray) -> np.ndarray
     rows, cols = np.concatenate([lo, diag]), np.concatenate([hi, diag])
     vals = np.concatenate([np.full(lo.shape[0], -1.0), degree + 1.0])
     graph = sp.csc_matrix((vals, (rows, cols)), shape=(nodes, nodes))
-    perm = qdldl.Solver(graph, upper=True).factors()[2]
-    rank = np.empty(nodes, dtype=np.int64)
-    rank[perm] = np.arange(nodes)
-    return np.lexsort((np.arange(node.shape[0]), rank[node])).astype(np.int64)
+    return qdldl.Solver(graph, upper=True).factors()[2].astype(np.int64)
+
+
+class DiscOrdering:
+    """The factors' ordering of a layout's unknowns: AMD of its graph of discs (the discs
+    that hold unknowns; ``node_graph``), each disc's unknowns together in slot order.
+
+    ``block[i]``: the position of unknown i in the permuted block vector of 4 per disc
+    (disc rank * 4 + slot); ``order``: the unknowns in the factor's order (new -> old)."""
+
+    def __init__(self, layout):
+        unknown = layout.block_unknowns()
+        discs, pairs = layout.node_graph()
+        used = np.unique(unknown // 4)
+        self.nodes = n = used.shape[0]
+        local = np.full(discs, -1, dtype=np.int64)
+        local[used] = np.arange(n)
+        edges = local[pairs].reshape(-1, 2)
+        edges = edges[(edges[:, 0] >= 0) & (edges[:, 1] >= 0)]
+        rank = np.empty(n, dtype=np.int64)
+        rank[amd_order(n, edges)] = np.arange(n)
+        self.node = rank[local[unknown // 4]]          # each unknown's disc, in factor order
+        self.slot = unknown % 4
+        self.block = self.node * 4 + self.slot
+        self.order = np.argsort(self.block, kind="stable")
 
 
 class MaskedLDL:
     """L D L^T of the nonzero entries of matrices with one upper-triangle layout.
 
     ``layout``: an ``assembly.BlockPattern`` or ``ScalarPattern``; its upper triangle's
-    entries (``upper_entries``), its graph of discs (``node_graph``) and the disc of each
-    unknown (``unknown_nodes``) for the ordering."""
+    entries (``upper_entries``); ``ordering``: the ``DiscOrdering`` of the layout (made here
+    if not given)."""
 
-    def __init__(self, layout):
+    def __init__(self, layout, ordering: DiscOrdering | None = None):
         rows, cols, take = layout.upper_entries()
-        node = layout.unknown_nodes()
-        self.n = n = node.shape[0]
-        self.order = node_ordering(*layout.node_graph(), node)
+        self.order = (DiscOrdering(layout) if ordering is None else ordering).order
+        self.n = n = self.order.shape[0]
         inverse = np.empty(n, dtype=np.int64)
         inverse[self.order] = np.arange(n)
         r, c = inverse[rows], inverse[cols]
@@ -183,21 +208,343 @@ class MaskedLDL:
         self.li, self.lx = np.empty(0, dtype=np.int64), np.empty(0)
         self.factor_entries = 0           # nnz(L) of the last factorisation
 
-    def factor(self, data: np.ndarray) -> bool:
-        """Factorise the matrix whose data (any shape, flattened) is ``data``; False on a
-        zero or non-finite pivot."""
-        ax = data.reshape(-1)[self.take]
-        entries = _etree(self.n, self.ap, self.ai, ax, self.parent, self.counts, self.work)
+    def symbolic(self, data: np.ndarray) -> float:
+        """The elimination tree and column counts of the nonzero entries of the matrix whose
+        data (any shape, flattened) is ``data``; returns the multiply-adds of its numeric
+        factorisation, sum over columns of count^2 (up to lower-order terms)."""
+        self.ax = data.reshape(-1)[self.take]
+        entries = _etree(self.n, self.ap, self.ai, self.ax, self.parent, self.counts, self.work)
         if entries < 0:
             raise ValueError("MaskedLDL: an entry below the diagonal in the upper layout")
         if self.li.shape[0] < entries:
             self.li, self.lx = np.empty(entries, dtype=np.int64), np.empty(entries)
         self.factor_entries = entries
-        return bool(_factor(self.n, self.ap, self.ai, ax, self.parent, self.counts, self.lp, self.li,
-                            self.lx, self.d, self.dinv, self.y, self.marked, self.pattern, self.path,
-                            self.fill))
+        return float(np.dot(self.counts, self.counts))
+
+    def numeric(self) -> bool:
+        """The factor of the matrix of the last ``symbolic``; False on a zero or non-finite pivot."""
+        return bool(_factor(self.n, self.ap, self.ai, self.ax, self.parent, self.counts, self.lp,
+                            self.li, self.lx, self.d, self.dinv, self.y, self.marked, self.pattern,
+                            self.path, self.fill))
+
+    def factor(self, data: np.ndarray) -> bool:
+        """Factorise the matrix whose data (any shape, flattened) is ``data``; False on a
+        zero or non-finite pivot."""
+        self.symbolic(data)
+        return self.numeric()
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A x = b, A the last matrix factorised."""
         return _solve(self.n, self.lp, self.li, self.lx, self.dinv, self.order,
                       np.ascontiguousarray(b, dtype=float))
+
+
+# ------------------------------------------------------------------ 4x4 blocks
+
+
+@_jit
+def _block_etree(n, ap, ai, bx, nonzero, parent, counts, work):
+    """Elimination tree and column counts (in blocks) of the nonzero 4x4 blocks of the
+    upper block triangle (ap, ai; block p's 16 values at bx[p]); marks ``nonzero[p]``.
+    Returns (the off-diagonal blocks of L, the nonzero off-diagonal blocks of the matrix
+    and the nonzero entries in them)."""
+    total = 0
+    blocks = 0
+    entries = 0
+    for i in range(n):
+        parent[i] = -1
+        counts[i] = 0
+        work[i] = -1
+    for j in range(n):
+        work[j] = j
+        for p in range(ap[j], ap[j + 1]):
+            i = ai[p]
+            nz = i == j
+            if not nz:
+                count = 0
+                for a in range(4):
+                    for b in range(4):
+                        if bx[p, a, b] != 0.0:
+                            count += 1
+                nz = count > 0
+                if nz:
+                    blocks += 1
+                    entries += count
+            nonzero[p] = nz
+            if i == j or not nz:
+                continue
+            while work[i] != j:
+                if parent[i] == -1:
+                    parent[i] = j
+                counts[i] += 1
+                total += 1
+                work[i] = j
+                i = parent[i]
+    return total, blocks, entries
+
+
+@_jit
+def _ldl4(dk, out):
+    """The unpivoted L D L^T of the symmetric 4x4 dk (its lower triangle), packed into out:
+    the unit lower factor below the diagonal, the pivots on it. False on a zero or
+    non-finite pivot."""
+    for j in range(4):
+        s = dk[j, j]
+        for q in range(j):
+            s -= out[j, q] * out[j, q] * out[q, q]
+        if s == 0.0 or not np.isfinite(s):
+            return False
+        out[j, j] = s
+        for i in range(j + 1, 4):
+            t = dk[i, j]
+            for q in range(j):
+                t -= out[i, q] * out[j, q] * out[q, q]
+            out[i, j] = t / s
+        for i in range(j):
+            out[i, j] = 0.0
+    return True
+
+
+@_jit
+def _solve4(f, z):
+    """z = D^-1 z in place for the packed L D L^T ``f`` of a 4x4 block (``_ldl4``)."""
+    for i in range(4):
+        for q in range(i):
+            z[i] -= f[i, q] * z[q]
+    for i in range(4):
+        z[i] /= f[i, i]
+    for i in range(3, -1, -1):
+        for q in range(i + 1, 4):
+            z[i] -= f[q, i] * z[q]
+
+
+@_jit
+def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y, marked, pattern,
+                  path, fill, work4):
+    """Up-looking block L D L^T with 4x4 blocks (QDLDL's algorithm, a block per entry, D
+    block diagonal, each pivot block kept as its own L D L^T, ``pivots``): block row k of L
+    from the block triangular solve with the rows before it. False on a zero or non-finite
+    pivot."""
+    lp[0] = 0
+    for i in range(n):
+        lp[i + 1] = lp[i] + counts[i]
+        marked[i] = False
+        fill[i] = lp[i]
+    dk, lkc = work4[0], work4[1]
+    z = work4[2, 0]
+    for k in range(n):
+        top = 0
+        for p in range(ap[k], ap[k + 1]):
+            b = ai[p]
+            if b == k:
+                dk[:, :] = bx[p]
+                continue
+            if not nonzero[p]:
+                continue
+            y[b, :, :] = bx[p]
+            if marked[b]:
+                continue
+            marked[b] = True
+            path[0] = b
+            depth = 1
+            nxt = parent[b]
+            while nxt != -1 and nxt < k and not marked[nxt]:
+                marked[nxt] = True
+                path[depth] = nxt
+                depth += 1
+                nxt = parent[nxt]
+            while depth:
+                depth -= 1
+                pattern[top] = path[depth]
+                top += 1
+        for t in range(top - 1, -1, -1):
+            c = pattern[t]
+            slot = fill[c]
+            for q in range(lp[c], slot):        # Y_r -= L_rc Y_c
+                r = li[q]
+                for a in range(4):
+                    for b in range(4):
+                        s = 0.0
+                        for e in range(4):
+                            s += lx[q, a, e] * y[c, e, b]
+                        y[r, a, b] -= s
+            for a in range(4):                  # L_kc = (D_c^-1 Y_c)^T, by solves with D_c's factor
+                for e in range(4):
+                    z[e] = y[c, e, a]
+                _solve4(pivots[c], z)
+                for e in range(4):
+                    lkc[a, e] = z[e]
+            for a in range(4):                  # D_k -= L_kc Y_c
+                for b in range(4):
+                    s = 0.0
+                    for e in range(4):
+                        s += lkc[a, e] * y[c, e, b]
+                    dk[a, b] -= s
+            li[slot] = k
+            lx[slot, :, :] = lkc
+            fill[c] = slot + 1
+            y[c, :, :] = 0.0
+            marked[c] = False
+        if not _ldl4(dk, pivots[k]):
+            return False
+    return True
+
+
+@_jit
+def _block_solve(n, lp, li, lx, pivots, block, b):
+    """x with A x = b, A's factor in blocks; ``block[i]``: the position of unknown i in the
+    permuted, padded block vector (node * 4 + slot)."""
+    x = np.zeros((n, 4))
+    for i in range(b.shape[0]):
+        x[block[i] // 4, block[i] % 4] = b[i]
+    for i in range(n):
+        for q in range(lp[i], lp[i + 1]):
+            r = li[q]
+            for a in range(4):
+                s = 0.0
+                for e in range(4):
+                    s += lx[q, a, e] * x[i, e]
+                x[r, a] -= s
+    for i in range(n):
+        _solve4(pivots[i], x[i])
+    for i in range(n - 1, -1, -1):
+        for q in range(lp[i], lp[i + 1]):
+            r = li[q]
+            for a in range(4):
+                s = 0.0
+                for e in range(4):
+                    s += lx[q, e, a] * x[r, e]
+                x[i, a] -= s
+    out = np.empty(b.shape[0])
+    for i in range(b.shape[0]):
+        out[i] = x[block[i] // 4, block[i] % 4]
+    return out
+
+
+@_jit
+def _gather_blocks(bx, data, src, dest, pad):
+    """The factor's block values from the matrix data: bx.flat[dest] = data[src], and 1 on
+    the diagonal of the padding unknowns (``pad``)."""
+    flat = bx.reshape(-1)
+    flat[:] = 0.0
+    for e in range(src.shape[0]):
+        flat[dest[e]] = data[src[e]]
+    for e in range(pad.shape[0]):
+        flat[pad[e]] = 1.0
+
+
+class BlockLDL:
+    """L D L^T in 4x4 blocks (a disc's unknowns) of the nonzero blocks of matrices with one
+    upper-triangle layout. A disc with fewer than 4 free unknowns (``ScalarPattern``) is
+    padded with unit diagonal entries, decoupled from the rest (their solution is 0).
+
+    ``layout``: an ``assembly.BlockPattern`` or ``ScalarPattern``: its upper triangle's
+    entries (``upper_entries``); ``ordering``: its ``DiscOrdering`` (made here if not given)."""
+
+    def __init__(self, layout, ordering: DiscOrdering | None = None):
+        rows, cols, take = layout.upper_entries()
+        ordering = DiscOrdering(layout) if ordering is None else ordering
+        self.n = n = ordering.nodes
+        self.block, self.order = ordering.block, ordering.order
+        pr, pc = ordering.node[rows], ordering.node[cols]
+        sr, sc = ordering.slot[rows], ordering.slot[cols]
+        lo, hi = np.minimum(pr, pc), np.maximum(pr, pc)
+        a = np.where(pr <= pc, sr, sc)
+        b = np.where(pr <= pc, sc, sr)
+        mirror = (pr == pc) & (sr != sc)           # a diagonal block's other triangle
+        lo, hi = np.concatenate([lo, lo[mirror]]), np.concatenate([hi, hi[mirror]])
+        a, b = np.concatenate([a, b[mirror]]), np.concatenate([b, a[mirror]])
+        self.src = np.concatenate([take, take[mirror]]).astype(np.int64)
+        keys, index = np.unique(hi * n + lo, return_inverse=True)   # block CSC order
+        self.ai = keys % n
+        self.ap = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(keys // n, minlength=n), out=self.ap[1:])
+        self.dest = (index.reshape(-1) * 16 + a * 4 + b).astype(np.int64)
+        diag = np.searchsorted(keys, np.arange(n) * n + np.arange(n))
+        present = np.zeros((n, 4), dtype=bool)
+        present[self.block // 4, self.block % 4] = True
+        node, slot = np.nonzero(~present)
+        self.pad = (diag[node] * 16 + slot * 5).astype(np.int64)
+        self.bx = np.zeros((keys.shape[0], 4, 4))
+        self.nonzero = np.zeros(keys.shape[0], dtype=np.bool_)
+        self.parent, self.counts, self.work, self.pattern, self.path, self.fill = (
+            np.empty(n, dtype=np.int64) for _ in range(6))
+        self.lp = np.empty(n + 1, dtype=np.int64)
+        self.pivots, self.y = np.zeros((n, 4, 4)), np.zeros((n, 4, 4))
+        self.marked = np.zeros(n, dtype=np.bool_)
+        self.work4 = np.zeros((3, 4, 4))
+        self.li, self.lx = np.empty(0, dtype=np.int64), np.empty((0, 4, 4))
+        self.factor_entries = 0         # entries of L (blocks x 16, diagonal blocks' lower 6)
+
+    def symbolic(self, data: np.ndarray) -> float:
+        """The block values, elimination tree and column counts of the nonzero blocks of the
+        matrix whose data (any shape, flattened) is ``data``; returns the multiply-adds of its
+        numeric factorisation, 64 (a 4x4 block product) x sum over columns of count^2."""
+        _gather_blocks(self.bx, data.reshape(-1), self.src, self.dest, self.pad)
+        blocks, coupled, entries = _block_etree(self.n, self.ap, self.ai, self.bx, self.nonzero,
+                                                self.parent, self.counts, self.work)
+        #: the share of nonzero entries in the nonzero off-diagonal blocks (1 without any)
+        self.density = entries / (16.0 * coupled) if coupled else 1.0
+        if self.li.shape[0] < blocks:
+            self.li, self.lx = np.empty(blocks, dtype=np.int64), np.empty((blocks, 4, 4))
+        self.factor_entries = 16 * blocks + 6 * self.n
+        return 64.0 * float(np.dot(self.counts, self.counts))
+
+    def numeric(self) -> bool:
+        """The factor of the matrix of the last ``symbolic``; False on a zero or non-finite pivot."""
+        return bool(_block_factor(self.n, self.ap, self.ai, self.bx, self.nonzero, self.parent,
+                                  self.counts, self.lp, self.li, self.lx, self.pivots, self.y,
+                                  self.marked, self.pattern, self.path, self.fill, self.work4))
+
+    def factor(self, data: np.ndarray) -> bool:
+        """Factorise the matrix whose data (any shape, flattened) is ``data``; False on a
+        zero or non-finite pivot."""
+        self.symbolic(data)
+        return self.numeric()
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """x with A x = b, A the last matrix factorised."""
+        return _block_solve(self.n, self.lp, self.li, self.lx, self.pivots, self.block,
+                            np.ascontiguousarray(b, dtype=float))
+
+
+#: how many times cheaper a multiply-add of the block factor is than one of the scalar factor
+#: (the compiled loops; measured 0.47 to 0.56 ns against 0.21 to 0.26 on the stiff column and
+#: the stiff rockfall's impact, both factors of the same matrices)
+BLOCK_SPEEDUP = 2.0
+#: the share of nonzero entries in the nonzero off-diagonal blocks above which the block
+#: factor is taken without the scalar analysis: the scalar factor then has about the fill of
+#: the block one, at BLOCK_SPEEDUP times the cost (measured: 0.64 to 0.86 on the stiff
+#: scenes' contact blocks; 0.06 and 0.31 on the settling bed, whose contacts each couple
+#: one pair of unknowns)
+DENSE_BLOCKS = 0.5
+
+
+class NonzeroLDL:
+    """L D L^T of the nonzero entries, in scalars (``MaskedLDL``) or in 4x4 blocks
+    (``BlockLDL``), in one ordering; each factorisation takes the one its symbolic analysis
+    says is cheaper (a function of the matrix alone, so a resumed run chooses the same):
+    the blocks when their nonzero off-diagonal blocks are mostly full (``DENSE_BLOCKS``),
+    else the one with fewer weighted multiply-adds. Contact blocks couple all four unknowns
+    of both discs and favour the blocks; a lattice whose contacts each couple one pair of
+    unknowns (the settling bed) favours the scalars."""
+
+    def __init__(self, layout):
+        ordering = DiscOrdering(layout)
+        self.blocks = BlockLDL(layout, ordering)
+        self.scalars = MaskedLDL(layout, ordering)
+        self.n = self.scalars.n
+        self.last = self.blocks          # the factor of the last matrix
+        self.factor_entries = 0
+
+    def factor(self, data: np.ndarray) -> bool:
+        """Factorise the matrix whose data is ``data``; False on a zero or non-finite pivot."""
+        block_cost = self.blocks.symbolic(data) / BLOCK_SPEEDUP
+        self.last = self.blocks
+        if self.blocks.density < DENSE_BLOCKS and self.scalars.symbolic(data) < block_cost:
+            self.last = self.scalars
+        self.factor_entries = self.last.factor_entries
+        return self.last.numeric()
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return self.last.solve(b)

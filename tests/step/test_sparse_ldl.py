@@ -59,10 +59,14 @@ def _backward_error(a, x, b) -> float:
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=st.integers(0, 2**31), n=st.integers(1, 30), active=st.sampled_from([0.0, 0.3, 1.0]))
-def test_the_factor_of_the_nonzero_entries_solves_to_round_off(seed, n, active):
+@given(seed=st.integers(0, 2**31), n=st.integers(1, 30), active=st.sampled_from([0.0, 0.3, 1.0]),
+       kind=st.sampled_from(["scalars", "blocks"]))
+def test_the_factor_of_the_nonzero_entries_solves_to_round_off(seed, n, active, kind):
+    # the block factor is the same L D L^T in the same ordering, the zeros inside a nonzero
+    # block treated as entries and each 4x4 pivot block inverted from its own L D L^T: the
+    # same bound
     pattern, data, b = _matrix(seed, n, 3 * n, active)
-    ldl = sparse_ldl.MaskedLDL(pattern)
+    ldl = (sparse_ldl.MaskedLDL if kind == "scalars" else sparse_ldl.BlockLDL)(pattern)
     assert ldl.factor(data)
     x = ldl.solve(b)
     a = pattern.matrix(data).toarray()
@@ -73,15 +77,68 @@ def test_the_factor_of_the_nonzero_entries_solves_to_round_off(seed, n, active):
 @pytest.mark.parametrize("seed", range(4))
 def test_the_factor_has_exactly_the_fill_of_the_nonzero_entries(seed):
     # the dense L D L^T of the matrix in the factor's ordering: its nonzero entries below the
-    # diagonal (random values: no cancellation) are the entries the factor counts and keeps
+    # diagonal (random values: no cancellation) are the entries the factor counts and keeps;
+    # the block factor keeps the 4x4 blocks that hold one (and the diagonal blocks' lower 6)
     pattern, data, _ = _matrix(seed, 25, 80, 0.4)
     ldl = sparse_ldl.MaskedLDL(pattern)
     assert ldl.factor(data)
     a = pattern.matrix(data).toarray()[np.ix_(ldl.order, ldl.order)]
-    lower = np.linalg.cholesky(a)
-    dense = int(np.count_nonzero(np.abs(np.tril(lower, -1)) > 1e-300))
-    assert ldl.factor_entries == dense
+    lower = np.abs(np.tril(np.linalg.cholesky(a), -1)) > 1e-300
+    assert ldl.factor_entries == int(np.count_nonzero(lower))
     assert ldl.factor_entries < _full_fill(pattern, ldl.order)
+    blocks = sparse_ldl.BlockLDL(pattern)
+    assert blocks.factor(data) and np.array_equal(blocks.order, ldl.order)
+    n = pattern.n
+    off = np.tril(lower.reshape(n, 4, n, 4).any(axis=(1, 3)), -1)
+    assert blocks.factor_entries == 16 * int(np.count_nonzero(off)) + 6 * n
+
+
+def test_the_block_factor_pads_a_disc_with_fewer_unknowns():
+    # a reduced layout (some unknowns prescribed: a rigid disc's strain, a disc that follows
+    # a motion) has discs of 0 to 3 unknowns; the block factor pads them with unit pivots
+    # decoupled from the rest, so the solution of the free unknowns is that of K_ff
+    pattern, data, _ = _matrix(3, 12, 36, 1.0)
+    rng = np.random.default_rng(3)
+    free = np.flatnonzero(rng.random(4 * 12) < 0.7)
+    free = free[free // 4 != 5]                  # disc 5: no free unknown at all
+    reduced = pattern.reduced(free)
+    a = reduced.matrix(data)
+    b = rng.normal(size=free.shape[0])
+    ldl = sparse_ldl.BlockLDL(reduced)
+    assert ldl.n == np.unique(free // 4).shape[0] and ldl.factor(a.data)
+    x = ldl.solve(b)
+    dense = a.toarray()
+    size = free.shape[0]
+    assert _backward_error(dense, x, b) <= (size + 1) * size * EPS / (1 - (size + 1) * EPS)
+    assert np.allclose(x, np.linalg.solve(dense, b), rtol=1e-9, atol=0)
+
+
+def test_each_factorisation_takes_the_cheaper_factor():
+    # the rule of NonzeroLDL.factor from both analyses of the same matrix: mostly full
+    # nonzero blocks (DENSE_BLOCKS) -> the blocks; else the fewer multiply-adds, the block
+    # ones divided by the measured BLOCK_SPEEDUP
+    picked = set()
+    for seed, n, active, sparse in ((0, 200, 1.0, False), (1, 200, 0.3, True), (2, 10, 1.0, True),
+                                    (3, 60, 1.0, True)):
+        pattern, data, b = _matrix(seed, n, 3 * n, active)
+        if sparse:          # keep one entry per nonzero off-diagonal block: a sparse coupling
+            keep = np.zeros((4, 4), dtype=bool)
+            keep[0, 0] = True
+            off = pattern.row != pattern.col
+            data[off] = np.where(keep, data[off], 0.0)
+        ldl = sparse_ldl.NonzeroLDL(pattern)
+        assert ldl.factor(data)
+        blocks, scalars = sparse_ldl.BlockLDL(pattern), sparse_ldl.MaskedLDL(pattern)
+        block_cost = blocks.symbolic(data) / sparse_ldl.BLOCK_SPEEDUP
+        if blocks.density >= sparse_ldl.DENSE_BLOCKS or block_cost <= scalars.symbolic(data):
+            cheaper = ldl.blocks
+        else:
+            cheaper = ldl.scalars
+        assert ldl.last is cheaper and ldl.factor_entries == cheaper.factor_entries
+        picked.add(cheaper is ldl.blocks)
+        a = pattern.matrix(data).toarray()
+        assert _backward_error(a, ldl.solve(b), b) <= LDL_BACKWARD_ERROR
+    assert picked == {True, False}          # both branches taken
 
 
 def _full_fill(pattern, order) -> int:
@@ -92,12 +149,13 @@ def _full_fill(pattern, order) -> int:
     return int(np.count_nonzero(np.abs(np.tril(np.linalg.cholesky(a), -1)) > 1e-300))
 
 
-def test_a_zero_pivot_is_reported():
+@pytest.mark.parametrize("kind", ["MaskedLDL", "BlockLDL"])
+def test_a_zero_pivot_is_reported(kind):
     pattern = BlockPattern(2, np.array([[0, 1]]))
     data = pattern.zeros()
     data[pattern.diagonal_index()] += np.eye(4)
     data[pattern.diagonal_index()[0], 0, 0] = 0.0
-    assert not sparse_ldl.MaskedLDL(pattern).factor(data)
+    assert not getattr(sparse_ldl, kind)(pattern).factor(data)
 
 
 def test_the_ordering_keeps_each_discs_unknowns_together():
