@@ -473,7 +473,8 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
                 f"{stiff['reference']:.5f} m, the mean of `trapezoidal` and `generalized_alpha` at dt "
                 "5e-6). `python -m ddaframe_validation.stiff_rockfall "
                 "validation/scenes/rockfall_case1_rigid_stiff.yaml --json docs/stiff_rockfall.json` "
-                "(about 7 minutes, one thread):", "",
+                f"({sum(r['wall_s'] for r in stiff['runs'] + stiff['reference_runs']):.0f} s of runs, "
+                "one thread):", "",
                 "| integrator | dt [s] or tolerance | steps (rejected) | wall [s] | open-close rounds / step | "
                 "error against the reference |", "|---|---|---|---|---|---|"]
         for r in stiff["runs"] + stiff["reference_runs"]:
