@@ -32,7 +32,12 @@ def test_scene_has_about_the_requested_size_and_the_rock_touches_the_bed(size):
 
 
 def test_worker_record_is_consistent():
-    r = measure("lattice", 100, steps=3, repeats=2, kernels="numpy", solver="auto")
+    from ddaframe import kernels
+    before = kernels.active().NAME         # measure() switches the process's kernels (it is
+    try:                                   # meant for a process of its own): put them back
+        r = measure("lattice", 100, steps=3, repeats=2, kernels="numpy", solver="auto")
+    finally:
+        kernels.use(before)
     assert r["discs"] == 91 and r["steps"] == 3 and len(r["wall_s"]) == 2        # 8 x 8 bed
     assert r["s_per_step"] * 3 in r["wall_s"]
     assert sum(r["phases_s_per_step"].values()) * 3 <= max(r["wall_s"]) * (1 + 1e-9)

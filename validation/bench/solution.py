@@ -412,6 +412,37 @@ def page(data: dict) -> str:
     return "\n".join(lines + summary + [""] + _verdict(data) + [""] + detail)
 
 
+def _num(x: float) -> str:
+    """Two significant digits, without an exponent below 10,000."""
+    return f"{x:.2g}" if abs(x) < 100 else f"{round(x, -1):.0f}"
+
+
+def _step_costs(data: dict) -> dict:
+    """Ranges over the dynamic cases' runs: a LAMMPS step (us), a ddaframe open-close round
+    (ms), a ddaframe step over a LAMMPS step (the median runs of each case), and the mean
+    step of ddaframe's cheapest run within the error over LAMMPS's (cases both reach)."""
+    lammps_step, rounds, step_ratio, dt_ratio = [], [], [], []
+    for c in data["cases"]:
+        if c["case"] == "settle":
+            continue
+        lmp = [r["wall_s"] / r["steps"] for r in c["lammps"] if r["steps"]]
+        dda = [r["wall_s"] / r["steps"] for r in c["ddaframe"] if r["steps"]]
+        lammps_step += lmp
+        rounds += [r["wall_s"] / (r["steps"] * r["rounds_per_step"]) for r in c["ddaframe"]
+                   if r["steps"] and r["rounds_per_step"]]
+        if lmp and dda:
+            step_ratio.append(float(np.median(dda) / np.median(lmp)))
+        bd, bl = c.get("best_ddaframe"), c.get("best_lammps")
+        if bd and bl:
+            end = bl["steps"] * bl["dt"]
+            dt_ratio.append(end / bd["steps"] / bl["dt"])
+
+    def span(v, scale=1.0):
+        return (min(v) * scale, max(v) * scale) if v else (math.nan, math.nan)
+    return {"lammps_step_us": span(lammps_step, 1e6), "round_ms": span(rounds, 1e3),
+            "step_ratio": span(step_ratio), "dt_ratio": span(dt_ratio)}
+
+
 def _verdict(data: dict) -> list[str]:
     """What the table says, in words, from its own numbers (so it stays true when the page
     is regenerated)."""
@@ -428,14 +459,19 @@ def _verdict(data: dict) -> list[str]:
                 faster.append(f"{name} ({1.0 / ratio:.3g} times faster than LAMMPS)")
     out = ["## Where the explicit code is the better tool", ""]
     if slower:
+        cost = _step_costs(data)
         out.append("LAMMPS reaches the stated error first on: " + "; ".join(slower) + ". "
                    "On these scenes an explicit DEM code is the better tool. Why the implicit step "
-                   "does not pay here: a LAMMPS step of these 400-500 particles costs 10-40 us, a "
-                   "ddaframe open-close round 1-3 ms (assembly, a sparse factorisation, judging "
-                   "the contacts: Python-level passes that do not shrink with the system), and a "
-                   "stiff step needs several rounds (the rounds / step column), so a ddaframe "
-                   "step costs 100 to 1000 LAMMPS steps while the accuracy asked for allows steps "
-                   "only 10 to 50 times longer than LAMMPS's.")
+                   f"does not pay here (the dynamic cases' runs above): a LAMMPS step of these "
+                   f"400-500 particles costs {cost['lammps_step_us'][0]:.2g} to "
+                   f"{cost['lammps_step_us'][1]:.2g} us, a ddaframe open-close round "
+                   f"{cost['round_ms'][0]:.2g} to {cost['round_ms'][1]:.2g} ms (assembly, a sparse "
+                   "factorisation, judging the contacts), and a stiff step needs several rounds "
+                   "(the rounds / step column), so a ddaframe step costs "
+                   f"{_num(cost['step_ratio'][0])} to {_num(cost['step_ratio'][1])} LAMMPS steps "
+                   "while the accuracy asked for allows ddaframe steps (its cheapest run within the "
+                   f"error) only {_num(cost['dt_ratio'][0])} to {_num(cost['dt_ratio'][1])} times as "
+                   "long as LAMMPS's (its cheapest run within it).")
     if faster:
         out += ["", "ddaframe reaches it first on: " + "; ".join(faster) + "."]
     out += ["", "The quasi-static settling is the classic job of DDA: one implicit step with a large dt "
