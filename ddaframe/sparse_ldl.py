@@ -363,11 +363,9 @@ def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y,
             for q in range(lp[c], slot):        # Y_r -= L_rc Y_c
                 r = li[q]
                 for a in range(4):
+                    l0, l1, l2, l3 = lx[q, a, 0], lx[q, a, 1], lx[q, a, 2], lx[q, a, 3]
                     for b in range(4):
-                        s = 0.0
-                        for e in range(4):
-                            s += lx[q, a, e] * y[c, e, b]
-                        y[r, a, b] -= s
+                        y[r, a, b] -= l0 * y[c, 0, b] + l1 * y[c, 1, b] + l2 * y[c, 2, b] + l3 * y[c, 3, b]
             for a in range(4):                  # L_kc = (D_c^-1 Y_c)^T, by solves with D_c's factor
                 for e in range(4):
                     z[e] = y[c, e, a]
@@ -375,11 +373,9 @@ def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y,
                 for e in range(4):
                     lkc[a, e] = z[e]
             for a in range(4):                  # D_k -= L_kc Y_c
+                l0, l1, l2, l3 = lkc[a, 0], lkc[a, 1], lkc[a, 2], lkc[a, 3]
                 for b in range(4):
-                    s = 0.0
-                    for e in range(4):
-                        s += lkc[a, e] * y[c, e, b]
-                    dk[a, b] -= s
+                    dk[a, b] -= l0 * y[c, 0, b] + l1 * y[c, 1, b] + l2 * y[c, 2, b] + l3 * y[c, 3, b]
             li[slot] = k
             lx[slot, :, :] = lkc
             fill[c] = slot + 1
@@ -398,13 +394,11 @@ def _block_solve(n, lp, li, lx, pivots, block, b):
     for i in range(b.shape[0]):
         x[block[i] // 4, block[i] % 4] = b[i]
     for i in range(n):
+        x0, x1, x2, x3 = x[i, 0], x[i, 1], x[i, 2], x[i, 3]
         for q in range(lp[i], lp[i + 1]):
             r = li[q]
             for a in range(4):
-                s = 0.0
-                for e in range(4):
-                    s += lx[q, a, e] * x[i, e]
-                x[r, a] -= s
+                x[r, a] -= lx[q, a, 0] * x0 + lx[q, a, 1] * x1 + lx[q, a, 2] * x2 + lx[q, a, 3] * x3
     for i in range(n):
         _solve4(pivots[i], x[i])
     for i in range(n - 1, -1, -1):
