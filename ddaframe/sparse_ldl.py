@@ -34,6 +34,55 @@ import numpy as np
 import scipy.sparse as sp
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+#: the small helpers of the loops below, inlined into them (a call costs the scalar factor
+#: 40 % on the stiff column)
+_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@_inline
+def _no_tree(n, parent, counts, work):
+    """The start of the elimination tree's construction: every node a root, no counts."""
+    for i in range(n):
+        parent[i] = -1
+        counts[i] = 0
+        work[i] = -1
+
+
+@_inline
+def _climb(i, j, parent, counts, work):
+    """Column j's entry in row i: walk up the elimination tree from i to the nodes already
+    visited for column j, setting missing parents to j and counting an entry of L in each
+    column passed (Liu's algorithm, as QDLDL's etree). Returns the entries counted."""
+    added = 0
+    while work[i] != j:
+        if parent[i] == -1:
+            parent[i] = j
+        counts[i] += 1
+        added += 1
+        work[i] = j
+        i = parent[i]
+    return added
+
+
+@_inline
+def _reach(b, k, parent, marked, path, pattern, top):
+    """Push onto ``pattern`` (from ``top``) the unmarked path from the unmarked b up the
+    elimination tree towards k, in topological order, marking it: row k's pattern of L
+    (QDLDL). Returns the new top."""
+    marked[b] = True
+    path[0] = b
+    depth = 1
+    nxt = parent[b]
+    while nxt != -1 and nxt < k and not marked[nxt]:
+        marked[nxt] = True
+        path[depth] = nxt
+        depth += 1
+        nxt = parent[nxt]
+    while depth:
+        depth -= 1
+        pattern[top] = path[depth]
+        top += 1
+    return top
 
 
 @_jit
@@ -42,10 +91,7 @@ def _etree(n, ap, ai, ax, parent, counts, work):
     entries of the upper triangle (ap, ai, ax) in CSC order; nnz(L), or -1 when an entry
     lies below the diagonal."""
     total = 0
-    for i in range(n):
-        parent[i] = -1
-        counts[i] = 0
-        work[i] = -1
+    _no_tree(n, parent, counts, work)
     for j in range(n):
         work[j] = j
         for p in range(ap[j], ap[j + 1]):
@@ -54,13 +100,7 @@ def _etree(n, ap, ai, ax, parent, counts, work):
                 return -1
             if ax[p] == 0.0:
                 continue
-            while work[i] != j:
-                if parent[i] == -1:
-                    parent[i] = j
-                counts[i] += 1
-                total += 1
-                work[i] = j
-                i = parent[i]
+            total += _climb(i, j, parent, counts, work)
     return total
 
 
@@ -86,21 +126,8 @@ def _factor(n, ap, ai, ax, parent, counts, lp, li, lx, d, dinv, y, marked, patte
             if ax[p] == 0.0:
                 continue
             y[b] = ax[p]
-            if marked[b]:
-                continue
-            marked[b] = True
-            path[0] = b
-            depth = 1
-            nxt = parent[b]
-            while nxt != -1 and nxt < k and not marked[nxt]:
-                marked[nxt] = True
-                path[depth] = nxt
-                depth += 1
-                nxt = parent[nxt]
-            while depth:
-                depth -= 1
-                pattern[top] = path[depth]
-                top += 1
+            if not marked[b]:
+                top = _reach(b, k, parent, marked, path, pattern, top)
         for t in range(top - 1, -1, -1):
             c = pattern[t]
             slot = fill[c]
@@ -180,7 +207,18 @@ class DiscOrdering:
         self.order = np.argsort(self.block, kind="stable")
 
 
-class MaskedLDL:
+class _Factor:
+    """A factorisation in two phases: ``symbolic(data)`` (its cost, in multiply-adds) and
+    ``numeric()`` (False on a zero or non-finite pivot); ``factor`` runs both."""
+
+    def factor(self, data: np.ndarray) -> bool:
+        """Factorise the matrix whose data (any shape, flattened) is ``data``; False on a
+        zero or non-finite pivot."""
+        self.symbolic(data)
+        return self.numeric()
+
+
+class MaskedLDL(_Factor):
     """L D L^T of the nonzero entries of matrices with one upper-triangle layout.
 
     ``layout``: an ``assembly.BlockPattern`` or ``ScalarPattern``; its upper triangle's
@@ -227,12 +265,6 @@ class MaskedLDL:
                             self.li, self.lx, self.d, self.dinv, self.y, self.marked, self.pattern,
                             self.path, self.fill))
 
-    def factor(self, data: np.ndarray) -> bool:
-        """Factorise the matrix whose data (any shape, flattened) is ``data``; False on a
-        zero or non-finite pivot."""
-        self.symbolic(data)
-        return self.numeric()
-
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A x = b, A the last matrix factorised."""
         return _solve(self.n, self.lp, self.li, self.lx, self.dinv, self.order,
@@ -251,10 +283,7 @@ def _block_etree(n, ap, ai, bx, nonzero, parent, counts, work):
     total = 0
     blocks = 0
     entries = 0
-    for i in range(n):
-        parent[i] = -1
-        counts[i] = 0
-        work[i] = -1
+    _no_tree(n, parent, counts, work)
     for j in range(n):
         work[j] = j
         for p in range(ap[j], ap[j + 1]):
@@ -273,13 +302,7 @@ def _block_etree(n, ap, ai, bx, nonzero, parent, counts, work):
             nonzero[p] = nz
             if i == j or not nz:
                 continue
-            while work[i] != j:
-                if parent[i] == -1:
-                    parent[i] = j
-                counts[i] += 1
-                total += 1
-                work[i] = j
-                i = parent[i]
+            total += _climb(i, j, parent, counts, work)
     return total, blocks, entries
 
 
@@ -342,21 +365,8 @@ def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y,
             if not nonzero[p]:
                 continue
             y[b, :, :] = bx[p]
-            if marked[b]:
-                continue
-            marked[b] = True
-            path[0] = b
-            depth = 1
-            nxt = parent[b]
-            while nxt != -1 and nxt < k and not marked[nxt]:
-                marked[nxt] = True
-                path[depth] = nxt
-                depth += 1
-                nxt = parent[nxt]
-            while depth:
-                depth -= 1
-                pattern[top] = path[depth]
-                top += 1
+            if not marked[b]:
+                top = _reach(b, k, parent, marked, path, pattern, top)
         for t in range(top - 1, -1, -1):
             c = pattern[t]
             slot = fill[c]
@@ -427,7 +437,7 @@ def _gather_blocks(bx, data, src, dest, pad):
         flat[pad[e]] = 1.0
 
 
-class BlockLDL:
+class BlockLDL(_Factor):
     """L D L^T in 4x4 blocks (a disc's unknowns) of the nonzero blocks of matrices with one
     upper-triangle layout. A disc with fewer than 4 free unknowns (``ScalarPattern``) is
     padded with unit diagonal entries, decoupled from the rest (their solution is 0).
@@ -489,12 +499,6 @@ class BlockLDL:
         return bool(_block_factor(self.n, self.ap, self.ai, self.bx, self.nonzero, self.parent,
                                   self.counts, self.lp, self.li, self.lx, self.pivots, self.y,
                                   self.marked, self.pattern, self.path, self.fill, self.work4))
-
-    def factor(self, data: np.ndarray) -> bool:
-        """Factorise the matrix whose data (any shape, flattened) is ``data``; False on a
-        zero or non-finite pivot."""
-        self.symbolic(data)
-        return self.numeric()
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A x = b, A the last matrix factorised."""
