@@ -105,20 +105,25 @@ class BlockPattern:
     def zeros(self) -> np.ndarray:
         return np.zeros((self.nnzb, BLOCK, BLOCK))
 
-    def add(self, data: np.ndarray, smap: np.ndarray, local_k: np.ndarray,
-            entities: np.ndarray | None = None) -> None:
-        """Scatter local matrices (n_e, 4k, 4k) into the block data; ``entities``: the
-        (increasing) rows of ``smap`` they belong to (None: all)."""
-        n_all, k, _ = smap.shape
-        n_e = n_all if entities is None else entities.shape[0]
+    def _flat(self, smap: np.ndarray) -> np.ndarray:
+        """The flat data positions (n_e k k 16,) of the blocks of ``smap``, kept with it."""
+        return self._kept(smap, "flat", lambda: (smap.reshape(-1, 1) * (BLOCK * BLOCK)
+                                                 + np.arange(BLOCK * BLOCK)).reshape(-1))
+
+    def add(self, data: np.ndarray, smap: np.ndarray, local_k: np.ndarray) -> None:
+        """Scatter local matrices (n_e, 4k, 4k) into the block data."""
+        n_e, k, _ = smap.shape
         if n_e == 0:
             return
         blocks = local_k.reshape(n_e, k, BLOCK, k, BLOCK).transpose(0, 1, 3, 2, 4)
-        flat = self._kept(smap, "flat", lambda: (smap.reshape(-1, 1) * (BLOCK * BLOCK)
-                                                 + np.arange(BLOCK * BLOCK)).reshape(-1))
-        if entities is not None:
-            flat = flat.reshape(n_all, -1)[entities].reshape(-1)
-        kernels.active().add_blocks(data, flat, blocks)
+        kernels.active().add_blocks(data, self._flat(smap), blocks)
+
+    def add_frame(self, data: np.ndarray, smap: np.ndarray, u: np.ndarray, c: np.ndarray) -> None:
+        """Scatter the contact blocks U^T C U of pairs (``smap`` (m, 2, 2), frame rows U
+        (m, 2, 8), contact-frame stiffnesses C (m, 2, 2)) into the block data; an open
+        contact's (C = 0) adds nothing and is skipped."""
+        if smap.shape[0]:
+            kernels.active().add_frame_blocks(data, self._flat(smap), u, c)
 
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
         size = self.n * BLOCK

@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import kernels
-from .assembly import BlockPattern, frame_to_local
+from .assembly import BlockPattern
 from .terms.base import diagonal_matrices
 
 
@@ -54,16 +54,6 @@ class Frame:
     topology: object          # contact.topology.PairTopology
     geometry: object          # contact.geometry.ContactGeometry (U = [E; G], (m, 2, 8))
     C: np.ndarray             # (m, 2, 2)
-
-    def local_blocks(self) -> np.ndarray:
-        return frame_to_local(self.geometry.U, self.C)
-
-    def active(self) -> np.ndarray | None:
-        """The contacts whose C is not zero (None: all of them): an open contact's blocks
-        are zero, so the assembly skips them (the same sums)."""
-        m = self.C.shape[0]
-        rows = np.flatnonzero(self.C.reshape(m, 4).any(axis=1))
-        return None if rows.shape[0] == m else rows
 
 
 @dataclass(frozen=True)
@@ -160,12 +150,7 @@ class StepSystem:
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
             smap = t.block_map if pattern is t.block_pattern else pattern.scatter_map(t.pairs)
-            rows = self.frame.active()
-            if rows is None:
-                pattern.add(data, smap, self.frame.local_blocks())
-            else:
-                g = self.frame.geometry
-                pattern.add(data, smap, frame_to_local(g.U[rows], self.frame.C[rows]), rows)
+            pattern.add_frame(data, smap, self.frame.geometry.U, self.frame.C)
         for part in self.local:
             pattern.add(data, pattern.scatter_map(part.entities), part.k)
         return pattern.matrix(data)

@@ -589,6 +589,36 @@ def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:
 
 
 @_jit
+def _add_frame_blocks(data, flat, u, c):
+    buf = np.zeros(data.shape[0])
+    cu = np.empty((2, 8))
+    for e in range(c.shape[0]):         # in flat's order, as _add_blocks
+        if _is_open(c, e):
+            continue
+        for k in range(2):
+            for q in range(8):
+                cu[k, q] = c[e, k, 0] * u[e, 0, q] + c[e, k, 1] * u[e, 1, q]
+        q0 = 64 * e
+        for a in range(2):
+            for b in range(2):
+                for i in range(4):
+                    p = 4 * a + i
+                    for j in range(4):
+                        r = 4 * b + j
+                        buf[flat[q0]] += u[e, 0, p] * cu[0, r] + u[e, 1, p] * cu[1, r]
+                        q0 += 1
+    for q in range(data.shape[0]):
+        data[q] += buf[q]
+
+
+def add_frame_blocks(data: np.ndarray, flat: np.ndarray, u: np.ndarray, c: np.ndarray) -> None:
+    # U^T C U formed and scattered in one pass, the open contacts skipped (the numpy
+    # kernel's two batched products, gather and bincount: 0.23 against about 0.05 ms for
+    # the stiff column's contacts)
+    _add_frame_blocks(data.reshape(-1), flat, u, c)
+
+
+@_jit
 def _block_row_abs_sum_max(data, indptr):
     best = 0.0
     for r in range(indptr.shape[0] - 1):

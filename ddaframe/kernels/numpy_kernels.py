@@ -152,6 +152,21 @@ def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:
     data.reshape(-1)[...] += np.bincount(flat, weights=blocks.reshape(-1), minlength=data.size)
 
 
+def add_frame_blocks(data: np.ndarray, flat: np.ndarray, u: np.ndarray, c: np.ndarray) -> None:
+    """data (nnzb, 4, 4) += the contact blocks U^T C U of m contacts (frame rows U (m, 2, 8),
+    contact-frame stiffnesses C (m, 2, 2)), the 8x8 block of contact e scattered by
+    ``flat[64 e: 64 (e + 1)]`` as ``add_blocks`` does; the open contacts (C = 0) are skipped
+    (they add zeros). U^T C U as two batched matrix products (a three-operand einsum, which
+    numpy runs as a plain loop, is 20 times slower)."""
+    m = c.shape[0]
+    rows = np.flatnonzero(c.reshape(m, 4).any(axis=1))
+    if rows.shape[0] == 0:
+        return
+    local = np.swapaxes(u[rows], 1, 2) @ (c[rows] @ u[rows])
+    blocks = local.reshape(rows.shape[0], 2, 4, 2, 4).transpose(0, 1, 3, 2, 4)
+    add_blocks(data, flat.reshape(m, 64)[rows].reshape(-1), blocks)
+
+
 def block_row_abs_sum_max(data: np.ndarray, indptr: np.ndarray) -> float:
     """max over the scalar rows of a BSR matrix (4x4 blocks ``data``, block rows ``indptr``,
     every block row non-empty) of the sum of |entries|."""

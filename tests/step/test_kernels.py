@@ -232,6 +232,40 @@ def test_the_block_assembly_and_its_norm_are_the_same_in_both_backends():
     assert abs(compiled - reference) <= 64 * EPS * reference
 
 
+def test_contact_blocks_are_assembled_alike_and_open_contacts_add_nothing():
+    # the compiled kernel forms U^T C U entry by entry (two products, then two), numpy by
+    # two batched matrix products (perhaps fused multiply-adds): each entry of a contact's
+    # block is a sum of 4 products, added to the others of its block entry; so the two
+    # assemblies differ by at most gamma_k |U|^T |C| |U| summed (Higham 3.5), k = 4 + the
+    # contributions of an entry (here at most 3), taken as 16
+    from ddaframe.assembly import BlockPattern
+    rng = np.random.default_rng(5)
+    n = 30
+    pairs = np.unique(np.sort(rng.integers(0, n, (80, 2)), axis=1), axis=0)
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    pattern = BlockPattern(n, pairs)
+    smap = pattern.scatter_map(pairs)
+    flat = (smap.reshape(-1, 1) * 16 + np.arange(16)).reshape(-1)
+    m = pairs.shape[0]
+    u = rng.normal(size=(m, 2, 8))
+    c = rng.normal(0, 1e8, (m, 2, 2))
+    c = c + np.swapaxes(c, 1, 2)
+    c[rng.random(m) < 0.4] = 0.0                      # open contacts
+    a, b = pattern.zeros(), pattern.zeros()
+    numba_kernels.add_frame_blocks(a, flat, u, c)
+    numpy_kernels.add_frame_blocks(b, flat, u, c)
+    size = pattern.zeros()
+    numpy_kernels.add_frame_blocks(size, flat, np.abs(u), np.abs(c))
+    gamma = 16 * EPS / (1 - 16 * EPS)
+    assert np.all(np.abs(a - b) <= gamma * size)
+    assert np.array_equal(a == 0.0, size == 0.0)      # nothing where only open contacts are
+    closed = np.zeros_like(c)                         # every contact open: nothing at all
+    for kern in (numba_kernels, numpy_kernels):
+        z = pattern.zeros()
+        kern.add_frame_blocks(z, flat, u, closed)
+        assert not z.any()
+
+
 def test_both_backends_offer_the_same_kernels():
     def public(mod):
         return {k for k, v in vars(mod).items() if callable(v) and not k.startswith("_")

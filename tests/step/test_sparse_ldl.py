@@ -212,14 +212,6 @@ def test_the_ordering_is_kept_while_the_layout_is():
     assert solver.ldl_analyses == 1 and solver.factorizations == 3
 
 
-def test_skipping_the_open_contacts_blocks_assembles_the_same_matrix(monkeypatch):
-    system = _chain_system(30, 1e5)
-    a = system.assembled()
-    monkeypatch.setattr(Frame, "active", lambda self: None)      # every contact's blocks
-    b = system.assembled()
-    assert np.array_equal(a.data, b.data) and np.array_equal(np.signbit(a.data), np.signbit(b.data))
-
-
 def test_the_factor_entries_are_counted():
     # a chain of discs coupled on their first unknown only: a path graph, which AMD (minimum
     # degree: an end of the path first, then the new end) eliminates with no fill, so L of
