@@ -38,6 +38,13 @@ RTOL = 1e-9
 EPS = float(np.finfo(float).eps)
 
 
+def random_pairs(rng: np.random.Generator, n: int, draws: int) -> np.ndarray:
+    """(m, 2) distinct pairs (a, b), a < b, of n discs from ``draws`` random draws: the
+    candidate pairs of a random block pattern (``assembly.BlockPattern``)."""
+    pairs = np.unique(np.sort(rng.integers(0, n, (draws, 2)), axis=1), axis=0)
+    return pairs[pairs[:, 0] != pairs[:, 1]]
+
+
 def random_discs(rng: np.random.Generator, n: int = 6, apart: float = 0.0) -> DiscState:
     """A chain of overlapping or nearly touching discs with random state and materials;
     ``apart``: no pair closer than this fraction of its radii to touching (gap or overlap)."""

@@ -17,6 +17,7 @@ from ddaframe import Model
 from ddaframe.assembly import BlockPattern
 from ddaframe.solvers import LDL_BACKWARD_ERROR, DirectSolver
 from ddaframe.system import LocalBlocks, StepSystem
+from ddaframe.testing import random_pairs
 
 pytest.importorskip("qdldl")
 EPS = np.finfo(float).eps
@@ -105,8 +106,7 @@ def test_a_zero_pivot_falls_back_to_lu():
 def test_upper_layout_is_the_upper_triangle_of_the_block_matrix():
     rng = np.random.default_rng(3)
     n = 30
-    pairs = np.unique(np.sort(rng.integers(0, n, (60, 2)), axis=1), axis=0)
-    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    pairs = random_pairs(rng, n, 60)
     pattern = BlockPattern(n, pairs)
     data = rng.normal(size=(pattern.nnzb, 4, 4))
     a = pattern.matrix(data)

@@ -28,7 +28,7 @@ from ddaframe.contact.geometry import contact_geometry
 from ddaframe.contact.topology import PairTopology
 from ddaframe.kernels import numba_kernels, numpy_kernels
 from ddaframe.model import Model
-from ddaframe.testing import random_discs
+from ddaframe.testing import random_discs, random_pairs
 from ddaframe_validation.bench.scene import rockfall_scene
 
 EPS = np.finfo(float).eps
@@ -215,8 +215,7 @@ def test_the_block_assembly_and_its_norm_are_the_same_in_both_backends():
     from ddaframe.assembly import BlockPattern
     rng = np.random.default_rng(11)
     n = 30
-    pairs = np.unique(np.sort(rng.integers(0, n, (80, 2)), axis=1), axis=0)
-    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    pairs = random_pairs(rng, n, 80)
     pattern = BlockPattern(n, pairs)
     smap = pattern.scatter_map(np.concatenate([pairs, pairs[:7]]))     # some blocks twice
     local_k = rng.normal(0, 1e8, (smap.shape[0], 8, 8))
@@ -241,8 +240,7 @@ def test_contact_blocks_are_assembled_alike_and_open_contacts_add_nothing():
     from ddaframe.assembly import BlockPattern
     rng = np.random.default_rng(5)
     n = 30
-    pairs = np.unique(np.sort(rng.integers(0, n, (80, 2)), axis=1), axis=0)
-    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    pairs = random_pairs(rng, n, 80)
     pattern = BlockPattern(n, pairs)
     smap = pattern.scatter_map(pairs)
     flat = (smap.reshape(-1, 1) * 16 + np.arange(16)).reshape(-1)
