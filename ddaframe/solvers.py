@@ -1,7 +1,8 @@
 """Linear solvers for the step system K D = F (a ``system.StepSystem``).
 
-* ``direct``: sparse L D L^T (``qdldl``, when installed) or LU (SuperLU) of the assembled
-  matrix; for stiff or small systems.
+* ``direct``: sparse L D L^T (of the nonzero entries with the compiled kernels,
+  ``sparse_ldl``; ``qdldl``'s of the whole layout with the numpy kernels; needs the ``fast``
+  extra) or LU (SuperLU) of the assembled matrix; for stiff or small systems.
 * ``cg``: conjugate gradients, matrix-free (K applied in pieces, see system.py), with a
   Jacobi preconditioner, warm-started from the predicted increments. The inertia term
   makes K strongly diagonally dominant at the paper's time steps, so it converges in a
@@ -123,7 +124,9 @@ class DirectSolver(Counted):
     triangle; the ordering and the symbolic factorisation are kept while the matrix pattern
     is unchanged (the open-close rounds and the steps between Verlet rebuilds), only the
     numeric factorisation is redone. On small systems this is 3 to 6 times faster than
-    SuperLU, whose set-up dominates there (docs/formulation.md §7). Without the package, or
+    SuperLU, whose set-up dominates there (docs/formulation.md §7). With the compiled
+    kernels the factorisation is of the matrix's nonzero entries only, in the ordering kept
+    with the layout (``sparse_ldl.NonzeroLDL``, formulation §7.1). Without the package, or
     when the L D L^T meets a zero or non-finite pivot or leaves a backward error above
     ``LDL_BACKWARD_ERROR`` (a system that is not positive definite), SuperLU's LU with a
     symmetric fill-reducing ordering (MMD on A^T + A) solves it. Either way the backward
@@ -138,7 +141,7 @@ class DirectSolver(Counted):
         self._ldl = None                 # the qdldl.Solver of the last pattern
         self._pattern = None             # that layout: a BlockPattern or ScalarPattern, or (indptr, indices)
         self._upper = None               # its upper triangle (CSC), values replaced per solve
-        self._masked = None              # or the sparse_ldl.MaskedLDL of that layout (numba kernels)
+        self._nonzero = None             # or the sparse_ldl.NonzeroLDL of that layout (numba kernels)
         self.ldl_analyses = 0            # symbolic analyses (new patterns) so far
         self._layout_entries = 0         # nnz(L) of qdldl's factor of the kept layout
 
@@ -163,10 +166,10 @@ class DirectSolver(Counted):
         """x from the L D L^T of a's upper triangle, or None when it cannot be had."""
         pattern = self._layout(a)
         if pattern is not None and kernels.name() == "numba":
-            return self._masked_solve(a, b, pattern)
+            return self._nonzero_solve(a, b, pattern)
         if pattern is not None:         # a fixed layout: the same pattern object means the same
             indptr, indices, take = pattern.upper_layout()
-            same = self._pattern is pattern and self._masked is None
+            same = self._pattern is pattern and self._nonzero is None
             if same:                    # the kept upper triangle, its values replaced
                 upper = self._upper
                 np.take(a.data.reshape(-1), take, out=upper.data)
@@ -183,7 +186,7 @@ class DirectSolver(Counted):
                 self._ldl = self._qdldl.Solver(upper, upper=True)
                 self._pattern = pattern if pattern is not None else (upper.indptr.copy(), upper.indices.copy())
                 self._upper = upper if pattern is not None else None
-                self._masked = None
+                self._nonzero = None
                 self.ldl_analyses += 1
                 self._layout_entries = int(self._ldl.factors()[0].nnz)   # nnz(L) of the layout
             self.factor_entries += self._layout_entries
@@ -193,19 +196,19 @@ class DirectSolver(Counted):
             return None
         return x if np.all(np.isfinite(x)) else None
 
-    def _masked_solve(self, a, b: np.ndarray, pattern):
+    def _nonzero_solve(self, a, b: np.ndarray, pattern):
         """x from the L D L^T of a's nonzero entries in the ordering kept with its layout
         (``sparse_ldl``, with the compiled kernels), or None on a zero pivot."""
-        if self._pattern is not pattern or self._masked is None:
+        if self._pattern is not pattern or self._nonzero is None:
             from . import sparse_ldl
-            self._masked = sparse_ldl.NonzeroLDL(pattern)
+            self._nonzero = sparse_ldl.NonzeroLDL(pattern)
             self._pattern, self._ldl, self._upper = pattern, None, None
             self.ldl_analyses += 1
-        ok = self._masked.factor(a.data)
-        self.factor_entries += self._masked.factor_entries
+        ok = self._nonzero.factor(a.data)
+        self.factor_entries += self._nonzero.factor_entries
         if not ok:
             return None
-        x = self._masked.solve(b)
+        x = self._nonzero.solve(b)
         return x if np.all(np.isfinite(x)) else None
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:

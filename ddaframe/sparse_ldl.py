@@ -16,11 +16,12 @@ ordering kept with the layout.
 * ``MaskedLDL``: the up-looking algorithm of QDLDL (Stellato, Banjac, Goulart et al., the
   OSQP project; the same arithmetic, compiled with numba) on the nonzero entries.
 * ``BlockLDL``: the same algorithm on the nonzero 4x4 blocks (a disc's unknowns; a disc
-  with fewer free unknowns padded with unit pivots), each pivot block inverted from its
-  own unpivoted L D L^T: the scalar factorisation with the zeros inside a nonzero block
-  kept, in dense 4x4 products (about twice as fast per multiply-add).
-* ``NonzeroLDL``: the direct solver's; each factorisation takes the one of the two whose
-  symbolic analysis counts fewer (weighted) multiply-adds.
+  with fewer free unknowns padded with unit pivots), each pivot block kept as its own
+  unpivoted L D L^T and applied by solves: the scalar factorisation with the zeros inside
+  a nonzero block kept, in dense 4x4 products (about twice as fast per multiply-add).
+* ``NonzeroLDL``: the direct solver's; each factorisation takes the blocks when the
+  nonzero blocks are mostly full, else the one of the two whose symbolic analysis counts
+  fewer (weighted) multiply-adds.
 
 The factor of a symmetric positive definite matrix needs no pivoting (backward stable); a
 zero or non-finite pivot returns failure and the caller solves with a pivoted LU, as it
@@ -531,7 +532,6 @@ class NonzeroLDL:
         ordering = DiscOrdering(layout)
         self.blocks = BlockLDL(layout, ordering)
         self.scalars = MaskedLDL(layout, ordering)
-        self.n = self.scalars.n
         self.last = self.blocks          # the factor of the last matrix
         self.factor_entries = 0
 

@@ -168,7 +168,7 @@ def page(data, figure: str | None) -> str:
                   "column collapse from t = 0.1 s (mid-collapse; its state after 1,000 untimed steps), "
                   f"{stiff[0]['steps']} timed steps each. The stiffness ratio sends every solve to the direct "
                   "solver; *ldl* is its L D L^T (of the matrix's nonzero entries with the compiled kernels, "
-                  "`ddaframe/sparse_ldl.py`; docs/formulation.md §7), *lu* SuperLU's LU, the "
+                  "`ddaframe/sparse_ldl.py`; docs/formulation.md §7.1), *lu* SuperLU's LU, the "
                   "baseline, in the same run; *entries of L* is the mean size of an L D L^T factor "
                   "(SuperLU's is not counted).", "",
                   _md(["scene", "discs", "direct solve", "ms/step", "speed-up over lu", "open-close rounds/step",
