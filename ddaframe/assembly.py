@@ -10,6 +10,8 @@ Python loop over entities.
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -59,8 +61,10 @@ class BlockPattern:
         # (the array is kept with its entry, so its id cannot be reused while cached)
         self._maps: dict[tuple[int, str], tuple[np.ndarray, np.ndarray]] = {}
         self._diagonal: np.ndarray | None = None
+        self._diagonal_flat: np.ndarray | None = None
         self._upper = None
         self._reduced: ScalarPattern | None = None
+        self._template = None            # see _with_data
 
     #: how many entity arrays' index arrays a pattern keeps (the contact pairs, each term's
     #: entities and their flat scatter indices: a handful per step)
@@ -126,10 +130,19 @@ class BlockPattern:
             kernels.active().add_frame_blocks(data, self._flat(smap), u, c)
 
     def matrix(self, data: np.ndarray) -> sp.bsr_matrix:
-        size = self.n * BLOCK
-        m = sp.bsr_matrix((data, self.col, self.indptr), shape=(size, size))
-        m.layout = self                  # the direct solver's upper-triangle layout (below)
-        return m
+        """The BSR matrix of block data ``data`` (not copied) in this pattern."""
+        return _with_data(self, lambda: sp.bsr_matrix((data, self.col, self.indptr),
+                                                      shape=(self.n * BLOCK, self.n * BLOCK)), data)
+
+    def diagonal_data(self, diagonal: np.ndarray) -> np.ndarray:
+        """New block data with the (4n,) ``diagonal`` on the diagonal blocks' diagonals and
+        zeros elsewhere (the 4n entries set, not 16n added)."""
+        if self._diagonal_flat is None:     # unknown 4i + s at entry (s, s) of block i's
+            self._diagonal_flat = ((self.diagonal_index()[:, None] * (BLOCK * BLOCK)
+                                    + np.arange(BLOCK) * (BLOCK + 1)).reshape(-1))
+        data = self.zeros()
+        data.reshape(-1)[self._diagonal_flat] = diagonal
+        return data
 
     def reduced(self, free: np.ndarray) -> "ScalarPattern":
         """The pattern of the rows and columns ``free`` (flat indices of scalar unknowns,
@@ -200,13 +213,13 @@ class ScalarPattern:
         #: what makes two patterns equal (the direct solver keeps its analysis for an equal one)
         self.keys = np.concatenate([indptr, indices])
         self._upper = None
+        self._template = None            # see _with_data
 
     def matrix(self, block_data: np.ndarray) -> sp.csr_matrix:
         """The free rows and columns of ``BlockPattern.matrix(block_data)``."""
-        m = sp.csr_matrix((block_data.reshape(-1)[self.take], self.indices, self.indptr),
-                          shape=(self.n, self.n))
-        m.layout = self
-        return m
+        data = block_data.reshape(-1)[self.take]
+        return _with_data(self, lambda: sp.csr_matrix((data, self.indices, self.indptr),
+                                                      shape=(self.n, self.n)), data)
 
     def upper_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(indptr, indices, take): the upper triangle in CSC order; its data is
@@ -255,3 +268,21 @@ def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:
 def gather(d: np.ndarray, discs: np.ndarray) -> np.ndarray:
     """Local increments (n_e, 4k) of entities from the global (n, 4) increments."""
     return d[discs].reshape(discs.shape[0], BLOCK * discs.shape[1])
+
+
+def _with_data(pattern, make, data: np.ndarray):
+    """The matrix of ``pattern`` with values ``data``: a shallow copy of a template kept with
+    the pattern (``make()`` once, its values dropped) with its documented ``data`` attribute
+    set, so that the open-close rounds skip scipy's constructor and its checks of the
+    unchanged index arrays (about 25 us a round on the stiff column); ``layout`` is the
+    pattern (the direct solver's upper-triangle layout). The template does not refer to the
+    pattern: a reference cycle would keep every pattern, and what it holds, until the
+    cyclic garbage collector ran."""
+    if pattern._template is None:
+        template = make()
+        template.data = None          # (not kept alive with the pattern)
+        pattern._template = template
+    m = copy.copy(pattern._template)
+    m.data = data
+    m.layout = pattern
+    return m

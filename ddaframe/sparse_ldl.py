@@ -344,7 +344,7 @@ def _solve4(f, z):
 
 @_jit
 def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y, marked, pattern,
-                  path, fill, work4):
+                  path, fill, dk):
     """Up-looking block L D L^T with 4x4 blocks (QDLDL's algorithm, a block per entry, D
     block diagonal, each pivot block kept as its own L D L^T, ``pivots``): block row k of L
     from the block triangular solve with the rows before it. False on a zero or non-finite
@@ -354,8 +354,6 @@ def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y,
         lp[i + 1] = lp[i] + counts[i]
         marked[i] = False
         fill[i] = lp[i]
-    dk, lkc = work4[0], work4[1]
-    z = work4[2, 0]
     for k in range(n):
         top = 0
         for p in range(ap[k], ap[k + 1]):
@@ -371,26 +369,53 @@ def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y,
         for t in range(top - 1, -1, -1):
             c = pattern[t]
             slot = fill[c]
+            yc = y[c]
+            c00, c01, c02, c03 = yc[0, 0], yc[0, 1], yc[0, 2], yc[0, 3]   # Y_c, held in
+            c10, c11, c12, c13 = yc[1, 0], yc[1, 1], yc[1, 2], yc[1, 3]   # registers over
+            c20, c21, c22, c23 = yc[2, 0], yc[2, 1], yc[2, 2], yc[2, 3]   # the column (Y_r
+            c30, c31, c32, c33 = yc[3, 0], yc[3, 1], yc[3, 2], yc[3, 3]   # may alias it)
             for q in range(lp[c], slot):        # Y_r -= L_rc Y_c
-                r = li[q]
+                yr, lq = y[li[q]], lx[q]
                 for a in range(4):
-                    l0, l1, l2, l3 = lx[q, a, 0], lx[q, a, 1], lx[q, a, 2], lx[q, a, 3]
-                    for b in range(4):
-                        y[r, a, b] -= l0 * y[c, 0, b] + l1 * y[c, 1, b] + l2 * y[c, 2, b] + l3 * y[c, 3, b]
-            for a in range(4):                  # L_kc = (D_c^-1 Y_c)^T, by solves with D_c's factor
-                for e in range(4):
-                    z[e] = y[c, e, a]
-                _solve4(pivots[c], z)
-                for e in range(4):
-                    lkc[a, e] = z[e]
+                    l0, l1, l2, l3 = lq[a, 0], lq[a, 1], lq[a, 2], lq[a, 3]
+                    yr[a, 0] -= l0 * c00 + l1 * c10 + l2 * c20 + l3 * c30
+                    yr[a, 1] -= l0 * c01 + l1 * c11 + l2 * c21 + l3 * c31
+                    yr[a, 2] -= l0 * c02 + l1 * c12 + l2 * c22 + l3 * c32
+                    yr[a, 3] -= l0 * c03 + l1 * c13 + l2 * c23 + l3 * c33
+            lk, f = lx[slot], pivots[c]         # L_kc = (D_c^-1 Y_c)^T, by solves with D_c's
+            f10, f20, f30 = f[1, 0], f[2, 0], f[3, 0]        # factor (as _solve4, unrolled)
+            f21, f31, f32 = f[2, 1], f[3, 1], f[3, 2]
+            f00, f11, f22, f33 = f[0, 0], f[1, 1], f[2, 2], f[3, 3]
+            for a in range(4):
+                z0, z1, z2, z3 = yc[0, a], yc[1, a], yc[2, a], yc[3, a]
+                z1 -= f10 * z0
+                z2 -= f20 * z0
+                z2 -= f21 * z1
+                z3 -= f30 * z0
+                z3 -= f31 * z1
+                z3 -= f32 * z2
+                z0 /= f00
+                z1 /= f11
+                z2 /= f22
+                z3 /= f33
+                z2 -= f32 * z3
+                z1 -= f21 * z2
+                z1 -= f31 * z3
+                z0 -= f10 * z1
+                z0 -= f20 * z2
+                z0 -= f30 * z3
+                lk[a, 0], lk[a, 1], lk[a, 2], lk[a, 3] = z0, z1, z2, z3
             for a in range(4):                  # D_k -= L_kc Y_c
-                l0, l1, l2, l3 = lkc[a, 0], lkc[a, 1], lkc[a, 2], lkc[a, 3]
-                for b in range(4):
-                    dk[a, b] -= l0 * y[c, 0, b] + l1 * y[c, 1, b] + l2 * y[c, 2, b] + l3 * y[c, 3, b]
+                l0, l1, l2, l3 = lk[a, 0], lk[a, 1], lk[a, 2], lk[a, 3]
+                dk[a, 0] -= l0 * c00 + l1 * c10 + l2 * c20 + l3 * c30
+                dk[a, 1] -= l0 * c01 + l1 * c11 + l2 * c21 + l3 * c31
+                dk[a, 2] -= l0 * c02 + l1 * c12 + l2 * c22 + l3 * c32
+                dk[a, 3] -= l0 * c03 + l1 * c13 + l2 * c23 + l3 * c33
             li[slot] = k
-            lx[slot, :, :] = lkc
             fill[c] = slot + 1
-            y[c, :, :] = 0.0
+            for a in range(4):
+                for b in range(4):
+                    yc[a, b] = 0.0
             marked[c] = False
         if not _ldl4(dk, pivots[k]):
             return False
@@ -477,7 +502,7 @@ class BlockLDL(_Factor):
         self.lp = np.empty(n + 1, dtype=np.int64)
         self.pivots, self.y = np.zeros((n, 4, 4)), np.zeros((n, 4, 4))
         self.marked = np.zeros(n, dtype=np.bool_)
-        self.work4 = np.zeros((3, 4, 4))
+        self.dk = np.zeros((4, 4))       # the pivot block being formed
         self.li, self.lx = np.empty(0, dtype=np.int64), np.empty((0, 4, 4))
         self.factor_entries = 0         # entries of L (blocks x 16, diagonal blocks' lower 6)
 
@@ -499,7 +524,7 @@ class BlockLDL(_Factor):
         """The factor of the matrix of the last ``symbolic``; False on a zero or non-finite pivot."""
         return bool(_block_factor(self.n, self.ap, self.ai, self.bx, self.nonzero, self.parent,
                                   self.counts, self.lp, self.li, self.lx, self.pivots, self.y,
-                                  self.marked, self.pattern, self.path, self.fill, self.work4))
+                                  self.marked, self.pattern, self.path, self.fill, self.dk))
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A x = b, A the last matrix factorised."""
@@ -507,9 +532,14 @@ class BlockLDL(_Factor):
                             np.ascontiguousarray(b, dtype=float))
 
 
-#: how many times cheaper a multiply-add of the block factor is than one of the scalar factor
-#: (the compiled loops; measured 0.47 to 0.56 ns against 0.21 to 0.26 on the stiff column and
-#: the stiff rockfall's impact, both factors of the same matrices)
+#: how many times cheaper a multiply-add of the block factor is than one of the scalar factor,
+#: as the symbolic analyses count them (both factors of the same matrices, one thread):
+#: 0.137 ns against 0.490 on the stiff column mid-collapse (3.6 times), 0.435 against 1.175
+#: on the stiff rockfall's impact (2.7 times; smaller factors, where the per-block work
+#: weighs more); 2.8 and 2.2 times before the block loop held Y_c in registers. Kept at 2:
+#: on the matrices where the two are closest (the settling bed's, the scalars with a third
+#: of the block multiply-adds) the scalars it picks are at most 7 % slower, and no run
+#: changes its factor.
 BLOCK_SPEEDUP = 2.0
 #: the share of nonzero entries in the nonzero off-diagonal blocks above which the block
 #: factor is taken without the scalar analysis: the scalar factor then has about the fill of

@@ -22,7 +22,6 @@ import scipy.sparse as sp
 
 from . import kernels
 from .assembly import BlockPattern
-from .terms.base import diagonal_matrices
 
 
 @dataclass(frozen=True)
@@ -145,8 +144,7 @@ class StepSystem:
             pattern = BlockPattern(self.n, _all_pairs(pairs + others))
         else:
             pattern = self.frame.topology.block_pattern
-        data = pattern.zeros()
-        data[pattern.diagonal_index()] += diagonal_matrices(self.kdiag.reshape(self.n, 4))
+        data = pattern.diagonal_data(self.kdiag)
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
             smap = t.block_map if pattern is t.block_pattern else pattern.scatter_map(t.pairs)

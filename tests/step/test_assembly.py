@@ -49,6 +49,38 @@ def test_block_pattern_scatter_matches_dense_assembly():
         pat.scatter_map(np.array([[0, 1]]))          # (0, 1) is not in the pattern
 
 
+def test_matrices_of_one_pattern_keep_their_own_values_and_free_the_pattern():
+    """``matrix`` copies a template kept with the pattern (scipy's constructor runs once): each
+    matrix has its own values and is scipy's matrix of them; ``diagonal_data`` puts a
+    diagonal on the diagonal blocks; a pattern goes with its last reference."""
+    import gc
+    import weakref
+    rng = np.random.default_rng(1)
+    n, pairs = 5, np.array([[0, 1], [1, 4], [2, 3]])
+    pat = BlockPattern(n, pairs)
+    first, second = rng.normal(size=(2, pat.nnzb, 4, 4))
+    a, b = pat.matrix(first), pat.matrix(second)
+    assert a.data is first and b.data is second and a.layout is pat and b.layout is pat
+    reference = BlockPattern(n, pairs)          # a fresh pattern: scipy's constructor itself
+    np.testing.assert_array_equal(a.toarray(), reference.matrix(first).toarray())
+    np.testing.assert_array_equal(b.toarray(), reference.matrix(second).toarray())
+    x = rng.normal(size=4 * n)
+    np.testing.assert_array_equal(b @ x, reference.matrix(second) @ x)
+    diagonal = rng.normal(size=4 * n)
+    np.testing.assert_array_equal(pat.matrix(pat.diagonal_data(diagonal)).toarray(), np.diag(diagonal))
+    # no reference cycle through the template (a cycle kept every fresh model's patterns
+    # until the cyclic collector ran, and made the settling bed's first step 0.3 ms slower)
+    gone = weakref.ref(pat)
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        del pat, a, b
+        assert gone() is None
+    finally:
+        if enabled:
+            gc.enable()
+
+
 @pytest.mark.parametrize("law", ["shear_contact", "coulomb_friction", "cundall_strack"])
 def test_energy_gradient_equals_assembled_system(law):
     """Sum over terms of -dPi/dD at D (central differences) = F - K D of the assembled system,
