@@ -49,14 +49,11 @@ class BlockPattern:
         if pairs.size:
             rows += [pairs[:, 0], pairs[:, 1]]
             cols += [pairs[:, 1], pairs[:, 0]]
-        keys = np.unique(np.concatenate(rows) * n_discs + np.concatenate(cols))
-        self.keys = keys
-        self.row = keys // n_discs
-        self.col = keys % n_discs
-        self.indptr = np.zeros(n_discs + 1, dtype=np.int64)
-        np.add.at(self.indptr, self.row + 1, 1)
-        self.indptr = np.cumsum(self.indptr)
-        self.nnzb = keys.shape[0]
+        self.indptr, self.col, _ = kernels.active().distinct_pairs(
+            np.concatenate(rows), np.concatenate(cols), n_discs)     # the blocks, row by row
+        self.row = np.repeat(np.arange(n_discs, dtype=np.int64), np.diff(self.indptr))
+        self.keys = self.row * n_discs + self.col
+        self.nnzb = self.keys.shape[0]
         # derived index arrays of entity and scatter-map arrays, by the array's identity
         # (the array is kept with its entry, so its id cannot be reused while cached)
         self._maps: dict[tuple[int, str], tuple[np.ndarray, np.ndarray]] = {}
@@ -155,9 +152,7 @@ class BlockPattern:
             return last
         inverse = np.full(self.n * BLOCK, -1, dtype=np.int64)
         inverse[free] = np.arange(free.shape[0])
-        rows, cols = (inverse[x] for x in _entry_rows_cols(self.row, self.col))
-        keep = np.flatnonzero((rows >= 0) & (cols >= 0))
-        indptr, indices, take = _compressed(rows, cols, keep, free.shape[0])
+        indptr, indices, take = kernels.active().reduced_layout(self.row, self.col, inverse, free.shape[0])
         has = np.zeros(self.n, dtype=bool)
         has[free // BLOCK] = True
         upper = (self.row < self.col) & has[self.row] & has[self.col]
@@ -260,9 +255,15 @@ def frame_to_local(u: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 
 def add_vector(rhs: np.ndarray, discs: np.ndarray, local_f: np.ndarray) -> None:
-    """Scatter local load vectors (n_e, 4k) into the global (n, 4) load."""
+    """Scatter local load vectors (n_e, 4k) into the global (n, 4) load, in entity order
+    (repeated discs summed one after the other, as ``np.add.at``: the kernels' scatter, bit
+    for bit, without its overhead)."""
     n_e, k = discs.shape
-    np.add.at(rhs, discs.reshape(-1), local_f.reshape(n_e * k, BLOCK))
+    if not rhs.flags.c_contiguous:
+        np.add.at(rhs, discs.reshape(-1), local_f.reshape(n_e * k, BLOCK))
+        return
+    dofs = (BLOCK * discs[:, :, None] + np.arange(BLOCK)).reshape(n_e, BLOCK * k)
+    kernels.active().scatter_local(dofs, local_f.reshape(n_e, BLOCK * k), rhs.reshape(-1))
 
 
 def gather(d: np.ndarray, discs: np.ndarray) -> np.ndarray:

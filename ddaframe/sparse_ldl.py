@@ -34,6 +34,8 @@ import numba
 import numpy as np
 import scipy.sparse as sp
 
+from .kernels.numba_kernels import csc_order, distinct_pairs
+
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 #: the small helpers of the loops below, inlined into them (a call costs the scalar factor
 #: 40 % on the stiff column)
@@ -180,7 +182,9 @@ def amd_order(nodes: int, pairs: np.ndarray) -> np.ndarray:
     diag = np.arange(nodes)
     rows, cols = np.concatenate([lo, diag]), np.concatenate([hi, diag])
     vals = np.concatenate([np.full(lo.shape[0], -1.0), degree + 1.0])
-    graph = sp.csc_matrix((vals, (rows, cols)), shape=(nodes, nodes))
+    pointers, indices, index = distinct_pairs(cols, rows, nodes)    # (duplicate edges summed)
+    graph = sp.csc_matrix((np.bincount(index, vals, minlength=indices.shape[0]), indices, pointers),
+                          shape=(nodes, nodes))
     return qdldl.Solver(graph, upper=True).factors()[2].astype(np.int64)
 
 
@@ -194,7 +198,7 @@ class DiscOrdering:
     def __init__(self, layout):
         unknown = layout.block_unknowns()
         discs, pairs = layout.node_graph()
-        used = np.unique(unknown // 4)
+        used = np.flatnonzero(np.bincount(unknown // 4, minlength=discs))   # (sorted)
         self.nodes = n = used.shape[0]
         local = np.full(discs, -1, dtype=np.int64)
         local[used] = np.arange(n)
@@ -223,22 +227,20 @@ class MaskedLDL(_Factor):
     """L D L^T of the nonzero entries of matrices with one upper-triangle layout.
 
     ``layout``: an ``assembly.BlockPattern`` or ``ScalarPattern``; its upper triangle's
-    entries (``upper_entries``); ``ordering``: the ``DiscOrdering`` of the layout (made here
-    if not given)."""
+    entries (``upper_entries``, or ``entries`` when the caller has them); ``ordering``: the
+    ``DiscOrdering`` of the layout (made here if not given)."""
 
-    def __init__(self, layout, ordering: DiscOrdering | None = None):
-        rows, cols, take = layout.upper_entries()
+    def __init__(self, layout, ordering: DiscOrdering | None = None, entries=None):
+        rows, cols, take = layout.upper_entries() if entries is None else entries
         self.order = (DiscOrdering(layout) if ordering is None else ordering).order
         self.n = n = self.order.shape[0]
         inverse = np.empty(n, dtype=np.int64)
         inverse[self.order] = np.arange(n)
         r, c = inverse[rows], inverse[cols]
         lo, hi = np.minimum(r, c), np.maximum(r, c)
-        sort = np.argsort(hi * n + lo)        # CSC of the permuted upper triangle
+        sort, self.ap = csc_order(hi, lo, n)      # CSC of the permuted upper triangle
         self.take = take[sort]
         self.ai = lo[sort]
-        self.ap = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(hi, minlength=n), out=self.ap[1:])
         self.parent, self.counts, self.work, self.pattern, self.path, self.fill = (
             np.empty(n, dtype=np.int64) for _ in range(6))
         self.lp = np.empty(n + 1, dtype=np.int64)
@@ -452,6 +454,31 @@ def _block_solve(n, lp, li, lx, pivots, block, b):
 
 
 @_jit
+def _block_entries(rows, cols, take, node, slot):
+    """The block (lo, hi), lo <= hi, and the entry (a, b) in it of every upper-triangle entry
+    (rows, cols; at ``take`` in the matrix data) in the factor's blocks (``node``, ``slot``
+    of each unknown), and then, for the entries of a diagonal block off its diagonal, their
+    mirror images (a diagonal block is kept whole): (lo, hi, a, b, take of each)."""
+    m = rows.shape[0]
+    mirrors = 0
+    for e in range(m):
+        if node[rows[e]] == node[cols[e]] and slot[rows[e]] != slot[cols[e]]:
+            mirrors += 1
+    lo, hi = np.empty(m + mirrors, dtype=np.int64), np.empty(m + mirrors, dtype=np.int64)
+    a, b = np.empty(m + mirrors, dtype=np.int64), np.empty(m + mirrors, dtype=np.int64)
+    src = np.empty(m + mirrors, dtype=np.int64)
+    k = m
+    for e in range(m):
+        pr, pc, sr, sc = node[rows[e]], node[cols[e]], slot[rows[e]], slot[cols[e]]
+        lo[e], hi[e], src[e] = min(pr, pc), max(pr, pc), take[e]
+        a[e], b[e] = (sr, sc) if pr <= pc else (sc, sr)
+        if pr == pc and sr != sc:
+            lo[k], hi[k], a[k], b[k], src[k] = lo[e], hi[e], b[e], a[e], take[e]
+            k += 1
+    return lo, hi, a, b, src
+
+
+@_jit
 def _gather_blocks(bx, data, src, dest, pad):
     """The factor's block values from the matrix data: bx.flat[dest] = data[src], and 1 on
     the diagonal of the padding unknowns (``pad``)."""
@@ -469,34 +496,24 @@ class BlockLDL(_Factor):
     padded with unit diagonal entries, decoupled from the rest (their solution is 0).
 
     ``layout``: an ``assembly.BlockPattern`` or ``ScalarPattern``: its upper triangle's
-    entries (``upper_entries``); ``ordering``: its ``DiscOrdering`` (made here if not given)."""
+    entries (``upper_entries``, or ``entries`` when the caller has them); ``ordering``: its
+    ``DiscOrdering`` (made here if not given)."""
 
-    def __init__(self, layout, ordering: DiscOrdering | None = None):
-        rows, cols, take = layout.upper_entries()
+    def __init__(self, layout, ordering: DiscOrdering | None = None, entries=None):
+        rows, cols, take = layout.upper_entries() if entries is None else entries
         ordering = DiscOrdering(layout) if ordering is None else ordering
         self.n = n = ordering.nodes
         self.block, self.order = ordering.block, ordering.order
-        pr, pc = ordering.node[rows], ordering.node[cols]
-        sr, sc = ordering.slot[rows], ordering.slot[cols]
-        lo, hi = np.minimum(pr, pc), np.maximum(pr, pc)
-        a = np.where(pr <= pc, sr, sc)
-        b = np.where(pr <= pc, sc, sr)
-        mirror = (pr == pc) & (sr != sc)           # a diagonal block's other triangle
-        lo, hi = np.concatenate([lo, lo[mirror]]), np.concatenate([hi, hi[mirror]])
-        a, b = np.concatenate([a, b[mirror]]), np.concatenate([b, a[mirror]])
-        self.src = np.concatenate([take, take[mirror]]).astype(np.int64)
-        keys, index = np.unique(hi * n + lo, return_inverse=True)   # block CSC order
-        self.ai = keys % n
-        self.ap = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(keys // n, minlength=n), out=self.ap[1:])
-        self.dest = (index.reshape(-1) * 16 + a * 4 + b).astype(np.int64)
-        diag = np.searchsorted(keys, np.arange(n) * n + np.arange(n))
+        lo, hi, a, b, self.src = _block_entries(rows, cols, take, ordering.node, ordering.slot)
+        self.ap, self.ai, index = distinct_pairs(hi, lo, n)     # the blocks in CSC order
+        self.dest = (index * 16 + a * 4 + b).astype(np.int64)
+        diag = self.ap[1:] - 1          # the diagonal block ends its column (lo <= hi)
         present = np.zeros((n, 4), dtype=bool)
         present[self.block // 4, self.block % 4] = True
         node, slot = np.nonzero(~present)
         self.pad = (diag[node] * 16 + slot * 5).astype(np.int64)
-        self.bx = np.zeros((keys.shape[0], 4, 4))
-        self.nonzero = np.zeros(keys.shape[0], dtype=np.bool_)
+        self.bx = np.zeros((self.ai.shape[0], 4, 4))
+        self.nonzero = np.zeros(self.ai.shape[0], dtype=np.bool_)
         self.parent, self.counts, self.work, self.pattern, self.path, self.fill = (
             np.empty(n, dtype=np.int64) for _ in range(6))
         self.lp = np.empty(n + 1, dtype=np.int64)
@@ -559,9 +576,9 @@ class NonzeroLDL:
     unknowns (the settling bed) favours the scalars."""
 
     def __init__(self, layout):
-        ordering = DiscOrdering(layout)
-        self.blocks = BlockLDL(layout, ordering)
-        self.scalars = MaskedLDL(layout, ordering)
+        ordering, entries = DiscOrdering(layout), layout.upper_entries()
+        self.blocks = BlockLDL(layout, ordering, entries)
+        self.scalars = MaskedLDL(layout, ordering, entries)
         self.last = self.blocks          # the factor of the last matrix
         self.factor_entries = 0
 

@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import kernels
-from .assembly import BlockPattern
+from .assembly import BlockPattern, add_vector
 
 
 @dataclass(frozen=True)
@@ -172,11 +172,10 @@ def _all_pairs(entity_lists) -> np.ndarray:
 def _add_rows(target: np.ndarray, discs: np.ndarray, values: np.ndarray, all_discs) -> None:
     """target[discs] += values, summing repeated discs (a plain add when discs are all the
     discs in order, ``DiscState.all_discs``)."""
-    values = values.reshape(discs.shape[0] * discs.shape[1], *target.shape[1:])
     if discs is all_discs:
-        target += values
+        target += values.reshape(discs.shape[0] * discs.shape[1], *target.shape[1:])
     else:
-        np.add.at(target, discs.reshape(-1), values)
+        add_vector(target, discs, values.reshape(discs.shape[0], -1))
 
 
 def fixed_system(n: int, terms, ctx, kept: dict | None = None) -> tuple[StepSystem, list]:

@@ -589,6 +589,88 @@ def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:
 
 
 @_jit
+def csc_order(major, minor, n):
+    """The permutation that sorts entries by (major, minor), both in [0, n), stable, and the
+    pointers (n + 1,) of ``major``: two counting sorts, least significant first, O(entries +
+    n) (numpy's sort of combined keys, in the numpy kernels, costs a log factor more)."""
+    m = major.shape[0]
+    count = np.zeros(n + 1, dtype=np.int64)
+    by_minor = np.empty(m, dtype=np.int64)
+    for e in range(m):
+        count[minor[e] + 1] += 1
+    for j in range(n):
+        count[j + 1] += count[j]
+    for e in range(m):
+        by_minor[count[minor[e]]] = e
+        count[minor[e]] += 1
+    pointers = np.zeros(n + 1, dtype=np.int64)
+    for e in range(m):
+        pointers[major[e] + 1] += 1
+    for j in range(n):
+        pointers[j + 1] += pointers[j]
+    fill = pointers[:n].copy()
+    order = np.empty(m, dtype=np.int64)
+    for t in range(m):
+        e = by_minor[t]
+        order[fill[major[e]]] = e
+        fill[major[e]] += 1
+    return order, pointers
+
+
+@_jit
+def _distinct_pairs(major, minor, n):
+    order, _ = csc_order(major, minor, n)
+    m = major.shape[0]
+    index = np.empty(m, dtype=np.int64)
+    kept = np.empty(m, dtype=np.int64)
+    pointers = np.zeros(n + 1, dtype=np.int64)
+    k = -1
+    last_major, last_minor = -1, -1
+    for t in range(m):
+        e = order[t]
+        if major[e] != last_major or minor[e] != last_minor:
+            k += 1
+            kept[k] = minor[e]
+            pointers[major[e] + 1] += 1
+            last_major, last_minor = major[e], minor[e]
+        index[e] = k
+    for j in range(n):
+        pointers[j + 1] += pointers[j]
+    return pointers, kept[:k + 1].copy(), index
+
+
+def distinct_pairs(major: np.ndarray, minor: np.ndarray, n: int):
+    return _distinct_pairs(np.ascontiguousarray(major, dtype=np.int64),
+                           np.ascontiguousarray(minor, dtype=np.int64), int(n))
+
+
+@_jit
+def _reduced_layout(row, col, inverse, size):
+    rows = np.empty(16 * row.shape[0], dtype=np.int64)
+    cols = np.empty(16 * row.shape[0], dtype=np.int64)
+    take = np.empty(16 * row.shape[0], dtype=np.int64)
+    m = 0
+    for k in range(row.shape[0]):       # the entries in the data's order, as numpy's
+        for a in range(4):
+            r = inverse[4 * row[k] + a]
+            if r < 0:
+                continue
+            for b in range(4):
+                c = inverse[4 * col[k] + b]
+                if c < 0:
+                    continue
+                rows[m], cols[m], take[m] = r, c, 16 * k + 4 * a + b
+                m += 1
+    order, indptr = csc_order(rows[:m], cols[:m], size)
+    return indptr, cols[:m][order], take[:m][order]
+
+
+def reduced_layout(row: np.ndarray, col: np.ndarray, inverse: np.ndarray, size: int):
+    return _reduced_layout(np.ascontiguousarray(row, dtype=np.int64), np.ascontiguousarray(col, dtype=np.int64),
+                           np.ascontiguousarray(inverse, dtype=np.int64), int(size))
+
+
+@_jit
 def _add_frame_blocks(data, flat, u, c):
     buf = np.zeros(data.shape[0])
     cu = np.empty((2, 8))

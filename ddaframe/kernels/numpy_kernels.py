@@ -167,6 +167,41 @@ def add_frame_blocks(data: np.ndarray, flat: np.ndarray, u: np.ndarray, c: np.nd
     add_blocks(data, flat.reshape(m, 64)[rows].reshape(-1), blocks)
 
 
+def csc_order(major: np.ndarray, minor: np.ndarray, n: int):
+    """The permutation that sorts entries by (major, minor), both in [0, n), stable, and the
+    pointers (n + 1,) of ``major`` (a compressed layout of the sorted entries)."""
+    order = np.argsort(np.asarray(major, dtype=np.int64) * n + minor, kind="stable")
+    pointers = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(major, minlength=n), out=pointers[1:])
+    return order, pointers
+
+
+def distinct_pairs(major: np.ndarray, minor: np.ndarray, n: int):
+    """The distinct pairs (major, minor), both in [0, n), in compressed order (by major,
+    then minor): (pointers (n + 1,), the minor of each distinct pair, the position of every
+    given pair among them)."""
+    keys, index = np.unique(np.asarray(major, dtype=np.int64) * n + minor, return_inverse=True)
+    pointers = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(keys // n, minlength=n), out=pointers[1:])
+    return pointers, keys % n, index.reshape(-1)
+
+
+def reduced_layout(row: np.ndarray, col: np.ndarray, inverse: np.ndarray, size: int):
+    """The CSR layout (indptr, indices, take) of the entries of 4x4 blocks (row, col) whose
+    unknowns are both kept (``inverse``: each block unknown's index among the kept ones, -1
+    when not kept), in the order of (kept row, kept column); ``take``: each entry's position
+    in the blocks' data flattened (block, entry row, entry column)."""
+    i = np.arange(4)
+    rows = inverse[(row[:, None, None] * 4 + i[None, :, None]).repeat(4, axis=2).reshape(-1)]
+    cols = inverse[(col[:, None, None] * 4 + i[None, None, :]).repeat(4, axis=1).reshape(-1)]
+    keep = np.flatnonzero((rows >= 0) & (cols >= 0))
+    # one key per entry (an entry's (row, column) is unique): one sort, not lexsort's two
+    order = keep[np.argsort(rows[keep] * size + cols[keep], kind="stable")]
+    indptr = np.zeros(size + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rows[order], minlength=size), out=indptr[1:])
+    return indptr, cols[order], order
+
+
 def block_row_abs_sum_max(data: np.ndarray, indptr: np.ndarray) -> float:
     """max over the scalar rows of a BSR matrix (4x4 blocks ``data``, block rows ``indptr``,
     every block row non-empty) of the sum of |entries|."""

@@ -231,6 +231,31 @@ def test_the_block_assembly_and_its_norm_are_the_same_in_both_backends():
     assert abs(compiled - reference) <= 64 * EPS * reference
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_the_layouts_are_built_alike_in_both_backends(seed):
+    """The set-up of a layout (the distinct blocks of a pattern, the reduced system's CSR
+    cut): integer work, so the same arrays exactly; on repeated pairs, empty columns and a
+    random set of kept unknowns."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 40))
+    major = rng.integers(0, n, 300)
+    minor = rng.integers(0, n, 300)
+    for name in ("csc_order", "distinct_pairs"):
+        for out in zip(getattr(numba_kernels, name)(major, minor, n), getattr(numpy_kernels, name)(major, minor, n)):
+            np.testing.assert_array_equal(*out)
+    pointers, kept, index = numba_kernels.distinct_pairs(major, minor, n)
+    rows = np.repeat(np.arange(n), np.diff(pointers))
+    np.testing.assert_array_equal(rows[index], major)       # every pair is where it says
+    np.testing.assert_array_equal(kept[index], minor)
+    blocks = np.unique(rng.integers(0, n, (60, 2)), axis=0)
+    free = np.flatnonzero(rng.random(4 * n) < 0.7)
+    inverse = np.full(4 * n, -1, dtype=np.int64)
+    inverse[free] = np.arange(free.shape[0])
+    for out in zip(numba_kernels.reduced_layout(blocks[:, 0], blocks[:, 1], inverse, free.shape[0]),
+                   numpy_kernels.reduced_layout(blocks[:, 0], blocks[:, 1], inverse, free.shape[0])):
+        np.testing.assert_array_equal(*out)
+
+
 def test_contact_blocks_are_assembled_alike_and_open_contacts_add_nothing():
     # the compiled kernel forms U^T C U entry by entry (two products, then two), numpy by
     # two batched matrix products (perhaps fused multiply-adds): each entry of a contact's

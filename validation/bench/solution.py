@@ -29,7 +29,8 @@ of each is its time to solution.
 
 Timing: one thread; only the run is timed (LAMMPS: after ``run 0``; ddaframe: after the
 model is built and the compiled kernels are loaded by a warm-up). The checks of the
-quasi-static runs are inside the timed loop for both codes.
+quasi-static runs are inside the timed loop for both codes; each settling run is repeated
+``SETTLE_REPEATS`` times and its median wall time kept, for both codes.
 
     python -m ddaframe_validation.bench.solution [--cases settle,rockfall_stiff,column_soft,column_stiff]
         [--json FILE] [--doc FILE] [--quick]
@@ -57,6 +58,10 @@ SETTLE_TOLERANCE = 1.0e-4        # largest out-of-balance force / a disc's weigh
 SETTLE_CHECK = 50                # LAMMPS steps between checks
 SETTLE_MAX_STEPS = 400           # ddaframe quasi-static steps before giving up
 SETTLE_LAMMPS_MAX_STEPS = 200_000
+#: each settling run is repeated and its median wall time kept: a run of a few milliseconds
+#: varies by 10 to 20 % between repeats (three single-run campaigns of the 400-disc bed
+#: with springs 1e8 gave ddaframe 2.19 to 2.69 ms and LAMMPS 6.95 to 7.26 ms)
+SETTLE_REPEATS = 5
 
 
 @dataclass(frozen=True)
@@ -120,13 +125,15 @@ def _model(case: Case, extra=()):
 
 
 def _warm_up() -> None:
-    """Load the compiled kernels (and their caches) before anything is timed; keep freed
-    memory for reuse, as the ddaframe command does (ddaframe/memory.py)."""
+    """Load the compiled kernels (and their caches) before anything is timed, those of the
+    rigid discs' reduced system too; keep freed memory for reuse, as the ddaframe command
+    does (ddaframe/memory.py)."""
     from ddaframe import Model
     from ddaframe.memory import keep_freed_memory
     from .scene import rockfall_scene
     keep_freed_memory()
     Model.from_dict(rockfall_scene(100, steps=3)).run()
+    settle_ddaframe(SETTLE_STIFFNESS[-1], SETTLE_DTS[-1], 100)     # rigid discs: the reduced layout
 
 
 def ddaframe_run(case: Case, integrator: str, dt: float, tolerance: float | None) -> dict:
@@ -293,6 +300,17 @@ def settle_lammps(stiffness: float, dt_factor: float, damping_factor: float, max
             "settled": worst <= SETTLE_TOLERANCE}
 
 
+def _median_run(run, repeats: int = SETTLE_REPEATS) -> dict:
+    """``run()`` (a settling run: the same steps every time) repeated; the repeat of median
+    wall time, with every repeat's wall time (``walls``)."""
+    runs = [run() for _ in range(repeats)]
+    walls = [r["wall_s"] for r in runs]
+    median = sorted(runs, key=lambda r: r["wall_s"])[(repeats - 1) // 2]
+    if any(r["steps"] != median["steps"] for r in runs):
+        raise RuntimeError("settling repeats took different numbers of steps")
+    return dict(median, walls=walls)
+
+
 def settle_case(quick: bool, log) -> dict:
     out = []
     # the 4,000-disc bed with the stiff springs only: with springs 1e4 its 60-row lattice does
@@ -303,7 +321,7 @@ def settle_case(quick: bool, log) -> dict:
     for n, k in combos[-1:] if quick else combos:
         dda = []
         for dt in SETTLE_DTS:
-            r = settle_ddaframe(k, dt, n)
+            r = _median_run(lambda: settle_ddaframe(k, dt, n))
             dda.append(r)
             log(f"  settle {n} discs k {k:g} ddaframe dt {dt:g}: {r['steps']} steps {r['rounds']} rounds "
                 f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
@@ -313,7 +331,7 @@ def settle_case(quick: bool, log) -> dict:
         ladder = ([(dtf, df) for dtf in (0.2, 0.5) for df in (0.5, 1.0, 2.0, 4.0)] if n <= 400
                   else [(0.5, 1.0), (0.5, 2.0)])
         for dtf, df in ladder:
-            r = settle_lammps(k, dtf, df, SETTLE_LAMMPS_MAX_STEPS, n)
+            r = _median_run(lambda: settle_lammps(k, dtf, df, SETTLE_LAMMPS_MAX_STEPS, n))
             lmp.append(r)
             log(f"  settle {n} discs k {k:g} lammps dt {r['dt']:.3g} gamma x{df:g}: {r['steps']} steps "
                 f"{r['wall_s']:.3f} s unbalanced {r['unbalanced']:.2e}")
@@ -391,7 +409,10 @@ def page(data: dict) -> str:
     for c in data["cases"]:
         if c["case"] != "settle":
             continue
-        detail += ["## settle (quasi-static)", "", c["description"] + ".", "",
+        repeats = {len(r["walls"]) if "walls" in r else 1 for s in c["runs"] for r in s["ddaframe"] + s["lammps"]}
+        timing = ([f"Wall times: the median of {min(repeats)} repeats of each run, for both codes "
+                   "(every repeat's time is in the JSON, `walls`).", ""] if min(repeats) > 1 else [])
+        detail += ["## settle (quasi-static)", "", c["description"] + ".", ""] + timing + [
                    "| discs | springs | run | steps | wall s | largest out-of-balance force / W |",
                    "|---|---|---|---|---|---|"]
         for s in c["runs"]:
