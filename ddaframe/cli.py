@@ -590,7 +590,12 @@ def main(argv=None) -> int:
         if getattr(args, "threads", None) is not None:
             from . import kernels
             kernels.set_threads(args.threads)
-        return args.func(args)
+        # a blow-up is reported by the health checks, in one line (NumericalError below);
+        # numpy's floating-point warnings on the way there (overflow, invalid) would print
+        # source lines before it. Silenced here only: the API keeps numpy's settings.
+        import numpy as np
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+            return args.func(args)
     except NumericalError as exc:
         print(f"ddaframe: numerical stop: {exc}", file=sys.stderr)
         return EXIT_NUMERICAL

@@ -30,6 +30,7 @@ the size of a factor; SuperLU's LU counts none).
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -226,7 +227,9 @@ class DirectSolver(Counted):
                     return x, SolveInfo(0, rel, back, method="direct")
         csc = a.tocsc()
         try:
-            x = spla.spsolve(csc, b, permc_spec="MMD_AT_PLUS_A")
+            with warnings.catch_warnings():     # an exactly singular matrix: NaN, reported below
+                warnings.simplefilter("ignore", spla.MatrixRankWarning)
+                x = spla.spsolve(csc, b, permc_spec="MMD_AT_PLUS_A")
         except RuntimeError as exc:  # singular factor
             raise NumericalError(f"direct solve failed: {exc}") from exc
         if not np.all(np.isfinite(x)):

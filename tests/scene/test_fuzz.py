@@ -16,6 +16,7 @@ from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
 import yaml
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -92,9 +93,17 @@ def mutated(draw):
 
 
 def _cli(*args) -> tuple[int, str]:
+    """Exit code and standard error of the CLI; fails on a floating-point or singular-matrix
+    warning, which the CLI would print (source lines) before its one-line report."""
+    import warnings
+
+    from scipy.sparse.linalg import MatrixRankWarning
     err = io.StringIO()
-    with redirect_stdout(io.StringIO()), redirect_stderr(err):
+    with redirect_stdout(io.StringIO()), redirect_stderr(err), warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         code = main([str(a) for a in args])
+    numerical = [w for w in caught if issubclass(w.category, (RuntimeWarning, MatrixRankWarning))]
+    assert not numerical, [f"{w.filename}:{w.lineno}: {w.message}" for w in numerical]
     return code, err.getvalue()
 
 
@@ -118,3 +127,22 @@ def test_fuzzed_scenes_succeed_or_fail_with_one_line(scene):
                 assert not out.exists(), "an invalid input must not write anything"
             if code != 0:
                 break
+
+
+@pytest.mark.parametrize("path, value", [(("discs", 1, "velocity"), [0.0, -1e300]),
+                                         (("contact", "normal", "stiffness"), 1e300)])
+def test_a_blow_up_is_reported_in_one_line_without_numpy_warnings(path, value):
+    """Extreme finite input overflows inside the step (the kinetic energy, the cg products;
+    an exactly singular matrix in SuperLU): the health checks stop the run (exit 3) with
+    their one line, and no floating-point or singular-matrix warning is printed before it
+    (``_cli`` fails on one)."""
+    scene = copy.deepcopy(BASE)
+    parent = scene
+    for key in path[:-1]:
+        parent = parent[key]
+    parent[path[-1]] = value
+    with tempfile.TemporaryDirectory() as tmp:
+        file = Path(tmp) / "scene.yaml"
+        file.write_text(yaml.safe_dump(scene))
+        code, err = _cli("run", file, "--out", Path(tmp) / "out", "--steps", "2", "--quiet")
+    assert code == 3 and err.count("\n") == 1 and err.startswith("ddaframe: numerical stop: "), err
