@@ -134,7 +134,7 @@ class BlockPattern:
     def diagonal_data(self, diagonal: np.ndarray) -> np.ndarray:
         """New block data with the (4n,) ``diagonal`` on the diagonal blocks' diagonals and
         zeros elsewhere (the 4n entries set, not 16n added)."""
-        if self._diagonal_flat is None:     # unknown 4i + s at entry (s, s) of block i's
+        if self._diagonal_flat is None:     # unknown 4i + s: entry (s, s) of disc i's diagonal block
             self._diagonal_flat = ((self.diagonal_index()[:, None] * (BLOCK * BLOCK)
                                     + np.arange(BLOCK) * (BLOCK + 1)).reshape(-1))
         data = self.zeros()
