@@ -29,16 +29,6 @@ def _entry_rows_cols(row: np.ndarray, col: np.ndarray) -> tuple[np.ndarray, np.n
     return rows, cols
 
 
-def _compressed(major: np.ndarray, minor: np.ndarray, keep: np.ndarray, size: int):
-    """(indptr, indices, order): the entries ``keep`` sorted by ``major``, then ``minor``
-    index, as a compressed layout of ``size`` major lines (CSR: major = row; CSC: column)."""
-    # one key per entry (an entry's (major, minor) is unique): one sort, not lexsort's two
-    order = keep[np.argsort(major[keep] * size + minor[keep], kind="stable")]
-    indptr = np.zeros(size + 1, dtype=np.int64)
-    np.cumsum(np.bincount(major[order], minlength=size), out=indptr[1:])
-    return indptr, minor[order], order
-
-
 class BlockPattern:
     def __init__(self, n_discs: int, pairs: np.ndarray):
         """Pattern with the diagonal blocks and both (i, j) and (j, i) for each pair."""
@@ -166,8 +156,8 @@ class BlockPattern:
         the values), in CSC order; its data is ``data.reshape(-1)[take]``. Computed once."""
         if self._upper is None:
             rows, cols, take = self.upper_entries()
-            indptr, indices, order = _compressed(cols, rows, np.arange(take.shape[0]), self.n * BLOCK)
-            self._upper = indptr, indices, take[order]
+            order, indptr = kernels.active().csc_order(cols, rows, self.n * BLOCK)
+            self._upper = indptr, rows[order], take[order]
         return self._upper
 
     def upper_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -221,8 +211,8 @@ class ScalarPattern:
         ``data[take]`` of ``matrix(...)``'s data. Computed once."""
         if self._upper is None:
             rows, cols, take = self.upper_entries()
-            indptr, indices, order = _compressed(cols, rows, np.arange(take.shape[0]), self.n)
-            self._upper = indptr, indices, take[order]
+            order, indptr = kernels.active().csc_order(cols, rows, self.n)
+            self._upper = indptr, rows[order], take[order]
         return self._upper
 
     def upper_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

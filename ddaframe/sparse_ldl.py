@@ -43,15 +43,6 @@ _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always
 
 
 @_inline
-def _no_tree(n, parent, counts, work):
-    """The start of the elimination tree's construction: every node a root, no counts."""
-    for i in range(n):
-        parent[i] = -1
-        counts[i] = 0
-        work[i] = -1
-
-
-@_inline
 def _climb(i, j, parent, counts, work):
     """Column j's entry in row i: walk up the elimination tree from i to the nodes already
     visited for column j, setting missing parents to j and counting an entry of L in each
@@ -88,23 +79,31 @@ def _reach(b, k, parent, marked, path, pattern, top):
     return top
 
 
-@_jit
-def _etree(n, ap, ai, ax, parent, counts, work):
-    """Elimination tree (parent, -1 at a root) and column counts of L of the nonzero
-    entries of the upper triangle (ap, ai, ax) in CSC order; nnz(L), or -1 when an entry
-    lies below the diagonal."""
+@_inline
+def _tree(n, ap, ai, keep, parent, counts, work):
+    """Elimination tree (parent, -1 at a root) and column counts of L of the entries
+    ``keep`` of the upper triangle (ap, ai) in CSC order (Liu's algorithm, as QDLDL's
+    etree); the entries of L below the diagonal, or -1 when an entry lies below it."""
+    for i in range(n):
+        parent[i] = -1
+        counts[i] = 0
+        work[i] = -1
     total = 0
-    _no_tree(n, parent, counts, work)
     for j in range(n):
         work[j] = j
         for p in range(ap[j], ap[j + 1]):
             i = ai[p]
             if i > j:
                 return -1
-            if ax[p] == 0.0:
-                continue
-            total += _climb(i, j, parent, counts, work)
+            if i < j and keep[p]:
+                total += _climb(i, j, parent, counts, work)
     return total
+
+
+@_jit
+def _etree(n, ap, ai, ax, parent, counts, work):
+    """``_tree`` of the nonzero entries (values ax) of the upper triangle (ap, ai)."""
+    return _tree(n, ap, ai, ax != 0.0, parent, counts, work)
 
 
 @_jit
@@ -283,30 +282,20 @@ def _block_etree(n, ap, ai, bx, nonzero, parent, counts, work):
     upper block triangle (ap, ai; block p's 16 values at bx[p]); marks ``nonzero[p]``.
     Returns (the off-diagonal blocks of L, the nonzero off-diagonal blocks of the matrix
     and the nonzero entries in them)."""
-    total = 0
     blocks = 0
     entries = 0
-    _no_tree(n, parent, counts, work)
     for j in range(n):
-        work[j] = j
         for p in range(ap[j], ap[j + 1]):
-            i = ai[p]
-            nz = i == j
-            if not nz:
-                count = 0
-                for a in range(4):
-                    for b in range(4):
-                        if bx[p, a, b] != 0.0:
-                            count += 1
-                nz = count > 0
-                if nz:
-                    blocks += 1
-                    entries += count
-            nonzero[p] = nz
-            if i == j or not nz:
-                continue
-            total += _climb(i, j, parent, counts, work)
-    return total, blocks, entries
+            count = 0
+            for a in range(4):
+                for b in range(4):
+                    if bx[p, a, b] != 0.0:
+                        count += 1
+            nonzero[p] = ai[p] == j or count > 0
+            if ai[p] != j and count > 0:
+                blocks += 1
+                entries += count
+    return _tree(n, ap, ai, nonzero, parent, counts, work), blocks, entries
 
 
 @_jit

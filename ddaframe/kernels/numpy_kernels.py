@@ -170,6 +170,7 @@ def add_frame_blocks(data: np.ndarray, flat: np.ndarray, u: np.ndarray, c: np.nd
 def csc_order(major: np.ndarray, minor: np.ndarray, n: int):
     """The permutation that sorts entries by (major, minor), both in [0, n), stable, and the
     pointers (n + 1,) of ``major`` (a compressed layout of the sorted entries)."""
+    # one key per entry: one sort, not lexsort's two
     order = np.argsort(np.asarray(major, dtype=np.int64) * n + minor, kind="stable")
     pointers = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(major, minlength=n), out=pointers[1:])
@@ -195,11 +196,8 @@ def reduced_layout(row: np.ndarray, col: np.ndarray, inverse: np.ndarray, size: 
     rows = inverse[(row[:, None, None] * 4 + i[None, :, None]).repeat(4, axis=2).reshape(-1)]
     cols = inverse[(col[:, None, None] * 4 + i[None, None, :]).repeat(4, axis=1).reshape(-1)]
     keep = np.flatnonzero((rows >= 0) & (cols >= 0))
-    # one key per entry (an entry's (row, column) is unique): one sort, not lexsort's two
-    order = keep[np.argsort(rows[keep] * size + cols[keep], kind="stable")]
-    indptr = np.zeros(size + 1, dtype=np.int64)
-    np.cumsum(np.bincount(rows[order], minlength=size), out=indptr[1:])
-    return indptr, cols[order], order
+    order, indptr = csc_order(rows[keep], cols[keep], size)
+    return indptr, cols[keep][order], keep[order]
 
 
 def block_row_abs_sum_max(data: np.ndarray, indptr: np.ndarray) -> float:
