@@ -285,10 +285,16 @@ class CGSolver(Counted):
         if not (diag.min(initial=np.inf) > 0.0 and diag.max(initial=0.0) < np.inf):
             return None, 0
         x0 = np.zeros_like(b) if x0 is None else x0
-        x, its, ok = pcg(system.matvec, b, x0, 1.0 / diag, self.tolerance, max_iterations)
+        operator = getattr(system, "kernel_operator", lambda: None)()
+        out = (None if operator is None else
+               kernels.active().small_pcg(operator, b, x0, 1.0 / diag, self.tolerance, max_iterations))
+        if out is None:
+            x, its, ok = pcg(system.matvec, b, x0, 1.0 / diag, self.tolerance, max_iterations)
+            r = system.matvec(x) - b if ok and np.all(np.isfinite(x)) else None
+        else:                # the same iterations in one compiled call (small systems)
+            x, its, ok, r = out
         if not ok or not np.all(np.isfinite(x)):
             return None, its
-        r = system.matvec(x) - b
         nr, nb = _norm(r), _norm(b)
         if nr > self.tolerance * nb:
             # the recursively updated residual drifted from the true one: on an

@@ -47,6 +47,9 @@ class LocalBlocks:
         kernels.active().scatter_local(self.dofs, np.abs(self.k).sum(axis=2), y)
 
 
+_NO_BLOCKS = LocalBlocks(np.zeros((0, 1), dtype=np.int64), np.zeros((0, 4, 4)))
+
+
 @dataclass(frozen=True)
 class Frame:
     """Contact laws in the contact frame: K = sum over contacts of U^T C U."""
@@ -108,6 +111,17 @@ class StepSystem:
         for part in self.local:
             part.add_product(x, y)
         return y
+
+    def kernel_operator(self):
+        """K's pieces as the kernels' ``small_pcg`` takes them: (kdiag, the frame's dofs,
+        normal, arms and C, the local blocks' dofs and K as tuples); None without a frame."""
+        if self.frame is None or not self.frame.topology.count:
+            return None
+        t, g = self.frame.topology, self.frame.geometry
+        parts = self.local or (_NO_BLOCKS,)      # (one empty part: the kernel's tuples are typed)
+        return (self.kdiag, t.dofs, g.normal, g.arms, self.frame.C,
+                tuple(p.dofs.astype(np.int64, copy=False) for p in parts),
+                tuple(np.ascontiguousarray(p.k, dtype=float) for p in parts))
 
     @cached_property
     def diagonal_entries(self) -> np.ndarray:

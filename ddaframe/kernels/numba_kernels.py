@@ -1033,3 +1033,65 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
     if n <= BLOCK:
         return float(a @ b)
     return _dot_blocks[_long(n)](a, b, np.empty(_blocks(n)))
+
+
+_cg_direction_loop = _cg_direction[0]
+
+
+# Conjugate gradients of a small system in one call. Up to BLOCK unknowns (and so fewer
+# contacts than PARALLEL_CONTACTS) every piece of ``solvers.pcg`` runs on one thread: the
+# product K x of ``system.StepSystem.matvec`` (the diagonal terms, the contact-frame laws,
+# the local blocks), numpy's dot (BLAS ddot; numba's np.dot calls it too) and the fused
+# vector loops. Here the same compiled pieces are called in the same order from one
+# compiled loop, so x, the iterations and the residual are bit for bit pcg's
+# (tests/step/test_kernels.py), without pcg's ~10 Python calls per iteration.
+@_jit
+def _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, y):
+    for k in range(x.shape[0]):
+        y[k] = kdiag[k] * x[k]
+    _frame_product_loop(fdofs, normal, arms, C, x, y)
+    for i in range(len(ldofs)):
+        _local_product(ldofs[i], lk[i], x, y)
+
+
+@_jit
+def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, b, x0, inv_diag, tolerance,
+               max_iterations):
+    n = b.shape[0]
+    x = x0.copy()
+    q = np.empty(n)
+    _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, q)
+    r = b - q
+    goal = tolerance * tolerance * np.dot(b, b)
+    its, ok = 0, np.dot(r, r) <= goal
+    if not ok:
+        p = inv_diag * r
+        rz = np.dot(r, p)
+        its = max_iterations
+        for it in range(1, max_iterations + 1):
+            _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, p, q)
+            pq = np.dot(p, q)
+            if not pq > 0.0:
+                its = it
+                break
+            rr, rz_new = _cg_update_loop(x, r, p, q, inv_diag, rz / pq)
+            if rr <= goal:
+                its, ok = it, True
+                break
+            _cg_direction_loop(p, r, inv_diag, rz_new / rz)
+            rz = rz_new
+    residual = np.empty(n)          # the true residual K x - b
+    _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, residual)
+    for k in range(n):
+        residual[k] -= b[k]
+    return x, its, ok, residual
+
+
+def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int):
+    """``solvers.pcg`` on the system of ``operator`` (``StepSystem.kernel_operator``: kdiag,
+    the frame's dofs, normal, arms and C, the local blocks' dofs and K), with its true
+    residual K x - b: (x, iterations, converged, residual); None when the system is too
+    large for one block (then pcg runs)."""
+    if b.shape[0] > BLOCK or operator[1].shape[0] >= PARALLEL_CONTACTS:
+        return None
+    return _small_pcg(*operator, b, x0, inv_diag, tolerance, max_iterations)

@@ -338,3 +338,39 @@ def test_cg_and_auto_follow_the_direct_solver_within_the_cg_tolerance(solver):
 def test_the_verlet_skin_does_not_change_the_trajectory():
     ref = _trajectory("numba", "auto")
     assert _rel(_trajectory("numba", "auto", skin=0.0), ref) <= STEPS * 100 * EPS
+
+
+def _small_system(seed: int, parts: int):
+    """A step system on a random frame: a dominant diagonal, symmetric contact-frame C and
+    ``parts`` local block terms (springs on single discs, 8x8 blocks on pairs)."""
+    from ddaframe.system import Frame, LocalBlocks, StepSystem
+    rng, s, topo, g, c = _random_frame(seed)
+    c = c @ np.swapaxes(c, 1, 2) / 1e4            # positive semi-definite; open ones stay 0
+    n = s.count
+    local = []
+    for width in (1, 2)[:parts]:
+        ents = rng.integers(0, n, (7, width))
+        a = rng.normal(0, 1e3, (7, 4 * width, 4 * width))
+        local.append(LocalBlocks(ents, a @ np.swapaxes(a, 1, 2)))
+    kdiag = rng.uniform(1e6, 2e6, 4 * n)
+    return rng, StepSystem(n, kdiag, rng.normal(0, 1, (n, 4)), Frame(topo, g, c), tuple(local),
+                           mass=kdiag)
+
+
+@pytest.mark.parametrize("parts", [0, 1, 2])
+@pytest.mark.parametrize("cap", [100, 2])
+def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap):
+    """numba's ``small_pcg`` calls the same compiled pieces as ``solvers.pcg`` with the
+    compiled kernels, in the same order: x, the iterations, convergence and the true
+    residual are equal to the bit (``cap`` 2: the run that stops at its cap)."""
+    from ddaframe.solvers import pcg
+    rng, system = _small_system(parts, parts)
+    kernels.use("numba")
+    b = system.rhs.reshape(-1)
+    x0 = rng.normal(0, 1e-6, b.shape[0])
+    inv = 1.0 / system.diagonal_entries
+    x, its, ok = pcg(system.matvec, b, x0, inv, 1e-12, cap)
+    fx, fits, fok, residual = numba_kernels.small_pcg(system.kernel_operator(), b, x0, inv, 1e-12, cap)
+    assert (fits, fok) == (its, ok) and ok == (cap == 100)
+    assert np.array_equal(fx, x) and np.array_equal(residual, system.matvec(x) - b)
+    assert numpy_kernels.small_pcg(system.kernel_operator(), b, x0, inv, 1e-12, cap) is None
