@@ -111,6 +111,10 @@ class ReducedSystem:
     def diagonal_entries(self) -> np.ndarray:
         return self.full_system.diagonal_entries[self.free]
 
+    def kernel_operator(self):
+        """The full system's pieces for the kernels' ``small_pcg`` (None without them)."""
+        return getattr(self.full_system, "kernel_operator", lambda: None)()
+
     def norm_inf_bound(self) -> float:
         return self.full_system.norm_inf_bound()
 

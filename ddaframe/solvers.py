@@ -78,9 +78,15 @@ def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float,
     K, while the relative residual grows with the condition.
     """
     nr, nb = (_norm(r), _norm(b)) if norms is None else norms
+    return _measured(nr, nb, norm_a, float(np.abs(x).max(initial=0.0)),
+                     float(np.abs(b).max(initial=0.0)), float(np.abs(r).max(initial=0.0)))
+
+
+def _measured(nr: float, nb: float, norm_a: float, x_max: float, b_max: float, r_max: float):
+    """``_measure`` of the norms ||r||, ||b|| (2-norms) and the largest entries of x, b, r."""
     rel = float(nr / nb) if nb > 0 else float(nr)
-    den = norm_a * float(np.abs(x).max(initial=0.0)) + float(np.abs(b).max(initial=0.0))
-    back = float(np.abs(r).max(initial=0.0) / den) if den > 0 else 0.0
+    den = norm_a * x_max + b_max
+    back = float(r_max / den) if den > 0 else 0.0
     return rel, back
 
 
@@ -287,21 +293,28 @@ class CGSolver(Counted):
         x0 = np.zeros_like(b) if x0 is None else x0
         operator = getattr(system, "kernel_operator", lambda: None)()
         out = (None if operator is None else
-               kernels.active().small_pcg(operator, b, x0, 1.0 / diag, self.tolerance, max_iterations))
+               kernels.active().small_pcg(operator, b, x0, 1.0 / diag, self.tolerance, max_iterations,
+                                          getattr(system, "free", None)))
         if out is None:
             x, its, ok = pcg(system.matvec, b, x0, 1.0 / diag, self.tolerance, max_iterations)
-            r = system.matvec(x) - b if ok and np.all(np.isfinite(x)) else None
+            if not ok or not np.all(np.isfinite(x)):
+                return None, its
+            r = system.matvec(x) - b
+            nr, nb = _norm(r), _norm(b)
+            measured = None
         else:                # the same iterations in one compiled call (small systems)
-            x, its, ok, r = out
-        if not ok or not np.all(np.isfinite(x)):
-            return None, its
-        nr, nb = _norm(r), _norm(b)
+            x, its, ok, r, (rr, bb, x_max, b_max, r_max, norm_a, finite) = out
+            if not ok or not finite:
+                return None, its
+            nr, nb = float(np.sqrt(rr)), float(np.sqrt(bb))
+            measured = _measured(nr, nb, norm_a, x_max, b_max, r_max)
         if nr > self.tolerance * nb:
             # the recursively updated residual drifted from the true one: on an
             # ill-conditioned system cg cannot deliver the tolerance
             return None, its
-        info = SolveInfo(its, *_measure(r, x, b, system.norm_inf_bound(), (nr, nb)), method="cg")
-        return (x, info), its
+        if measured is None:
+            measured = _measure(r, x, b, system.norm_inf_bound(), (nr, nb))
+        return (x, SolveInfo(its, *measured, method="cg")), its
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
         self.solves += 1

@@ -114,14 +114,16 @@ class StepSystem:
 
     def kernel_operator(self):
         """K's pieces as the kernels' ``small_pcg`` takes them: (kdiag, the frame's dofs,
-        normal, arms and C, the local blocks' dofs and K as tuples); None without a frame."""
+        normal, arms and C, the local blocks' dofs, K and absolute row sums as tuples);
+        None without a frame."""
         if self.frame is None or not self.frame.topology.count:
             return None
         t, g = self.frame.topology, self.frame.geometry
         parts = self.local or (_NO_BLOCKS,)      # (one empty part: the kernel's tuples are typed)
         return (self.kdiag, t.dofs, g.normal, g.arms, self.frame.C,
                 tuple(p.dofs.astype(np.int64, copy=False) for p in parts),
-                tuple(np.ascontiguousarray(p.k, dtype=float) for p in parts))
+                tuple(np.ascontiguousarray(p.k, dtype=float) for p in parts),
+                tuple(np.abs(p.k).sum(axis=2) for p in parts))      # (as add_abs_row_sums)
 
     @cached_property
     def diagonal_entries(self) -> np.ndarray:

@@ -1042,7 +1042,8 @@ _cg_direction_loop = _cg_direction[0]
 # contacts than PARALLEL_CONTACTS) every piece of ``solvers.pcg`` runs on one thread: the
 # product K x of ``system.StepSystem.matvec`` (the diagonal terms, the contact-frame laws,
 # the local blocks), numpy's dot (BLAS ddot; numba's np.dot calls it too) and the fused
-# vector loops. Here the same compiled pieces are called in the same order from one
+# vector loops; of a reduced system (``constraints.ReducedSystem``), the same on the free
+# unknowns. Here the same compiled pieces are called in the same order from one
 # compiled loop, so x, the iterations and the residual are bit for bit pcg's
 # (tests/step/test_kernels.py), without pcg's ~10 Python calls per iteration.
 @_jit
@@ -1055,21 +1056,51 @@ def _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, y):
 
 
 @_jit
-def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, b, x0, inv_diag, tolerance,
+def _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, y, full_x, full_y):
+    """y = K x of the free unknowns (``constraints.ReducedSystem.matvec``): x into the
+    free entries of a zero vector of every unknown, K of it, its free entries."""
+    if free.shape[0] == 0:           # no constraint: x and y are every unknown
+        _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, y)
+        return
+    full_x[:] = 0.0
+    for k in range(free.shape[0]):
+        full_x[free[k]] = x[k]
+    _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, full_x, full_y)
+    for k in range(free.shape[0]):
+        y[k] = full_y[free[k]]
+
+
+@_jit
+def _largest_abs(v):
+    """np.abs(v).max(initial=0.0), NaN propagated as numpy does."""
+    m = 0.0
+    for k in range(v.shape[0]):
+        a = abs(v[k])
+        if a > m or a != a:
+            m = a
+            if a != a:
+                break
+    return m
+
+
+@_jit
+def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, labs, free, b, x0, inv_diag, tolerance,
                max_iterations):
     n = b.shape[0]
+    full_x, full_y = np.empty(kdiag.shape[0]), np.empty(kdiag.shape[0])
     x = x0.copy()
     q = np.empty(n)
-    _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, q)
+    _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, q, full_x, full_y)
     r = b - q
-    goal = tolerance * tolerance * np.dot(b, b)
+    bb = np.dot(b, b)
+    goal = tolerance * tolerance * bb
     its, ok = 0, np.dot(r, r) <= goal
     if not ok:
         p = inv_diag * r
         rz = np.dot(r, p)
         its = max_iterations
         for it in range(1, max_iterations + 1):
-            _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, p, q)
+            _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, p, q, full_x, full_y)
             pq = np.dot(p, q)
             if not pq > 0.0:
                 its = it
@@ -1081,17 +1112,36 @@ def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, b, x0, inv_diag, tolera
             _cg_direction_loop(p, r, inv_diag, rz_new / rz)
             rz = rz_new
     residual = np.empty(n)          # the true residual K x - b
-    _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, residual)
+    _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, residual, full_x, full_y)
     for k in range(n):
         residual[k] -= b[k]
-    return x, its, ok, residual
+    # what solvers._measure needs: the norms, the largest entries, the bound of ||K||_inf
+    # (``StepSystem.norm_inf_bound``: |kdiag|, the frame's and the local blocks' row sums)
+    rows = np.abs(kdiag)
+    _frame_abs_row_sums_loop(fdofs, normal, arms, C, rows)
+    for i in range(len(ldofs)):
+        _scatter_local(ldofs[i], labs[i], rows)
+    finite = True
+    for k in range(n):
+        if not np.isfinite(x[k]):
+            finite = False
+            break
+    return x, its, ok, residual, (np.dot(residual, residual), bb, _largest_abs(x), _largest_abs(b),
+                                  _largest_abs(residual), _largest_abs(rows), finite)
 
 
-def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int):
+_ALL_FREE = np.zeros(0, dtype=np.int64)
+
+
+def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int, free=None):
     """``solvers.pcg`` on the system of ``operator`` (``StepSystem.kernel_operator``: kdiag,
-    the frame's dofs, normal, arms and C, the local blocks' dofs and K), with its true
-    residual K x - b: (x, iterations, converged, residual); None when the system is too
-    large for one block (then pcg runs)."""
-    if b.shape[0] > BLOCK or operator[1].shape[0] >= PARALLEL_CONTACTS:
+    the frame's dofs, normal, arms and C, the local blocks' dofs, K and absolute row sums),
+    with its true residual r = K x - b: (x, iterations, converged, r, (r.r, b.b, max |x|,
+    max |b|, max |r|, the system's ``norm_inf_bound``, x finite)); ``free``: the unknowns
+    solved for, the others held at 0 (a ``ReducedSystem``; None: all). None when the
+    system is too large for one block (then pcg runs)."""
+    if (b.shape[0] > BLOCK or operator[0].shape[0] >= PARALLEL_ENTRIES
+            or operator[1].shape[0] >= PARALLEL_CONTACTS):
         return None
-    return _small_pcg(*operator, b, x0, inv_diag, tolerance, max_iterations)
+    return _small_pcg(*operator, _ALL_FREE if free is None else free, b, x0, inv_diag,
+                      tolerance, max_iterations)

@@ -295,6 +295,6 @@ def pool_size() -> int:
     return 1
 
 
-def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int):
+def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int, free=None):
     """None: the numpy kernels have no one-call conjugate gradients (``solvers.pcg`` runs)."""
     return None

@@ -359,18 +359,33 @@ def _small_system(seed: int, parts: int):
 
 @pytest.mark.parametrize("parts", [0, 1, 2])
 @pytest.mark.parametrize("cap", [100, 2])
-def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap):
+@pytest.mark.parametrize("reduced", [False, True])
+def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap, reduced):
     """numba's ``small_pcg`` calls the same compiled pieces as ``solvers.pcg`` with the
     compiled kernels, in the same order: x, the iterations, convergence and the true
-    residual are equal to the bit (``cap`` 2: the run that stops at its cap)."""
+    residual are equal to the bit (``cap`` 2: the run that stops at its cap; ``reduced``:
+    on the free unknowns of a constraint, rigid discs' strains and a moved disc)."""
+    from ddaframe.constraints import Constraint
     from ddaframe.solvers import pcg
     rng, system = _small_system(parts, parts)
     kernels.use("numba")
+    free = None
+    if reduced:
+        n = system.n
+        index = np.concatenate([4 * np.arange(0, n, 3) + 3, [4, 5, 6]])
+        value = np.concatenate([np.zeros(len(index) - 3), [1e-3, -2e-3, 0.0]])
+        system = Constraint(n, n, index, value).reduce(system)
+        free = system.free
     b = system.rhs.reshape(-1)
     x0 = rng.normal(0, 1e-6, b.shape[0])
     inv = 1.0 / system.diagonal_entries
     x, its, ok = pcg(system.matvec, b, x0, inv, 1e-12, cap)
-    fx, fits, fok, residual = numba_kernels.small_pcg(system.kernel_operator(), b, x0, inv, 1e-12, cap)
+    fx, fits, fok, residual, measures = numba_kernels.small_pcg(system.kernel_operator(), b, x0,
+                                                                inv, 1e-12, cap, free)
     assert (fits, fok) == (its, ok) and ok == (cap == 100)
-    assert np.array_equal(fx, x) and np.array_equal(residual, system.matvec(x) - b)
-    assert numpy_kernels.small_pcg(system.kernel_operator(), b, x0, inv, 1e-12, cap) is None
+    r = system.matvec(x) - b
+    assert np.array_equal(fx, x) and np.array_equal(residual, r)
+    dot = numba_kernels.dot
+    assert measures == (dot(r, r), dot(b, b), np.abs(x).max(), np.abs(b).max(), np.abs(r).max(),
+                        system.norm_inf_bound(), True)
+    assert numpy_kernels.small_pcg(system.kernel_operator(), b, x0, inv, 1e-12, cap, free) is None
