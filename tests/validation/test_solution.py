@@ -83,6 +83,16 @@ def test_time_to_solution_needs_the_finer_runs_within_the_error_too():
     assert solution.time_to_solution(runs, 1.0, 0.05) is runs[2]
 
 
+def test_each_integrator_is_its_own_ladder():
+    """A finer run of another integrator that misses the error does not disqualify a run."""
+    runs = [{"integrator": "conserving", "dt": 3e-5, "tolerance": None, "value": 1.01, "wall_s": 9.0},
+            {"integrator": "conserving", "dt": 1e-4, "tolerance": None, "value": 1.04, "wall_s": 5.0},
+            {"integrator": "generalized_alpha", "dt": 1e-5, "tolerance": None, "value": 0.70, "wall_s": 6.0},
+            {"integrator": "generalized_alpha", "dt": 1e-4, "tolerance": None, "value": 0.65, "wall_s": 1.0}]
+    assert solution.time_to_solution(runs, 1.0, 0.05) is runs[1]
+    assert solution.time_to_solution(runs, 1.0, 0.02) is runs[0]
+
+
 def test_the_quasi_static_settle_reaches_the_tolerance():
     r = solution.settle_ddaframe(1.0e4, 1.0)
     assert r["settled"] and r["unbalanced"] <= solution.SETTLE_TOLERANCE and r["steps"] <= 5

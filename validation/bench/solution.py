@@ -52,8 +52,9 @@ import numpy as np
 SHARED = Path(__file__).resolve().parents[1] / "scenes"
 SETTLE_STIFFNESS = (1.0e4, 1.0e8)
 SETTLE_SIZES = (400, 4000)       # the benchmark bed's disc counts (18 and 60 rows)
-SETTLE_DTS = (0.1, 1.0)          # ddaframe's quasi-static steps (a fictitious time: dt only sets
-                                 # the inertia spring 2 m / dt^2 that ties a disc to its start)
+SETTLE_DTS = (0.1, 0.3, 1.0, 3.0)    # ddaframe's quasi-static steps (a fictitious time: dt only
+                                     # sets the inertia spring 2 m / dt^2 that ties a disc to its
+                                     # start; a disc that touches nothing falls g dt^2 / 2 per step)
 SETTLE_TOLERANCE = 1.0e-4        # largest out-of-balance force / a disc's weight
 SETTLE_CHECK = 50                # LAMMPS steps between checks
 SETTLE_MAX_STEPS = 400           # ddaframe quasi-static steps before giving up
@@ -76,6 +77,7 @@ class Case:
     lammps: tuple                # LAMMPS time steps, coarse to fine; the last two are the reference
     description: str
     fixed_springs: float | None = None   # every fixed spring's stiffness set to this (None: as given)
+    note: str = ""               # what the page says of the case's runs (no numbers: the table has them)
 
 
 CASES = {
@@ -91,9 +93,19 @@ CASES = {
         "spring, as in the stiff scene), 0.4 s; mean x displacement of the column", fixed_springs=1.0e6),
     "column_stiff": Case(
         "column_stiff", "column_collapse_stiff.yaml", (), 0.4, "column_mean_x", 0.05,
-        (("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2)),
+        (("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2),
+         ("generalized_alpha", 1e-5, None), ("conserving", 1e-4, None), ("conserving", 3e-5, None)),
         (1e-5, 5e-6, 2e-6, 1e-6, 5e-7),
-        "20 x 20 column collapse, contact springs 1e8 (the shared scene), 0.4 s; mean x displacement of the column"),
+        "20 x 20 column collapse, contact springs 1e8 (the shared scene), 0.4 s; mean x displacement of the column",
+        note="The collapse is a cascade of collisions between undamped contacts (no contact damping: "
+             "elastic in LAMMPS) with omega dt of about 12 at dt 1e-4 and 1.2 at 1e-5, so its runout "
+             "depends on how each scheme treats a collision it does not resolve. `generalized_alpha` "
+             "(rho_infinity 0) damps those modes, which makes the collisions inelastic: its runout is "
+             "short at every dt of the ladder, still well short at dt 1e-5 (LAMMPS's coarsest step). "
+             "`conserving` damps nothing and approaches the reference from "
+             "above, at several times `generalized_alpha`'s cost per step (Newton in every step where "
+             "contacts open, close or slide). Neither reaches the stated error at a step longer than "
+             "the explicit limit, so on this scene the implicit step buys nothing."),
     "rockfall_stiff": Case(
         "rockfall_stiff", "rockfall_case1_rigid_stiff.yaml", (), 0.025, "rock_y", 0.02,
         (("generalized_alpha", 1e-4, 1e-2), ("generalized_alpha", 1e-4, 3e-3),
@@ -177,7 +189,8 @@ def lammps_run(case: Case, dt: float) -> dict:
 
 def time_to_solution(runs: list[dict], reference: float, error: float) -> dict | None:
     """The cheapest run within ``error`` of ``reference`` whose finer runs (smaller dt, or
-    smaller tolerance at the same dt, on the same ladder) are all within it too."""
+    smaller tolerance at the same dt, on the same ladder: the runs of one integrator at
+    fixed steps, or its runs with a tolerance) are all within it too."""
     def err(r):
         return abs(r["value"] - reference) / abs(reference) if r["value"] is not None else math.inf
 
@@ -185,8 +198,10 @@ def time_to_solution(runs: list[dict], reference: float, error: float) -> dict |
         return (r.get("tolerance") is not None, r["dt"] if r.get("tolerance") is None else r["tolerance"])
 
     best = None
-    for ladder in (False, True):
-        rows = sorted((r for r in runs if (r.get("tolerance") is not None) == ladder), key=key)
+    ladders = {(r.get("integrator"), r.get("tolerance") is not None) for r in runs}
+    for ladder in sorted(ladders, key=str):   # one ladder: one integrator, fixed dt or tolerances
+        rows = sorted((r for r in runs if (r.get("integrator"), r.get("tolerance") is not None) == ladder),
+                      key=key)
         ok = True
         for r in rows:                    # fine to coarse
             ok = ok and err(r) <= error
@@ -395,6 +410,9 @@ def page(data: dict) -> str:
             rounds = f"{r['rounds_per_step']:.2f}" if "rounds_per_step" in r else "-"
             detail.append(f"| {_fmt_run(r)} | {r['steps']} | {rounds} | {r['wall_s']:.2f} | {val} | {err} |")
         detail.append("")
+        note = CASES[c["case"]].note if c["case"] in CASES else ""
+        if note:
+            detail += [note, ""]
         still = [r for r in c["ddaframe"] if r["value"] is not None
                  and abs(r["value"]) < 0.01 * abs(c["reference"])]
         if still:
@@ -514,6 +532,22 @@ def _verdict(data: dict) -> list[str]:
                             f"steps, ddaframe {bd['steps']} step{'s' if bd['steps'] != 1 else ''} and "
                             f"{bd['rounds']} rounds")
     out[-1] += "; ".join(rows) + "."
+    spread = []
+    for c in data["cases"]:
+        if c["case"] == "settle":
+            for s in c["runs"]:
+                done = [r for r in s["ddaframe"] if r["settled"]]
+                if len(done) > 1:
+                    lo, hi = min(done, key=lambda r: r["wall_s"]), max(done, key=lambda r: r["wall_s"])
+                    spread.append(f"{s.get('discs', 400):,} discs, springs {s['stiffness']:g}: dt {lo['dt']:g} "
+                                  f"{lo['wall_s'] * 1e3:.2g} ms ({lo['rounds']} rounds), dt {hi['dt']:g} "
+                                  f"{hi['wall_s'] * 1e3:.2g} ms ({hi['rounds']} rounds)")
+    if spread:
+        out[-1] += (" ddaframe's ladder of dt is its counterpart of LAMMPS's ladder of damping: its rounds do "
+                    "not fall steadily with dt (the active set a solve finds depends on how far the step "
+                    "moves the bed), so the cheapest and the dearest dt that settle differ: "
+                    + "; ".join(spread) + ". A larger dt is no risk to a touching bed; a disc "
+                    "that touches nothing would fall g dt^2 / 2 in one step.")
     return out
 
 
