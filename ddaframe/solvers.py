@@ -291,7 +291,7 @@ class CGSolver(Counted):
         if not (diag.min(initial=np.inf) > 0.0 and diag.max(initial=0.0) < np.inf):
             return None, 0
         x0 = np.zeros_like(b) if x0 is None else x0
-        operator = getattr(system, "kernel_operator", lambda: None)()
+        operator = getattr(system, "kernel_operator", None)
         out = (None if operator is None else
                kernels.active().small_pcg(operator, b, x0, 1.0 / diag, self.tolerance, max_iterations,
                                           getattr(system, "free", None)))

@@ -1134,14 +1134,17 @@ _ALL_FREE = np.zeros(0, dtype=np.int64)
 
 
 def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int, free=None):
-    """``solvers.pcg`` on the system of ``operator`` (``StepSystem.kernel_operator``: kdiag,
-    the frame's dofs, normal, arms and C, the local blocks' dofs, K and absolute row sums),
+    """``solvers.pcg`` on the system whose pieces ``operator()`` gives
+    (``StepSystem.kernel_operator``: kdiag, the frame's dofs, normal, arms and C, the local
+    blocks' dofs, K and absolute row sums; None without them; called only for a small system),
     with its true residual r = K x - b: (x, iterations, converged, r, (r.r, b.b, max |x|,
     max |b|, max |r|, the system's ``norm_inf_bound``, x finite)); ``free``: the unknowns
     solved for, the others held at 0 (a ``ReducedSystem``; None: all). None when the
     system is too large for one block (then pcg runs)."""
-    if (b.shape[0] > BLOCK or operator[0].shape[0] >= PARALLEL_ENTRIES
-            or operator[1].shape[0] >= PARALLEL_CONTACTS):
+    if b.shape[0] > BLOCK:
         return None
-    return _small_pcg(*operator, _ALL_FREE if free is None else free, b, x0, inv_diag,
+    pieces = operator()
+    if pieces is None or pieces[0].shape[0] >= PARALLEL_ENTRIES or pieces[1].shape[0] >= PARALLEL_CONTACTS:
+        return None
+    return _small_pcg(*pieces, _ALL_FREE if free is None else free, b, x0, inv_diag,
                       tolerance, max_iterations)

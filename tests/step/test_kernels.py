@@ -380,7 +380,7 @@ def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap, reduce
     x0 = rng.normal(0, 1e-6, b.shape[0])
     inv = 1.0 / system.diagonal_entries
     x, its, ok = pcg(system.matvec, b, x0, inv, 1e-12, cap)
-    fx, fits, fok, residual, measures = numba_kernels.small_pcg(system.kernel_operator(), b, x0,
+    fx, fits, fok, residual, measures = numba_kernels.small_pcg(system.kernel_operator, b, x0,
                                                                 inv, 1e-12, cap, free)
     assert (fits, fok) == (its, ok) and ok == (cap == 100)
     r = system.matvec(x) - b
@@ -388,4 +388,4 @@ def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap, reduce
     dot = numba_kernels.dot
     assert measures == (dot(r, r), dot(b, b), np.abs(x).max(), np.abs(b).max(), np.abs(r).max(),
                         system.norm_inf_bound(), True)
-    assert numpy_kernels.small_pcg(system.kernel_operator(), b, x0, inv, 1e-12, cap, free) is None
+    assert numpy_kernels.small_pcg(system.kernel_operator, b, x0, inv, 1e-12, cap, free) is None
