@@ -544,9 +544,12 @@ def _verdict(data: dict) -> list[str]:
                                   f"{lo['wall_s'] * 1e3:.2g} ms ({lo['rounds']} rounds), dt {hi['dt']:g} "
                                   f"{hi['wall_s'] * 1e3:.2g} ms ({hi['rounds']} rounds)")
     if spread:
-        out[-1] += (" ddaframe's ladder of dt is its counterpart of LAMMPS's ladder of damping: its rounds do "
-                    "not fall steadily with dt (the active set a solve finds depends on how far the step "
-                    "moves the bed), so the cheapest and the dearest dt that settle differ: "
+        out[-1] += (" ddaframe's ladder of dt is its counterpart of LAMMPS's ladder of damping: a step leaves "
+                    "the out-of-balance force of its inertia spring, 2 m d / dt^2 for the step's displacement "
+                    "d (docs/walls.md), so a short step leaves the bed further from rest and a long one "
+                    "nearer, but its rounds do not fall steadily with dt (a second step's small motions "
+                    "move contacts near their friction limit or the closing band, and they may take "
+                    "several rounds), so the cheapest and the dearest dt that settle differ: "
                     + "; ".join(spread) + ". A larger dt is no risk to a touching bed; a disc "
                     "that touches nothing would fall g dt^2 / 2 in one step.")
     return out
