@@ -286,10 +286,30 @@ def _threads_section(data) -> list[str]:
             "commits, the energy, the allocation of the step's arrays) and the one-thread compiled scans "
             "(broad phase, health checks, search distance). *Serial fraction* f is "
             f"Amdahl's, from the measured speed-up S on p = {n}: f = (p / S - 1) / (p - 1); the expected "
-            "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared).", "",
+            "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared)."
+            + _ceiling_text(data), "",
             _md(["discs", "threads", "ms/step, 1 thread", f"ms/step, {n} threads", "speed-up",
                  "detection / assembly / solve / update speed-up", "identical", "serial fraction",
                  "expected speed-up on " + " / ".join(str(c) for c in cores) + " cores"], body), ""]
+
+
+def _ceiling_text(data) -> str:
+    c = data.get("ceiling")
+    if not c:
+        return ""
+    n = c["threads"]
+    text = (f" This machine's own ceiling, measured in the same run (`validation/bench/ceiling.py`): on {n} "
+            f"threads a compute-bound compiled loop runs {c['compute_speedup']:.2f} times faster, a loop that "
+            f"streams memory (a = b + 1.5 c over three 64 MB arrays, as a large bed's passes over its contact "
+            f"arrays do) {c['stream_speedup']:.2f} times ({c['stream_gb_s_1']:.0f} to "
+            f"{c['stream_gb_s_n']:.0f} GB/s) on arrays the main thread wrote first, as numpy's are, and "
+            f"{c['local_speedup']:.2f} times on arrays each thread first wrote its share of")
+    if min(c["compute_speedup"], c["stream_speedup"]) >= 0.8 * n:
+        return text + (": the cores and the memory bandwidth scale, so what keeps the step's speed-up down is "
+                       "its serial part, the numpy code and the one-thread scans named above.")
+    return text + (": the machine itself held parallel passes back in this run (on this shared virtual "
+                   "machine the streaming loop's speed-up has measured 1.1 to 2.1 from one process to the "
+                   "next), so the serial fraction above counts some of the machine with the step.")
 
 
 def plot(data, path: str) -> None:

@@ -70,6 +70,17 @@ def run_worker(args: list[str], threads: int = 1) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def run_ceiling(threads: int) -> dict:
+    """``ceiling.measure`` in its own process, numba's pool of ``threads`` threads."""
+    env = dict(os.environ, **{v: "1" for v in THREAD_VARIABLES})
+    env["NUMBA_NUM_THREADS"] = str(threads)
+    proc = subprocess.run([sys.executable, "-m", "ddaframe_validation.bench.ceiling", "--threads",
+                           str(threads)], capture_output=True, text=True, env=env)
+    if proc.returncode != 0:
+        raise RuntimeError(f"benchmark ceiling failed:\n{proc.stderr.strip()}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def machine() -> dict:
     import numpy
     import scipy
@@ -173,6 +184,9 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
     data["thread_runs"] = []
     if thread_sizes and threads > 1 and fast != "numpy":
         data["thread_runs"] = measure_threads(thread_sizes, threads, repeats, fast, laws, rigid, log)
+        data["ceiling"] = run_ceiling(threads)
+        log(f"  this machine on {threads} threads: compute-bound loop {data['ceiling']['compute_speedup']:.2f}x, "
+            f"streaming loop {data['ceiling']['stream_speedup']:.2f}x")
     elif thread_sizes:
         log(f"  threads: not measured ({'one core' if threads <= 1 else 'no compiled kernels'})")
     if lammps_sizes:
