@@ -87,10 +87,19 @@ CASES = {
          ("materials.sand.rigid", True)), 0.4, "column_mean_x", 0.05,
         (("generalized_alpha", 4e-4, None), ("generalized_alpha", 2e-4, None),
          ("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2),
-         ("generalized_alpha", 1e-4, 1e-3)),
+         ("generalized_alpha", 1e-4, 1e-3), ("trapezoidal", 1.6e-3, None), ("trapezoidal", 8e-4, None),
+         ("trapezoidal", 4e-4, None), ("trapezoidal", 2e-4, None)),
         (8e-4, 4e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5),
         "20 x 20 column collapse, contact springs 1e4, rigid discs, fixed springs 1e6 (100 x the contact "
-        "spring, as in the stiff scene), 0.4 s; mean x displacement of the column", fixed_springs=1.0e6),
+        "spring, as in the stiff scene), 0.4 s; mean x displacement of the column", fixed_springs=1.0e6,
+        note="The contacts' omega dt is about 1 at dt 8e-4 here (kn 1e4 on discs of 0.014 t), where "
+             "`trapezoidal`, which damps nothing, is stable and second order, and where "
+             "`generalized_alpha` (rho_infinity 0) damps the collisions and shortens the runout "
+             "(docs/accuracy.md advises `trapezoidal` only where every contact's omega dt is well below 1; "
+             "at about 1 these runs stayed stable). "
+             "At dt 1.6e-3 the trapezoidal runout is short too. The explicit limit 2 / omega is about "
+             "1.7e-3 s, so the implicit step is not longer than LAMMPS's could be: what is left is the "
+             "cost of a step."),
     "column_stiff": Case(
         "column_stiff", "column_collapse_stiff.yaml", (), 0.4, "column_mean_x", 0.05,
         (("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2),
