@@ -20,7 +20,7 @@ from . import kernels
 BLOCK = 4
 
 
-def _entry_rows_cols(row: np.ndarray, col: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def entry_rows_cols(row: np.ndarray, col: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Scalar row and column of every entry of the blocks at (row, col), in the order of
     the block data flattened (block, then entry row, then entry column)."""
     i = np.arange(BLOCK)
@@ -145,8 +145,8 @@ class BlockPattern:
         indptr, indices, take = kernels.active().reduced_layout(self.row, self.col, inverse, free.shape[0])
         has = np.zeros(self.n, dtype=bool)
         has[free // BLOCK] = True
-        upper = (self.row < self.col) & has[self.row] & has[self.col]
-        graph = (self.n, np.stack([self.row[upper], self.col[upper]], axis=1))
+        n, pairs = self.node_graph()          # of the discs that keep an unknown
+        graph = (n, pairs[has[pairs[:, 0]] & has[pairs[:, 1]]])
         self._reduced = ScalarPattern(indptr, indices, take, free.copy(), graph)
         return self._reduced
 
@@ -163,7 +163,7 @@ class BlockPattern:
     def upper_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(rows, cols, take): every entry of the upper triangle (rows <= cols) of the scalar
         matrix, in no particular order, and its position in ``data.reshape(-1)``."""
-        rows, cols = _entry_rows_cols(self.row, self.col)
+        rows, cols = entry_rows_cols(self.row, self.col)
         take = np.flatnonzero(rows <= cols)
         return rows[take], cols[take], take
 

@@ -113,7 +113,7 @@ class ReducedSystem:
 
     def kernel_operator(self):
         """The full system's pieces for the kernels' ``small_pcg`` (None without them)."""
-        return getattr(self.full_system, "kernel_operator", lambda: None)()
+        return self.full_system.kernel_operator()
 
     def norm_inf_bound(self) -> float:
         return self.full_system.norm_inf_bound()

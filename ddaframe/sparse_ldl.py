@@ -80,6 +80,19 @@ def _reach(b, k, parent, marked, path, pattern, top):
 
 
 @_inline
+def _row_pattern(k, ap, ai, nonzero, parent, marked, path, pattern):
+    """Row k's pattern of L on ``pattern``, in topological order: the reach (``_reach``) of
+    column k's off-diagonal entries that are not zero (``nonzero[p] != 0``: the values, or
+    flags). Returns its length."""
+    top = 0
+    for p in range(ap[k], ap[k + 1]):
+        b = ai[p]
+        if b != k and nonzero[p] != 0 and not marked[b]:
+            top = _reach(b, k, parent, marked, path, pattern, top)
+    return top
+
+
+@_inline
 def _tree(n, ap, ai, keep, parent, counts, work):
     """Elimination tree (parent, -1 at a root) and column counts of L of the entries
     ``keep`` of the upper triangle (ap, ai) in CSC order (Liu's algorithm, as QDLDL's
@@ -119,17 +132,13 @@ def _factor(n, ap, ai, ax, parent, counts, lp, li, lx, d, dinv, y, marked, patte
         fill[i] = lp[i]
     for k in range(n):
         d[k] = 0.0
-        top = 0
         for p in range(ap[k], ap[k + 1]):
             b = ai[p]
             if b == k:
                 d[k] = ax[p]
-                continue
-            if ax[p] == 0.0:
-                continue
-            y[b] = ax[p]
-            if not marked[b]:
-                top = _reach(b, k, parent, marked, path, pattern, top)
+            elif ax[p] != 0.0:
+                y[b] = ax[p]
+        top = _row_pattern(k, ap, ai, ax, parent, marked, path, pattern)
         for t in range(top - 1, -1, -1):
             c = pattern[t]
             slot = fill[c]
@@ -346,17 +355,13 @@ def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y,
         marked[i] = False
         fill[i] = lp[i]
     for k in range(n):
-        top = 0
         for p in range(ap[k], ap[k + 1]):
             b = ai[p]
             if b == k:
                 dk[:, :] = bx[p]
-                continue
-            if not nonzero[p]:
-                continue
-            y[b, :, :] = bx[p]
-            if not marked[b]:
-                top = _reach(b, k, parent, marked, path, pattern, top)
+            elif nonzero[p]:
+                y[b, :, :] = bx[p]
+        top = _row_pattern(k, ap, ai, nonzero, parent, marked, path, pattern)
         for t in range(top - 1, -1, -1):
             c = pattern[t]
             slot = fill[c]

@@ -192,9 +192,8 @@ def reduced_layout(row: np.ndarray, col: np.ndarray, inverse: np.ndarray, size: 
     unknowns are both kept (``inverse``: each block unknown's index among the kept ones, -1
     when not kept), in the order of (kept row, kept column); ``take``: each entry's position
     in the blocks' data flattened (block, entry row, entry column)."""
-    i = np.arange(4)
-    rows = inverse[(row[:, None, None] * 4 + i[None, :, None]).repeat(4, axis=2).reshape(-1)]
-    cols = inverse[(col[:, None, None] * 4 + i[None, None, :]).repeat(4, axis=1).reshape(-1)]
+    from ..assembly import entry_rows_cols
+    rows, cols = (inverse[x] for x in entry_rows_cols(row, col))
     keep = np.flatnonzero((rows >= 0) & (cols >= 0))
     order, indptr = csc_order(rows[keep], cols[keep], size)
     return indptr, cols[keep][order], keep[order]

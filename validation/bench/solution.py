@@ -1,12 +1,13 @@
 """Time to solution: the wall time ddaframe and LAMMPS (explicit DEM, GRANULAR package) each
 need to reach a stated error on the same physics (``ddaframe bench --solution``).
 
-Dynamic cases (``CASES``): each code runs a ladder of time steps (ddaframe also a ladder of
-error tolerances, ``time.tolerance``); the error of a run is that of a smooth quantity
-against the converged value, the mean of LAMMPS's two finest runs (their spread is
-reported: it bounds how converged the reference is). A code's time to solution is the wall
-time of its cheapest run within the stated error whose finer runs on the same ladder are
-all within it too (so a lucky coarse run does not count).
+Dynamic cases (``CASES``): each code runs a ladder of time steps (ddaframe one per
+integrator, and ladders of error tolerances, ``time.tolerance``); the error of a run is
+that of a smooth quantity against the converged value, the mean of LAMMPS's two finest
+runs (their spread is reported: it bounds how converged the reference is). A code's time
+to solution is the wall time of its cheapest run within the stated error whose finer runs
+on the same ladder (one integrator, fixed steps or tolerances) are all within it too (so a
+lucky coarse run does not count).
 
 - ``column_soft`` / ``column_stiff``: the shared 20 x 20 column collapse
   (``column_collapse_stiff.yaml``, 0.4 s; soft: contact springs 1e4 and rigid discs), the
