@@ -87,6 +87,12 @@ class _Failed(Exception):
 _EPS = float(np.finfo(float).eps)
 
 
+def _total(x) -> float:
+    """float(np.sum(x)): the same reduction without np.sum's dispatch (the energy check
+    sums a few small arrays every step)."""
+    return float(np.add.reduce(x, axis=None))
+
+
 def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     """Both None, or equal arrays."""
     return (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
@@ -386,7 +392,7 @@ class Model:
             stats.slipping = int(np.count_nonzero(slipping)) if slipping is not None else 0
         for term, ents, f in loads:
             if term.does_work:
-                self.work_of_loads += float(np.sum(f * gather(d, ents)))
+                self.work_of_loads += _total(f * gather(d, ents))
         if constraint is not None:        # moving walls and discs put work in too
             self.work_of_loads += constraint.work(system, d)
         self._update_discs(d, dt, accel)
@@ -627,13 +633,13 @@ class Model:
         stored = {"strain": 0.0, "contact": 0.0, "spring": 0.0}
         for term in self.step_terms:
             if term.stored_energy_key is not None:
-                stored[term.stored_energy_key] += float(np.sum(term.stored_energy(ctx)))
+                stored[term.stored_energy_key] += _total(term.stored_energy(ctx))
         if ctx.contacts is not None:
             for key, value in stage.stored_energies(ctx).items():
                 stored[key] += value
-        kinetic = 0.5 * float(np.sum(s.mass_diagonal() * s.rate**2))
+        kinetic = 0.5 * _total(s.mass_diagonal() * s.rate**2)
         g = self.scene.gravity
-        gravity = 0.0 if g is None else -float(np.sum(s.mass * ((s.position - self._initial_position) @ g)))
+        gravity = 0.0 if g is None else -_total(s.mass * ((s.position - self._initial_position) @ g))
         total = kinetic + gravity + sum(stored.values()) - self.work_of_loads
         return {"kinetic": kinetic, **stored, "gravity": gravity, "work": self.work_of_loads,
                 "total": total}

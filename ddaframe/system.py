@@ -44,7 +44,19 @@ class LocalBlocks:
         kernels.active().scatter_local(self.dofs, np.diagonal(self.k, axis1=1, axis2=2), y)
 
     def add_abs_row_sums(self, y: np.ndarray) -> None:
-        kernels.active().scatter_local(self.dofs, np.abs(self.k).sum(axis=2), y)
+        kernels.active().scatter_local(self.dofs, self.abs_row_sums, y)
+
+    @cached_property
+    def abs_row_sums(self) -> np.ndarray:
+        """(n_e, 4k) sums of |K| along each local row (formed once: the blocks of the
+        step-fixed terms are shared by every open-close round of the step)."""
+        return np.abs(self.k).sum(axis=2)
+
+    @cached_property
+    def kernel_parts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(dofs, K, absolute row sums) as the kernels' ``small_pcg`` takes them."""
+        return (self.dofs.astype(np.int64, copy=False), np.ascontiguousarray(self.k, dtype=float),
+                self.abs_row_sums)
 
 
 _NO_BLOCKS = LocalBlocks(np.zeros((0, 1), dtype=np.int64), np.zeros((0, 4, 4)))
@@ -119,11 +131,10 @@ class StepSystem:
         if self.frame is None or not self.frame.topology.count:
             return None
         t, g = self.frame.topology, self.frame.geometry
-        parts = self.local or (_NO_BLOCKS,)      # (one empty part: the kernel's tuples are typed)
-        return (self.kdiag, t.dofs, g.normal, g.arms, self.frame.C,
-                tuple(p.dofs.astype(np.int64, copy=False) for p in parts),
-                tuple(np.ascontiguousarray(p.k, dtype=float) for p in parts),
-                tuple(np.abs(p.k).sum(axis=2) for p in parts))      # (as add_abs_row_sums)
+        parts = [p.kernel_parts for p in self.local or (_NO_BLOCKS,)]   # (one empty part:
+        # the kernel's tuples are typed)
+        dofs, k, abs_sums = zip(*parts)
+        return self.kdiag, t.dofs, g.normal, g.arms, self.frame.C, dofs, k, abs_sums
 
     @cached_property
     def diagonal_entries(self) -> np.ndarray:

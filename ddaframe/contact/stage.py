@@ -392,7 +392,7 @@ class ContactStage:
         for law in self.laws:
             key = law.stored_energy_key
             if key is not None:
-                out[key] = out.get(key, 0.0) + float(np.sum(law.stored_energy(ctx)))
+                out[key] = out.get(key, 0.0) + float(np.add.reduce(law.stored_energy(ctx), axis=None))
         return out
 
     def report(self, ctx, last_d: np.ndarray) -> ContactReport:

@@ -388,6 +388,34 @@ def advance_discs(position, rotation, strain, d, length: float) -> None:
 
 
 @_jit
+def _spring_points(position, rotation, strain, disc, ref, anchor, restoring, offset, w):
+    for e in range(disc.shape[0]):
+        k = disc[e]
+        c, s = np.cos(rotation[k]), np.sin(rotation[k])
+        scale = 1.0 + strain[k]
+        ox, oy = ref[e, 0], ref[e, 1]
+        offset[e, 0] = scale * (c * ox - s * oy)
+        offset[e, 1] = scale * (s * ox + c * oy)
+        if restoring[e]:
+            w[e, 0] = position[k, 0] + offset[e, 0] - anchor[e, 0]
+            w[e, 1] = position[k, 1] + offset[e, 1] - anchor[e, 1]
+        else:
+            w[e, 0] = w[e, 1] = 0.0
+
+
+def spring_points(position, rotation, strain, disc, reference_offset, anchor, restoring):
+    # the offsets and stretches in one pass (the same operations as numpy's, element by
+    # element): ~1 us against ~8 us of small-array passes for the springs of a small scene
+    m = disc.shape[0]
+    offset, w = np.empty((m, 2)), np.empty((m, 2))
+    _spring_points(position, rotation, strain, np.ascontiguousarray(disc, dtype=np.int64),
+                   np.ascontiguousarray(reference_offset, dtype=np.float64),
+                   np.ascontiguousarray(anchor, dtype=np.float64), np.ascontiguousarray(restoring),
+                   offset, w)
+    return offset, w
+
+
+@_jit
 def _spring_blocks(offset, length, kf, w0, k, f):
     for e in range(offset.shape[0]):
         dx, dy = offset[e, 0] / length, offset[e, 1] / length

@@ -108,6 +108,18 @@ def advance_discs(position, rotation, strain, d, length: float) -> None:
     strain += d[:, 3] / length
 
 
+def spring_points(position, rotation, strain, disc, reference_offset, anchor, restoring):
+    """Fixed springs' points on discs ``disc`` (k,) at ``reference_offset`` (k, 2): their
+    current offsets (1 + eps) R(phi) reference_offset (``DiscState.attached_offset``) and
+    stretches w0 = p - anchor (0 where not ``restoring``), both (k, 2)."""
+    c, s = np.cos(rotation[disc]), np.sin(rotation[disc])
+    scale = 1.0 + strain[disc]
+    ox, oy = reference_offset[:, 0], reference_offset[:, 1]
+    offset = np.stack([scale * (c * ox - s * oy), scale * (s * ox + c * oy)], axis=1)
+    w = position[disc] + offset - anchor
+    return offset, np.where(restoring[:, None], w, 0.0)
+
+
 def spring_blocks(offset, length: float, kf, w0):
     """Fixed springs at points of current offsets (k, 2) from their discs' centres, of
     stiffness kf (k,) and stretch w0 (k, 2): K = kf T^T T (k, 4, 4), F = -kf T^T w0 (k, 4)

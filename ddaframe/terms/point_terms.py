@@ -141,24 +141,26 @@ class FixedSpring(_PointTerm):
         return cls(fs.disc, state.reference_offset(fs.disc, fs.point), restoring=fs.restoring,
                    stiffness=fs.stiffness, anchor=fs.point)
 
-    def stretch(self, ctx, offset: np.ndarray | None = None) -> np.ndarray:
-        """w0 (k, 2): displacement of each point from its anchor (0 for increment springs);
-        ``offset``: the points' current offsets, when the caller has them."""
-        if offset is None:
-            offset = ctx.discs.attached_offset(self.disc, self.offset)
-        w = ctx.discs.position[self.disc] + offset - self.params["anchor"]
-        return np.where(self.restoring[:, None], w, 0.0)
+    def points(self, ctx) -> tuple[np.ndarray, np.ndarray]:
+        """(offsets, stretches w0), each (k, 2): the points' current offsets from their
+        discs' centres, and their displacements p - A from the anchors (0 for increment
+        springs)."""
+        d = ctx.discs
+        return kernels.active().spring_points(d.position, d.rotation, d.strain, self.disc, self.offset,
+                                              self.params["anchor"], self.restoring)
+
+    def stretch(self, ctx) -> np.ndarray:
+        """w0 (k, 2): displacement of each point from its anchor (0 for increment springs)."""
+        return self.points(ctx)[1]
 
     def blocks(self, ctx):
-        # the current offsets once for T and w0 (each costs a few small-array passes)
-        offset = ctx.discs.attached_offset(self.disc, self.offset)
+        offset, w0 = self.points(ctx)
         # K = kf T^T T, F = -kf T^T w0
-        return kernels.active().spring_blocks(offset, ctx.discs.length, self.params["stiffness"],
-                                              self.stretch(ctx, offset))
+        return kernels.active().spring_blocks(offset, ctx.discs.length, self.params["stiffness"], w0)
 
     def energy(self, ctx, d):
-        offset = ctx.discs.attached_offset(self.disc, self.offset)
-        w = self.stretch(ctx, offset) + np.einsum("kai,ki->ka", displacement_matrix(offset, ctx.discs.length), d)
+        offset, w0 = self.points(ctx)
+        w = w0 + np.einsum("kai,ki->ka", displacement_matrix(offset, ctx.discs.length), d)
         return 0.5 * self.params["stiffness"] * np.sum(w * w, axis=1)
 
     def stored_energy(self, ctx):

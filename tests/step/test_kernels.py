@@ -206,6 +206,26 @@ def test_the_disc_update_is_the_same_in_both_backends(beta, gamma):
         np.testing.assert_array_equal(a, b)
 
 
+def test_the_fixed_springs_points_are_the_same_in_both_backends():
+    """The springs' current offsets and stretches: numpy's element-wise operations one
+    element at a time (cos and sin included), so the same bits, and the offsets are
+    ``DiscState.attached_offset``'s; an increment spring (not restoring) has no stretch."""
+    rng = np.random.default_rng(11)
+    s = random_discs(rng, 60)
+    s.rotation[:] = rng.normal(0, 2, s.count)
+    s.strain[:] = rng.normal(0, 1e-3, s.count)
+    disc = rng.integers(0, s.count, 90)
+    ref = rng.normal(0, 0.05, (90, 2))
+    anchor = s.position[disc] + rng.normal(0, 1e-3, (90, 2))
+    restoring = rng.random(90) < 0.7
+    a = numba_kernels.spring_points(s.position, s.rotation, s.strain, disc, ref, anchor, restoring)
+    b = numpy_kernels.spring_points(s.position, s.rotation, s.strain, disc, ref, anchor, restoring)
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+    np.testing.assert_array_equal(a[0], s.attached_offset(disc, ref))
+    assert np.all(a[1][~restoring] == 0.0) and np.all(a[1][restoring] != 0.0)
+
+
 def test_the_block_assembly_and_its_norm_are_the_same_in_both_backends():
     """BlockPattern.add's scatter (contributions summed in order, then added): the same
     operations in the same order, so the same bits, on a pattern with repeated blocks
