@@ -267,45 +267,112 @@ def close_pairs(position, radius, margin: float):
     return i, j
 
 
+# The largest-value searches of a step (the search margin, the Verlet list's rebuild test,
+# the health checks) run on ``parts`` runs of the discs or contacts, on the pool when large:
+# each run gives its own largest (the first of equal ones, or its first NaN), and the runs'
+# results are taken in order by the same rule, so the result is the one-run loop's, bit for
+# bit, for every thread count (maxima are exact in any order).
 @_jit
-def max_speed(rate, radius, length):
+def _bounds(size, parts, u):
+    return u * size // parts, (u + 1) * size // parts
+
+
+@_jit
+def _speed_approx(rate, radius, length, k):
+    return np.sqrt(rate[k, 0] * rate[k, 0] + rate[k, 1] * rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
+
+
+@_jit
+def _first_above(value, top):
+    """The running largest after value: ``not value <= top`` also takes NaN (a first pass:
+    the result only sets the second pass's threshold, which a NaN turns off)."""
+    return value if not value <= top else top
+
+
+@_jit
+def _nan_first_max(value, best):
+    """(best, stop) after value: the larger, a NaN kept and ending the search (numpy's max)."""
+    if value > best or value != value:
+        return value, value != value
+    return best, False
+
+
+def _max_speed(rate, radius, length, parts):
     # as largest_move: a first pass with sqrt(x^2 + y^2) for hypot (a few ulps apart, and
     # exact in the order of the sums), hypot only within 1e-9 of the largest
+    n = rate.shape[0]
+    tops = np.zeros(parts)
+    for u in numba.prange(parts):
+        lo, hi = _bounds(n, parts, u)
+        for k in range(lo, hi):
+            tops[u] = _first_above(_speed_approx(rate, radius, length, k), tops[u])
     top = 0.0
-    for k in range(rate.shape[0]):
-        s = np.sqrt(rate[k, 0] * rate[k, 0] + rate[k, 1] * rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
-        if not s <= top:
-            top = s
+    for u in range(parts):
+        top = _first_above(tops[u], top)
     below = top * (1.0 - 1e-9) if top > 1e-140 and top < 1e140 else -1.0
-    best = 0.0
-    for k in range(rate.shape[0]):
-        approx = np.sqrt(rate[k, 0] * rate[k, 0] + rate[k, 1] * rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
-        if approx < below:
-            continue
-        s = np.hypot(rate[k, 0], rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length)
-        if s > best or s != s:          # NaN propagates, as in numpy's max
-            best = s
-            if s != s:
+    bests = np.zeros(parts)
+    for u in numba.prange(parts):
+        lo, hi = _bounds(n, parts, u)
+        for k in range(lo, hi):
+            if _speed_approx(rate, radius, length, k) < below:
+                continue
+            bests[u], stop = _nan_first_max(np.hypot(rate[k, 0], rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length),
+                                            bests[u])
+            if stop:
                 break
+    best = 0.0
+    for u in range(parts):
+        best, stop = _nan_first_max(bests[u], best)
+        if stop:
+            break
     return best
 
 
-@_jit
-def largest_two_moves(position, position0, radius, radius0):
-    first = -np.inf                     # the largest and the second largest so far
+_max_speed = _both(_max_speed)
+
+
+def max_speed(rate, radius, length: float) -> float:
+    parts = _parts(rate.shape[0])
+    return _max_speed[parts > 1](rate, radius, float(length), parts)
+
+
+def _largest_two_moves(position, position0, radius, radius0, parts):
+    n = position.shape[0]
+    firsts, seconds = np.full(parts, -np.inf), np.full(parts, -np.inf)    # the two largest so far
+    for u in numba.prange(parts):
+        lo, hi = _bounds(n, parts, u)
+        for k in range(lo, hi):
+            dx = position[k, 0] - position0[k, 0]
+            dy = position[k, 1] - position0[k, 1]
+            m = np.sqrt(dx * dx + dy * dy) + abs(radius[k] - radius0[k])
+            if m != m:                  # NaN: numpy's partition puts it last
+                firsts[u] = m
+                break
+            if m > firsts[u]:
+                seconds[u] = firsts[u]
+                firsts[u] = m
+            elif m > seconds[u]:
+                seconds[u] = m
+    first = -np.inf
     second = -np.inf
-    for k in range(position.shape[0]):
-        dx = position[k, 0] - position0[k, 0]
-        dy = position[k, 1] - position0[k, 1]
-        m = np.sqrt(dx * dx + dy * dy) + abs(radius[k] - radius0[k])
-        if m != m:                      # NaN: numpy's partition puts it last
-            return m
-        if m > first:
-            second = first
-            first = m
-        elif m > second:
-            second = m
+    for u in range(parts):
+        if firsts[u] != firsts[u]:
+            return firsts[u]
+        for m in (firsts[u], seconds[u]):
+            if m > first:
+                second = first
+                first = m
+            elif m > second:
+                second = m
     return second + first
+
+
+_largest_two_moves = _both(_largest_two_moves)
+
+
+def largest_two_moves(position, position0, radius, radius0) -> float:
+    parts = _parts(position.shape[0])
+    return _largest_two_moves[parts > 1](position, position0, radius, radius0, parts)
 
 
 @_jit
@@ -319,32 +386,73 @@ def _first_largest(ratio, c, best, k):
 
 
 @_jit
-def largest_overlap(dn0, dz, i, j, radius):
+def _overlap_ratio(dn0, dz, i, j, radius, k):
+    return (dn0[k] + dz[k, 0]) / min(radius[i[k]], radius[j[k]])
+
+
+def _largest_overlap(dn0, dz, i, j, radius, parts):
+    m = dn0.shape[0]
+    cs, bests = np.zeros(parts, dtype=np.int64), np.full(parts, -np.inf)
+    for u in numba.prange(parts):
+        lo, hi = _bounds(m, parts, u)
+        c, best = lo, -np.inf
+        for k in range(lo, hi):
+            c, best = _first_largest(_overlap_ratio(dn0, dz, i, j, radius, k), c, best, k)
+        cs[u], bests[u] = c, best
     c, best = 0, -np.inf
-    for k in range(dn0.shape[0]):
-        ratio = (dn0[k] + dz[k, 0]) / min(radius[i[k]], radius[j[k]])
-        c, best = _first_largest(ratio, c, best, k)
-    return c, (dn0[c] + dz[c, 0]) / min(radius[i[c]], radius[j[c]])
+    for u in range(parts):
+        c, best = _first_largest(bests[u], c, best, cs[u])
+    return c, _overlap_ratio(dn0, dz, i, j, radius, c)
+
+
+_largest_overlap = _both(_largest_overlap)
+
+
+def largest_overlap(dn0, dz, i, j, radius):
+    parts = _parts(dn0.shape[0])
+    return _largest_overlap[parts > 1](dn0, dz, i, j, radius, parts)
 
 
 @_jit
-def largest_move(d, radius):
+def _move_square(d, radius, k):
+    return (d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1]) / (radius[k] * radius[k])
+
+
+def _largest_move(d, radius, parts):
     # hypot (libm's, as numpy's) is slow: a first pass finds the largest squared ratio, and
     # hypot decides among the discs within 1e-9 of it, relatively (sqrt(x^2 + y^2) and
     # hypot differ by a few ulps); non-finite squares (NaN, overflow) and squares near
     # the underflow go to hypot too
+    n = d.shape[0]
+    tops = np.zeros(parts)
+    for u in numba.prange(parts):
+        lo, hi = _bounds(n, parts, u)
+        for k in range(lo, hi):
+            tops[u] = _first_above(_move_square(d, radius, k), tops[u])
     top = 0.0
-    for k in range(d.shape[0]):
-        q = (d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1]) / (radius[k] * radius[k])
-        if not q <= top:
-            top = q
+    for u in range(parts):
+        top = _first_above(tops[u], top)
     below = top * (1.0 - 1e-9) if top > 1e-280 and top < np.inf else -1.0
+    cs, bests = np.zeros(parts, dtype=np.int64), np.full(parts, -np.inf)
+    for u in numba.prange(parts):
+        lo, hi = _bounds(n, parts, u)
+        c, best = lo, -np.inf
+        for k in range(lo, hi):
+            if not _move_square(d, radius, k) < below:
+                c, best = _first_largest(np.hypot(d[k, 0], d[k, 1]) / radius[k], c, best, k)
+        cs[u], bests[u] = c, best
     c, best = 0, -np.inf
-    for k in range(d.shape[0]):
-        q = (d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1]) / (radius[k] * radius[k])
-        if not q < below:
-            c, best = _first_largest(np.hypot(d[k, 0], d[k, 1]) / radius[k], c, best, k)
+    for u in range(parts):
+        c, best = _first_largest(bests[u], c, best, cs[u])
     return c, np.hypot(d[c, 0], d[c, 1]) / radius[c]
+
+
+_largest_move = _both(_largest_move)
+
+
+def largest_move(d, radius):
+    parts = _parts(d.shape[0])
+    return _largest_move[parts > 1](d, radius, parts)
 
 
 def _newmark_update(d, v0, a0, dt, beta, gamma, v1, a1):

@@ -9,7 +9,10 @@ here on its own and then on a whole trajectory:
   against its definition, and the threaded kernels against the plain loops for 2 to 8
   runs (whatever the pool's size: the run split, not the thread count, decides the order);
 * the vector reductions of conjugate gradients sum fixed blocks, then the blocks in
-  order: checked for the pool's size against one thread.
+  order: checked for the pool's size against one thread;
+* the largest-value searches (the search margin, the rebuild test, the health checks) take
+  each run's largest (the first of equal ones, or its first NaN) and then the runs' in
+  order: checked for 2 to 8 runs against one, with ties and NaN.
 
 Needs numba (the ``test`` extra). Equality is exact (assert_array_equal): no tolerance.
 """
@@ -228,3 +231,46 @@ def test_a_small_scene_does_not_start_the_pool():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().splitlines()[-1] == "0"
+
+
+def _searches(rng, n: int, ties: bool, nan: bool):
+    """Inputs of the four searches over n discs and n contacts."""
+    rate = rng.normal(0, 1, (n, 4))
+    position, position0 = rng.normal(0, 1, (n, 2)), rng.normal(0, 1, (n, 2))
+    radius, radius0 = rng.uniform(0.5, 1.0, n), rng.uniform(0.5, 1.0, n)
+    d = rng.normal(0, 1, (n, 4))
+    dn0, dz = rng.normal(0, 1, n), rng.normal(0, 1, (n, 2))
+    i, j = rng.integers(0, n, n), rng.integers(0, n, n)
+    if ties:         # the largest value at several places, in different runs
+        rate[3, :2] = d[3, :2] = position[3] = 1e3
+        at = [3, n // 2, n - 2]
+        for a in (rate, position, position0, d, dz):
+            a[at] = a[3]
+        radius[at] = radius0[at] = radius[3]
+        dn0[at], i[at], j[at] = 1e3, 0, 1
+    if nan:
+        for a in (rate, position, d, dz):
+            a[n // 3, 0] = np.nan
+        dn0[2 * n // 3] = np.nan
+    return rate, position, position0, radius, radius0, d, dn0, dz, i, j
+
+
+@pytest.mark.parametrize("parts", [2, 3, 5, 8])
+@pytest.mark.parametrize("case", ["plain", "ties", "nan"])
+def test_the_largest_value_searches_are_the_same_for_every_run_split(parts, case):
+    rng = np.random.default_rng(parts)
+    rate, position, position0, radius, radius0, d, dn0, dz, i, j = _searches(
+        rng, 1000, case == "ties", case == "nan")
+    k = numba_kernels
+    for one, many in [(k._max_speed[0](rate, radius, 0.7, 1), k._max_speed[1](rate, radius, 0.7, parts)),
+                      (k._largest_two_moves[0](position, position0, radius, radius0, 1),
+                       k._largest_two_moves[1](position, position0, radius, radius0, parts))]:
+        np.testing.assert_array_equal(one, many)
+    for one, many in [(k._largest_overlap[0](dn0, dz, i, j, radius, 1),
+                       k._largest_overlap[1](dn0, dz, i, j, radius, parts)),
+                      (k._largest_move[0](d, radius, 1), k._largest_move[1](d, radius, parts))]:
+        assert one[0] == many[0]
+        np.testing.assert_array_equal(one[1], many[1])
+    if case == "ties":               # the first of the equal largest, as numpy's argmax
+        assert k._largest_overlap[1](dn0, dz, i, j, radius, parts)[0] == 3
+        assert k._largest_move[1](d, radius, parts)[0] == 3
