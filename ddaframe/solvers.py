@@ -249,11 +249,11 @@ def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: 
     Returns (x, iterations, converged). The vector updates are fused kernels."""
     kern = kernels.active()
     x = np.array(x0, dtype=float, copy=True)
-    r = b - matvec(x)
+    r = kern.difference(b, matvec(x))
     goal = tolerance * tolerance * kern.dot(b, b)        # on squared norms
     if kern.dot(r, r) <= goal:
         return x, 0, True
-    p = inv_diag * r
+    p = kern.diagonal_product(inv_diag, r)
     rz = kern.dot(r, p)
     for it in range(1, max_iterations + 1):
         q = matvec(p)
@@ -286,20 +286,20 @@ class CGSolver(Counted):
         return out, its
 
     def _run(self, system, b, x0, max_iterations):
-        diag = system.diagonal_entries
-        # every entry > 0 and finite (a NaN fails the first test); two reductions, not four
-        if not (diag.min(initial=np.inf) > 0.0 and diag.max(initial=0.0) < np.inf):
+        kern = kernels.active()
+        inv_diag = kern.positive_inverse(system.diagonal_entries)   # (every entry > 0 and finite)
+        if inv_diag is None:
             return None, 0
         x0 = np.zeros_like(b) if x0 is None else x0
         operator = getattr(system, "kernel_operator", None)
         out = (None if operator is None else
-               kernels.active().small_pcg(operator, b, x0, 1.0 / diag, self.tolerance, max_iterations,
-                                          getattr(system, "free", None)))
+               kern.small_pcg(operator, b, x0, inv_diag, self.tolerance, max_iterations,
+                              getattr(system, "free", None)))
         if out is None:
-            x, its, ok = pcg(system.matvec, b, x0, 1.0 / diag, self.tolerance, max_iterations)
+            x, its, ok = pcg(system.matvec, b, x0, inv_diag, self.tolerance, max_iterations)
             if not ok or not np.all(np.isfinite(x)):
                 return None, its
-            r = system.matvec(x) - b
+            r = kern.difference(system.matvec(x), b)
             nr, nb = _norm(r), _norm(b)
             measured = None
         else:                # the same iterations in one compiled call (small systems)

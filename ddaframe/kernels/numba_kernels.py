@@ -302,10 +302,12 @@ def _max_speed(rate, radius, length, parts):
     # exact in the order of the sums), hypot only within 1e-9 of the largest
     n = rate.shape[0]
     tops = np.zeros(parts)
-    for u in numba.prange(parts):
+    for u in numba.prange(parts):      # (each run's value in a local: no shared cache line)
         lo, hi = _bounds(n, parts, u)
+        top = 0.0
         for k in range(lo, hi):
-            tops[u] = _first_above(_speed_approx(rate, radius, length, k), tops[u])
+            top = _first_above(_speed_approx(rate, radius, length, k), top)
+        tops[u] = top
     top = 0.0
     for u in range(parts):
         top = _first_above(tops[u], top)
@@ -313,13 +315,15 @@ def _max_speed(rate, radius, length, parts):
     bests = np.zeros(parts)
     for u in numba.prange(parts):
         lo, hi = _bounds(n, parts, u)
+        best = 0.0
         for k in range(lo, hi):
             if _speed_approx(rate, radius, length, k) < below:
                 continue
-            bests[u], stop = _nan_first_max(np.hypot(rate[k, 0], rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length),
-                                            bests[u])
+            best, stop = _nan_first_max(np.hypot(rate[k, 0], rate[k, 1]) + abs(rate[k, 3]) * (radius[k] / length),
+                                        best)
             if stop:
                 break
+        bests[u] = best
     best = 0.0
     for u in range(parts):
         best, stop = _nan_first_max(bests[u], best)
@@ -341,18 +345,20 @@ def _largest_two_moves(position, position0, radius, radius0, parts):
     firsts, seconds = np.full(parts, -np.inf), np.full(parts, -np.inf)    # the two largest so far
     for u in numba.prange(parts):
         lo, hi = _bounds(n, parts, u)
+        first, second = -np.inf, -np.inf
         for k in range(lo, hi):
             dx = position[k, 0] - position0[k, 0]
             dy = position[k, 1] - position0[k, 1]
             m = np.sqrt(dx * dx + dy * dy) + abs(radius[k] - radius0[k])
             if m != m:                  # NaN: numpy's partition puts it last
-                firsts[u] = m
+                first = m
                 break
-            if m > firsts[u]:
-                seconds[u] = firsts[u]
-                firsts[u] = m
-            elif m > seconds[u]:
-                seconds[u] = m
+            if m > first:
+                second = first
+                first = m
+            elif m > second:
+                second = m
+        firsts[u], seconds[u] = first, second
     first = -np.inf
     second = -np.inf
     for u in range(parts):
@@ -427,8 +433,10 @@ def _largest_move(d, radius, parts):
     tops = np.zeros(parts)
     for u in numba.prange(parts):
         lo, hi = _bounds(n, parts, u)
+        top = 0.0
         for k in range(lo, hi):
-            tops[u] = _first_above(_move_square(d, radius, k), tops[u])
+            top = _first_above(_move_square(d, radius, k), top)
+        tops[u] = top
     top = 0.0
     for u in range(parts):
         top = _first_above(tops[u], top)
@@ -1172,6 +1180,41 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
 
 
 _cg_direction_loop = _cg_direction[0]
+
+
+# The solvers' element-wise passes of a long vector, on the pool (each entry's operation
+# alone: numpy's bits, which shorter vectors keep). Their largest entries stay numpy's: its
+# vectorised maximum on one thread beats a compiled loop that must keep NaN on two.
+@_pjit
+def _difference(a, b, out):
+    for k in numba.prange(a.shape[0]):
+        out[k] = a[k] - b[k]
+
+
+def difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    if not _long(a.shape[0]):
+        return a - b
+    out = np.empty_like(a)
+    _difference(a, b, out)
+    return out
+
+
+@_pjit
+def _positive_inverse(d, out):
+    bad = 0
+    for k in numba.prange(d.shape[0]):
+        bad += 0 if d[k] > 0.0 and d[k] < np.inf else 1
+        out[k] = 1.0 / d[k]
+    return bad == 0
+
+
+def positive_inverse(d: np.ndarray) -> np.ndarray | None:
+    if not _long(d.shape[0]):
+        if not (d.min(initial=np.inf) > 0.0 and d.max(initial=0.0) < np.inf):
+            return None
+        return 1.0 / d
+    out = np.empty_like(d)
+    return out if _positive_inverse(d, out) else None
 
 
 # Conjugate gradients of a small system in one call. Up to BLOCK unknowns (and so fewer

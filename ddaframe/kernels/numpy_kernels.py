@@ -294,6 +294,18 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
     return float(a @ b)
 
 
+def difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a - b of flat vectors (a new array)."""
+    return a - b
+
+
+def positive_inverse(d: np.ndarray) -> np.ndarray | None:
+    """1 / d of a flat vector whose entries are all > 0 and finite, else None (a NaN fails)."""
+    if not (d.min(initial=np.inf) > 0.0 and d.max(initial=0.0) < np.inf):
+        return None
+    return 1.0 / d
+
+
 def set_threads(count: int) -> None:
     """The numpy kernels run on one thread (``count`` 1)."""
 

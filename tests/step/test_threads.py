@@ -274,3 +274,23 @@ def test_the_largest_value_searches_are_the_same_for_every_run_split(parts, case
     if case == "ties":               # the first of the equal largest, as numpy's argmax
         assert k._largest_overlap[1](dn0, dz, i, j, radius, parts)[0] == 3
         assert k._largest_move[1](d, radius, parts)[0] == 3
+
+
+@pytest.mark.parametrize("case", ["plain", "nan"])
+def test_the_solvers_vector_passes_on_the_pool_are_numpys(case):
+    """The long vectors' element-wise passes of the solvers (differences, the inverse
+    diagonal and its test) give numpy's bits."""
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(0, 1, 5000), rng.uniform(0.5, 2.0, 5000)
+    if case == "nan":
+        a[3000] = np.nan
+    k = numba_kernels
+    out = np.empty_like(a)
+    k._difference(a, b, out)
+    np.testing.assert_array_equal(out, a - b)
+    assert k._positive_inverse(b, out) and np.array_equal(out, 1.0 / b)
+    for bad in (0.0, -1.0, np.inf, np.nan):          # refused, as numpy's min/max test refuses
+        c = b.copy()
+        c[4000] = bad
+        assert not k._positive_inverse(c, out)
+        assert numba_kernels.positive_inverse(c) is None
