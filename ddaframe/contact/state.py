@@ -14,9 +14,11 @@ from ..terms.base import StateField
 
 
 class ContactState:
-    """The trial arrays are copied from the committed ones when they are first read or
-    written after a ``revert`` (copy on write); ``commit`` hands the trial arrays over as
-    the committed ones, which are never changed after that."""
+    """Each trial array is copied from its committed one when it is first read after a
+    ``revert`` (copy on write, field by field); a field first written whole is not copied
+    (a law that sets a field before reading it, as the normal force at commit, costs one
+    pass). ``commit`` hands the trial arrays over as the committed ones (the fields the
+    step did not touch stay shared), which are never changed after that."""
 
     def __init__(self, fields: dict[str, StateField], keys: np.ndarray):
         self.fields = dict(fields)
@@ -25,27 +27,28 @@ class ContactState:
         self.committed = {k: np.full(m, f.initial, dtype=f.dtype) for k, f in self.fields.items()}
         self.revert()
 
-    def _own(self) -> dict:
-        """The trial arrays, copied from the committed ones first if they are shared."""
-        if self._trial is None:
-            self._trial = {k: v.copy() for k, v in self.committed.items()}
-        return self._trial
-
     def __getitem__(self, name: str) -> np.ndarray:
-        return self._own()[name]
+        trial = self._trial.get(name)
+        if trial is None:
+            trial = self._trial[name] = self.committed[name].copy()
+        return trial
 
     def __setitem__(self, name: str, value) -> None:
-        self._own()[name][...] = value
+        trial = self._trial.get(name)
+        if trial is None:
+            old = self.committed[name]
+            trial = self._trial[name] = np.empty(old.shape, dtype=old.dtype)
+        trial[...] = value
 
     def commit(self) -> None:
-        self.committed, self._trial = self._own(), None
+        self.committed, self._trial = {**self.committed, **self._trial}, {}
 
     def revert(self) -> None:
-        self._trial = None
+        self._trial = {}
 
     def next_step(self) -> "ContactState":
         """State for the next step on the same pairs: the committed arrays are shared (commit
-        replaces them, never mutates them), the trial arrays are fresh copies."""
+        replaces them, never mutates them); the trial arrays are made as they are touched."""
         new = ContactState.__new__(ContactState)
         new.fields, new.keys, new.committed = self.fields, self.keys, self.committed
         new.revert()
