@@ -22,6 +22,8 @@ import types
 import numba
 import numpy as np
 
+from . import numpy_kernels as _numpy     # the forms of short arrays, where numpy's are faster
+
 NAME = "numba"
 _OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")   # x / 0 -> inf, as numpy
 _jit = numba.njit(**_OPTIONS)
@@ -621,6 +623,101 @@ def _bytes(a, m: int) -> np.ndarray:
     if not (type(a) is np.ndarray and a.dtype == np.bool_ and a.shape == (m,)):
         a = np.broadcast_to(np.asarray(a, dtype=np.bool_), (m,))
     return np.ascontiguousarray(a).view(np.uint8)
+
+
+# The linear normal spring and the paper's shear law on many contacts: the numpy forms'
+# operations element by element on the pool (the same bits); short arrays take numpy's
+# (a call's ten arguments cost what its few passes over them do, formulation.md §7.3).
+def _normal_response(kp, closed, touching, dn0, out_closed, force0, tangent):
+    for c in numba.prange(closed.shape[0]):
+        k = closed[c] != 0 and touching[c] == 0
+        out_closed[c] = k
+        force0[c] = kp[c] * dn0[c] if k else 0.0
+        tangent[c] = kp[c] if k else 0.0
+
+
+_normal_response = _pjit(_normal_response)
+
+
+def normal_response(kp, closed, touching, dn0):
+    m = closed.shape[0]
+    if _parts(m) == 1:
+        return _numpy.normal_response(kp, closed, touching, dn0)
+    out, force0, tangent = np.empty(m, dtype=np.bool_), np.empty(m), np.empty(m)
+    _normal_response(_values(kp, m), _bytes(closed, m), _bytes(False if touching is None else touching, m),
+                     _values(dn0, m), out.view(np.uint8), force0, tangent)
+    return out, force0, tangent
+
+
+def _normal_judge(dn0, dz, distance, tolerance, locked, closed, judged_open, predicting,
+                  new, opened, touching):
+    count = 0
+    for c in numba.prange(dn0.shape[0]):
+        band = tolerance * distance[c]
+        dn = dn0[c] + dz[c, 0]
+        k = dn > band
+        t = False
+        if not predicting:
+            opened[c] = not k
+        else:
+            t = abs(dn0[c]) <= band and dn > -band and not k and judged_open[c] == 0
+            touching[c] = t
+        count += 1 if t else 0
+        new[c] = k or t or (locked[c] != 0 and closed[c] != 0)
+    return count
+
+
+_normal_judge = _pjit(_normal_judge)
+
+
+def normal_judge(dn0, dz, distance, tolerance: float, locked, closed, judged_open, predicting: bool):
+    m = dn0.shape[0]
+    if _parts(m) == 1:
+        return _numpy.normal_judge(dn0, dz, distance, tolerance, locked, closed, judged_open, predicting)
+    new, opened, touching = (np.empty(m, dtype=np.bool_) for _ in range(3))
+    count = _normal_judge(dn0, dz, distance, float(tolerance), _bytes(locked, m), _bytes(closed, m),
+                          _bytes(judged_open, m), bool(predicting), new.view(np.uint8),
+                          opened.view(np.uint8), touching.view(np.uint8))
+    return (new, None if predicting else opened, touching if count else None, new != closed)
+
+
+def _add_normal_frame(kp, closed, dn0, c, f):
+    for e in numba.prange(closed.shape[0]):
+        k = kp[e] * (1.0 if closed[e] != 0 else 0.0)
+        c[e, 0, 0] += k
+        f[e, 0] += -k * dn0[e]
+
+
+_add_normal_frame = _pjit(_add_normal_frame)
+
+
+def add_normal_frame(kp, closed, dn0, c, f) -> None:
+    m = closed.shape[0]
+    if _parts(m) == 1:
+        return _numpy.add_normal_frame(kp, closed, dn0, c, f)
+    _add_normal_frame(_values(kp, m), _bytes(closed, m), _values(dn0, m), c, f)
+
+
+def _add_slip_stick_frame(ks, friction, factor, closed, slipping, sign, force0, tangent, c, f):
+    for e in numba.prange(closed.shape[0]):
+        cl, sl = closed[e] != 0, slipping[e] != 0
+        a = (1.0 if cl and sl else 0.0) * sign[e] * factor * friction[e]
+        c[e, 1, 1] += (1.0 * ks[e]) * (1.0 if cl and not sl else 0.0)
+        coupling = a * tangent[e]
+        c[e, 0, 1] += coupling
+        c[e, 1, 0] += coupling
+        f[e, 1] += -a * force0[e]
+
+
+_add_slip_stick_frame = _pjit(_add_slip_stick_frame)
+
+
+def add_slip_stick_frame(ks, friction, factor: float, closed, slipping, sign, force0, tangent, c, f) -> None:
+    m = closed.shape[0]
+    if _parts(m) == 1:
+        return _numpy.add_slip_stick_frame(ks, friction, factor, closed, slipping, sign, force0, tangent, c, f)
+    _add_slip_stick_frame(_values(ks, m), _values(friction, m), float(factor), _bytes(closed, m),
+                          _bytes(slipping, m), _values(sign, m), _values(force0, m), _values(tangent, m), c, f)
 
 
 def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):

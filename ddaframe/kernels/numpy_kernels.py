@@ -8,7 +8,6 @@ contact-frame stiffness, vectors flat (4n,).
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 NAME = "numpy"
 
@@ -32,6 +31,8 @@ def close_pairs(position, radius, margin: float) -> tuple[np.ndarray, np.ndarray
     search radius of the typical disc; discs more than 4 times the median radius (the
     "big" ones) are queried separately with their own radius, so that one big disc does
     not inflate the search radius of all others."""
+    from scipy.spatial import cKDTree      # (here: the compiled kernels use this module's
+    #                                        small-array forms without scipy.spatial)
     n = radius.shape[0]
     empty = np.zeros(0, dtype=np.int64)
     tree = cKDTree(position, balanced_tree=False, compact_nodes=False)   # faster to build here
@@ -155,6 +156,60 @@ def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_p
     fn = np.where(closed, force0 + tangent * dn, 0.0)
     exceeds = ks * np.abs(s) > factor * np.maximum(fn, 0.0)
     return elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, s, ds)
+
+
+def normal_response(kp, closed, touching, dn0):
+    """The linear normal spring's response (``NormalContact.response``): (closed, force0,
+    tangent) with closed those of the state less ``touching`` (None: none), force0 = kp dn0
+    and tangent = kp on them, 0 elsewhere; kp a number or (m,). New arrays."""
+    closed = closed.copy()
+    if touching is not None:
+        closed &= ~touching
+    return closed, np.where(closed, kp * dn0, 0.0), np.where(closed, kp, 0.0)
+
+
+def normal_judge(dn0, dz, distance, tolerance: float, locked, closed, judged_open, predicting: bool):
+    """The open-close judgement of a normal spring (``NormalContact.judge``) on the trial
+    increments' (dn - dn0, ds) ``dz`` (m, 2): closed where dn = dn0 + dz[:, 0] > tolerance
+    L (L = ``distance``), or where ``locked`` and ``closed`` already. When ``predicting``
+    (the first trial), also closed where touching: |dn0| <= band and dn > -band, open by
+    that test and not ``judged_open`` on the last solve (a bool (m,)). Returns (new
+    closed, its open-by-the-test flags (None when predicting), the touching contacts (None
+    unless predicting and some), changed)."""
+    band = tolerance * distance
+    dn = dn0 + dz[:, 0]
+    new = dn > band
+    opened, touching = None, None
+    if not predicting:
+        opened = ~new
+    else:
+        touch = (np.abs(dn0) <= band) & (dn > -band) & ~new & ~judged_open
+        if touch.any():
+            touching = touch
+            new = new | touch
+    new |= locked & closed
+    return new, opened, touching, new != closed
+
+
+def add_normal_frame(kp, closed, dn0, c, f) -> None:
+    """c (m, 2, 2), f (m, 2) += the linear normal spring of the ``closed`` contacts in the
+    contact frame (``NormalContact.add_frame_blocks``): C_nn += kp, f_n += -kp dn0."""
+    k = kp * closed
+    c[:, 0, 0] += k
+    f[:, 0] += -k * dn0
+
+
+def add_slip_stick_frame(ks, friction, factor: float, closed, slipping, sign, force0, tangent, c, f) -> None:
+    """c (m, 2, 2), f (m, 2) += the paper's shear law in the contact frame
+    (``ShearContact.add_frame_blocks``): the stick spring C_ss += ks where closed and not
+    slipping; where slipping, with a = sign factor mu, C_ns = C_sn += a tangent and
+    f_s += -a force0 (force0, tangent: the normal response)."""
+    a = (closed & slipping) * sign * factor * friction
+    c[:, 1, 1] += (1.0 * ks) * (closed & ~slipping)
+    coupling = a * tangent
+    c[:, 0, 1] += coupling
+    c[:, 1, 0] += coupling
+    f[:, 1] += -a * force0
 
 
 def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:

@@ -414,10 +414,10 @@ class NormalContact(NormalLaw):
 
     def response(self, ctx):
         c = ctx.contacts
-        kp, closed = self.param(ctx, "stiffness"), c.state["closed"].copy()
-        if c.touching is not None:         # closed for this law only (``judge``)
-            closed &= ~c.touching
-        return NormalResponse(closed, np.where(closed, kp * c.geometry.dn0, 0.0), np.where(closed, kp, 0.0))
+        # closed less the touching ones (closed for this law only, ``judge``); fn0 = kp dn0
+        # and kn = kp on them
+        return NormalResponse(*kernels.active().normal_response(self.param(ctx, "stiffness"), c.state["closed"],
+                                                                c.touching, c.geometry.dn0))
 
     def add_frame_blocks(self, ctx, inputs, c, f):
         cs = ctx.contacts
@@ -431,9 +431,7 @@ class NormalContact(NormalLaw):
             c[:, 0, 0] += tangent
             f[:, 0] += tangent * x - share + kp * np.maximum(g.dn0, 0.0)
             return True
-        kp = self.param(ctx, "stiffness") * cs.state["closed"]
-        c[:, 0, 0] += kp
-        f[:, 0] += -kp * g.dn0
+        kernels.active().add_normal_frame(self.param(ctx, "stiffness"), cs.state["closed"], g.dn0, c, f)
         return True
 
     def start_frame_force(self, ctx, inputs):
@@ -452,27 +450,21 @@ class NormalContact(NormalLaw):
         closed = c.state["closed"]
         if ctx.policy == "paper":
             return np.zeros(c.count, dtype=bool)
-        band = CLOSE_TOLERANCE * c.geometry.distance
-        dn = c.geometry.dn0 + c.normal_increment(d)
-        new = dn > band
-        c.touching = None
-        if not c.predicting:       # judged on a solve: remembered for the next first trial
-            c.state["judged_open"] = ~new
-        else:
-            # the first trial also closes the contacts that touch to within the band at the
-            # start of the step and in the prediction (they carry no force, closed or open),
-            # unless a solve found them open in an earlier step: normal-only, so that a load
-            # on touching discs (a lattice under gravity) passes down in the first solve
-            # instead of one contact further per round; the laws after this one see them
-            # open (no stick spring between touching neighbours that carry nothing) until
-            # the next judgement
-            dn0 = c.geometry.dn0        # touching at the start of the step, not on the way
-            touching = (np.abs(dn0) <= band) & (dn > -band) & ~new & ~c.state.committed["judged_open"]
-            if touching.any():
-                c.touching = touching
-                new = new | touching
-        new |= c.locked & closed      # a chattering contact stays closed
-        changed = new != closed
+        # closed iff dn > band (1e-10 L), a chattering contact (``locked``) staying closed.
+        # The first trial (``predicting``) also closes the contacts that touch to within the
+        # band at the start of the step and in the prediction (they carry no force, closed
+        # or open), unless a solve found them open in an earlier step: normal-only, so that
+        # a load on touching discs (a lattice under gravity) passes down in the first solve
+        # instead of one contact further per round; the laws after this one see them open
+        # (no stick spring between touching neighbours that carry nothing) until the next
+        # judgement. A judgement on a solve is remembered (``judged_open``) for the next
+        # step's first trial.
+        new, opened, touching, changed = kernels.active().normal_judge(
+            c.geometry.dn0, c.frame_increments(d), c.geometry.distance, CLOSE_TOLERANCE, c.locked, closed,
+            c.state.committed["judged_open"], c.predicting)
+        c.touching = touching
+        if opened is not None:
+            c.state["judged_open"] = opened
         c.state["closed"] = new
         return changed
 
@@ -691,15 +683,13 @@ class ShearContact(ShearLaw):
 
     def add_frame_blocks(self, ctx, inputs, c, f):
         normal = inputs.normal
-        a = self._slip_factor(ctx, normal)
         if ctx.contacts.conserving:
-            self.add_memoryless_conserving(ctx, normal, c, f, a)
+            self.add_memoryless_conserving(ctx, normal, c, f, self._slip_factor(ctx, normal))
             return True
-        self.add_stick_frame(ctx, normal, c)
-        coupling = a * normal.tangent
-        c[:, 0, 1] += coupling
-        c[:, 1, 0] += coupling
-        f[:, 1] += -a * normal.force0
+        # C_ss += ks (stick); slipping, a = s (mu/2): C_ns = C_sn += a kn, f_s += -a fn0
+        kernels.active().add_slip_stick_frame(self.stiffness(ctx), self.param(ctx, "friction"), 0.5, normal.closed,
+                                              ctx.contacts.state["slipping"], ctx.contacts.state["slip_sign"],
+                                              normal.force0, normal.tangent, c, f)
         return True
 
     def energy(self, ctx, d, inputs):

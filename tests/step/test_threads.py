@@ -294,3 +294,52 @@ def test_the_solvers_vector_passes_on_the_pool_are_numpys(case):
         c[4000] = bad
         assert not k._positive_inverse(c, out)
         assert numba_kernels.positive_inverse(c) is None
+
+
+@pytest.mark.parametrize("predicting", [False, True])
+def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
+    """The normal spring's judgement and response and the two linear laws' contact-frame
+    terms, element by element on the pool: numpy's bits (touching contacts, locked ones,
+    per-contact stiffnesses, NaN)."""
+    from ddaframe.kernels import numpy_kernels
+    rng = np.random.default_rng(4)
+    m = 3000
+    distance = rng.uniform(0.09, 0.11, m)
+    dn0 = rng.normal(0, 1e-3, m)
+    dn0[:300] = rng.normal(0, 1e-12, 300)            # touching to within the band
+    dz = rng.normal(0, 1e-3, (m, 2))
+    dz[:300] = rng.normal(0, 1e-13, (300, 2))
+    dz[5, 0] = np.nan
+    locked, closed, judged_open, slipping = (rng.random(m) < p for p in (0.1, 0.5, 0.2, 0.3))
+    kp, sign = rng.uniform(1.0, 2.0, m), np.where(rng.random(m) < 0.5, -1.0, 1.0)
+    big = numba_kernels.PARALLEL_CONTACTS
+    monkey = {"_parts": lambda size: 3}
+    saved = {k: getattr(numba_kernels, k) for k in monkey}
+    try:
+        for k, v in monkey.items():
+            setattr(numba_kernels, k, v)
+        for stiffness in (kp, 1.5):
+            a = numba_kernels.normal_judge(dn0, dz, distance, 1e-10, locked, closed, judged_open, predicting)
+            b = numpy_kernels.normal_judge(dn0, dz, distance, 1e-10, locked, closed, judged_open, predicting)
+            for x, y in zip(a, b):
+                assert (x is None) == (y is None)
+                if x is not None:
+                    np.testing.assert_array_equal(x, y)
+            touching = b[2]
+            for x, y in zip(numba_kernels.normal_response(stiffness, closed, touching, dn0),
+                            numpy_kernels.normal_response(stiffness, closed, touching, dn0)):
+                np.testing.assert_array_equal(x, y)
+            _, force0, tangent = numpy_kernels.normal_response(stiffness, closed, touching, dn0)
+            c0, f0 = rng.normal(0, 1, (m, 2, 2)), rng.normal(0, 1, (m, 2))     # the earlier laws' sums
+            outs = []
+            for mod in (numba_kernels, numpy_kernels):
+                c, f = c0.copy(), f0.copy()
+                mod.add_normal_frame(stiffness, closed, dn0, c, f)
+                mod.add_slip_stick_frame(stiffness, 0.5, 0.5, closed, slipping, sign, force0, tangent, c, f)
+                outs.append((c, f))
+            for x, y in zip(*outs):
+                np.testing.assert_array_equal(x, y)
+    finally:
+        for k, v in saved.items():
+            setattr(numba_kernels, k, v)
+    assert m < big            # (the pool's form was forced above; a real scene needs more contacts)
