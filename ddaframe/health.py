@@ -60,7 +60,7 @@ def displacement_ratio(state, d: np.ndarray):
 
 def check_increments(d: np.ndarray, health, state, contacts, stats):
     """Checks on the solved increments of a step, before anything is committed."""
-    if not np.isfinite(d).all():       # (the discs are named only when one is not finite)
+    if not kernels.active().all_finite(d):       # (the discs are named only when one is not)
         bad = ~np.all(np.isfinite(d), axis=1)
         return Failure("non_finite", "non-finite increments", float("nan"), None, "",
                        tuple(np.flatnonzero(bad)))

@@ -414,7 +414,7 @@ class Model:
         has_contacts = contacts is not None and contacts.count > 0
         cap = self.scene.contact.detection.max_iterations if has_contacts else 1
         s = self.state           # warm start: the kinematic predictor dt V0 + dt^2/2 a0
-        d = ctx.dt * s.rate + (0.5 * ctx.dt * ctx.dt) * s.accel
+        d = kernels.active().predicted_increments(s.rate, s.accel, ctx.dt)
         reduce = (lambda system: system) if constraint is None else constraint.reduce
         if constraint is not None:
             d = constraint.impose(d)
@@ -441,9 +441,11 @@ class Model:
             d = self._solve(system, d, stats)
             stats.contact_iterations += 1
             spent = stats.newton_iterations
-            if newton and np.all(np.isfinite(d)):
+            finite = kernels.active().all_finite(d)
+            if newton and finite:
                 d = self._newton(ctx, base, d, stats, reduce, loose)
-            if not has_contacts or not np.all(np.isfinite(d)):
+                finite = kernels.active().all_finite(d)
+            if not has_contacts or not finite:
                 break
             changed = stage.judge(ctx, contacts.local(d))
             if not changed and loose is not None:   # converge the settled round, judge again

@@ -297,7 +297,7 @@ class CGSolver(Counted):
                               getattr(system, "free", None)))
         if out is None:
             x, its, ok = pcg(system.matvec, b, x0, inv_diag, self.tolerance, max_iterations)
-            if not ok or not np.all(np.isfinite(x)):
+            if not ok or not kern.all_finite(x):
                 return None, its
             r = kern.difference(system.matvec(x), b)
             nr, nb = _norm(r), _norm(b)

@@ -720,6 +720,47 @@ def add_slip_stick_frame(ks, friction, factor: float, closed, slipping, sign, fo
                           _bytes(slipping, m), _values(sign, m), _values(force0, m), _values(tangent, m), c, f)
 
 
+def _normal_force(kp, closed, dn0, dz, out):
+    for c in numba.prange(closed.shape[0]):
+        out[c] = kp[c] * (dn0[c] + dz[c, 0]) if closed[c] != 0 else 0.0
+
+
+_normal_force = _pjit(_normal_force)
+
+
+def normal_force(kp, closed, dn0, dz):
+    m = closed.shape[0]
+    if _parts(m) == 1:
+        return _numpy.normal_force(kp, closed, dn0, dz)
+    out = np.empty(m)
+    _normal_force(_values(kp, m), _bytes(closed, m), _values(dn0, m), dz, out)
+    return out
+
+
+def _friction_force(ks, factor, closed, slipping, sign, force0, tangent, dz, out):
+    for c in numba.prange(closed.shape[0]):
+        if closed[c] == 0:
+            out[c] = 0.0
+        elif slipping[c] == 0:
+            out[c] = -ks[c] * dz[c, 1]
+        else:
+            fn = force0[c] + tangent[c] * dz[c, 0]
+            out[c] = -sign[c] * (factor[c] * (0.0 if fn < 0.0 else fn))    # NaN stays NaN
+
+
+_friction_force = _pjit(_friction_force)
+
+
+def friction_force(ks, factor, closed, slipping, sign, force0, tangent, dz):
+    m = closed.shape[0]
+    if _parts(m) == 1:
+        return _numpy.friction_force(ks, factor, closed, slipping, sign, force0, tangent, dz)
+    out = np.empty(m)
+    _friction_force(_values(ks, m), _values(factor, m), _bytes(closed, m), _bytes(slipping, m), _values(sign, m),
+                    _values(force0, m), _values(tangent, m), dz, out)
+    return out
+
+
 def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):
     m = closed.shape[0]
     plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
@@ -1277,6 +1318,35 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
 
 
 _cg_direction_loop = _cg_direction[0]
+
+
+@_pjit
+def _predicted_increments(rate, accel, dt, half_dt2, out):
+    for k in numba.prange(rate.shape[0]):
+        for a in range(4):
+            out[k, a] = dt * rate[k, a] + half_dt2 * accel[k, a]
+
+
+def predicted_increments(rate, accel, dt: float):
+    if not _long(rate.size) or rate.shape[1:] != (4,):
+        return _numpy.predicted_increments(rate, accel, dt)
+    out = np.empty_like(rate)
+    _predicted_increments(rate, accel, float(dt), 0.5 * dt * dt, out)
+    return out
+
+
+@_pjit
+def _count_non_finite(x):
+    bad = 0
+    for k in numba.prange(x.shape[0]):
+        bad += 0 if np.isfinite(x[k]) else 1
+    return bad
+
+
+def all_finite(x) -> bool:
+    if not _long(x.size):
+        return bool(np.isfinite(x).all())
+    return _count_non_finite(np.ascontiguousarray(x).reshape(-1)) == 0
 
 
 # The solvers' element-wise passes of a long vector, on the pool (each entry's operation

@@ -212,6 +212,33 @@ def add_slip_stick_frame(ks, friction, factor: float, closed, slipping, sign, fo
     f[:, 1] += -a * force0
 
 
+def normal_force(kp, closed, dn0, dz):
+    """kp dn on the ``closed`` contacts, 0 elsewhere, with dn = dn0 + dz[:, 0] (dz (m, 2)
+    the increments' (dn - dn0, ds)): ``NormalContact.commit``."""
+    return np.where(closed, kp * (dn0 + dz[:, 0]), 0.0)
+
+
+def friction_force(ks, factor, closed, slipping, sign, force0, tangent, dz):
+    """The shear force of a stick/slip law without tangential history
+    (``ShearLaw.commit``): -ks ds where closed and sticking, -sign factor max(fn, 0) where
+    closed and slipping (fn = force0 + tangent (dn - dn0), the normal law's linearised
+    force; factor the law's c mu), 0 on open contacts; dz (m, 2) is (dn - dn0, ds)."""
+    fn = np.where(closed, force0 + tangent * dz[:, 0], 0.0)
+    stick = -ks * dz[:, 1]
+    slip = -sign * (factor * np.maximum(fn, 0.0))
+    return np.where(closed & ~slipping, stick, np.where(closed & slipping, slip, 0.0))
+
+
+def predicted_increments(rate, accel, dt: float):
+    """The kinematic predictor dt V0 + dt^2 / 2 a0 of a step's increments (n, 4)."""
+    return dt * rate + (0.5 * dt * dt) * accel
+
+
+def all_finite(x) -> bool:
+    """Whether every entry of x is finite."""
+    return bool(np.isfinite(x).all())
+
+
 def add_blocks(data: np.ndarray, flat: np.ndarray, blocks: np.ndarray) -> None:
     """data (nnzb, 4, 4) += the local blocks ``blocks`` (n_e, k, k, 4, 4), their entries
     summed into the flat positions ``flat`` (n_e k k 16,) of the data, in that order

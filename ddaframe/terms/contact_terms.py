@@ -470,11 +470,12 @@ class NormalContact(NormalLaw):
 
     def commit(self, ctx, d, inputs):
         c = ctx.contacts
-        dn = c.geometry.dn0 + c.normal_increment(d)
         if c.conserving:        # the force of the energy kp/2 max(dn, 0)^2, whatever the state
+            dn = c.geometry.dn0 + c.normal_increment(d)
             c.state["normal_force"] = self.param(ctx, "stiffness") * np.maximum(dn, 0.0)
             return
-        c.state["normal_force"] = np.where(c.state["closed"], self.param(ctx, "stiffness") * dn, 0.0)
+        c.state["normal_force"] = kernels.active().normal_force(self.param(ctx, "stiffness"), c.state["closed"],
+                                                                 c.geometry.dn0, c.frame_increments(d))
 
     def stored_energy(self, ctx):
         fn = ctx.contacts.state.committed["normal_force"]
@@ -604,6 +605,11 @@ class ShearLaw(ContactLaw):
 
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
+        if type(self).limit is ShearLaw.limit and not c.conserving:     # one pass of the kernels
+            c.state["shear_force"] = kernels.active().friction_force(
+                self.stiffness(ctx), self.coefficient_factor * self.param(ctx, "friction"), normal.closed,
+                c.state["slipping"], c.state["slip_sign"], normal.force0, normal.tangent, c.frame_increments(d))
+            return
         ds = c.shear_increment(d)
         stick = -self.stiffness(ctx) * ds
         slip = -c.state["slip_sign"] * self.limit(ctx, d, normal)

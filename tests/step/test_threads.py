@@ -298,9 +298,10 @@ def test_the_solvers_vector_passes_on_the_pool_are_numpys(case):
 
 @pytest.mark.parametrize("predicting", [False, True])
 def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
-    """The normal spring's judgement and response and the two linear laws' contact-frame
-    terms, element by element on the pool: numpy's bits (touching contacts, locked ones,
-    per-contact stiffnesses, NaN)."""
+    """The normal spring's judgement, response and force, the two linear laws' contact-frame
+    terms, the friction force, the predictor and the finiteness test, element by element
+    on the pool: numpy's bits (touching contacts, locked ones, per-contact stiffnesses,
+    NaN, a contact pulled apart)."""
     from ddaframe.kernels import numpy_kernels
     rng = np.random.default_rng(4)
     m = 3000
@@ -339,6 +340,19 @@ def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
                 outs.append((c, f))
             for x, y in zip(*outs):
                 np.testing.assert_array_equal(x, y)
+            np.testing.assert_array_equal(numba_kernels.normal_force(stiffness, closed, dn0, dz),
+                                          numpy_kernels.normal_force(stiffness, closed, dn0, dz))
+            force0[7] = -force0[7] - 1.0              # a contact pulled apart: no friction
+            np.testing.assert_array_equal(
+                numba_kernels.friction_force(stiffness, 0.25, closed, slipping, sign, force0, tangent, dz),
+                numpy_kernels.friction_force(stiffness, 0.25, closed, slipping, sign, force0, tangent, dz))
+        rate, accel = rng.normal(0, 1, (m, 4)), rng.normal(0, 1, (m, 4))
+        np.testing.assert_array_equal(numba_kernels._count_non_finite(rate.reshape(-1)), 0)
+        rate[11, 2] = np.inf
+        assert not numba_kernels.all_finite(rate) and numba_kernels._count_non_finite(rate.reshape(-1)) == 1
+        out = np.empty_like(rate)
+        numba_kernels._predicted_increments(rate, accel, 1e-4, 0.5 * 1e-4 * 1e-4, out)
+        np.testing.assert_array_equal(out, numpy_kernels.predicted_increments(rate, accel, 1e-4))
     finally:
         for k, v in saved.items():
             setattr(numba_kernels, k, v)
