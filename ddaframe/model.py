@@ -639,7 +639,7 @@ class Model:
         if ctx.contacts is not None:
             for key, value in stage.stored_energies(ctx).items():
                 stored[key] += value
-        kinetic = 0.5 * _total(s.mass_diagonal() * s.rate**2)
+        kinetic = 0.5 * _total(kernels.active().kinetic_terms(s.mass_diagonal(), s.rate))
         g = self.scene.gravity
         gravity = 0.0 if g is None else -_total(s.mass * ((s.position - self._initial_position) @ g))
         total = kinetic + gravity + sum(stored.values()) - self.work_of_loads

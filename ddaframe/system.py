@@ -143,7 +143,7 @@ class StepSystem:
 
     def diagonal(self) -> np.ndarray:
         """(4n,) diagonal of K."""
-        d = self.kdiag.copy()
+        d = kernels.active().copy(self.kdiag)
         if self.frame is not None and self.frame.topology.count:
             t = self.frame.topology
             kernels.active().frame_diagonal(t, self.frame.geometry, self.frame.C, d)
@@ -213,7 +213,7 @@ def fixed_system(n: int, terms, ctx, kept: dict | None = None) -> tuple[StepSyst
     reused while every diagonal term returns the same (kept, read-only) K array as at the
     last step (the inertia and elastic terms keep theirs while dt does not change).
     """
-    rhs, local, loads, diagonal = np.zeros((n, 4)), [], [], []
+    rhs, local, loads, diagonal = kernels.active().zeros((n, 4)), [], [], []
     every = ctx.discs.all_discs
     for term in terms:
         ents = term.entities(ctx)
@@ -263,7 +263,7 @@ def with_contact_parts(base: StepSystem, topology, geometry, frame_c, frame_f, p
     """``base`` plus the contact laws' parts of the current trial state (formed by the
     contact stage): the summed contact-frame C (m, 2, 2) or None and f (m, 2), and the
     8x8 blocks (m, 8, 8) and loads (m, 8) of laws without the contact-frame form."""
-    rhs = base.rhs.copy()
+    rhs = kernels.active().copy(base.rhs)
     kernels.active().frame_loads(topology, geometry, frame_f, rhs.reshape(-1))
     if pair_f is not None:
         rhs += topology.scatter_add(pair_f).reshape(base.n, 4)

@@ -298,7 +298,8 @@ class ContactStage:
             return base
         base = base.padded(topo.n)         # wall segments are bodies n.. of the pairs
         # the contact-frame laws add their C and f into the sums, in slot order
-        c_sum, f_frame, f_local, local = np.zeros((m, 2, 2)), np.zeros((m, 2)), None, []
+        kern = kernels.active()
+        c_sum, f_frame, f_local, local = kern.zeros((m, 2, 2)), kern.zeros((m, 2)), None, []
         has_c = False
         for law, inputs, add in zip(self.laws, self._given, self._add_frame):
             if law.name in exclude:

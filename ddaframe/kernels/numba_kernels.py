@@ -17,6 +17,7 @@ blocks in order. Every result is therefore bit for bit the same for every thread
 """
 from __future__ import annotations
 
+import math
 import types
 
 import numba
@@ -1332,6 +1333,68 @@ def predicted_increments(rate, accel, dt: float):
         return _numpy.predicted_increments(rate, accel, dt)
     out = np.empty_like(rate)
     _predicted_increments(rate, accel, float(dt), 0.5 * dt * dt, out)
+    return out
+
+
+@_pjit
+def _inertia_loads(mass, rate, accel, c_rate, c_accel, with_accel, out):
+    for k in numba.prange(mass.shape[0]):
+        for a in range(4):
+            f = mass[k, a] * rate[k, a] * c_rate
+            if with_accel:
+                f = f + mass[k, a] * accel[k, a] * c_accel
+            out[k, a] = f
+
+
+def inertia_loads(mass, rate, accel, c_rate: float, c_accel: float | None):
+    if not _long(rate.size) or rate.shape[1:] != (4,):
+        return _numpy.inertia_loads(mass, rate, accel, c_rate, c_accel)
+    out = np.empty_like(rate)
+    _inertia_loads(mass, rate, accel, float(c_rate), 0.0 if c_accel is None else float(c_accel),
+                   c_accel is not None, out)
+    return out
+
+
+@_pjit
+def _kinetic_terms(mass, rate, out):
+    for k in numba.prange(mass.shape[0]):
+        for a in range(4):
+            out[k, a] = mass[k, a] * (rate[k, a] * rate[k, a])
+
+
+def kinetic_terms(mass, rate):
+    if not _long(rate.size) or rate.shape[1:] != (4,):
+        return _numpy.kinetic_terms(mass, rate)
+    out = np.empty_like(rate)
+    _kinetic_terms(mass, rate, out)
+    return out
+
+
+@_pjit
+def _fill(x, value):
+    for k in numba.prange(x.shape[0]):
+        x[k] = value
+
+
+def zeros(shape) -> np.ndarray:
+    if not _long(math.prod(shape)):
+        return np.zeros(shape)
+    out = np.empty(shape)
+    _fill(out.reshape(-1), 0.0)
+    return out
+
+
+@_pjit
+def _copy(x, out):
+    for k in numba.prange(x.shape[0]):
+        out[k] = x[k]
+
+
+def copy(x: np.ndarray) -> np.ndarray:
+    if not _long(x.size) or x.dtype != np.float64 or not x.flags.c_contiguous:
+        return x.copy()
+    out = np.empty_like(x)
+    _copy(x.reshape(-1), out.reshape(-1))
     return out
 
 

@@ -234,6 +234,30 @@ def predicted_increments(rate, accel, dt: float):
     return dt * rate + (0.5 * dt * dt) * accel
 
 
+def inertia_loads(mass, rate, accel, c_rate: float, c_accel: float | None):
+    """The inertia term's F (n, 4): M S V0 c_rate (+ M S a0 c_accel unless None), M S the
+    mass diagonal ``mass`` (n, 4)."""
+    f = mass * rate * c_rate
+    if c_accel is not None:
+        f += mass * accel * c_accel
+    return f
+
+
+def kinetic_terms(mass, rate):
+    """M S V0^2 entry by entry (n, 4): the kinetic energy is half their sum."""
+    return mass * rate**2
+
+
+def zeros(shape) -> np.ndarray:
+    """A new float64 array of zeros."""
+    return np.zeros(shape)
+
+
+def copy(x: np.ndarray) -> np.ndarray:
+    """A new C-ordered copy of x."""
+    return x.copy()
+
+
 def all_finite(x) -> bool:
     """Whether every entry of x is finite."""
     return bool(np.isfinite(x).all())

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import kernels
 from .base import Param, Phase, Support, Term
 from .registry import register
 
@@ -59,14 +60,13 @@ class Inertia(_PerDisc):
     def diagonal_blocks(self, ctx):
         m = ctx.discs.mass_diagonal()
         b, dt, am = ctx.beta, ctx.dt, ctx.alpha_m
+        s, loads = ctx.discs, kernels.active().inertia_loads
         if am != 0.0:                              # Bossak: M S ((1 - am) a1 + am a0)
             c = (1.0 - am) / (b * dt * dt)
-            f = m * ctx.discs.rate * ((1.0 - am) / (b * dt))
-            f += m * ctx.discs.accel * ((1.0 - am) * (0.5 - b) / b - am)
+            f = loads(m, s.rate, s.accel, (1.0 - am) / (b * dt), (1.0 - am) * (0.5 - b) / b - am)
             return self._kept("_kept_k", (m, b, dt, am), lambda: m * c), f
-        f = m * ctx.discs.rate * (1.0 / (b * dt))
-        if b != 0.5:                               # the a0 term vanishes for beta = 1/2
-            f += m * ctx.discs.accel * ((1.0 - 2.0 * b) / (2.0 * b))
+        # the a0 term vanishes for beta = 1/2
+        f = loads(m, s.rate, s.accel, 1.0 / (b * dt), (1.0 - 2.0 * b) / (2.0 * b) if b != 0.5 else None)
         return self._kept("_kept_k", (m, b, dt, am), lambda: m * (1.0 / (b * dt * dt))), f
 
     def energy(self, ctx, d):

@@ -357,3 +357,26 @@ def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
         for k, v in saved.items():
             setattr(numba_kernels, k, v)
     assert m < big            # (the pool's form was forced above; a real scene needs more contacts)
+
+
+def test_the_disc_passes_on_the_pool_are_numpys():
+    """The inertia term's loads (with and without a0), the kinetic energy's terms, zeros
+    and copies of long arrays on the pool: numpy's bits."""
+    from ddaframe.kernels import numpy_kernels
+    rng = np.random.default_rng(9)
+    n = numba_kernels.PARALLEL_ENTRIES // 4 + 7
+    mass, rate, accel = rng.uniform(1, 2, (n, 4)), rng.normal(0, 1, (n, 4)), rng.normal(0, 1, (n, 4))
+    kernels.use("numba")
+    for t in sorted({1, numba_kernels.pool_size()}):
+        kernels.set_threads(t)
+        for c_accel in (None, 0.75):
+            np.testing.assert_array_equal(numba_kernels.inertia_loads(mass, rate, accel, 2e4, c_accel),
+                                          numpy_kernels.inertia_loads(mass, rate, accel, 2e4, c_accel))
+        np.testing.assert_array_equal(numba_kernels.kinetic_terms(mass, rate), numpy_kernels.kinetic_terms(mass, rate))
+        np.testing.assert_array_equal(numba_kernels.zeros((n, 4)), np.zeros((n, 4)))
+        np.testing.assert_array_equal(numba_kernels.copy(rate), rate)
+    out = np.empty_like(rate)        # the pool's forms themselves, whatever the pool's size
+    numba_kernels._inertia_loads(mass, rate, accel, 2e4, 0.75, True, out)
+    np.testing.assert_array_equal(out, numpy_kernels.inertia_loads(mass, rate, accel, 2e4, 0.75))
+    numba_kernels._kinetic_terms(mass, rate, out)
+    np.testing.assert_array_equal(out, mass * rate**2)
