@@ -27,7 +27,6 @@ have moved far enough that a pair outside the list could have come within the ma
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 _EMPTY = np.zeros(0, dtype=np.int64)
 
@@ -52,6 +51,7 @@ def wall_candidates(position, radius, start, end, cutoff: float) -> tuple[np.nda
     n, s = radius.shape[0], start.shape[0]
     if n == 0 or s == 0:
         return _EMPTY, _EMPTY
+    from scipy.spatial import cKDTree      # (here: a scene without walls does not load it)
     tree = cKDTree(position, balanced_tree=False, compact_nodes=False)
     mid, half = 0.5 * (start + end), 0.5 * np.hypot(*(end - start).T)
     lists = tree.query_ball_point(mid, half + float(radius.max()) + cutoff)

@@ -31,8 +31,8 @@ def close_pairs(position, radius, margin: float) -> tuple[np.ndarray, np.ndarray
     search radius of the typical disc; discs more than 4 times the median radius (the
     "big" ones) are queried separately with their own radius, so that one big disc does
     not inflate the search radius of all others."""
-    from scipy.spatial import cKDTree      # (here: the compiled kernels use this module's
-    #                                        small-array forms without scipy.spatial)
+    from scipy.spatial import cKDTree      # (here: importing this module, as the compiled
+    #                                        kernels do for their short arrays, does not load it)
     n = radius.shape[0]
     empty = np.zeros(0, dtype=np.int64)
     tree = cKDTree(position, balanced_tree=False, compact_nodes=False)   # faster to build here
