@@ -6,14 +6,17 @@ For contact c with n = (cs, sn) and arms a = [r_i, r_j, l_i, l_j] / l:
     E = ( cs,  sn,  0,  a0, -cs, -sn,  0,  a1)
     G = (-sn,  cs,  a2, 0,   sn, -cs,  a3, 0 )
 
-Threads (``ddaframe.kernels.set_threads``). The per-contact loops that only gather run
-on numba's thread pool as they are (``prange``). The loops that add contacts into the
-discs' unknowns run on runs of whole discs (``chunks.plan``): each thread adds, for the
-discs of its run, first the contacts of earlier runs that reach them and then its own
-contacts, in contact order, which is the order of the one-thread loop; the vector
-reductions of conjugate gradients sum fixed blocks of ``BLOCK`` entries, then the
-blocks in order. Every result is therefore bit for bit the same for every thread count
-(tests/step/test_threads.py).
+Threads (``ddaframe.kernels.set_threads``). The per-contact and per-entry loops that only
+gather or work element by element run on numba's thread pool as they are (``prange``).
+The loops that add contacts into the discs' unknowns run on runs of whole discs
+(``chunks.plan``): each thread adds, for the discs of its run, first the contacts of
+earlier runs that reach them and then its own contacts, in contact order, which is the
+order of the one-thread loop; the vector reductions of conjugate gradients sum fixed
+blocks of ``BLOCK`` entries, then the blocks in order; the largest-value searches take
+each run's largest, then the runs' in order. Every result is therefore bit for bit the
+same for every thread count (tests/step/test_threads.py). Below the pool's thresholds
+some kernels call the numpy module's form (``_numpy``): the same operations, which numpy
+does faster on short arrays (docs/formulation.md §7.4).
 """
 from __future__ import annotations
 
