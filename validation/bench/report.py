@@ -276,15 +276,19 @@ def _threads_section(data) -> list[str]:
             f"The sizes below run on one thread and on {n} threads (`--threads`; NUMBA_NUM_THREADS = {n}, "
             "every other thread variable 1) in alternating worker processes (1, N, 1, N), each the median of "
             f"{data['repeats']} repeats; the speed-up is the ratio of the two pairs' mean times. The compiled "
-            "kernels' loops over contacts (geometry, products, loads, the tangential laws' judgement), the "
-            "per-disc updates and the vector loops of conjugate gradients run on the pool "
-            "(`ddaframe/kernels/numba_kernels.py`, `chunks.py`): the gathering loops split the contacts, the "
-            "loops that add contacts into the discs' unknowns split the list into runs of whole discs, and "
-            "the reductions sum fixed blocks, so that the results are the same to the bit for every thread "
-            "count (*identical*: the four runs' end states have one SHA-256). Everything else of the step "
-            "runs on one thread: numpy array code (the normal law's judgement, the laws' blocks, forces and "
-            "commits, the energy, the allocation of the step's arrays) and the one-thread compiled scans "
-            "(broad phase, health checks, search distance). *Serial fraction* f is "
+            "kernels' loops over contacts (geometry, products, loads, the tangential laws' judgement, the "
+            "linear normal spring's judgement, response, terms and force, the paper's shear law's terms and "
+            "the friction force), the per-disc updates (the predictor, the inertia loads, Newmark's update), "
+            "the step's largest-value searches (search distance, rebuild test, health checks), the solvers' "
+            "element-wise vector passes and the vector loops of conjugate gradients run on the pool "
+            "(`ddaframe/kernels/numba_kernels.py`, `chunks.py`; docs/formulation.md §7.4): the gathering and "
+            "element-wise loops split the entries, the loops that add contacts into the discs' unknowns split "
+            "the list into runs of whole discs, the searches take each run's largest and then the runs' in "
+            "order, and the reductions sum fixed blocks, so that the results are the same to the bit for "
+            "every thread count (*identical*: the four runs' end states have one SHA-256). The rest of the "
+            "step runs on one thread: numpy's reductions that set reported numbers (the energy check's sums, "
+            "the solver's largest entries and norm bound), the other laws' array code, the Verlet list's "
+            "rebuild (its cell search) and Python. *Serial fraction* f is "
             f"Amdahl's, from the measured speed-up S on p = {n}: f = (p / S - 1) / (p - 1); the expected "
             "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared)."
             + _ceiling_text(data), "",
@@ -306,7 +310,7 @@ def _ceiling_text(data) -> str:
             f"{c['local_speedup']:.2f} times on arrays each thread first wrote its share of")
     if min(c["compute_speedup"], c["stream_speedup"]) >= 0.8 * n:
         return text + (": the cores and the memory bandwidth scale, so what keeps the step's speed-up down is "
-                       "its serial part, the numpy code and the one-thread scans named above.")
+                       "its serial part, the one-thread code named above.")
     return text + (": the machine itself held parallel passes back in this run (on this shared virtual "
                    "machine the streaming loop's speed-up has measured 1.1 to 2.1 from one process to the "
                    "next), so the serial fraction above counts some of the machine with the step.")
