@@ -248,7 +248,7 @@ def pcg(matvec, b: np.ndarray, x0: np.ndarray, inv_diag: np.ndarray, tolerance: 
     """Jacobi-preconditioned conjugate gradients from x0 until ||r|| <= tolerance ||b||.
     Returns (x, iterations, converged). The vector updates are fused kernels."""
     kern = kernels.active()
-    x = np.array(x0, dtype=float, copy=True)
+    x = kern.copy(np.asarray(x0, dtype=float))
     r = kern.difference(b, matvec(x))
     goal = tolerance * tolerance * kern.dot(b, b)        # on squared norms
     if kern.dot(r, r) <= goal:

@@ -200,7 +200,7 @@ def _add_rows(target: np.ndarray, discs: np.ndarray, values: np.ndarray, all_dis
     """target[discs] += values, summing repeated discs (a plain add when discs are all the
     discs in order, ``DiscState.all_discs``)."""
     if discs is all_discs:
-        target += values.reshape(discs.shape[0] * discs.shape[1], *target.shape[1:])
+        kernels.active().add_into(target, values)
     else:
         add_vector(target, discs, values.reshape(discs.shape[0], -1))
 

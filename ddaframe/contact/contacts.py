@@ -88,7 +88,7 @@ class Contacts:
 
     @property
     def locked(self) -> np.ndarray:
-        return self.flips >= self.LOCK_AFTER
+        return kernels.active().at_least(self.flips, self.LOCK_AFTER)
 
     def linearisation(self) -> np.ndarray:
         """The local increments (m, 8) nonlinear laws linearise at (zeros at the start)."""

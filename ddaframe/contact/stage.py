@@ -264,7 +264,7 @@ class ContactStage:
             c = law.judge(ctx, d, self._given[k])
             changed = c if changed is None else changed | c
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
-        contacts.flips += changed
+        kernels.active().count_changes(contacts.flips, changed)
         return bool(changed.any())
 
     def predict(self, ctx, d: np.ndarray) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import kernels
 from ..terms.base import StateField
 
 
@@ -30,7 +31,7 @@ class ContactState:
     def __getitem__(self, name: str) -> np.ndarray:
         trial = self._trial.get(name)
         if trial is None:
-            trial = self._trial[name] = self.committed[name].copy()
+            trial = self._trial[name] = kernels.active().copy(self.committed[name])
         return trial
 
     def __setitem__(self, name: str, value) -> None:
@@ -38,7 +39,7 @@ class ContactState:
         if trial is None:
             old = self.committed[name]
             trial = self._trial[name] = np.empty(old.shape, dtype=old.dtype)
-        trial[...] = value
+        kernels.active().assign(trial, value)
 
     def commit(self) -> None:
         self.committed, self._trial = {**self.committed, **self._trial}, {}

@@ -1402,6 +1402,53 @@ def copy(x: np.ndarray) -> np.ndarray:
 
 
 @_pjit
+def _add_into(target, values):
+    for k in numba.prange(target.shape[0]):
+        target[k] += values[k]
+
+
+def add_into(target: np.ndarray, values: np.ndarray) -> None:
+    if (not _long(target.size) or target.dtype != np.float64 or values.dtype != np.float64
+            or not (target.flags.c_contiguous and values.flags.c_contiguous)):
+        return _numpy.add_into(target, values)
+    _add_into(target.reshape(-1), values.reshape(-1))
+
+
+def assign(target: np.ndarray, value) -> None:
+    if (not _long(target.size) or type(value) is not np.ndarray or value.shape != target.shape
+            or value.dtype != target.dtype or target.dtype != np.float64
+            or not (target.flags.c_contiguous and value.flags.c_contiguous)):
+        return _numpy.assign(target, value)
+    _copy(value.reshape(-1), target.reshape(-1))
+
+
+@_pjit
+def _count_changes(flips, changed):
+    for c in numba.prange(flips.shape[0]):
+        flips[c] += changed[c]
+
+
+def count_changes(flips: np.ndarray, changed: np.ndarray) -> None:
+    if not _long(flips.shape[0]) or flips.dtype != np.int64:
+        return _numpy.count_changes(flips, changed)
+    _count_changes(flips, _bytes(changed, flips.shape[0]))
+
+
+@_pjit
+def _at_least(counts, k, out):
+    for c in numba.prange(counts.shape[0]):
+        out[c] = counts[c] >= k
+
+
+def at_least(counts: np.ndarray, k: int) -> np.ndarray:
+    if not _long(counts.shape[0]) or counts.dtype != np.int64:
+        return _numpy.at_least(counts, k)
+    out = np.empty(counts.shape[0], dtype=np.bool_)
+    _at_least(counts, int(k), out.view(np.uint8))
+    return out
+
+
+@_pjit
 def _count_non_finite(x):
     bad = 0
     for k in numba.prange(x.shape[0]):

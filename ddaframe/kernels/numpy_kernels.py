@@ -258,6 +258,26 @@ def copy(x: np.ndarray) -> np.ndarray:
     return x.copy()
 
 
+def add_into(target: np.ndarray, values: np.ndarray) -> None:
+    """target += values in place (arrays of one size)."""
+    target += values.reshape(target.shape)
+
+
+def assign(target: np.ndarray, value) -> None:
+    """target[...] = value in place."""
+    target[...] = value
+
+
+def count_changes(flips: np.ndarray, changed: np.ndarray) -> None:
+    """flips += changed in place (int64 counts, bool changes)."""
+    flips += changed
+
+
+def at_least(counts: np.ndarray, k: int) -> np.ndarray:
+    """counts >= k (a new bool array)."""
+    return counts >= k
+
+
 def all_finite(x) -> bool:
     """Whether every entry of x is finite."""
     return bool(np.isfinite(x).all())

@@ -360,8 +360,9 @@ def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
 
 
 def test_the_disc_passes_on_the_pool_are_numpys():
-    """The inertia term's loads (with and without a0), the kinetic energy's terms, zeros
-    and copies of long arrays on the pool: numpy's bits."""
+    """The inertia term's loads (with and without a0), the kinetic energy's terms, zeros,
+    copies, sums and assignments of long arrays and the chattering counts on the pool:
+    numpy's bits."""
     from ddaframe.kernels import numpy_kernels
     rng = np.random.default_rng(9)
     n = numba_kernels.PARALLEL_ENTRIES // 4 + 7
@@ -375,6 +376,16 @@ def test_the_disc_passes_on_the_pool_are_numpys():
         np.testing.assert_array_equal(numba_kernels.kinetic_terms(mass, rate), numpy_kernels.kinetic_terms(mass, rate))
         np.testing.assert_array_equal(numba_kernels.zeros((n, 4)), np.zeros((n, 4)))
         np.testing.assert_array_equal(numba_kernels.copy(rate), rate)
+        target, flips = rate.copy(), rng.integers(0, 3, 4 * n)
+        numba_kernels.add_into(target, accel)
+        np.testing.assert_array_equal(target, rate + accel)
+        numba_kernels.assign(target, mass)
+        np.testing.assert_array_equal(target, mass)
+        changed = rng.random(4 * n) < 0.3
+        expected = flips + changed
+        numba_kernels.count_changes(flips, changed)
+        np.testing.assert_array_equal(flips, expected)
+        np.testing.assert_array_equal(numba_kernels.at_least(flips, 2), flips >= 2)
     out = np.empty_like(rate)        # the pool's forms themselves, whatever the pool's size
     numba_kernels._inertia_loads(mass, rate, accel, 2e4, 0.75, True, out)
     np.testing.assert_array_equal(out, numpy_kernels.inertia_loads(mass, rate, accel, 2e4, 0.75))
