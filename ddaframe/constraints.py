@@ -20,6 +20,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from . import kernels
 from .assembly import BlockPattern
 from .motion import end_velocity, translation
 
@@ -122,7 +123,7 @@ class ReducedSystem:
         m = self.mass
         if m is None:
             return np.inf
-        return max(float(np.max(self.diagonal_entries / m, initial=1.0)) - 1.0, 0.0)
+        return max(kernels.active().largest_quotient(self.diagonal_entries, m, 1.0) - 1.0, 0.0)
 
     def assembled(self) -> sp.csr_matrix:
         """K_ff: cut from the full matrix's block data by a layout kept with its pattern

@@ -78,8 +78,8 @@ def _measure(r: np.ndarray, x: np.ndarray, b: np.ndarray, norm_a: float,
     K, while the relative residual grows with the condition.
     """
     nr, nb = (_norm(r), _norm(b)) if norms is None else norms
-    return _measured(nr, nb, norm_a, float(np.abs(x).max(initial=0.0)),
-                     float(np.abs(b).max(initial=0.0)), float(np.abs(r).max(initial=0.0)))
+    kern = kernels.active()
+    return _measured(nr, nb, norm_a, kern.largest_abs(x), kern.largest_abs(b), kern.largest_abs(r))
 
 
 def _measured(nr: float, nb: float, norm_a: float, x_max: float, b_max: float, r_max: float):

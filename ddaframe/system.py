@@ -84,7 +84,7 @@ class StepSystem:
         diagonal (about (omega dt)^2 of the stiffest mode); inf without inertia."""
         if self.mass is None:
             return np.inf
-        return max(float(np.max(self.diagonal_entries / self.mass, initial=1.0)) - 1.0, 0.0)
+        return max(kernels.active().largest_quotient(self.diagonal_entries, self.mass, 1.0) - 1.0, 0.0)
 
     @property
     def size(self) -> int:
@@ -160,7 +160,7 @@ class StepSystem:
             kernels.active().frame_abs_row_sums(t, self.frame.geometry, self.frame.C, rows)
         for part in self.local:
             part.add_abs_row_sums(rows)
-        return float(rows.max(initial=0.0))
+        return kernels.active().largest_abs(rows)       # (rows >= 0: their largest)
 
     # assembled ----------------------------------------------------------------------
     def assembled(self) -> sp.bsr_matrix:

@@ -1448,6 +1448,98 @@ def at_least(counts: np.ndarray, k: int) -> np.ndarray:
     return out
 
 
+# The largest entry of a long vector, as numpy's maximum gives it: eight running maxima per
+# run (a maximum is exact in any order, and eight break the loop's chain of dependent
+# comparisons), the runs' in order; a NaN is counted apart and returned as numpy would.
+@_jit
+def _run_largest(v, w, lo, hi, quotient):
+    m0 = m1 = m2 = m3 = m4 = m5 = m6 = m7 = -np.inf
+    nan = 0
+    k = lo
+    while k + 8 <= hi:
+        if quotient:
+            a0, a1, a2, a3 = v[k] / w[k], v[k + 1] / w[k + 1], v[k + 2] / w[k + 2], v[k + 3] / w[k + 3]
+            a4, a5, a6, a7 = v[k + 4] / w[k + 4], v[k + 5] / w[k + 5], v[k + 6] / w[k + 6], v[k + 7] / w[k + 7]
+        else:
+            a0, a1, a2, a3 = abs(v[k]), abs(v[k + 1]), abs(v[k + 2]), abs(v[k + 3])
+            a4, a5, a6, a7 = abs(v[k + 4]), abs(v[k + 5]), abs(v[k + 6]), abs(v[k + 7])
+        nan += ((a0 != a0) + (a1 != a1) + (a2 != a2) + (a3 != a3) + (a4 != a4) + (a5 != a5)
+                + (a6 != a6) + (a7 != a7))
+        m0 = a0 if a0 > m0 else m0
+        m1 = a1 if a1 > m1 else m1
+        m2 = a2 if a2 > m2 else m2
+        m3 = a3 if a3 > m3 else m3
+        m4 = a4 if a4 > m4 else m4
+        m5 = a5 if a5 > m5 else m5
+        m6 = a6 if a6 > m6 else m6
+        m7 = a7 if a7 > m7 else m7
+        k += 8
+    while k < hi:
+        a0 = v[k] / w[k] if quotient else abs(v[k])
+        nan += a0 != a0
+        m0 = a0 if a0 > m0 else m0
+        k += 1
+    for m in (m1, m2, m3, m4, m5, m6, m7):
+        m0 = m if m > m0 else m0
+    return np.nan if nan else m0
+
+
+@_pjit
+def _largest(v, w, initial, quotient, parts):
+    n = v.shape[0]
+    ms = np.empty(parts)
+    for u in numba.prange(parts):
+        lo, hi = _bounds(n, parts, u)
+        ms[u] = _run_largest(v, w, lo, hi, quotient)
+    best = initial
+    for u in range(parts):
+        if ms[u] != ms[u]:
+            return ms[u]
+        best = ms[u] if ms[u] > best else best
+    return best
+
+
+def largest_abs(v: np.ndarray) -> float:
+    if not _long(v.shape[0]) or v.ndim != 1 or v.dtype != np.float64:
+        return _numpy.largest_abs(v)
+    return float(_largest(v, v, 0.0, False, _threads))
+
+
+def largest_quotient(a: np.ndarray, b: np.ndarray, initial: float) -> float:
+    if not _long(a.shape[0]) or a.ndim != 1 or a.dtype != np.float64 or b.dtype != np.float64:
+        return _numpy.largest_quotient(a, b, initial)
+    return float(_largest(a, b, float(initial), True, _threads))
+
+
+@_pjit
+def _penetrating(dn0, distance, tolerance, out):
+    for c in numba.prange(dn0.shape[0]):
+        out[c] = dn0[c] > tolerance * distance[c]
+
+
+def penetrating(dn0: np.ndarray, distance: np.ndarray, tolerance: float) -> np.ndarray:
+    if _parts(dn0.shape[0]) == 1:
+        return _numpy.penetrating(dn0, distance, tolerance)
+    out = np.empty(dn0.shape[0], dtype=np.bool_)
+    _penetrating(dn0, distance, float(tolerance), out.view(np.uint8))
+    return out
+
+
+@_pjit
+def _spring_energy(force, stiffness, out):
+    for c in numba.prange(force.shape[0]):
+        out[c] = 0.5 * force[c] * force[c] / stiffness[c]
+
+
+def spring_energy(force: np.ndarray, stiffness) -> np.ndarray:
+    m = force.shape[0]
+    if _parts(m) == 1:
+        return _numpy.spring_energy(force, stiffness)
+    out = np.empty(m)
+    _spring_energy(force, _values(stiffness, m), out)
+    return out
+
+
 @_pjit
 def _count_non_finite(x):
     bad = 0

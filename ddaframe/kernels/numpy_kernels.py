@@ -278,6 +278,26 @@ def at_least(counts: np.ndarray, k: int) -> np.ndarray:
     return counts >= k
 
 
+def largest_abs(v: np.ndarray) -> float:
+    """max |v| of a flat vector (0 for none; NaN if any entry is NaN)."""
+    return float(np.abs(v).max(initial=0.0))
+
+
+def largest_quotient(a: np.ndarray, b: np.ndarray, initial: float) -> float:
+    """max(initial, max a / b) of flat vectors (NaN if any quotient is NaN)."""
+    return float(np.max(a / b, initial=initial))
+
+
+def penetrating(dn0: np.ndarray, distance: np.ndarray, tolerance: float) -> np.ndarray:
+    """dn0 > tolerance L: the contacts a linear normal spring closes at the start of a step."""
+    return dn0 > tolerance * distance
+
+
+def spring_energy(force: np.ndarray, stiffness) -> np.ndarray:
+    """f^2 / (2 k) of linear springs holding forces f (k a number or one per spring)."""
+    return 0.5 * force * force / stiffness
+
+
 def all_finite(x) -> bool:
     """Whether every entry of x is finite."""
     return bool(np.isfinite(x).all())

@@ -407,7 +407,7 @@ class NormalContact(NormalLaw):
     def start_step(self, ctx, inputs):
         c, g = ctx.contacts, ctx.contacts.geometry
         c.state["closed"] = (g.dn0 >= 0.0 if ctx.policy == "paper"
-                             else g.dn0 > CLOSE_TOLERANCE * g.distance)
+                             else kernels.active().penetrating(g.dn0, g.distance, CLOSE_TOLERANCE))
 
     def close(self, ctx, mask):
         ctx.contacts.state["closed"] = mask
@@ -478,8 +478,8 @@ class NormalContact(NormalLaw):
                                                                  c.geometry.dn0, c.frame_increments(d))
 
     def stored_energy(self, ctx):
-        fn = ctx.contacts.state.committed["normal_force"]
-        return 0.5 * fn * fn / self.param(ctx, "stiffness")
+        return kernels.active().spring_energy(ctx.contacts.state.committed["normal_force"],
+                                              self.param(ctx, "stiffness"))
 
     def report(self, ctx):
         st = ctx.contacts.state.committed

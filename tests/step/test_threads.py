@@ -391,3 +391,31 @@ def test_the_disc_passes_on_the_pool_are_numpys():
     np.testing.assert_array_equal(out, numpy_kernels.inertia_loads(mass, rate, accel, 2e4, 0.75))
     numba_kernels._kinetic_terms(mass, rate, out)
     np.testing.assert_array_equal(out, mass * rate**2)
+
+
+@pytest.mark.parametrize("parts", [1, 2, 3, 8])
+@pytest.mark.parametrize("bad", [None, np.nan, np.inf, -np.inf])
+def test_the_largest_entries_on_the_pool_are_numpys(parts, bad):
+    """The solvers' largest |v| and largest quotient (eight running maxima a run, then the
+    runs' in order): numpy's maximum, with NaN, infinities, negative zeros and lengths that
+    are not multiples of eight; the normal spring's start test and stored energy too."""
+    from ddaframe.kernels import numpy_kernels
+    rng = np.random.default_rng(parts)
+    for n in (0, 5, 1003):
+        v, w = rng.normal(0, 1, n), rng.uniform(0.5, 2.0, n)
+        if n:
+            v[n // 2] = -0.0
+            if bad is not None:
+                v[n - 1] = bad
+        np.testing.assert_array_equal(numba_kernels._largest(v, v, 0.0, False, parts),
+                                      numpy_kernels.largest_abs(v))
+        np.testing.assert_array_equal(numba_kernels._largest(v, w, 1.0, True, parts),
+                                      numpy_kernels.largest_quotient(v, w, 1.0))
+    m = 2000
+    dn0, distance, force = rng.normal(0, 1e-11, m), rng.uniform(0.09, 0.11, m), rng.normal(0, 1, m)
+    out = np.empty(m, dtype=bool)
+    numba_kernels._penetrating(dn0, distance, 1e-10, out.view(np.uint8))
+    np.testing.assert_array_equal(out, numpy_kernels.penetrating(dn0, distance, 1e-10))
+    energy = np.empty(m)
+    numba_kernels._spring_energy(force, np.full(m, 3.0), energy)
+    np.testing.assert_array_equal(energy, numpy_kernels.spring_energy(force, 3.0))
