@@ -151,7 +151,8 @@ class ContactStage:
             active = (geom.dn0 >= 0.0) if active is None else active & (geom.dn0 >= 0.0)
         if active is not None and not np.all(active):
             geom, topo = geom.subset(active), self._subset(topo, active)
-        if np.array_equal(self._committed.keys, topo.keys):
+        keys = self._committed.keys
+        if keys is topo.keys or np.array_equal(keys, topo.keys):
             state = self._committed.next_step()
         else:
             state = self._committed.carry_over(topo.keys)

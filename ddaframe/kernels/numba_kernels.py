@@ -1541,6 +1541,21 @@ def spring_energy(force: np.ndarray, stiffness) -> np.ndarray:
 
 
 @_pjit
+def _strain_loads(modulus, strain, length, out):
+    for k in numba.prange(modulus.shape[0]):
+        out[k, 0] = out[k, 1] = out[k, 2] = 0.0
+        out[k, 3] = -2.0 * modulus[k] * strain[k] / length
+
+
+def strain_loads(modulus: np.ndarray, strain: np.ndarray, length: float) -> np.ndarray:
+    if not _long(4 * modulus.shape[0]):
+        return _numpy.strain_loads(modulus, strain, length)
+    out = np.empty((modulus.shape[0], 4))
+    _strain_loads(modulus, strain, float(length), out)
+    return out
+
+
+@_pjit
 def _count_non_finite(x):
     bad = 0
     for k in numba.prange(x.shape[0]):

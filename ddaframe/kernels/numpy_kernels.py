@@ -298,6 +298,14 @@ def spring_energy(force: np.ndarray, stiffness) -> np.ndarray:
     return 0.5 * force * force / stiffness
 
 
+def strain_loads(modulus: np.ndarray, strain: np.ndarray, length: float) -> np.ndarray:
+    """The elastic term's F (n, 4): -2 c eps / l in the strain column, 0 elsewhere (c the
+    discs' pi r^2 E / (1 - nu), eps their strains)."""
+    f = np.zeros((modulus.shape[0], 4))
+    f[:, 3] = -2.0 * modulus * strain / length
+    return f
+
+
 def all_finite(x) -> bool:
     """Whether every entry of x is finite."""
     return bool(np.isfinite(x).all())

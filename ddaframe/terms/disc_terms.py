@@ -133,8 +133,7 @@ class Elastic(_PerDisc):
             diag = np.zeros((c.shape[0], 4))
             diag[:, 3] = 2.0 * c / l**2
             return diag
-        f = np.zeros((c.shape[0], 4))
-        f[:, 3] = -2.0 * c * ctx.discs.strain[self._rows] / l
+        f = kernels.active().strain_loads(c, ctx.discs.strain[self._rows], l)     # -2 c eps / l
         return self._kept("_kept_k", (c, l), stiffness), f
 
     def energy(self, ctx, d):

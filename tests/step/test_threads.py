@@ -419,3 +419,12 @@ def test_the_largest_entries_on_the_pool_are_numpys(parts, bad):
     energy = np.empty(m)
     numba_kernels._spring_energy(force, np.full(m, 3.0), energy)
     np.testing.assert_array_equal(energy, numpy_kernels.spring_energy(force, 3.0))
+
+
+def test_the_strain_loads_on_the_pool_are_numpys():
+    from ddaframe.kernels import numpy_kernels
+    rng = np.random.default_rng(12)
+    c, eps = rng.uniform(1, 2, 3001), rng.normal(0, 1e-3, 3001)
+    out = np.empty((3001, 4))
+    numba_kernels._strain_loads(c, eps, 0.05, out)
+    np.testing.assert_array_equal(out, numpy_kernels.strain_loads(c, eps, 0.05))
