@@ -35,3 +35,21 @@ def test_the_page_says_what_the_ceiling_means(stream, verdict):
     text = report._ceiling_text(data)
     assert verdict in text and f"{stream:.2f} times" in text
     assert report._ceiling_text({}) == ""
+
+
+@pytest.mark.parametrize("speedup, fraction", [(1.6, "0.25"), (2.06, "< 0")])
+def test_a_speed_up_above_the_thread_count_gives_no_serial_fraction(speedup, fraction):
+    """Amdahl's f = (p / S - 1) / (p - 1) on p = 2 threads: 0.25 for S = 1.6; for S > p the
+    page names the noise (the one-thread runs against the size table's) and predicts nothing."""
+    row = {"discs": 159601, "threads": 2, "s_per_step_1": [0.0448] * 2, "s_per_step_n": [0.0448 / speedup] * 2,
+           "speedup": speedup, "identical": True,
+           "phases_1": dict.fromkeys(report.PHASES, 1.0), "phases_n": dict.fromkeys(report.PHASES, 0.5)}
+    data = {"kernels": "numba", "repeats": 5, "thread_runs": [row],
+            "runs": [{"kernels": "numba", "discs": 159601, "s_per_step": 0.0403}]}
+    text = "\n".join(report._threads_section(data))
+    line = next(x for x in text.splitlines() if x.startswith("| 159,601"))
+    assert f"| {fraction} |" in line
+    if speedup > 2:
+        assert line.endswith("| - |") and "took 44.8 ms/step where the same size took 40.3" in text
+    else:
+        assert "which no serial fraction gives" not in text and f"| {report.amdahl(0.25, 8):.2f} /" in line

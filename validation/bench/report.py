@@ -260,18 +260,29 @@ def _threads_section(data) -> list[str]:
     if not rows:
         return []
     cores = (8, 16, 64)
-    body = []
+    body, above = [], []
+    sized = {r["discs"]: r["s_per_step"] for r in _runs(data, data["kernels"])}
     for r in rows:
         t1 = sum(r["s_per_step_1"]) / len(r["s_per_step_1"])
         tn = sum(r["s_per_step_n"]) / len(r["s_per_step_n"])
-        f = min(max(serial_fraction(r["speedup"], r["threads"]), 0.0), 1.0)
+        f = serial_fraction(r["speedup"], r["threads"])
+        if f < 0.0:          # faster than the thread count allows: the machine's noise
+            above.append((r, t1))
         body.append([f"{r['discs']:,}", str(r["threads"]), f"{t1 * 1e3:.3g}", f"{tn * 1e3:.3g}",
                      f"{r['speedup']:.2f}",
                      " / ".join(f"{r['phases_1'][p] / r['phases_n'][p]:.2f}" if r["phases_n"][p] else "-"
                                 for p in PHASES),
-                     "yes" if r["identical"] else "NO", f"{f:.2f}",
-                     " / ".join(f"{amdahl(f, c):.2f}" for c in cores)])
+                     "yes" if r["identical"] else "NO", f"{min(f, 1.0):.2f}" if f >= 0.0 else "< 0",
+                     " / ".join(f"{amdahl(min(f, 1.0), c):.2f}" for c in cores) if f >= 0.0 else "-"])
     n = rows[0]["threads"]
+    noise = ""
+    for r, t1 in above:
+        ref = sized.get(r["discs"])
+        noise += (f" At {r['discs']:,} discs the speed-up is above {r['threads']}, which no serial fraction "
+                  f"gives: the one-thread runs of this section took {t1 * 1e3:.3g} ms/step"
+                  + (f" where the same size took {ref * 1e3:.3g} in the table above" if ref else "")
+                  + ", a slower phase of this shared machine, so no serial fraction or prediction is "
+                  "derived from it.")
     return ["## Threads", "",
             f"The sizes below run on one thread and on {n} threads (`--threads`; NUMBA_NUM_THREADS = {n}, "
             "every other thread variable 1) in alternating worker processes (1, N, 1, N), each the median of "
@@ -291,7 +302,7 @@ def _threads_section(data) -> list[str]:
             "rebuild (its cell search) and Python. *Serial fraction* f is "
             f"Amdahl's, from the measured speed-up S on p = {n}: f = (p / S - 1) / (p - 1); the expected "
             "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared)."
-            + _ceiling_text(data), "",
+            + noise + _ceiling_text(data), "",
             _md(["discs", "threads", "ms/step, 1 thread", f"ms/step, {n} threads", "speed-up",
                  "detection / assembly / solve / update speed-up", "identical", "serial fraction",
                  "expected speed-up on " + " / ".join(str(c) for c in cores) + " cores"], body), ""]
