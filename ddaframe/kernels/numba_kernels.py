@@ -1282,12 +1282,18 @@ def _diagonal_product_blocks(d, x, y):
         y[k] = d[k] * x[k]
 
 
+def _elementwise(kernel, short, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A new vector of a binary operation entry by entry: numpy's ``short`` on a short
+    vector, the pool's ``kernel(a, b, out)`` on a long one (the same bits)."""
+    if not _long(a.shape[0]):
+        return short(a, b)
+    out = np.empty_like(a)
+    kernel(a, b, out)
+    return out
+
+
 def diagonal_product(d: np.ndarray, x: np.ndarray) -> np.ndarray:
-    if not _long(x.shape[0]):
-        return d * x
-    y = np.empty_like(x)
-    _diagonal_product_blocks(d, x, y)
-    return y
+    return _elementwise(_diagonal_product_blocks, np.multiply, d, x)
 
 
 @_sums
@@ -1579,11 +1585,7 @@ def _difference(a, b, out):
 
 
 def difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    if not _long(a.shape[0]):
-        return a - b
-    out = np.empty_like(a)
-    _difference(a, b, out)
-    return out
+    return _elementwise(_difference, np.subtract, a, b)
 
 
 @_pjit
