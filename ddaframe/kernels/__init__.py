@@ -2,8 +2,10 @@
 
 ``numpy_kernels`` is the reference: plain array expressions, easy to read. ``numba_kernels``
 compiles the same arithmetic (one fused pass over the contacts instead of several array
-passes) when numba is installed (``pip install ddaframe[fast]``). Both give the same
-numbers up to the order of floating-point summation; tests/step/test_kernels.py checks it.
+passes) when numba is installed (``pip install ddaframe[fast]``), and calls the numpy form
+itself where numpy is as fast (short arrays of the element-wise kernels). Both give the
+same numbers up to the order of floating-point summation (the element-wise kernels and the
+searches: the same bits); tests/step/test_kernels.py and test_threads.py check it.
 
 The backend is chosen once: the environment variable ``DDAFRAME_KERNELS`` (``numpy`` or
 ``numba``) if set, else numba when it imports, else numpy. ``use(name)`` switches it.
