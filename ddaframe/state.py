@@ -86,10 +86,7 @@ class DiscState:
         A point rotates with the disc and follows its uniform strain:
         offset = (1 + eps) R(phi) reference_offset.
         """
-        c, s = np.cos(self.rotation[disc]), np.sin(self.rotation[disc])
-        scale = 1.0 + self.strain[disc]
-        ox, oy = reference_offset[:, 0], reference_offset[:, 1]
-        return np.stack([scale * (c * ox - s * oy), scale * (s * ox + c * oy)], axis=1)
+        return point_offsets(self.rotation, self.strain, disc, reference_offset)
 
     def reference_offset(self, disc: np.ndarray, point: np.ndarray) -> np.ndarray:
         """Inverse of attached_offset for points given in current coordinates."""
@@ -98,6 +95,15 @@ class DiscState:
         scale = 1.0 + self.strain[disc]
         ox, oy = off[:, 0], off[:, 1]
         return np.stack([(c * ox + s * oy) / scale, (-s * ox + c * oy) / scale], axis=1)
+
+
+def point_offsets(rotation, strain, disc: np.ndarray, reference_offset: np.ndarray) -> np.ndarray:
+    """(k, 2) current offsets (1 + eps) R(phi) o of points at reference offsets o (k, 2) on
+    discs ``disc`` of rotations phi and strains eps (``DiscState.attached_offset``)."""
+    c, s = np.cos(rotation[disc]), np.sin(rotation[disc])
+    scale = 1.0 + strain[disc]
+    ox, oy = reference_offset[:, 0], reference_offset[:, 1]
+    return np.stack([scale * (c * ox - s * oy), scale * (s * ox + c * oy)], axis=1)
 
 
 def displacement_matrix(offset: np.ndarray, length: float) -> np.ndarray:

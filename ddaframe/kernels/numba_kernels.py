@@ -1571,13 +1571,12 @@ def _count_non_finite(x):
 
 def all_finite(x) -> bool:
     if not _long(x.size):
-        return bool(np.isfinite(x).all())
+        return _numpy.all_finite(x)
     return _count_non_finite(np.ascontiguousarray(x).reshape(-1)) == 0
 
 
 # The solvers' element-wise passes of a long vector, on the pool (each entry's operation
-# alone: numpy's bits, which shorter vectors keep). Their largest entries stay numpy's: its
-# vectorised maximum on one thread beats a compiled loop that must keep NaN on two.
+# alone: numpy's bits, which shorter vectors keep; their largest entries: ``_largest``).
 @_pjit
 def _difference(a, b, out):
     for k in numba.prange(a.shape[0]):
@@ -1599,9 +1598,7 @@ def _positive_inverse(d, out):
 
 def positive_inverse(d: np.ndarray) -> np.ndarray | None:
     if not _long(d.shape[0]):
-        if not (d.min(initial=np.inf) > 0.0 and d.max(initial=0.0) < np.inf):
-            return None
-        return 1.0 / d
+        return _numpy.positive_inverse(d)
     out = np.empty_like(d)
     return out if _positive_inverse(d, out) else None
 
@@ -1640,15 +1637,9 @@ def _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, y, full_x, 
 
 @_jit
 def _largest_abs(v):
-    """np.abs(v).max(initial=0.0), NaN propagated as numpy does."""
-    m = 0.0
-    for k in range(v.shape[0]):
-        a = abs(v[k])
-        if a > m or a != a:
-            m = a
-            if a != a:
-                break
-    return m
+    """np.abs(v).max(initial=0.0), NaN propagated as numpy does (one run of ``_largest``)."""
+    m = _run_largest(v, v, 0, v.shape[0], False)
+    return m if m != m or m > 0.0 else 0.0
 
 
 @_jit

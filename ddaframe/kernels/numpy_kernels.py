@@ -113,10 +113,8 @@ def spring_points(position, rotation, strain, disc, reference_offset, anchor, re
     """Fixed springs' points on discs ``disc`` (k,) at ``reference_offset`` (k, 2): their
     current offsets (1 + eps) R(phi) reference_offset (``DiscState.attached_offset``) and
     stretches w0 = p - anchor (0 where not ``restoring``), both (k, 2)."""
-    c, s = np.cos(rotation[disc]), np.sin(rotation[disc])
-    scale = 1.0 + strain[disc]
-    ox, oy = reference_offset[:, 0], reference_offset[:, 1]
-    offset = np.stack([scale * (c * ox - s * oy), scale * (s * ox + c * oy)], axis=1)
+    from ..state import point_offsets
+    offset = point_offsets(rotation, strain, disc, reference_offset)
     w = position[disc] + offset - anchor
     return offset, np.where(restoring[:, None], w, 0.0)
 

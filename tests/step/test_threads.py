@@ -297,7 +297,7 @@ def test_the_solvers_vector_passes_on_the_pool_are_numpys(case):
 
 
 @pytest.mark.parametrize("predicting", [False, True])
-def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
+def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting, monkeypatch):
     """The normal spring's judgement, response and force, the two linear laws' contact-frame
     terms, the friction force, the predictor and the finiteness test, element by element
     on the pool: numpy's bits (touching contacts, locked ones, per-contact stiffnesses,
@@ -313,50 +313,42 @@ def test_the_linear_laws_kernels_on_the_pool_are_numpys(predicting):
     dz[5, 0] = np.nan
     locked, closed, judged_open, slipping = (rng.random(m) < p for p in (0.1, 0.5, 0.2, 0.3))
     kp, sign = rng.uniform(1.0, 2.0, m), np.where(rng.random(m) < 0.5, -1.0, 1.0)
-    big = numba_kernels.PARALLEL_CONTACTS
-    monkey = {"_parts": lambda size: 3}
-    saved = {k: getattr(numba_kernels, k) for k in monkey}
-    try:
-        for k, v in monkey.items():
-            setattr(numba_kernels, k, v)
-        for stiffness in (kp, 1.5):
-            a = numba_kernels.normal_judge(dn0, dz, distance, 1e-10, locked, closed, judged_open, predicting)
-            b = numpy_kernels.normal_judge(dn0, dz, distance, 1e-10, locked, closed, judged_open, predicting)
-            for x, y in zip(a, b):
-                assert (x is None) == (y is None)
-                if x is not None:
-                    np.testing.assert_array_equal(x, y)
-            touching = b[2]
-            for x, y in zip(numba_kernels.normal_response(stiffness, closed, touching, dn0),
-                            numpy_kernels.normal_response(stiffness, closed, touching, dn0)):
+    # the pool's forms on a scene's worth of contacts, whatever their count and the pool's size
+    monkeypatch.setattr(numba_kernels, "_parts", lambda size: 3)
+    for stiffness in (kp, 1.5):
+        a = numba_kernels.normal_judge(dn0, dz, distance, 1e-10, locked, closed, judged_open, predicting)
+        b = numpy_kernels.normal_judge(dn0, dz, distance, 1e-10, locked, closed, judged_open, predicting)
+        for x, y in zip(a, b):
+            assert (x is None) == (y is None)
+            if x is not None:
                 np.testing.assert_array_equal(x, y)
-            _, force0, tangent = numpy_kernels.normal_response(stiffness, closed, touching, dn0)
-            c0, f0 = rng.normal(0, 1, (m, 2, 2)), rng.normal(0, 1, (m, 2))     # the earlier laws' sums
-            outs = []
-            for mod in (numba_kernels, numpy_kernels):
-                c, f = c0.copy(), f0.copy()
-                mod.add_normal_frame(stiffness, closed, dn0, c, f)
-                mod.add_slip_stick_frame(stiffness, 0.5, 0.5, closed, slipping, sign, force0, tangent, c, f)
-                outs.append((c, f))
-            for x, y in zip(*outs):
-                np.testing.assert_array_equal(x, y)
-            np.testing.assert_array_equal(numba_kernels.normal_force(stiffness, closed, dn0, dz),
-                                          numpy_kernels.normal_force(stiffness, closed, dn0, dz))
-            force0[7] = -force0[7] - 1.0              # a contact pulled apart: no friction
-            np.testing.assert_array_equal(
-                numba_kernels.friction_force(stiffness, 0.25, closed, slipping, sign, force0, tangent, dz),
-                numpy_kernels.friction_force(stiffness, 0.25, closed, slipping, sign, force0, tangent, dz))
-        rate, accel = rng.normal(0, 1, (m, 4)), rng.normal(0, 1, (m, 4))
-        np.testing.assert_array_equal(numba_kernels._count_non_finite(rate.reshape(-1)), 0)
-        rate[11, 2] = np.inf
-        assert not numba_kernels.all_finite(rate) and numba_kernels._count_non_finite(rate.reshape(-1)) == 1
-        out = np.empty_like(rate)
-        numba_kernels._predicted_increments(rate, accel, 1e-4, 0.5 * 1e-4 * 1e-4, out)
-        np.testing.assert_array_equal(out, numpy_kernels.predicted_increments(rate, accel, 1e-4))
-    finally:
-        for k, v in saved.items():
-            setattr(numba_kernels, k, v)
-    assert m < big            # (the pool's form was forced above; a real scene needs more contacts)
+        touching = b[2]
+        for x, y in zip(numba_kernels.normal_response(stiffness, closed, touching, dn0),
+                        numpy_kernels.normal_response(stiffness, closed, touching, dn0)):
+            np.testing.assert_array_equal(x, y)
+        _, force0, tangent = numpy_kernels.normal_response(stiffness, closed, touching, dn0)
+        c0, f0 = rng.normal(0, 1, (m, 2, 2)), rng.normal(0, 1, (m, 2))     # the earlier laws' sums
+        outs = []
+        for mod in (numba_kernels, numpy_kernels):
+            c, f = c0.copy(), f0.copy()
+            mod.add_normal_frame(stiffness, closed, dn0, c, f)
+            mod.add_slip_stick_frame(stiffness, 0.5, 0.5, closed, slipping, sign, force0, tangent, c, f)
+            outs.append((c, f))
+        for x, y in zip(*outs):
+            np.testing.assert_array_equal(x, y)
+        np.testing.assert_array_equal(numba_kernels.normal_force(stiffness, closed, dn0, dz),
+                                      numpy_kernels.normal_force(stiffness, closed, dn0, dz))
+        force0[7] = -force0[7] - 1.0              # a contact pulled apart: no friction
+        np.testing.assert_array_equal(
+            numba_kernels.friction_force(stiffness, 0.25, closed, slipping, sign, force0, tangent, dz),
+            numpy_kernels.friction_force(stiffness, 0.25, closed, slipping, sign, force0, tangent, dz))
+    rate, accel = rng.normal(0, 1, (m, 4)), rng.normal(0, 1, (m, 4))
+    np.testing.assert_array_equal(numba_kernels._count_non_finite(rate.reshape(-1)), 0)
+    rate[11, 2] = np.inf
+    assert not numba_kernels.all_finite(rate) and numba_kernels._count_non_finite(rate.reshape(-1)) == 1
+    out = np.empty_like(rate)
+    numba_kernels._predicted_increments(rate, accel, 1e-4, 0.5 * 1e-4 * 1e-4, out)
+    np.testing.assert_array_equal(out, numpy_kernels.predicted_increments(rate, accel, 1e-4))
 
 
 def test_the_disc_passes_on_the_pool_are_numpys():

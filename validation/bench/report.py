@@ -297,9 +297,8 @@ def _threads_section(data) -> list[str]:
             "the list into runs of whole discs, the searches take each run's largest and then the runs' in "
             "order, and the reductions sum fixed blocks, so that the results are the same to the bit for "
             "every thread count (*identical*: the four runs' end states have one SHA-256). The rest of the "
-            "step runs on one thread: numpy's reductions that set reported numbers (the energy check's sums, "
-            "the solver's largest entries and norm bound), the other laws' array code, the Verlet list's "
-            "rebuild (its cell search) and Python. *Serial fraction* f is "
+            "step runs on one thread: numpy's sums that set reported numbers (the energy check's), the other "
+            "laws' array code, the Verlet list's rebuild (its cell search) and Python. *Serial fraction* f is "
             f"Amdahl's, from the measured speed-up S on p = {n}: f = (p / S - 1) / (p - 1); the expected "
             "speed-up on more cores is 1 / (f + (1 - f) / p), an upper bound (memory bandwidth is shared)."
             + noise + _ceiling_text(data), "",
