@@ -41,7 +41,22 @@ def cmd_check(args) -> int:
           + (f", installed plugin terms: {', '.join(installed)}" if installed else "")
           + (f", probes: {', '.join(p.name for p in s.probes)}" if s.probes else "")
           + "".join(f", {x}" for x in _uses(model)))
+    if args.explicit_limit:
+        print(_explicit_limit(model))
     return 0
+
+
+def _explicit_limit(model) -> str:
+    """The central-difference limit of the scene's initial state and where its dt is."""
+    from .spectrum import critical_time_step
+    limit, dt = critical_time_step(model), model.scene.dt
+    where = ("nothing in the scene is stiff" if limit == float("inf") else
+             f"explicit limit 2 / omega_max = {limit:.3g} s; dt={dt:g} is {dt / limit:.3g} times it "
+             f"(omega_max dt = {2.0 * dt / limit:.3g})")
+    return (f"{where} (the initial state linearised: every candidate pair closed with its linear "
+            "springs, every stick spring sticking; central_difference needs dt below the limit, "
+            "trapezoidal omega_max dt well below 1; shi, generalized_alpha and conserving are not "
+            "bound by it)")
 
 
 def _uses(model) -> list[str]:
@@ -491,6 +506,9 @@ def build_parser() -> argparse.ArgumentParser:
     pl.set_defaults(func=cmd_plot)
     c = sub.add_parser("check", help="validate a scene without running it")
     c.add_argument("scene")
+    c.add_argument("--explicit-limit", action="store_true",
+                   help="also print the explicit (central-difference) limit 2 / omega_max of the initial "
+                        "state and where dt is against it (an eigenvalue problem: seconds for a large scene)")
     c.set_defaults(func=cmd_check)
     pk = sub.add_parser("pack", help="deposit a scene's discs under gravity until they settle and "
                                      "write them as a disc file ({file: ...} in a scene; "

@@ -2,7 +2,8 @@
 
 * ``step_matrix(model)``: the implicit step matrix K of the current state (every step
   term, the inertia term included, plus the contact laws with every candidate pair judged
-  closed), the matrix the Newmark integrators solve;
+  closed), the matrix the Newmark integrators solve, on the unknowns they solve for
+  (``free_unknowns``: a rigid disc's strain and a prescribed disc's motion are not modes);
 * ``condition_estimate(matrix)``: its 2-norm condition number;
 * ``max_frequency(model)``: omega_max = sqrt(largest eigenvalue of (M S)^-1 K_stiff), with
   K_stiff the step matrix without the inertia (and viscosity) term; the explicit
@@ -31,13 +32,25 @@ NON_STIFFNESS = ("inertia", "viscosity")
 
 
 def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
-    """The implicit step matrix (4n x 4n, CSR) of the model's current state.
+    """The implicit step matrix (CSR) of the model's current state, on the unknowns the
+    solver finds (all 4n, less those a scene prescribes: a rigid disc's strain, a disc
+    with a prescribed motion; ``free_unknowns``).
 
     Every step term of the model (inertia at ``dt``, default the model's dt, with the
     integrator's beta) and every contact law, with all candidate pairs closed: pairs that
     overlap or whose gap is below the contact stage's search distance at ``dt``. Terms
     named in ``exclude`` are left out.
     """
+    return _step_system(model, dt, exclude)[0]
+
+
+def free_unknowns(model, dt: float | None = None) -> np.ndarray:
+    """Flat indices (into the 4n unknowns) of the rows and columns of ``step_matrix``."""
+    return _step_system(model, dt, (), assemble=False)[1]
+
+
+def _step_system(model, dt, exclude, assemble: bool = True):
+    """(step_matrix or None, its unknowns' flat indices into the 4n)."""
     s = model.state
     dt = model.dt if dt is None else float(dt)
     stage = model.contact_stage
@@ -56,9 +69,10 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
             system = stage.system(system, ctx, exclude=exclude)
         walls = stage.wall_increments if stage is not None else None
         constraint = model.kinematics.step(model.time, model.time + dt, walls)
+        free = np.arange(4 * s.count)
         if constraint is not None:          # prescribed unknowns (walls, rigid strains) are not modes
-            system = constraint.reduce(system)
-        return system.assembled().tocsr()
+            system, free = constraint.reduce(system), constraint.free
+        return (system.assembled().tocsr() if assemble else None), free
     finally:
         model.load_state_dict(saved)
 
@@ -94,13 +108,14 @@ def condition_estimate(matrix) -> float:
     return float("inf") if lo == 0.0 else hi / lo
 
 
-def max_frequency(model) -> float:
+def max_frequency(model, exclude=()) -> float:
     """Highest natural frequency omega_max (rad/s) of the linearised model at its current
     state: sqrt of the largest eigenvalue of (M S)^-1 K_stiff, where K_stiff is the step
     matrix without the inertia and viscosity terms (touching contacts closed, see
-    ``step_matrix``) and M S the inertia term's diagonal mass."""
-    k = step_matrix(model, exclude=NON_STIFFNESS)
-    m = model.state.mass_diagonal().reshape(-1)
+    ``step_matrix``) and M S the inertia term's diagonal mass. ``exclude``: more terms or
+    contact laws (registry names) left out of K_stiff."""
+    k, free = _step_system(model, None, NON_STIFFNESS + tuple(exclude))
+    m = model.state.mass_diagonal().reshape(-1)[free]
     w = 1.0 / np.sqrt(m)
     scaled = sp.diags(w) @ k @ sp.diags(w)          # M^-1/2 K M^-1/2: symmetric, same spectrum
     n = scaled.shape[0]
@@ -112,13 +127,15 @@ def max_frequency(model) -> float:
     return float(np.sqrt(max(lam, 0.0)))
 
 
-def critical_time_step(model) -> float:
-    """The central-difference stability limit dt_crit = 2 / omega_max (inf when nothing is stiff)."""
-    w = max_frequency(model)
+def critical_time_step(model, exclude=()) -> float:
+    """The central-difference stability limit dt_crit = 2 / omega_max (inf when nothing is
+    stiff); ``exclude`` as ``max_frequency``'s."""
+    w = max_frequency(model, exclude)
     return float("inf") if w == 0.0 else 2.0 / w
 
 
 def mass_condition(model) -> float:
-    """Condition number of the diagonal M S: the only "system" central differences solve."""
-    m = model.state.mass_diagonal().reshape(-1)
+    """Condition number of the diagonal M S (of the unknowns the solver finds): the only
+    "system" central differences solve."""
+    m = model.state.mass_diagonal().reshape(-1)[free_unknowns(model)]
     return float(m.max() / m.min())

@@ -274,6 +274,17 @@ def explicit_limit(scene_path) -> float:
     return spectrum.critical_time_step(Model.from_yaml(scene_path))
 
 
+def _stiff_limits(stiff: dict) -> str:
+    """The stiff rockfall's explicit limits, as its JSON has them."""
+    lim = stiff.get("explicit_limits")
+    if lim is None:
+        return "explicit limit not recorded"
+    return (f"explicit limit of its contacts {lim['frozen']:.2g} s (2 / omega_max with every stick spring "
+            "sticking, `validation/bench/lammps_scene.py`'s `explicit_limits`: the rotation mode of the bed, "
+            f"4 sqrt(ks / m), is the fastest; with the normal springs alone, {lim['frozen_normal']:.2g} s), "
+            f"{lim['scene']:.2g} s with the discs' strain modes")
+
+
 def _setting(run) -> str:
     if not run:
         return "not reached"
@@ -469,7 +480,7 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
     if stiff is not None:
         out += ["**The stiff rockfall** (the shared `rockfall_case1_rigid_stiff.yaml`: 401 rigid discs, "
                 "contact springs 1e8, `cundall_strack`, rock at 10 m/s; the rock's rebound "
-                "displacement at 25 ms; explicit limit about 1.2e-5 s; reference "
+                "displacement at 25 ms; " + _stiff_limits(stiff) + "; reference "
                 f"{stiff['reference']:.5f} m, the mean of `trapezoidal` and `generalized_alpha` at dt "
                 "5e-6). `python -m ddaframe_validation.stiff_rockfall "
                 "validation/scenes/rockfall_case1_rigid_stiff.yaml --json docs/stiff_rockfall.json` "

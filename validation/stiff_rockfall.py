@@ -3,7 +3,7 @@ converged run, with steps and wall time.
 
     python -m ddaframe_validation.stiff_rockfall SCENE.yaml [--runs shi:1e-4,generalized_alpha:3e-5,...]
         [--tolerances generalized_alpha@1e-2,...] [--reference trapezoidal:5e-6,generalized_alpha:5e-6]
-        [--set KEY=VALUE ...]
+        [--set KEY=VALUE ...] [--repeats 3]
 
 SCENE is the rigid-disc rockfall Case 1 with stiff contacts (the shared
 rockfall_case1_rigid_stiff.yaml: 401 discs, springs 1e8, the cundall_strack law, rock of
@@ -13,7 +13,8 @@ with error-controlled steps (``time.tolerance``, first step 1e-4 s, no output ti
 between to land on). The reference is the mean of the reference runs (their spread says
 how far they are converged). ``--set`` changes the scene of every run, as ``ddaframe run
 --set`` does. One thread; a run that stops on a health check is reported with its
-step and check. Prints a Markdown table.
+step and check. Every run is made ``--repeats`` times in turn and its median wall time
+kept (``ddaframe_validation.repeats``). Prints a Markdown table.
 """
 from __future__ import annotations
 
@@ -95,30 +96,42 @@ def main(argv=None) -> int:
                    help="error-controlled runs, integrator@tolerance, comma-separated")
     p.add_argument("--reference", default="trapezoidal:5e-6,generalized_alpha:5e-6")
     p.add_argument("--json", help="also write the runs and the reference as JSON here")
+    p.add_argument("--repeats", type=int, default=3,
+                   help="repeats of every run, made in turn; each run's median wall time is kept "
+                        "(validation/repeats.py; default 3)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="change the scene of every run (repeatable), e.g. contact.newton.round_tolerance=1e-3")
     a = p.parse_args(argv)
     from ddaframe.errors import SceneError
     from ddaframe.scene.overrides import parse_assignment
+    if a.repeats < 1:
+        p.error(f"--repeats: {a.repeats} is not a number of repeats; allowed: an integer >= 1")
+    from .repeats import round_robin
     try:
         extra = [parse_assignment(text) for text in a.set]
-        refs = [run(a.scene, *spec, extra=extra) for spec in _pairs(a.reference)]
+        run(a.scene, *_pairs(a.reference)[0], extra=extra + [("time.end", FIRST_DT)])  # (checks the
+        # assignments on one step before anything is timed, and loads the kernels)
     except SceneError as exc:         # (a bad value stops the first run, before any output)
         p.error(str(exc))
+    specs = _pairs(a.reference) + _pairs(a.runs) + _pairs(a.tolerances)
+    done = round_robin([lambda spec=spec: run(a.scene, *spec, extra=extra) for spec in specs], a.repeats,
+                       same=("steps", "rejected", "uy", "stopped"))
+    refs, rows = done[:len(_pairs(a.reference))], done[len(_pairs(a.reference)):]
     good = [r["uy"] for r in refs if not r["stopped"]]
     if not good:
         print("every reference run stopped", file=sys.stderr)
         return 3
     reference = sum(good) / len(good)
-    rows = [run(a.scene, *spec, extra=extra) for spec in _pairs(a.runs) + _pairs(a.tolerances)]
     used = ", ".join(f"{r['integrator']} dt {r['dt']:g}: {r['uy']:.5f}" for r in refs)
     print(f"reference: {reference:.5f} m (mean of {used})\n")
     print(table(rows + refs, reference))
     if a.json:
         import json
         with open(a.json, "w") as f:
+            from .bench.lammps_scene import explicit_limits
             json.dump({"scene": "rockfall_case1_rigid_stiff.yaml", "reference": reference,
-                       "reference_runs": refs, "runs": rows}, f, indent=1)
+                       "reference_runs": refs, "runs": rows,
+                       "explicit_limits": explicit_limits(a.scene, extra)}, f, indent=1)
             f.write("\n")
     return 0
 

@@ -422,6 +422,30 @@ def test_terms_json_gives_the_declared_metadata():
     assert terms["fixed_spring"]["parameters"].keys() == {"stiffness", "anchor"}
 
 
+def test_check_prints_the_explicit_limit_when_asked(tmp_path):
+    # one rigid disc tied at its centre by a fixed spring k: omega_max = sqrt(k / m), the
+    # limit 2 / omega_max; printed to 3 significant digits (relative rounding <= 5e-3)
+    import math
+    import re
+    k, rho, r = 1.0e6, 2.0, 0.5
+    scene = {"time": {"dt": 1e-3, "steps": 1},
+             "materials": {"rock": {"density": rho, "young": 1e9, "poisson": 0.3, "rigid": True}},
+             "discs": [{"center": [0.0, 0.0], "radius": r, "material": "rock"}],
+             "fixed_springs": [{"disc": 0, "stiffness": k}]}
+    path = write_scene(tmp_path, scene)
+    plain = run_cli("check", path)
+    assert plain.returncode == 0 and len(plain.stdout.splitlines()) == 1
+    proc = run_cli("check", path, "--explicit-limit")
+    assert proc.returncode == 0, proc.stderr
+    ok, limit_line = proc.stdout.splitlines()
+    assert ok == plain.stdout.strip()
+    expected = 2.0 / math.sqrt(k / (rho * math.pi * r * r))
+    printed = float(re.search(r"2 / omega_max = ([0-9.e+-]+) s", limit_line).group(1))
+    assert printed == pytest.approx(expected, rel=5e-3)
+    ratio = float(re.search(r"is ([0-9.e+-]+) times it", limit_line).group(1))
+    assert ratio == pytest.approx(1e-3 / expected, rel=5e-3)
+
+
 def test_check_scene_with_a_plugin_file(tmp_path):
     data = small_scene()
     data["contact"]["shear"] = {"law": "cundall_strack", "friction": 0.5}

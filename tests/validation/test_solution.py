@@ -121,3 +121,29 @@ def test_importing_the_benchmark_leaves_the_environment_alone():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().splitlines()[-1] == "True"
+
+
+def test_explicit_limits_of_the_scene_and_of_lammps_model_of_it(tmp_path):
+    # two touching discs, the first tied by a fixed spring Kf at its centre: LAMMPS freezes
+    # it, so its model is one free rigid disc on the normal spring kn (and the stick spring
+    # ks, which turns it: a contact point at r moves by u_t + r phi with I = m r^2 / 2, so
+    # the tangential mode has omega^2 = ks (1 / m + r^2 / I) = 3 ks / m); the scene as
+    # ddaframe runs it has the spring's and the discs' strain modes besides
+    import yaml
+    from ddaframe_validation.bench import lammps_scene
+    kn, ks, kf = 1.0e6, 4.0e5, 1.0e8
+    scene = {"time": {"dt": 1e-4, "steps": 1},
+             "materials": {"sand": {"density": RHO, "young": 1e9, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": R, "material": "sand"},
+                       {"center": [2 * R, 0.0], "radius": R, "material": "sand"}],
+             "fixed_springs": [{"disc": 0, "stiffness": kf}],
+             "contact": {"normal": {"stiffness": kn},
+                         "shear": {"law": "cundall_strack", "stiffness": ks, "friction": 0.5}}}
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    mass = RHO * math.pi * R * R
+    lim = lammps_scene.explicit_limits(path)
+    # exact up to the dense eigensolver's round-off (a few ulp of the largest eigenvalue)
+    assert lim["frozen"] == pytest.approx(2.0 / math.sqrt(max(kn, 3.0 * ks) / mass), rel=1e-12)
+    assert lim["frozen_normal"] == pytest.approx(2.0 / math.sqrt(kn / mass), rel=1e-12)
+    assert lim["scene"] < lim["frozen"]       # the spring kf on disc 0 is far stiffer

@@ -38,6 +38,33 @@ def frozen_mask(model) -> np.ndarray:
     return mask
 
 
+def frozen_model_sets(model) -> list[tuple[str, object]]:
+    """The scene changes (``Model.from_yaml``'s ``sets``) that make ddaframe's scene the
+    model LAMMPS runs of it: every material rigid (no strain unknown), the fixed springs
+    removed and the discs that carried them held at rest by a prescribed motion (frozen)."""
+    sets = [(f"materials.{name}.rigid", True) for name in model.scene.materials.names]
+    frozen = np.flatnonzero(frozen_mask(model))
+    if frozen.size:
+        held = [{"discs": frozen.tolist(), "velocity": [0.0, 0.0]}]
+        sets += [("fixed_springs", None), ("prescribed_motion", list(model.scene.raw.get("prescribed_motion") or []) + held)]
+    return sets
+
+
+def explicit_limits(path, sets=()) -> dict:
+    """The central-difference limits 2 / omega_max (``ddaframe.spectrum.critical_time_step``:
+    the initial state linearised, every candidate pair closed with its linear springs, so
+    every stick spring sticking) of the scene at ``path`` with ``sets``: ``scene``, as
+    ddaframe runs it (its fixed springs and its discs' strains among the modes), and
+    ``frozen``, of LAMMPS's model of it (``frozen_model_sets``), the limit of the contacts,
+    and ``frozen_normal``, of that model's normal springs alone (the shear law left out)."""
+    from ddaframe import Model, spectrum
+    model = Model.from_yaml(path, list(sets))
+    frozen = Model.from_yaml(path, list(sets) + frozen_model_sets(model))
+    shear = model.scene.contact.shear
+    return {"scene": spectrum.critical_time_step(model), "frozen": spectrum.critical_time_step(frozen),
+            "frozen_normal": spectrum.critical_time_step(frozen, () if shear is None else (shear.law,))}
+
+
 def contact_parameters(model) -> tuple[float, float, float]:
     """(k_n, k_t, mu) of the scene's linear contact laws (k_t = mu = 0 without a shear law)."""
     c = model.scene.contact

@@ -31,7 +31,9 @@ of each is its time to solution.
 Timing: one thread; only the run is timed (LAMMPS: after ``run 0``; ddaframe: after the
 model is built and the compiled kernels are loaded by a warm-up). The checks of the
 quasi-static runs are inside the timed loop for both codes; each settling run is repeated
-``SETTLE_REPEATS`` times and its median wall time kept, for both codes.
+``SETTLE_REPEATS`` times and its median wall time kept, for both codes; a dynamic run shorter
+than ``DYNAMIC_REPEAT_BELOW`` seconds is made ``DYNAMIC_REPEATS`` times, the case's runs in
+turn, and its median wall time kept.
 
     python -m ddaframe_validation.bench.solution [--cases settle,rockfall_stiff,column_soft,column_stiff]
         [--json FILE] [--doc FILE] [--quick]
@@ -64,6 +66,13 @@ SETTLE_LAMMPS_MAX_STEPS = 200_000
 #: varies by 10 to 20 % between repeats (three single-run campaigns of the 400-disc bed
 #: with springs 1e8 gave ddaframe 2.19 to 2.69 ms and LAMMPS 6.95 to 7.26 ms)
 SETTLE_REPEATS = 5
+#: the dynamic cases' runs shorter than DYNAMIC_REPEAT_BELOW seconds (the candidates for
+#: the cheapest run within the error; the long ones are far from it) are made
+#: DYNAMIC_REPEATS times in turn and their median wall time kept (validation/repeats.py):
+#: single runs moved the soft column's ratio from 13.5 to 15.2 between two campaigns of
+#: the same build, and the stiff rockfall's adaptive-to-fixed ratio from 2.1 to 2.4
+DYNAMIC_REPEATS = 3
+DYNAMIC_REPEAT_BELOW = 5.0
 
 
 @dataclass(frozen=True)
@@ -93,14 +102,17 @@ CASES = {
         (8e-4, 4e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5),
         "20 x 20 column collapse, contact springs 1e4, rigid discs, fixed springs 1e6 (100 x the contact "
         "spring, as in the stiff scene), 0.4 s; mean x displacement of the column", fixed_springs=1.0e6,
-        note="The contacts' omega dt is about 1 at dt 8e-4 here (kn 1e4 on discs of 0.014 t), where "
+        note="The normal springs' omega dt is about 1 at dt 8e-4 here (kn 1e4 on discs of 0.014 t; the "
+             "stick springs' rotation mode, which sets the explicit limit above, is faster: every disc of the "
+             "lattice turning the same way stretches each of its four stick springs by 2 r phi, "
+             "omega = 4 sqrt(ks / m) with I = m r^2 / 2), where "
              "`trapezoidal`, which damps nothing, is stable and second order, and where "
              "`generalized_alpha` (rho_infinity 0) damps the collisions and shortens the runout "
              "(docs/accuracy.md advises `trapezoidal` only where every contact's omega dt is well below 1; "
              "at about 1 these runs stayed stable). "
-             "At dt 1.6e-3 the trapezoidal runout is short too. The explicit limit 2 / omega is about "
-             "1.7e-3 s, so the implicit step is not longer than LAMMPS's could be: what is left is the "
-             "cost of a step."),
+             "At dt 1.6e-3 the trapezoidal runout is short too. The implicit step within the error is "
+             "not much longer than an explicit one can be (the explicit limit above): what is left is "
+             "the cost of a step."),
     "column_stiff": Case(
         "column_stiff", "column_collapse_stiff.yaml", (), 0.4, "column_mean_x", 0.05,
         (("generalized_alpha", 1e-4, None), ("generalized_alpha", 1e-4, 1e-2),
@@ -108,7 +120,8 @@ CASES = {
         (1e-5, 5e-6, 2e-6, 1e-6, 5e-7),
         "20 x 20 column collapse, contact springs 1e8 (the shared scene), 0.4 s; mean x displacement of the column",
         note="The collapse is a cascade of collisions between undamped contacts (no contact damping: "
-             "elastic in LAMMPS) with omega dt of about 12 at dt 1e-4 and 1.2 at 1e-5, so its runout "
+             "elastic in LAMMPS) whose normal springs have omega dt of about 12 at dt 1e-4 and 1.2 at 1e-5 "
+             "(their stick springs' rotation mode, the explicit limit above, is faster), so its runout "
              "depends on how each scheme treats a collision it does not resolve. `generalized_alpha` "
              "(rho_infinity 0) damps those modes, which makes the collisions inelastic: its runout is "
              "short at every dt of the ladder, still well short at dt 1e-5 (LAMMPS's coarsest step). "
@@ -136,14 +149,19 @@ def _quantity(kind: str, x0: np.ndarray, x: np.ndarray, group: np.ndarray, radiu
     return float(x[rock, 1] - x0[rock, 1])
 
 
-def _model(case: Case, extra=()):
-    from ddaframe import Model
+def _sets(case: Case) -> list:
+    """The case's changes of its shared scene."""
     sets = list(case.sets)
     if case.fixed_springs is not None:
         import yaml
         springs = yaml.safe_load((SHARED / case.scene).read_text())["fixed_springs"]
         sets.append(("fixed_springs", [dict(f, stiffness=case.fixed_springs) for f in springs]))
-    return Model.from_yaml(SHARED / case.scene, sets + list(extra))
+    return sets
+
+
+def _model(case: Case, extra=()):
+    from ddaframe import Model
+    return Model.from_yaml(SHARED / case.scene, _sets(case) + list(extra))
 
 
 def _warm_up() -> None:
@@ -221,28 +239,32 @@ def time_to_solution(runs: list[dict], reference: float, error: float) -> dict |
 
 
 def dynamic_case(case: Case, quick: bool, log) -> dict:
+    from ..repeats import round_robin
     dts = case.lammps
-    lmp_runs = []
-    for dt in dts:
-        r = lammps_run(case, dt)
-        lmp_runs.append(r)
-        log(f"  lammps dt {dt:g}: {r['steps']} steps {r['wall_s']:.2f} s  value {r['value']}")
+    specs = case.ddaframe[:2] if quick else case.ddaframe
+
+    def logged(text, r):
+        log(f"  {text}: {r['steps']} steps {r['wall_s']:.2f} s"
+            + (f" rounds {r['rounds_per_step']:.2f}" if "rounds_per_step" in r else "") + f" value {r['value']}")
+        return r
+    calls = ([lambda dt=dt: logged(f"lammps dt {dt:g}", lammps_run(case, dt)) for dt in dts]
+             + [lambda i=i, dt=dt, tol=tol: logged(f"ddaframe {i} dt {dt:g} tol {tol}", ddaframe_run(case, i, dt, tol))
+                for i, dt, tol in specs])
+    runs = round_robin(calls, DYNAMIC_REPEATS, same=("steps", "value", "stopped"),
+                       rerun=lambda first: first["wall_s"] < DYNAMIC_REPEAT_BELOW)
+    lmp_runs, dda_runs = runs[:len(dts)], runs[len(dts):]
     refs = [r["value"] for r in lmp_runs[-2:] if r["value"] is not None]
     reference = float(np.mean(refs))
     spread = float(abs(refs[0] - refs[-1]) / abs(reference)) if len(refs) == 2 else math.nan
-    dda_runs = []
-    for integrator, dt, tol in (case.ddaframe[:2] if quick else case.ddaframe):
-        r = ddaframe_run(case, integrator, dt, tol)
-        dda_runs.append(r)
-        log(f"  ddaframe {integrator} dt {dt:g} tol {tol}: {r['steps']} steps {r['wall_s']:.2f} s "
-            f"rounds {r['rounds_per_step']:.2f} value {r['value']}")
     for r in lmp_runs + dda_runs:
         r["error"] = (None if r["value"] is None else (r["value"] - reference) / abs(reference))
     # LAMMPS's reference runs are not candidates for its own time to solution
     best_l = time_to_solution(lmp_runs[:-2], reference, case.error)
     best_d = time_to_solution(dda_runs, reference, case.error)
+    from .lammps_scene import explicit_limits
     return {"case": case.name, "description": case.description, "stated_error": case.error,
             "reference": reference, "reference_spread": spread, "reference_dts": list(dts[-2:]),
+            "explicit_limits": explicit_limits(SHARED / case.scene, _sets(case)),
             "lammps": lmp_runs, "ddaframe": dda_runs, "best_lammps": best_l, "best_ddaframe": best_d,
             "ratio": (best_d["wall_s"] / best_l["wall_s"]) if best_l and best_d else None}
 
@@ -414,6 +436,13 @@ def page(data: dict) -> str:
                    f"Reference: {c['reference']:.5g} (mean of LAMMPS at dt {c['reference_dts'][0]:g} "
                    f"and {c['reference_dts'][1]:g}; they differ by {100 * c['reference_spread']:.2g} %).", "",
                    "| run | steps | rounds / step | wall s | value | error |", "|---|---|---|---|---|---|"]
+        if c.get("explicit_limits"):
+            detail += [_limits_text(c), ""]
+        repeated = [len(r["walls"]) for r in c["lammps"] + c["ddaframe"] if len(r.get("walls", ())) > 1]
+        if repeated:
+            detail += [f"Wall times of the runs under {DYNAMIC_REPEAT_BELOW:g} s: the median of "
+                       f"{min(repeated)} repeats, the case's runs made in turn (every repeat's time is "
+                       "in the JSON, `walls`).", ""]
         for r in c["lammps"] + c["ddaframe"]:
             val = "stopped" if r["value"] is None else f"{r['value']:.5g}"
             err = "-" if r.get("error") is None else f"{100 * r['error']:+.2f} %"
@@ -459,6 +488,33 @@ def page(data: dict) -> str:
                    "at step 31 (at dt 1 it settles in 2 steps); probably the tall soft lattice is not a "
                    "stable equilibrium. This was not examined further.", ""]
     return "\n".join(lines + summary + [""] + _verdict(data) + [""] + detail)
+
+
+def _mean_step(case: dict, r: dict) -> float:
+    """A run's dt, or its mean step (error-controlled)."""
+    return r["dt"] if r.get("tolerance") is None else CASES[case["case"]].end / r["steps"]
+
+
+def _limits_text(c: dict) -> str:
+    """The case's explicit limits (``lammps_scene.explicit_limits``) and where the runs are."""
+    lim = c["explicit_limits"]
+    frozen = lim["frozen"]
+    text = (f"Explicit limit 2 / omega_max (`ddaframe.spectrum.critical_time_step` of the initial state, "
+            f"every candidate pair closed and every stick spring sticking): {frozen:.3g} s for LAMMPS's "
+            f"model of the scene (rigid discs, the fixed-spring discs frozen), which is the contacts' "
+            f"limit, and {lim['scene']:.3g} s for the scene as ddaframe runs it (its fixed springs and "
+            "its discs' strain modes are among its modes).")
+    above = [r["dt"] for r in c["lammps"] if r["dt"] > frozen]
+    if above:
+        text += (" LAMMPS's runs at dt " + ", ".join(f"{dt:g}" for dt in above)
+                 + " are above the contacts' limit (they finished: LAMMPS checks no energy).")
+    for who, r in (("LAMMPS", c["best_lammps"]), ("ddaframe", c["best_ddaframe"])):
+        if r:
+            step = _mean_step(c, r)
+            kind = "dt" if r.get("tolerance") is None else "mean step"
+            text += (f" {who}'s cheapest run within the error: {kind} {step:.3g} s, "
+                     f"{step / frozen:.2g} times the contacts' limit.")
+    return text
 
 
 def _num(x: float) -> str:
