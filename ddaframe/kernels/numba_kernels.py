@@ -402,18 +402,35 @@ def _overlap_ratio(dn0, dz, i, j, radius, k):
     return (dn0[k] + dz[k, 0]) / min(radius[i[k]], radius[j[k]])
 
 
+@_jit
+def _run_largest_overlap(dn0, dz, i, j, radius, lo, hi):
+    """(c, best, nan) of the pairs lo..hi: the first largest ratio by > (c = lo and best =
+    -inf when none is above -inf) and the first NaN (-1: none). A NaN never compares >, so
+    the hot loop is a plain running maximum; ``_first_largest`` in it (NaN tests of best on
+    every pair, a tuple return) took 3 times as long (335 against 106 us on 79k pairs)."""
+    c, best, nan = lo, -np.inf, -1
+    for k in range(lo, hi):
+        ratio = _overlap_ratio(dn0, dz, i, j, radius, k)
+        if ratio > best:
+            c, best = k, ratio
+        elif ratio != ratio and nan < 0:
+            nan = k
+    return c, best, nan
+
+
 def _largest_overlap(dn0, dz, i, j, radius, parts):
     m = dn0.shape[0]
     cs, bests = np.zeros(parts, dtype=np.int64), np.full(parts, -np.inf)
+    nans = np.full(parts, -1, dtype=np.int64)
     for u in numba.prange(parts):
         lo, hi = _bounds(m, parts, u)
-        c, best = lo, -np.inf
-        for k in range(lo, hi):
-            c, best = _first_largest(_overlap_ratio(dn0, dz, i, j, radius, k), c, best, k)
-        cs[u], bests[u] = c, best
+        cs[u], bests[u], nans[u] = _run_largest_overlap(dn0, dz, i, j, radius, lo, hi)
     c, best = 0, -np.inf
-    for u in range(parts):
-        c, best = _first_largest(bests[u], c, best, cs[u])
+    for u in range(parts):           # in order: the first NaN, else the first largest
+        if nans[u] >= 0:
+            return nans[u], _overlap_ratio(dn0, dz, i, j, radius, nans[u])
+        if bests[u] > best:
+            c, best = cs[u], bests[u]
     return c, _overlap_ratio(dn0, dz, i, j, radius, c)
 
 
