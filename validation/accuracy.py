@@ -382,7 +382,10 @@ def advice(data: dict) -> str:
                "loss), so at a fixed dt well above the explicit limit it keeps more of an impact's rebound "
                "than `generalized_alpha` (the stiff rockfall below), at the price of Newton iterations in "
                "every step where contacts open or close. `trapezoidal` only where every contact's omega dt "
-               "is well below 1.")
+               "is well below 1. `ddaframe check SCENE --explicit-limit` prints the scene's explicit limit "
+               "2 / omega_max and omega_max dt (with every candidate pair closed and every stick spring "
+               "sticking: a stick spring's rotation mode, 4 sqrt(ks / m) in a square lattice, can be twice "
+               "as fast as the normal springs' modes).")
     out.append("")
     return "\n".join(out)
 

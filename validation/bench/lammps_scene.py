@@ -46,7 +46,8 @@ def frozen_model_sets(model) -> list[tuple[str, object]]:
     frozen = np.flatnonzero(frozen_mask(model))
     if frozen.size:
         held = [{"discs": frozen.tolist(), "velocity": [0.0, 0.0]}]
-        sets += [("fixed_springs", None), ("prescribed_motion", list(model.scene.raw.get("prescribed_motion") or []) + held)]
+        given = list(model.scene.raw.get("prescribed_motion") or [])
+        sets += [("fixed_springs", None), ("prescribed_motion", given + held)]
     return sets
 
 

@@ -248,7 +248,8 @@ def dynamic_case(case: Case, quick: bool, log) -> dict:
             + (f" rounds {r['rounds_per_step']:.2f}" if "rounds_per_step" in r else "") + f" value {r['value']}")
         return r
     calls = ([lambda dt=dt: logged(f"lammps dt {dt:g}", lammps_run(case, dt)) for dt in dts]
-             + [lambda i=i, dt=dt, tol=tol: logged(f"ddaframe {i} dt {dt:g} tol {tol}", ddaframe_run(case, i, dt, tol))
+             + [lambda i=i, dt=dt, tol=tol: logged(f"ddaframe {i} dt {dt:g} tol {tol}",
+                                                   ddaframe_run(case, i, dt, tol))
                 for i, dt, tol in specs])
     runs = round_robin(calls, DYNAMIC_REPEATS, same=("steps", "value", "stopped"),
                        rerun=lambda first: first["wall_s"] < DYNAMIC_REPEAT_BELOW)
