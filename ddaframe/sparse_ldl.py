@@ -34,12 +34,49 @@ import numba
 import numpy as np
 import scipy.sparse as sp
 
-from .kernels.numba_kernels import csc_order, distinct_pairs
+from .kernels.numba_kernels import _renamed, csc_order, distinct_pairs
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 #: the small helpers of the loops below, inlined into them (a call costs the scalar factor
 #: 40 % on the stiff column)
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+def slp_enabled() -> bool:
+    """Whether ``_slp_jit`` vectorises: LLVM 15 or later (numba turned LLVM's SLP
+    vectorizer off by default in 0.57 for miscompilations of the LLVM 11 and 14 of its time,
+    numba PR #8852), and not turned off by ``DDAFRAME_SLP=0``."""
+    import os
+
+    import llvmlite.binding as llvm
+    return os.environ.get("DDAFRAME_SLP", "1") != "0" and llvm.llvm_version_info[0] >= 15
+
+
+def _slp_jit(f):
+    """f compiled as ``_jit`` with LLVM's superword-level parallelism (SLP) vectorizer on,
+    when ``slp_enabled``: it packs the same operation on neighbouring values (a row of a
+    4x4 block) into one SIMD instruction, in the same order and without reassociation, so
+    the results are bit for bit the scalar code's (tests/step/test_sparse_ldl.py). The
+    vectorised compile has its own name, so numba's cache never mixes the two."""
+    if not slp_enabled():
+        return _jit(f)
+    return vectorised(_jit(_renamed(f, "_slp")))
+
+
+def vectorised(dispatcher):
+    """A numba dispatcher whose compiles (on a call with new argument types) run with
+    LLVM's SLP vectorizer on (``_slp_jit``)."""
+    plain = dispatcher.compile
+
+    def compile_vectorised(sig):
+        saved = numba.config.SLP_VECTORIZE
+        numba.config.SLP_VECTORIZE = 1        # read when the pass manager is built
+        try:
+            return plain(sig)
+        finally:
+            numba.config.SLP_VECTORIZE = saved
+    dispatcher.compile = compile_vectorised
+    return dispatcher
 
 
 @_inline
@@ -342,7 +379,7 @@ def _solve4(f, z):
             z[i] -= f[q, i] * z[q]
 
 
-@_jit
+@_slp_jit      # (1.8 times faster vectorised: 192 against 349 us on the stiff column's matrix)
 def _block_factor(n, ap, ai, bx, nonzero, parent, counts, lp, li, lx, pivots, y, marked, pattern,
                   path, fill, dk):
     """Up-looking block L D L^T with 4x4 blocks (QDLDL's algorithm, a block per entry, D

@@ -10,6 +10,9 @@ exact (counts of entries).
 """
 from __future__ import annotations
 
+import functools
+import re
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -253,3 +256,44 @@ def test_the_settling_beds_factor_is_a_fraction_of_the_whole_layouts():
         c = m.solver.counters()
         per_factor[name] = c["factor_entries"] / c["factorizations"]
     assert per_factor["numba"] <= 0.2 * per_factor["numpy"]
+
+
+@functools.lru_cache(maxsize=None)
+def _block_factors():
+    """The block factor's Python function compiled plainly and vectorised (uncached)."""
+    import numba
+    jit = numba.njit(nogil=True, error_model="numpy")
+    source = sparse_ldl._block_factor.py_func
+    return jit(source), sparse_ldl.vectorised(jit(source))
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31), n=st.integers(1, 40), active=st.sampled_from([0.3, 1.0]))
+def test_the_vectorised_block_factor_is_the_scalar_codes_to_the_bit(seed, n, active):
+    # LLVM's SLP vectorizer (sparse_ldl._slp_jit) packs the same operation on neighbouring
+    # entries of a block row into one SIMD instruction; it reorders and fuses nothing, so the
+    # factor is bit for bit that of the same code compiled without it. Both compiled here
+    # from the one Python function; the vectorised one must hold packed multiplies (else
+    # this would compare the scalar code with itself)
+    plain, packed = _block_factors()
+    pattern, data, _ = _matrix(seed, n, 3 * n, active)
+    ldl = sparse_ldl.BlockLDL(pattern)
+    ldl.symbolic(data)
+    factors = []
+    for compiled in (plain, packed):
+        lx, pivots = np.zeros_like(ldl.lx), np.zeros_like(ldl.pivots)
+        assert compiled(ldl.n, ldl.ap, ldl.ai, ldl.bx, ldl.nonzero, ldl.parent, ldl.counts, ldl.lp,
+                        ldl.li, lx, pivots, np.zeros_like(ldl.y), np.zeros_like(ldl.marked),
+                        ldl.pattern, ldl.path, ldl.fill, ldl.dk)
+        factors.append((lx.view(np.int64), pivots.view(np.int64)))
+    packed_multiply = re.compile(r"\bv?mulpd\b")         # (AVX or SSE2)
+    assert packed_multiply.search(packed.inspect_asm(packed.signatures[0]))
+    assert not packed_multiply.search(plain.inspect_asm(plain.signatures[0]))
+    np.testing.assert_array_equal(factors[0][0], factors[1][0])
+    np.testing.assert_array_equal(factors[0][1], factors[1][1])
+
+
+def test_the_direct_solver_uses_the_vectorised_factor_where_llvm_allows():
+    # LLVM 15 or later and not DDAFRAME_SLP=0: the vectorised compile (its own cache name)
+    expected = "_block_factor_slp" if sparse_ldl.slp_enabled() else "_block_factor"
+    assert sparse_ldl._block_factor.py_func.__name__ == expected
