@@ -273,8 +273,8 @@ def test_the_vectorised_block_factor_is_the_scalar_codes_to_the_bit(seed, n, act
     # LLVM's SLP vectorizer (sparse_ldl._slp_jit) packs the same operation on neighbouring
     # entries of a block row into one SIMD instruction; it reorders and fuses nothing, so the
     # factor is bit for bit that of the same code compiled without it. Both compiled here
-    # from the one Python function; the vectorised one must hold packed multiplies (else
-    # this would compare the scalar code with itself)
+    # from the one Python function; the vectorised one must hold more packed multiplies
+    # (else this would compare the scalar code with itself: locally 34 against 0)
     plain, packed = _block_factors()
     pattern, data, _ = _matrix(seed, n, 3 * n, active)
     ldl = sparse_ldl.BlockLDL(pattern)
@@ -286,9 +286,11 @@ def test_the_vectorised_block_factor_is_the_scalar_codes_to_the_bit(seed, n, act
                         ldl.li, lx, pivots, np.zeros_like(ldl.y), np.zeros_like(ldl.marked),
                         ldl.pattern, ldl.path, ldl.fill, ldl.dk)
         factors.append((lx.view(np.int64), pivots.view(np.int64)))
-    packed_multiply = re.compile(r"\bv?mulpd\b")         # (AVX or SSE2)
-    assert packed_multiply.search(packed.inspect_asm(packed.signatures[0]))
-    assert not packed_multiply.search(plain.inspect_asm(plain.signatures[0]))
+    # (AVX or SSE2 packed multiplies; the plain compile may hold a few, in the helpers it
+    # calls, which are compiled once, vectorised if the vectorised factor compiled them)
+    packed_multiply = re.compile(r"\bv?mulpd\b")
+    count = [len(packed_multiply.findall(f.inspect_asm(f.signatures[0]))) for f in (plain, packed)]
+    assert count[1] >= count[0] + 16, count
     np.testing.assert_array_equal(factors[0][0], factors[1][0])
     np.testing.assert_array_equal(factors[0][1], factors[1][1])
 
