@@ -107,16 +107,17 @@ def main(argv=None) -> int:
     if a.repeats < 1:
         p.error(f"--repeats: {a.repeats} is not a number of repeats; allowed: an integer >= 1")
     from .repeats import round_robin
+    references = _pairs(a.reference)
     try:
         extra = [parse_assignment(text) for text in a.set]
-        run(a.scene, *_pairs(a.reference)[0], extra=extra + [("time.end", FIRST_DT)])  # (checks the
+        run(a.scene, *references[0], extra=extra + [("time.end", FIRST_DT)])  # (checks the
         # assignments on one step before anything is timed, and loads the kernels)
     except SceneError as exc:         # (a bad value stops the first run, before any output)
         p.error(str(exc))
-    specs = _pairs(a.reference) + _pairs(a.runs) + _pairs(a.tolerances)
+    specs = references + _pairs(a.runs) + _pairs(a.tolerances)
     done = round_robin([lambda spec=spec: run(a.scene, *spec, extra=extra) for spec in specs], a.repeats,
                        same=("steps", "rejected", "uy", "stopped"))
-    refs, rows = done[:len(_pairs(a.reference))], done[len(_pairs(a.reference)):]
+    refs, rows = done[:len(references)], done[len(references):]
     good = [r["uy"] for r in refs if not r["stopped"]]
     if not good:
         print("every reference run stopped", file=sys.stderr)

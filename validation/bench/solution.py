@@ -348,15 +348,11 @@ def settle_lammps(stiffness: float, dt_factor: float, damping_factor: float, max
             "settled": worst <= SETTLE_TOLERANCE}
 
 
-def _median_run(run, repeats: int = SETTLE_REPEATS) -> dict:
-    """``run()`` (a settling run: the same steps every time) repeated; the repeat of median
-    wall time, with every repeat's wall time (``walls``)."""
-    runs = [run() for _ in range(repeats)]
-    walls = [r["wall_s"] for r in runs]
-    median = sorted(runs, key=lambda r: r["wall_s"])[(repeats - 1) // 2]
-    if any(r["steps"] != median["steps"] for r in runs):
-        raise RuntimeError("settling repeats took different numbers of steps")
-    return dict(median, walls=walls)
+def _median_run(run) -> dict:
+    """``run()`` (a settling run: the same steps every time) made ``SETTLE_REPEATS`` times:
+    its median wall time, with every repeat's (``walls``; ``repeats.round_robin``)."""
+    from ..repeats import round_robin
+    return round_robin([run], SETTLE_REPEATS)[0]
 
 
 def settle_case(quick: bool, log) -> dict:
