@@ -144,3 +144,25 @@ def test_unit_check_sees_numbers_inside_containers():
     assert _has_number(Vec2) and _has_number(Optional[list[int]]) and _has_number(ParameterValue)
     assert _has_number(dict[str, ParameterValue]) and _has_number(Annotated[float, "x"])
     assert not _has_number(bool) and not _has_number(Optional[str]) and not _has_number(Union[str, bool])
+
+
+_TABLE_RULE = re.compile(r"^\s*\|(\s*:?-+:?\s*\|)+\s*$")
+
+
+def _broken_tables(text: str) -> list[int]:
+    """Lines (1-based) of a table's header rule not followed by a table row: a paragraph put
+    between a table's header and its rows ends the table there and shows its rows as text."""
+    lines = text.split("\n")
+    return [i + 1 for i, line in enumerate(lines) if _TABLE_RULE.match(line)
+            and not (i + 1 < len(lines) and lines[i + 1].lstrip().startswith("|"))]
+
+
+def test_broken_table_check_sees_a_paragraph_after_the_header():
+    assert _broken_tables("| a | b |\n|---|---|\n| 1 | 2 |\n") == []
+    assert _broken_tables("| a | b |\n|---|---|\nA paragraph.\n\n| 1 | 2 |\n") == [2]
+
+
+@pytest.mark.parametrize("page", sorted(p.relative_to(ROOT).as_posix() for p in
+                                        [ROOT / "README.md", *(ROOT / "docs").rglob("*.md")]))
+def test_every_table_header_is_followed_by_its_rows(page):
+    assert _broken_tables((ROOT / page).read_text()) == [], f"{page}: a table's rows do not follow its header"

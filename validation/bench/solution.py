@@ -431,8 +431,7 @@ def page(data: dict) -> str:
             + (f"{c['ratio']:.3g}" if c["ratio"] else "-") + " |")
         detail += [f"## {c['case']}", "", c["description"] + ".", "",
                    f"Reference: {c['reference']:.5g} (mean of LAMMPS at dt {c['reference_dts'][0]:g} "
-                   f"and {c['reference_dts'][1]:g}; they differ by {100 * c['reference_spread']:.2g} %).", "",
-                   "| run | steps | rounds / step | wall s | value | error |", "|---|---|---|---|---|---|"]
+                   f"and {c['reference_dts'][1]:g}; they differ by {100 * c['reference_spread']:.2g} %).", ""]
         if c.get("explicit_limits"):
             detail += [_limits_text(c), ""]
         repeated = [len(r["walls"]) for r in c["lammps"] + c["ddaframe"] if len(r.get("walls", ())) > 1]
@@ -440,6 +439,7 @@ def page(data: dict) -> str:
             detail += [f"Wall times of the runs under {DYNAMIC_REPEAT_BELOW:g} s: the median of "
                        f"{min(repeated)} repeats, the case's runs made in turn (every repeat's time is "
                        "in the JSON, `walls`).", ""]
+        detail += ["| run | steps | rounds / step | wall s | value | error |", "|---|---|---|---|---|---|"]
         for r in c["lammps"] + c["ddaframe"]:
             val = "stopped" if r["value"] is None else f"{r['value']:.5g}"
             err = "-" if r.get("error") is None else f"{100 * r['error']:+.2f} %"
