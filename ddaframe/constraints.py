@@ -20,9 +20,9 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from . import kernels
 from .assembly import BlockPattern
 from .motion import end_velocity, translation
+from .system import stiffness_ratio
 
 
 @dataclass(frozen=True)
@@ -120,10 +120,7 @@ class ReducedSystem:
         return self.full_system.norm_inf_bound()
 
     def stiffness_ratio(self) -> float:
-        m = self.mass
-        if m is None:
-            return np.inf
-        return max(kernels.active().largest_quotient(self.diagonal_entries, m, 1.0) - 1.0, 0.0)
+        return stiffness_ratio(self.diagonal_entries, self.mass)
 
     def assembled(self) -> sp.csr_matrix:
         """K_ff: cut from the full matrix's block data by a layout kept with its pattern

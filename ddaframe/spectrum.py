@@ -44,13 +44,15 @@ def step_matrix(model, dt: float | None = None, exclude=()) -> sp.csr_matrix:
     return _step_system(model, dt, exclude)[0]
 
 
-def free_unknowns(model, dt: float | None = None) -> np.ndarray:
-    """Flat indices (into the 4n unknowns) of the rows and columns of ``step_matrix``."""
-    return _step_system(model, dt, (), assemble=False)[1]
+def free_unknowns(model) -> np.ndarray:
+    """Flat indices (into the 4n unknowns) of the rows and columns of ``step_matrix``: the
+    discs' unknowns less those the scene prescribes (walls' unknowns are not among the 4n)."""
+    constraint = model.kinematics.step(model.time, model.time + model.dt, None)
+    return np.arange(4 * model.state.count) if constraint is None else constraint.free
 
 
-def _step_system(model, dt, exclude, assemble: bool = True):
-    """(step_matrix or None, its unknowns' flat indices into the 4n)."""
+def _step_system(model, dt, exclude):
+    """(step_matrix, its unknowns' flat indices into the 4n: ``free_unknowns``)."""
     s = model.state
     dt = model.dt if dt is None else float(dt)
     stage = model.contact_stage
@@ -69,10 +71,9 @@ def _step_system(model, dt, exclude, assemble: bool = True):
             system = stage.system(system, ctx, exclude=exclude)
         walls = stage.wall_increments if stage is not None else None
         constraint = model.kinematics.step(model.time, model.time + dt, walls)
-        free = np.arange(4 * s.count)
         if constraint is not None:          # prescribed unknowns (walls, rigid strains) are not modes
-            system, free = constraint.reduce(system), constraint.free
-        return (system.assembled().tocsr() if assemble else None), free
+            system = constraint.reduce(system)
+        return system.assembled().tocsr(), free_unknowns(model)
     finally:
         model.load_state_dict(saved)
 

@@ -62,6 +62,14 @@ class LocalBlocks:
 _NO_BLOCKS = LocalBlocks(np.zeros((0, 1), dtype=np.int64), np.zeros((0, 4, 4)))
 
 
+def stiffness_ratio(diagonal: np.ndarray, mass: np.ndarray | None) -> float:
+    """max over unknowns of (K_aa - mass_a) / mass_a of a system's diagonal and its inertia's
+    (``StepSystem.stiffness_ratio``); inf without inertia."""
+    if mass is None:
+        return np.inf
+    return max(kernels.active().largest_quotient(diagonal, mass, 1.0) - 1.0, 0.0)
+
+
 @dataclass(frozen=True)
 class Frame:
     """Contact laws in the contact frame: K = sum over contacts of U^T C U."""
@@ -82,9 +90,7 @@ class StepSystem:
     def stiffness_ratio(self) -> float:
         """max over unknowns of (K_aa - mass_a) / mass_a: how far the inertia dominates the
         diagonal (about (omega dt)^2 of the stiffest mode); inf without inertia."""
-        if self.mass is None:
-            return np.inf
-        return max(kernels.active().largest_quotient(self.diagonal_entries, self.mass, 1.0) - 1.0, 0.0)
+        return stiffness_ratio(self.diagonal_entries, self.mass)
 
     @property
     def size(self) -> int:

@@ -128,8 +128,8 @@ def main(argv=None) -> int:
     print(table(rows + refs, reference))
     if a.json:
         import json
+        from .bench.lammps_scene import explicit_limits
         with open(a.json, "w") as f:
-            from .bench.lammps_scene import explicit_limits
             json.dump({"scene": "rockfall_case1_rigid_stiff.yaml", "reference": reference,
                        "reference_runs": refs, "runs": rows,
                        "explicit_limits": explicit_limits(a.scene, extra)}, f, indent=1)

@@ -452,7 +452,7 @@ def page(data: dict) -> str:
         still = [r for r in c["ddaframe"] if r["value"] is not None
                  and abs(r["value"]) < 0.01 * abs(c["reference"])]
         if still:
-            mean = ", ".join(f"{1e3 * CASES[c['case']].end / r['steps']:.2g} ms" for r in still)
+            mean = ", ".join(f"{1e3 * _mean_step(c, r):.2g} ms" for r in still)
             detail += [", ".join(_fmt_run(r) for r in still) + " ended with the column standing (its "
                        f"discs moved by less than 1 % of the reference). Its mean step was {mean}, against "
                        "0.1 ms for the fixed-dt run, which collapses. A square lattice of frictional discs can stand: "
