@@ -111,9 +111,9 @@ def cmd_run(args) -> int:
         raise_input(f"--out: {out} exists and is not empty; allowed: a new or empty directory, "
                     f"or --overwrite to write over its outputs")
     out.mkdir(parents=True, exist_ok=True)
-    if (out / "checkpoints").is_dir():            # --overwrite: an earlier run's checkpoints go
-        for old in (out / "checkpoints").iterdir():
-            old.unlink()
+    if args.overwrite:                  # the earlier run's outputs go, none is left to mix in
+        from .output import clear_outputs
+        clear_outputs(out)
     if args.log_json is not None:
         Path(args.log_json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.log_json).unlink(missing_ok=True)
@@ -126,7 +126,7 @@ def _assignment(text: str):
 
 
 def cmd_resume(args) -> int:
-    from . import checkpoint, output
+    from . import checkpoint
     from .model import Model
     out = Path(args.dir)
     _check_run_args(args)
@@ -140,8 +140,6 @@ def cmd_resume(args) -> int:
     model.steps_planned = meta["steps_planned"]
     probes = _probes(model)
     checkpoint.restore(model, meta, arrays, probes)
-    if (out / "history.csv").is_file():
-        output.truncate_history(out / "history.csv", meta["step"])
     (out / "manifest.json").unlink(missing_ok=True)     # the directory is a run in progress again
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
@@ -303,7 +301,7 @@ def cmd_study(args) -> int:
                   if args.tolerance is not None else [])
     if any(t >= 1 for t in tolerances):
         raise_input(f"--tolerance: {max(tolerances):g} is not below 1; allowed: fractions of the "
-                    "mean radius in (0, 1)")
+                    "smallest disc radius in (0, 1)")
     if args.first_dt is not None and not args.first_dt > 0:
         raise_input(f"--first-dt: must be > 0; got {args.first_dt}")
     integrators = study.parse_list(args.integrator, "--integrator", study.allowed_integrators())
@@ -402,10 +400,16 @@ def cmd_pack(args) -> int:
     finally:
         progress.close(model)
     if not result.settled:
-        print(f"ddaframe: pack: not settled after {result.steps} steps (t = {model.time:.6g} s): "
-              f"kinetic fraction {result.kinetic_fraction:.3g} > --kinetic-fraction "
-              f"{args.kinetic_fraction:g}; nothing written; allowed: more steps (--max-steps, "
-              f"default the scene's) or a larger --kinetic-fraction", file=sys.stderr)
+        if result.kinetic_fraction > args.kinetic_fraction:
+            why = (f"kinetic fraction {result.kinetic_fraction:.3g} > --kinetic-fraction "
+                   f"{args.kinetic_fraction:g}")
+        else:       # within the fraction, but too few steps to judge
+            why = (f"kinetic fraction {result.kinetic_fraction:.3g} is within --kinetic-fraction "
+                   f"{args.kinetic_fraction:g}, but settling is judged from step {packing.SETTLE_MIN_STEPS} "
+                   f"on, over {packing.SETTLE_HOLD_STEPS} steps in a row")
+        print(f"ddaframe: pack: not settled after {result.steps} steps (t = {model.time:.6g} s): {why}; "
+              f"nothing written; allowed: more steps (--max-steps, default the scene's) or a larger "
+              f"--kinetic-fraction", file=sys.stderr)
         return EXIT_NUMERICAL
     s = model.state
     overlap, _ = packing.largest_overlap(*(a if select is None else a[select]

@@ -153,6 +153,11 @@ class Kinematics:
     def active(self) -> bool:
         return bool(self._disc_index.size)
 
+    @property
+    def prescribed(self) -> np.ndarray:
+        """The flat indices (4 disc + k) of the disc unknowns the scene prescribes."""
+        return self._disc_index
+
     def step(self, t0: float, t1: float, wall_increments: np.ndarray | None) -> Constraint | None:
         """The constraint of the step [t0, t1], or None when nothing is prescribed."""
         walls = 0 if wall_increments is None else wall_increments.shape[0]

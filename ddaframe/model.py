@@ -147,7 +147,8 @@ class Model:
             out = scene.output
             grid = [self.dt * k for k in (out.every, out.series_every) if k]
             self.stepper = StepController.for_model(scene.stepping, self.integrator, self.dt,
-                                                    self.state.radius, self.state.length, grid)
+                                                    self.state.radius, self.state.length, grid,
+                                                    self.kinematics.prescribed)
         if self.integrator.needs_initial_acceleration or self.stepper is not None:
             self.state.accel = self._initial_acceleration()     # (the error estimate uses a0)
         e = self.energy()
@@ -219,6 +220,7 @@ class Model:
             sd["contacts"] = self.contact_stage.state_dict()
         if self.stepper is not None:
             sd["stepping"] = self.stepper.state_dict()
+            sd["grid_index"] = self._grid_index
         return sd
 
     def load_state_dict(self, sd: dict) -> None:
@@ -236,6 +238,7 @@ class Model:
             self.contact_stage.load_state_dict(sd["contacts"], s.count)
         if self.stepper is not None:
             self.stepper.load_state_dict(sd["stepping"])
+            self._grid_index = sd.get("grid_index", self._grid_index)    # (older checkpoints lack it)
 
     # time stepping ---------------------------------------------------------------------
     @property

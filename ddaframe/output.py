@@ -30,10 +30,14 @@ class HistoryWriter:
     (``ProbeRecorder.signal_columns``), read from its last sample (so the recorder is
     called before ``write``)."""
 
-    def __init__(self, path: Path, append: bool = False, probes=None, stepping: bool = False):
-        """A new file with its header, or (``append``) more rows after the existing ones."""
+    def __init__(self, path: Path, resume_step: int | None = None, probes=None, stepping: bool = False):
+        """A new file with its header, or (``resume_step``) the rows up to that step kept and
+        more rows after them (a resume continues after it)."""
         self._probes = probes
         self._columns = HISTORY_COLUMNS + (STEPPING_COLUMNS if stepping else [])
+        append = resume_step is not None and Path(path).is_file()
+        if append:
+            _truncate_history(path, resume_step)
         self._fh = open(path, "a" if append else "w", newline="")
         self._csv = csv.writer(self._fh)
         if not append:
@@ -103,7 +107,7 @@ def write_contacts(model, path: Path) -> None:
         w = csv.writer(fh)
         walls = [] if c.wall is None else ["wall", "segment"]   # j = -1 on a wall
         w.writerow(["i", "j", *walls, "state", "normal_force [kN]", "shear_force [kN]", "penetration [m]",
-                    *extra])
+                    *(f"{k} [{c.units.get(k, '?')}]" for k in extra)])
         columns = [np.asarray(c.outputs[k], dtype=float) for k in extra]
         names = model.scene.walls.names
         for k, row in enumerate(zip(c.pairs[:, 0], c.pairs[:, 1], c.state, c.normal_force, c.shear_force,
@@ -127,17 +131,66 @@ def json_default(o):
     raise TypeError(type(o))
 
 
+def _json_ready(data):
+    """``data`` with every number that is not finite as None: JSON has no NaN or infinity
+    (a probe whose time a stopped run did not reach is NaN)."""
+    if isinstance(data, dict):
+        return {k: _json_ready(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [_json_ready(v) for v in data]
+    if isinstance(data, np.ndarray):
+        return _json_ready(data.tolist())
+    if isinstance(data, (float, np.floating)) and not np.isfinite(data):
+        return None
+    return data
+
+
 def write_json(path: Path, data) -> None:
-    Path(path).write_text(json.dumps(data, indent=2, default=json_default) + "\n")
+    """Valid JSON: numbers that are not finite are written null."""
+    text = json.dumps(_json_ready(data), indent=2, default=json_default, allow_nan=False)
+    Path(path).write_text(text + "\n")
 
 
-def truncate_history(path: Path, step: int) -> None:
-    """Keep the header and the rows up to ``step`` (a resume continues after it)."""
+def _truncate_history(path: Path, step: int) -> None:
+    """Keep the header and the rows up to ``step``."""
     lines = path.read_bytes().splitlines(keepends=True)      # the csv rows end in \r\n
     kept = lines[:1] + [ln for ln in lines[1:] if ln.strip() and int(ln.split(b",", 1)[0]) <= step]
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_bytes(b"".join(kept))
     tmp.replace(path)
+
+
+#: what ddaframe writes into an output directory (``ddaframe plot``: plots/ by default)
+OUTPUT_NAMES = ("history.csv", "final_state.csv", "contacts.csv", "summary.json", "scene.resolved.json",
+                "manifest.json", "series.pvd", "series", "checkpoints", "plots")
+
+
+def clear_outputs(out: Path) -> None:
+    """Remove a previous run's outputs from ``out`` (``ddaframe run --overwrite``): the
+    files its manifest lists (the directory as that run ended, its ``--log-json`` file
+    too) and whatever of ``OUTPUT_NAMES`` is there (a killed run has no manifest). Files
+    put there after it ended are kept."""
+    import shutil
+    listed = []
+    try:
+        listed = list(json.loads((out / "manifest.json").read_text()).get("files", {}))
+    except (OSError, ValueError, AttributeError):
+        pass
+    folders = set()
+    for rel in listed:
+        path = out / rel
+        if path.is_file() and path.resolve().is_relative_to(out.resolve()):
+            path.unlink()
+            folders.update(p for p in path.parents if p != out and p.is_relative_to(out))
+    for name in OUTPUT_NAMES:
+        path = out / name
+        if path.is_dir():
+            shutil.rmtree(path)
+        elif path.is_file():
+            path.unlink()
+    for path in sorted(folders, key=lambda p: len(p.parts), reverse=True):
+        if path.is_dir() and not any(path.iterdir()):     # the folders they leave empty
+            path.rmdir()
 
 
 def write_manifest(out: Path, finished: bool, stopped: str | None) -> None:

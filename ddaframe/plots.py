@@ -123,7 +123,8 @@ def contact_statistics(history: dict, units: dict, path: Path, title: str = "") 
 
 def force_chains(discs, contacts, path: Path, title: str = "") -> Path:
     """A frame of the ParaView series drawn flat: discs (radius r (1 + eps), grey) and the
-    closed contacts as lines between centres, width and colour by the normal force."""
+    closed contacts as lines between centres (a disc-wall contact: to its wall point),
+    width and colour by the normal force."""
     plt = pyplot()
     from matplotlib.collections import EllipseCollection, LineCollection
     xy = discs.points[:, :2]
@@ -140,7 +141,8 @@ def force_chains(discs, contacts, path: Path, title: str = "") -> Path:
     fn = cd["normal_force"][closed]
     if lines.size:
         top = max(float(np.max(np.abs(fn))), np.finfo(float).tiny)
-        lc = LineCollection(xy[lines], linewidths=0.3 + 3.0 * np.abs(fn) / top, cmap="viridis",
+        ends = contacts.points[:, :2]       # the disc centres, then the walls' contact points
+        lc = LineCollection(ends[lines], linewidths=0.3 + 3.0 * np.abs(fn) / top, cmap="viridis",
                             array=fn)
         ax.add_collection(lc)
         fig.colorbar(lc, ax=ax, label="normal force [kN]", orientation="horizontal", shrink=0.6,

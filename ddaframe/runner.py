@@ -58,24 +58,33 @@ class RunOutcome:
         return "stopped" if self.stop else "signalled" if self.signalled else "finished"
 
 
+def _kept_through(model, every: int) -> int:
+    """The last step of the rows (or frames) on the grid of ``every`` that a resume at the
+    model's step keeps: that step if it is on the grid, else the one before (a run stopped
+    by a signal writes a row and a frame of the step it stopped at, which the run that was
+    not interrupted does not have)."""
+    return model.step_count if model.on_grid(every) else model.step_count - 1
+
+
 def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed: bool = False,
                      progress=None, checkpoint_every: int | None = None, keep: int = 3,
                      handle_signals: bool = True) -> RunOutcome:
     """Run ``model`` to its planned steps, writing the outputs into ``out`` (which exists).
 
     After a resume (``resumed``) the history and the series continue the rows and frames
-    kept up to the model's step. A health stop or a signal ends the run with the state
-    reached written; the outcome says which (the caller decides the exit status)."""
+    of the run that was not interrupted, kept up to the model's step (``_kept_through``).
+    A health stop or a signal ends the run with the state reached written; the outcome
+    says which (the caller decides the exit status)."""
     from . import checkpoint, kernels, output
     spec = model.scene.output
     every = spec.every
-    history = (output.HistoryWriter(out / "history.csv", append=resumed, probes=probes,
-                                    stepping=model.stepper is not None)
+    history = (output.HistoryWriter(out / "history.csv", _kept_through(model, every) if resumed else None,
+                                    probes=probes, stepping=model.stepper is not None)
                if spec.history else None)
     series = None
     if spec.series_every is not None:
         from .series import SeriesWriter
-        series = SeriesWriter(out, model, resume_step=model.step_count if resumed else None)
+        series = SeriesWriter(out, model, _kept_through(model, spec.series_every) if resumed else None)
     checkpoints = out / "checkpoints"
     signals = StopOnSignals(active=handle_signals)
     stop = signalled = None

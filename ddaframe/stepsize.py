@@ -28,7 +28,11 @@ step's error ratio is
 with ||.|| the root mean square over the discs of the length of each disc's four
 unknowns taken as displacements of its rim: u, v, r phi and r eps (the unknowns l phi and
 l eps scaled by r / l, so that a small disc's breathing in a scene of large l is not
-weighted by l / r), the norm of ODE codes.
+weighted by l / r), the norm of ODE codes. The unknowns the scene prescribes (the motion
+of a ``prescribed_motion`` group, a rigid disc's strain) are left out: their motion is
+given, not integrated, and their accelerations are set, not solved for (a prescribed
+disc starts with gravity's and then has none, a jump that no step length would make
+small: under ``shi``, whose ratio is of first order, it held the first step at dt_min).
 
 **Controller.** The elementary controller of ODE codes (Hairer, Norsett & Wanner, II.4):
 a step with r <= 1 is accepted, one with r > 1 is redone from its start state; either way
@@ -94,7 +98,8 @@ class StepController:
     dt_max: float
     length: float           # smallest disc radius R
     grid: tuple[float, ...]     # output spacings in s (landing times k * spacing)
-    rim: np.ndarray             # (n, 4) factors of the unknowns to rim displacements: 1, 1, r/l, r/l
+    rim: np.ndarray             # (n, 4) factors of the unknowns to rim displacements: 1, 1, r/l, r/l;
+    #                             0 on the prescribed ones
     coef_d: float
     coef_v: float
     dt: float               # the next step to try
@@ -107,11 +112,14 @@ class StepController:
 
     @classmethod
     def for_model(cls, stepping, integrator, dt: float, radius: np.ndarray, length: float,
-                  grid) -> "StepController":
-        """``radius`` (n,) the discs' radii, ``length`` the characteristic length l."""
+                  grid, prescribed: np.ndarray = np.zeros(0, dtype=np.int64)) -> "StepController":
+        """``radius`` (n,) the discs' radii, ``length`` the characteristic length l,
+        ``prescribed`` the flat indices (4 disc + k) of the prescribed unknowns
+        (``constraints.Kinematics.prescribed``), which the norm leaves out."""
         coef_d, coef_v = error_coefficients(integrator)
         rim = np.ones((radius.shape[0], 4))
         rim[:, 2:] = (radius / length)[:, None]
+        rim.reshape(-1)[prescribed] = 0.0
         return cls(stepping.tolerance, stepping.end, stepping.dt_min, stepping.dt_max,
                    float(radius.min()), tuple(float(g) for g in grid), rim, coef_d, coef_v,
                    min(max(dt, stepping.dt_min), stepping.dt_max))

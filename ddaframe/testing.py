@@ -27,6 +27,7 @@ import numpy as np
 
 from .contact.contacts import Contacts
 from .contact.geometry import contact_geometry
+from .contact.report import ContactReport
 from .contact.state import ContactState
 from .contact.topology import PairTopology
 from .context import StepContext
@@ -254,6 +255,12 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
         excess = np.max(force - limit, initial=0.0)
         assert excess <= 1e-9 * _scale(force, limit), (
             f"{cls.name}: a committed shear force exceeds the friction limit by {excess:.3e}")
+    outputs = term.report(ctx)
+    unnamed = sorted(set(outputs) - set(ContactReport.STANDARD) - set(cls.report_units))
+    assert not unnamed, (f"{cls.name}: report() gives {unnamed} without a unit in report_units "
+                         f"(contacts.csv names each column's unit)")
+    for name, value in outputs.items():
+        assert np.shape(value) == (c.count,), f"{cls.name}: report()[{name!r}] is not one value per contact"
 
 
 #: the Taylor test's increments h0 / 2^k, k = 0 .. 7 (m, with state of O(0.01) to O(1));

@@ -16,6 +16,8 @@ class ContactReport:
     penetration: np.ndarray    # (m,) dn at the end of the last step
     #: the laws' other committed outputs by name (e.g. rolling_moment, bonded), (m,) each
     outputs: dict = field(default_factory=dict)
+    #: the unit of each of ``outputs`` (``ContactLaw.report_units``)
+    units: dict = field(default_factory=dict)
     #: (m,) the wall segment of a disc-wall contact, -1 for two discs; None: no walls
     wall: np.ndarray | None = None
     #: (m, 2) the nearest point of the wall segment to the disc centre (NaN for two discs)

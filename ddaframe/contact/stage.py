@@ -417,9 +417,10 @@ class ContactStage:
             start, end = self.walls.segments(ctx.time)
             k, s = pairs[on_wall, 0], wall[on_wall]
             point[on_wall] = nearest_point(ctx.discs.position[k], start[s], end[s])
+        units = {k: u for law in self.laws for k, u in law.report_units.items() if k in extra}
         return ContactReport(pairs, out.get("normal_force", zero).copy(),
                              out.get("shear_force", zero).copy(), state,
-                             c.geometry.dn0 + c.normal_increment(dl), extra, wall, point)
+                             c.geometry.dn0 + c.normal_increment(dl), extra, units, wall, point)
 
     # --- state ------------------------------------------------------------------------
     def state_dict(self) -> dict:

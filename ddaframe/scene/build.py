@@ -174,6 +174,11 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
            f"Poisson's ratio of an isotropic solid; the disc model accepts it (E / (1 - nu) is "
            f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON]
     t = scene.time
+    end = t.end if t.end is not None else t.dt * _steps(t)
+    out += [f"probes[{k}].time = {p.time:g} s is after the end of the run ({end:g} s): the probe "
+            f"{p.name!r} will have no value (null in summary.json)"
+            for k, p in enumerate(scene.probes)
+            if p.reduce in ("at", "mean_from") and p.time is not None and p.time > end * (1 + 1e-12)]
     if t.tolerance is not None and scene.output.history and scene.output.every == 1:
         out.append(f"time.tolerance with output.every = 1: the steps land on every output time "
                    f"(k dt = k {t.dt:g} s), so no step exceeds dt; set output.every to the output "

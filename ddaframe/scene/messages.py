@@ -128,7 +128,9 @@ def _explain(error: dict, loc: tuple) -> tuple[str, Any, str]:
     kind = error["type"]
     value = error.get("input")
     ctx = error.get("ctx") or {}
-    if kind == schema.RULE_ERROR:
+    if kind == schema.RULE_ERROR:      # (a rule may ask for a mapping to be shown by its keys)
+        if ctx.get("show") == "keys" and isinstance(value, dict):
+            value = Given(", ".join(map(str, value)))
         return error["msg"], value, str(ctx.get("allowed", ""))
     if "[key]" in loc:
         return "a key must be a string", value, "string keys"

@@ -190,7 +190,7 @@ class ProbeSpec:
 @dataclass(frozen=True)
 class Stepping:
     """Error-controlled steps (``time.tolerance``): see ``ddaframe.stepsize``."""
-    tolerance: float            # displacement error allowed at `end`, / mean radius
+    tolerance: float            # displacement error allowed at `end`, / smallest disc radius
     end: float                  # s
     dt_min: float               # s
     dt_max: float               # s (inf: only the output grid bounds the step)

@@ -475,12 +475,13 @@ PACKING_KEYS = ("packing", "file", "series")
 
 
 def disc_entry_kind(value: Any) -> str | None:
-    """The tag of a `discs` entry (see ``DISC_ENTRY_MODELS``); None if not a mapping."""
+    """The tag of a `discs` entry (see ``DISC_ENTRY_MODELS``); None if not a mapping, or a
+    mapping with neither a generator's key nor any key of a disc (a misspelled generator)."""
     if isinstance(value, dict):
         for key in GENERATOR_KEYS + PACKING_KEYS:
             if key in value:
                 return key
-        return "disc"
+        return "disc" if any(key in Disc.model_fields for key in value) else None
     for tag, model in DISC_ENTRY_MODELS.items():
         if isinstance(value, model):
             return tag
@@ -500,11 +501,12 @@ DiscEntry = Annotated[
     Discriminator(
         disc_entry_kind,
         custom_error_type=RULE_ERROR,
-        custom_error_message="each entry of discs must be a mapping",
+        custom_error_message="each entry of discs must be a disc or a generator of discs",
         custom_error_context={
             "allowed": "a disc {center, radius, material, ...} or one of "
             "{square_lattice: ...}, {hexagonal: ...}, {row: ...}, {packing: ...}, "
-            "{file: discs.csv}, {series: {path, frame}}"
+            "{file: discs.csv}, {series: {path, frame}}",
+            "show": "keys",
         },
     ),
 ]

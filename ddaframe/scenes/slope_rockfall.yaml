@@ -15,11 +15,12 @@
 # The rock rolls down the upper slope (a = (2/3) g sin 35 deg = 3.75 m/s^2, the rolling
 # closed form), flies off the convex break at t = 2.16 s (8.1 m/s), bounces once on the
 # bench at 2.83 s (x = 12.7 m; 12.98 m/s just before, its largest speed), flies over the
-# drop, lands on the cushion at 3.54 s (x = 20.4 m), skips along its surface to x = 23.1
-# m, where the sand heaped against the end wall stops it, rolls back and sinks into the
-# sand, coming to rest (0.014 m/s at 6 s) at x = 21.55 m, y = 0.96 m (its bottom 0.46 m
-# above the floor). Measured probes: runout_x 21.55 m, final_y 0.961 m, max_speed 12.98 m/s,
-# time_of_max_speed 2.82 s.
+# drop, lands on the cushion at 3.54 s (x = 20.4 m), skips along its surface to the sand
+# heaped against the end wall (x = 23.3-23.5 m at 4-5 s) and sinks into the sand.
+# Measured probes: max_speed 12.98 m/s, time_of_max_speed 2.82 s, runout_x 22.47 m,
+# final_y 1.116 m (0.079 m/s at 6 s). The last two are one path through the sand, which
+# round-off-level changes of the solve move (solver: direct gives 23.26 m and 1.319 m;
+# docs/walls.md).
 #
 # Contact stiffnesses: sand contacts 1e5 kN/m (w dt = 1.1-1.7 for the sand discs at
 # dt = 1e-3: Shi's scheme damps them; much stiffer, w dt >> 1, its stiff modes ring and

@@ -146,6 +146,10 @@ class ContactLaw(Term):
     #: the parameters the slot's own scene keys give (``contact.<slot>.stiffness``, ...);
     #: the others come from ``contact.<slot>.parameters``
     slot_keys: ClassVar[tuple[str, ...]] = ()
+    #: the unit of each output of ``report`` beyond the standard ones (closed,
+    #: normal_force, slipping, shear_force): contacts.csv's header says ``name [unit]``
+    #: ("-" for a flag); the registry's harness checks that every such output has one
+    report_units: ClassVar[dict[str, str]] = {}
 
     reads = "contact"
 

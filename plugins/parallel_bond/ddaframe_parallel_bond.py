@@ -86,6 +86,7 @@ class ParallelBond(CohesionLaw):
     name = "parallel_bond"
     paper_equation = "addition: linear parallel bond (Potyondy & Cundall 2004)"
     contact_frame = False           # the rotation part is outside the contact frame
+    report_units = {"bonded": "-", "bond_normal_force": "kN", "bond_shear_force": "kN", "bond_moment": "kN m"}
     parameters = {
         "normal_stiffness": Param("bond normal stiffness per area kn_b", low=0.0, open_low=True,
                                   sample=(1.0, 1e4), unit="kN/m^3"),

@@ -46,6 +46,7 @@ class RollingResistance(RollingLaw):
     name = "rolling_resistance"
     paper_equation = "none (Ai et al. 2011 model C without dashpot, on the rotations of eq. 1)"
     dissipative = True          # the plastic moment takes energy out
+    report_units = {"rolling_plastic": "-", "rolling_moment": "kN m"}
     parameters = {
         "stiffness": Param("rolling stiffness k_roll (LAMMPS rolling sds): k_r = k_roll R*^2",
                            low=0.0, open_low=True, sample=(1.0, 1e4), unit="kN/m"),

@@ -150,6 +150,7 @@ def test_the_laws_other_outputs_are_columns_of_contacts_csv(tmp_path):
         class Reporting(NormalContact):
             """normal_contact that also reports dn0^2. Pi K F as normal_contact."""
             name = "reporting_for_test"
+            report_units = {"overlap_squared": "m^2"}
 
             def report(self, ctx):
                 return {**super().report(ctx), "overlap_squared": ctx.contacts.geometry.dn0 ** 2}
@@ -158,7 +159,7 @@ def test_the_laws_other_outputs_are_columns_of_contacts_csv(tmp_path):
         m.step(3)
         output.write_contacts(m, tmp_path / "contacts.csv")
         header, *rows = (tmp_path / "contacts.csv").read_text().splitlines()
-        assert header.split(",")[-1] == "overlap_squared"
+        assert header.split(",")[-1] == "overlap_squared [m^2]"
         np.testing.assert_array_equal(m.contacts.outputs["overlap_squared"],
                                       m.contact_stage.current.geometry.dn0 ** 2)
         assert len(rows) == len(m.contacts)

@@ -66,6 +66,38 @@ def test_killed_and_resumed_run_equals_the_straight_run(straight, tmp_path):
     assert json.loads((out / "manifest.json").read_text())["finished"] is True
 
 
+def test_a_run_stopped_by_a_signal_and_resumed_equals_the_straight_run(tmp_path):
+    """SIGTERM writes a history row, a series frame and a checkpoint of the step the run
+    stopped at; the run that was not interrupted has neither row nor frame there when the
+    step is off their grids (here every 1,000 and 1,100 steps), so the resume drops them
+    and then gives the straight run's outputs, byte for byte."""
+    grids = ("--set", "output.every=1000", "--set", "output.series_every=1100")
+    straight = tmp_path / "straight"
+    proc = _run(straight, *grids)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    out = tmp_path / "out"
+    proc = _run(out, *grids, "--checkpoint-every", "100")
+    mark = out / "checkpoints" / f"step_{100:09d}.json"
+    deadline = time.time() + 120
+    while not mark.is_file() and time.time() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    step = json.loads((out / "summary.json").read_text())["steps"]
+    assert 100 <= step < 1000           # stopped off both grids: the row and frame to drop
+    assert (out / "history.csv").read_text().splitlines()[-1].startswith(f"{step},")
+    assert (out / "series" / f"discs_{step:09d}.vtu").is_file()
+    resumed = subprocess.run([sys.executable, "-m", "ddaframe", "resume", str(out), "--quiet"],
+                             env=ENV, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    for name in OUTPUTS:
+        assert (out / name).read_bytes() == (straight / name).read_bytes(), name
+    assert sorted(p.name for p in (out / "series").iterdir()) == sorted(p.name for p in (straight / "series").iterdir())
+    assert (out / "series.pvd").read_bytes() == (straight / "series.pvd").read_bytes()
+
+
 def _same_series(out: Path, straight: Path) -> None:
     """The ParaView series of the resumed run: the same frames (the ones written after the
     checkpoint by the killed run are replaced), byte for byte, and the same collection."""

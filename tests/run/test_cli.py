@@ -566,3 +566,22 @@ def test_a_scene_of_too_many_discs_is_refused_before_the_arrays_are_made():
                                           "radius": 0.5, "material": "m"}}]}
     with pytest.raises(SceneError, match=r"discs\[0\]\.square_lattice\.rows.*10,000,000,000 discs.*at most 10,000,000"):
         build_scene(data)
+
+
+def test_overwrite_leaves_nothing_of_the_earlier_run(tmp_path):
+    """The earlier run wrote a series and a log into the directory; the run over it writes
+    neither: none of the earlier files is left or listed in the new manifest, and a file
+    put there after the earlier run ended is kept."""
+    out = tmp_path / "out"
+    first = run_cli("run", ROCKFALL, "--out", out, "--steps", "4", "--quiet", "--set", "output.series_every=2",
+                    "--log-json", out / "logs" / "log.jsonl")
+    assert first.returncode == 0, first.stderr
+    assert (out / "series.pvd").is_file() and (out / "logs" / "log.jsonl").is_file()
+    (out / "notes.txt").write_text("mine\n")
+    second = run_cli("run", ROCKFALL, "--out", out, "--steps", "3", "--quiet", "--overwrite")
+    assert second.returncode == 0, second.stderr
+    left = sorted(str(p.relative_to(out)) for p in out.rglob("*"))
+    assert left == ["contacts.csv", "final_state.csv", "history.csv", "manifest.json", "notes.txt",
+                    "scene.resolved.json", "summary.json"], left
+    files = json.loads((out / "manifest.json").read_text())["files"]
+    assert sorted(files) == [n for n in left if n != "manifest.json"]

@@ -125,6 +125,30 @@ def test_plot_draws_the_figures_of_a_run(tmp_path, capsys):
     assert stdout.count("\n") == 4
 
 
+def test_plot_draws_the_force_chains_of_a_scene_with_walls(tmp_path, capsys):
+    """A disc-wall contact is a line of the contacts block to a wall point, which is a
+    point of that block, not a disc: the figure draws it there."""
+    import meshio
+    import yaml
+    from ddaframe_validation.walls import R, disc, scene
+    from ddaframe.plots import force_chains
+    path = tmp_path / "wall.yaml"
+    path.write_text(yaml.safe_dump(scene([disc((0.0, R)), disc((2 * R, R))],
+                                         [{"points": [[-2, 0], [2, 0]], "material": "steel"}], steps=20,
+                                         output={"series_every": 10})))
+    out = tmp_path / "out"
+    assert run(capsys, "run", path, "--out", out, "--quiet")[0] == 0
+    code, _, err = run(capsys, "plot", out)
+    assert code == 0, err
+    assert (out / "plots" / "force_chains.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    last = sorted((out / "series").glob("contacts_*.vtu"))[-1]
+    contacts = meshio.read(last)
+    assert contacts.points.shape[0] > 2       # the two discs, then the wall points
+    figure = force_chains(meshio.read(str(last).replace("contacts_", "discs_")), contacts,
+                          tmp_path / "chains.png")
+    assert figure.is_file()
+
+
 def test_plot_of_a_directory_without_a_history_is_an_input_error(tmp_path, capsys):
     code, _, err = run(capsys, "plot", tmp_path, "--out", tmp_path / "figs")
     assert code == 2 and "no history.csv" in err and err.count("\n") == 1

@@ -7,7 +7,7 @@ import csv
 import json
 import math
 
-from conftest import SCENES, run_cli_many
+from conftest import REPO, SCENES, run_cli_many
 
 SCENE = SCENES / "slope_rockfall.yaml"
 STEPS, DT = 300, 1e-3
@@ -51,3 +51,18 @@ def test_slope_example_checks_and_a_short_run_rolls_the_rock_on_the_slope(tmp_pa
     speed = math.hypot(float(rock["vx [m/s]"]), float(rock["vy [m/s]"]))
     rolling = 2 / 3 * 9.81 * math.sin(SLOPE) * STEPS * DT
     assert 0.0 <= speed - rolling <= 9.81 * math.sin(SLOPE) * DT / 3, (speed, rolling)
+
+
+def test_slope_example_gives_the_documented_speed_peak(tmp_path):
+    """The bounce on the bench (before the rock reaches the sand) is the example's
+    reproducible figure: docs/walls.md and the scene's comments give max_speed 12.98 m/s
+    at 2.82 s, to the digits printed (the cg and direct solves agree on both to 1e-11,
+    measured; the rest in the cushion is path-dependent and not checked). 3,000 steps
+    reach past the peak."""
+    out = tmp_path / "out"
+    run = run_cli_many({"run": ("run", SCENE, "--out", out, "--quiet", "--set", "time.steps=3000")})["run"]
+    assert run.returncode == 0, run.stderr
+    probes = json.loads((out / "summary.json").read_text())["probes"]
+    assert round(probes["max_speed"], 2) == 12.98 and round(probes["time_of_max_speed"], 2) == 2.82, probes
+    text = (REPO / "docs" / "walls.md").read_text()
+    assert "`max_speed` 12.98 m/s, `time_of_max_speed` 2.82 s" in text

@@ -180,3 +180,29 @@ def test_run_writes_the_probe_values_into_the_summary(tmp_path):
     assert set(summary["probes"]) == {"contact_duration", "restitution"}
     for name, value in summary["probes"].items():
         assert value == pytest.approx(fresh[name], rel=1e-12)
+
+
+def test_a_probe_time_after_the_end_is_a_warning(tmp_path):
+    """Not an error: a scene shortened for a try (--set time.steps=...) keeps its probes."""
+    data = breathing_scene()
+    data["probes"][0].update(reduce="at", time=100.0)
+    proc = run_cli("check", write_scene(tmp_path, data))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.startswith("ddaframe: warning: ") and proc.stderr.count("\n") == 1, proc.stderr
+    assert "probes[0].time = 100 s is after the end of the run" in proc.stderr
+    assert f"({T_PROBE:g} s)" in proc.stderr and "null in summary.json" in proc.stderr
+
+
+def test_a_probe_the_run_did_not_reach_is_null_in_the_summary(tmp_path):
+    """--steps ends the run before the probe's time: the value is NaN, which JSON has
+    not; summary.json says null (and parses as strict JSON)."""
+    data = breathing_scene()
+    data["probes"][0].update(reduce="at", time=T_PROBE)
+    out = tmp_path / "out"
+    proc = run_cli("run", write_scene(tmp_path, data), "--out", out, "--quiet", "--steps", "3")
+    assert proc.returncode == 0, proc.stderr
+
+    def refuse(name):
+        raise ValueError(f"not JSON: {name}")
+    summary = json.loads((out / "summary.json").read_text(), parse_constant=refuse)
+    assert summary["probes"] == {"strain": None}

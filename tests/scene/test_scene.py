@@ -342,6 +342,7 @@ BROKEN = [
     ("bad solver", _set(["solver"], {"name": "lu"}), "solver.name", "'lu'"),
     ("zero output every", _set(["output"], {"every": 0}), "output.every", "0"),
     ("disc entry not a mapping", _set(["discs", 0], 3), "discs[0]", "3"),
+    ("misspelled generator", _set(["discs", 1], {"hexagnal": {"rows": 2}}), "discs[1]", "keys [hexagnal]"),
     ("zero direction", _set(["discs", 1], {"row": {"start": [0, 0], "count": 2, "radius": 1,
                                                    "material": "sand", "direction": [0, 0]}}),
      "discs[1].row.direction", "[0, 0]"),

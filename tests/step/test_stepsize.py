@@ -181,6 +181,21 @@ def test_a_state_dict_resumes_to_the_same_steps_bit_for_bit():
     assert again.stepper.state_dict() == straight.stepper.state_dict()
 
 
+def test_a_state_dict_keeps_whether_the_time_is_on_the_output_grid():
+    """Steps of varying length land on the output grid now and then: a model loaded from
+    the state of another says the same of the time reached, at every step (a resume keeps
+    the history row of the step it resumes at only on the grid)."""
+    m = _controlled(TWO_DISCS, "generalized_alpha", 1e-5, 0.05, every=20)
+    other = _controlled(TWO_DISCS, "generalized_alpha", 1e-5, 0.05, every=20)
+    seen = set()
+    for _ in range(60):
+        m.step()
+        other.load_state_dict(m.state_dict())
+        assert other.on_grid(20) == m.on_grid(20), m.step_count
+        seen.add(m.on_grid(20))
+    assert seen == {True, False}
+
+
 def test_resume_from_a_checkpoint_writes_the_same_history(tmp_path):
     scene = tmp_path / "scene.yaml"
     text = TWO_DISCS.read_text().replace("time: {dt: 1.0e-4, steps: 500}",
@@ -245,3 +260,27 @@ def test_a_fast_disc_does_not_jump_over_an_impact():
     assert max(travel) <= 0.25
     assert m.state.position[0, 0] < m.state.position[1, 0] - 0.9      # not passed through
     assert m.state.velocity[1, 0] > 5.0                                 # the momentum went over
+
+
+@pytest.mark.parametrize("integrator", ["shi", "generalized_alpha"])
+def test_prescribed_unknowns_are_not_in_the_error_estimate(integrator):
+    """A disc falling freely beside a piston that a prescribed_motion ramps up: the piston's
+    accelerations are set, not solved for (gravity's at the start, then none), and its
+    motion is given, so the norm leaves its unknowns out. The free fall has a constant
+    acceleration, which both schemes integrate exactly: every step is accepted, none at
+    dt_min, and the disc is where g t^2 / 2 puts it (to round-off). (With the piston in the
+    norm, measured: shi held the first step at dt_min and stopped on energy growth.)"""
+    g = 9.81
+    scene = {"time": {"dt": 1e-3, "end": 0.1, "tolerance": 1e-2}, "gravity": [0.0, -g],
+             "integrator": {"name": integrator}, "output": {"every": 10},
+             "materials": {"rock": {"density": 2.6, "young": 1e7, "poisson": 0.25}},
+             "discs": [{"center": [0.0, 2.0], "radius": 0.5, "material": "rock"},
+                       {"center": [3.0, 2.0], "radius": 0.5, "material": "rock", "group": "piston"}],
+             "prescribed_motion": [{"group": "piston",
+                                    "velocity": [{"ramp": {"end_time": 0.1, "end_value": -0.5}}, 0.0]}]}
+    m = Model.from_dict(scene).run()
+    counts = m.stepper.counts()
+    assert m.finished and counts["rejected"] == 0 and counts["at_dt_min"] == 0
+    assert counts["accepted"] < 50
+    assert m.state.position[0, 1] == pytest.approx(2.0 - g * 0.1**2 / 2, abs=1e-12)
+    assert m.state.position[1, 0] == pytest.approx(3.0 - 0.5 * 0.1 / 2, abs=1e-12)   # the ramp's travel

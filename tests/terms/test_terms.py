@@ -91,6 +91,29 @@ def test_harness_rejects_the_printed_elastic_blocks(cls):
             check_term(cls, seed)
 
 
+def test_harness_rejects_a_report_output_without_a_unit():
+    """contacts.csv names each column's unit: a law whose report() gives an output it
+    declares no unit for fails the harness (the same law with the unit passes)."""
+    from ddaframe.terms.contact_terms import NormalContact
+
+    class Reporting(NormalContact):
+        """normal_contact that also reports its closed state as a count. Pi K F."""
+        name = "reporting_without_unit_for_test"
+
+        def report(self, ctx):
+            return {**super().report(ctx), "closed_count": ctx.contacts.state["closed"].astype(float)}
+
+    with pytest.raises(AssertionError, match="closed_count.*without a unit"):
+        check_term(Reporting, 0)
+
+    class Declared(Reporting):
+        """The same with the unit. Pi K F."""
+        name = "reporting_with_unit_for_test"
+        report_units = {"closed_count": "-"}
+
+    check_term(Declared, 0)
+
+
 def test_harness_rejects_unbalanced_contact():
     from ddaframe.terms.contact_terms import NormalContact
 
