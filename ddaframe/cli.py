@@ -83,16 +83,19 @@ def cmd_terms(args) -> int:
     from .terms import registered_terms
     if args.json:
         import json
-        print(json.dumps([cls.describe() for cls in registered_terms().values()], indent=2))
+
+        from .output import json_ready      # (the bounds' infinities as null)
+        print(json.dumps(json_ready([cls.describe() for cls in registered_terms().values()]), indent=2,
+                         allow_nan=False))
         return 0
-    rows = []
+    rows = [("name", "support", "phase", "slot", "origin", "parameters")]
     for name, cls in registered_terms().items():
         params = ", ".join(f"{k} ({v.description})" for k, v in cls.parameters.items()) or "-"
-        rows.append((name, cls.support.value, cls.phase.value, cls.origin, params))
-    w = [max(len(r[i]) for r in rows + [("name", "support", "phase", "origin", "")]) for i in range(4)]
-    print(f"{'name':<{w[0]}}  {'support':<{w[1]}}  {'phase':<{w[2]}}  {'origin':<{w[3]}}  parameters")
+        rows.append((name, cls.support.value, cls.phase.value, getattr(cls, "slot", "") or "-", cls.origin,
+                     params))
+    w = [max(len(r[i]) for r in rows) for i in range(5)]
     for r in rows:
-        print(f"{r[0]:<{w[0]}}  {r[1]:<{w[1]}}  {r[2]:<{w[2]}}  {r[3]:<{w[3]}}  {r[4]}")
+        print("  ".join(f"{r[i]:<{w[i]}}" for i in range(5)) + "  " + r[5])
     return 0
 
 
@@ -325,7 +328,14 @@ def cmd_study(args) -> int:
                 raise_input(f"{opt}: {value} is a directory; allowed: a file path")
             if not Path(value).resolve().parent.is_dir():
                 raise_input(f"{opt}: directory {Path(value).resolve().parent} does not exist")
-    study.Study(args.scene, args.end)          # validate the scene before running anything
+    if args.first_dt is not None and not tolerances:
+        raise_input(f"--first-dt: {args.first_dt:g} without --tolerance; allowed: the first step of "
+                    f"the --tolerance runs, given with --tolerance")
+    scene = study.Study(args.scene, args.end)  # validate the scene and the steps before running
+    for dt in dts:
+        scene.steps(dt, "--dt")
+    if args.reference_dt is not None:
+        scene.steps(args.reference_dt, "--reference-dt")
     say = None if args.quiet else (lambda msg: print(f"running {msg}", file=sys.stderr, flush=True))
     result = study.run_study(args.scene, dts, integrators, solvers, end=args.end,
                              reference_dt=args.reference_dt, progress=say, tolerances=tolerances,

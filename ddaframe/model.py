@@ -424,7 +424,7 @@ class Model:
         newton = has_contacts and stage.nonlinear
         loose = None              # Newton's tolerance in rounds that still change states
         if newton:
-            spec = self.scene.contact.newton
+            spec = self.scene.contact.newton      # (round_tolerance = tolerance: as none)
             rt = spec.round_tolerance
             loose = rt if rt is not None and rt > spec.tolerance else None
         opening_free = has_contacts and self.integrator.opening_free

@@ -131,15 +131,15 @@ def json_default(o):
     raise TypeError(type(o))
 
 
-def _json_ready(data):
+def json_ready(data):
     """``data`` with every number that is not finite as None: JSON has no NaN or infinity
     (a probe whose time a stopped run did not reach is NaN)."""
     if isinstance(data, dict):
-        return {k: _json_ready(v) for k, v in data.items()}
+        return {k: json_ready(v) for k, v in data.items()}
     if isinstance(data, (list, tuple)):
-        return [_json_ready(v) for v in data]
+        return [json_ready(v) for v in data]
     if isinstance(data, np.ndarray):
-        return _json_ready(data.tolist())
+        return json_ready(data.tolist())
     if isinstance(data, (float, np.floating)) and not np.isfinite(data):
         return None
     return data
@@ -147,7 +147,7 @@ def _json_ready(data):
 
 def write_json(path: Path, data) -> None:
     """Valid JSON: numbers that are not finite are written null."""
-    text = json.dumps(_json_ready(data), indent=2, default=json_default, allow_nan=False)
+    text = json.dumps(json_ready(data), indent=2, default=json_default, allow_nan=False)
     Path(path).write_text(text + "\n")
 
 

@@ -76,6 +76,8 @@ import numpy as np
 SAFETY, GROW, SHRINK = 0.9, 2.0, 0.2
 #: largest translation per step in radii before a step is redone shorter (the event rule)
 MAX_TRAVEL = 0.25
+#: the names of ``StepController.counts``
+COUNT_KEYS = ("accepted", "rejected", "at_dt_min", "largest_error_ratio", "located_events")
 #: step factor after a failed health check
 FAILED = 0.25
 #: an event this close to a step's end (fraction of the step) counts as located there
@@ -227,6 +229,6 @@ class StepController:
             setattr(self, k, type(getattr(self, k))(sd.get(k, type(self).__dataclass_fields__[k].default)))
 
     def counts(self) -> dict:
-        return {"accepted": self.accepted, "rejected": self.rejected,
-                "at_dt_min": self.at_minimum, "largest_error_ratio": self.largest_ratio,
-                "located_events": self.located}
+        """What the steps did (summary.json's ``stepping``), under ``COUNT_KEYS``."""
+        return dict(zip(COUNT_KEYS, (self.accepted, self.rejected, self.at_minimum, self.largest_ratio,
+                                     self.located)))

@@ -137,8 +137,8 @@ class Study:
 
     def __init__(self, scene_path, end: float | None = None):
         self.path = Path(scene_path)
-        self.data, _ = load_yaml(self.path)
-        base = build_scene(self.data, source=self.path)        # validates the scene
+        self.data, lines = load_yaml(self.path)
+        base = build_scene(self.data, source=self.path, lines=lines)    # validates the scene
         self.end = end if end is not None else base.steps * base.dt
         if not self.end > 0:
             raise SceneError(f"end: the study needs a run time > 0; got {self.end!r}")
@@ -151,9 +151,21 @@ class Study:
         self.probes = probes
         self.conservative = conservative(self.data)
 
+    def steps(self, dt: float, name: str = "dt") -> int:
+        """The number of steps of dt in the study's run time; a SceneError (naming ``name``)
+        when dt does not divide it, since the probes would then be read at another time."""
+        n = self.end / dt
+        k = round(n)
+        if k < 1 or abs(n - k) > 1e-9 * n:
+            raise SceneError(f"{name}: {dt:g} does not divide the run time {self.end:g} s ({n:.6g} steps); "
+                             f"allowed: the run time over a whole number of steps (e.g. "
+                             f"{self.end / max(k, 1):g})")
+        return k
+
     def model(self, dt: float, integrator: str, solver: str, tolerance: float | None = None):
         from .model import Model
-        changes = {"time": {"dt": dt, "steps": max(1, round(self.end / dt))}, "integrator": integrator}
+        changes = {"time": {"dt": dt, "steps": None if tolerance is not None else self.steps(dt)},
+                   "integrator": integrator}
         if tolerance is not None:       # output grid: the end only, so it does not bound the steps
             changes["time"] = {"dt": dt, "steps": None, "end": self.end, "tolerance": tolerance}
             changes["output"] = {"every": max(1, round(self.end / dt)), "series_every": None}
@@ -162,6 +174,14 @@ class Study:
         data = with_changes(self.data, changes)
         scene = build_scene(data, source=self.path)
         return Model(scene)
+
+    def warm_up(self, dt: float, integrator: str, solver: str) -> None:
+        """Two untimed steps, so that the first timed run of a line does not pay for
+        compiling (or loading) its kernels; a numerical stop in them is the runs' to report."""
+        try:
+            self.model(dt, integrator, solver).step(2)
+        except NumericalError:
+            pass
 
     def run(self, dt: float, integrator: str, solver: str, tolerance: float | None = None) -> Run:
         model = self.model(dt, integrator, solver, tolerance)
@@ -220,6 +240,7 @@ def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=No
     for integ in integrators:
         explicit = INTEGRATORS[integ].explicit
         for solver in (["none"] if explicit else solvers):   # no linear solve to choose
+            study.warm_up(max(dts) if dts else first, integ, solver)
             for dt in dts:
                 say(f"{integ}/{solver} dt={dt:g}")
                 runs.append(study.run(dt, integ, solver))

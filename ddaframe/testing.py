@@ -7,7 +7,7 @@
 parameters with their sampling ranges, and contact state fields), then checks:
 
 * shapes of entities, K and F;
-* K symmetric where the term declares ``symmetric``;
+* K symmetric (every term's: K is the Hessian of its energy, and the solvers need it);
 * energy consistency: each term is quadratic in D within a step, so for random D
   Pi(D) = Pi(0) - F.D + 1/2 D.K.D exactly (up to round-off), and a central difference
   of Pi at D = 0 equals -F (exact for a quadratic up to round-off);
@@ -159,9 +159,10 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
     assert kk.shape == (n_e, m, m), f"{cls.name}: K has shape {kk.shape}, expected {(n_e, m, m)}"
     assert np.all(np.isfinite(kk)) and np.all(np.isfinite(f)), f"{cls.name}: non-finite K or F"
 
-    if cls.symmetric:
-        err = np.max(np.abs(kk - kk.transpose(0, 2, 1)), initial=0.0)
-        assert err <= RTOL * _scale(kk), f"{cls.name}: K not symmetric (max asymmetry {err:.3e})"
+    assert cls.symmetric is True, (f"{cls.name}: declares symmetric = {cls.symmetric!r}; the step's solvers "
+                                   f"need a symmetric K (the Hessian of the energy)")
+    err = np.max(np.abs(kk - kk.transpose(0, 2, 1)), initial=0.0)
+    assert err <= RTOL * _scale(kk), f"{cls.name}: K not symmetric (max asymmetry {err:.3e})"
 
     zero = np.zeros((n_e, m))
     e0 = energy(zero)

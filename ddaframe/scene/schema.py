@@ -15,7 +15,7 @@ accepted where a float is expected).
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal, Union, get_args
 
 from pydantic import (
     BaseModel,
@@ -632,6 +632,14 @@ class Newton(StrictModel):
         json_schema_extra=unit("-"),
     )
 
+    @model_validator(mode="after")
+    def _round_above_tolerance(self):
+        if self.round_tolerance is not None and self.round_tolerance < self.tolerance:
+            raise rule_error(f"round_tolerance = {self.round_tolerance:g} is below tolerance = "
+                             f"{self.tolerance:g} (a round's Newton never stops before tolerance)",
+                             f"a number from {self.tolerance:g} (the same as none) to below 1, or none")
+        return self
+
 
 class Contact(StrictModel):
     """Contact laws between discs."""
@@ -1143,6 +1151,11 @@ def _name_to_mapping(value: Any) -> Any:
 # -------------------------------------------------------------------------- scene
 
 
+def _names(model) -> str:
+    """The allowed values of a model's ``name`` (a Literal), as 'a' | 'b' | ..."""
+    return " | ".join(map(repr, get_args(model.model_fields["name"].annotation)))
+
+
 class Scene(StrictModel):
     """A DDA scene of elastic discs (units t, m, s, kN)."""
 
@@ -1170,10 +1183,13 @@ class Scene(StrictModel):
     fixed_springs: list[FixedSpringInput] = Field(default_factory=list, description="Springs to fixed points.")
     point_loads: list[PointLoadInput] = Field(default_factory=list, description="Point loads, constant or varying in time.")
     integrator: Integrator = Field(
-        default_factory=Integrator, description="Integrator: 'shi' | 'trapezoidal' or {name: ...}."
+        default_factory=Integrator,
+        description=f"Integrator: a name ({_names(Integrator)}) or {{name: ..., ...}}; default 'shi'.",
     )
     solver: Solver = Field(
-        default_factory=Solver, description="Linear solver: 'direct' | 'cg' or {name: ..., tolerance, max_iterations}."
+        default_factory=Solver,
+        description=f"Linear solver: a name ({_names(Solver)}) or {{name: ..., tolerance, max_iterations}}; "
+        "default 'auto'.",
     )
     output: Output = Field(default_factory=Output, description="Output settings.")
     health: Health = Field(default_factory=Health, description="Health monitors and their thresholds.")

@@ -14,16 +14,21 @@ from typing import Any
 from pydantic import ValidationError
 
 from ..errors import DdaError, SceneError
+from ..stepsize import COUNT_KEYS
+from ..timing import PHASES
 from .spec import (_ALLOWED, _NAME_ALLOWED, _NAME_RE, PlotEntry, SweepFile, _load_file, _show_loc,
                    _validation_error, _Where)
 from .worker import _finished_before, _jsonable, _lookup
 
 #: first parts of a ``collect`` path: the keys of summary.json (``runner.run_to_directory``)
 SUMMARY_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "energy", "probes", "stopped",
-                "phases_s", "terms", "kernels", "solver", "scene")
-#: summary keys holding one value (a path may not go below them)
-_SCALAR_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "kernels", "solver", "scene")
+                "phases_s", "stepping", "terms", "kernels", "threads", "solver", "scene")
+#: summary keys holding one value (a path may not go below them; terms: the list of names)
+_SCALAR_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "terms", "kernels", "threads", "solver",
+                "scene")
 _STOPPED_KEYS = ("message", "step", "check", "value", "limit", "discs", "signal")
+#: the keys below the summary's mappings of fixed names (stepping: empty for fixed steps)
+_NAMED_KEYS = {"stopped": _STOPPED_KEYS, "phases_s": PHASES, "stepping": COUNT_KEYS}
 #: the CSV columns every sweep has, around the varied paths and the collected columns
 FIXED_COLUMNS = ("name", "status", "reused", "wall_s", "message")
 _MAX_DESCRIPTION = 80
@@ -165,9 +170,10 @@ def plan(sweep_path, out=None, scheduler: str | None = None, workers: int | None
         if parts[0] in _SCALAR_KEYS and len(parts) > 1:
             raise where.error(("collect", column), f"summary.json's {parts[0]} is one value, it "
                               f"has no {'.'.join(parts[1:])!r}", target, parts[0])
-        if parts[0] == "stopped" and (len(parts) != 2 or parts[1] not in _STOPPED_KEYS):
-            raise where.error(("collect", column), "not a key of summary.json's stopped", target,
-                              ", ".join(f"stopped.{k}" for k in _STOPPED_KEYS))
+        named = _NAMED_KEYS.get(parts[0])
+        if named is not None and (len(parts) != 2 or parts[1] not in named):
+            raise where.error(("collect", column), f"not a key of summary.json's {parts[0]}", target,
+                              ", ".join(f"{parts[0]}.{k}" for k in named))
         if parts[0] in ("probes", "energy") and len(parts) != 2:
             raise where.error(("collect", column), f"a path into {parts[0]} needs one name after "
                               f"it", target, f"{parts[0]}.<name>, e.g. "

@@ -150,6 +150,8 @@ class Term:
     support: ClassVar[Support] = Support.DISC
     phase: ClassVar[Phase] = Phase.STEP
     role: ClassVar[str] = "body"           # "body", "normal" (normal contact law), "shear"
+    #: K is the Hessian of the term's energy, so symmetric: the step's solvers (LDL^T, cg)
+    #: need it, and ``register`` and the harness refuse a term that declares otherwise
     symmetric: ClassVar[bool] = True
     positive_semidefinite: ClassVar[bool] = True
     objective: ClassVar[bool] = False      # energy unchanged by a rigid motion of its discs
@@ -233,6 +235,9 @@ class Term:
     # --- helpers ----------------------------------------------------------------
     @classmethod
     def describe(cls) -> dict:
+        """Every piece of metadata the term declares (``ddaframe terms --json``): its flags,
+        each parameter's description, default, bounds (``allowed`` as text), shape and unit,
+        and each state field's type, initial value and description."""
         return {
             "name": cls.name,
             "support": cls.support.value,
@@ -241,9 +246,16 @@ class Term:
             "reads": cls.reads,
             "symmetric": cls.symmetric,
             "positive_semidefinite": cls.positive_semidefinite,
+            "objective": cls.objective,
             "dissipative": cls.dissipative,
-            "parameters": {k: v.description for k, v in cls.parameters.items()},
-            "state": sorted(cls.state_fields),
+            "does_work": cls.does_work,
+            "stored_energy_key": cls.stored_energy_key,
+            "parameters": {k: {"description": p.description, "default": p.default, "allowed": p.allowed(),
+                               "low": p.low, "high": p.high, "open_low": p.open_low, "shape": list(p.shape),
+                               "per_entity": p.per_entity, "unit": p.unit}
+                           for k, p in cls.parameters.items()},
+            "state": {k: {"dtype": f.dtype, "initial": f.initial, "description": f.description}
+                      for k, f in sorted(cls.state_fields.items())},
             "origin": cls.origin,
             "paper_equation": cls.paper_equation,
         }

@@ -168,6 +168,13 @@ class ContactLaw(Term):
         (``slot_keys``) and its ``parameters``."""
         return {**{key: getattr(spec, key) for key in cls.slot_keys}, **spec.parameters}
 
+    @classmethod
+    def describe(cls) -> dict:
+        """``Term.describe`` and the contact law's own: its slot and capability flags."""
+        return {**super().describe(), "slot": cls.slot, "contact_frame": cls.contact_frame,
+                "nonlinear": cls.nonlinear, "conserving": has_conserving_form(cls),
+                "reads_local_increments": cls.reads_local_increments, "report_units": dict(cls.report_units)}
+
     def __init__(self, **params):
         super().__init__(**params)
         #: per-material-pair values {parameter: (n_materials, n_materials) table}, from the

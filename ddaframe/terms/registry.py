@@ -33,6 +33,9 @@ def register(cls: type[Term]) -> type[Term]:
         raise PluginError(f"register: term class {cls.__qualname__} needs a `name` that is an identifier; got {cls.name!r}")
     if not isinstance(cls.support, Support) or not isinstance(cls.phase, Phase):
         raise PluginError(f"register: term {cls.name!r} must declare support (Support) and phase (Phase)")
+    if cls.symmetric is not True:
+        raise PluginError(f"register: term {cls.name!r} declares symmetric = {cls.symmetric!r}; allowed: True "
+                          f"(K is the Hessian of the term's energy, and the step's solvers need it symmetric)")
     if _current_origin:
         cls.origin = _current_origin[-1]
     old = _REGISTRY.get(cls.name)

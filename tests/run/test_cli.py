@@ -409,6 +409,7 @@ def test_terms_lists_builtins_and_the_entry_point_plugin():
         assert "builtin" in rows[name]
     assert "cundall_strack" in rows
     assert "entry point" in rows["cundall_strack"]
+    assert rows["cundall_strack"].split()[3] == "shear" and rows["body_force"].split()[3] == "-"   # slot
 
 
 def test_terms_json_gives_the_declared_metadata():
@@ -420,6 +421,12 @@ def test_terms_json_gives_the_declared_metadata():
     assert terms["shear_contact"]["positive_semidefinite"] is False
     assert "tangential_displacement" in terms["cundall_strack"]["state"]
     assert terms["fixed_spring"]["parameters"].keys() == {"stiffness", "anchor"}
+    kp = terms["normal_contact"]["parameters"]["stiffness"]
+    assert kp["unit"] == "kN/m" and kp["allowed"] == "number > 0" and kp["high"] is None    # (inf: null)
+    law = terms["cundall_strack"]
+    assert law["slot"] == "shear" and law["contact_frame"] is True and law["conserving"] is True
+    assert terms["normal_contact"]["objective"] is True and terms["point_load"]["does_work"] is True
+    assert law["state"]["tangential_displacement"]["dtype"] == "float64"
 
 
 def test_check_prints_the_explicit_limit_when_asked(tmp_path):

@@ -77,10 +77,18 @@ def test_pack_writes_a_settled_deposit_that_starts_the_next_scene(tmp_path):
     assert check.returncode == 0 and check.stdout.startswith("ok: "), check.stderr
 
 
+STILL = {"time": {"dt": 1e-3, "steps": 100},
+         "materials": {"rock": {"density": 2.6, "young": 1e6, "poisson": 0.3}},
+         "discs": [{"center": [0.0, 0.0], "radius": 0.1, "material": "rock"}]}
+
+
 def test_pack_of_one_group_and_the_unsettled_case(tmp_path):
     scene = write_scene(tmp_path, BOX)
     jobs = {"group": ("pack", scene, "--out", tmp_path / "grains.csv", "--group", "grain", "--quiet"),
-            "unsettled": ("pack", scene, "--out", tmp_path / "none.csv", "--max-steps", 40, "--quiet")}
+            "unsettled": ("pack", scene, "--out", tmp_path / "none.csv", "--max-steps", 40, "--quiet"),
+            # a disc at rest, 5 steps: too few to judge (packing.SETTLE_MIN_STEPS) though nothing moves
+            "too_few": ("pack", write_scene(tmp_path, STILL, "still.yaml"), "--out", tmp_path / "few.csv",
+                        "--max-steps", 5, "--quiet")}
     done = run_cli_many(jobs)
     assert done["group"].returncode == 0 and done["group"].stdout == "", done["group"].stderr
     lines = (tmp_path / "grains.csv").read_text().splitlines()
@@ -90,6 +98,11 @@ def test_pack_of_one_group_and_the_unsettled_case(tmp_path):
     assert un.returncode == 3 and "Traceback" not in un.stderr, un.stderr
     assert un.stderr.startswith("ddaframe: pack: not settled after 40 steps") and "nothing written" in un.stderr
     assert not (tmp_path / "none.csv").exists()
+    few = done["too_few"]
+    assert few.returncode == 3 and few.stderr.count("\n") == 1, few.stderr
+    assert "kinetic fraction 0 is within --kinetic-fraction 0.001, but settling is judged from step 10 on" \
+        in few.stderr
+    assert not (tmp_path / "few.csv").exists()
 
 
 def test_pack_refuses_bad_options_with_one_line_and_writes_nothing(tmp_path):

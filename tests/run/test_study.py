@@ -151,6 +151,11 @@ BAD = {
     "tolerance-without-estimate": (["--tolerance", "1e-3", "--integrator", "shi,conserving"],
                                    ["--tolerance", "conserving", "generalized_alpha"]),
     "json-dir-missing": (["--dt", "1e-3", "--json", "NOWHERE/x.json"], ["--json", "does not exist"]),
+    # the probes would be read at another time than the scene's end
+    "dt-not-dividing": (["--dt", f"{PERIOD / 64!r},1e-3"], ["--dt: 0.001 does not divide the run time"]),
+    "dt-longer-than-the-run": (["--dt", "1"], ["--dt: 1 does not divide the run time"]),
+    "first-dt-without-tolerance": (["--dt", repr(PERIOD / 64), "--first-dt", "1e-3"],
+                                   ["--first-dt", "without --tolerance"]),
 }
 
 
@@ -168,6 +173,15 @@ def test_study_bad_arguments_exit_2_in_one_line_and_write_nothing(tmp_path):
             assert f in lines[0], (case, f, lines[0])
         assert proc.stdout == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.yaml"]
+
+
+def test_study_names_the_line_of_a_scene_error(tmp_path):
+    data = breathing_scene()
+    data["materials"]["m"]["young"] = -1.0
+    path = write_scene(tmp_path, data)
+    study, check = (run_cli(cmd, path, *args) for cmd, args in (("study", ("--dt", "1e-3")), ("check", ())))
+    assert study.returncode == check.returncode == 2
+    assert study.stderr == check.stderr and "materials.m.young (line " in study.stderr, study.stderr
 
 
 def test_run_writes_the_probe_values_into_the_summary(tmp_path):

@@ -351,6 +351,9 @@ BROKEN = [
     ("bad law parameter", _set(["contact"], {"normal": {"stiffness": 1, "parameters": {"k": [1]}}}),
      "contact.normal.parameters.k", "[1]"),
     ("empty discs", _set(["discs"], []), "discs", "[]"),
+    ("round tolerance not above tolerance", _set(["contact"], {"normal": {"stiffness": 1},
+                                                             "newton": {"tolerance": 1e-8, "round_tolerance": 1e-10}}),
+     "contact.newton", "'round_tolerance': 1e-10"),
     ("no materials", _set(["materials"], {}), "materials", "{}"),
 ]
 

@@ -205,6 +205,10 @@ BAD = {
                        "allowed: probes.contact_duration, probes.restitution"]),
     "unknown-summary-key": (("energy.total", "enrgy.total"), [],
                             ["collect[total_energy]", "not a key of summary.json", "energy, probes"]),
+    "unknown-phase": (("energy.total", "phases_s.nosuch"), [],
+                      ["collect[total_energy]", "not a key of summary.json's phases_s", "phases_s.solve"]),
+    "below-the-terms": (("energy.total", "terms.nosuch"), [],
+                        ["collect[total_energy]", "summary.json's terms is one value"]),
     "plot-unknown-column": (("y: [duration, restitution]", "y: [duration, bounce]"), [],
                             ["plot.y", "not a column of the sweep", "got 'bounce'"]),
     "missing-base": (("base: base.yaml", "base: nowhere.yaml"), [],
@@ -258,3 +262,21 @@ def test_bundled_sweep_files_are_valid(tmp_path):
                        out=tmp_path / "b")
     assert [r.columns["contact.normal.stiffness"] for r in paper.runs] == [2.5e3, 5e3, 1e4, 2e4, 4e4]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_collect_takes_every_key_of_the_summary(tmp_path):
+    """The summary's threads and stepping are columns a sweep can collect (summary.json has
+    them), as is each phase's time; the plan is checked without running anything."""
+    from ddaframe.sweep.planning import SUMMARY_KEYS, plan
+    from ddaframe.timing import PHASES
+    text = SWEEP.replace("  steps: steps\n", "  steps: steps\n  threads: threads\n  accepted: stepping.accepted\n"
+                                            + "".join(f"  {p}_s: phases_s.{p}\n" for p in PHASES))
+    p = plan(_write_sweep(tmp_path, text), tmp_path / "out")
+    assert {"threads", "accepted", "solve_s"} <= set(p.collect)
+    from ddaframe import Model
+    from ddaframe.runner import run_to_directory
+    model = Model.from_yaml(tmp_path / "base.yaml", [("time.steps", 2)])
+    (tmp_path / "one").mkdir()
+    summary = run_to_directory(model, tmp_path / "one", scene_path=tmp_path / "base.yaml",
+                               handle_signals=False).summary
+    assert set(SUMMARY_KEYS) == set(summary)          # every key, and no other

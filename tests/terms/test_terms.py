@@ -114,6 +114,40 @@ def test_harness_rejects_a_report_output_without_a_unit():
     check_term(Declared, 0)
 
 
+def test_a_term_cannot_declare_a_non_symmetric_k():
+    """The skew coupling below passes the energy checks (they see only K's symmetric part)
+    and the solvers would take it; a term that declares symmetric = False is refused by
+    the registry and by the harness, and the same skew K without the declaration fails
+    the symmetry check."""
+    from ddaframe.errors import PluginError
+    from ddaframe.terms import register, registry
+    from ddaframe.terms.contact_terms import NormalContact
+
+    class Skew(NormalContact):
+        """normal_contact with a skew normal-shear coupling in C. Pi K F as normal_contact."""
+        name = "skew_for_test"
+
+        def add_frame_blocks(self, ctx, inputs, c, f):
+            out = super().add_frame_blocks(ctx, inputs, c, f)
+            k = 0.7 * self.param(ctx, "stiffness") * ctx.contacts.state["closed"]
+            c[:, 0, 1] += k
+            c[:, 1, 0] -= k
+            return out
+
+    with pytest.raises(AssertionError, match="K not symmetric"):
+        check_term(Skew, 0)
+
+    class Declared(Skew):
+        """The same, declared non-symmetric. Pi K F as normal_contact."""
+        name = "skew_declared_for_test"
+        symmetric = False
+
+    with pytest.raises(AssertionError, match="declares symmetric = False"):
+        check_term(Declared, 0)
+    with registry.isolated(), pytest.raises(PluginError, match="declares symmetric = False; allowed: True"):
+        register(Declared)
+
+
 def test_harness_rejects_unbalanced_contact():
     from ddaframe.terms.contact_terms import NormalContact
 
