@@ -3,9 +3,9 @@
     python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
     python -m ddaframe_validation.accuracy --doc docs/accuracy.md --from-json docs/accuracy.json
 
-The first command runs the studies (about 8 minutes on one core) and draws one
-work-precision diagram per case (``--case NAME``, repeatable, runs only those and keeps the
-JSON file's other cases); the second writes the page from the JSON only, so every number
+The first command runs the studies (1.5 minutes on one core of the development machine,
+`/usr/bin/time`) and draws one work-precision diagram per case (``--case NAME``,
+repeatable, runs only those and keeps the JSON file's other cases); the second writes the page from the JSON only, so every number
 in it is a measured one (a test regenerates it and compares).
 """
 from __future__ import annotations
@@ -398,7 +398,7 @@ do not edit by hand. The runs and the figures come from
 
     python -m ddaframe_validation.accuracy --json docs/accuracy.json --figures docs/figures
 
-(about 8 minutes on one core). Each case is one `ddaframe study` (see its `--help`): for
+(1.5 minutes on one core of the development machine, `/usr/bin/time`). Each case is one `ddaframe study` (see its `--help`): for
 example the first one is
 
     ddaframe study ddaframe/scenes/two_disc_collision.yaml --dt 1e-3,5e-4,2e-4,1e-4,5e-5 \\
