@@ -221,10 +221,15 @@ class Model:
         if self.stepper is not None:
             sd["stepping"] = self.stepper.state_dict()
             sd["grid_index"] = self._grid_index
+        solver = self.solver.state_dict()
+        if solver:
+            sd["solver"] = solver
         return sd
 
-    def load_state_dict(self, sd: dict) -> None:
-        """Back to a ``state_dict()`` of this model or of one built from the same scene."""
+    def load_state_dict(self, sd: dict, solver_memory: bool = True) -> None:
+        """Back to a ``state_dict()`` of this model or of one built from the same scene.
+        ``solver_memory`` False (a step redone after a failed attempt) keeps what the solver
+        learned in that attempt (``solvers.AutoSolver``: which solve suits the system)."""
         s = self.state
         for k in ("position", "rotation", "strain"):
             getattr(s, k)[...] = sd["discs"][k]
@@ -239,6 +244,8 @@ class Model:
         if self.stepper is not None:
             self.stepper.load_state_dict(sd["stepping"])
             self._grid_index = sd.get("grid_index", self._grid_index)    # (older checkpoints lack it)
+        if "solver" in sd and solver_memory:
+            self.solver.load_state_dict(sd["solver"])
 
     # time stepping ---------------------------------------------------------------------
     @property
@@ -286,7 +293,7 @@ class Model:
         try:
             self._span(self.dt, 0, stats, start)
         except _Failed as failed:
-            self.load_state_dict(start)
+            self.load_state_dict(start, solver_memory=False)
             raise failed.failure.stop(self.step_count + 1, self.time + self.dt, stats.cuts) from None
         self.step_count += 1
         self.time = self.step_count * self.dt
@@ -309,7 +316,7 @@ class Model:
             except _Failed as failed:
                 stats.add_work(attempt)
                 retry = c.failed(dt)
-                self.load_state_dict(start)
+                self.load_state_dict(start, solver_memory=False)
                 if retry is None:
                     raise failed.failure.stop(self.step_count + 1, self.time + dt, stats.rejected) from None
             else:
@@ -320,7 +327,7 @@ class Model:
                     break
                 stats.add_work(attempt)
                 kept = c.located, c.resume      # what this verdict set, not the start's
-                self.load_state_dict(start)
+                self.load_state_dict(start, solver_memory=False)
                 c.located, c.resume = kept
             c.dt = retry               # (after the state of the start is back)
             stats.rejected += 1
@@ -356,7 +363,7 @@ class Model:
             stats.add_work(attempt)
             if depth >= self.scene.health.step_cuts:
                 raise
-            self.load_state_dict(start)
+            self.load_state_dict(start, solver_memory=False)
             stats.cuts += 1
             self._span(0.5 * dt, depth + 1, stats)
             self._span(0.5 * dt, depth + 1, stats)

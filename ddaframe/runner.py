@@ -60,10 +60,10 @@ class RunOutcome:
 
 def _kept_through(model, every: int) -> int:
     """The last step of the rows (or frames) on the grid of ``every`` that a resume at the
-    model's step keeps: that step if it is on the grid, else the one before (a run stopped
-    by a signal writes a row and a frame of the step it stopped at, which the run that was
-    not interrupted does not have)."""
-    return model.step_count if model.on_grid(every) else model.step_count - 1
+    model's step keeps: that step if it is on the grid or the last one (the run that was
+    not interrupted writes both), else the one before (a run stopped by a signal writes a
+    row and a frame of the step it stopped at, which the straight run does not have)."""
+    return model.step_count if model.on_grid(every) or model.finished else model.step_count - 1
 
 
 def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed: bool = False,

@@ -175,6 +175,7 @@ class SeriesWriter:
             for f in self.dir.glob("*.vtu"):
                 if f"series/{f.name}" not in kept:
                     f.unlink()
+            write_pvd(self.pvd, self.entries)       # (a resume may write no frame after them)
         else:
             for f in self.dir.glob("*.vtu"):
                 f.unlink()

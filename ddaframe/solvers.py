@@ -17,9 +17,9 @@
   the next 1 solve that passes the forward-error test goes straight to the direct solve;
   a further consecutive failure doubles that (2, 4, 8, ... at most ``AUTO_MAX_SKIP``
   solves), and a success resets it. The memory only picks which of two acceptable
-  answers is computed (cg to its tolerance in the true residual, or LU to round-off);
-  it is solver state, not physics, and is not in checkpoints: a resumed run may choose
-  cg or direct differently on a solve, which changes results at the cg tolerance only.
+  answers is computed (cg to its tolerance in the true residual, or LU to round-off),
+  but that changes results at the cg tolerance, and a contact's state can follow: it is
+  in ``state_dict`` (so in checkpoints, and a resumed run solves as the straight one).
 
 Every solve reports its iterations, relative residual and normwise backward error.
 Every solver counts its work, summed over its solves (``counters()``): ``solves``,
@@ -102,6 +102,14 @@ class Counted:
 
     def counters(self) -> dict[str, int]:
         return {name: getattr(self, name) for name in self.COUNTERS}
+
+    def state_dict(self) -> dict:
+        """What the solver remembers from solve to solve that picks its next answer (part
+        of ``Model.state_dict``, so of checkpoints); none for most solvers."""
+        return {}
+
+    def load_state_dict(self, sd: dict) -> None:
+        pass
 
     def _count_cg(self, iterations: int, converged: bool) -> None:
         self.cg_attempts += 1
@@ -338,6 +346,12 @@ class AutoSolver(Counted):
         self.cap = min(max_iterations, AUTO_CG_ITERATIONS)
         self.skip = 0       # solves left that go straight to the direct solve
         self.backoff = 0    # length of the last skip (0: cg did not fail since its last success)
+
+    def state_dict(self) -> dict:
+        return {"skip": self.skip, "backoff": self.backoff}
+
+    def load_state_dict(self, sd: dict) -> None:
+        self.skip, self.backoff = int(sd.get("skip", 0)), int(sd.get("backoff", 0))
 
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
         self.solves += 1

@@ -769,7 +769,10 @@ class TableFunction(StrictModel):
             if len(self.times) != len(self.values):
                 raise rule_error(f"times and values differ in length ({len(self.times)} and "
                                  f"{len(self.values)})", _TABLE_POINTS)
-            columns = {"time_column", "value_column"} & self.model_fields_set
+            # (set to their defaults they say nothing: a resolved scene, which fills in every
+            # default, validates again)
+            columns = {c for c in ("time_column", "value_column")
+                       if c in self.model_fields_set and getattr(self, c) != type(self).model_fields[c].default}
             if columns:
                 raise rule_error(f"{' and '.join(sorted(columns))}: only with a file, and no file "
                                  "is given", "omit them, or give file")

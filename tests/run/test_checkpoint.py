@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from conftest import SCENES, run_cli
+from ddaframe.series import read_pvd
 
 ROCKFALL = SCENES / "rockfall_case2.yaml"
 N = 600
@@ -152,3 +153,28 @@ def test_resume_restores_the_probe_records(tmp_path):
     resumed = run_cli("resume", out, "--quiet")
     assert resumed.returncode == 0, resumed.stderr
     assert json.loads((out / "summary.json").read_text())["probes"] == straight
+
+
+def test_a_run_resumed_from_its_last_step_keeps_its_last_row_and_frame(tmp_path):
+    """Killed after the checkpoint of its last step (1,203: off the history's grid of 10
+    and the series' of 200), a run resumes with nothing left to step: the last step's row
+    and frame, which the straight run writes too, are kept, and the collection lists only
+    frames that exist."""
+    steps = ("--steps", "1203")
+    straight = tmp_path / "straight"
+    proc = _run(straight, *steps)
+    proc.communicate(timeout=300)
+    assert proc.returncode == 0
+    out = tmp_path / "out"
+    proc = _run(out, *steps, "--checkpoint-every", "1203")
+    proc.communicate(timeout=300)
+    assert proc.returncode == 0 and (out / "checkpoints" / f"step_{1203:09d}.json").is_file()
+    for name in ("manifest.json", "summary.json", "final_state.csv", "contacts.csv"):
+        (out / name).unlink()                      # as if killed right after the checkpoint
+    resumed = subprocess.run([sys.executable, "-m", "ddaframe", "resume", str(out), "--quiet"],
+                             env=ENV, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    for name in OUTPUTS:
+        assert (out / name).read_bytes() == (straight / name).read_bytes(), name
+    assert (out / "series.pvd").read_bytes() == (straight / "series.pvd").read_bytes()
+    assert all((out / e["file"]).is_file() for e in read_pvd(out / "series.pvd"))

@@ -865,3 +865,23 @@ def test_tangential_is_the_other_name_of_the_shear_slot(tmp_path):
                  "contact:\n  normal: {stiffness: 1.0e+4}\n  tangential: {friction: -1}\n")
     with pytest.raises(SceneError, match=r"contact.shear.friction \(line 6\)"):
         build_scene_from_file(path)
+
+
+@pytest.mark.parametrize("name", ["rockfall_case2.yaml", "slope_rockfall.yaml", "two_disc_collision.yaml"])
+def test_a_resolved_scene_is_a_valid_scene(name, tmp_path):
+    """scene.raw (scene.resolved.json, and the scene a checkpoint resumes from) has every
+    default filled in and validates again to itself; with inline tables of a load, a wall
+    motion and a prescribed motion too (their column names, defaults, are then set)."""
+    import json
+
+    from ddaframe.scene.build import build_scene, build_scene_from_file
+    path = Path(__file__).resolve().parents[2] / "ddaframe" / "scenes" / name
+    raw = json.loads(json.dumps(build_scene_from_file(path).raw))
+    assert json.loads(json.dumps(build_scene(raw, source=path).raw)) == raw
+    table = {"table": {"times": [0.0, 0.1], "values": [0.0, -1.0]}}
+    data = base_scene()
+    data["point_loads"] = [{"disc": 0, "force": [0.0, table]}]
+    data["walls"] = [{"points": [[-5, -1], [5, -1]], "material": "sand", "motion": {"velocity": [table, 0.0]}}]
+    data["prescribed_motion"] = [{"disc": 0, "velocity": [table, 0.0]}]
+    raw = json.loads(json.dumps(build_scene(data).raw))
+    assert json.loads(json.dumps(build_scene(raw).raw)) == raw

@@ -284,3 +284,19 @@ def test_prescribed_unknowns_are_not_in_the_error_estimate(integrator):
     assert counts["accepted"] < 50
     assert m.state.position[0, 1] == pytest.approx(2.0 - g * 0.1**2 / 2, abs=1e-12)
     assert m.state.position[1, 0] == pytest.approx(3.0 - 0.5 * 0.1 / 2, abs=1e-12)   # the ramp's travel
+
+
+def test_the_auto_solvers_memory_is_in_the_state_dict():
+    """auto's back-off after a failed cg picks the next solves' method, which changes results
+    at the cg tolerance (and a contact's state can follow): a model loaded from a state has
+    it; a step redone after a failed attempt keeps what that attempt learned."""
+    m = Model.from_yaml(TWO_DISCS)
+    assert m.solver.name == "auto"
+    m.solver.skip, m.solver.backoff = 3, 4
+    sd = m.state_dict()
+    other = Model.from_yaml(TWO_DISCS)
+    other.load_state_dict(sd)
+    assert (other.solver.skip, other.solver.backoff) == (3, 4)
+    m.solver.skip = 1
+    m.load_state_dict(sd, solver_memory=False)
+    assert m.solver.skip == 1
