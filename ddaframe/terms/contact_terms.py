@@ -514,7 +514,7 @@ class ShearLaw(ContactLaw):
     reads_local_increments = False
     coefficient_factor = 1.0
     parameters = {
-        "friction": Param("friction coefficient mu", low=0.0, sample=(0.0, 1.0)),
+        "friction": Param("friction coefficient mu", low=0.0, sample=(0.0, 1.0), unit="-"),
         "stiffness": Param("shear (stick) spring constant ks", low=0.0, open_low=True,
                            sample=(1.0, 1e4), unit="kN/m"),
     }

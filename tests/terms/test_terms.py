@@ -61,6 +61,7 @@ def test_term_metadata_and_docstring(name):
         f"{name}: the docstring must state the energy Pi, K and F")
     for key, spec in cls.parameters.items():
         assert isinstance(spec, Param) and spec.description
+        assert spec.unit, f"{name}.{key}: a parameter declares its unit ('-' for a number without one)"
 
 
 class _WrongSignElastic(Elastic):
