@@ -455,13 +455,19 @@ def raise_input(msg: str):
     raise _InputError(msg)
 
 
-class _Parser(argparse.ArgumentParser):
-    """One-line errors; ``epilog_from``: a function giving the epilog, called only when the
+#: what an option of a type argparse checks allows (its message names only the value)
+_TYPE_ALLOWED = {"invalid int value": "a whole number", "invalid float value": "a number"}
+
+
+class Parser(argparse.ArgumentParser):
+    """One-line errors that say what is allowed (exit status 2; also the parsers of
+    ``ddaframe bench``); ``epilog_from``: a function giving the epilog, called only when the
     help is shown (so that building the parser imports nothing for it)."""
 
-    def __init__(self, *args, epilog_from=None, **kwargs):
+    def __init__(self, *args, epilog_from=None, error_prefix: str = "ddaframe", **kwargs):
         super().__init__(*args, **kwargs)
         self._epilog_from = epilog_from
+        self._error_prefix = error_prefix
 
     def format_help(self):
         if self._epilog_from is not None:
@@ -469,7 +475,8 @@ class _Parser(argparse.ArgumentParser):
         return super().format_help()
 
     def error(self, message):
-        print(f"ddaframe: error: {message} (see ddaframe --help)", file=sys.stderr)
+        allowed = next((f"; allowed: {a}" for k, a in _TYPE_ALLOWED.items() if k in message), "")
+        print(f"{self._error_prefix}: error: {message}{allowed} (see {self.prog} --help)", file=sys.stderr)
         sys.exit(EXIT_INPUT)
 
 
@@ -484,8 +491,8 @@ def build_parser() -> argparse.ArgumentParser:
     # Imports nothing beyond argparse: the validation package in particular is not loaded
     # here (tests/run/test_lean.py); `validate` checks its --case names when it runs, and its
     # --help lists them.
-    p = _Parser(prog="ddaframe", description="DDA with elastic circular elements")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = Parser(prog="ddaframe", description="DDA with elastic circular elements")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     r = sub.add_parser("run", help="run a scene and write its outputs")
     r.add_argument("scene")
     r.add_argument("--out", required=True, help="output directory")

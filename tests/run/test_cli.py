@@ -592,3 +592,14 @@ def test_overwrite_leaves_nothing_of_the_earlier_run(tmp_path):
                     "scene.resolved.json", "summary.json"], left
     files = json.loads((out / "manifest.json").read_text())["files"]
     assert sorted(files) == [n for n in left if n != "manifest.json"]
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("validate", "--threads", "abc"), "argument --threads: invalid int value: 'abc'; allowed: a whole number "
+                                       "(see ddaframe validate --help)"),
+    (("run",), "the following arguments are required: scene, --out (see ddaframe run --help)"),
+])
+def test_an_option_of_the_wrong_type_says_what_is_allowed(args, needle, tmp_path):
+    proc = run_cli(*args)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and needle in proc.stderr, proc.stderr
+    assert proc.stderr.startswith("ddaframe: error: ")

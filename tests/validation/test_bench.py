@@ -100,10 +100,16 @@ def test_committed_page_matches_the_committed_measurements():
     (["--repeats", "0"], "--repeats"),
     (["--json", "no/such/dir/b.json"], "--json"),
     (["--from-json", "missing.json"], "--from-json"),
+    (["--laws", "nosuch"], "argument --laws: invalid choice: 'nosuch' (choose from 'default', 'hertz_mindlin')"),
+    (["--repeats", "1.5"], "argument --repeats: invalid int value: '1.5'; allowed: a whole number"),
 ])
 def test_bad_arguments_give_one_line_and_write_nothing(args, field, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    assert cli(["bench", *args]) == 2
+    try:
+        code = cli(["bench", *args])
+    except SystemExit as exc:           # argparse's own checks exit (status 2) in the parser
+        code = exc.code
+    assert code == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("ddaframe bench: error: " + field) and "\n" not in err
     assert list(tmp_path.iterdir()) == []

@@ -18,7 +18,6 @@ runs, and the end states of all of them are compared by their SHA-256.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import platform
@@ -255,12 +254,13 @@ def _lammps(sizes, log) -> list:
 
 
 def main(argv=None) -> int:
+    from ddaframe.cli import Parser      # (one-line errors, as the other commands)
     argv = list(sys.argv[1:] if argv is None else argv)
     if "--solution" in argv:            # time to solution against LAMMPS: its own options
         from . import solution
         argv.remove("--solution")
         return solution.main(argv)
-    p = argparse.ArgumentParser(prog="ddaframe bench", description=__doc__.split("\n\n")[0])
+    p = Parser(prog="ddaframe bench", error_prefix="ddaframe bench", description=__doc__.split("\n\n")[0])
     p.add_argument("--solution", action="store_true",
                    help="time to solution against LAMMPS on the same physics instead "
                         "(validation/bench/solution.py; ddaframe bench --solution --help)")

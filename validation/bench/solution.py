@@ -40,7 +40,6 @@ turn, and its median wall time kept.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -619,7 +618,8 @@ def _verdict(data: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="ddaframe bench --solution", description=__doc__.split("\n\n")[0])
+    from ddaframe.cli import Parser      # (one-line errors, as the other commands)
+    p = Parser(prog="ddaframe bench --solution", error_prefix="ddaframe bench --solution", description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", default="settle,rockfall_stiff,column_soft,column_stiff")
     p.add_argument("--quick", action="store_true", help="fewer runs per case (a smoke test)")
     p.add_argument("--json", metavar="FILE")
