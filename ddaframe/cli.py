@@ -167,6 +167,19 @@ def _check_run_args(args) -> None:
                         f"existing directory or in the output directory")
 
 
+def _check_output_file(option: str, value, example: str = "") -> None:
+    """An input error unless ``value`` can be a new file: not a directory, in a directory
+    that exists."""
+    path = Path(value)
+    allowed = "a file path" + (f", {example}" if example else "") + " in an existing directory"
+    if path.is_dir():
+        raise_input(f"{option}: {value} is a directory; allowed: {allowed}")
+    parent = path.resolve().parent
+    if not parent.is_dir():
+        what = "is a file, not a directory" if parent.exists() else "does not exist"
+        raise_input(f"{option}: directory {parent} {what}; allowed: {allowed}")
+
+
 def _probes(model):
     if not model.scene.probes:
         return None
@@ -268,11 +281,7 @@ def cmd_validate(args) -> int:
         if Path(args.plots).exists() and not Path(args.plots).is_dir():
             raise_input(f"--plots: {args.plots} exists and is not a directory")
     if args.json is not None:
-        parent = Path(args.json).resolve().parent
-        if not parent.is_dir():
-            raise_input(f"--json: directory {parent} does not exist")
-        if Path(args.json).is_dir():
-            raise_input(f"--json: {args.json} is a directory; allowed: a file path")
+        _check_output_file("--json", args.json)
     suite = _validation("suite")
     format_table = _validation("records").format_table
     say = None if args.quiet else (lambda msg: print(f"running {msg}", file=sys.stderr, flush=True))
@@ -324,10 +333,7 @@ def cmd_study(args) -> int:
                     "allowed: install it with  pip install 'ddaframe[plots]'  or drop --plot")
     for opt, value in (("--json", args.json), ("--plot", args.plot)):
         if value is not None:
-            if Path(value).is_dir():
-                raise_input(f"{opt}: {value} is a directory; allowed: a file path")
-            if not Path(value).resolve().parent.is_dir():
-                raise_input(f"{opt}: directory {Path(value).resolve().parent} does not exist")
+            _check_output_file(opt, value)
     if args.first_dt is not None and not tolerances:
         raise_input(f"--first-dt: {args.first_dt:g} without --tolerance; allowed: the first step of "
                     f"the --tolerance runs, given with --tolerance")
@@ -383,10 +389,7 @@ def cmd_pack(args) -> int:
     if args.max_steps is not None and args.max_steps < 1:
         raise_input(f"--max-steps: must be >= 1; got {args.max_steps}")
     out = Path(args.out)
-    if out.is_dir():
-        raise_input(f"--out: {out} is a directory; allowed: a file path, e.g. deposit.csv")
-    if not out.resolve().parent.is_dir():
-        raise_input(f"--out: directory {out.resolve().parent} does not exist")
+    _check_output_file("--out", out, "e.g. deposit.csv")
     if out.exists() and not args.overwrite:
         raise_input(f"--out: {out} exists; allowed: a new file, or --overwrite to replace it")
     model = _load(args.scene)

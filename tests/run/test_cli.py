@@ -603,3 +603,12 @@ def test_an_option_of_the_wrong_type_says_what_is_allowed(args, needle, tmp_path
     proc = run_cli(*args)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and needle in proc.stderr, proc.stderr
     assert proc.stderr.startswith("ddaframe: error: ")
+
+
+def test_an_output_file_below_a_file_is_named_as_such(tmp_path):
+    (tmp_path / "afile").write_text("x\n")
+    for cmd in (("validate", "--quick"), ("study", SCENES / "two_disc_collision.yaml", "--dt", "1e-3")):
+        proc = run_cli(*cmd, "--json", tmp_path / "afile" / "x.json")
+        assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+        assert f"--json: directory {tmp_path / 'afile'} is a file, not a directory" in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
