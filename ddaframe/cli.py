@@ -82,11 +82,8 @@ def _uses(model) -> list[str]:
 def cmd_terms(args) -> int:
     from .terms import registered_terms
     if args.json:
-        import json
-
-        from .output import json_ready      # (the bounds' infinities as null)
-        print(json.dumps(json_ready([cls.describe() for cls in registered_terms().values()]), indent=2,
-                         allow_nan=False))
+        from .output import json_text       # (the bounds' infinities as null)
+        print(json_text([cls.describe() for cls in registered_terms().values()]))
         return 0
     rows = [("name", "support", "phase", "slot", "origin", "parameters")]
     for name, cls in registered_terms().items():

@@ -145,10 +145,14 @@ def json_ready(data):
     return data
 
 
+def json_text(data) -> str:
+    """The JSON the outputs write (``write_json``, ``ddaframe terms --json``): valid JSON,
+    numbers that are not finite written null."""
+    return json.dumps(json_ready(data), indent=2, default=json_default, allow_nan=False)
+
+
 def write_json(path: Path, data) -> None:
-    """Valid JSON: numbers that are not finite are written null."""
-    text = json.dumps(json_ready(data), indent=2, default=json_default, allow_nan=False)
-    Path(path).write_text(text + "\n")
+    Path(path).write_text(json_text(data) + "\n")
 
 
 def _truncate_history(path: Path, step: int) -> None:

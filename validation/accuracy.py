@@ -5,8 +5,9 @@
 
 The first command runs the studies (1.5 minutes on one core of the development machine,
 `/usr/bin/time`) and draws one work-precision diagram per case (``--case NAME``,
-repeatable, runs only those and keeps the JSON file's other cases); the second writes the page from the JSON only, so every number
-in it is a measured one (a test regenerates it and compares).
+repeatable, runs only those and keeps the JSON file's other cases); the second writes the
+page from the JSON only, so every number in it is a measured one (a test regenerates it
+and compares).
 """
 from __future__ import annotations
 

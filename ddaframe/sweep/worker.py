@@ -32,9 +32,10 @@ def _lookup(data: Any, path: str) -> Any:
 
 
 def _jsonable(data: Any) -> Any:
-    """``data`` as it reads back from JSON (tuples as lists, numpy as Python numbers)."""
-    from ..output import json_default
-    return json.loads(json.dumps(data, default=json_default))
+    """``data`` as it reads back from the JSON the outputs write (tuples as lists, numpy as
+    Python numbers, numbers that are not finite as None)."""
+    from ..output import json_text
+    return json.loads(json_text(data))
 
 
 def _finished_before(run: Run) -> dict | None:

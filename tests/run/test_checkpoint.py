@@ -87,7 +87,11 @@ def test_a_run_stopped_by_a_signal_and_resumed_equals_the_straight_run(tmp_path)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 128 + signal.SIGTERM, err
     step = json.loads((out / "summary.json").read_text())["steps"]
-    assert 100 <= step < 1000           # stopped off both grids: the row and frame to drop
+    # The case under test: a stop off both grids. On a grid step the straight run has that
+    # row and frame too, and the comparison below would pass without a resume dropping
+    # anything; the two lines after it check that the signal did write the row and frame
+    # to drop (the signal arrives after the checkpoint of step 100, long before step 1,000).
+    assert step % 1000 and step % 1100, step
     assert (out / "history.csv").read_text().splitlines()[-1].startswith(f"{step},")
     assert (out / "series" / f"discs_{step:09d}.vtu").is_file()
     resumed = subprocess.run([sys.executable, "-m", "ddaframe", "resume", str(out), "--quiet"],
