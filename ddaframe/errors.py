@@ -26,7 +26,7 @@ class HealthStop(NumericalError):
 
     The model is left at the last good state (the end of step ``step - 1``). Attributes:
     ``step`` (the failed step), ``check`` (penetration_ratio, energy_growth,
-    backward_error, displacement_ratio, iteration_cap, non_finite or solver),
+    backward_error, displacement_ratio, iteration_cap, non_finite, solver or step_controller),
     ``value``, ``limit`` and ``discs`` (the disc ids involved).
     """
 

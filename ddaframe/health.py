@@ -26,14 +26,17 @@ class Failure:
     setting: str               # the scene key of the threshold
     discs: tuple = field(default_factory=tuple)
 
-    def stop(self, step: int, time: float, cuts: int) -> HealthStop:
+    def stop(self, step: int, time: float, cuts: int, retried: str = "step cut") -> HealthStop:
+        """The HealthStop of this failure at ``step`` (ending at ``time``), after ``cuts``
+        retries of the step (``retried``: what they were, 'step cut' or, under error
+        control, 'rejected attempt')."""
         where = ""
         if self.discs:
             ids = [str(d) for d in self.discs[:6]]
             where = (" at disc " if len(self.discs) == 1 else " at discs ") + ", ".join(ids)
             where += " ..." if len(self.discs) > 6 else ""
         limit = f" exceeds {self.setting} = {self.limit:g}" if self.limit is not None else ""
-        tried = f" after {cuts} step cut{'s' if cuts != 1 else ''}" if cuts else ""
+        tried = f" after {cuts} {retried}{'s' if cuts != 1 else ''}" if cuts else ""
         msg = (f"step {step} (t = {time:.6g} s): {self.what}{where}{limit}{tried}; "
                f"the model is at the last good state (step {step - 1})")
         return HealthStop(msg, step=step, check=self.check, value=self.value, limit=self.limit,

@@ -33,6 +33,7 @@ from .integrators import make_integrator, with_error_estimate
 from .scene.resolved import ResolvedScene
 from .solvers import make_solver
 from .system import fixed_system
+from .stepsize import MAX_ATTEMPTS
 from .timing import PhaseTimes
 from .terms import load_plugin
 
@@ -132,6 +133,10 @@ class Model:
         if self.contact_stage is not None and self.integrator.energy_consistent:
             self.contact_stage.use_conserving()
         self.kinematics = Kinematics(scene, self.state)
+        if self.integrator.explicit and scene.dynamics == 0.0:
+            raise SceneError(f"integrator: dynamics 0 with {self.integrator.name}: its increments come from "
+                             f"the start velocity and acceleration alone, which dynamics 0 sets to zero (no disc "
+                             f"would move); allowed: dynamics > 0, or an implicit integrator for a quasi-static run")
         if self.contact_stage is not None:
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
@@ -142,7 +147,14 @@ class Model:
                                  f"of its undamped stiff oscillations asks for steps that resolve them, "
                                  f"docs/formulation.md §5.8); allowed: "
                                  f"{', '.join(with_error_estimate())}")
-            from .stepsize import StepController
+            from .stepsize import StepController, error_coefficients
+            if scene.dynamics != 1.0 and error_coefficients(self.integrator)[1]:
+                raise SceneError(f"time.tolerance: {scene.stepping.tolerance!r} with integrator.dynamics = "
+                                 f"{scene.dynamics:g}: the {self.integrator.name} integrator's estimate is of its "
+                                 f"velocity error, and a step that starts with its velocity scaled by dynamics "
+                                 f"has a jump no step length makes small (every step went to dt_min); allowed: "
+                                 f"dynamics 1, a fixed dt (quasi-static runs: docs/accuracy.md), or an integrator "
+                                 f"of second order ({', '.join(n for n in with_error_estimate() if n != 'shi')})")
             self.steps_planned = None      # the number follows from the error (a cap if set)
             out = scene.output
             grid = [self.dt * k for k in (out.every, out.series_every) if k]
@@ -308,6 +320,10 @@ class Model:
         start = self.state_dict()
         stats, rejected = StepStats(), c.rejected
         while True:
+            if stats.rejected >= MAX_ATTEMPTS:      # (none does: a guard against a loop)
+                raise health.Failure("step_controller", f"the step controller rejected the step {stats.rejected} "
+                                     f"times (last dt {c.dt:.3g} s)", float(stats.rejected), None, "",
+                                     ).stop(self.step_count + 1, self.time + c.dt, 0)
             proposal = c.dt
             dt, landing = c.span(self.time, proposal)
             attempt = StepStats()
@@ -318,7 +334,8 @@ class Model:
                 retry = c.failed(dt)
                 self.load_state_dict(start, solver_memory=False)
                 if retry is None:
-                    raise failed.failure.stop(self.step_count + 1, self.time + dt, stats.rejected) from None
+                    raise failed.failure.stop(self.step_count + 1, self.time + dt, stats.rejected,
+                                              "rejected attempt") from None
             else:
                 r = c.ratio(dt, self._a0_used, self.state.accel)
                 ok, retry = c.judge(dt, r, attempt.displacement_ratio,

@@ -6,7 +6,7 @@ to one number per probe. Kinds (see ``scene.schema.Probe``):
 
 * ``disc``: a field of one disc (x, y, ux, uy, vx, vy, speed, rotation, angular_velocity,
   strain, strain_rate) reduced by final | max | min | at (linear in time) |
-  mean_from (mean of the samples from ``time`` on) | time_of_max | time_of_min
+  mean_from (mean over time from ``time`` on, trapezoidal rule) | time_of_max | time_of_min
   (parabola through the extreme sample and its neighbours);
 * ``contact_duration``: time the pair overlaps, overlap = r_i (1 + eps_i) + r_j (1 + eps_j)
   - |x_j - x_i|, its zero crossings interpolated linearly;
@@ -200,7 +200,14 @@ def _reduce(t: np.ndarray, y: np.ndarray, how: str, at: float | None) -> float:
         return peak_time(t, -y)
     if how == "mean_from":
         keep = t >= at * (1 - 1e-12)
-        return float(y[keep].mean()) if keep.any() else float("nan")
+        if not keep.any():
+            return float("nan")
+        # the mean over time of the samples from the first at or after ``at`` (the trapezoidal
+        # rule: error-controlled steps of varying length weigh as the time they cover)
+        t, y = t[keep], y[keep]
+        if len(t) == 1:
+            return float(y[0])
+        return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)) / (t[-1] - t[0]))
     if how == "at":
         if at > t[-1] * (1 + 1e-12):
             return float("nan")          # the run ended before the requested time

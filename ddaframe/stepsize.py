@@ -38,7 +38,10 @@ small: under ``shi``, whose ratio is of first order, it held the first step at d
 a step with r <= 1 is accepted, one with r > 1 is redone from its start state; either way
 the next step is dt min(GROW, max(SHRINK, SAFETY r^(-1/q))), with q the order of r in dt
 (2 when e_V vanishes, 1 for ``shi``), within [dt_min, dt_max]. A step at dt_min is
-accepted whatever r (and counted). A step whose health checks fail is redone at dt / 4.
+accepted whatever r (and counted; a step within ``MINIMUM_SLACK`` above dt_min is at it:
+a step that lands on an output time is the distance to it from the time reached, a sum of
+steps that rounds). A step whose health checks fail is redone at dt / 4. A step tried
+``MAX_ATTEMPTS`` times stops the run (none does: from dt_max to dt_min is a few dozen).
 
 **Contact events.** A contact that closes or opens within a step puts its force's jump
 into a1 - a0, so a step whose closing or opening makes a larger error than its share is
@@ -82,6 +85,11 @@ COUNT_KEYS = ("accepted", "rejected", "at_dt_min", "largest_error_ratio", "locat
 FAILED = 0.25
 #: an event this close to a step's end (fraction of the step) counts as located there
 EVENT_SLACK = 1e-3
+#: a step this close above dt_min (relative) is at dt_min: the steps that land on an
+#: output time are its distance from the time reached, a sum of steps that rounds
+MINIMUM_SLACK = 1e-9
+#: attempts of one step after which the run stops (a controller that cannot settle)
+MAX_ATTEMPTS = 200
 
 
 def error_coefficients(integrator) -> tuple[float, float]:
@@ -153,7 +161,7 @@ class StepController:
         whose error alone exceeds the step's share (module docstring, "Slip stops"), or
         None. ``events``: ``contact.events.ContactEvents``; ``pairs``: the step's (m, 2)
         pairs (bodies >= ``discs`` are walls)."""
-        if not events.count or dt <= self.dt_min:
+        if not events.count or self.at_dt_min(dt):
             return None
         allowed = self.tolerance * self.length * dt / self.end
         sides = np.count_nonzero(pairs[events.index] < discs, axis=1)
@@ -191,14 +199,15 @@ class StepController:
         step the controller asked for, when the step was shortened to land on an output
         time (the next step then starts again from the proposal, not the short step).
         ``event``: the step to redo it with so that it ends at a contact event (``locate``)."""
-        if travel > MAX_TRAVEL and dt > self.dt_min:
+        minimum = self.at_dt_min(dt)
+        if travel > MAX_TRAVEL and not minimum:
             return False, self._clip(dt * max(SHRINK, 0.9 * MAX_TRAVEL / travel))
-        if event is not None and dt > self.dt_min:
+        if event is not None and not minimum:
             self.located += 1
             self.resume = max(self.resume, proposal or 0.0, dt)   # the step tried
             return False, self._clip(event)
         f = self.factor(r)
-        if r > 1.0 and dt > self.dt_min:
+        if r > 1.0 and not minimum:
             return False, self._clip(dt * f)
         if r > 1.0:
             self.at_minimum += 1
@@ -213,7 +222,12 @@ class StepController:
 
     def failed(self, dt: float) -> float | None:
         """The step to retry after a failed health check, or None at dt_min."""
-        return None if dt <= self.dt_min else self._clip(dt * FAILED)
+        return None if self.at_dt_min(dt) else self._clip(dt * FAILED)
+
+    def at_dt_min(self, dt: float) -> bool:
+        """Whether a step of dt is at dt_min (within ``MINIMUM_SLACK``): accepted whatever
+        its error, never shortened."""
+        return dt <= self.dt_min * (1.0 + MINIMUM_SLACK)
 
     def _clip(self, dt: float) -> float:
         return min(max(dt, self.dt_min), self.dt_max)

@@ -229,19 +229,24 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
 
 def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
     """The state a contact law commits: judge a random trial solution until the states
-    settle (as the open-close iteration does), commit it, and check
+    settle (as the open-close iteration does: a contact that has changed state
+    ``Contacts.LOCK_AFTER`` times is locked, as the contact stage locks it), commit it,
+    and check
     * a normal law: its stored energy is its energy at the committed increments;
     * a tangential (shear) law: no committed shear force exceeds the friction limit of
-      the trial normal force (``ShearLaw.limit``)."""
+      the trial normal force (``ShearLaw.limit``), also on a contact the lock ended."""
     c = ctx.contacts
     d = rng.normal(0.0, 1e-3, (c.count, 8))
+    c.flips[...] = 0
     for _ in range(10):
-        if not np.any(term.judge(ctx, d, inputs)):
+        changed = term.judge(ctx, d, inputs)
+        if not np.any(changed):
             break
+        c.flips += np.asarray(changed, dtype=np.int64)
         if issubclass(cls, NormalLaw):
             inputs = term.pass_on(ctx, inputs)
     else:
-        return          # still chattering: the stage's lock would decide; nothing to check
+        return          # still changing with every contact's lock: the round cap would end it
     term.commit(ctx, d, inputs)
     c.state.commit()
     if issubclass(cls, NormalLaw):

@@ -594,28 +594,30 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
 
 
 @_jit
-def _judge_one(closed, locked, was, old, exceeds, total, increment):
+def _judge_one(closed, locked, was, old, exceeds, total, increment, history):
     """(plastic, sign, changed) of one contact (``elastic_plastic``), on bytes 0/1 and with
     no branch but selects."""
     start = (1 - was) & exceeds & (1 - locked)
-    stop = was & (old * increment <= 0.0)
+    # (history: a locked contact that would slide the other way sticks instead)
+    stop = was & (((1 - exceeds) | (locked & np.uint8(old * total < 0.0))) if history
+                  else np.uint8(old * increment <= 0.0))
     now = closed & ((was & (1 - stop)) | start)
-    s = (1.0 if total >= 0.0 else -1.0) if start else old
+    s = (1.0 if total >= 0.0 else -1.0) if (now if history else start) else old
     return now, s, (now ^ was) | (now & (s != old))
 
 
-def _elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment,
+def _elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment, history,
                      plastic, sign, changed):
     # the flags as bytes 0/1 (views of the bool arrays), so that the loop vectorises
     for c in numba.prange(closed.shape[0]):
         plastic[c], sign[c], changed[c] = _judge_one(closed[c], locked[c], old_plastic[c], old_sign[c],
-                                                     exceeds[c], total[c], increment[c])
+                                                     exceeds[c], total[c], increment[c], history)
 
 
 _elastic_plastic = _both(_elastic_plastic)
 
 
-def _friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign,
+def _friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign, history,
                     plastic, sign, changed):
     # the numpy kernels' arithmetic: fn = fn0 + kn dn where closed, limit = (c mu) max(fn, 0)
     for c in numba.prange(closed.shape[0]):
@@ -623,7 +625,7 @@ def _friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_
         limit = factor[c] * (0.0 if fn < 0.0 else fn)       # NaN stays NaN, as np.maximum
         exceeds = np.uint8(ks[c] * abs(s[c]) > limit)
         plastic[c], sign[c], changed[c] = _judge_one(closed[c], locked[c], old_plastic[c], old_sign[c],
-                                                     exceeds, s[c], ds[c])
+                                                     exceeds, s[c], ds[c], history)
 
 
 _friction_judge = _both(_friction_judge)
@@ -782,25 +784,26 @@ def friction_force(ks, factor, closed, slipping, sign, force0, tangent, dz):
     return out
 
 
-def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):
+def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign,
+                   history=False):
     m = closed.shape[0]
     plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
     sign = np.empty(m)
     _friction_judge[_parts(m) > 1](_bytes(closed, m), _values(force0, m), _values(tangent, m), _values(dn, m),
                                    _values(factor, m), _values(ks, m), _values(s, m), _values(ds, m),
                                    _bytes(locked, m), _bytes(old_plastic, m), _values(old_sign, m),
-                                   plastic.view(np.uint8), sign, changed.view(np.uint8))
+                                   np.uint8(history), plastic.view(np.uint8), sign, changed.view(np.uint8))
     return plastic, sign, changed
 
 
-def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment):
+def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment, history=False):
     m = closed.shape[0]
     plastic, changed = np.empty(m, dtype=np.bool_), np.empty(m, dtype=np.bool_)
     sign = np.empty(m)
     flags = [_bytes(a, m) for a in (closed, locked, old_plastic, exceeds)]
     values = [_values(a, m) for a in (old_sign, total, increment)]
     _elastic_plastic[_parts(m) > 1](flags[0], flags[1], flags[2], values[0], flags[3], values[1], values[2],
-                                   plastic.view(np.uint8), sign, changed.view(np.uint8))
+                                   np.uint8(history), plastic.view(np.uint8), sign, changed.view(np.uint8))
     return plastic, sign, changed
 
 

@@ -135,25 +135,35 @@ def gather_pairs(topology, x: np.ndarray) -> np.ndarray:
     return x[topology.dofs]
 
 
-def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment):
+def elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment, history=False):
     """(plastic, sign, changed) of an elastic-plastic spring's trial judgement, per contact
     (``ddaframe.terms.contact_terms.elastic_plastic_judge``): elastic -> plastic where it
-    ``exceeds`` its cap and is not ``locked``, sign that of ``total``; plastic -> elastic
-    where ``old_sign * increment <= 0``; plastic only where ``closed``."""
+    ``exceeds`` its cap and is not ``locked``, sign that of ``total``; plastic only where
+    ``closed``. Plastic -> elastic: without ``history`` (the spring acts on the step's
+    increment only) where the increment reverses the sliding, ``old_sign * increment <= 0``;
+    with ``history`` (``total`` = the kept displacement + the increment) where the trial
+    spring is back within its cap (not ``exceeds``), and a plastic spring takes the sign of
+    ``total`` (the return mapping); a ``locked`` one that would slide the other way sticks
+    instead (the lock allows only moves to the more constrained state)."""
     start = ~old_plastic & exceeds & ~locked
-    stop = old_plastic & (old_sign * increment <= 0.0)
+    if history:     # (a locked contact that would slide the other way sticks instead)
+        stop = old_plastic & (~exceeds | (locked & (old_sign * total < 0.0)))
+    else:
+        stop = old_plastic & (old_sign * increment <= 0.0)
     plastic = closed & ((old_plastic & ~stop) | start)
-    sign = np.where(start, np.where(total >= 0.0, 1.0, -1.0), old_sign)
+    signed = plastic if history else start
+    sign = np.where(signed, np.where(total >= 0.0, 1.0, -1.0), old_sign)
     return plastic, sign, (plastic != old_plastic) | (plastic & (sign != old_sign))
 
 
-def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign):
+def friction_judge(closed, force0, tangent, dn, factor, ks, s, ds, locked, old_plastic, old_sign,
+                   history=False):
     """``elastic_plastic`` of a friction spring ks on s, capped at factor max(fn, 0) with the
     normal law's linearised fn = force0 + tangent dn on ``closed`` contacts (zero on the
     others); ds the step's shear increment (``ShearLaw.judge``). factor, ks: numbers or (m,)."""
     fn = np.where(closed, force0 + tangent * dn, 0.0)
     exceeds = ks * np.abs(s) > factor * np.maximum(fn, 0.0)
-    return elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, s, ds)
+    return elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, s, ds, history)
 
 
 def normal_response(kp, closed, touching, dn0):

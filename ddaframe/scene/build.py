@@ -146,7 +146,8 @@ def _stepping(time: schema.Time) -> Stepping | None:
     """Error-controlled steps, or None for steps of dt."""
     if time.tolerance is None:
         return None
-    return Stepping(time.tolerance, time.end, 1e-6 * time.dt if time.dt_min is None else time.dt_min,
+    low = max(1e-6 * time.dt, schema.SMALLEST_STEP) if time.dt_min is None else time.dt_min
+    return Stepping(time.tolerance, time.end, min(low, time.dt),
                     float("inf") if time.dt_max is None else time.dt_max)
 
 

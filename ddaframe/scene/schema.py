@@ -79,12 +79,16 @@ the scene builder can refuse it with the range the law declares)."""
 # --------------------------------------------------------------------------- time
 
 
+#: the smallest time step (dt, time.dt_min) in s
+SMALLEST_STEP = 1e-12
+
+
 class Time(StrictModel):
     """Time stepping: the step ``dt`` and either ``steps`` or ``end``; with a `tolerance`,
     steps chosen from a local error estimate (docs/accuracy.md, "Error-controlled steps")."""
 
     dt: float = Field(
-        ge=1e-12, description="Time step in s (at least 1e-12 s: with 20 step cuts a step stays "
+        ge=SMALLEST_STEP, description="Time step in s (at least 1e-12 s: with 20 step cuts a step stays "
         "above 1e-18 s, so dt^2 in the inertia term stays a normal number). With `tolerance`: "
         "the first step, and the spacing of the output grid (output.every counts steps of dt).",
         json_schema_extra=unit("s"))
@@ -94,9 +98,9 @@ class Time(StrictModel):
         "integrator's local error estimate and redone shorter when it exceeds its share. Needs "
         "`end`. None: every step is dt.", json_schema_extra=unit("-"))
     dt_min: float | None = Field(
-        default=None, ge=1e-12, description="Smallest step of an error-controlled run in s (a "
+        default=None, ge=SMALLEST_STEP, description="Smallest step of an error-controlled run in s (a "
         "step at dt_min is accepted whatever its error estimate, and counted). Default "
-        "1e-6 dt.", json_schema_extra=unit("s"))
+        "1e-6 dt, and at least 1e-12 s.", json_schema_extra=unit("s"))
     dt_max: float | None = Field(
         default=None, gt=0, description="Largest step of an error-controlled run in s. Default: "
         "no bound but the output grid.", json_schema_extra=unit("s"))
@@ -133,6 +137,9 @@ class Time(StrictModel):
                              "dt_max >= dt_min")
         if low > self.dt:
             raise rule_error(f"dt_min = {low:g} is above dt = {self.dt:g}", "dt_min <= dt")
+        if self.dt_max is not None and self.dt_max < self.dt:
+            raise rule_error(f"dt_max = {self.dt_max:g} is below dt = {self.dt:g} (the first step)",
+                             "dt_max >= dt")
         return self
 
 
@@ -610,7 +617,10 @@ class Newton(StrictModel):
     tolerance: float = Field(
         default=1e-8, gt=0, lt=1,
         description="Converged when the largest entry of the energy gradient (K D - F) is below this "
-        "fraction of the largest entry of the contact laws' F and K D.",
+        "fraction of the largest entry of the contact laws' F and K D, or below what the linear "
+        "solves resolve of the whole system, 10 solver.tolerance times its largest entry of F and "
+        "K D, inertia included (a floor that, at the defaults, is often the larger: to converge "
+        "further, lower solver.tolerance too).",
         json_schema_extra=unit("-"),
     )
     max_iterations: int = Field(
@@ -1116,7 +1126,8 @@ class Probe(StrictModel):
     reduce: Literal["final", "max", "min", "at", "mean_from", "time_of_max", "time_of_min"] = Field(
         default="final",
         description="How the field's history becomes one number (kind 'disc'): 'at' the value at "
-        "`time` (linear in time), 'mean_from' the mean of the samples from `time` on.",
+        "`time` (linear in time), 'mean_from' the mean over time from `time` on (the trapezoidal "
+        "rule over the samples: steps of varying length weigh as the time they cover).",
     )
     time: float | None = Field(
         default=None, ge=0, description="Time in s for reduce 'at' and 'mean_from'.",

@@ -81,14 +81,20 @@ class LawInputs:
     normal: NormalResponse | None = None
 
 
-def elastic_plastic_judge(closed, locked, old_plastic, old_sign, exceeds, total, increment):
+def elastic_plastic_judge(closed, locked, old_plastic, old_sign, exceeds, total, increment, history=False):
     """The state change of an elastic-plastic (stick/slip) spring after a trial solve, for
     all contacts at once: elastic -> plastic where the spring's trial force ``exceeds`` its
     cap (not on a contact ``locked`` by chattering), with the sign of the spring's ``total``
-    displacement; plastic -> elastic where the step's ``increment`` reverses the sliding.
-    Returns new arrays (plastic, sign, changed); the inputs are not changed. Shared by the
-    tangential and rolling laws; one pass of the active kernels (``elastic_plastic``)."""
-    return kernels.active().elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment)
+    displacement. Plastic -> elastic: for a spring on the step's increment alone (Shi's
+    friction, the paper's shear law) where the ``increment`` reverses the sliding; for a
+    spring with ``history`` (``total`` = kept + increment: Cundall & Strack's, a rolling
+    spring) where the trial spring is back within its cap, a plastic one taking the sign
+    of ``total`` (the return mapping: a slide whose cap shrinks faster than its spring
+    unloads slides on). Returns new arrays (plastic, sign, changed); the inputs are not
+    changed. Shared by the tangential and rolling laws; one pass of the active kernels
+    (``elastic_plastic``)."""
+    return kernels.active().elastic_plastic(closed, locked, old_plastic, old_sign, exceeds, total, increment,
+                                            history)
 
 
 def has_conserving_form(law_or_class) -> bool:
@@ -504,8 +510,9 @@ class ShearLaw(ContactLaw):
     Depends on the normal law's ``NormalResponse`` (``inputs.normal``): its closed contacts
     and linearised force. Stick -> slip when ks |ds| > c mu fn (c = the law's
     ``coefficient_factor``); slip -> stick when the sliding reverses (sign(ds) !=
-    slip_sign). A contact that has changed state ``Contacts.LOCK_AFTER`` times in a step
-    may no longer start slipping.
+    slip_sign); for a law with ``history`` (its spring on s0 + ds) the return mapping
+    instead (``elastic_plastic_judge``). A contact that has changed state
+    ``Contacts.LOCK_AFTER`` times in a step may no longer start slipping.
     """
 
     role = "shear"
@@ -513,6 +520,9 @@ class ShearLaw(ContactLaw):
     slot_keys = ("friction", "stiffness")
     reads_local_increments = False
     coefficient_factor = 1.0
+    #: the stick spring keeps its displacement from step to step (``spring_displacement``
+    #: is s0 + ds): slip is judged by the return mapping, not by the reversal of ds
+    history = False
     parameters = {
         "friction": Param("friction coefficient mu", low=0.0, sample=(0.0, 1.0), unit="-"),
         "stiffness": Param("shear (stick) spring constant ks", low=0.0, open_low=True,
@@ -605,11 +615,11 @@ class ShearLaw(ContactLaw):
             slip, sign, changed = kernels.active().friction_judge(
                 normal.closed, normal.force0, tangent, c.normal_increment(d),
                 self.coefficient_factor * self.param(ctx, "friction"), self.stiffness(ctx), s, ds,
-                c.locked, c.state["slipping"], c.state["slip_sign"])
+                c.locked, c.state["slipping"], c.state["slip_sign"], self.history)
         else:
             exceeds = self.stiffness(ctx) * np.abs(s) > self.limit(ctx, d, normal)
             slip, sign, changed = elastic_plastic_judge(normal.closed, c.locked, c.state["slipping"],
-                                                        c.state["slip_sign"], exceeds, s, ds)
+                                                        c.state["slip_sign"], exceeds, s, ds, self.history)
         c.state["slipping"] = slip
         c.state["slip_sign"] = sign
         return changed
@@ -765,6 +775,8 @@ class HistoryShearLaw(ShearLaw):
     * slip (|ks (s0 + ds)| > mu fn):  Pi = s mu fn0 ds,  s = sgn(s0 + ds), fn0 = max(fn0, 0):
       F_a = -s mu fn0 G_a^T, K = 0 (Shi-type friction load), and on commit s0 = s mu fn / ks,
       the spring at the cap;
+    * slip -> stick when the trial spring is back within the cap (the return mapping,
+      ``history``; not when ds reverses); a stuck spring is committed within the cap;
     * when the contact opens, s0 = 0.
 
     Under the ``conserving`` integrator (docs/formulation.md §5.8): start force -ks s0; stick
@@ -784,6 +796,8 @@ class HistoryShearLaw(ShearLaw):
             description="s0, shear displacement accumulated since the contact closed"),
     }
     contact_frame = True
+
+    history = True
 
     def _s0(self, c):
         return c.state["tangential_displacement"]
@@ -832,10 +846,14 @@ class HistoryShearLaw(ShearLaw):
         ks = self.stiffness(ctx)
         trial = self._s0(c) + c.shear_increment(d)
         limit = self.limit(ctx, d, normal)
-        cap = c.state["slip_sign"] * np.divide(limit, ks, out=np.zeros_like(limit), where=ks > 0)
+        bound = np.divide(limit, ks, out=np.zeros_like(limit), where=ks > 0)
+        cap = c.state["slip_sign"] * bound
         if c.conserving:      # a slide still under the cap keeps its spring (§5.8)
             cap = np.where(np.abs(trial) < np.abs(cap), trial, cap)
-        s = np.where(self._stick_mask(c, normal), trial, np.where(self._slip_mask(c, normal), cap, 0.0))
+        # a stuck spring is kept within the cap too: one the open-close iteration left above
+        # it (locked by chattering, or at the iteration cap) would carry the excess on
+        stuck = np.clip(trial, -bound, bound)
+        s = np.where(self._stick_mask(c, normal), stuck, np.where(self._slip_mask(c, normal), cap, 0.0))
         s = np.where(ks > 0, s, 0.0)        # no spring (ks = 0, e.g. no overlap yet): no history
         c.state["tangential_displacement"] = s
         c.state["shear_force"] = -ks * s

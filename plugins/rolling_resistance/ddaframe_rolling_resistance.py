@@ -39,8 +39,10 @@ class RollingResistance(RollingLaw):
     open contacts contribute nothing. Moments act on the rotation unknowns only: no force,
     and a rigid rotation of both discs gives theta = 0. Elastic -> plastic when the trial
     moment exceeds M_max (not for a contact locked by chattering); plastic -> elastic when
-    the rolling reverses (s theta <= 0). Commit: theta0 += theta (elastic),
-    theta0 = s M_max / k_r (plastic), theta0 = 0 when the contact is open.
+    the trial moment is back within M_max, a plastic spring taking the sign of
+    theta0 + theta (the return mapping, ``elastic_plastic_judge`` with history). Commit:
+    theta0 += theta (elastic, kept within M_max / k_r), theta0 = s M_max / k_r (plastic),
+    theta0 = 0 when the contact is open.
     """
 
     name = "rolling_resistance"
@@ -119,7 +121,7 @@ class RollingResistance(RollingLaw):
         exceeds = self.rolling_stiffness(ctx) * np.abs(total) > self.limit(ctx, normal)
         plastic, sign, changed = elastic_plastic_judge(
             normal.closed, c.locked, c.state["rolling_plastic"].copy(), c.state["rolling_sign"].copy(),
-            exceeds, total, theta)
+            exceeds, total, theta, history=True)
         c.state["rolling_plastic"] = plastic
         c.state["rolling_sign"] = sign
         return changed
@@ -127,9 +129,11 @@ class RollingResistance(RollingLaw):
     def commit(self, ctx, d, inputs):
         c, normal = ctx.contacts, inputs.normal
         elastic, plastic = self._masks(ctx, normal)
-        cap = c.state["rolling_sign"] * self.limit(ctx, normal) / self.rolling_stiffness(ctx)
+        bound = self.limit(ctx, normal) / self.rolling_stiffness(ctx)
         total = c.state["rolling_rotation"] + self.rotation_increment(ctx, d)
-        c.state["rolling_rotation"] = np.where(elastic, total, np.where(plastic, cap, 0.0))
+        # (an elastic spring the open-close iteration left above its cap is kept at the cap)
+        c.state["rolling_rotation"] = np.where(elastic, np.clip(total, -bound, bound),
+                                               np.where(plastic, c.state["rolling_sign"] * bound, 0.0))
 
     def stored_energy(self, ctx):
         theta0 = ctx.contacts.state.committed["rolling_rotation"]

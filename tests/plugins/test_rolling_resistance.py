@@ -116,13 +116,42 @@ def test_elastic_to_plastic_at_the_cap_and_commit_at_the_cap(law):
 
 
 def test_plastic_to_elastic_when_the_rolling_reverses(law):
+    # plastic at the cap (sign +1, theta0 = M_max / k_r, as a commit leaves it): rolling on
+    # keeps it plastic, rolling back takes the trial moment within M_max: elastic
     ctx, inputs, term = _context(law)
     m = ctx.contacts.count
     ctx.contacts.state["rolling_plastic"][:] = True
-    theta = np.where(np.arange(m) % 2 == 0, 1e-4, -1e-4)        # sign +1: even ones go on
+    cap = term.limit(ctx, inputs.normal) / term.rolling_stiffness(ctx)
+    ctx.contacts.state["rolling_rotation"] = cap.copy()
+    theta = np.where(np.arange(m) % 2 == 0, 1e-2, -1e-2) * cap      # even ones go on
     changed = term.judge(ctx, _rotations(ctx, theta), inputs)
     np.testing.assert_array_equal(ctx.contacts.state["rolling_plastic"], theta > 0)
     np.testing.assert_array_equal(changed, theta < 0)
+
+
+def test_a_reversed_rolling_under_a_shrunk_cap_stays_plastic(law):
+    """The return mapping: where the normal force (and so M_max) has dropped by more than
+    the reversed rolling unloads the spring, the trial moment is still above the cap, so
+    the contact rolls on plastically with the sign of theta0 + theta. (The rule "plastic
+    -> elastic when the rolling reverses" made it elastic above its cap; chattering
+    between the two then locked it there, and the excess moment was carried on.)"""
+    ctx, inputs, term = _context(law)
+    m = ctx.contacts.count
+    ctx.contacts.state["rolling_plastic"][:] = True
+    ctx.contacts.state["rolling_sign"] = -np.ones(m)
+    old_cap = term.limit(ctx, inputs.normal) / term.rolling_stiffness(ctx)
+    ctx.contacts.state["rolling_rotation"] = -old_cap           # at the cap of fn0 = 10 kN
+    weaker = LawInputs(normal=NormalResponse(np.ones(m, dtype=bool), np.full(m, 5.0), np.full(m, 1e3)))
+    theta = np.where(np.arange(m) % 2 == 0, 0.25, 0.75) * old_cap  # reversed; under 5 kN the cap halves
+    changed = term.judge(ctx, _rotations(ctx, theta), weaker)
+    on = np.arange(m) % 2 == 0              # |theta0 + theta| = 0.75 old cap > 0.5 old cap: plastic
+    np.testing.assert_array_equal(ctx.contacts.state["rolling_plastic"], on)
+    np.testing.assert_array_equal(ctx.contacts.state["rolling_sign"][on], -1.0)
+    np.testing.assert_array_equal(changed, ~on)
+    term.commit(ctx, _rotations(ctx, theta), weaker)
+    new_cap = term.limit(ctx, weaker.normal) / term.rolling_stiffness(ctx)
+    np.testing.assert_allclose(ctx.contacts.state["rolling_rotation"],
+                               np.where(on, -new_cap, -old_cap + theta), rtol=1e-14)
 
 
 def test_a_chattering_contact_stays_elastic(law):

@@ -300,3 +300,76 @@ def test_the_auto_solvers_memory_is_in_the_state_dict():
     m.solver.skip = 1
     m.load_state_dict(sd, solver_memory=False)
     assert m.solver.skip == 1
+
+
+def _impact(time: dict, gap: float = 0.02, **extra) -> dict:
+    """Two discs (r 0.5, kp 1e4) head on at 1 m/s, ``gap`` apart."""
+    return {"time": time, "integrator": "generalized_alpha",
+            "materials": {"e": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+            "discs": [{"center": [0, 0], "radius": 0.5, "material": "e", "velocity": [1.0, 0]},
+                      {"center": [1.0 + gap, 0], "radius": 0.5, "material": "e"}],
+            "contact": {"normal": {"stiffness": 1e4}}, **extra}
+
+
+@pytest.mark.parametrize("dt_min,every", [(1e-3, 10), (1e-3, 1), (5e-4, 10)])
+def test_a_step_at_dt_min_that_lands_on_an_output_time_is_accepted(dt_min, every):
+    """The step that lands on an output time is its distance from the time reached, a sum of
+    steps that rounds: 1.0000000000000009e-3 against dt_min = 1e-3. That step was not at
+    dt_min, so it was rejected (shi's ratios here are up to 33), retried at dt_min, stretched to
+    the same landing step, and rejected again: forever (steps 49, 8 and 99 of these runs).
+    (Should the controller loop again, MAX_ATTEMPTS turns it into a health stop, which
+    fails this test.)"""
+    m = Model.from_dict(_impact({"dt": 1e-3, "end": 0.05, "tolerance": 1e-3, "dt_min": dt_min, "dt_max": 1e-3},
+                                gap=0.0, output={"every": every}) | {"integrator": "shi"}).run()
+    assert m.finished and m.stepper.at_minimum > 0      # its ratios were above 1 at dt_min
+
+
+def test_a_controller_that_cannot_settle_stops_the_run(monkeypatch):
+    from ddaframe import stepsize
+    from ddaframe.errors import HealthStop
+    monkeypatch.setattr(stepsize.StepController, "judge", lambda self, dt, *a, **k: (False, dt))
+    m = Model.from_dict(_impact({"dt": 1e-3, "end": 0.01, "tolerance": 1e-3}))
+    with pytest.raises(HealthStop, match=rf"rejected the step {stepsize.MAX_ATTEMPTS} times") as info:
+        m.step()
+    assert info.value.check == "step_controller" and m.step_count == 0
+
+
+def test_inconsistent_time_control_is_refused():
+    with pytest.raises(SceneError, match=r"time: dt_max = 1e-05 is below dt = 0\.0001 .*allowed: dt_max >= dt"):
+        Model.from_dict(_impact({"dt": 1e-4, "end": 0.01, "tolerance": 1e-3, "dt_max": 1e-5}))
+    # the default dt_min, 1e-6 dt, is kept at the smallest step a scene may give (1e-12 s)
+    assert Model.from_dict(_impact({"dt": 1e-7, "end": 1e-5, "tolerance": 1e-3})).stepper.dt_min == 1e-12
+    gravity = {"gravity": [0.0, -9.81]}
+    # shi's estimate is of its velocity error, which a step started from a scaled velocity
+    # holds at any dt (every step went to dt_min); the second-order schemes' is not
+    with pytest.raises(SceneError, match=r"time.tolerance: 0.001 with integrator.dynamics = 0: the shi"):
+        Model.from_dict(_impact({"dt": 1e-3, "end": 0.01, "tolerance": 1e-3}, **gravity)
+                        | {"integrator": {"name": "shi", "dynamics": 0}})
+    Model.from_dict(_impact({"dt": 1e-3, "end": 0.01, "tolerance": 1e-3}, **gravity)
+                    | {"integrator": {"name": "trapezoidal", "dynamics": 0}}).run()
+    # explicit central differences with dynamics 0 start every step from rest: nothing moves
+    with pytest.raises(SceneError, match=r"integrator: dynamics 0 with central_difference"):
+        Model.from_dict(_impact({"dt": 1e-4, "steps": 5}) | {"integrator": {"name": "central_difference",
+                                                                              "dynamics": 0}})
+
+
+def test_mean_from_is_a_mean_over_time_under_error_control():
+    """Disc 1's velocity from t = 0: 0 before the impact, about 1 m/s after. The plain mean of
+    the samples weighted the impact's short steps: 0.717 and 0.805 at tolerances 1e-3 and
+    1e-5 against 0.6376 at fixed steps. Over time (the trapezoidal rule) the error-controlled
+    runs measured 0.6383 and 0.6376; the test allows 0.5 % (the larger, 0.11 %, is the rule's
+    error on the 67 samples of the coarser run)."""
+    probe = {"name": "v", "kind": "disc", "disc": 1, "field": "vx", "reduce": "mean_from", "time": 0.0}
+    fixed = Model.from_dict(_impact({"dt": 1e-4, "end": 0.1}, probes=[probe]))
+    from ddaframe.probes import ProbeRecorder
+    values = []
+    for time in ({"dt": 1e-4, "end": 0.1}, {"dt": 1e-3, "end": 0.1, "tolerance": 1e-3},
+                 {"dt": 1e-3, "end": 0.1, "tolerance": 1e-5}):
+        m = Model.from_dict(_impact(time, probes=[probe], output={"every": 10}))
+        rec = ProbeRecorder(m)
+        m.run(callback=rec)
+        values.append(rec.values()["v"])
+    del fixed
+    assert values[0] == pytest.approx(0.6376, abs=1e-4)
+    for v in values[1:]:
+        assert v == pytest.approx(values[0], rel=5e-3)
