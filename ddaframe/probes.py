@@ -4,6 +4,9 @@
 row per step, all probes at once, no per-disc Python loop); ``values()`` reduces them
 to one number per probe. Kinds (see ``scene.schema.Probe``):
 
+* ``contact_force``: the x or y component or the magnitude of the resultant contact force
+  on a group of discs (or one disc) from the contacts of each step with the other bodies
+  (or only those of ``from_group`` / ``from_wall``), reduced as ``disc``'s fields;
 * ``disc``: a field of one disc (x, y, ux, uy, vx, vy, speed, rotation, angular_velocity,
   strain, strain_rate) reduced by final | max | min | at (linear in time) |
   mean_from (mean over time from ``time`` on, trapezoidal rule) | time_of_max | time_of_min
@@ -76,10 +79,13 @@ class ProbeRecorder:
         self.discs = np.array(sorted(discs), dtype=np.int64)
         self._col = {int(d): k for k, d in enumerate(self.discs)}
         self.needs_energy = any(p.kind == "energy_balance" for p in self.probes)
+        self._force = {p.name: k for k, p in enumerate(q for q in self.probes if q.kind == "contact_force")}
+        self._sides = [_force_sides(model, p) for p in self.probes if p.kind == "contact_force"]
         self.time: list[float] = []
         self.fields: list[np.ndarray] = []
         self.radius: list[np.ndarray] = []
         self.energy: list[tuple[float, float]] = []
+        self.forces: list[np.ndarray] = []       # (contact_force probes, 2) per sample
         self(model)
 
     def __call__(self, model) -> None:
@@ -90,6 +96,8 @@ class ProbeRecorder:
         if self.needs_energy:
             e = model.energy()
             self.energy.append((e["total"], energy_scale(e)))
+        if self._sides:
+            self.forces.append(contact_forces(model.contacts, self._sides))
 
     def state_dict(self) -> dict:
         """The records so far (for checkpoints)."""
@@ -98,6 +106,8 @@ class ProbeRecorder:
             sd["fields"], sd["radius"] = np.array(self.fields), np.array(self.radius)
         if self.energy:
             sd["energy"] = np.array(self.energy)
+        if self.forces:
+            sd["forces"] = np.array(self.forces)
         return sd
 
     def load_state_dict(self, sd: dict) -> None:
@@ -105,6 +115,13 @@ class ProbeRecorder:
         self.fields = list(sd["fields"]) if "fields" in sd else []
         self.radius = list(sd["radius"]) if "radius" in sd else []
         self.energy = [tuple(e) for e in sd["energy"]] if "energy" in sd else []
+        self.forces = list(sd["forces"]) if "forces" in sd else []
+
+    def force_series(self, p) -> tuple[np.ndarray, np.ndarray]:
+        """(times, the ``component`` of a contact_force probe's resultant) of the samples."""
+        f = np.array(self.forces)[:, self._force[p.name]]
+        y = np.hypot(f[:, 0], f[:, 1]) if p.component == "magnitude" else f[:, "xy".index(p.component)]
+        return np.array(self.time), y
 
     def series(self, disc: int, field: str) -> tuple[np.ndarray, np.ndarray]:
         f = np.array(self.fields)[:, self._col[int(disc)], FIELDS.index(field)]
@@ -120,6 +137,8 @@ class ProbeRecorder:
         for p in self.probes:
             if p.kind == "disc":
                 cols.append((f"probe.{p.name}.{p.field}", FIELD_UNITS[p.field]))
+            elif p.kind == "contact_force":
+                cols.append((f"probe.{p.name}.force_{p.component}", "kN"))
             elif p.kind == "contact_duration":
                 cols.append((f"probe.{p.name}.overlap", "m"))
             elif p.kind == "restitution":
@@ -137,6 +156,9 @@ class ProbeRecorder:
         for p in self.probes:
             if p.kind == "disc":
                 out.append(float(f[self._col[p.disc], FIELDS.index(p.field)]))
+                continue
+            if p.kind == "contact_force":
+                out.append(float(self.force_series(p)[1][-1]))
                 continue
             if p.kind == "energy_balance":
                 e = np.array(self.energy)
@@ -167,6 +189,8 @@ class ProbeRecorder:
         if p.kind == "disc":
             _, y = self.series(p.disc, p.field)
             return _reduce(t, y, p.reduce, p.time)
+        if p.kind == "contact_force":
+            return _reduce(t, self.force_series(p)[1], p.reduce, p.time)
         f, r = np.array(self.fields), np.array(self.radius)
         i, j = self._col[p.discs[0]], self._col[p.discs[1]]
         xi, xj = f[:, i, 0:2], f[:, j, 0:2]
@@ -185,6 +209,47 @@ class ProbeRecorder:
             before, after = float(vrel[0] @ n[0]), float(vrel[-1] @ n[-1])
             return -after / before if before != 0 else float("nan")
         raise ValueError(f"unknown probe kind {p.kind!r}")
+
+
+def _force_sides(model, p) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """A contact_force probe's bodies: (the measured discs (n,) bool, the discs whose contacts
+    count (n,) bool, the wall segments whose contacts count (segments,) bool or None: all)."""
+    s = model.state
+    measured = np.zeros(s.count, dtype=bool)
+    if p.group is not None:
+        measured |= s.group == p.group
+    else:
+        measured[p.disc] = True
+    walls = model.scene.walls
+    segments = len(walls.wall)
+    if p.from_group is not None:
+        return measured, s.group == p.from_group, np.zeros(segments, dtype=bool)
+    if p.from_wall is not None:
+        index = walls.names.index(p.from_wall)
+        return measured, np.zeros(s.count, dtype=bool), np.asarray(walls.wall) == index
+    return measured, ~measured, np.ones(segments, dtype=bool)
+
+
+def contact_forces(report, sides) -> np.ndarray:
+    """(probes, 2) each contact_force probe's resultant contact force (x, y) on its measured
+    discs from the contacts of the last step with its other bodies (``_force_sides``)."""
+    out = np.zeros((len(sides), 2))
+    if len(report) == 0:
+        return out
+    force = report.forces_on_first()         # on disc i; on j (or the wall) minus it
+    i, j = report.pairs[:, 0], report.pairs[:, 1]
+    on_wall = j < 0                          # (j = -1; the segment is report.wall)
+    disc_j, i_of_pair = j[~on_wall], i[~on_wall]
+    for k, (measured, others, segments) in enumerate(sides):      # (one pass per probe)
+        counts = np.zeros(len(report), dtype=bool)       # the pair's second body counts
+        counts[~on_wall] = others[disc_j]
+        if on_wall.any():
+            counts[on_wall] = segments[report.wall[on_wall]]
+        first = measured[i] & counts                      # the measured disc is i
+        second = np.zeros(len(report), dtype=bool)        # ... or j, and i counts
+        second[~on_wall] = measured[disc_j] & others[i_of_pair]
+        out[k] = force[first].sum(axis=0) - force[second].sum(axis=0)
+    return out
 
 
 def _reduce(t: np.ndarray, y: np.ndarray, how: str, at: float | None) -> float:

@@ -480,7 +480,28 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
                 "that follows partly cancel (error / tolerance 0.018 at 1e-3). Without location the "
                 "error jumps with the step, to 6 times the tolerance at 3e-5 (the same ladder with "
                 "`Model._event` returning None). Before the reference was extrapolated, a trapezoidal "
-                "run at dt 2.5e-5, its own first-order error (5.9e-6 radii) hid everything below 1e-5.", ""]
+                "run at dt 2.5e-5, its own first-order error (5.9e-6 radii) hid everything below 1e-5.", "",
+                "**Where the tolerance does not control the error** (measured on small scenes, "
+                "`generalized_alpha` unless said; not part of the tests above):", "",
+                "- *A jump of a force* (a point load switched on, a table with a step): the second-order "
+                "schemes' estimate does not see the first-order velocity error a jump leaves, so the error "
+                "exceeds the tolerance by up to 4 times (a free disc, a load switched on at 0.0123 s, "
+                "tolerances 1e-3 to 1e-7: error / tolerance up to 3.5 with `trapezoidal`, 4.1 with "
+                "`generalized_alpha`). Under `shi` the ratio of a jump does not fall with dt at all, so the "
+                "steps go down to `dt_min` there and are accepted at it (ratios up to 1,040 where the error "
+                "was 1e-17 radii; a column of five discs with friction took 47,449 steps against 200 at a "
+                "fixed dt). For scenes with jumps: a second-order integrator, or a fixed dt.",
+                "- *Friction decided at a closing*: whether an oblique impact's contact slips in the step it "
+                "closes in depends on where in the step it closes, which no estimate sees. Two rigid "
+                "discs, 0.2 m off centre, friction 0.3, against `trapezoidal` at dt 1e-6: with "
+                "`coulomb_friction` the error stays at about 1.7e-3 radii (error / tolerance 1.6, 7.4, 175 "
+                "and 1,749 at tolerances 1e-3 to 1e-6); with `cundall_strack` it follows the tolerance "
+                "(0.72, 0.92, 1.2 and 2.8), where before the return mapping of its slip "
+                "(docs/formulation.md §4.11) it stayed at 2.5e-4 radii too.",
+                "- *A bond that breaks* (`parallel_bond`) is not an event the steps are shortened to: the "
+                "break time of a cantilever was off by 2.9 and 3.3 times the tolerance (1e-3, 1e-4).",
+                "- *Quasi-static runs* (`integrator.dynamics` < 1): refused with `shi`, whose estimate "
+                "then held every step at `dt_min`; the advice below is a fixed dt.", ""]
     if stiff is not None:
         out += ["**The stiff rockfall** (the shared `rockfall_case1_rigid_stiff.yaml`: 401 rigid discs, "
                 "contact springs 1e8, `cundall_strack`, rock at 10 m/s; the rock's rebound "
@@ -516,17 +537,20 @@ def _instability_row(solution: dict | None) -> str | None:
     case = next((c for c in (solution or {}).get("cases", []) if c.get("case") == "column_stiff"), None)
     if case is None:
         return None
+    from ddaframe_validation.bench.solution import STANDING
     runs = [r for r in case.get("ddaframe", []) if r.get("stopped") is None]
-    fixed = next((r for r in runs if r.get("tolerance") is None), None)
+    ref = case["reference"]
+    fixed = min((r for r in runs if r.get("tolerance") is None), key=lambda r: abs(r["value"] - ref),
+                default=None)            # the fixed dt that comes closest: it collapses
     ctl = next((r for r in runs if r.get("tolerance") is not None), None)
-    if fixed is None or ctl is None or abs(ctl["value"]) >= 0.01 * abs(case["reference"]):
+    if fixed is None or ctl is None or abs(ctl["value"]) >= STANDING * abs(ref):
         return None
     return ("| flow set off by an instability (a lattice column or slope that may stand) | a fixed dt, "
             "checked against a second, smaller one: the error estimate is local to each step and "
             "cannot tell that the trajectory hangs on a disturbance, which longer, damped steps remove "
             f"| {case['description'].split(';')[0]}: `{fixed['integrator']}` at dt {fixed['dt']:g} "
             f"collapses (mean x displacement {fixed['value']:.3g} m, converged runs {case['reference']:.3g} m), "
-            f"`{ctl['integrator']}` at tolerance {ctl['tolerance']:g} stands ({ctl['value']:.2g} m) "
+            f"`{ctl['integrator']}` at tolerance {ctl['tolerance']:g} (nearly) stands ({ctl['value']:.2g} m) "
             "(docs/time-to-solution.md) |")
 
 

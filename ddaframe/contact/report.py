@@ -22,6 +22,17 @@ class ContactReport:
     wall: np.ndarray | None = None
     #: (m, 2) the nearest point of the wall segment to the disc centre (NaN for two discs)
     wall_point: np.ndarray | None = None
+    #: (m, 2) the last step's contact normal n, from disc i to disc j (or to the wall): the
+    #: contact's force on disc i is -normal_force n + shear_force t, t = (-n_y, n_x)
+    normal: np.ndarray | None = None
+
+    def forces_on_first(self) -> np.ndarray:
+        """(m, 2) each contact's force on its first disc (i) in x and y; on the second, minus it."""
+        if len(self) == 0 or self.normal is None:
+            return np.zeros((len(self), 2))
+        n = self.normal
+        t = np.column_stack([-n[:, 1], n[:, 0]])
+        return -self.normal_force[:, None] * n + self.shear_force[:, None] * t
 
     #: the outputs that have their own fields (and the state)
     STANDARD: ClassVar[tuple[str, ...]] = ("closed", "normal_force", "slipping", "shear_force")

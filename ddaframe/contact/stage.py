@@ -420,7 +420,8 @@ class ContactStage:
         units = {k: u for law in self.laws for k, u in law.report_units.items() if k in extra}
         return ContactReport(pairs, out.get("normal_force", zero).copy(),
                              out.get("shear_force", zero).copy(), state,
-                             c.geometry.dn0 + c.normal_increment(dl), extra, units, wall, point)
+                             c.geometry.dn0 + c.normal_increment(dl), extra, units, wall, point,
+                             c.geometry.normal.copy())
 
     # --- state ------------------------------------------------------------------------
     def state_dict(self) -> dict:

@@ -627,6 +627,18 @@ def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeS
             _check_disc_index(probe.disc, base + ("disc",), discs.count, report)
         for k, value in enumerate(probe.discs or ()):
             _check_disc_index(value, base + ("discs", k), discs.count, report)
+        for key in ("group", "from_group"):
+            name = getattr(probe, key)
+            if name is not None and not np.any(discs.group == name):
+                groups = sorted(set(discs.group.tolist()) - {""})
+                allowed = ", ".join(repr(g) for g in groups) if groups else "none (no disc has a group)"
+                raise report.error(base + (key,), "no disc in this group", name, f"one of the groups {allowed}")
+        if probe.from_wall is not None:
+            names = [w.name or f"wall{k}" for k, w in enumerate(scene.walls)]    # (as _walls names them)
+            if probe.from_wall not in names:
+                raise report.error(base + ("from_wall",), "no wall of this name", probe.from_wall,
+                                   f"one of the walls {', '.join(map(repr, names))}" if names
+                                   else "none (the scene has no walls)")
         data = probe.model_dump()
         data["discs"] = tuple(probe.discs) if probe.discs is not None else None
         out.append(ProbeSpec(**data))

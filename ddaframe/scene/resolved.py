@@ -176,10 +176,14 @@ class HealthSpec:
 class ProbeSpec:
     """One measured quantity (see schema.Probe); disc indices already checked."""
     name: str
-    kind: str                         # disc | contact_duration | restitution | arrival_speed | energy_balance
+    kind: str                         # disc | contact_force | contact_duration | restitution | arrival_speed | energy_balance
     disc: int | None = None
     discs: tuple[int, int] | None = None
     field: str | None = None
+    group: str | None = None          # contact_force: the discs measured (or disc)
+    from_group: str | None = None     # contact_force: only contacts with these discs
+    from_wall: str | None = None      # contact_force: only contacts with this wall
+    component: str | None = None      # contact_force: x | y | magnitude
     reduce: str = "final"
     time: float | None = None
     reference: float | None = None

@@ -1097,21 +1097,35 @@ class Health(StrictModel):
 class Probe(StrictModel):
     """A quantity measured from the run, reported with its error against a reference.
 
-    kinds: 'disc' (``field`` of ``disc`` reduced by ``reduce``); 'contact_duration' (time the
-    pair ``discs`` overlaps); 'restitution' (relative normal speed of ``discs`` after over
-    before); 'arrival_speed' (distance between ``discs`` over the time between the peaks of
-    |``field``| at the two discs); 'energy_balance' (change of the total energy over the
-    largest energy seen).
+    kinds: 'disc' (``field`` of ``disc`` reduced by ``reduce``); 'contact_force' (the
+    ``component`` of the resultant contact force on the discs of ``group``, or on ``disc``,
+    from the other bodies or only from ``from_group`` / ``from_wall``, reduced by
+    ``reduce``); 'contact_duration' (time the pair ``discs`` overlaps); 'restitution'
+    (relative normal speed of ``discs`` after over before); 'arrival_speed' (distance
+    between ``discs`` over the time between the peaks of |``field``| at the two discs);
+    'energy_balance' (change of the total energy over the largest energy seen).
     """
 
     name: str = Field(min_length=1, description="Name of the probe (unique).")
-    kind: Literal["disc", "contact_duration", "restitution", "arrival_speed", "energy_balance"] = Field(
-        default="disc", description="What is measured (see above)."
-    )
+    kind: Literal["disc", "contact_force", "contact_duration", "restitution", "arrival_speed",
+                  "energy_balance"] = Field(default="disc", description="What is measured (see above).")
     disc: int | None = Field(
-        default=None, description="Disc index (kind 'disc').",
+        default=None, description="Disc index (kinds 'disc' and 'contact_force').",
         json_schema_extra=unit("-"),
     )
+    group: str | None = Field(
+        default=None, description="Kind 'contact_force': the discs of this group (or give `disc`) "
+        "whose resultant contact force is measured (the contacts between two of them cancel).")
+    from_group: str | None = Field(
+        default=None, description="Kind 'contact_force': only the contacts with discs of this group "
+        "(default: with every other disc and wall).")
+    from_wall: str | None = Field(
+        default=None, description="Kind 'contact_force': only the contacts with this wall (its "
+        "name); the force on the wall is minus the probe's.")
+    component: Literal["x", "y", "magnitude"] | None = Field(
+        default=None, description="Kind 'contact_force': the force's x or y component or its "
+        "magnitude, in kN (the normal and shear forces of contacts.csv, along the step's "
+        "contact frame).", json_schema_extra=unit("kN"))
     discs: list[int] | None = Field(
         default=None, min_length=2, max_length=2,
         description="Two disc indices (kinds 'contact_duration', 'restitution', 'arrival_speed').",
@@ -1125,7 +1139,7 @@ class Probe(StrictModel):
     )
     reduce: Literal["final", "max", "min", "at", "mean_from", "time_of_max", "time_of_min"] = Field(
         default="final",
-        description="How the field's history becomes one number (kind 'disc'): 'at' the value at "
+        description="How the field's history becomes one number (kinds 'disc' and 'contact_force'): 'at' the value at "
         "`time` (linear in time), 'mean_from' the mean over time from `time` on (the trapezoidal "
         "rule over the samples: steps of varying length weigh as the time they cover).",
     )
@@ -1142,12 +1156,25 @@ class Probe(StrictModel):
 
     @model_validator(mode="after")
     def _keys_for_kind(self) -> "Probe":
-        need = {"disc": ("disc", "field"), "contact_duration": ("discs",), "restitution": ("discs",),
-                "arrival_speed": ("discs", "field"), "energy_balance": ()}[self.kind]
+        need = {"disc": ("disc", "field"), "contact_force": ("component",), "contact_duration": ("discs",),
+                "restitution": ("discs",), "arrival_speed": ("discs", "field"), "energy_balance": ()}[self.kind]
         for key in need:
             if getattr(self, key) is None:
                 raise rule_error(f"kind {self.kind!r} needs '{key}'",
                                  f"{', '.join(need)} for kind {self.kind!r}")
+        force_keys = ("group", "from_group", "from_wall", "component")
+        if self.kind != "contact_force":
+            given = [k for k in force_keys if getattr(self, k) is not None]
+            if given:
+                raise rule_error(f"'{given[0]}' is a key of kind 'contact_force', not {self.kind!r}",
+                                 "group, from_group, from_wall, component only with kind: contact_force")
+        else:
+            if (self.group is None) == (self.disc is None):
+                raise rule_error("kind 'contact_force' needs exactly one of 'group' or 'disc'",
+                                 "group: <name> | disc: <index>")
+            if self.from_group is not None and self.from_wall is not None:
+                raise rule_error("give at most one of 'from_group' or 'from_wall'",
+                                 "from_group: <name> | from_wall: <name> | neither (every other body)")
         if self.reduce in ("at", "mean_from") and self.time is None:
             raise rule_error(f"reduce {self.reduce!r} needs 'time'", f"time: <s> with reduce: {self.reduce}")
         if self.discs is not None and self.discs[0] == self.discs[1]:

@@ -52,3 +52,11 @@ fixed_springs:
 integrator: shi
 solver: auto          # cg, and sparse LU for a system cg cannot solve well (docs/formulation.md §7)
 output: {every: 10}
+
+# The paper's two forces: the vertical contact force on the rock, and the one the sand
+# puts on the lining (downward, so its peak is the minimum), each the resultant of the
+# contact forces of contacts.csv (docs/output.md)
+probes:
+  - {name: rock_force_peak, kind: contact_force, group: rock, component: y, reduce: max, unit: kN}
+  - {name: lining_force_peak, kind: contact_force, group: lining, from_group: sand, component: y,
+     reduce: min, unit: kN}

@@ -318,8 +318,10 @@ def test_run_rockfall_history_rows(rockfall_run):
     _, out = rockfall_run
     header, rows = read_csv(out / "history.csv")
     assert header[:2] == ["step [-]", "time [s]"]
-    assert all(re.fullmatch(r"\w+ \[[^\]]+\]", h) for h in header), header
+    # every column has its unit; the probes' are named probe.NAME.SIGNAL
+    assert all(re.fullmatch(r"(\w+|probe\.\w+\.\w+) \[[^\]]+\]", h) for h in header), header
     assert "kinetic [kN m]" in header and "total [kN m]" in header
+    assert "probe.rock_force_peak.force_y [kN]" in header
     every = Model.from_yaml(ROCKFALL).scene.output.every
     assert every == 10
     expected = history_steps(3, every)

@@ -89,6 +89,10 @@ class Case:
     note: str = ""               # what the page says of the case's runs (no numbers: the table has them)
 
 
+#: a column run whose mean displacement stays below this fraction of the converged one has
+#: (nearly) stood: it is named on the page
+STANDING = 0.05
+
 CASES = {
     "column_soft": Case(
         "column_soft", "column_collapse_stiff.yaml",
@@ -126,8 +130,9 @@ CASES = {
              "short at every dt of the ladder, still well short at dt 1e-5 (LAMMPS's coarsest step). "
              "`conserving` damps nothing and approaches the reference from "
              "above, at several times `generalized_alpha`'s cost per step (Newton in every step where "
-             "contacts open, close or slide). Neither reaches the stated error at a step longer than "
-             "the explicit limit, so on this scene the implicit step buys nothing."),
+             "contacts open, close or slide). `conserving` reaches the stated error at dt 3e-5, 5 times "
+             "the contacts' explicit limit, but at many times LAMMPS's cost (the table): on this scene the "
+             "implicit step buys nothing."),
     "rockfall_stiff": Case(
         "rockfall_stiff", "rockfall_case1_rigid_stiff.yaml", (), 0.025, "rock_y", 0.02,
         (("generalized_alpha", 1e-4, 1e-2), ("generalized_alpha", 1e-4, 3e-3),
@@ -449,12 +454,12 @@ def page(data: dict) -> str:
         if note:
             detail += [note, ""]
         still = [r for r in c["ddaframe"] if r["value"] is not None
-                 and abs(r["value"]) < 0.01 * abs(c["reference"])]
+                 and abs(r["value"]) < STANDING * abs(c["reference"])]
         if still:
             mean = ", ".join(f"{1e3 * _mean_step(c, r):.2g} ms" for r in still)
-            detail += [", ".join(_fmt_run(r) for r in still) + " ended with the column standing (its "
-                       f"discs moved by less than 1 % of the reference). Its mean step was {mean}, against "
-                       "0.1 ms for the fixed-dt run, which collapses. A square lattice of frictional discs can stand: "
+            detail += [", ".join(_fmt_run(r) for r in still) + " ended with the column (nearly) standing "
+                       f"(its discs moved by less than {100 * STANDING:g} % of the reference; mean step {mean}), "
+                       "where the finer runs collapse. A square lattice of frictional discs can stand: "
                        "what sets this one off is a disturbance, and the damped longer steps evidently "
                        "remove it (the settling's stress waves are the likely candidate). The error "
                        "estimate, which is local to each step, cannot tell that the trajectory hangs "
