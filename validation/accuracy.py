@@ -490,7 +490,10 @@ def tolerance_section(tol: dict | None, stiff: dict | None) -> str:
                 "`generalized_alpha`). Under `shi` the ratio of a jump does not fall with dt at all, so the "
                 "steps go down to `dt_min` there and are accepted at it (ratios up to 1,040 where the error "
                 "was 1e-17 radii; a column of five discs with friction took 47,449 steps against 200 at a "
-                "fixed dt). For scenes with jumps: a second-order integrator, or a fixed dt.",
+                "fixed dt), and to `shi` the contacts that close, rest or chatter in a granular scene are "
+                "such jumps too (seven discs falling on a floor, tolerance 0.1: 53,661 steps of about 3e-6 s "
+                "in 20 s, 0.16 s of the 0.25 s simulated, against 250 steps with `generalized_alpha`; "
+                "`ddaframe check` warns). For scenes with jumps: a second-order integrator, or a fixed dt.",
                 "- *Friction decided at a closing*: whether an oblique impact's contact slips in the step it "
                 "closes in depends on where in the step it closes, which no estimate sees. Two rigid "
                 "discs, 0.2 m off centre, friction 0.3, against `trapezoidal` at dt 1e-6: with "

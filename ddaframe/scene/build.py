@@ -184,6 +184,12 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
         out.append(f"time.tolerance with output.every = 1: the steps land on every output time "
                    f"(k dt = k {t.dt:g} s), so no step exceeds dt; set output.every to the output "
                    f"spacing in steps of dt (e.g. output.every = 10 for rows every {10 * t.dt:g} s)")
+    if t.tolerance is not None and scene.integrator.name == "shi" and scene.contact is not None:
+        out.append("time.tolerance with integrator shi: its first-order estimate asks for very short steps "
+                   "where contacts close, rest or chatter (seven discs falling on a floor: 53,661 steps "
+                   "of about 3e-6 s at tolerance 0.1, against 250 with generalized_alpha); a second-order "
+                   "integrator (generalized_alpha, trapezoidal) suits error-controlled granular runs "
+                   "(docs/accuracy.md)")
     return tuple(out)
 
 

@@ -373,3 +373,13 @@ def test_mean_from_is_a_mean_over_time_under_error_control():
     assert values[0] == pytest.approx(0.6376, abs=1e-4)
     for v in values[1:]:
         assert v == pytest.approx(values[0], rel=5e-3)
+
+
+def test_shi_with_a_tolerance_on_contacts_is_warned_about():
+    """shi's first-order estimate keeps granular runs at tiny steps (measured: 53,661 steps of
+    about 3e-6 s against 250 with generalized_alpha on seven discs falling on a floor), so a
+    scene that asks for it is told; generalized_alpha is not."""
+    shi = Model.from_dict(_impact({"dt": 1e-3, "end": 0.01, "tolerance": 1e-3}) | {"integrator": "shi"})
+    assert any("time.tolerance with integrator shi" in w for w in shi.scene.warnings)
+    ga = Model.from_dict(_impact({"dt": 1e-3, "end": 0.01, "tolerance": 1e-3}))
+    assert not any("integrator shi" in w for w in ga.scene.warnings)
