@@ -120,8 +120,7 @@ class ProbeRecorder:
     def force_series(self, p) -> tuple[np.ndarray, np.ndarray]:
         """(times, the ``component`` of a contact_force probe's resultant) of the samples."""
         f = np.array(self.forces)[:, self._force[p.name]]
-        y = np.hypot(f[:, 0], f[:, 1]) if p.component == "magnitude" else f[:, "xy".index(p.component)]
-        return np.array(self.time), y
+        return np.array(self.time), _component(f.T, p.component)
 
     def series(self, disc: int, field: str) -> tuple[np.ndarray, np.ndarray]:
         f = np.array(self.fields)[:, self._col[int(disc)], FIELDS.index(field)]
@@ -158,7 +157,7 @@ class ProbeRecorder:
                 out.append(float(f[self._col[p.disc], FIELDS.index(p.field)]))
                 continue
             if p.kind == "contact_force":
-                out.append(float(self.force_series(p)[1][-1]))
+                out.append(float(_component(self.forces[-1][self._force[p.name]], p.component)))
                 continue
             if p.kind == "energy_balance":
                 e = np.array(self.energy)
@@ -209,6 +208,11 @@ class ProbeRecorder:
             before, after = float(vrel[0] @ n[0]), float(vrel[-1] @ n[-1])
             return -after / before if before != 0 else float("nan")
         raise ValueError(f"unknown probe kind {p.kind!r}")
+
+
+def _component(force: np.ndarray, component: str):
+    """x, y or the magnitude of force (2,) or (2, k)."""
+    return np.hypot(force[0], force[1]) if component == "magnitude" else force["xy".index(component)]
 
 
 def _force_sides(model, p) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:

@@ -340,7 +340,7 @@ def _walls(scene: schema.Scene, materials: Materials, report: Reporter) -> Walls
         nxt[-1] = ids[0] if spec.closed else -1
         start.append(pts[:-1]), end.append(pts[1:]), previous.append(prev), following.append(nxt)
         wall.append(np.full(k, w)), material.append(np.full(k, index))
-        names.append(spec.name or f"wall{w}")
+        names.append(wall_name(spec, w))
         motions.append(_motion(spec.motion, ("walls", w, "motion"), report))
     if len(set(names)) != len(names):
         dup = next(n for n in names if names.count(n) > 1)
@@ -634,13 +634,10 @@ def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeS
         for k, value in enumerate(probe.discs or ()):
             _check_disc_index(value, base + ("discs", k), discs.count, report)
         for key in ("group", "from_group"):
-            name = getattr(probe, key)
-            if name is not None and not np.any(discs.group == name):
-                groups = sorted(set(discs.group.tolist()) - {""})
-                allowed = ", ".join(repr(g) for g in groups) if groups else "none (no disc has a group)"
-                raise report.error(base + (key,), "no disc in this group", name, f"one of the groups {allowed}")
+            if getattr(probe, key) is not None:
+                _group_discs(getattr(probe, key), base + (key,), discs, report)
         if probe.from_wall is not None:
-            names = [w.name or f"wall{k}" for k, w in enumerate(scene.walls)]    # (as _walls names them)
+            names = [wall_name(w, k) for k, w in enumerate(scene.walls)]
             if probe.from_wall not in names:
                 raise report.error(base + ("from_wall",), "no wall of this name", probe.from_wall,
                                    f"one of the walls {', '.join(map(repr, names))}" if names
@@ -649,6 +646,21 @@ def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeS
         data["discs"] = tuple(probe.discs) if probe.discs is not None else None
         out.append(ProbeSpec(**data))
     return tuple(out)
+
+
+def wall_name(spec: schema.WallInput, index: int) -> str:
+    """The wall's name: given, or wall<index>."""
+    return spec.name or f"wall{index}"
+
+
+def _group_discs(group: str, path: PathKey, discs: Discs, report: Reporter) -> np.ndarray:
+    """Indices of the discs of ``group`` (non-empty), or a SceneError naming the groups."""
+    selected = np.flatnonzero(discs.group == group)
+    if selected.size == 0:
+        groups = sorted(set(discs.group.tolist()) - {""})
+        allowed = ", ".join(repr(g) for g in groups) if groups else "none (no disc has a group)"
+        raise report.error(path, "no disc in this group", group, f"one of the groups {allowed}")
+    return selected
 
 
 def _check_disc_index(value: int, path: PathKey, count: int, report: Reporter) -> int:
@@ -665,13 +677,7 @@ def _selected_discs(spring: schema.FixedSpringInput, index: int, discs: Discs,
     ``base``) selects (non-empty)."""
     base = ("fixed_springs", index) if base is None else base
     if spring.group is not None:
-        selected = np.flatnonzero(discs.group == spring.group)
-        if selected.size == 0:
-            groups = sorted(set(discs.group.tolist()) - {""})
-            allowed = ", ".join(repr(g) for g in groups) if groups else "none (no disc has a group)"
-            raise report.error(base + ("group",), "no disc in this group", spring.group,
-                               f"one of the groups {allowed}")
-        return selected
+        return _group_discs(spring.group, base + ("group",), discs, report)
     if spring.disc is not None:
         return np.array([_check_disc_index(spring.disc, base + ("disc",), discs.count, report)],
                         dtype=np.int64)
