@@ -160,7 +160,7 @@ class Model:
             grid = [self.dt * k for k in (out.every, out.series_every) if k]
             self.stepper = StepController.for_model(scene.stepping, self.integrator, self.dt,
                                                     self.state.radius, self.state.length, grid,
-                                                    self.kinematics.prescribed)
+                                                    self.kinematics.prescribed, scene.breakpoints())
         if self.integrator.needs_initial_acceleration or self.stepper is not None:
             self.state.accel = self._initial_acceleration()     # (the error estimate uses a0)
         e = self.energy()
@@ -325,7 +325,7 @@ class Model:
                                      f"times (last dt {c.dt:.3g} s)", float(stats.rejected), None, "",
                                      ).stop(self.step_count + 1, self.time + c.dt, 0)
             proposal = c.dt
-            dt, landing = c.span(self.time, proposal)
+            dt, landing, output = c.span(self.time, proposal)
             attempt = StepStats()
             try:        # no step cuts: the controller shortens the step instead
                 self._span(dt, self.scene.health.step_cuts, attempt, start)
@@ -353,10 +353,9 @@ class Model:
         c.dt, c.rejected = retry, rejected + stats.rejected
         c.accepted += 1
         self.step_count += 1
-        if landing is not None:        # exactly on the output time
-            self.time, self._grid_index = landing, int(round(landing / self.dt))
-        else:
-            self._grid_index = None
+        if landing is not None:        # exactly on the output time (or stop)
+            self.time = landing
+        self._grid_index = int(round(landing / self.dt)) if output else None
         self.last_stats = stats
 
     def _event(self, dt: float, start: dict) -> float | None:

@@ -65,11 +65,17 @@ k ``output.series_every`` dt, and ``end``): a step that would pass one ends on i
 a step that would leave less than a step before it is split in two equal ones. The records
 are then at the same times as in a run with steps of dt.
 
+**Stops.** Steps land in the same way on the kinks and jumps of the scene's time functions
+(the points of a table or a ramp of a point load, a prescribed motion or a wall's motion),
+so that no step spans one: a jump inside a step leaves a first-order error the estimate
+does not see (a load switched on mid-step: up to 4 times the tolerance).
+
 The controller's state (the next step, the counts) is in ``state_dict``, and so in
 checkpoints: a resumed run takes the same steps.
 """
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -113,6 +119,9 @@ class StepController:
     coef_d: float
     coef_v: float
     dt: float               # the next step to try
+    #: times the steps end on besides the output grid: the kinks and jumps of the scene's
+    #: time functions (``ResolvedScene.breakpoints``), sorted
+    stops: tuple[float, ...] = ()
     accepted: int = 0
     rejected: int = 0
     at_minimum: int = 0     # steps accepted at dt_min with r > 1
@@ -122,17 +131,20 @@ class StepController:
 
     @classmethod
     def for_model(cls, stepping, integrator, dt: float, radius: np.ndarray, length: float,
-                  grid, prescribed: np.ndarray = np.zeros(0, dtype=np.int64)) -> "StepController":
+                  grid, prescribed: np.ndarray = np.zeros(0, dtype=np.int64),
+                  stops=()) -> "StepController":
         """``radius`` (n,) the discs' radii, ``length`` the characteristic length l,
         ``prescribed`` the flat indices (4 disc + k) of the prescribed unknowns
-        (``constraints.Kinematics.prescribed``), which the norm leaves out."""
+        (``constraints.Kinematics.prescribed``), which the norm leaves out, ``stops`` the
+        times of the scene's kinks and jumps (``ResolvedScene.breakpoints``)."""
         coef_d, coef_v = error_coefficients(integrator)
         rim = np.ones((radius.shape[0], 4))
         rim[:, 2:] = (radius / length)[:, None]
         rim.reshape(-1)[prescribed] = 0.0
         return cls(stepping.tolerance, stepping.end, stepping.dt_min, stepping.dt_max,
                    float(radius.min()), tuple(float(g) for g in grid), rim, coef_d, coef_v,
-                   min(max(dt, stepping.dt_min), stepping.dt_max))
+                   min(max(dt, stepping.dt_min), stepping.dt_max),
+                   tuple(float(t) for t in sorted(stops) if 0.0 < t < stepping.end))
 
     @property
     def order(self) -> int:
@@ -173,23 +185,28 @@ class StepController:
         return max(float(events.time[due].min()), self.dt_min)
 
     # --- the next span -------------------------------------------------------------------
-    def next_target(self, time: float) -> float:
-        """The first output time (or the end) after ``time``."""
+    def next_target(self, time: float) -> tuple[float, bool]:
+        """The first output time (or the end) or stop after ``time``, and whether it is an
+        output time."""
         target = self.end
         for h in self.grid:
             k = math.floor(time / h * (1.0 + 1e-12) + 1e-9) + 1
             target = min(target, k * h)
-        return target
+        k = bisect.bisect_right(self.stops, time + 1e-12 * self.end)
+        if k < len(self.stops) and self.stops[k] < target * (1.0 - 1e-12):
+            return self.stops[k], False
+        return target, True
 
-    def span(self, time: float, dt: float) -> tuple[float, float | None]:
-        """(step, landing time or None) for a step of about ``dt`` from ``time``."""
-        target = self.next_target(time)
+    def span(self, time: float, dt: float) -> tuple[float, float | None, bool]:
+        """(step, landing time or None, whether the landing time is an output time) for a
+        step of about ``dt`` from ``time``."""
+        target, output = self.next_target(time)
         left = target - time
         if left <= 1.05 * dt:
-            return left, target
+            return left, target, output
         if left < 2.0 * dt:
-            return 0.5 * left, None
-        return dt, None
+            return 0.5 * left, None, False
+        return dt, None, False
 
     # --- verdicts --------------------------------------------------------------------------
     def judge(self, dt: float, r: float, travel: float,

@@ -114,6 +114,12 @@ class TimeFunction:
         """f(t1) - f(t0)."""
         return _out(_times(self.value(t1)) - _times(self.value(t0)))
 
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """The times where f or a derivative jumps (the error-controlled steps end there);
+        none for a smooth function."""
+        return np.zeros(0)
+
 
 class Constant(TimeFunction):
     """f(t) = c."""
@@ -170,6 +176,11 @@ class PiecewiseLinear(TimeFunction):
 
     def value(self, t):
         return _out(np.interp(_times(t), self.times, self.values))
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """Its points' times (the slope jumps there)."""
+        return self.times
 
     def integral(self, t0, t1):
         """Trapezoids over [a, b] = [min(t0, t1), max(t0, t1)] split at the breakpoints
@@ -279,6 +290,11 @@ class VectorFunction:
 
     def increment(self, t0, t1) -> np.ndarray:
         return self._stack("increment", t0, t1)
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """The components' breakpoints, sorted, each once."""
+        return np.unique(np.concatenate([c.breakpoints for c in self.components] + [np.zeros(0)]))
 
     def __repr__(self) -> str:
         return f"VectorFunction({list(self.components)!r})"

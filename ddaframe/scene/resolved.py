@@ -225,3 +225,12 @@ class ResolvedScene:
     source: Path | None = None            # the YAML file, when read from one
     raw: dict = field(default_factory=dict)  # the validated scene as a plain dict (with defaults)
     warnings: tuple[str, ...] = ()           # valid but doubtful input, one line each
+
+    def breakpoints(self) -> np.ndarray:
+        """The times where a load's or a prescribed motion's time function has a kink or a
+        jump (``TimeFunction.breakpoints``), sorted, each once: error-controlled steps end
+        on them, as on the output times."""
+        functions = list(self.point_loads.functions)
+        functions += [m.motion.function for m in self.prescribed_motion]
+        functions += [m.function for m in self.walls.motion if m is not None]
+        return np.unique(np.concatenate([f.breakpoints for f in functions] + [np.zeros(0)]))

@@ -383,3 +383,28 @@ def test_shi_with_a_tolerance_on_contacts_is_warned_about():
     assert any("time.tolerance with integrator shi" in w for w in shi.scene.warnings)
     ga = Model.from_dict(_impact({"dt": 1e-3, "end": 0.01, "tolerance": 1e-3}))
     assert not any("integrator shi" in w for w in ga.scene.warnings)
+
+
+@pytest.mark.parametrize("integrator", ["trapezoidal", "shi"])
+def test_steps_end_on_the_kinks_of_the_time_functions(integrator):
+    """A free disc (m = pi r^2 rho) under a point load switched on at ts = 0.0123 s (a table
+    rising over 1e-9 s): x(T) = F (T - ts)^2 / (2 m). Steps spanning the switch left a
+    first-order error the estimate did not see (trapezoidal: error up to 3.5 times the
+    tolerance), and under shi the switch sent the steps to dt_min (ratios up to 1,040).
+    Ending the steps on the table's points, trapezoidal is exact to the rise's own effect
+    (measured error 2.4e-10 radii at every tolerance), shi takes 12 to 13 steps."""
+    F, ts, T, r, rho = 10.0, 0.0123, 0.05, 0.5, 2.0
+    exact = F / (2 * np.pi * r * r * rho) * (T - ts) ** 2
+    for tolerance in (1e-3, 1e-5):
+        times = []
+        m = Model.from_dict({
+            "time": {"dt": 1e-3, "end": T, "tolerance": tolerance}, "integrator": integrator,
+            "materials": {"m": {"density": rho, "young": 1e4, "poisson": 0.3}},
+            "discs": [{"center": [0, 0], "radius": r, "material": "m"}], "output": {"every": 10},
+            "point_loads": [{"disc": 0, "force": [{"table": {"times": [0, ts, ts + 1e-9], "values": [0, 0, F]}}, 0]}]})
+        m.run(callback=lambda model: times.append(model.time))
+        assert ts in times and ts + 1e-9 in times        # landed exactly on both points
+        if integrator == "trapezoidal":
+            assert abs(m.state.position[0, 0] - exact) / r <= 1e-3 * tolerance
+        else:
+            assert m.step_count <= 20
