@@ -636,6 +636,9 @@ def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeS
         for key in ("group", "from_group"):
             if getattr(probe, key) is not None:
                 _group_discs(getattr(probe, key), base + (key,), discs, report)
+        if probe.kind == "contact_force" and scene.contact is None:
+            raise report.error(base + ("kind",), "a contact_force probe in a scene without contact laws",
+                               probe.kind, "a contact section (contact: {normal: ...}), or another kind")
         if probe.from_wall is not None:
             names = [wall_name(w, k) for k, w in enumerate(scene.walls)]
             if probe.from_wall not in names:
@@ -654,8 +657,9 @@ def wall_name(spec: schema.WallInput, index: int) -> str:
 
 
 def _group_discs(group: str, path: PathKey, discs: Discs, report: Reporter) -> np.ndarray:
-    """Indices of the discs of ``group`` (non-empty), or a SceneError naming the groups."""
-    selected = np.flatnonzero(discs.group == group)
+    """Indices of the discs of ``group`` (non-empty), or a SceneError naming the groups ('' is
+    the discs without one, not a group)."""
+    selected = np.flatnonzero(discs.group == group) if group else np.zeros(0, dtype=np.int64)
     if selected.size == 0:
         groups = sorted(set(discs.group.tolist()) - {""})
         allowed = ", ".join(repr(g) for g in groups) if groups else "none (no disc has a group)"

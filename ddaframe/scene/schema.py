@@ -1175,6 +1175,9 @@ class Probe(StrictModel):
             if self.from_group is not None and self.from_wall is not None:
                 raise rule_error("give at most one of 'from_group' or 'from_wall'",
                                  "from_group: <name> | from_wall: <name> | neither (every other body)")
+            if self.from_group is not None and self.from_group == self.group:
+                raise rule_error(f"from_group = group = {self.group!r}: the contacts within a group cancel "
+                                 "(the probe would read 0)", "another group, or no from_group")
         if self.reduce in ("at", "mean_from") and self.time is None:
             raise rule_error(f"reduce {self.reduce!r} needs 'time'", f"time: <s> with reduce: {self.reduce}")
         if self.discs is not None and self.discs[0] == self.discs[1]:

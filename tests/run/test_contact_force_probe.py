@@ -83,6 +83,8 @@ def test_the_force_between_two_discs_is_equal_and_opposite():
     ({"group": "ball", "disc": 0}, r"needs exactly one of 'group' or 'disc'"),
     ({"group": "ball", "from_group": "ball", "from_wall": "w"}, r"at most one of 'from_group' or 'from_wall'"),
     ({"group": "ball", "component": None}, r"kind 'contact_force' needs 'component'"),
+    ({"group": ""}, r"probes\[0\]\.group: no disc in this group; got ''"),        # '' is no group
+    ({"group": "ball", "from_group": "ball"}, r"the contacts within a group cancel"),
 ])
 def test_bad_contact_force_probes_are_named(change, message):
     probe = {"name": "f", "kind": "contact_force", "component": "y", **change}
@@ -93,3 +95,11 @@ def test_bad_contact_force_probes_are_named(change, message):
         Model.from_dict(scene)
     with pytest.raises(SceneError, match=r"'group' is a key of kind 'contact_force', not 'disc'"):
         Model.from_dict(dict(scene, probes=[{"name": "f", "kind": "disc", "disc": 0, "field": "x", "group": "ball"}]))
+
+
+def test_a_contact_force_probe_needs_contact_laws():
+    scene = {"time": {"dt": 1e-3, "steps": 1}, "materials": MATERIALS,
+             "discs": [{"center": [0, 0], "radius": R, "material": "s", "group": "ball"}],
+             "probes": [{"name": "f", "kind": "contact_force", "group": "ball", "component": "y"}]}
+    with pytest.raises(SceneError, match=r"probes\[0\]\.kind: a contact_force probe in a scene without contact laws"):
+        Model.from_dict(scene)
