@@ -149,12 +149,14 @@ class Model:
                                  f"{', '.join(with_error_estimate())}")
             from .stepsize import StepController, error_coefficients
             if scene.dynamics != 1.0 and error_coefficients(self.integrator)[1]:
+                implicit = [n for n in with_error_estimate() if not make_integrator(n).explicit
+                            and not error_coefficients(make_integrator(n))[1]]
                 raise SceneError(f"time.tolerance: {scene.stepping.tolerance!r} with integrator.dynamics = "
                                  f"{scene.dynamics:g}: the {self.integrator.name} integrator's estimate is of its "
                                  f"velocity error, and a step that starts with its velocity scaled by dynamics "
                                  f"has a jump no step length makes small (every step went to dt_min); allowed: "
-                                 f"dynamics 1, a fixed dt (quasi-static runs: docs/accuracy.md), or an integrator "
-                                 f"of second order ({', '.join(n for n in with_error_estimate() if n != 'shi')})")
+                                 f"dynamics 1, a fixed dt (quasi-static runs: docs/accuracy.md), or an implicit "
+                                 f"integrator of second order ({', '.join(implicit)})")
             self.steps_planned = None      # the number follows from the error (a cap if set)
             out = scene.output
             grid = [self.dt * k for k in (out.every, out.series_every) if k]

@@ -217,7 +217,7 @@ def _component(force: np.ndarray, component: str):
 
 def _force_sides(model, p) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """A contact_force probe's bodies: (the measured discs (n,) bool, the discs whose contacts
-    count (n,) bool, the wall segments whose contacts count (segments,) bool or None: all)."""
+    count (n,) bool, the wall segments whose contacts count (segments,) bool)."""
     s = model.state
     measured = np.zeros(s.count, dtype=bool)
     if p.group is not None:
@@ -238,8 +238,6 @@ def contact_forces(report, sides) -> np.ndarray:
     """(probes, 2) each contact_force probe's resultant contact force (x, y) on its measured
     discs from the contacts of the last step with its other bodies (``_force_sides``)."""
     out = np.zeros((len(sides), 2))
-    if len(report) == 0:
-        return out
     force = report.forces_on_first()         # on disc i; on j (or the wall) minus it
     i, j = report.pairs[:, 0], report.pairs[:, 1]
     on_wall = j < 0                          # (j = -1; the segment is report.wall)

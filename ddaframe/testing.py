@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import kernels
 from .contact.contacts import Contacts
 from .contact.geometry import contact_geometry
 from .contact.report import ContactReport
@@ -242,7 +243,7 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
         changed = term.judge(ctx, d, inputs)
         if not np.any(changed):
             break
-        c.flips += np.asarray(changed, dtype=np.int64)
+        kernels.active().count_changes(c.flips, changed)     # as the contact stage counts
         if issubclass(cls, NormalLaw):
             inputs = term.pass_on(ctx, inputs)
     else:

@@ -24,12 +24,10 @@ class ContactReport:
     wall_point: np.ndarray | None = None
     #: (m, 2) the last step's contact normal n, from disc i to disc j (or to the wall): the
     #: contact's force on disc i is -normal_force n + shear_force t, t = (-n_y, n_x)
-    normal: np.ndarray | None = None
+    normal: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def forces_on_first(self) -> np.ndarray:
         """(m, 2) each contact's force on its first disc (i) in x and y; on the second, minus it."""
-        if len(self) == 0 or self.normal is None:
-            return np.zeros((len(self), 2))
         n = self.normal
         t = np.column_stack([-n[:, 1], n[:, 0]])
         return -self.normal_force[:, None] * n + self.shear_force[:, None] * t
@@ -43,4 +41,4 @@ class ContactReport:
     @classmethod
     def empty(cls) -> "ContactReport":
         z = np.zeros(0)
-        return cls(np.zeros((0, 2), dtype=np.int64), z, z, np.zeros(0, dtype="<U5"), z)
+        return cls(np.zeros((0, 2), dtype=np.int64), z, z, np.zeros(0, dtype="<U5"), z, normal=np.zeros((0, 2)))

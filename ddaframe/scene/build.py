@@ -100,7 +100,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     walls = _walls(scene, materials, report)
     prescribed = _prescribed_motion(scene, discs, report)
     point_loads = _point_loads(scene, discs, report)
-    probes = _probes(scene, discs, report)
+    probes = _probes(scene, discs, walls.names, report)
     plugins = _plugins(scene, source, report)
     _load_plugins(scene, plugins, report)          # their laws are looked up in `contact`
     return ResolvedScene(
@@ -340,7 +340,7 @@ def _walls(scene: schema.Scene, materials: Materials, report: Reporter) -> Walls
         nxt[-1] = ids[0] if spec.closed else -1
         start.append(pts[:-1]), end.append(pts[1:]), previous.append(prev), following.append(nxt)
         wall.append(np.full(k, w)), material.append(np.full(k, index))
-        names.append(wall_name(spec, w))
+        names.append(spec.name or f"wall{w}")
         motions.append(_motion(spec.motion, ("walls", w, "motion"), report))
     if len(set(names)) != len(names):
         dup = next(n for n in names if names.count(n) > 1)
@@ -621,8 +621,10 @@ def _laws_with_role(slot: str) -> str:
         + " (or a plugin's law, its module listed under plugins)"
 
 
-def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeSpec, ...]:
-    """The probes, with their disc indices checked and their names unique."""
+def _probes(scene: schema.Scene, discs: Discs, wall_names: tuple[str, ...],
+            report: Reporter) -> tuple[ProbeSpec, ...]:
+    """The probes, with their disc indices, groups and walls (``wall_names``, as ``_walls``
+    names them) checked and their names unique."""
     out, seen = [], set()
     for index, probe in enumerate(scene.probes):
         base = ("probes", index)
@@ -640,20 +642,14 @@ def _probes(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple[ProbeS
             raise report.error(base + ("kind",), "a contact_force probe in a scene without contact laws",
                                probe.kind, "a contact section (contact: {normal: ...}), or another kind")
         if probe.from_wall is not None:
-            names = [wall_name(w, k) for k, w in enumerate(scene.walls)]
-            if probe.from_wall not in names:
+            if probe.from_wall not in wall_names:
                 raise report.error(base + ("from_wall",), "no wall of this name", probe.from_wall,
-                                   f"one of the walls {', '.join(map(repr, names))}" if names
+                                   f"one of the walls {', '.join(map(repr, wall_names))}" if wall_names
                                    else "none (the scene has no walls)")
         data = probe.model_dump()
         data["discs"] = tuple(probe.discs) if probe.discs is not None else None
         out.append(ProbeSpec(**data))
     return tuple(out)
-
-
-def wall_name(spec: schema.WallInput, index: int) -> str:
-    """The wall's name: given, or wall<index>."""
-    return spec.name or f"wall{index}"
 
 
 def _group_discs(group: str, path: PathKey, discs: Discs, report: Reporter) -> np.ndarray:
