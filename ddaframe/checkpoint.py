@@ -3,15 +3,17 @@
 A checkpoint is two files in ``DIR/checkpoints/``: ``step_NNNNNNNNN.npz`` (every array of
 ``Model.state_dict()`` and of the probe recorder's ``state_dict()``, under their nested
 keys joined by "/") and ``step_NNNNNNNNN.json`` (their numbers, and time, step, dt, the
-resolved scene, the package version and the SHA-256 of the ``.npz``). The state dicts are
-the only description of the state: this module knows none of its fields. Each file is
-written to a temporary name, flushed, fsynced and renamed, the ``.json`` last, so a
-checkpoint is complete when its ``.json`` exists and the checksum matches; ``latest``
-skips any other. The last ``keep`` checkpoints are kept.
+resolved scene, the SHA-256 of every file the scene reads, the package version and the
+SHA-256 of the ``.npz``). The state dicts are the only description of the state: this
+module knows none of its fields. Each file is written to a temporary name, flushed,
+fsynced and renamed, the ``.json`` last, so a checkpoint is complete when its ``.json``
+exists and the checksum matches; ``latest`` skips any other. The last ``keep``
+checkpoints are kept.
 
 The restart is exact: restoring every array the next step reads gives the same
 arithmetic as the run that was not interrupted (tests/run/test_checkpoint.py compares the
-final state and the history bitwise).
+final state and the history bitwise). A restart is refused when a file the scene reads
+changed since the run read it (``check_input_files``).
 """
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import SceneError
 
 FORMAT = 2
 _SEP = "/"
@@ -92,7 +95,8 @@ def save(model, directory: Path, probes=None, keep: int = 3, extra: dict | None 
     _atomic_write(directory / f"{stem}.npz", data)
     meta = {"format": FORMAT, "ddaframe": __version__, "step": model.step_count, "time": model.time,
             "dt": model.dt, "steps_planned": model.steps_planned, "state": numbers,
-            "scene": model.scene.raw, "sha256": hashlib.sha256(data).hexdigest(), **(extra or {})}
+            "scene": model.scene.raw, "input_files": model.scene.input_files,
+            "sha256": hashlib.sha256(data).hexdigest(), **(extra or {})}
     _atomic_write(directory / f"{stem}.json", json.dumps(meta).encode())
     for old in sorted(directory.glob("step_*.json"))[:-keep]:
         old.unlink()
@@ -117,8 +121,31 @@ def latest(directory: Path):
 
 
 def restore(model, meta: dict, arrays: dict, probes=None) -> None:
-    """Put a checkpoint's state into a model built from the checkpoint's scene."""
+    """Put a checkpoint's state into a model built from the checkpoint's scene, whose files
+    must be those the run read (``check_input_files``)."""
+    check_input_files(meta, model)
     state = unflatten(arrays, meta["state"])
     model.load_state_dict(state["model"])
     if probes is not None:
         probes.load_state_dict(state["probes"])
+
+
+def check_input_files(meta: dict, model) -> None:
+    """A one-line SceneError unless the files the model's scene reads (disc files, series
+    frames, tables, plugin files) have the contents the checkpoint's run read (their
+    SHA-256, ``ResolvedScene.input_files``): resumed on other contents, the run would mix
+    them into the state it reached."""
+    then, now = meta.get("input_files", {}), model.scene.input_files
+    for path in [*now, *(p for p in then if p not in now)]:
+        if path not in then:
+            problem = (f"the scene reads {path}, which the checkpoint does not record (written "
+                       f"before checkpoints recorded the files a scene reads)")
+        elif path not in now:
+            problem = f"the run read {path}, which the scene no longer reads"
+        elif then[path] != now[path]:
+            problem = (f"{path} has changed since the run read it (SHA-256 {then[path][:12]}... "
+                       f"then, {now[path][:12]}... now)")
+        else:
+            continue
+        raise SceneError(f"resume: {problem}; allowed: the files as the run read them, or a new "
+                         f"run of the changed scene (ddaframe run ... --overwrite)")

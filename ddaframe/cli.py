@@ -105,12 +105,11 @@ def cmd_run(args) -> int:
         model.steps_planned = args.steps
     _check_run_args(args)
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise_input(f"--out: {out} exists and is not a directory")
+    _check_output_dir("--out", out)
     if out.is_dir() and any(out.iterdir()) and not args.overwrite:
         raise_input(f"--out: {out} exists and is not empty; allowed: a new or empty directory, "
                     f"or --overwrite to write over its outputs")
-    out.mkdir(parents=True, exist_ok=True)
+    _make_output_dir("--out", out)
     if args.overwrite:                  # the earlier run's outputs go, none is left to mix in
         from .output import clear_outputs
         clear_outputs(out)
@@ -162,6 +161,46 @@ def _check_run_args(args) -> None:
         if not parent.is_dir() and not parent.is_relative_to(out):
             raise_input(f"--log-json: directory {parent} does not exist; allowed: a file in an "
                         f"existing directory or in the output directory")
+        if parent.is_dir():
+            _check_writable("--log-json", parent)
+
+
+def _check_writable(option: str, folder: Path) -> None:
+    """An input error unless a file can be made in the existing directory ``folder``
+    (tried with a temporary file, removed at once), before the command writes anything."""
+    import tempfile
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise_input(f"{option}: cannot write in {folder} ({exc.strerror or exc}); allowed: a "
+                    f"directory you can write in")
+
+
+def _check_output_dir(option: str, out: Path) -> None:
+    """An input error unless the directory ``out`` exists or can be made: its nearest
+    existing ancestor is a directory one can write in."""
+    if out.exists() and not out.is_dir():
+        raise_input(f"{option}: {out} exists and is not a directory")
+    base = out
+    while not base.exists() and base != base.parent:
+        base = base.parent
+    if not base.is_dir():
+        raise_input(f"{option}: {base} is a file, not a directory, so {out} cannot be made; "
+                    f"allowed: a directory path")
+    if base != out:
+        _check_writable(option, base)
+
+
+def _make_output_dir(option: str, out: Path) -> None:
+    """Make the directory ``out`` (with its parents) after ``_check_output_dir``; an input
+    error, with nothing made, where the file system still refuses."""
+    _check_output_dir(option, out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise_input(f"{option}: cannot make directory {out} ({exc.strerror or exc}); allowed: a "
+                    f"directory path that can be made")
 
 
 def _check_output_file(option: str, value, example: str = "") -> None:
@@ -175,6 +214,7 @@ def _check_output_file(option: str, value, example: str = "") -> None:
     if not parent.is_dir():
         what = "is a file, not a directory" if parent.exists() else "does not exist"
         raise_input(f"{option}: directory {parent} {what}; allowed: {allowed}")
+    _check_writable(option, parent)
 
 
 def _probes(model):
@@ -214,27 +254,14 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
 
 
 def cmd_plot(args) -> int:
-    """The figures of a run's output directory: energy budget, probes, contacts."""
+    """The figures of a run's output directory: energy budget, probes, contacts, force
+    chains. Every input is read and checked before a figure is written (``plots.run_figures``)."""
     from . import plots
-    run_dir = Path(args.dir)
-    if not (run_dir / "history.csv").is_file():
-        raise_input(f"plot: {run_dir} holds no history.csv; allowed: the output directory of "
-                    f"ddaframe run (with output.history true)")
     if not plots.available():
         raise_input("plot: needs matplotlib, which is not installed; allowed: install it with  "
                     "pip install 'ddaframe[plots]'")
+    run_dir = Path(args.dir)
     out = Path(args.out) if args.out else run_dir / "plots"
-    if out.exists() and not out.is_dir():
-        raise_input(f"--out: {out} exists and is not a directory")
-    from .output import read_history
-    try:
-        history, _ = read_history(run_dir / "history.csv")
-    except (ValueError, OSError) as exc:
-        raise_input(f"plot: {run_dir / 'history.csv'} cannot be read: {str(exc).splitlines()[0]}")
-    missing = [c for c in ("time", "total", "contacts") if c not in history]
-    if missing:
-        raise_input(f"plot: {run_dir / 'history.csv'} has no column {missing[0]!r}; allowed: a "
-                    f"history written by ddaframe run")
     written = plots.run_figures(run_dir, out)
     if not args.quiet:
         for path in written:
@@ -321,8 +348,8 @@ def cmd_study(args) -> int:
             raise_input(f"--tolerance: integrator {without[0]} has no error estimate; allowed with "
                         f"--tolerance: {', '.join(with_error_estimate())}")
     solvers = study.parse_list(args.solver, "--solver", study.SOLVERS)
-    if args.end is not None and not args.end > 0:
-        raise_input(f"--end: must be > 0; got {args.end}")
+    if args.end is not None and not 0 < args.end < float("inf"):
+        raise_input(f"--end: must be a number > 0 (finite); got {args.end}")
     if args.reference_dt is not None and not args.reference_dt > 0:
         raise_input(f"--reference-dt: must be > 0; got {args.reference_dt}")
     if args.plot is not None and importlib.util.find_spec("matplotlib") is None:
@@ -360,6 +387,7 @@ def cmd_sweep(args) -> int:
     the CSV and the plot are written all the same)."""
     from . import sweep
     plan = sweep.plan(args.sweep, out=args.out, scheduler=args.scheduler, workers=args.workers)
+    _check_output_dir("--out", plan.out)
     for line in plan.warnings:
         print(f"ddaframe: warning: {line}", file=sys.stderr)
     say = None if args.quiet else (lambda msg: print(msg, flush=True))

@@ -89,9 +89,9 @@ _EPS = float(np.finfo(float).eps)
 
 
 def _total(x) -> float:
-    """float(np.sum(x)): the same reduction without np.sum's dispatch (the energy check
-    sums a few small arrays every step)."""
-    return float(np.add.reduce(x, axis=None))
+    """The sum of x's entries (``kernels.total``: numpy's on short arrays, the compiled
+    block sums on the pool on long ones; the energy check sums a few arrays every step)."""
+    return kernels.active().total(x)
 
 
 def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
@@ -172,8 +172,9 @@ class Model:
     # construction -------------------------------------------------------------------
     @classmethod
     def from_yaml(cls, path, assignments=()) -> "Model":
-        """The model of a scene file; ``assignments`` are ``(dotted path, value)`` changes
-        to it (``ddaframe run --set``), see ``ddaframe.scene.overrides``."""
+        """The model of a scene file; ``assignments`` are changes to it, ``(dotted path,
+        value)`` pairs or ``"path=value"`` strings as ``ddaframe run --set`` takes them (see
+        ``ddaframe.scene.overrides.as_pairs``)."""
         from .scene.build import build_scene_from_file
         scene = build_scene_from_file(Path(path), assignments)
         try:
@@ -224,7 +225,7 @@ class Model:
         changes in place are copied; those it replaces (velocities and accelerations, the
         contact state, the last increments) are shared."""
         s = self.state
-        discs = {k: getattr(s, k).copy() for k in self._DISC_FIELDS_IN_PLACE}
+        discs = {k: kernels.active().copy(getattr(s, k)) for k in self._DISC_FIELDS_IN_PLACE}
         discs.update((k, getattr(s, k)) for k in self._DISC_FIELDS_REPLACED)
         sd = {"discs": discs,
               "initial_position": self._initial_position, "last_d": self._last_d,
@@ -240,10 +241,19 @@ class Model:
             sd["solver"] = solver
         return sd
 
+    #: the numbers of a ``state_dict()`` (beside its arrays and its stages' parts)
+    _STATE_NUMBERS = ("time", "step", "work_of_loads", "energy0", "energy_scale")
+
     def load_state_dict(self, sd: dict, solver_memory: bool = True) -> None:
         """Back to a ``state_dict()`` of this model or of one built from the same scene.
         ``solver_memory`` False (a step redone after a failed attempt) keeps what the solver
-        learned in that attempt (``solvers.AutoSolver``: which solve suits the system)."""
+        learned in that attempt (``solvers.AutoSolver``: which solve suits the system).
+        A state that does not fit this model is a SceneError naming what differs, and the
+        model is left as it was (``_state_problem``)."""
+        problem = self._state_problem(sd)
+        if problem is not None:
+            raise SceneError(f"load_state_dict: {problem}; allowed: a state_dict() of a model "
+                             f"built from the same scene")
         s = self.state
         for k in ("position", "rotation", "strain"):
             getattr(s, k)[...] = sd["discs"][k]
@@ -261,6 +271,47 @@ class Model:
         if "solver" in sd and solver_memory:
             self.solver.load_state_dict(sd["solver"])
 
+    def _state_problem(self, sd) -> str | None:
+        """What makes ``sd`` not a ``state_dict()`` of a model of this scene, or None: a key
+        missing, a number that is not one, a disc array of another shape (another disc
+        count), a contact state or a step controller's state that this model has not, or
+        lacking one it has."""
+        if not isinstance(sd, dict):
+            return f"the state is of type {type(sd).__name__}, not a mapping"
+        absent = [k for k in ("discs", "initial_position", "last_d", *self._STATE_NUMBERS) if k not in sd]
+        if absent:
+            return f"the state has no {absent[0]!r}"
+        for k in self._STATE_NUMBERS:
+            if isinstance(sd[k], bool) or not isinstance(sd[k], (int, float, np.integer, np.floating)):
+                return f"{k} is {sd[k]!r}, not a number"
+        discs = sd["discs"]
+        if not isinstance(discs, dict):
+            return f"discs is of type {type(discs).__name__}, not a mapping of the disc arrays"
+        fields = self._DISC_FIELDS_IN_PLACE + self._DISC_FIELDS_REPLACED
+        arrays = {f"discs.{k}": (discs.get(k), getattr(self.state, k)) for k in fields}
+        arrays.update(initial_position=(sd["initial_position"], self._initial_position),
+                      last_d=(sd["last_d"], self._last_d))
+        for name, (given, own) in arrays.items():
+            if given is None:
+                return f"the state has no {name!r}"
+            if np.shape(given) != own.shape:
+                return (f"{name} has shape {np.shape(given)}, this model's {own.shape} (it has "
+                        f"{self.state.count} discs)")
+        if ("contacts" in sd) != (self.contact_stage is not None):
+            return ("the state has a contact state ('contacts'), this model has no contact laws"
+                    if "contacts" in sd else
+                    "the state has no contact state ('contacts'), this model has contact laws")
+        if self.contact_stage is not None:
+            problem = self.contact_stage.state_problem(sd["contacts"])
+            if problem is not None:
+                return problem
+        if ("stepping" in sd) != (self.stepper is not None):
+            return ("the state is of error-controlled steps ('stepping'), this model takes steps of "
+                    "dt (no time.tolerance)" if "stepping" in sd else
+                    "the state is of steps of dt (no 'stepping'), this model's steps are "
+                    "error-controlled (time.tolerance)")
+        return None
+
     # time stepping ---------------------------------------------------------------------
     @property
     def finished(self) -> bool:
@@ -274,12 +325,17 @@ class Model:
     def on_grid(self, every: int) -> bool:
         """The time reached is a multiple of ``every`` steps of dt (the output grid): for
         steps of dt, the step count is a multiple of ``every``."""
+        if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
+            raise SceneError(f"on_grid: every must be a whole number >= 1 (steps of dt); got {every!r}")
         if self.stepper is None:
             return self.step_count % every == 0
         return self._grid_index is not None and self._grid_index % every == 0
 
     def run(self, steps: int | None = None, callback=None) -> "Model":
         """Run to the end of the scene (or ``steps`` steps); ``callback(model)`` after every step."""
+        if callback is not None and not callable(callback):
+            raise SceneError(f"run: callback is {callback!r}, not callable; allowed: None or a "
+                             f"function called as callback(model) after every step")
         if steps is None:
             while not self.finished:
                 self._advance()
@@ -669,7 +725,8 @@ class Model:
                 stored[key] += value
         kinetic = 0.5 * _total(kernels.active().kinetic_terms(s.mass_diagonal(), s.rate))
         g = self.scene.gravity
-        gravity = 0.0 if g is None else -_total(s.mass * ((s.position - self._initial_position) @ g))
+        gravity = 0.0 if g is None else kernels.active().gravity_energy(s.mass, s.position,
+                                                                        self._initial_position, g)
         total = kinetic + gravity + sum(stored.values()) - self.work_of_loads
         return {"kinetic": kinetic, **stored, "gravity": gravity, "work": self.work_of_loads,
                 "total": total}

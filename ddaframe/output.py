@@ -197,17 +197,39 @@ def clear_outputs(out: Path) -> None:
             path.rmdir()
 
 
-def write_manifest(out: Path, finished: bool, stopped: str | None) -> None:
-    """``manifest.json``: every file of the output directory (bytes and SHA-256), the
-    package version and how the run ended. Written last, so a directory without it holds
-    an interrupted run."""
+def run_files(out: Path, also=()) -> list[Path]:
+    """The files a run wrote into ``out``: those of ``OUTPUT_NAMES`` (folders with what they
+    hold) and of ``also`` (its ``--log-json`` file) that are in it, sorted; not the files
+    the user keeps there (the scene, notes), which ``--overwrite`` must leave."""
+    paths = set()
+    for name in OUTPUT_NAMES:
+        path = out / name
+        if path.is_dir():
+            paths.update(p for p in path.rglob("*") if p.is_file())
+        elif path.is_file():
+            paths.add(path)
+    root = out.resolve()
+    for extra in also:
+        path = Path(extra)
+        if path.is_file() and path.resolve().is_relative_to(root):
+            paths.add(out / path.resolve().relative_to(root))
+    return sorted(p for p in paths if p.name != "manifest.json" or p.parent != out)
+
+
+def write_manifest(out: Path, finished: bool, stopped: str | None, also=(),
+                   input_files: dict | None = None) -> None:
+    """``manifest.json``: every file the run wrote into the output directory (``run_files``:
+    bytes and SHA-256), the package version, how the run ended and ``input_files``, the
+    SHA-256 of every file the scene read (``ResolvedScene.input_files``). Written last, so a
+    directory without it holds an interrupted run."""
     import hashlib
 
     from . import __version__
     files = {}
-    for path in sorted(p for p in out.rglob("*") if p.is_file() and p.name != "manifest.json"):
+    for path in run_files(out, also):
         digest = hashlib.sha256(path.read_bytes()).hexdigest()
         files[str(path.relative_to(out))] = {"bytes": path.stat().st_size, "sha256": digest}
     write_json(out / "manifest.json", {"ddaframe": __version__, "finished": finished,
-                                       "stopped": stopped, "files": files})
+                                       "stopped": stopped, "files": files,
+                                       "input_files": dict(input_files or {})})
 

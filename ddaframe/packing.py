@@ -95,6 +95,16 @@ def entry_discs(kind: str, spec, folder: Path, material_names: tuple[str, ...]) 
     raise ValueError(f"not a packing entry: {kind!r}")
 
 
+def entry_files(kind: str, spec, folder: Path) -> tuple[Path, ...]:
+    """The files a `discs` entry ``{kind: spec}`` reads (``entry_discs``): a disc file, or a
+    series frame's series.pvd, VTU file and legend.json; none for a packing."""
+    if kind == "file":
+        return (_resolve(folder, spec),)
+    if kind == "series":
+        return _series_frame(_resolve(folder, spec.path), spec.frame, spec.path)[2]
+    return ()
+
+
 def _resolve(folder: Path, name: str) -> Path:
     path = Path(name).expanduser()
     return path if path.is_absolute() else Path(folder) / path
@@ -678,18 +688,13 @@ def write_disc_file(path, source, material_names=None, select=None, comment: str
 # ===================================================================== series frames
 
 
-def read_series_frame(path: Path, frame: int | None, material_names: tuple[str, ...],
-                      shown: str | None = None) -> EntryDiscs:
-    """The discs of a frame of a ParaView series written by ``ddaframe run``
-    (``output.series_every``): ``path`` is the run's output directory, its ``series/``
-    folder or its ``series.pvd``; ``frame`` the index among the frames (negative from the
-    end), None the last. The material and group names come from ``series/legend.json``."""
+def _series_frame(path: Path, frame: int | None, name: str) -> tuple[int, dict, tuple[Path, Path, Path]]:
+    """(index, entry, (series.pvd, the frame's VTU file, legend.json)) of a frame of a
+    series (``read_series_frame``); ``name``: the path as the scene gives it."""
     import xml.etree.ElementTree as ET
 
     from .series import read_pvd
-    name = shown if shown is not None else str(path)
     allowed = "a run's output directory, its series/ folder or its series.pvd (relative to the scene file)"
-    path = Path(path)
     if path.is_dir() and (path / "series.pvd").is_file():
         pvd = path / "series.pvd"
     elif path.is_dir() and path.name == "series" and (path.parent / "series.pvd").is_file():
@@ -713,7 +718,17 @@ def read_series_frame(path: Path, frame: int | None, material_names: tuple[str, 
                            f"an integer in [{-len(entries)}, {len(entries) - 1}] (negative from the end)")
     entry = entries[index]
     vtu = pvd.parent / entry["file"]
-    legend_file = vtu.parent / "legend.json"
+    return index, entry, (pvd, vtu, vtu.parent / "legend.json")
+
+
+def read_series_frame(path: Path, frame: int | None, material_names: tuple[str, ...],
+                      shown: str | None = None) -> EntryDiscs:
+    """The discs of a frame of a ParaView series written by ``ddaframe run``
+    (``output.series_every``): ``path`` is the run's output directory, its ``series/``
+    folder or its ``series.pvd``; ``frame`` the index among the frames (negative from the
+    end), None the last. The material and group names come from ``series/legend.json``."""
+    name = shown if shown is not None else str(path)
+    index, entry, (_, vtu, legend_file) = _series_frame(Path(path), frame, name)
     try:
         legend = json.loads(legend_file.read_text(encoding="utf-8"))
         material_legend, group_legend = list(legend["material"]), list(legend["group"])

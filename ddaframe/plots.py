@@ -1,7 +1,8 @@
 """Figures of ddaframe results (matplotlib, an optional extra: ``pip install 'ddaframe[plots]'``).
 
 The one plotting module: ``ddaframe plot DIR`` (``run_figures``: the energy budget, the
-probe histories and the contact statistics of a run's output directory), ``ddaframe
+probe histories, the contact statistics and the force chains of a run's output directory,
+every file read and checked by ``read_run`` before a figure is written), ``ddaframe
 study --plot`` (``work_precision``), and the validation figures (``ddaframe_validation``
 draws through ``pyplot`` and ``save``).
 
@@ -9,9 +10,14 @@ matplotlib is imported inside the functions, so ``import ddaframe`` stays light.
 """
 from __future__ import annotations
 
+import csv
+import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from .errors import SceneError
 
 
 def pyplot():
@@ -157,34 +163,174 @@ def force_chains(discs, contacts, path: Path, title: str = "") -> Path:
     return save(fig, path)
 
 
+#: the history columns the energy budget and the contact statistics draw
+FIGURE_COLUMNS = ("time", *ENERGY_TERMS, "work", "total", "candidates", "contacts", "slipping",
+                  "contact_iterations", "solver_iterations", "penetration_ratio")
+
+
+@dataclass
+class RunFiles:
+    """What the figures of a run's output directory are drawn from, read and checked
+    (``read_run``)."""
+
+    name: str                   # the scene file's name (in the titles)
+    history: dict               # history.csv: {column: values}
+    units: dict                 # {column: unit}
+    probes: dict                # summary.json's probe values ({} without a summary)
+    frame: tuple | None         # the series' last frame: (time, discs, contacts meshes); None: no series
+
+
 def run_figures(run_dir: Path, out: Path) -> list[Path]:
     """The figures of a run's output directory (history.csv and summary.json) into
     ``out``: energy.png, contacts.png, probes.png when the scene has probes, and
-    force_chains.png (the last frame) when the run wrote a ParaView series."""
-    import json
+    force_chains.png (the last frame) when the run wrote a ParaView series.
 
-    from .output import read_history
-    run_dir, out = Path(run_dir), Path(out)
-    history, units = read_history(run_dir / "history.csv")
-    summary = json.loads((run_dir / "summary.json").read_text()) if (run_dir / "summary.json").is_file() else {}
-    name = Path(summary.get("scene", run_dir.name)).name
-    out.mkdir(parents=True, exist_ok=True)
-    written = [energy_budget(history, units, out / "energy.png", f"{name}: energy budget"),
-               contact_statistics(history, units, out / "contacts.png", f"{name}: contacts")]
-    probes = probe_histories(history, units, summary.get("probes", {}), out / "probes.png",
+    Every input is read and checked first (``read_run``, and ``out`` can be a directory):
+    a damaged file is a one-line SceneError naming it, and no figure is written."""
+    out = Path(out)
+    check_figure_dir(out)
+    run = read_run(run_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SceneError(f"plot: cannot make the directory {out}: {exc.strerror}; allowed: a "
+                         f"directory for the figures (made if missing)") from None
+    name = run.name
+    written = [energy_budget(run.history, run.units, out / "energy.png", f"{name}: energy budget"),
+               contact_statistics(run.history, run.units, out / "contacts.png", f"{name}: contacts")]
+    probes = probe_histories(run.history, run.units, run.probes, out / "probes.png",
                              f"{name}: probe histories")
     written += [probes] if probes is not None else []
-    if (run_dir / "series.pvd").is_file():
-        import meshio
-
-        from .series import read_pvd
-        entries = read_pvd(run_dir / "series.pvd")
-        last = max(e["step"] for e in entries)
-        files = {e["name"]: run_dir / e["file"] for e in entries if e["step"] == last}
-        t = next(e["time"] for e in entries if e["step"] == last)
-        written.append(force_chains(meshio.read(files["discs"]), meshio.read(files["contacts"]),
-                                    out / "force_chains.png", f"{name}: force chains at t = {t:.6g} s"))
+    if run.frame is not None:
+        t, discs, contacts = run.frame
+        written.append(force_chains(discs, contacts, out / "force_chains.png",
+                                    f"{name}: force chains at t = {t:.6g} s"))
     return written
+
+
+def check_figure_dir(out: Path) -> None:
+    """A SceneError unless ``out`` is a directory or can be made one: it is not a file, and
+    the nearest of its parents that exists is a directory."""
+    out = Path(out)
+    allowed = "allowed: a directory for the figures (made if missing)"
+    if out.exists():
+        if not out.is_dir():
+            raise SceneError(f"plot: {out} exists and is not a directory; {allowed}")
+        return
+    existing = next((p for p in out.absolute().parents if p.exists()), None)
+    if existing is not None and not existing.is_dir():
+        raise SceneError(f"plot: {out} cannot be made: {existing} is a file, not a directory; {allowed}")
+
+
+def read_run(run_dir: Path) -> RunFiles:
+    """Read and check every file the figures of a run's output directory draw from:
+    history.csv (the figures' columns and at least one row), summary.json if there (a
+    mapping, its scene a string and its probes a mapping) and, with a series.pvd, the discs
+    and contacts of its last frame. A problem is a one-line SceneError naming the file and
+    what is wrong with it."""
+    run_dir = Path(run_dir)
+    history, units = _read_history(run_dir)
+    summary = _read_summary(run_dir / "summary.json")
+    pvd = run_dir / "series.pvd"
+    frame = _read_last_frame(pvd) if pvd.is_file() else None
+    return RunFiles(Path(summary.get("scene", run_dir.name)).name, history, units,
+                    summary.get("probes", {}), frame)
+
+
+def _read_history(run_dir: Path) -> tuple[dict, dict]:
+    """history.csv with the columns the figures draw (and probe columns named
+    ``probe.NAME.SIGNAL``) and at least one row."""
+    from .output import read_history
+    path = run_dir / "history.csv"
+    if not path.is_file():
+        raise SceneError(f"plot: {run_dir} holds no history.csv; allowed: the output directory of "
+                         f"ddaframe run (with output.history true)")
+    try:
+        history, units = read_history(path)
+    except (ValueError, OSError, csv.Error) as exc:
+        raise SceneError(f"plot: {path} cannot be read: {_one_line(exc)}; allowed: a history "
+                         f"written by ddaframe run") from None
+    missing = [c for c in FIGURE_COLUMNS if c not in history]
+    if missing:
+        raise SceneError(f"plot: {path} has no column {missing[0]!r}; allowed: a history written by "
+                         f"ddaframe run")
+    probe = next((c for c in history if c.startswith("probe.") and c.count(".") < 2), None)
+    if probe is not None:
+        raise SceneError(f"plot: {path} has the column {probe!r}; allowed: probe columns named "
+                         f"probe.NAME.SIGNAL, as ddaframe run writes them")
+    if history["time"].size == 0:
+        raise SceneError(f"plot: {path} has no rows, only its header; allowed: a history with a "
+                         f"row at least (ddaframe run writes one at step 0)")
+    return history, units
+
+
+def _read_summary(path: Path) -> dict:
+    """summary.json as a mapping ({} when there is none)."""
+    if not path.exists():
+        return {}
+    allowed = "allowed: the summary.json written by ddaframe run"
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise SceneError(f"plot: {path} is not readable JSON ({_one_line(exc)}); {allowed}") from None
+    if not isinstance(summary, dict):
+        raise SceneError(f"plot: {path} holds a {type(summary).__name__}, not a mapping; {allowed}")
+    if not isinstance(summary.get("scene", ""), str):
+        raise SceneError(f"plot: {path}: scene is {summary['scene']!r}, not a file name; {allowed}")
+    if not isinstance(summary.get("probes", {}), dict):
+        raise SceneError(f"plot: {path}: probes is {summary['probes']!r}, not a mapping of probe "
+                         f"values; {allowed}")
+    return summary
+
+
+def _read_last_frame(pvd: Path) -> tuple:
+    """(time, discs mesh, contacts mesh) of the last step of a series, each block read and
+    holding the data force_chains draws."""
+    import xml.etree.ElementTree as ET
+
+    from .series import read_pvd
+    allowed = "allowed: a series written by ddaframe run (output.series_every)"
+    try:
+        entries = read_pvd(pvd)
+    except (ET.ParseError, OSError, ValueError, IndexError, TypeError) as exc:
+        raise SceneError(f"plot: {pvd} cannot be read: {_one_line(exc)}; {allowed}") from None
+    if not entries:
+        raise SceneError(f"plot: {pvd} lists no frame; {allowed}")
+    last = max(e["step"] for e in entries)
+    blocks = {e["name"]: e for e in entries if e["step"] == last}
+    for block in ("discs", "contacts"):
+        if block not in blocks:
+            raise SceneError(f"plot: {pvd}: the last frame (step {last}) has no {block} block; {allowed}")
+    discs = _read_frame_block(pvd.parent / blocks["discs"]["file"], "point", ("current_radius",), allowed)
+    contacts = _read_frame_block(pvd.parent / blocks["contacts"]["file"], "cell",
+                                 ("state", "normal_force"), allowed)
+    return blocks["discs"]["time"], discs, contacts
+
+
+def _read_frame_block(path: Path, kind: str, keys: tuple[str, ...], allowed: str):
+    """The mesh of one VTU file of a frame, holding ``keys`` in its point or cell data
+    (``kind``); cell data comes with its cells (the contact lines)."""
+    import meshio
+    if not path.is_file():
+        raise SceneError(f"plot: {path} does not exist (series.pvd lists it); {allowed}")
+    try:        # (the VTU reader itself: meshio.read prints and exits on a file it cannot read)
+        mesh = meshio.vtu.read(str(path))
+    except Exception as exc:  # noqa: BLE001 (meshio raises many kinds)
+        raise SceneError(f"plot: {path} cannot be read as a VTU file ({_one_line(exc)}); "
+                         f"{allowed}") from None
+    data = mesh.point_data if kind == "point" else mesh.cell_data
+    missing = [k for k in keys if k not in data]
+    if missing:
+        raise SceneError(f"plot: {path} has no {kind} data {missing[0]!r}; {allowed}")
+    if kind == "cell" and not mesh.cells:
+        raise SceneError(f"plot: {path} has no cells; {allowed}")
+    return mesh
+
+
+def _one_line(exc: Exception) -> str:
+    """An exception's message on one line (its first)."""
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__
 
 
 MARKERS = {"shi": "o", "trapezoidal": "s", "conserving": "v", "central_difference": "^"}

@@ -29,6 +29,7 @@ class Progress:
                 tqdm = None
             if tqdm is not None:
                 self._bar = tqdm(total=self.total, unit="step", dynamic_ncols=True, file=sys.stderr)
+        self.log_path = log_json            # (the run's manifest lists it when it is in the run's folder)
         self._log = open(log_json, "a", buffering=1) if log_json is not None else None
         self._t0 = time.perf_counter()
         self._done = 0

@@ -155,6 +155,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     if progress is not None:
         ended = stop or signalled
         progress.close(model, outcome.status, None if ended is None else str(ended))
+    log = getattr(progress, "log_path", None)
     output.write_manifest(out, finished=outcome.status == "finished",
-                          stopped=None if outcome.status == "finished" else str(stop or signalled))
+                          stopped=None if outcome.status == "finished" else str(stop or signalled),
+                          also=() if log is None else (log,), input_files=model.scene.input_files)
     return outcome

@@ -70,12 +70,32 @@ def stiffness_ratio(diagonal: np.ndarray, mass: np.ndarray | None) -> float:
     return max(kernels.active().largest_quotient(diagonal, mass, 1.0) - 1.0, 0.0)
 
 
+#: a frame of at least this many contacts of which at most a quarter have a nonzero C
+#: gives its matrix-free products on those alone (``Frame.products``)
+COMPACT_FROM = 4096
+
+
 @dataclass(frozen=True)
 class Frame:
     """Contact laws in the contact frame: K = sum over contacts of U^T C U."""
     topology: object          # contact.topology.PairTopology
     geometry: object          # contact.geometry.ContactGeometry (U = [E; G], (m, 2, 8))
     C: np.ndarray             # (m, 2, 2)
+
+    @cached_property
+    def products(self) -> "Frame":
+        """The frame the matrix-free products, diagonal and row sums use: on a long list
+        with most candidates open (their C is 0 and adds nothing: a bed under an impact),
+        the contacts with a nonzero C alone, in their order, so that every entry adds the
+        same terms in the same order (the same bits) at a fraction of the passes; else
+        this frame. Formed once per system, at its first product."""
+        m = self.topology.count
+        if m < COMPACT_FROM:
+            return self
+        keep = kernels.active().nonzero_frames(self.C)
+        if 4 * keep.shape[0] > m:
+            return self
+        return Frame(self.topology.subset(keep), self.geometry.subset(keep), self.C[keep])
 
 
 @dataclass(frozen=True)
@@ -124,8 +144,8 @@ class StepSystem:
         """K x for x of shape (4n,)."""
         y = kernels.active().diagonal_product(self.kdiag, x)
         if self.frame is not None and self.frame.topology.count:
-            t = self.frame.topology
-            kernels.active().frame_product(t, self.frame.geometry, self.frame.C, x, y)
+            f = self.frame.products
+            kernels.active().frame_product(f.topology, f.geometry, f.C, x, y)
         for part in self.local:
             part.add_product(x, y)
         return y
@@ -136,11 +156,11 @@ class StepSystem:
         None without a frame."""
         if self.frame is None or not self.frame.topology.count:
             return None
-        t, g = self.frame.topology, self.frame.geometry
+        f = self.frame.products
         parts = [p.kernel_parts for p in self.local or (_NO_BLOCKS,)]   # (one empty part:
         # the kernel's tuples are typed)
         dofs, k, abs_sums = zip(*parts)
-        return self.kdiag, t.dofs, g.normal, g.arms, self.frame.C, dofs, k, abs_sums
+        return self.kdiag, f.topology.dofs, f.geometry.normal, f.geometry.arms, f.C, dofs, k, abs_sums
 
     @cached_property
     def diagonal_entries(self) -> np.ndarray:
@@ -151,8 +171,8 @@ class StepSystem:
         """(4n,) diagonal of K."""
         d = kernels.active().copy(self.kdiag)
         if self.frame is not None and self.frame.topology.count:
-            t = self.frame.topology
-            kernels.active().frame_diagonal(t, self.frame.geometry, self.frame.C, d)
+            f = self.frame.products
+            kernels.active().frame_diagonal(f.topology, f.geometry, f.C, d)
         for part in self.local:
             part.add_diagonal(d)
         return d
@@ -162,8 +182,8 @@ class StepSystem:
         diagonal block are summed in absolute value (exact when they do not cancel)."""
         rows = np.abs(self.kdiag)
         if self.frame is not None and self.frame.topology.count:
-            t = self.frame.topology
-            kernels.active().frame_abs_row_sums(t, self.frame.geometry, self.frame.C, rows)
+            f = self.frame.products
+            kernels.active().frame_abs_row_sums(f.topology, f.geometry, f.C, rows)
         for part in self.local:
             part.add_abs_row_sums(rows)
         return kernels.active().largest_abs(rows)       # (rows >= 0: their largest)

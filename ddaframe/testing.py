@@ -117,7 +117,10 @@ def random_term(cls: type[Term], rng: np.random.Generator, ctx: StepContext) -> 
     for key, spec in cls.parameters.items():
         lo, hi = spec.sample_range()
         shape = ((n_points,) if spec.per_entity and cls.support is Support.POINT else ()) + spec.shape
-        params[key] = rng.uniform(lo, hi, size=shape) if shape else float(rng.uniform(lo, hi))
+        if spec.choices is not None:         # (a flag: one of its values)
+            params[key] = rng.choice(spec.choices, size=shape) if shape else float(rng.choice(spec.choices))
+        else:
+            params[key] = rng.uniform(lo, hi, size=shape) if shape else float(rng.uniform(lo, hi))
     if cls.support is Support.POINT:
         disc = rng.integers(0, ctx.discs.count, n_points)
         rr = ctx.discs.radius[disc] * rng.uniform(0, 1, n_points)

@@ -356,6 +356,12 @@ def _table(p, base_dir) -> Table:
 _MAKERS = {"constant": lambda value, base_dir: Constant(value), "ramp": _ramp, "sine": _sine, "table": _table}
 
 
+def table_path(file: str | Path, base_dir: str | Path | None = None) -> Path:
+    """The path of a table's ``file``: relative to ``base_dir`` (default the working directory)."""
+    path = Path(file).expanduser()
+    return path if path.is_absolute() else Path(base_dir if base_dir is not None else Path.cwd()) / path
+
+
 def read_table(file: str | Path, time_column: str = "time", value_column: str = "value",
                base_dir: str | Path | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(times, values) of the columns ``time_column`` and ``value_column`` of a CSV file
@@ -363,8 +369,7 @@ def read_table(file: str | Path, time_column: str = "time", value_column: str = 
     ``file`` relative to ``base_dir`` (default the working directory). The points are
     checked as a table's (at least 2, finite, times strictly increasing). A problem raises a
     ``TimeFunctionError`` keyed ``("table", <key>)`` naming the file (and its line)."""
-    path = Path(file).expanduser()
-    path = path if path.is_absolute() else Path(base_dir if base_dir is not None else Path.cwd()) / path
+    path = table_path(file, base_dir)
     name = str(file)
     where = ("table", "file")
     csv_file = "a CSV file with a header row naming its columns (relative to the scene file's folder)"

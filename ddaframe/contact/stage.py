@@ -165,7 +165,11 @@ class ContactStage:
             law.start_step(ctx, self._given[k])
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
         if self.keep_start_forces and self.current.count:
-            local = sum(law.loads(ctx, inputs) for law, inputs in zip(self.laws, self._given))
+            # the start forces of the laws that end with the normal spring (not a bond's)
+            local = np.zeros((self.current.count, 8))
+            for law, inputs in zip(self.laws, self._given):
+                if not law.acts_open:
+                    local += law.loads(ctx, inputs)
             self._start = (self.inputs.normal.closed.copy(), local)
         else:
             self._start = None
@@ -270,10 +274,15 @@ class ContactStage:
 
     def predict(self, ctx, d: np.ndarray) -> None:
         """First trial states: those of the predicted increments d (m, 8); these changes do
-        not count towards the chattering lock."""
+        not count towards the chattering lock. Under ``conserving`` a law that does not
+        keep its force from step to step (``keeps_force``) keeps its committed state: the
+        prediction's a0 lacks its force, so it would move a sticking contact as if free."""
         ctx.contacts.predicting = True
         try:
-            self.judge(ctx, d)
+            for k, law in enumerate(self.laws):
+                if law.keeps_force or not self.conserving:
+                    law.judge(ctx, d, self._given[k])
+                self._given[k + 1] = law.pass_on(ctx, self._given[k])
         finally:
             ctx.contacts.predicting = False
         ctx.contacts.flips[...] = 0
@@ -394,7 +403,7 @@ class ContactStage:
         for law in self.laws:
             key = law.stored_energy_key
             if key is not None:
-                out[key] = out.get(key, 0.0) + float(np.add.reduce(law.stored_energy(ctx), axis=None))
+                out[key] = out.get(key, 0.0) + kernels.active().total(law.stored_energy(ctx))
         return out
 
     def report(self, ctx, last_d: np.ndarray) -> ContactReport:
@@ -441,12 +450,29 @@ class ContactStage:
                 sd["wall_increments"] = self.wall_increments
         return sd
 
-    def load_state_dict(self, sd: dict, n_discs: int) -> None:
-        """Back to a ``state_dict()`` (a cut step, a checkpoint)."""
-        st = ContactState(self._fields, np.asarray(sd["keys"]))
+    def state_problem(self, sd) -> str | None:
+        """What makes ``sd`` not a ``state_dict()`` of this stage (one phrase starting with
+        "contact state:"), or None: its parts, its laws' fields and its walls."""
+        if not isinstance(sd, dict):
+            return f"contact state: of type {type(sd).__name__}, not a mapping"
+        absent = [k for k in ("keys", "fields", "verlet") if k not in sd]
+        if absent:
+            return f"contact state: no {absent[0]!r}"
         missing = sorted(set(self._fields) - set(sd["fields"]))
         if missing:
-            raise SceneError(f"contact state: fields {missing} missing; the saved state is of other contact laws")
+            return f"contact state: fields {missing} missing; the saved state is of other contact laws"
+        if ("walls" in sd) != (self.walls is not None):
+            return ("contact state: " + ("it has walls, this scene has none" if "walls" in sd
+                                         else "it has no walls, this scene has walls"))
+        return None
+
+    def load_state_dict(self, sd: dict, n_discs: int) -> None:
+        """Back to a ``state_dict()`` (a cut step, a checkpoint); a state of other contact
+        laws or walls is a SceneError (``state_problem``)."""
+        problem = self.state_problem(sd)
+        if problem is not None:
+            raise SceneError(problem)
+        st = ContactState(self._fields, np.asarray(sd["keys"]))
         st.committed = {k: np.asarray(sd["fields"][k]) for k in self._fields}
         st.revert()
         self._committed = st

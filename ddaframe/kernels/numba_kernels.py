@@ -122,6 +122,24 @@ def _is_open(C, c):
     return C[c, 0, 0] == 0.0 and C[c, 0, 1] == 0.0 and C[c, 1, 0] == 0.0 and C[c, 1, 1] == 0.0
 
 
+@_jit
+def _nonzero_frames(C, out):
+    k = 0
+    for c in range(C.shape[0]):
+        if not _is_open(C, c):
+            out[k] = c
+            k += 1
+    return k
+
+
+def nonzero_frames(C: np.ndarray) -> np.ndarray:
+    """Indices, in order, of the contacts whose C (m, 2, 2) is not all zero (``_is_open``:
+    the contacts the products skip). One pass; not on the pool (it is one pass per round,
+    against the several products it spares)."""
+    out = np.empty(C.shape[0], dtype=np.int64)
+    return out[:_nonzero_frames(C, out)]
+
+
 def _pair_frame(position, radius, strain, length, i, j, dist, dn0, normal, arms):
     for c in numba.prange(i.shape[0]):
         a, b = i[c], j[c]
@@ -1345,6 +1363,68 @@ def dot(a: np.ndarray, b: np.ndarray) -> float:
     if n <= BLOCK:
         return float(a @ b)
     return _dot_blocks[_long(n)](a, b, np.empty(_blocks(n)))
+
+
+@_sums
+def _sum_values(a):
+    s = 0.0
+    for k in range(a.shape[0]):
+        s += a[k]
+    return s
+
+
+def _total_blocks(a, partial):
+    n = a.shape[0]
+    for u in numba.prange(partial.shape[0]):
+        partial[u] = _sum_values(a[u * BLOCK:min((u + 1) * BLOCK, n)])
+    total = partial[0]
+    for u in range(1, partial.shape[0]):
+        total += partial[u]
+    return total
+
+
+_total_blocks = _both(_total_blocks)
+
+
+def total(x: np.ndarray) -> float:
+    """The sum of x's entries: numpy's up to BLOCK entries, else block sums (the same for
+    every thread count, as ``dot``)."""
+    if type(x) is not np.ndarray or x.size <= BLOCK or x.dtype != np.float64:
+        return _numpy.total(x)
+    n = x.size
+    return float(_total_blocks[_long(n)](np.ascontiguousarray(x).reshape(-1), np.empty(_blocks(n))))
+
+
+@_sums
+def _gravity_terms(mass, position, position0, g0, g1):
+    s = 0.0
+    for k in range(mass.shape[0]):
+        s += mass[k] * ((position[k, 0] - position0[k, 0]) * g0 + (position[k, 1] - position0[k, 1]) * g1)
+    return s
+
+
+def _gravity_blocks(mass, position, position0, g0, g1, partial):
+    n = mass.shape[0]
+    for u in numba.prange(partial.shape[0]):
+        lo, hi = u * BLOCK, min((u + 1) * BLOCK, n)
+        partial[u] = _gravity_terms(mass[lo:hi], position[lo:hi], position0[lo:hi], g0, g1)
+    total = partial[0]
+    for u in range(1, partial.shape[0]):
+        total += partial[u]
+    return total
+
+
+_gravity_blocks = _both(_gravity_blocks)
+
+
+def gravity_energy(mass, position, position0, g) -> float:
+    """numpy's up to BLOCK discs, else one pass of block sums (the same for every thread
+    count)."""
+    n = mass.shape[0]
+    if n <= BLOCK or mass.dtype != np.float64 or position.shape[1:] != (2,):
+        return _numpy.gravity_energy(mass, position, position0, g)
+    return -float(_gravity_blocks[_long(n)](mass, np.ascontiguousarray(position), np.ascontiguousarray(position0),
+                                            float(g[0]), float(g[1]), np.empty(_blocks(n))))
 
 
 _cg_direction_loop = _cg_direction[0]

@@ -286,6 +286,12 @@ def at_least(counts: np.ndarray, k: int) -> np.ndarray:
     return counts >= k
 
 
+def nonzero_frames(C: np.ndarray) -> np.ndarray:
+    """Indices, in order, of the contacts whose contact-frame C (m, 2, 2) is not all zero
+    (an open contact's is: it adds nothing to a product)."""
+    return np.flatnonzero((C.reshape(C.shape[0], 4) != 0.0).any(axis=1))
+
+
 def largest_abs(v: np.ndarray) -> float:
     """max |v| of a flat vector (0 for none; NaN if any entry is NaN)."""
     return float(np.abs(v).max(initial=0.0))
@@ -454,6 +460,16 @@ def diagonal_product(d: np.ndarray, x: np.ndarray) -> np.ndarray:
 def dot(a: np.ndarray, b: np.ndarray) -> float:
     """a . b of flat vectors."""
     return float(a @ b)
+
+
+def total(x: np.ndarray) -> float:
+    """The sum of every entry of x (numpy's pairwise sum)."""
+    return float(np.add.reduce(x, axis=None))
+
+
+def gravity_energy(mass: np.ndarray, position: np.ndarray, position0: np.ndarray, g: np.ndarray) -> float:
+    """-sum over discs of m (x - x0) . g: the potential energy of gravity gained since x0."""
+    return -float(np.add.reduce(mass * ((position - position0) @ g), axis=None))
 
 
 def difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -5,7 +5,8 @@
 references (materials, groups, disc indices, plugin files), loads the scene's plugins,
 checks each contact law slot against the term registry (the law exists and has the
 slot's role; its ``parameters`` are the law's and within their declared ranges) and
-returns the ``ResolvedScene`` the Model consumes.
+returns the ``ResolvedScene`` the Model consumes, with the SHA-256 of every file the scene
+reads (``input_files``: disc files, series frames, tables, plugin files).
 
 Every problem raises a one-line ``SceneError`` made by ``ddaframe.scene.messages``
 (which describes the format), e.g. ``case2.yaml: discs[3].radius (line 17): must be > 0;
@@ -13,6 +14,7 @@ got -0.1; allowed: number > 0``.
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,10 +48,11 @@ from ddaframe.scene.resolved import (
 from ddaframe.scene.loader import LineMap, PathKey, load_yaml
 from ddaframe.scene.messages import Given, Reporter, validation_error
 from ddaframe.terms.contact_terms import SLOT_LAWS
-from ddaframe.timefunctions import TimeFunction, TimeFunctionError, VectorFunction, time_function, vector_function
+from ddaframe.timefunctions import (TimeFunction, TimeFunctionError, VectorFunction, table_path, time_function,
+                                   vector_function)
 
 #: largest |x| or |y| of a disc centre, in m (squared distances stay finite)
-MAX_COORDINATE = 1e100
+MAX_COORDINATE = schema.MAX_COORDINATE
 #: discs a scene may hold (a guard against a typo asking for 10^12 discs)
 MAX_DISCS = 10_000_000
 
@@ -60,12 +63,14 @@ MAX_DISCS = 10_000_000
 def build_scene_from_file(path: str | Path, assignments=()) -> ResolvedScene:
     """Load a YAML scene file and build it (errors carry the file name and line).
 
-    ``assignments``: ``(dotted path, value)`` changes applied before validation (the
-    command line's ``--set``); their entries lose the file's line numbers."""
+    ``assignments``: ``(dotted path, value)`` changes (or ``"path=value"`` strings, the
+    command line's ``--set``; ``overrides.as_pairs``) applied before validation; their
+    entries lose the file's line numbers."""
+    from .overrides import apply_assignments, as_pairs
+    assignments = as_pairs(assignments)
     data, lines = load_yaml(path)
     if assignments:
-        from .overrides import apply_assignments
-        data = apply_assignments(data, list(assignments))
+        data = apply_assignments(data, assignments)
         changed = [tuple(int(k) if k.lstrip("-").isdigit() else k for k in p.split("."))
                    for p, _ in assignments]
         lines = {key: line for key, line in lines.items()
@@ -135,6 +140,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         plugins=plugins,
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
+        input_files=_input_files(scene, plugins, report),
         warnings=_warnings(scene),
     )
 
@@ -176,6 +182,10 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
            f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON]
     t = scene.time
     end = t.end if t.end is not None else t.dt * _steps(t)
+    if t.tolerance is None and t.end is not None and abs(t.end / t.dt - _steps(t)) > 1e-9 * t.end / t.dt:
+        out.append(f"time.end = {t.end:g} s is not a whole number of steps of dt = {t.dt:g} s "
+                   f"({t.end / t.dt:.6g}): the run takes {_steps(t)} steps and ends at "
+                   f"{_steps(t) * t.dt:g} s")
     out += [f"probes[{k}].time = {p.time:g} s is after the end of the run ({end:g} s): the probe "
             f"{p.name!r} will have no value (null in summary.json)"
             for k, p in enumerate(scene.probes)
@@ -229,6 +239,10 @@ def _discs(scene: schema.Scene, materials: Materials, report: Reporter) -> Discs
         if not reach <= MAX_COORDINATE:       # distances of such points overflow
             raise report.error(("discs", index), f"the entry puts a disc centre at {reach:.3g} m", reach,
                                f"centres within {MAX_COORDINATE:g} m of the origin")
+        size = float(np.max(b.radius, initial=0.0))
+        if not size <= schema.LARGEST_LENGTH:     # (a moment of inertia of such a disc overflows)
+            raise report.error(("discs", index), f"the entry has a disc of radius {size:.3g} m", size,
+                               f"radii up to {schema.LARGEST_LENGTH:g} m")
     blocks = [b for b in blocks if len(b.center)]
     if not blocks:  # cannot happen with the schema's minimums; kept as a guard
         raise report.error(("discs",), "no disc after expanding the generators", [], "at least one disc")
@@ -784,6 +798,44 @@ def _plugins(scene: schema.Scene, source: Path | None, report: Reporter) -> tupl
                                "a module name or an existing .py file (relative to the scene file)")
         resolved.append(str(path))
     return tuple(resolved)
+
+
+def _input_files(scene: schema.Scene, plugins: tuple[str, ...], report: Reporter) -> dict[str, str]:
+    """The files the scene reads, in its order, each once, by absolute path -> the SHA-256 of
+    its contents (``ResolvedScene.input_files``): disc files and series frames
+    (``packing.entry_files``), the files of tables (``timefunctions.table_path``, wherever a
+    function of time is given) and ``.py`` plugins. Paths as the readers resolve them."""
+    folder = _time_folder(report)       # (disc files and series are relative to it too)
+    paths: list[Path] = []
+    for item in _models_in(scene):
+        if isinstance(item, (schema.DiscFileItem, schema.SeriesItem)):
+            from ddaframe import packing
+            kind = "file" if isinstance(item, schema.DiscFileItem) else "series"
+            paths += packing.entry_files(kind, getattr(item, kind), folder)
+        elif isinstance(item, schema.TableFunction) and item.file is not None:
+            paths.append(table_path(item.file, folder))
+    paths += [Path(p) for p in plugins if p.endswith(".py")]
+    digests: dict[str, str] = {}
+    for path in paths:
+        key = str(path.resolve())
+        if key not in digests:
+            digests[key] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return digests
+
+
+def _models_in(node: Any):
+    """Every schema model in ``node`` (a model, or lists and mappings of them), depth first in
+    the order written."""
+    if isinstance(node, BaseModel):
+        yield node
+        node = [getattr(node, name) for name in type(node).model_fields]
+    elif isinstance(node, dict):
+        node = list(node.values())
+    elif not isinstance(node, (list, tuple)):
+        return
+    for item in node:
+        if isinstance(item, (BaseModel, dict, list, tuple)):
+            yield from _models_in(item)
 
 
 def _load_plugins(scene: schema.Scene, plugins: tuple[str, ...], report: Reporter) -> None:

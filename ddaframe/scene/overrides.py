@@ -1,8 +1,9 @@
 """Changes to a scene mapping addressed by dotted paths ("contact.normal.stiffness").
 
 ``with_changes`` is the plain operation (used by the validation variants and sweeps);
-``parse_assignment`` and ``apply_assignments`` are the checked form behind the command
-line's ``--set key.path=value``, whose mistakes are one-line ``SceneError`` s.
+``parse_assignment``, ``as_pairs`` and ``apply_assignments`` are the checked form behind the
+command line's ``--set key.path=value`` and ``Model.from_yaml``'s changes, whose mistakes
+are one-line ``SceneError`` s.
 """
 from __future__ import annotations
 
@@ -42,8 +43,9 @@ def parse_assignment(text: str, option: str = "--set") -> tuple[str, Any]:
     path, sep, raw = text.partition("=")
     path = path.strip()
     if not sep or not path:
-        raise SceneError(f"{option} {text!r}: expected key.path=value; allowed: e.g. "
-                         f"{option} contact.normal.stiffness=1e7")
+        example = (f"{option} contact.normal.stiffness=1e7" if option.startswith("--")
+                   else "'contact.normal.stiffness=1e7'")
+        raise SceneError(f"{option} {text!r}: expected key.path=value; allowed: e.g. {example}")
     parts = path.split(".")
     if any(p == "" for p in parts):
         raise SceneError(f"{option} {text!r}: the key path {path!r} has an empty part; allowed: "
@@ -59,20 +61,49 @@ def parse_assignment(text: str, option: str = "--set") -> tuple[str, Any]:
     return path, value
 
 
+def as_pairs(assignments, option: str = "assignments") -> list[tuple[str, Any]]:
+    """The ``(dotted path, value)`` pairs of a list of changes, each given as such a pair or
+    as a ``"path=value"`` string (``parse_assignment``, the form of ``--set``); a mapping
+    ``{path: value}`` is its items, None no change. Anything else is a one-line SceneError
+    naming the item."""
+    if assignments is None:
+        return []
+    if isinstance(assignments, dict):
+        assignments = list(assignments.items())
+    allowed = ("(dotted path, value) pairs or 'path=value' strings, e.g. "
+               "[('time.steps', 3)] or ['time.steps=3']")
+    if isinstance(assignments, (str, bytes)) or not hasattr(assignments, "__iter__"):
+        raise SceneError(f"{option}: {assignments!r} is not a list of changes; allowed: a list of {allowed}")
+    pairs = []
+    for index, item in enumerate(assignments):
+        if isinstance(item, str):
+            pairs.append(parse_assignment(item, f"{option}[{index}]"))
+            continue
+        if not isinstance(item, (tuple, list)) or len(item) != 2 or not isinstance(item[0], str):
+            raise SceneError(f"{option}[{index}]: {item!r} is not a change; allowed: {allowed}")
+        path = item[0].strip()
+        if not path or any(p == "" for p in path.split(".")):
+            raise SceneError(f"{option}[{index}]: the key path {item[0]!r} has an empty part; "
+                             f"allowed: names and list indices joined by dots, e.g. discs.0.radius")
+        pairs.append((path, item[1]))
+    return pairs
+
+
 def apply_assignments(scene: dict, assignments: list[tuple[str, Any]],
                       option: str = "--set") -> dict:
     """``with_changes`` that checks each path against the scene: list items must exist
     (by index) and a path may not go through a number or a string. Keys that do not exist
-    in a mapping are added and then checked by the schema like any scene key."""
+    in a mapping are added and then checked by the schema like any scene key.
+    ``assignments``: as ``as_pairs`` takes them."""
     out = copy.deepcopy(scene)
-    for path, value in assignments:
+    for path, value in as_pairs(assignments, option):
         *head, last = path.split(".")
         node, walked = out, []
         for k in head + [last]:
             at = ".".join(walked) or "the scene"
             is_last = len(walked) == len(head)
             if isinstance(node, list):
-                if not k.lstrip("-").isdigit() or not -len(node) <= int(k) < len(node):
+                if not k.isdigit() or not int(k) < len(node):     # (no index from the end)
                     raise SceneError(f"{option} {path}: {at} is a list of {len(node)} items, so "
                                      f"{k!r} is not one of its indices; allowed: 0 to {len(node) - 1}")
                 if is_last:

@@ -224,6 +224,9 @@ class ResolvedScene:
     plugins: tuple[str, ...] = ()         # module names or absolute .py paths
     source: Path | None = None            # the YAML file, when read from one
     raw: dict = field(default_factory=dict)  # the validated scene as a plain dict (with defaults)
+    #: the files the scene reads (disc files, series frames, tables, plugin .py files): absolute
+    #: path -> SHA-256 of the contents; with ``raw``, what makes a run the same run (resume, sweeps)
+    input_files: dict = field(default_factory=dict)
     warnings: tuple[str, ...] = ()           # valid but doubtful input, one line each
 
     def breakpoints(self) -> np.ndarray:

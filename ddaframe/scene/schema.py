@@ -81,6 +81,15 @@ the scene builder can refuse it with the range the law declares)."""
 
 #: the smallest time step (dt, time.dt_min) in s
 SMALLEST_STEP = 1e-12
+#: the largest count of steps or iterations a scene may ask for (a float holds it exactly,
+#: and a run of so many steps would take years)
+MAX_COUNT = 10**12
+#: the largest coordinate of a disc centre or a region's corner, in m (distances between
+#: such points stay finite floats)
+MAX_COORDINATE = 1e100
+#: the largest disc radius or length scale, in m (its fourth power, as in a disc's moment of
+#: inertia times its area, stays a finite float)
+LARGEST_LENGTH = 1e50
 
 
 class Time(StrictModel):
@@ -105,7 +114,7 @@ class Time(StrictModel):
         default=None, gt=0, description="Largest step of an error-controlled run in s. Default: "
         "no bound but the output grid.", json_schema_extra=unit("s"))
     steps: int | None = Field(
-        default=None, ge=0, description="Number of steps (give this or `end`).",
+        default=None, ge=0, le=MAX_COUNT, description="Number of steps (give this or `end`).",
         json_schema_extra=unit("steps"),
     )
     end: float | None = Field(
@@ -122,6 +131,12 @@ class Time(StrictModel):
                 "give exactly one of 'steps' or 'end'",
                 "steps (integer >= 0) or end (number > 0, in s), not both",
             )
+        if self.end is not None and not self.end / self.dt <= MAX_COUNT:
+            raise rule_error(f"end / dt = {self.end / self.dt:.3g} steps of dt",
+                             f"at most {MAX_COUNT:.0e} steps of dt")
+        if self.tolerance is None and self.end is not None and self.end < 0.5 * self.dt:
+            raise rule_error(f"end = {self.end:g} s is less than half a step of dt = {self.dt:g} s: "
+                             f"no step would be taken", "end >= dt (steps = round(end / dt))")
         if self.tolerance is None:
             for key in ("dt_min", "dt_max"):
                 if getattr(self, key) is not None:
@@ -387,6 +402,9 @@ class Region(StrictModel):
     def _corners(cls, value: list[float] | None) -> list[float] | None:
         if value is not None and not (value[2] > value[0] and value[3] > value[1]):
             raise rule_error("the box is empty", "[x0, y0, x1, y1] with x1 > x0 and y1 > y0")
+        if value is not None and not max(map(abs, value)) <= MAX_COORDINATE:
+            raise rule_error(f"a corner at {max(map(abs, value)):.3g} m",
+                             f"corners within {MAX_COORDINATE:g} m of the origin")
         return value
 
     @model_validator(mode="after")
@@ -577,7 +595,7 @@ class ContactDetection(StrictModel):
         json_schema_extra=unit("m"),
     )
     max_iterations: int = Field(
-        default=20, ge=1, description="Cap on open-close iterations per step.",
+        default=20, ge=1, le=MAX_COUNT, description="Cap on open-close iterations per step.",
         json_schema_extra=unit("-"),
     )
     skin: float | None = Field(
@@ -624,7 +642,7 @@ class Newton(StrictModel):
         json_schema_extra=unit("-"),
     )
     max_iterations: int = Field(
-        default=60, ge=1, description="Newton iterations per open-close round (at `round_tolerance` "
+        default=60, ge=1, le=MAX_COUNT, description="Newton iterations per open-close round (at `round_tolerance` "
         "and then at `tolerance` together) before the step fails (health check 'newton'). The "
         "conserving integrator's closing contacts take up to 45 at kp / E = 1e12 and dt 1e-2 (the "
         "stability campaign's map).",
@@ -1019,7 +1037,7 @@ class Solver(StrictModel):
         json_schema_extra=unit("-"),
     )
     max_iterations: int = Field(
-        default=1000, ge=1, description="CG iteration cap.",
+        default=1000, ge=1, le=MAX_COUNT, description="CG iteration cap.",
         json_schema_extra=unit("-"),
     )
 
@@ -1028,13 +1046,13 @@ class Output(StrictModel):
     """What is recorded."""
 
     every: int = Field(
-        default=1, ge=1, description="Record a history row every N steps.",
+        default=1, ge=1, le=MAX_COUNT, description="Record a history row every N steps.",
         json_schema_extra=unit("steps"),
     )
     history: bool = Field(default=True, description="Record the history.")
     final_state: bool = Field(default=True, description="Record the final state.")
     series_every: int | None = Field(
-        default=None, ge=1,
+        default=None, ge=1, le=MAX_COUNT,
         description="Write a ParaView frame (VTU files of discs, contacts as force-chain lines, "
         "fixed springs, point loads, collected in series.pvd with the simulated times) every N "
         "steps, and at the first and last step; null = no series.",
@@ -1092,6 +1110,14 @@ class Health(StrictModel):
         "halvings deep; 0 = stop at the first failure.",
         json_schema_extra=unit("-"),
     )
+
+
+#: the keys each kind of probe reads, beside the common ones
+PROBE_KEYS = {"disc": ("disc", "field", "reduce", "time"),
+              "contact_force": ("group", "disc", "from_group", "from_wall", "component", "reduce", "time"),
+              "contact_duration": ("discs",), "restitution": ("discs",), "arrival_speed": ("discs", "field"),
+              "energy_balance": ()}
+PROBE_COMMON_KEYS = ("name", "kind", "reference", "reference_source", "unit")
 
 
 class Probe(StrictModel):
@@ -1162,13 +1188,15 @@ class Probe(StrictModel):
             if getattr(self, key) is None:
                 raise rule_error(f"kind {self.kind!r} needs '{key}'",
                                  f"{', '.join(need)} for kind {self.kind!r}")
-        force_keys = ("group", "from_group", "from_wall", "component")
-        if self.kind != "contact_force":
-            given = [k for k in force_keys if getattr(self, k) is not None]
-            if given:
-                raise rule_error(f"'{given[0]}' is a key of kind 'contact_force', not {self.kind!r}",
-                                 "group, from_group, from_wall, component only with kind: contact_force")
-        else:
+        uses = PROBE_KEYS[self.kind]
+        fields = type(self).model_fields      # (a key at its default does nothing either way)
+        unused = [k for k in fields if k not in uses and k not in PROBE_COMMON_KEYS
+                  and getattr(self, k) != fields[k].default]
+        if unused:
+            raise rule_error(f"'{unused[0]}' is not a key of kind {self.kind!r} (it would do nothing)",
+                             f"{', '.join(uses) or 'no keys beyond'} {'and ' if uses else ''}"
+                             f"{', '.join(PROBE_COMMON_KEYS)} for kind {self.kind!r}")
+        if self.kind == "contact_force":
             if (self.group is None) == (self.disc is None):
                 raise rule_error("kind 'contact_force' needs exactly one of 'group' or 'disc'",
                                  "group: <name> | disc: <index>")
@@ -1209,7 +1237,7 @@ class Scene(StrictModel):
         json_schema_extra=unit("m/s^2"),
     )
     characteristic_length: float | None = Field(
-        default=None, gt=0, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius.",
+        default=None, gt=0, le=LARGEST_LENGTH, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius.",
         json_schema_extra=unit("m"),
     )
     materials: dict[str, Material] = Field(

@@ -47,10 +47,11 @@ What counts as what:
 
 Stopped and failed runs do not stop the others. Running the sweep again into the same
 directory reuses every run whose directory holds a ``manifest.json`` with ``finished:
-true``, a ``sweep_run.json`` with the same changes and a ``scene.resolved.json`` equal to
-the scene it would run now (so an edited base scene reruns its runs); their files are not
-touched. Every other run (missing, interrupted, stopped, failed, changed) is run again
-into a cleared directory.
+true`` and the SHA-256 of the files its scene reads as they are now (``input_files``), a
+``sweep_run.json`` with the same changes and a ``scene.resolved.json`` equal to the scene
+it would run now (so an edited base scene, disc file, table or plugin reruns its runs);
+their files are not touched. Every other run (missing, interrupted, stopped, failed,
+changed) is run again into a cleared directory.
 
 Outputs: ``OUT/sweep.csv`` (one row per run, see ``columns``), ``OUT/sweep.json``
 (everything of the CSV, with the sweep's settings and counts) and ``OUT/sweep.png``

@@ -46,6 +46,7 @@ class Run:
     assignments: list            # every (dotted path, value) change: the sweep's set, then its own
     dir: Path
     resolved: dict | None = None     # its scene with the defaults filled in (JSON form)
+    input_files: dict = field(default_factory=dict)    # the files its scene reads -> SHA-256
     columns: dict[str, Any] = field(default_factory=dict)   # value of every override column
 
     def record(self, sweep: Path, base: Path) -> dict:
@@ -196,6 +197,7 @@ def plan(sweep_path, out=None, scheduler: str | None = None, workers: int | None
             if text not in warnings:
                 warnings.append(text)
         run.resolved = _jsonable(model.scene.raw)
+        run.input_files = dict(model.scene.input_files)
         if energy_keys is None:
             energy_keys = list(model.energy())
         probes = [p.name for p in model.scene.probes]

@@ -39,7 +39,8 @@ def _jsonable(data: Any) -> Any:
 
 
 def _finished_before(run: Run) -> dict | None:
-    """The summary of a finished earlier run with the same changes and scene, or None."""
+    """The summary of a finished earlier run with the same changes and scene, whose files
+    (disc files, series frames, tables, plugin files) had the contents they have now, or None."""
     d = run.dir
     try:
         manifest = json.loads((d / "manifest.json").read_text())
@@ -51,7 +52,8 @@ def _finished_before(run: Run) -> dict | None:
     same = (isinstance(manifest, dict) and manifest.get("finished") is True
             and isinstance(record, dict)
             and record.get("set") == _jsonable([list(a) for a in run.assignments])
-            and resolved == run.resolved)
+            and resolved == run.resolved
+            and manifest.get("input_files", {}) == run.input_files)
     return summary if same and isinstance(summary, dict) else None
 
 

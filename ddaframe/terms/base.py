@@ -61,6 +61,8 @@ class Param:
     open_low: bool = False
     sample: tuple[float, float] | None = None
     unit: str = ""
+    #: the only values allowed (a flag: (0.0, 1.0)), or None for any in [low, high]
+    choices: tuple[float, ...] | None = None
 
     def sample_range(self) -> tuple[float, float]:
         if self.sample is not None:
@@ -87,10 +89,15 @@ class Param:
             return f"must be {'>' if self.open_low else '>='} {self.low:g}", self.allowed()
         if np.any(arr > self.high):
             return f"must be <= {self.high:g}", self.allowed()
+        if self.choices is not None and not np.all(np.isin(arr, self.choices)):
+            return f"must be one of {', '.join(f'{c:g}' for c in self.choices)}", self.allowed()
         return None
 
     def allowed(self) -> str:
-        """What the parameter allows, as text: 'number > 0 and <= 1', 'list of 2 numbers'."""
+        """What the parameter allows, as text: 'number > 0 and <= 1', 'list of 2 numbers',
+        '0 or 1'."""
+        if self.choices is not None:
+            return " or ".join(f"{c:g}" for c in self.choices)
         bounds = []
         if np.isfinite(self.low):
             bounds.append(f"{'>' if self.open_low else '>='} {self.low:g}")

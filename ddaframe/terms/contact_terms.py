@@ -143,6 +143,16 @@ class ContactLaw(Term):
     #: K = the Hessian of Pi at d_k, F = K d_k - grad Pi(d_k), so that K D - F is the
     #: gradient's linearisation; the step runs Newton on the total energy (docs/formulation.md §6.5)
     nonlinear: ClassVar[bool] = False
+    #: capability flag: the law acts on a contact whose normal spring is open (a bond), so
+    #: its start force stays in a0 when the contact opens in a step (the integrators that
+    #: take an opening contact's start force out of a0, ``opening_free``; §5.6)
+    acts_open: ClassVar[bool] = False
+    #: the law's force at the start of a step follows from its committed state (a spring's
+    #: overlap or kept stretch), so the start acceleration that ``conserving`` forms holds
+    #: it (§5.8). A law whose force is made within each step (a stick/slip law without
+    #: history) keeps its committed state in that integrator's first trial, which is
+    #: predicted on an a0 without its force (§6.2)
+    keeps_force: ClassVar[bool] = True
     slot: ClassVar[str] = ""
     #: capability flag: the law's hooks read the local increments d (m, 8) themselves (e.g.
     #: the rotations d[:, 2], d[:, 6]). Laws that use d only through its contact-frame
@@ -178,7 +188,7 @@ class ContactLaw(Term):
     def describe(cls) -> dict:
         """``Term.describe`` and the contact law's own: its slot and capability flags."""
         return {**super().describe(), "slot": cls.slot, "contact_frame": cls.contact_frame,
-                "nonlinear": cls.nonlinear, "conserving": has_conserving_form(cls),
+                "nonlinear": cls.nonlinear, "conserving": has_conserving_form(cls), "acts_open": cls.acts_open,
                 "reads_local_increments": cls.reads_local_increments, "report_units": dict(cls.report_units)}
 
     def __init__(self, **params):
@@ -523,6 +533,12 @@ class ShearLaw(ContactLaw):
     #: the stick spring keeps its displacement from step to step (``spring_displacement``
     #: is s0 + ds): slip is judged by the return mapping, not by the reversal of ds
     history = False
+
+    @property
+    def keeps_force(self) -> bool:
+        """A stick spring with history keeps its force from step to step; one on the step's
+        increment alone makes it within the step (``ContactLaw.keeps_force``)."""
+        return self.history
     parameters = {
         "friction": Param("friction coefficient mu", low=0.0, sample=(0.0, 1.0), unit="-"),
         "stiffness": Param("shear (stick) spring constant ks", low=0.0, open_low=True,

@@ -86,6 +86,7 @@ class ParallelBond(CohesionLaw):
     name = "parallel_bond"
     paper_equation = "addition: linear parallel bond (Potyondy & Cundall 2004)"
     contact_frame = False           # the rotation part is outside the contact frame
+    acts_open = True                # in tension too: its force stays when the normal spring opens
     report_units = {"bonded": "-", "bond_normal_force": "kN", "bond_shear_force": "kN", "bond_moment": "kN m"}
     parameters = {
         "normal_stiffness": Param("bond normal stiffness per area kn_b", low=0.0, open_low=True,
@@ -103,7 +104,7 @@ class ParallelBond(CohesionLaw):
                      default=1e-6, low=0.0, high=0.01, sample=(0.0, 1e-3), unit="-"),
         "bond_walls": Param("1: discs touching a wall at the start are bonded to it too; 0: "
                             "only discs to discs", default=0.0, low=0.0, high=1.0,
-                            sample=(0.0, 1.0), unit="-"),
+                            choices=(0.0, 1.0), unit="-"),
     }
     state_fields = {
         "bonded": StateField("bool", False, values=(False, True),
@@ -175,7 +176,7 @@ class ParallelBond(CohesionLaw):
             bodies = self.bodies(ctx)
             r = bodies.radius
             bonded = g.dn0 >= -self.param(ctx, "gap") * np.minimum(r[g.i], r[g.j])
-            if self.params["bond_walls"] < 0.5:     # wall segments are the bodies n..
+            if self.params["bond_walls"] == 0.0:    # wall segments are the bodies n..
                 bonded &= g.j < bodies.n_discs
             c.state["bonded"] = bonded
             for name in _FIELDS:

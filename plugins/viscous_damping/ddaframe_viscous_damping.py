@@ -36,7 +36,10 @@ class ViscousDamping(DampingLaw):
     then not exactly e (docs/plugin-guide.md gives it). The later laws are given the
     normal response with c/dt added to its tangent (friction sees spring + dashpot).
     No state of its own, no stored energy: the dashpot dissipates
-    (c/dt) (E.D)^2 >= 0 in every step.
+    (c/dt) (E.D)^2 >= 0 in every step. It pulls while the contact separates and is still
+    closed (-c v, the Kelvin-Voigt tension at the end of a rebound: measured up to c e v0,
+    a quarter of the peak push of an e = 0.5 impact, over its last steps); contacts.csv's
+    normal force is the normal law's and does not include it.
     """
 
     name = "viscous_damping"

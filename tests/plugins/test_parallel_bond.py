@@ -122,6 +122,37 @@ def test_the_predictor_does_not_break_bonds():
     np.testing.assert_allclose(np.array(stretch[1:]) / (0.5 * cf.SIGMA_C / cf.KN_B), 1.0, atol=0.012)
 
 
+def test_a_bond_made_at_an_overlap_keeps_its_force_when_the_normal_spring_opens():
+    """Two rigid discs bonded at an overlap of 0.01 m (no friction, no damping) swing between
+    compression, where the normal spring is closed beside the bond, and tension, where it is
+    open and the bond acts alone. ``generalized_alpha`` takes an opening contact's start
+    force out of a0 (§5.6); it took the bond's too, which acts on, and the pair gained
+    energy at each opening: +10.5, +7.1 and +3.8 % over 0.5 s at dt 4e-4, 2e-4 and 1e-4
+    (rho_infinity 0). The bond's force now stays (``ContactLaw.acts_open``): the scheme,
+    dissipative, loses energy (measured -4.7e-2, -8.6e-3 and -1.7e-3), falling at about its
+    second order."""
+    def change(dt: float) -> float:
+        m = Model.from_dict({
+            "plugins": [str(cf.PLUGIN)], "time": {"dt": dt, "end": 0.5},
+            "materials": {"m": {"density": 2.0, "young": 1e10, "poisson": 0.3, "rigid": True}},
+            "discs": [{"center": [0, 0], "radius": 0.5, "material": "m"},
+                      {"center": [0.99, 0], "radius": 0.5, "material": "m"}],
+            "contact": {"normal": {"stiffness": 3e4},
+                        "cohesion": {"law": "parallel_bond", "parameters": {
+                            "normal_stiffness": 1e4, "shear_stiffness": 1e4,
+                            "tensile_strength": 1e9, "shear_strength": 1e9}}},
+            "integrator": "generalized_alpha", "solver": "direct",
+            "health": {"max_energy_growth": None, "max_initial_overlap": None}})
+        e0 = m.energy()["total"]
+        m.run()
+        return (m.energy()["total"] - e0) / e0
+    changes = [change(dt) for dt in (4e-4, 2e-4, 1e-4)]
+    assert all(c < 0 for c in changes)                  # no energy gained
+    # the loss falls with dt at (about) the scheme's order: each halving at least 3 times
+    # (2 ** 2 = 4 for second order; measured 5.5 and 5.2)
+    assert changes[0] / changes[1] > 3 and changes[1] / changes[2] > 3
+
+
 # ------------------------------------------------------------------------ (b) cantilever
 @pytest.mark.parametrize("n, lam", cf.BEAMS)
 def test_cantilever_tip_deflection(n, lam):
@@ -243,6 +274,16 @@ def test_the_explicit_scheme_breaks_bonds_at_commit():
     held, peak = run(0.4)
     assert held and 0.6 < peak < 1.0
     assert not run(1.02)[0]
+
+
+@pytest.mark.parametrize("value", [0.5, 0.4])
+def test_bond_walls_is_a_flag_of_0_or_1(value):
+    """bond_walls took any number in [0, 1], 0.5 and up meaning 1: a value that is neither
+    flag is now refused, naming the two (``Param.choices``)."""
+    scene = _example()
+    scene["contact"]["cohesion"]["parameters"]["bond_walls"] = value
+    with pytest.raises(SceneError, match=rf"bond_walls: must be one of 0, 1; got {value}; allowed: 0 or 1"):
+        Model.from_dict(scene)
 
 
 def test_policy_paper_is_refused():

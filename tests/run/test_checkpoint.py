@@ -182,3 +182,48 @@ def test_a_run_resumed_from_its_last_step_keeps_its_last_row_and_frame(tmp_path)
         assert (out / name).read_bytes() == (straight / name).read_bytes(), name
     assert (out / "series.pvd").read_bytes() == (straight / "series.pvd").read_bytes()
     assert all((out / e["file"]).is_file() for e in read_pvd(out / "series.pvd"))
+
+
+#: a scene of two discs read from a file, a load read from a table and a plugin file
+FILE_SCENE = """\
+time: {dt: 1.0e-4, steps: 40}
+materials:
+  rock: {density: 2.0, young: 1.0e+4, poisson: 0.3}
+discs:
+  - {file: discs.csv}
+point_loads:
+  - {disc: 0, force: [{table: {file: force.csv}}, 0.0]}
+contact:
+  normal: {stiffness: 1.0e+4}
+plugins: [my_plugin.py]
+"""
+#: file -> (its contents, the edit made after the run was interrupted)
+SCENE_FILES = {
+    "discs.csv": ("x,y,radius,material\n0.0,0.0,0.5,rock\n1.0,0.0,0.5,rock\n", ("1.0,0.0,0.5", "1.0,0.0,0.45")),
+    "force.csv": ("time,value\n0,0\n0.01,1\n", ("0.01,1", "0.01,2")),
+    "my_plugin.py": ("# registers nothing\n", ("nothing", "nothing yet")),
+}
+
+
+@pytest.mark.parametrize("edited", list(SCENE_FILES))
+def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited):
+    # guards: a resume rebuilt the scene from the edited disc file, table or plugin and
+    # mixed the new contents into the state it reached (exit 0)
+    for name, (text, _) in SCENE_FILES.items():
+        (tmp_path / name).write_text(text)
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(FILE_SCENE)
+    out = tmp_path / "out"
+    proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "20", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    for last in (out / "checkpoints").glob(f"step_{40:09d}.*"):
+        last.unlink()                           # as if killed before the end: resume from step 20
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    path = tmp_path / edited
+    path.write_text(path.read_text().replace(*SCENE_FILES[edited][1]))
+    resumed = run_cli("resume", out, "--quiet")
+    assert resumed.returncode == 2 and resumed.stderr.count("\n") == 1, resumed.stderr
+    assert f"resume: {path.resolve()} has changed since the run read it" in resumed.stderr
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before     # nothing written
+    path.write_text(SCENE_FILES[edited][0])     # as the run read it: the resume goes on
+    assert run_cli("resume", out, "--quiet").returncode == 0

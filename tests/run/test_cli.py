@@ -580,7 +580,7 @@ def test_a_scene_of_too_many_discs_is_refused_before_the_arrays_are_made():
 def test_overwrite_leaves_nothing_of_the_earlier_run(tmp_path):
     """The earlier run wrote a series and a log into the directory; the run over it writes
     neither: none of the earlier files is left or listed in the new manifest, and a file
-    put there after the earlier run ended is kept."""
+    put there after the earlier run ended is kept (and not listed: the run did not write it)."""
     out = tmp_path / "out"
     first = run_cli("run", ROCKFALL, "--out", out, "--steps", "4", "--quiet", "--set", "output.series_every=2",
                     "--log-json", out / "logs" / "log.jsonl")
@@ -593,7 +593,25 @@ def test_overwrite_leaves_nothing_of_the_earlier_run(tmp_path):
     assert left == ["contacts.csv", "final_state.csv", "history.csv", "manifest.json", "notes.txt",
                     "scene.resolved.json", "summary.json"], left
     files = json.loads((out / "manifest.json").read_text())["files"]
-    assert sorted(files) == [n for n in left if n != "manifest.json"]
+    assert sorted(files) == [n for n in left if n not in ("manifest.json", "notes.txt")]   # (not the user's)
+
+
+def test_overwrite_keeps_the_files_that_were_there_before_the_first_run(tmp_path):
+    """A folder holding the scene and notes, run into twice with --overwrite: the manifest
+    lists only what the run wrote, so the second run removes none of the user's files (it
+    removed both, the scene it was running included: the manifest listed every file)."""
+    out = tmp_path / "work"
+    out.mkdir()
+    scene = out / "scene.yaml"
+    scene.write_text(Path(ROCKFALL).read_text())
+    (out / "notes.txt").write_text("mine\n")
+    for _ in range(2):
+        proc = run_cli("run", scene, "--out", out, "--steps", "2", "--quiet", "--overwrite",
+                       "--log-json", out / "log.jsonl")
+        assert proc.returncode == 0, proc.stderr
+        assert scene.is_file() and (out / "notes.txt").read_text() == "mine\n"
+    files = json.loads((out / "manifest.json").read_text())["files"]
+    assert "scene.yaml" not in files and "notes.txt" not in files and "log.jsonl" in files
 
 
 @pytest.mark.parametrize("args, needle", [
@@ -614,3 +632,29 @@ def test_an_output_file_below_a_file_is_named_as_such(tmp_path):
         assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
         assert f"--json: directory {tmp_path / 'afile'} is a file, not a directory" in proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+SWEEP = REPO / "ddaframe" / "sweeps" / "collision_stiffness.yaml"
+
+
+@pytest.mark.parametrize("case", ["run below a file", "log below a file", "run in /proc", "log in /proc",
+                                  "sweep below a file", "pack in /proc"])
+def test_an_output_path_that_cannot_be_written_is_one_line_and_nothing_is_written(case, tmp_path):
+    """Output paths that the file system refuses: below a regular file, or in /proc (a
+    directory no file can be made in, even by root; a Linux machine, as CI's). Each is
+    refused before anything is written (they gave tracebacks: the run's --out made below a
+    file, the log opened in /proc after the run's folder was made)."""
+    assert Path("/proc").is_dir()                  # (the cases need Linux's /proc)
+    (tmp_path / "afile").write_text("")
+    scene = SCENES / "two_disc_collision.yaml"
+    out = tmp_path / "out"
+    args = {"run below a file": ("run", scene, "--out", tmp_path / "afile" / "sub"),
+            "log below a file": ("run", scene, "--out", out, "--log-json", tmp_path / "afile" / "log.jsonl"),
+            "run in /proc": ("run", scene, "--out", "/proc/ddaframe-out"),
+            "log in /proc": ("run", scene, "--out", out, "--log-json", "/proc/ddaframe-log.jsonl"),
+            "sweep below a file": ("sweep", SWEEP, "--out", tmp_path / "afile" / "sub"),
+            "pack in /proc": ("pack", REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml",
+                              "--out", "/proc/ddaframe-deposit.csv")}[case]
+    proc = run_cli(*args, "--quiet")
+    assert_one_line_error(proc, "--out" if "log" not in case else "--log-json")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]      # nothing written

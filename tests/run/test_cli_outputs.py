@@ -153,3 +153,60 @@ def test_plot_of_a_directory_without_a_history_is_an_input_error(tmp_path, capsy
     code, _, err = run(capsys, "plot", tmp_path, "--out", tmp_path / "figs")
     assert code == 2 and "no history.csv" in err and err.count("\n") == 1
     assert not (tmp_path / "figs").exists()
+
+
+@pytest.fixture(scope="module")
+def series_run(tmp_path_factory):
+    """A run with a series (frames at steps 0, 30 and 60), to be copied and damaged."""
+    out = tmp_path_factory.mktemp("series_run") / "out"
+    code = main([str(a) for a in ("run", COLLISION, "--out", out, "--quiet", "--steps", "60",
+                                  "--set", "output.series_every=30")])
+    assert code == 0
+    return out
+
+
+def _header_only(path):
+    path.write_text(path.read_text().splitlines()[0] + "\n")
+
+
+#: id -> (the damage done to a copy of the run, fragments of the one error line)
+DAMAGED = {
+    "missing-frame": (lambda d: (d / "series" / "discs_000000060.vtu").unlink(),
+                      ["discs_000000060.vtu does not exist (series.pvd lists it)"]),
+    "corrupt-frame": (lambda d: (d / "series" / "contacts_000000060.vtu").write_text("<VTKFile"),
+                      ["contacts_000000060.vtu cannot be read"]),
+    "corrupt-pvd": (lambda d: (d / "series.pvd").write_text("<VTKFile"), ["series.pvd cannot be read"]),
+    "corrupt-summary": (lambda d: (d / "summary.json").write_text("{bad"),
+                        ["summary.json is not readable JSON"]),
+    "summary-not-a-mapping": (lambda d: (d / "summary.json").write_text("[1, 2]"),
+                              ["summary.json holds a list, not a mapping"]),
+    "header-only-history": (lambda d: _header_only(d / "history.csv"),
+                            ["history.csv has no rows, only its header"]),
+    "history-without-a-column": (lambda d: (d / "history.csv").write_text("time [s],total [kN m]\n0,0\n"),
+                                 ["history.csv has no column 'kinetic'"]),
+}
+
+
+@pytest.mark.parametrize("case", list(DAMAGED))
+def test_plot_of_a_damaged_run_is_one_line_and_writes_no_figure(series_run, tmp_path, capsys, case):
+    # guards: a damaged input gave a traceback (meshio's ReadError, JSONDecodeError, numpy's
+    # zero-size ValueError), after energy.png, contacts.png and probes.png were written
+    import shutil
+    damage, words = DAMAGED[case]
+    run_dir = tmp_path / "run"
+    shutil.copytree(series_run, run_dir)
+    damage(run_dir)
+    code, stdout, err = run(capsys, "plot", run_dir)
+    assert code == 2 and stdout == "" and err.count("\n") == 1, err
+    assert err.startswith("ddaframe: error: plot: ")
+    for word in words:
+        assert word in err, err
+    assert not (run_dir / "plots").exists()
+
+
+def test_plot_into_a_directory_below_a_file_is_one_line(series_run, tmp_path, capsys):
+    # guards: --out below a regular file raised NotADirectoryError from the mkdir
+    (tmp_path / "notdir").write_text("")
+    code, _, err = run(capsys, "plot", series_run, "--out", tmp_path / "notdir" / "sub")
+    assert code == 2 and err.count("\n") == 1, err
+    assert f"{tmp_path / 'notdir' / 'sub'} cannot be made: {tmp_path / 'notdir'} is a file" in err

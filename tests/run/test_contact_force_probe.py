@@ -93,7 +93,7 @@ def test_bad_contact_force_probes_are_named(change, message):
              "discs": [{"center": [0, 0], "radius": R, "material": "s", "group": "ball"}], "probes": [probe]}
     with pytest.raises(SceneError, match=message):
         Model.from_dict(scene)
-    with pytest.raises(SceneError, match=r"'group' is a key of kind 'contact_force', not 'disc'"):
+    with pytest.raises(SceneError, match=r"'group' is not a key of kind 'disc' \(it would do nothing\)"):
         Model.from_dict(dict(scene, probes=[{"name": "f", "kind": "disc", "disc": 0, "field": "x", "group": "ball"}]))
 
 

@@ -276,6 +276,34 @@ def test_plugins_paths_resolved_relative_to_scene_file(tmp_path, own_registry):
         build_scene(data, source=tmp_path / "scene.yaml")
 
 
+def test_input_files_are_every_file_the_scene_reads_with_its_sha256(tmp_path, own_registry):
+    # guards: the identity of a run (what resume and sweep reuse compare) held the scene but
+    # not the contents of its files, so an edited disc file, series, table or plugin passed
+    import hashlib
+
+    from ddaframe import Model
+    from ddaframe.runner import run_to_directory
+    first = base_scene()
+    first["output"] = {"series_every": 5}
+    (tmp_path / "run").mkdir()
+    run_to_directory(Model.from_dict(first, base_dir=tmp_path), tmp_path / "run",
+                     scene_path=tmp_path / "first.yaml", handle_signals=False)
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data" / "discs.csv").write_text("x,y,radius,material\n0,20,0.5,rock\n")
+    (tmp_path / "data" / "force.csv").write_text("time,value\n0,0\n1,-1\n")
+    (tmp_path / "my_plugin.py").write_text("# registers nothing\n")
+    data = base_scene()
+    data["discs"] += [{"file": "data/discs.csv"}, {"series": {"path": "run", "frame": 0}}]
+    data["point_loads"] = [{"disc": 0, "force": [0.0, {"table": {"file": "data/force.csv"}}]}]
+    data["plugins"] = ["my_plugin.py"]
+    built = build_scene(data, source=tmp_path / "scene.yaml")
+    read = [tmp_path / "data" / "discs.csv", tmp_path / "run" / "series.pvd",
+            tmp_path / "run" / "series" / "discs_000000000.vtu", tmp_path / "run" / "series" / "legend.json",
+            tmp_path / "data" / "force.csv", tmp_path / "my_plugin.py"]
+    assert built.input_files == {str(f.resolve()): hashlib.sha256(f.read_bytes()).hexdigest() for f in read}
+    assert build_scene(base_scene()).input_files == {}
+
+
 def test_scene_model_fields_have_descriptions():
     assert all(field.description for field in Scene.model_fields.values())
     assert "t/m^3" in Scene.model_json_schema()["$defs"]["Material"]["properties"]["density"]["description"]
@@ -355,6 +383,22 @@ BROKEN = [
                                                              "newton": {"tolerance": 1e-8, "round_tolerance": 1e-10}}),
      "contact.newton", "'round_tolerance': 1e-10"),
     ("no materials", _set(["materials"], {}), "materials", "{}"),
+    # sizes whose products overflow a float, and counts beyond any run (they passed the
+    # schema and raised OverflowError in the state or in round(end / dt))
+    ("huge radius", _set(["discs", 0, "radius"], 1e160), "discs[0]", "1e+160"),
+    ("huge generator radius", _set(["discs", 1, "square_lattice", "radius"], 1e60), "discs[1]", "1e+60"),
+    ("huge length scale", _set(["characteristic_length"], 1e200), "characteristic_length", "1e+200"),
+    ("end / dt beyond any run", _set(["time"], {"dt": 1e-12, "end": 1e300}), "time", "'end': 1e+300"),
+    ("end below half a step", _set(["time"], {"dt": 1e-3, "end": 4e-4}), "time", "'end': 0.0004"),
+    ("steps beyond any run", _set(["time", "steps"], 10**22), "time.steps", "10000000000000000000000"),
+    ("cg cap beyond any run", _set(["solver"], {"name": "cg", "max_iterations": 10**20}),
+     "solver.max_iterations", "100000000000000000000"),
+    ("output every beyond any run", _set(["output"], {"every": 10**25}), "output.every", "10"),
+    # a probe key its kind does not read (accepted and ignored before)
+    ("probe key of another kind", _set(["probes"], [{"name": "e", "kind": "energy_balance", "reduce": "at",
+                                                     "time": 0.1}]), "probes[0]", "'reduce': 'at'"),
+    ("probe disc of a pair kind", _set(["probes"], [{"name": "r", "kind": "restitution", "discs": [0, 1],
+                                                     "disc": 1}]), "probes[0]", "'disc': 1"),
 ]
 
 

@@ -233,3 +233,37 @@ def test_newton_leaves_an_exact_two_cycle():
     scene.setdefault("contact", {})["newton"] = {"round_tolerance": 1e-3}
     m = Model.from_dict(scene).run()
     assert m.step_count == 10
+
+
+@pytest.mark.parametrize("law, coefficient", [("coulomb_friction", 1.0), ("shear_contact", 0.5)])
+def test_a_pushed_disc_sticks_until_its_friction_and_never_moves_back(law, coefficient):
+    """A rigid disc on a floor, pushed at its contact point by a force rising at 2 mu N per
+    second: it sticks until F = c mu N (c: the law's ``coefficient_factor``) and friction
+    never moves it against the push. The law keeps no force from step to step, so the start
+    acceleration of ``conserving`` holds the push alone; the first trial state of every step
+    used to be judged on that free motion and to start the slide at F = mu N / (1 + ks dt^2 /
+    (2 m / 3)), 0.51 of it at dt 1e-3, with 52 steps moving back (``ContactLaw.keeps_force``).
+    Slip is judged at the ends of steps: the onset is seen at most one step late (2 mu N dt
+    of force, 0.002 mu N), measured 1.002 to 1.004 mu N with ``trapezoidal``."""
+    r, rho, g, mu, kp, dt = 0.5, 2.0, 9.81, 0.5, 1e6, 1e-3
+    weight = rho * np.pi * r**2 * g
+    m = Model.from_dict({
+        "time": {"dt": dt, "end": 0.6}, "gravity": [0, -g],
+        "materials": {"m": {"density": rho, "young": 1e6, "poisson": 0.3, "rigid": True}},
+        "discs": [{"center": [0, r - weight / kp], "radius": r, "material": "m"}],
+        "walls": [{"points": [[-5, 0], [5, 0]], "material": "m"}],
+        "contact": {"normal": {"stiffness": kp}, "shear": {"law": law, "friction": mu}},
+        "point_loads": [{"disc": 0, "point": [0, 0],
+                         "force": [{"ramp": {"end_time": 1.0, "end_value": 2 * mu * weight}}, 0]}],
+        "integrator": "conserving", "solver": "direct"})
+    slip, back = [], []
+
+    def record(model):
+        if model.contacts.state[0] == "slip":
+            slip.append(2 * model.time)          # F / (mu N)
+        if model.state.rate[0, 0] < 0:
+            back.append(model.time)
+
+    m.run(callback=record)
+    assert slip and coefficient <= slip[0] <= coefficient + 3 * 2 * dt
+    assert not back

@@ -409,3 +409,78 @@ def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap, reduce
     assert measures == (dot(r, r), dot(b, b), np.abs(x).max(), np.abs(b).max(), np.abs(r).max(),
                         system.norm_inf_bound(), True)
     assert numpy_kernels.small_pcg(system.kernel_operator, b, x0, inv, 1e-12, cap, free) is None
+
+
+@pytest.mark.parametrize("kern, threads", [("numba", 1), ("numba", 2), ("numpy", 1)])
+def test_a_frame_mostly_open_gives_its_products_on_its_closed_contacts_to_the_bit(kern, threads):
+    """``Frame.products``: a long list (``COMPACT_FROM`` contacts or more) with at most a
+    quarter of its C nonzero keeps those contacts alone, in order; the product, diagonal and
+    row-sum bound are then those of the whole frame to the bit (the open contacts add
+    nothing and the others are added in the same order). A frame with more closed contacts
+    is kept whole. (The numpy kernels run on one thread.)"""
+    from ddaframe.system import COMPACT_FROM, Frame, StepSystem
+    from ddaframe.kernels.numba_kernels import PARALLEL_CONTACTS
+    rng = np.random.default_rng(11)
+    n = 20000
+    s = random_discs(rng, n)
+    keys = np.unique(rng.integers(0, n, (2 * PARALLEL_CONTACTS + 2000, 2)) @ np.array([n, 1]))
+    i, j = keys // n, keys % n
+    i, j = i[i < j], j[i < j]
+    topo = PairTopology(n, i, j)
+    m = topo.count
+    # (the case: a long list, whose whole passes run on the pool at 2 threads)
+    assert m >= max(COMPACT_FROM, PARALLEL_CONTACTS)
+    kernels.use(kern)
+    k = kernels.active()
+    before = numba_kernels.threads()
+    numba_kernels.set_threads(threads)
+    try:
+        g = contact_geometry(s.position, s.radius, s.strain, s.length, i, j)
+        x = rng.normal(0, 1, 4 * n)
+        kdiag = rng.uniform(1e6, 2e6, 4 * n)
+        for share, compact in ((0.1, True), (0.5, False)):
+            c = rng.normal(0, 1e4, (m, 2, 2))
+            c[rng.random(m) >= share] = 0.0
+            frame = Frame(topo, g, c)
+            assert (frame.products is not frame) == compact
+            if compact:
+                closed = np.abs(c).sum(axis=(1, 2)) > 0
+                assert np.array_equal(frame.products.topology.pairs, topo.pairs[closed])
+            system = StepSystem(n, kdiag, np.zeros((n, 4)), frame)
+            product, diagonal, rows = k.diagonal_product(kdiag, x), k.copy(kdiag), np.abs(kdiag)
+            k.frame_product(topo, g, c, x, product)              # the whole list's passes
+            k.frame_diagonal(topo, g, c, diagonal)
+            k.frame_abs_row_sums(topo, g, c, rows)
+            assert np.array_equal(system.matvec(x), product)
+            assert np.array_equal(system.diagonal(), diagonal)
+            assert system.norm_inf_bound() == k.largest_abs(rows)
+    finally:
+        numba_kernels.set_threads(before)
+
+
+@pytest.mark.parametrize("n", [100, 9000, 300_000])
+def test_the_energy_sums_are_numpys_on_short_arrays_and_the_same_for_every_thread_count(n):
+    """``total`` and ``gravity_energy``: up to BLOCK entries numpy's own sums (the bits of
+    earlier releases); longer, fixed blocks summed in order, the same for 1 and 2 threads
+    and within the summation bound n eps sum |x| of numpy's (Higham 4.2, for any order)."""
+    rng = np.random.default_rng(n)
+    x = rng.normal(0, 1, n)
+    mass = rng.uniform(1, 2, n)
+    p, p0 = rng.normal(0, 1, (n, 2)), rng.normal(0, 1, (n, 2))
+    g = np.array([0.3, -9.8])
+    sums = []
+    before = numba_kernels.threads()
+    try:
+        for threads in (1, 2):
+            numba_kernels.set_threads(threads)
+            sums.append((numba_kernels.total(x), numba_kernels.gravity_energy(mass, p, p0, g)))
+    finally:
+        numba_kernels.set_threads(before)
+    assert sums[0] == sums[1]
+    reference = (numpy_kernels.total(x), numpy_kernels.gravity_energy(mass, p, p0, g))
+    terms = (np.abs(x).sum(), np.abs(mass * ((p - p0) @ g)).sum() + np.abs(mass[:, None] * (p - p0) * g).sum())
+    for got, want, size in zip(sums[0], reference, terms):
+        if n <= numba_kernels.BLOCK:
+            assert got == want
+        else:
+            assert abs(got - want) <= 2 * n * EPS * size

@@ -280,3 +280,31 @@ def test_collect_takes_every_key_of_the_summary(tmp_path):
     summary = run_to_directory(model, tmp_path / "one", scene_path=tmp_path / "base.yaml",
                                handle_signals=False).summary
     assert set(SUMMARY_KEYS) == set(summary)          # every key, and no other
+
+
+def test_an_edited_disc_file_reruns_the_runs_that_read_it(tmp_path):
+    """The runs are done here one after the other by ``run_one`` (what a worker runs), so
+    the reuse is checked without a cluster."""
+    # guards: a run reading an edited disc file was reused with the numbers of the old file
+    discs = tmp_path / "discs.csv"
+    discs.write_text("x,y,radius,material\n0.0,0.0,0.5,rock\n1.0,0.0,0.5,rock\n")
+    (tmp_path / "base.yaml").write_text(
+        "time: {dt: 1.0e-4, steps: 10}\n"
+        "materials: {rock: {density: 2.0, young: 1.0e+4, poisson: 0.3}}\n"
+        "discs: [{file: discs.csv}]\n"
+        "contact: {normal: {stiffness: 1.0e+4}}\n")
+    path = tmp_path / "sweep.yaml"
+    path.write_text("base: base.yaml\ngrid: {contact.normal.stiffness: [1.0e+4, 2.0e+4]}\n"
+                    "collect: {steps: steps}\nplot: false\n")
+    out = tmp_path / "out"
+    first = sweep.plan(path, out)
+    assert not first.reused
+    for run in first.todo:
+        task = {"name": run.name, "base": str(first.base), "dir": str(run.dir.resolve()),
+                "assignments": [list(a) for a in run.assignments],
+                "record": run.record(first.path, first.base), "collect": first.collect}
+        assert sweep.run_one(task)["status"] == "finished"
+    assert sorted(sweep.plan(path, out).reused) == [r.name for r in first.runs]     # unchanged: reused
+    discs.write_text(discs.read_text().replace("1.0,0.0,0.5", "1.0,0.0,0.45"))
+    again = sweep.plan(path, out)
+    assert again.reused == {} and [r.name for r in again.todo] == [r.name for r in first.runs]
