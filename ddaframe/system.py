@@ -82,19 +82,26 @@ class Frame:
     geometry: object          # contact.geometry.ContactGeometry (U = [E; G], (m, 2, 8))
     C: np.ndarray             # (m, 2, 2)
 
-    @cached_property
+    @property
     def products(self) -> "Frame":
         """The frame the matrix-free products, diagonal and row sums use: on a long list
         with most candidates open (their C is 0 and adds nothing: a bed under an impact),
         the contacts with a nonzero C alone, in their order, so that every entry adds the
         same terms in the same order (the same bits) at a fraction of the passes; else
-        this frame. Formed once per system, at its first product."""
+        this frame."""
+        return self._closed_only or self
+
+    @cached_property
+    def _closed_only(self) -> "Frame | None":
+        """``products``' frame of the closed contacts, or None where this frame is used
+        whole (formed once per system; None, not the frame itself, is kept: a frame that
+        held itself would be a reference cycle, its arrays freed only by the collector)."""
         m = self.topology.count
         if m < COMPACT_FROM:
-            return self
+            return None
         keep = kernels.active().nonzero_frames(self.C)
         if 4 * keep.shape[0] > m:
-            return self
+            return None
         return Frame(self.topology.subset(keep), self.geometry.subset(keep), self.C[keep])
 
 

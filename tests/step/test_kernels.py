@@ -454,6 +454,18 @@ def test_a_frame_mostly_open_gives_its_products_on_its_closed_contacts_to_the_bi
             assert np.array_equal(system.matvec(x), product)
             assert np.array_equal(system.diagonal(), diagonal)
             assert system.norm_inf_bound() == k.largest_abs(rows)
+            # a frame is freed when its system goes, without the cycle collector: one that kept
+            # itself as its products held its arrays until a collection (the 160,000-disc bed's
+            # peak went from 470 to 1,800 MB over three runs where the frames were kept whole)
+            import gc
+            import weakref
+            gone = weakref.ref(frame)
+            gc.disable()
+            try:
+                del system, frame
+                assert gone() is None
+            finally:
+                gc.enable()
     finally:
         numba_kernels.set_threads(before)
 
