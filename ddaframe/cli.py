@@ -548,7 +548,8 @@ def build_parser() -> argparse.ArgumentParser:
     rs.set_defaults(func=cmd_resume)
     r.set_defaults(func=cmd_run)
     pl = sub.add_parser("plot", help="figures of a run's output directory: energy budget, probe "
-                                     "histories, contact statistics (needs matplotlib)")
+                                     "histories, contact statistics, and the force chains of a run "
+                                     "with a series (needs matplotlib)")
     pl.add_argument("dir", help="the output directory of ddaframe run")
     pl.add_argument("--out", help="directory for the figures (default: DIR/plots)")
     pl.add_argument("--quiet", action="store_true", help="do not list the figures written")

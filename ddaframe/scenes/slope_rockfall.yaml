@@ -30,8 +30,9 @@
 # Units: t, m, s, kN (density t/m^3, young kN/m^2, stiffness kN/m).
 # Run:   ddaframe run ddaframe/scenes/slope_rockfall.yaml --out out/slope
 #        (add `--set output.series_every=50` for ParaView frames of the discs and walls)
-# Run time on the development machine (2 cores, numba kernels): 17.4 s elapsed
-# (/usr/bin/time; 16.0 s of stepping in summary.json's wall_s), 6000 steps, 252 discs.
+# Run time on the development machine (2 cores, numba kernels): about 11 s elapsed
+# (/usr/bin/time; about 10 s of stepping in summary.json's wall_s; docs/walls.md), 6000
+# steps, 252 discs.
 
 time: {dt: 1.0e-3, steps: 6000}
 gravity: [0.0, -9.81]

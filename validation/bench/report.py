@@ -129,7 +129,8 @@ def page(data, figure: str | None) -> str:
     if figure:
         lines += [f"![microseconds per disc-step against size]({figure})", ""]
     loaded = data.get("loaded") or []
-    if loaded:
+    missing = [m for m in data.get("not_measured", []) if m["bed"] == "loaded"]
+    if loaded or missing:
         open_runs = {r["discs"]: r for r in runs}
         body = []
         for r in loaded:
@@ -149,6 +150,8 @@ def page(data, figure: str | None) -> str:
                   _md(["discs", "closed contacts (of candidates) after the run", "closed, open bed",
                        "ms/step", "us/disc-step", "us/disc-step, open bed", "loaded / open",
                        "open-close rounds/step", "CG iterations/step"], body), ""]
+        lines += [f"Not measured at {m['discs_requested']:,} discs: {m['reason']}" for m in missing]
+        lines += [""] if missing else []
     stiff = data.get("stiff") or []
     if stiff:
         base = {r["scene"]: r for r in stiff if not r.get("ldl", True)}

@@ -158,7 +158,13 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
         log(f"  {kern:6s} {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
             f"({r['s_per_step'] * 1e3:.2f} ms/step, {r['steps']} steps x {repeats})")
     for n in loaded_sizes:        # the settled, loaded bed beside the open one
-        r = run_worker(bed_args(n, repeats, fast, laws, rigid, "--bed", "loaded"))
+        try:
+            r = run_worker(bed_args(n, repeats, fast, laws, rigid, "--bed", "loaded"))
+        except RuntimeError as exc:   # (the rigid bed at 40k: its settling stops on penetration)
+            reason = str(exc).strip().splitlines()[-1]
+            data.setdefault("not_measured", []).append({"bed": "loaded", "discs_requested": n, "reason": reason})
+            log(f"  loaded {n:>7d} discs: not measured: {reason}")
+            continue
         r["discs_requested"] = n
         data["loaded"].append(r)
         log(f"  loaded {r['discs']:>7d} discs: {r['us_per_disc_step']:.3f} us/disc-step "
