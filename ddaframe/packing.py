@@ -737,8 +737,8 @@ def read_series_frame(path: Path, frame: int | None, material_names: tuple[str, 
                            f"{legend_file.name}: {_one_line(exc)}", name,
                            "a series written by ddaframe run (series/legend.json beside the frames)") from None
     import meshio
-    try:
-        mesh = meshio.read(vtu)
+    try:        # (the VTU reader itself: meshio.read prints and exits on a file it cannot read)
+        mesh = meshio.vtu.read(str(vtu))
     except Exception as exc:  # noqa: BLE001 (meshio raises many kinds)
         raise EntryProblem(("path",), f"cannot read frame {index} ({entry['file']}): {_one_line(exc)}",
                            name, "VTU frames written by ddaframe run") from None

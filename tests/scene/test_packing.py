@@ -290,6 +290,11 @@ def test_a_series_frame_starts_a_scene(tmp_path):
     del lacking["materials"]["grain"]
     with pytest.raises(SceneError, match=r"discs\[0\]\.series.*unknown material 'grain'"):
         build_scene_from_file(write_scene(tmp_path, lacking))
+    # a damaged frame is a one-line error (meshio.read printed and ended the process on it)
+    last = sorted((run / "series").glob("discs_*.vtu"))[-1]
+    last.write_bytes(last.read_bytes()[: len(last.read_bytes()) // 2])
+    with pytest.raises(SceneError, match=r"discs\[0\]\.series.*cannot read frame 3"):
+        build_scene_from_file(write_scene(tmp_path, scene({"series": {"path": "run"}})))
 
 
 # ==================================================================== errors
