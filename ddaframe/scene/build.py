@@ -183,9 +183,9 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
     t = scene.time
     end = t.end if t.end is not None else t.dt * _steps(t)
     if t.tolerance is None and t.end is not None and abs(t.end / t.dt - _steps(t)) > 1e-9 * t.end / t.dt:
-        out.append(f"time.end = {t.end:g} s is not a whole number of steps of dt = {t.dt:g} s "
-                   f"({t.end / t.dt:.6g}): the run takes {_steps(t)} steps and ends at "
-                   f"{_steps(t) * t.dt:g} s")
+        out.append(f"time.end = {t.end!r} s is not a whole number of steps of dt = {t.dt!r} s "
+                   f"({t.end / t.dt:.12g}): the run takes {_steps(t)} steps and ends at "
+                   f"{_steps(t) * t.dt!r} s")
     out += [f"probes[{k}].time = {p.time:g} s is after the end of the run ({end:g} s): the probe "
             f"{p.name!r} will have no value (null in summary.json)"
             for k, p in enumerate(scene.probes)

@@ -131,12 +131,14 @@ class Time(StrictModel):
                 "give exactly one of 'steps' or 'end'",
                 "steps (integer >= 0) or end (number > 0, in s), not both",
             )
-        if self.end is not None and not self.end / self.dt <= MAX_COUNT:
-            raise rule_error(f"end / dt = {self.end / self.dt:.3g} steps of dt",
-                             f"at most {MAX_COUNT:.0e} steps of dt")
-        if self.tolerance is None and self.end is not None and self.end < 0.5 * self.dt:
-            raise rule_error(f"end = {self.end:g} s is less than half a step of dt = {self.dt:g} s: "
-                             f"no step would be taken", "end >= dt (steps = round(end / dt))")
+        if self.tolerance is None and self.end is not None:     # (steps = round(end / dt))
+            if not self.end / self.dt <= MAX_COUNT:
+                raise rule_error(f"end / dt = {self.end / self.dt:.3g} steps of dt",
+                                 f"at most {MAX_COUNT:.0e} steps of dt")
+            if round(self.end / self.dt) < 1:
+                raise rule_error(f"end = {self.end:g} s is at most half a step of dt = {self.dt:g} s: "
+                                 f"round(end / dt) = 0, no step would be taken",
+                                 "end of at least one step (round(end / dt) >= 1)")
         if self.tolerance is None:
             for key in ("dt_min", "dt_max"):
                 if getattr(self, key) is not None:

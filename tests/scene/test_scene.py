@@ -390,6 +390,7 @@ BROKEN = [
     ("huge length scale", _set(["characteristic_length"], 1e200), "characteristic_length", "1e+200"),
     ("end / dt beyond any run", _set(["time"], {"dt": 1e-12, "end": 1e300}), "time", "'end': 1e+300"),
     ("end below half a step", _set(["time"], {"dt": 1e-3, "end": 4e-4}), "time", "'end': 0.0004"),
+    ("end of half a step", _set(["time"], {"dt": 1e-10, "end": 5e-11}), "time", "'end': 5e-11"),  # (round: 0)
     ("steps beyond any run", _set(["time", "steps"], 10**22), "time.steps", "10000000000000000000000"),
     ("cg cap beyond any run", _set(["solver"], {"name": "cg", "max_iterations": 10**20}),
      "solver.max_iterations", "100000000000000000000"),
