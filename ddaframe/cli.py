@@ -167,35 +167,25 @@ def _check_run_args(args) -> None:
 
 def _check_writable(option: str, folder: Path) -> None:
     """An input error unless a file can be made in the existing directory ``folder``
-    (tried with a temporary file, removed at once), before the command writes anything."""
-    import tempfile
-    try:
-        with tempfile.TemporaryFile(dir=folder):
-            pass
-    except OSError as exc:
-        raise_input(f"{option}: cannot write in {folder} ({exc.strerror or exc}); allowed: a "
-                    f"directory you can write in")
+    (``output.writable_problem``), before the command writes anything."""
+    from .output import writable_problem
+    problem = writable_problem(folder)
+    if problem is not None:
+        raise_input(f"{option}: {problem}; allowed: a directory you can write in")
 
 
 def _check_output_dir(option: str, out: Path) -> None:
-    """An input error unless the directory ``out`` exists or can be made: its nearest
-    existing ancestor is a directory one can write in."""
-    if out.exists() and not out.is_dir():
-        raise_input(f"{option}: {out} exists and is not a directory")
-    base = out
-    while not base.exists() and base != base.parent:
-        base = base.parent
-    if not base.is_dir():
-        raise_input(f"{option}: {base} is a file, not a directory, so {out} cannot be made; "
-                    f"allowed: a directory path")
-    if base != out:
-        _check_writable(option, base)
+    """An input error unless the directory ``out`` exists or can be made and written in
+    (``output.folder_problem``)."""
+    from .output import folder_problem
+    problem = folder_problem(out)
+    if problem is not None:
+        raise_input(f"{option}: {problem}; allowed: a directory path you can write in")
 
 
 def _make_output_dir(option: str, out: Path) -> None:
-    """Make the directory ``out`` (with its parents) after ``_check_output_dir``; an input
-    error, with nothing made, where the file system still refuses."""
-    _check_output_dir(option, out)
+    """Make the directory ``out`` (with its parents), which ``_check_output_dir`` passed; an
+    input error, with nothing made, where the file system still refuses."""
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

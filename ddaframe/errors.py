@@ -1,6 +1,14 @@
 """Exception classes. Every error raised on purpose by ddaframe derives from DdaError."""
 
 
+def one_line(value) -> str:
+    """A message on one line: ``str(value)`` with its whitespace and newlines collapsed (an
+    exception of no message: its type's name). For the one-line errors that quote a
+    library's message."""
+    text = " ".join(str(value).split())
+    return text or (type(value).__name__ if isinstance(value, BaseException) else text)
+
+
 class DdaError(Exception):
     """Base class of all ddaframe errors; ``str(err)`` is a one-line message."""
 

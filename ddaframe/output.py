@@ -169,6 +169,33 @@ OUTPUT_NAMES = ("history.csv", "final_state.csv", "contacts.csv", "summary.json"
                 "manifest.json", "series.pvd", "series", "checkpoints", "plots")
 
 
+def writable_problem(folder: Path) -> str | None:
+    """Why no file can be made in the existing directory ``folder`` (tried with a temporary
+    file, removed at once), or None."""
+    import tempfile
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return f"cannot write in {folder} ({exc.strerror or exc})"
+    return None
+
+
+def folder_problem(out: Path) -> str | None:
+    """Why the directory ``out`` cannot be used for outputs (checked before anything is
+    written), or None: it is a file, or the nearest of it and its parents that exists is a
+    file or a directory no file can be made in."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        return f"{out} exists and is not a directory"
+    base = out
+    while not base.exists() and base != base.parent:
+        base = base.parent
+    if not base.is_dir():
+        return f"{out} cannot be made: {base} is a file, not a directory"
+    return writable_problem(base) if base != out else None
+
+
 def clear_outputs(out: Path) -> None:
     """Remove a previous run's outputs from ``out`` (``ddaframe run --overwrite``): the
     files its manifest lists (the directory as that run ended, its ``--log-json`` file

@@ -34,6 +34,8 @@ from typing import Any
 
 import numpy as np
 
+from ddaframe.errors import one_line
+
 #: candidate centres tried per disc (on average over the packing) before random placement
 #: gives up: the "attempts" of the error message
 ATTEMPTS_PER_DISC = 1000
@@ -538,7 +540,7 @@ def read_disc_file(path: Path, material_names: tuple[str, ...], shown: str | Non
         with open(path, newline="", encoding="utf-8-sig") as f:      # -sig: a spreadsheet's BOM
             rows = list(_csv_rows(csv.reader(f)))
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise EntryProblem((), f"cannot read the disc file: {_one_line(exc)}", name,
+        raise EntryProblem((), f"cannot read the disc file: {one_line(exc)}", name,
                            "a CSV file (path relative to the scene file) with the header "
                            + ", ".join(FILE_COLUMNS) + " [, " + ", ".join(OPTIONAL_COLUMNS) + "]") from None
     if not rows:
@@ -628,10 +630,6 @@ def _csv_rows(reader):
         yield reader.line_num, row
 
 
-def _one_line(exc: Exception) -> str:
-    return " ".join(str(exc).split())
-
-
 def disc_columns(source, material_names=None, select=None) -> tuple[dict, tuple[str, ...]]:
     """The columns of ``WRITTEN_COLUMNS`` as arrays, from a Model (its current state), a
     ResolvedScene (its initial discs), a DiscState or resolved Discs (then with
@@ -706,7 +704,7 @@ def _series_frame(path: Path, frame: int | None, name: str) -> tuple[int, dict, 
     try:
         entries = [e for e in read_pvd(pvd) if e["name"] == "discs"]
     except (ET.ParseError, OSError, ValueError, IndexError, TypeError) as exc:   # a foreign file
-        raise EntryProblem(("path",), f"cannot read {pvd.name}: {_one_line(exc)}", name,
+        raise EntryProblem(("path",), f"cannot read {pvd.name}: {one_line(exc)}", name,
                            "a series.pvd written by ddaframe run") from None
     if not entries:
         raise EntryProblem(("path",), f"{pvd.name} lists no disc frame", name, "a series.pvd written by ddaframe run")
@@ -734,13 +732,13 @@ def read_series_frame(path: Path, frame: int | None, material_names: tuple[str, 
         material_legend, group_legend = list(legend["material"]), list(legend["group"])
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise EntryProblem(("path",), f"cannot read the names of the materials and groups in "
-                           f"{legend_file.name}: {_one_line(exc)}", name,
+                           f"{legend_file.name}: {one_line(exc)}", name,
                            "a series written by ddaframe run (series/legend.json beside the frames)") from None
-    import meshio
-    try:        # (the VTU reader itself: meshio.read prints and exits on a file it cannot read)
-        mesh = meshio.vtu.read(str(vtu))
+    from ddaframe.series import read_vtu
+    try:
+        mesh = read_vtu(vtu)
     except Exception as exc:  # noqa: BLE001 (meshio raises many kinds)
-        raise EntryProblem(("path",), f"cannot read frame {index} ({entry['file']}): {_one_line(exc)}",
+        raise EntryProblem(("path",), f"cannot read frame {index} ({entry['file']}): {one_line(exc)}",
                            name, "VTU frames written by ddaframe run") from None
     data = mesh.point_data
     for key in ("radius", "velocity", "angular_velocity", "strain", "material", "group"):

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError
+from .errors import SceneError, one_line
 
 
 def pyplot():
@@ -209,17 +209,12 @@ def run_figures(run_dir: Path, out: Path) -> list[Path]:
 
 
 def check_figure_dir(out: Path) -> None:
-    """A SceneError unless ``out`` is a directory or can be made one: it is not a file, and
-    the nearest of its parents that exists is a directory."""
-    out = Path(out)
-    allowed = "allowed: a directory for the figures (made if missing)"
-    if out.exists():
-        if not out.is_dir():
-            raise SceneError(f"plot: {out} exists and is not a directory; {allowed}")
-        return
-    existing = next((p for p in out.absolute().parents if p.exists()), None)
-    if existing is not None and not existing.is_dir():
-        raise SceneError(f"plot: {out} cannot be made: {existing} is a file, not a directory; {allowed}")
+    """A SceneError unless ``out`` is a directory for the figures or can be made one
+    (``output.folder_problem``)."""
+    from .output import folder_problem
+    problem = folder_problem(out)
+    if problem is not None:
+        raise SceneError(f"plot: {problem}; allowed: a directory for the figures (made if missing)")
 
 
 def read_run(run_dir: Path) -> RunFiles:
@@ -248,7 +243,7 @@ def _read_history(run_dir: Path) -> tuple[dict, dict]:
     try:
         history, units = read_history(path)
     except (ValueError, OSError, csv.Error) as exc:
-        raise SceneError(f"plot: {path} cannot be read: {_one_line(exc)}; allowed: a history "
+        raise SceneError(f"plot: {path} cannot be read: {one_line(exc)}; allowed: a history "
                          f"written by ddaframe run") from None
     missing = [c for c in FIGURE_COLUMNS if c not in history]
     if missing:
@@ -272,7 +267,7 @@ def _read_summary(path: Path) -> dict:
     try:
         summary = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
-        raise SceneError(f"plot: {path} is not readable JSON ({_one_line(exc)}); {allowed}") from None
+        raise SceneError(f"plot: {path} is not readable JSON ({one_line(exc)}); {allowed}") from None
     if not isinstance(summary, dict):
         raise SceneError(f"plot: {path} holds a {type(summary).__name__}, not a mapping; {allowed}")
     if not isinstance(summary.get("scene", ""), str):
@@ -293,7 +288,7 @@ def _read_last_frame(pvd: Path) -> tuple:
     try:
         entries = read_pvd(pvd)
     except (ET.ParseError, OSError, ValueError, IndexError, TypeError) as exc:
-        raise SceneError(f"plot: {pvd} cannot be read: {_one_line(exc)}; {allowed}") from None
+        raise SceneError(f"plot: {pvd} cannot be read: {one_line(exc)}; {allowed}") from None
     if not entries:
         raise SceneError(f"plot: {pvd} lists no frame; {allowed}")
     last = max(e["step"] for e in entries)
@@ -310,13 +305,13 @@ def _read_last_frame(pvd: Path) -> tuple:
 def _read_frame_block(path: Path, kind: str, keys: tuple[str, ...], allowed: str):
     """The mesh of one VTU file of a frame, holding ``keys`` in its point or cell data
     (``kind``); cell data comes with its cells (the contact lines)."""
-    import meshio
+    from .series import read_vtu
     if not path.is_file():
         raise SceneError(f"plot: {path} does not exist (series.pvd lists it); {allowed}")
-    try:        # (the VTU reader itself: meshio.read prints and exits on a file it cannot read)
-        mesh = meshio.vtu.read(str(path))
+    try:
+        mesh = read_vtu(path)
     except Exception as exc:  # noqa: BLE001 (meshio raises many kinds)
-        raise SceneError(f"plot: {path} cannot be read as a VTU file ({_one_line(exc)}); "
+        raise SceneError(f"plot: {path} cannot be read as a VTU file ({one_line(exc)}); "
                          f"{allowed}") from None
     data = mesh.point_data if kind == "point" else mesh.cell_data
     missing = [k for k in keys if k not in data]
@@ -325,12 +320,6 @@ def _read_frame_block(path: Path, kind: str, keys: tuple[str, ...], allowed: str
     if kind == "cell" and not mesh.cells:
         raise SceneError(f"plot: {path} has no cells; {allowed}")
     return mesh
-
-
-def _one_line(exc: Exception) -> str:
-    """An exception's message on one line (its first)."""
-    text = str(exc).strip().splitlines()
-    return text[0] if text else type(exc).__name__
 
 
 MARKERS = {"shi": "o", "trapezoidal": "s", "conserving": "v", "central_difference": "^"}

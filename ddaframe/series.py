@@ -217,6 +217,14 @@ def write_pvd(path: Path, entries: list[dict]) -> None:
     os.replace(tmp, path)
 
 
+def read_vtu(path: Path):
+    """The meshio mesh of one VTU frame. meshio's VTU reader itself, not ``meshio.read``,
+    which prints and ends the process on a file it cannot read: the reader raises, and the
+    callers make that a one-line error."""
+    import meshio
+    return meshio.vtu.read(str(path))
+
+
 def read_pvd(path: Path) -> list[dict]:
     """The entries of a PVD collection written by ``write_pvd`` (time, step, part, name, file)."""
     out = []

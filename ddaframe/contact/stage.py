@@ -260,17 +260,24 @@ class ContactStage:
         return self._given[-1]
 
     def judge(self, ctx, d: np.ndarray) -> bool:
-        """Every law re-judges its trial state on the local increments d (m, 8), in order,
-        each given what the laws before it pass on after their judgement; True when any
-        contact changed (each change counts towards the chattering lock)."""
-        contacts = ctx.contacts
+        """Every law re-judges its trial state on the local increments d (m, 8)
+        (``_judge_in_order``); True when any contact changed (each change counts towards
+        the chattering lock)."""
+        changed = self._judge_in_order(ctx, d)
+        kernels.active().count_changes(ctx.contacts.flips, changed)
+        return bool(changed.any())
+
+    def _judge_in_order(self, ctx, d: np.ndarray, keeps=lambda law: False):
+        """Every law but those ``keeps`` names re-judges its trial state on d, in order, each
+        given what the laws before it pass on after their judgement; the contacts that
+        changed (None when no law judged)."""
         changed = None
         for k, law in enumerate(self.laws):
-            c = law.judge(ctx, d, self._given[k])
-            changed = c if changed is None else changed | c
+            if not keeps(law):
+                c = law.judge(ctx, d, self._given[k])
+                changed = c if changed is None else changed | c
             self._given[k + 1] = law.pass_on(ctx, self._given[k])
-        kernels.active().count_changes(contacts.flips, changed)
-        return bool(changed.any())
+        return changed
 
     def predict(self, ctx, d: np.ndarray) -> None:
         """First trial states: those of the predicted increments d (m, 8); these changes do
@@ -279,10 +286,7 @@ class ContactStage:
         prediction's a0 lacks its force, so it would move a sticking contact as if free."""
         ctx.contacts.predicting = True
         try:
-            for k, law in enumerate(self.laws):
-                if law.keeps_force or not self.conserving:
-                    law.judge(ctx, d, self._given[k])
-                self._given[k + 1] = law.pass_on(ctx, self._given[k])
+            self._judge_in_order(ctx, d, lambda law: self.conserving and not law.keeps_force)
         finally:
             ctx.contacts.predicting = False
         ctx.contacts.flips[...] = 0

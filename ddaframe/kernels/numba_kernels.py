@@ -1342,15 +1342,21 @@ def _sum_products(a, b):
     return s
 
 
+@_jit
+def _in_block_order(partial):
+    """The blocks' sums added in block order (the reductions' last pass, on one thread)."""
+    total = partial[0]
+    for u in range(1, partial.shape[0]):
+        total += partial[u]
+    return total
+
+
 def _dot_blocks(a, b, partial):
     n = a.shape[0]
     for u in numba.prange(partial.shape[0]):
         lo, hi = u * BLOCK, min((u + 1) * BLOCK, n)
         partial[u] = _sum_products(a[lo:hi], b[lo:hi])
-    total = partial[0]
-    for u in range(1, partial.shape[0]):
-        total += partial[u]
-    return total
+    return _in_block_order(partial)
 
 
 _dot_blocks = _both(_dot_blocks)
@@ -1377,10 +1383,7 @@ def _total_blocks(a, partial):
     n = a.shape[0]
     for u in numba.prange(partial.shape[0]):
         partial[u] = _sum_values(a[u * BLOCK:min((u + 1) * BLOCK, n)])
-    total = partial[0]
-    for u in range(1, partial.shape[0]):
-        total += partial[u]
-    return total
+    return _in_block_order(partial)
 
 
 _total_blocks = _both(_total_blocks)
@@ -1408,10 +1411,7 @@ def _gravity_blocks(mass, position, position0, g0, g1, partial):
     for u in numba.prange(partial.shape[0]):
         lo, hi = u * BLOCK, min((u + 1) * BLOCK, n)
         partial[u] = _gravity_terms(mass[lo:hi], position[lo:hi], position0[lo:hi], g0, g1)
-    total = partial[0]
-    for u in range(1, partial.shape[0]):
-        total += partial[u]
-    return total
+    return _in_block_order(partial)
 
 
 _gravity_blocks = _both(_gravity_blocks)

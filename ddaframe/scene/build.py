@@ -71,7 +71,7 @@ def build_scene_from_file(path: str | Path, assignments=()) -> ResolvedScene:
     data, lines = load_yaml(path)
     if assignments:
         data = apply_assignments(data, assignments)
-        changed = [tuple(int(k) if k.lstrip("-").isdigit() else k for k in p.split("."))
+        changed = [tuple(int(k) if k.isdigit() else k for k in p.split("."))
                    for p, _ in assignments]
         lines = {key: line for key, line in lines.items()
                  if not any(key[:len(c)] == c for c in changed)}

@@ -11,7 +11,7 @@ from typing import Any
 
 import yaml
 
-from ddaframe.errors import SceneError
+from ddaframe.errors import SceneError, one_line
 
 #: Path of an entry in the scene, e.g. ``("discs", 3, "radius")`` -> 1-based line.
 PathKey = tuple[Any, ...]
@@ -60,14 +60,14 @@ def load_yaml(path: str | Path, kind: str = "scene",
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
-        raise SceneError(f"{name}: cannot read the {kind} file: {_one_line(str(err))}") from None
+        raise SceneError(f"{name}: cannot read the {kind} file: {one_line(str(err))}") from None
 
     try:
         data, lines = _parse(text, name)
     except yaml.MarkedYAMLError as err:
         raise SceneError(_yaml_error_message(name, err)) from None
     except yaml.YAMLError as err:
-        raise SceneError(f"{name}: YAML error: {_one_line(str(err))}") from None
+        raise SceneError(f"{name}: YAML error: {one_line(str(err))}") from None
     except RecursionError:
         raise SceneError(f"{name}: YAML error: the document is nested too deeply") from None
 
@@ -128,15 +128,10 @@ def _yaml_error_message(name: str, err: yaml.MarkedYAMLError) -> str:
     """One-line message of a PyYAML error, with its line number."""
     mark = err.problem_mark or err.context_mark
     where = f"line {mark.line + 1}: " if mark is not None else ""
-    problem = _one_line(err.problem or err.context or str(err))
+    problem = one_line(err.problem or err.context or str(err))
     if isinstance(err, yaml.constructor.ConstructorError):
         return (
             f"{name}: {where}YAML error: {problem}; "
             "allowed: plain YAML (mappings, lists, strings, numbers, booleans, null), no !!python tags"
         )
     return f"{name}: {where}YAML syntax error: {problem}"
-
-
-def _one_line(text: str) -> str:
-    """Collapse whitespace and newlines."""
-    return " ".join(text.split())

@@ -7,10 +7,10 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from ..errors import SceneError
+from ..errors import SceneError, one_line
 from .planning import _INSTALL, Plan, Run
 from .table import _write_plot, _write_table
-from .worker import STATUSES, _one_line, collect, run_one
+from .worker import STATUSES, collect, run_one
 
 
 @dataclass
@@ -92,7 +92,7 @@ def execute(plan: Plan, progress: Callable[[str], None] | None = None) -> SweepR
                         res = fut.result()
                     except Exception as exc:       # the worker was lost, or the task could not run
                         res = {"status": "failed", "wall_s": None, "values": {},
-                               "message": _one_line(f"{type(exc).__name__}: {exc}")}
+                               "message": one_line(f"{type(exc).__name__}: {exc}")}
                     rows[name] = _row(plan, by_name[name], res["status"], res["wall_s"],
                                       res["values"], res["message"], reused=False)
                     if progress is not None:
@@ -149,7 +149,7 @@ class _cluster:
                 self.client = Client(self.plan.scheduler)
             except Exception as exc:
                 raise SceneError(f"--scheduler {self.plan.scheduler}: cannot connect "
-                                 f"({type(exc).__name__}: {_one_line(str(exc))}); allowed: the "
+                                 f"({type(exc).__name__}: {one_line(str(exc))}); allowed: the "
                                  f"address a running dask scheduler prints, e.g. "
                                  f"tcp://192.168.1.5:8786") from None
             n = len(self.client.scheduler_info().get("workers", {}))
@@ -162,7 +162,7 @@ class _cluster:
         except Exception as exc:
             self.__exit__(None, None, None)
             raise SceneError(f"sweep: cannot start a local Dask cluster of {workers} workers "
-                             f"({type(exc).__name__}: {_one_line(str(exc))})") from None
+                             f"({type(exc).__name__}: {one_line(str(exc))})") from None
         return self.client, f"{workers} local worker{'s' if workers != 1 else ''}"
 
     def __exit__(self, *exc):

@@ -9,7 +9,7 @@ import traceback
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..errors import HealthStop
+from ..errors import HealthStop, one_line
 
 if TYPE_CHECKING:
     from .planning import Run
@@ -92,15 +92,11 @@ def run_one(task: dict) -> dict:
                       wall_s=outcome.wall_s, values=collect(outcome.summary, task["collect"]),
                       message=str(outcome.stop) if outcome.stop is not None else "")
     except HealthStop as exc:
-        result.update(status="stopped", message=_one_line(str(exc)))
+        result.update(status="stopped", message=one_line(str(exc)))
     except Exception as exc:    # a failed run is reported, never raised: the others go on
-        result["message"] = _one_line(f"{type(exc).__name__}: {exc}")
+        result["message"] = one_line(f"{type(exc).__name__}: {exc}")
         try:
             (out / "error.txt").write_text(traceback.format_exc())
         except OSError:
             pass
     return result
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
