@@ -685,11 +685,12 @@ class Model:
         """(n, 4) the forces of all non-inertial terms and the contact laws at D = 0 of the
         step ``ctx`` (its contacts as begun): at D = 0 the K blocks contribute nothing, so
         the loads F of the other terms (elastic restoring force at eps0, gravity, springs,
-        point loads, contacts) are the force."""
+        point loads, contacts) are the force; a load varying in time at the step's start
+        time, not at its end as in the step's system (``Term.start_force``)."""
         f = np.zeros((self.state.count, 4))
         for term in self.step_terms:
             if not term.inertial:
-                add_vector(f, term.entities(ctx), term.blocks(ctx)[1])
+                add_vector(f, term.entities(ctx), term.start_force(ctx))
         if ctx.contacts is not None:
             self.contact_stage.start_forces(ctx, f)
         return f

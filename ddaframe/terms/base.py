@@ -232,6 +232,14 @@ class Term:
     def energy(self, ctx, d: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    def start_force(self, ctx) -> np.ndarray:
+        """(n_e, 4k) the term's force on its entities in the state at the step's start,
+        ``ctx.time``, without inertia (the start acceleration a0 of the integrators that
+        need one, ``Model._forces``): by default its F at D = 0, which is that force where
+        F does not depend on time. A term whose F is of the step's end (a load varying in
+        time, ``PointLoad``) gives its value at ctx.time here."""
+        return self.blocks(ctx)[1]
+
     def stored_energy(self, ctx) -> np.ndarray:
         """Energy the term holds in the current state (reported by Model.energy under
         ``stored_energy_key``): by default its energy at D = 0; contact laws, whose geometry

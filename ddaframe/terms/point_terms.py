@@ -101,6 +101,13 @@ class PointLoad(_PointTerm):
         t = self.t_matrix(ctx)
         return None, np.einsum("kai,ka->ki", t, self.force(ctx))
 
+    def start_force(self, ctx):
+        """T^T f(t) at the step's start t = ctx.time (not the step's f(t + dt)): the force
+        of the start state, from which a0 is formed."""
+        if not self.functions:
+            return self.blocks(ctx)[1]
+        return np.einsum("kai,ka->ki", self.t_matrix(ctx), self.force_at(ctx.time))
+
     def energy(self, ctx, d):
         u = np.einsum("kai,ki->ka", self.t_matrix(ctx), d)
         return -np.sum(self.force(ctx) * u, axis=1)

@@ -201,3 +201,58 @@ def test_constant_loads_cost_nothing_per_step():
     assert term.functions == () and model.scene.point_loads.varying.size == 0
     assert term.force_at(5.0) is term.params["force"]
     np.testing.assert_array_equal(term.params["force"], [[1.0, 2.0]])
+
+
+# ================================================================= the start acceleration
+
+
+def free_ramp_scene(integrator: str, time: dict) -> dict:
+    """A free disc (no spring, no gravity) pushed from rest by f(t) = RATE t along x."""
+    return {"time": time, "integrator": integrator, "solver": "direct",
+            "materials": {"m": {"density": DENSITY, "young": 1.0e4, "poisson": 0.2}},
+            "discs": [{"center": [0.0, 0.0], "radius": RADIUS, "material": "m"}],
+            "point_loads": [{"disc": 0, "force": [{"ramp": {"end_time": 1.0, "end_value": RATE}}, 0.0]}]}
+
+
+RATE = 2.0e3            # kN/s
+
+
+@pytest.mark.parametrize("integrator", ["trapezoidal", "generalized_alpha", "central_difference"])
+def test_the_start_acceleration_is_of_the_load_at_the_start(integrator):
+    """a0 is the force of the initial state, f(0) = 0 (``Term.start_force``), not the first
+    step's end-of-step load f(dt), which it was. With a0 = 0 the first step's velocity is
+    v1 = gamma dt a1 with (1 - alpha_m) a1 = f(dt) / m (the inertia at the weighted
+    acceleration; alpha_m = 0 but for the Bossak member): for the trapezoidal rule and
+    central differences dt f(dt) / (2 m) = RATE dt^2 / (2 m), exact for a force linear in
+    time. With f(dt) in a0 they gave twice that (the Bossak member 2.33 times). Tolerance:
+    round-off of a few operations, 1e-12. (Central differences do not move the disc in
+    this step, D = dt^2 a0 / 2 = 0, so the loads do no work F . D while the disc gains
+    its velocity: the energy monitor, relative to the largest energy seen, reads a growth
+    of 1 in a first step from rest under a load that starts at 0, and is off here.)"""
+    dt = 1e-3
+    data = free_ramp_scene(integrator, {"dt": dt, "steps": 1})
+    if integrator == "central_difference":
+        data["health"] = {"max_energy_growth": None}
+    model = Model.from_dict(data)
+    np.testing.assert_array_equal(model.state.accel, 0.0)
+    model.step()
+    integ = model.integrator
+    expected = integ.gamma * dt * RATE * dt / ((1.0 - integ.alpha_m) * MASS)
+    assert model.state.rate[0, 0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_an_error_controlled_run_of_a_ramp_from_rest_keeps_its_steps():
+    """With a0 of f(dt) the first step of an error-controlled run was rejected, and so was
+    every retry: a shorter retry kept the longer step's a0, so its error grew as the step
+    shrank, down to dt_min, and the run stopped on energy growth at t = 1e-9 s (tolerance
+    1e-5). Now the first step is accepted after at most a few rejections, as for any
+    smooth start (here 3, measured), and the run ends."""
+    model = Model.from_dict(free_ramp_scene("generalized_alpha",
+                                            {"dt": 1e-3, "end": 0.05, "tolerance": 1e-5}))
+    model.step()
+    assert model.stepper.rejected <= 5
+    model.run()
+    assert model.finished
+    # the disc's path x = RATE t^3 / (6 m), to the tolerance's order (the scheme's error)
+    exact = RATE * model.time ** 3 / (6 * MASS)
+    assert model.state.position[0, 0] == pytest.approx(exact, rel=1e-3)
