@@ -246,13 +246,14 @@ def test_an_error_controlled_run_of_a_ramp_from_rest_keeps_its_steps():
     every retry: a shorter retry kept the longer step's a0, so its error grew as the step
     shrank, down to dt_min, and the run stopped on energy growth at t = 1e-9 s (tolerance
     1e-5). Now the first step is accepted after at most a few rejections, as for any
-    smooth start (here 3, measured), and the run ends."""
+    smooth start (here 1, measured: 199 steps in all), and the run ends."""
     model = Model.from_dict(free_ramp_scene("generalized_alpha",
                                             {"dt": 1e-3, "end": 0.05, "tolerance": 1e-5}))
     model.step()
     assert model.stepper.rejected <= 5
     model.run()
     assert model.finished
-    # the disc's path x = RATE t^3 / (6 m), to the tolerance's order (the scheme's error)
+    # the disc's path x = RATE t^3 / (6 m): measured 4.5e-4 off (4.8e-5 radii, 5 times the
+    # tolerance: the estimate is of the local error); the bound is about twice that
     exact = RATE * model.time ** 3 / (6 * MASS)
     assert model.state.position[0, 0] == pytest.approx(exact, rel=1e-3)

@@ -71,6 +71,27 @@ def test_loaded_bed_is_settled_with_its_weight_on_closed_contacts(tmp_path):
     assert y.max() < opened.state.position[sand, 1].max() - 1e-4      # compressed under the weight
 
 
+def test_preloaded_bed_rests_the_rock_on_the_column_under_it(tmp_path):
+    """_preloaded_bed at 40,000 discs (198 rows): every column pre-compressed by its sand
+    alone, so the column under the rock is level with its neighbours (booked down it, the
+    rock's weight would sink it by more than a disc diameter), and the rock on its top with
+    the overlap of its own weight, clear of the neighbours' top discs."""
+    import math
+    from ddaframe_validation.bench.scene import GRAVITY, ROCK_RADIUS, _preloaded_bed
+    base = rockfall_scene(40_000)
+    rows = base["discs"][3]["square_lattice"]["rows"]
+    data = np.genfromtxt(_preloaded_bed(base, tmp_path, 40_000), delimiter=",", skip_header=1, usecols=(0, 1, 2))
+    x, y, r = data.T
+    rock = len(x) - 1
+    top = y[:rock].reshape(-1, rows)[:, -1]                   # (columns,)
+    assert np.ptp(top) < 1e-12
+    gaps = np.hypot(x[:rock] - x[rock], y[:rock] - y[rock]) - r[:rock] - r[rock]
+    k = base["contact"]["normal"]["stiffness"]
+    weight = base["materials"]["rock"]["density"] * math.pi * ROCK_RADIUS ** 2 * GRAVITY
+    assert np.sort(gaps)[0] == pytest.approx(-weight / k, rel=1e-9)
+    assert np.sort(gaps)[1] > 0.01                              # the neighbours' top discs: 13 mm below
+
+
 def test_targets_are_judged_from_the_records():
     def rec(n, us, peak=1000.0):
         return {"kernels": "numba", "discs_requested": n, "us_per_disc_step": us, "peak_bytes_per_disc": peak}

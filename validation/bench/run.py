@@ -160,7 +160,7 @@ def measure_all(sizes, baseline_sizes, repeats: int, case4: bool, lammps_sizes, 
     for n in loaded_sizes:        # the settled, loaded bed beside the open one
         try:
             r = run_worker(bed_args(n, repeats, fast, laws, rigid, "--bed", "loaded"))
-        except RuntimeError as exc:   # (the rigid bed at 40k: its settling stops on penetration)
+        except RuntimeError as exc:   # (a settling that stops on a health check)
             reason = str(exc).strip().splitlines()[-1]
             data.setdefault("not_measured", []).append({"bed": "loaded", "discs_requested": n, "reason": reason})
             log(f"  loaded {n:>7d} discs: not measured: {reason}")

@@ -102,8 +102,20 @@ GRAVITY = 9.8
 
 def _preloaded_bed(base: dict, folder, discs: int):
     """The sand lattice and the rock of ``base`` with each column's contacts pre-compressed by
-    the weight above them (linear normal springs: overlap = weight / stiffness), as a disc
-    file; the first guess the settling starts from."""
+    the weight of the sand above them (linear normal springs: overlap = weight / stiffness)
+    and the rock on the top of the column under it with the overlap of its own weight, as a
+    disc file; the first guess the settling starts from.
+
+    The rock's weight is not booked down the column under it: that column would sink below
+    its neighbours by rows x rock weight / stiffness (0.55 mm a row), which no rock resting
+    on it alone allows (6 disc diameters wide, it meets the neighbours' top discs once the
+    column is 14.6 mm lower: from 27 rows on); and from 181 rows (about 33,000 discs) the
+    column's discs would sink a whole diameter, level again with the neighbours one row
+    down. (With the weight booked and the rock on the other columns, 13.5 mm above them, the
+    column sprang back in the settling and slid its discs past those level neighbours; the
+    linearised gaps closed them, they slipped, and with rigid discs at 40,000 the slip
+    blocks of shear_contact, indefinite at dt 1e-2, docs/formulation.md §4.9, made the
+    settling diverge.)"""
     from pathlib import Path
     lattice, rock = base["discs"][3]["square_lattice"], base["discs"][4]
     rows, columns, r = lattice["rows"], lattice["columns"], lattice["radius"]
@@ -114,11 +126,11 @@ def _preloaded_bed(base: dict, folder, discs: int):
     x0, y0 = lattice["origin"]
     i = np.arange(rows)                               # row 0 at the bottom
     column = np.arange(columns)
-    carried = (rows - i)[None, :] * weight + np.where(
-        np.isclose(x0 + 2 * r * column, rock["center"][0])[:, None], rock_weight, 0.0)
+    carried = np.broadcast_to((rows - i)[None, :] * weight, (columns, rows))
     y = y0 + 2 * r * i[None, :] - np.cumsum(carried / k, axis=1)       # (columns, rows)
     x = np.broadcast_to((x0 + 2 * r * column)[:, None], y.shape)
-    rock_y = y.max() + r + ROCK_RADIUS - rock_weight / k
+    under = int(np.argmin(np.abs(x0 + 2 * r * column - rock["center"][0])))    # the column under the rock
+    rock_y = y[under, -1] + r + ROCK_RADIUS - rock_weight / k
     path = Path(folder) / f"preloaded_bed_{discs}.csv"
     lines = ["x,y,radius,material,group"]
     lines += [f"{a!r},{b!r},{r!r},sand,sand" for a, b in zip(x.ravel().tolist(), y.ravel().tolist())]
@@ -144,7 +156,8 @@ def loaded_scene(discs: int, folder, steps: int = 10, solver: str = "auto", inte
         raise ValueError(f"loaded_scene: laws must be 'default' (its pre-load is the linear law's); got {laws!r}")
     base = rockfall_scene(discs, steps, solver, integrator, laws, rigid)
     health = {"max_initial_overlap": 0.5}     # the pre-load overlaps, a few % of r
-    settle = dict(base, time={"dt": SETTLE_DT, "steps": SETTLE_STEPS}, health=health,
+    # a settling step whose open-close iteration ends at its cap stops (it would be kept)
+    settle = dict(base, time={"dt": SETTLE_DT, "steps": SETTLE_STEPS}, health=dict(health, stop_at_iteration_cap=True),
                   integrator={"name": "shi", "dynamics": 0.0},
                   discs=base["discs"][:3] + [{"file": str(_preloaded_bed(base, folder, discs))}])
     model = Model.from_dict(settle).run()

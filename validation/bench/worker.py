@@ -84,7 +84,9 @@ def measure(scene: str, discs: int, steps: int, repeats: int, kernels: str, solv
         return Model.from_dict(rockfall_scene(discs, steps, solver=solver, laws=laws, rigid=rigid))
 
     walls, setups, phases, solver_its, contact_its, builds, work = [], [], [], [], [], [], []
+    model = None
     for _ in range(repeats):      # each repeat: a fresh model, its first ``steps`` steps
+        model = None              # (the last repeat's model freed first: the peak is one model's)
         t0 = perf_counter()
         model = build()
         setups.append(perf_counter() - t0)
