@@ -235,12 +235,23 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
         stop = outcome.stop
         stop.args = (f"{stop}; its outputs are in {out}",)
         raise stop
+    if model.unsettled_steps:
+        print(f"ddaframe: warning: {_unsettled(model)}", file=sys.stderr)
     if not args.quiet:
         steps, wall = model.step_count, outcome.wall_s
         per = f", {1e3 * wall / steps:.2f} ms/step" if steps else ""
         print(f"done: {steps} steps, t = {model.time:.6g} s, {model.state.count} discs, "
               f"wall {wall:.2f} s{per}; outputs in {out}")
     return 0
+
+
+def _unsettled(model) -> str:
+    """The warning of a run with steps accepted at the open-close cap."""
+    cap = model.scene.contact.detection.max_iterations
+    return (f"{model.unsettled_steps} of {model.step_count} steps ended at the open-close cap "
+            f"(contact.detection.max_iterations = {cap}) without settling; their contact states "
+            f"are the last round's. Set health.stop_at_iteration_cap: true to stop at the first, "
+            f"or shorten time.dt (docs/reliability.md)")
 
 
 def cmd_plot(args) -> int:

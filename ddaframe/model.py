@@ -122,6 +122,9 @@ class Model:
         self.time = 0.0
         self.step_count = 0
         self.work_of_loads = 0.0
+        #: accepted steps whose open-close iteration ended at its cap without settling (their
+        #: contact states are the last round's; ``health.stop_at_iteration_cap`` stops instead)
+        self.unsettled_steps = 0
         self.last_stats = StepStats()
         self.times = PhaseTimes()       # wall time per phase, summed over the steps run
         self._initial_position = self.state.position.copy()
@@ -230,7 +233,8 @@ class Model:
         sd = {"discs": discs,
               "initial_position": self._initial_position, "last_d": self._last_d,
               "time": self.time, "step": self.step_count, "work_of_loads": self.work_of_loads,
-              "energy0": self._energy0, "energy_scale": self._energy_scale}
+              "energy0": self._energy0, "energy_scale": self._energy_scale,
+              "unsettled_steps": self.unsettled_steps}
         if self.contact_stage is not None:
             sd["contacts"] = self.contact_stage.state_dict()
         if self.stepper is not None:
@@ -263,6 +267,7 @@ class Model:
         self.time, self.step_count = float(sd["time"]), int(sd["step"])
         self.work_of_loads, self._energy0 = float(sd["work_of_loads"]), float(sd["energy0"])
         self._energy_scale = float(sd["energy_scale"])
+        self.unsettled_steps = int(sd.get("unsettled_steps", 0))      # (older checkpoints lack it)
         if self.contact_stage is not None:
             self.contact_stage.load_state_dict(sd["contacts"], s.count)
         if self.stepper is not None:
@@ -284,6 +289,9 @@ class Model:
         for k in self._STATE_NUMBERS:
             if isinstance(sd[k], bool) or not isinstance(sd[k], (int, float, np.integer, np.floating)):
                 return f"{k} is {sd[k]!r}, not a number"
+        unsettled = sd.get("unsettled_steps", 0)
+        if isinstance(unsettled, bool) or not isinstance(unsettled, (int, np.integer)) or unsettled < 0:
+            return f"unsettled_steps is {unsettled!r}, not a count"
         discs = sd["discs"]
         if not isinstance(discs, dict):
             return f"discs is of type {type(discs).__name__}, not a mapping of the disc arrays"
@@ -368,6 +376,7 @@ class Model:
         self.step_count += 1
         self.time = self.step_count * self.dt
         stats.dt = self.dt
+        self.unsettled_steps += not stats.converged
         self.last_stats = stats
 
     def _advance_controlled(self) -> None:
@@ -414,6 +423,7 @@ class Model:
         if landing is not None:        # exactly on the output time (or stop)
             self.time = landing
         self._grid_index = int(round(landing / self.dt)) if output else None
+        self.unsettled_steps += not stats.converged
         self.last_stats = stats
 
     def _event(self, dt: float, start: dict) -> float | None:

@@ -143,7 +143,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
                "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
                "stepping": model.stepper.counts() if model.stepper is not None else None,
                "phases_s": dict(model.times.seconds), "kernels": kernels.name(), "threads": kernels.threads(),
-               "solver": model.scene.solver.name, "energy": model.energy(), "stopped": None,
+               "solver": model.scene.solver.name, "energy": model.energy(),
+               "unsettled_steps": model.unsettled_steps, "stopped": None,
                "probes": probes.values() if probes is not None else {}}
     if stop is not None:
         summary["stopped"] = {"message": str(stop), "step": stop.step, "check": stop.check,

@@ -141,7 +141,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
         input_files=_input_files(scene, plugins, report),
-        warnings=_warnings(scene),
+        warnings=_warnings(scene) + _indefinite_slip(scene, discs, materials),
     )
 
 
@@ -201,6 +201,42 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
                    "integrator (generalized_alpha, trapezoidal) suits error-controlled granular runs "
                    "(docs/accuracy.md)")
     return tuple(out)
+
+
+def _indefinite_slip(scene: schema.Scene, discs: Discs, materials: Materials) -> tuple[str, ...]:
+    """The warning of a ``shear_contact`` whose slip blocks can make the step's matrix
+    indefinite (docs/formulation.md §4.9). A sliding contact adds C_ns = C_sn = (mu/2) kn in
+    its (normal, shear) frame and nothing to C_ss, so the frame's 2 x 2 block with the
+    inertia's b = (1 - alpha_m) m_s / (beta dt^2) on the shear side is positive definite only
+    if b > mu^2 kn / 4 (the normal side's inertia, which helps, left out). For two free discs
+    of mass m, m_s = m / 6 (each side's tangential mass at the contact point is m / 3, with
+    its rotation): indefinite where 3 mu^2 kn beta dt^2 / (2 (1 - alpha_m) m) > 1. Checked
+    for the lightest disc, the largest friction and normal stiffness of the scene (its pair
+    values included) and dt (an error-controlled run's dt_max where it is given)."""
+    c = scene.contact
+    if c is None or c.shear is None or c.shear.law != "shear_contact" or not discs.count:
+        return ()
+    integrator = scene.integrator.name
+    if integrator == "central_difference":          # (no matrix)
+        return ()
+    from ddaframe.integrators import make_integrator
+    scheme = make_integrator(integrator, scene.integrator.rho_infinity)
+    stiffness = [c.normal.stiffness or 0.0] + [p.normal["stiffness"] for p in c.pairs
+                                                if p.normal and "stiffness" in p.normal]
+    friction = [c.shear.friction] + [p.shear["friction"] for p in c.pairs if p.shear and "friction" in p.shear]
+    kn, mu = max(float(k) for k in stiffness), max(float(f) for f in friction)
+    t = scene.time
+    dt = t.dt_max if t.tolerance is not None and t.dt_max is not None else t.dt
+    mass = float(np.min(materials.density[discs.material] * np.pi * discs.radius ** 2))
+    ratio = 3.0 * mu * mu * kn * scheme.beta * dt * dt / (2.0 * (1.0 - scheme.alpha_m) * mass)
+    if not ratio > 1.0:
+        return ()
+    return (f"contact.shear: shear_contact with friction {mu:g} and normal stiffness {kn:g} kN/m at "
+            f"dt = {dt:g} s under {integrator}: where two of the lightest discs ({mass:.3g} t) slide, the "
+            f"law's slip blocks make the step's matrix indefinite (3 mu^2 kn beta dt^2 / (2 (1 - alpha_m) m) "
+            f"= {ratio:.3g} > 1, docs/formulation.md §4.9), so the solves give no reliable increments and "
+            f"the open-close iteration may not settle; a dt below {dt / math.sqrt(ratio):.3g} s keeps it "
+            f"definite, or coulomb_friction (its slip adds no block)",)
 
 
 def _materials(scene: schema.Scene) -> Materials:

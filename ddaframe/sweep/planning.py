@@ -22,10 +22,10 @@ from .worker import _finished_before, _jsonable, _lookup
 
 #: first parts of a ``collect`` path: the keys of summary.json (``runner.run_to_directory``)
 SUMMARY_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "energy", "probes", "stopped",
-                "phases_s", "stepping", "terms", "kernels", "threads", "solver", "scene")
+                "phases_s", "stepping", "terms", "kernels", "threads", "solver", "scene", "unsettled_steps")
 #: summary keys holding one value (a path may not go below them; terms: the list of names)
 _SCALAR_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "terms", "kernels", "threads", "solver",
-                "scene")
+                "scene", "unsettled_steps")
 _STOPPED_KEYS = ("message", "step", "check", "value", "limit", "discs", "signal")
 #: the keys below the summary's mappings of fixed names (stepping: empty for fixed steps)
 _NAMED_KEYS = {"stopped": _STOPPED_KEYS, "phases_s": PHASES, "stepping": COUNT_KEYS}

@@ -386,6 +386,28 @@ def test_run_rockfall_json_outputs(rockfall_run):
     assert resolved["time"]["dt"] == 1e-4 and resolved["output"]["every"] == 10
     assert resolved["contact"]["shear"]["law"] == "shear_contact"
     assert resolved["solver"]["name"] == "auto" and resolved["solver"]["tolerance"] == 1e-10  # defaults filled in
+    assert summary["unsettled_steps"] == 0
+
+
+def test_steps_accepted_at_the_open_close_cap_are_counted_and_warned_about(tmp_path):
+    """Case 2 with the open-close iteration capped at one round: a step whose round changed
+    a contact state is accepted unsettled (health.stop_at_iteration_cap is off), 15 of the
+    first 30 (measured; the count is the steps with ``StepStats.converged`` False, checked
+    against the Python API). The run ends normally, with one warning line and the count in
+    summary.json; the settled run above has neither."""
+    cap = ("contact.detection.max_iterations", 1)
+    model, unsettled = Model.from_yaml(ROCKFALL, [cap]), []
+    model.run(30, callback=lambda m: unsettled.append(not m.last_stats.converged))
+    assert model.unsettled_steps == sum(unsettled) > 0
+    out = tmp_path / "out"
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", 30, "--quiet", "--set", f"{cap[0]}={cap[1]}",
+                   timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == (f"ddaframe: warning: {sum(unsettled)} of 30 steps ended at the open-close cap "
+                           "(contact.detection.max_iterations = 1) without settling; their contact states "
+                           "are the last round's. Set health.stop_at_iteration_cap: true to stop at the "
+                           "first, or shorten time.dt (docs/reliability.md)\n")
+    assert json.loads((out / "summary.json").read_text())["unsettled_steps"] == sum(unsettled)
 
 
 # ======================================================== check / terms / plugins

@@ -135,7 +135,8 @@ def test_a_blow_up_is_reported_in_one_line_without_numpy_warnings(path, value):
     """Extreme finite input overflows inside the step (the kinetic energy, the cg products;
     an exactly singular matrix in SuperLU): the health checks stop the run (exit 3) with
     their one line, and no floating-point or singular-matrix warning is printed before it
-    (``_cli`` fails on one)."""
+    (``_cli`` fails on one). ddaframe's own warnings of the scene may come first (kn 1e300
+    makes the friction law's slip blocks indefinite at any dt: one line)."""
     scene = copy.deepcopy(BASE)
     parent = scene
     for key in path[:-1]:
@@ -145,4 +146,8 @@ def test_a_blow_up_is_reported_in_one_line_without_numpy_warnings(path, value):
         file = Path(tmp) / "scene.yaml"
         file.write_text(yaml.safe_dump(scene))
         code, err = _cli("run", file, "--out", Path(tmp) / "out", "--steps", "2", "--quiet")
-    assert code == 3 and err.count("\n") == 1 and err.startswith("ddaframe: numerical stop: "), err
+    lines = err.splitlines()
+    warned = [line for line in lines if line.startswith("ddaframe: warning: scene.yaml: ")]
+    assert len(warned) == (1 if path[0] == "contact" else 0), err
+    assert code == 3 and len(lines) == len(warned) + 1, err
+    assert lines[-1].startswith("ddaframe: numerical stop: "), err

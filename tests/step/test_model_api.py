@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import SCENES
-from ddaframe import Model, SceneError
+from ddaframe import Model, SceneError, checkpoint
 
 COLLISION = SCENES / "two_disc_collision.yaml"
 #: the collision with error-controlled steps (a step controller in its state)
@@ -124,3 +124,28 @@ def test_run_refuses_a_callback_that_is_not_callable_before_any_step():
         model.run(2, callback=3)
     assert "run: callback is 3, not callable" in _one_line(err)
     assert model.step_count == 0
+
+
+def test_the_count_of_unsettled_steps_is_part_of_the_state(tmp_path):
+    """``Model.unsettled_steps`` (steps accepted at the open-close cap) goes with the state:
+    a state_dict taken after such steps brings the count back, a state of an earlier release
+    (without the key) loads as 0, and a value that is no count is refused."""
+    model = Model.from_yaml(SCENES / "rockfall_case2.yaml", [("contact.detection.max_iterations", 1)])
+    model.run(10)
+    assert model.unsettled_steps > 0
+    sd, count = model.state_dict(), model.unsettled_steps
+    model.run(10)
+    assert model.unsettled_steps > count
+    model.load_state_dict(sd)
+    assert model.unsettled_steps == count
+    older = {k: v for k, v in sd.items() if k != "unsettled_steps"}
+    model.load_state_dict(older)
+    assert model.unsettled_steps == 0
+    model.load_state_dict(sd)
+    checkpoint.save(model, tmp_path)                # and through a checkpoint's file
+    resumed = Model.from_yaml(SCENES / "rockfall_case2.yaml", [("contact.detection.max_iterations", 1)])
+    checkpoint.restore(resumed, *checkpoint.latest(tmp_path))
+    assert resumed.unsettled_steps == count
+    for bad in (-1, 1.5, True, "3"):
+        with pytest.raises(SceneError, match="unsettled_steps is .*, not a count"):
+            model.load_state_dict(dict(sd, unsettled_steps=bad))
