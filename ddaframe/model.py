@@ -484,12 +484,23 @@ class Model:
             stats.closed = int(np.count_nonzero(stage.closed))
             slipping = stage.outputs(ctx).get("slipping")
             stats.slipping = int(np.count_nonzero(slipping)) if slipping is not None else 0
-        for term, ents, f in loads:
-            if term.does_work:
+        loading = [(term, ents, f) for term, ents, f in loads if term.does_work]
+        if self.integrator.explicit:      # the mean load of the step, (f(t) + f(t + dt)) / 2
+            loading = [(term, ents, 0.5 * (term.start_force(ctx) + f)) for term, ents, f in loading]
+        else:
+            for term, ents, f in loading:
                 self.work_of_loads += _total(f * gather(d, ents))
         if constraint is not None:        # moving walls and discs put work in too
             self.work_of_loads += constraint.work(system, d)
+        rate0 = s.rate
         self._update_discs(d, dt, accel)
+        if self.integrator.explicit and loading:
+            # the scheme's own work, the mean load . dt (V0 + V1) / 2: the kinetic energy it
+            # gives a free disc (F . D, D = dt V0 + dt^2 a0 / 2, misses the first step from
+            # rest of a load that starts at 0; docs/formulation.md §4.2)
+            travel = 0.5 * dt * (rate0 + s.rate)
+            for term, ents, f in loading:
+                self.work_of_loads += _total(f * gather(travel, ents))
         if self.kinematics.active:
             self.kinematics.set_rates(s, start_time, start_time + dt)
         if self.scene.health.max_energy_growth is not None:

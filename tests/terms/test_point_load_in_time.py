@@ -226,14 +226,10 @@ def test_the_start_acceleration_is_of_the_load_at_the_start(integrator):
     central differences dt f(dt) / (2 m) = RATE dt^2 / (2 m), exact for a force linear in
     time. With f(dt) in a0 they gave twice that (the Bossak member 2.33 times). Tolerance:
     round-off of a few operations, 1e-12. (Central differences do not move the disc in
-    this step, D = dt^2 a0 / 2 = 0, so the loads do no work F . D while the disc gains
-    its velocity: the energy monitor, relative to the largest energy seen, reads a growth
-    of 1 in a first step from rest under a load that starts at 0, and is off here.)"""
+    this step, D = dt^2 a0 / 2 = 0: their work of a load is the scheme's own, the mean load
+    times dt (V0 + V1) / 2, else the energy monitor read a growth of 1 here and stopped.)"""
     dt = 1e-3
-    data = free_ramp_scene(integrator, {"dt": dt, "steps": 1})
-    if integrator == "central_difference":
-        data["health"] = {"max_energy_growth": None}
-    model = Model.from_dict(data)
+    model = Model.from_dict(free_ramp_scene(integrator, {"dt": dt, "steps": 1}))
     np.testing.assert_array_equal(model.state.accel, 0.0)
     model.step()
     integ = model.integrator
@@ -257,3 +253,23 @@ def test_an_error_controlled_run_of_a_ramp_from_rest_keeps_its_steps():
     # tolerance: the estimate is of the local error); the bound is about twice that
     exact = RATE * model.time ** 3 / (6 * MASS)
     assert model.state.position[0, 0] == pytest.approx(exact, rel=1e-3)
+
+
+def test_the_explicit_work_of_a_load_is_the_kinetic_energy_it_gives_a_free_disc():
+    """Central differences: a free disc pushed from rest by a ramp, then a sine: the work of
+    the load, (f(t) + f(t + dt)) / 2 . dt (V0 + V1) / 2 per step, is the disc's kinetic
+    energy at every step to round-off (V1 - V0 = dt (f(t) + f(t + dt)) / (2 m) exactly), so
+    the energy balance is 0 (the old F . D with D = dt V0 + dt^2 a0 / 2 was off by 100 % in
+    the first step and O(dt) after)."""
+    data = free_ramp_scene("central_difference", {"dt": 1e-3, "steps": 200})
+    data["point_loads"][0]["force"] = [{"table": {"times": [0.0, 0.05, 0.2], "values": [0.0, RATE * 0.05, -5.0]}},
+                                       {"sine": {"amplitude": 30.0, "frequency": 7.0}}]
+    model, worst = Model.from_dict(data), 0.0
+
+    def check(m):
+        nonlocal worst
+        e = m.energy()
+        worst = max(worst, abs(e["kinetic"] - e["work"]) / e["kinetic"])
+
+    model.run(callback=check)
+    assert worst < 1e-12
