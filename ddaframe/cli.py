@@ -227,6 +227,8 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
     outcome = run_to_directory(model, out, scene_path=scene_path, probes=probes, resumed=resumed,
                                progress=progress, checkpoint_every=args.checkpoint_every,
                                keep=args.keep, handle_signals=True)
+    if model.unsettled_steps:
+        print(f"ddaframe: warning: {_unsettled(model)}", file=sys.stderr)
     if outcome.signalled is not None:
         print(f"ddaframe: {outcome.signalled}; its outputs are in {out} "
               f"(continue with: ddaframe resume {out})", file=sys.stderr)
@@ -235,8 +237,6 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
         stop = outcome.stop
         stop.args = (f"{stop}; its outputs are in {out}",)
         raise stop
-    if model.unsettled_steps:
-        print(f"ddaframe: warning: {_unsettled(model)}", file=sys.stderr)
     if not args.quiet:
         steps, wall = model.step_count, outcome.wall_s
         per = f", {1e3 * wall / steps:.2f} ms/step" if steps else ""
@@ -248,10 +248,11 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
 def _unsettled(model) -> str:
     """The warning of a run with steps accepted at the open-close cap."""
     cap = model.scene.contact.detection.max_iterations
+    shorter = "lower time.dt_max or time.tolerance" if model.stepper is not None else "shorten time.dt"
     return (f"{model.unsettled_steps} of {model.step_count} steps ended at the open-close cap "
             f"(contact.detection.max_iterations = {cap}) without settling; their contact states "
             f"are the last round's. Set health.stop_at_iteration_cap: true to stop at the first, "
-            f"or shorten time.dt (docs/reliability.md)")
+            f"or {shorter} (docs/reliability.md)")
 
 
 def cmd_plot(args) -> int:

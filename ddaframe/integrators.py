@@ -64,6 +64,15 @@ class Newmark:
         return not (self.beta == 0.5 and self.gamma == 1.0)
 
     @property
+    def averages_loads(self) -> bool:
+        """Whether the work of a load over a step is the step's mean load times D: under
+        the trapezoidal rule (gamma = 1/2, no alpha_m; ``conserving`` too) a free disc's
+        kinetic energy changes by (f(t) + f(t + dt)) / 2 . D, D = dt (V0 + V1) / 2, while
+        under ``shi`` (gamma = 1) by f(t + dt) . D (docs/formulation.md §4.2). The Bossak
+        member's algorithmic acceleration makes neither exact; it takes f(t + dt)."""
+        return self.gamma == 0.5 and self.alpha_m == 0.0
+
+    @property
     def accel_coefficient(self) -> float:
         """c such that the inertia's load holds c (M S) a0 (``terms.Inertia``)."""
         b, am = self.beta, self.alpha_m
@@ -88,6 +97,8 @@ class CentralDifference:
     energy_consistent = False
     has_error_estimate = True
     needs_initial_acceleration = True
+    #: a free disc's kinetic energy changes by the step's mean load times dt (V0 + V1) / 2
+    averages_loads = True
     beta = 0.5          # only used if a term asks; the inertia term is not assembled
     gamma = 0.5
 

@@ -485,9 +485,9 @@ class Model:
             slipping = stage.outputs(ctx).get("slipping")
             stats.slipping = int(np.count_nonzero(slipping)) if slipping is not None else 0
         loading = [(term, ents, f) for term, ents, f in loads if term.does_work]
-        if self.integrator.explicit:      # the mean load of the step, (f(t) + f(t + dt)) / 2
+        if self.integrator.averages_loads:    # the mean load of the step, (f(t) + f(t + dt)) / 2
             loading = [(term, ents, 0.5 * (term.start_force(ctx) + f)) for term, ents, f in loading]
-        else:
+        if not self.integrator.explicit:
             for term, ents, f in loading:
                 self.work_of_loads += _total(f * gather(d, ents))
         if constraint is not None:        # moving walls and discs put work in too

@@ -203,21 +203,32 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
     return tuple(out)
 
 
+#: the most contacts a disc of a packing of equal discs has in 2D (hexagonal): their slip
+#: blocks share its inertia
+SLIP_CONTACTS = 6
+
+
 def _indefinite_slip(scene: schema.Scene, discs: Discs, materials: Materials) -> tuple[str, ...]:
     """The warning of a ``shear_contact`` whose slip blocks can make the step's matrix
     indefinite (docs/formulation.md §4.9). A sliding contact adds C_ns = C_sn = (mu/2) kn in
     its (normal, shear) frame and nothing to C_ss, so the frame's 2 x 2 block with the
     inertia's b = (1 - alpha_m) m_s / (beta dt^2) on the shear side is positive definite only
-    if b > mu^2 kn / 4 (the normal side's inertia, which helps, left out). For two free discs
-    of mass m, m_s = m / 6 (each side's tangential mass at the contact point is m / 3, with
-    its rotation): indefinite where 3 mu^2 kn beta dt^2 / (2 (1 - alpha_m) m) > 1. Checked
-    for the lightest disc, the largest friction and normal stiffness of the scene (its pair
-    values included) and dt (an error-controlled run's dt_max where it is given)."""
+    if b > mu^2 kn / 4 (the normal side's inertia, which helps, left out). For one pair of
+    free discs of mass m, m_s = m / 6 (each side's tangential mass at the contact point is
+    m / 3, with its rotation): indefinite where R = 3 mu^2 kn beta dt^2 / (2 (1 - alpha_m) m)
+    > 1. Where a disc slides at several contacts they share its inertia; splitting it among
+    at most ``SLIP_CONTACTS`` contacts keeps every block definite while SLIP_CONTACTS R <= 1,
+    so the warning is from there (a 3 x 3 block of sliding discs turned indefinite from
+    R = 0.54, a hexagonal cluster of 7 from 0.42). Checked for the lightest disc, the
+    largest friction and normal stiffness of the scene (its pair values included) and the
+    largest step (an error-controlled run's dt_max, else its output spacing). Not checked:
+    normal laws whose stiffness comes from the materials (hertz), and ``conserving``, whose
+    form of the law has no C_ns."""
     c = scene.contact
     if c is None or c.shear is None or c.shear.law != "shear_contact" or not discs.count:
         return ()
     integrator = scene.integrator.name
-    if integrator == "central_difference":          # (no matrix)
+    if integrator in ("central_difference", "conserving"):      # (no matrix; no C_ns)
         return ()
     from ddaframe.integrators import make_integrator
     scheme = make_integrator(integrator, scene.integrator.rho_infinity)
@@ -226,17 +237,21 @@ def _indefinite_slip(scene: schema.Scene, discs: Discs, materials: Materials) ->
     friction = [c.shear.friction] + [p.shear["friction"] for p in c.pairs if p.shear and "friction" in p.shear]
     kn, mu = max(float(k) for k in stiffness), max(float(f) for f in friction)
     t = scene.time
-    dt = t.dt_max if t.tolerance is not None and t.dt_max is not None else t.dt
+    dt = t.dt
+    if t.tolerance is not None:         # its steps grow up to dt_max, else to the output spacing
+        spacings = [t.dt * k for k in (scene.output.every, scene.output.series_every) if k]
+        dt = t.dt_max if t.dt_max is not None else min(spacings + [t.end])
     mass = float(np.min(materials.density[discs.material] * np.pi * discs.radius ** 2))
-    ratio = 3.0 * mu * mu * kn * scheme.beta * dt * dt / (2.0 * (1.0 - scheme.alpha_m) * mass)
+    ratio = SLIP_CONTACTS * 3.0 * mu * mu * kn * scheme.beta * dt * dt / (2.0 * (1.0 - scheme.alpha_m) * mass)
     if not ratio > 1.0:
         return ()
     return (f"contact.shear: shear_contact with friction {mu:g} and normal stiffness {kn:g} kN/m at "
-            f"dt = {dt:g} s under {integrator}: where two of the lightest discs ({mass:.3g} t) slide, the "
-            f"law's slip blocks make the step's matrix indefinite (3 mu^2 kn beta dt^2 / (2 (1 - alpha_m) m) "
-            f"= {ratio:.3g} > 1, docs/formulation.md §4.9), so the solves give no reliable increments and "
-            f"the open-close iteration may not settle; a dt below {dt / math.sqrt(ratio):.3g} s keeps it "
-            f"definite, or coulomb_friction (its slip adds no block)",)
+            f"steps of {dt:g} s under {integrator}: where the lightest discs ({mass:.3g} t) slide at up "
+            f"to {SLIP_CONTACTS} contacts each, the law's slip blocks can make the step's matrix indefinite "
+            f"({SLIP_CONTACTS} x 3 mu^2 kn beta dt^2 / (2 (1 - alpha_m) m) = {ratio:.3g} > 1, "
+            f"docs/formulation.md §4.9), so the solves give no reliable increments and the open-close "
+            f"iteration may not settle; steps below {dt / math.sqrt(ratio):.3g} s keep it definite, or "
+            f"coulomb_friction (its slip adds no block)",)
 
 
 def _materials(scene: schema.Scene) -> Materials:

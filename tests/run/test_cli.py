@@ -408,6 +408,13 @@ def test_steps_accepted_at_the_open_close_cap_are_counted_and_warned_about(tmp_p
                            "are the last round's. Set health.stop_at_iteration_cap: true to stop at the "
                            "first, or shorten time.dt (docs/reliability.md)\n")
     assert json.loads((out / "summary.json").read_text())["unsettled_steps"] == sum(unsettled)
+    # a run that then stops on a health check warns too, before its stop line
+    stopped = run_cli("run", ROCKFALL, "--out", tmp_path / "stopped", "--steps", 30, "--quiet",
+                      "--set", f"{cap[0]}={cap[1]}", "--set", "health.max_penetration_ratio=0.02", timeout=120)
+    lines = stopped.stderr.splitlines()
+    assert stopped.returncode == 3 and len(lines) == 2, stopped.stderr
+    assert lines[0].startswith("ddaframe: warning: 1 of 1 steps ended at the open-close cap")
+    assert lines[1].startswith("ddaframe: numerical stop: step 2 ")
 
 
 # ======================================================== check / terms / plugins

@@ -224,7 +224,7 @@ def test_the_start_acceleration_is_of_the_load_at_the_start(integrator):
     v1 = gamma dt a1 with (1 - alpha_m) a1 = f(dt) / m (the inertia at the weighted
     acceleration; alpha_m = 0 but for the Bossak member): for the trapezoidal rule and
     central differences dt f(dt) / (2 m) = RATE dt^2 / (2 m), exact for a force linear in
-    time. With f(dt) in a0 they gave twice that (the Bossak member 2.33 times). Tolerance:
+    time. With f(dt) in a0 they gave twice that (the Bossak member 1.33 times its own). Tolerance:
     round-off of a few operations, 1e-12. (Central differences do not move the disc in
     this step, D = dt^2 a0 / 2 = 0: their work of a load is the scheme's own, the mean load
     times dt (V0 + V1) / 2, else the energy monitor read a growth of 1 here and stopped.)"""
@@ -255,13 +255,17 @@ def test_an_error_controlled_run_of_a_ramp_from_rest_keeps_its_steps():
     assert model.state.position[0, 0] == pytest.approx(exact, rel=1e-3)
 
 
-def test_the_explicit_work_of_a_load_is_the_kinetic_energy_it_gives_a_free_disc():
-    """Central differences: a free disc pushed from rest by a ramp, then a sine: the work of
-    the load, (f(t) + f(t + dt)) / 2 . dt (V0 + V1) / 2 per step, is the disc's kinetic
-    energy at every step to round-off (V1 - V0 = dt (f(t) + f(t + dt)) / (2 m) exactly), so
-    the energy balance is 0 (the old F . D with D = dt V0 + dt^2 a0 / 2 was off by 100 % in
-    the first step and O(dt) after)."""
-    data = free_ramp_scene("central_difference", {"dt": 1e-3, "steps": 200})
+@pytest.mark.parametrize("integrator", ["central_difference", "trapezoidal", "conserving", "shi"])
+def test_the_work_of_a_load_is_the_kinetic_energy_it_gives_a_free_disc(integrator):
+    """A free disc pushed from rest by a ramp, then a table and a sine: the work of the load
+    is the disc's kinetic energy at every step to round-off, so the energy balance is 0.
+    Per step: the trapezoidal rule (and ``conserving``) changes V by dt (f(t) + f(t + dt)) /
+    (2 m) over D = dt (V0 + V1) / 2, so the work is the mean load . D (it was f(t + dt) . D,
+    off at first order in dt since a0 holds f(t): -1.3e-2 of the work here under
+    ``conserving``); central differences the same with dt (V0 + V1) / 2 in place of D (their
+    D = dt V0 + dt^2 a0 / 2 is 0 in the first step from rest); ``shi`` (gamma = 1) changes V
+    by dt f(t + dt) / m over D = dt (V0 + V1) / 2, so f(t + dt) . D, as before."""
+    data = free_ramp_scene(integrator, {"dt": 1e-3, "steps": 200})
     data["point_loads"][0]["force"] = [{"table": {"times": [0.0, 0.05, 0.2], "values": [0.0, RATE * 0.05, -5.0]}},
                                        {"sine": {"amplitude": 30.0, "frequency": 7.0}}]
     model, worst = Model.from_dict(data), 0.0
