@@ -168,6 +168,7 @@ class Model:
                                                     self.kinematics.prescribed, scene.breakpoints())
         if self.integrator.needs_initial_acceleration or self.stepper is not None:
             self.state.accel = self._initial_acceleration()     # (the error estimate uses a0)
+            self.state.accel.reshape(-1)[self.kinematics.prescribed] = 0.0
         e = self.energy()
         self._energy0 = e["total"]
         self._energy_scale = max(health.energy_scale(e), np.finfo(float).tiny)
@@ -467,6 +468,7 @@ class Model:
             contacts = stage.begin_step(ctx) if stage is not None else None
         if self.integrator.energy_consistent:     # a0: the force of the start state (§5.8)
             s.accel = self._forces(ctx) * (self.scene.dynamics / s.mass_diagonal())
+            s.accel.reshape(-1)[self.kinematics.prescribed] = 0.0
         walls = stage.wall_increments if stage is not None else None
         constraint = self.kinematics.step(start_time, start_time + dt, walls)
         if self.integrator.explicit:
@@ -484,23 +486,18 @@ class Model:
             stats.closed = int(np.count_nonzero(stage.closed))
             slipping = stage.outputs(ctx).get("slipping")
             stats.slipping = int(np.count_nonzero(slipping)) if slipping is not None else 0
-        loading = [(term, ents, f) for term, ents, f in loads if term.does_work]
-        if self.integrator.averages_loads:    # the mean load of the step, (f(t) + f(t + dt)) / 2
-            loading = [(term, ents, 0.5 * (term.start_force(ctx) + f)) for term, ents, f in loading]
-        if not self.integrator.explicit:
-            for term, ents, f in loading:
-                self.work_of_loads += _total(f * gather(d, ents))
+        # the loads that do work, with the load each does it with over the step (at the
+        # start positions: before the update moves the discs)
+        loads = [(ents, f, self._working_load(term, ctx, f)) for term, ents, f in loads if term.does_work]
+        explicit = self.integrator.explicit
+        if loads and not explicit:
+            self.work_of_loads += self._load_work(loads, d, constraint, d)
         if constraint is not None:        # moving walls and discs put work in too
             self.work_of_loads += constraint.work(system, d)
         rate0 = s.rate
         self._update_discs(d, dt, accel)
-        if self.integrator.explicit and loading:
-            # the scheme's own work, the mean load . dt (V0 + V1) / 2: the kinetic energy it
-            # gives a free disc (F . D, D = dt V0 + dt^2 a0 / 2, misses the first step from
-            # rest of a load that starts at 0; docs/formulation.md §4.2)
-            travel = 0.5 * dt * (rate0 + s.rate)
-            for term, ents, f in loading:
-                self.work_of_loads += _total(f * gather(travel, ents))
+        if loads and explicit:
+            self.work_of_loads += self._load_work(loads, d, constraint, 0.5 * dt * (rate0 + s.rate))
         if self.kinematics.active:
             self.kinematics.set_rates(s, start_time, start_time + dt)
         if self.scene.health.max_energy_growth is not None:
@@ -511,6 +508,33 @@ class Model:
             if failure is not None:
                 raise _Failed(failure)
         times.seconds["update"] += perf_counter() - t0 - (times.measured() - measured0)
+
+    def _working_load(self, term, ctx, f: np.ndarray) -> np.ndarray:
+        """The load a term does its work with over the step, of its step load f = F(t + dt):
+        the mean (F(t) + F(t + dt)) / 2 where the scheme averages the loads
+        (``averages_loads``: the trapezoidal rule, central differences), else F(t + dt)
+        (docs/formulation.md §4.2)."""
+        return 0.5 * (term.start_force(ctx) + f) if self.integrator.averages_loads else f
+
+    def _load_work(self, loads, d: np.ndarray, constraint, travel: np.ndarray) -> float:
+        """The work of the step's loads ``[(entities, F(t + dt), working load)]``, the
+        scheme's own: on the free unknowns the working load times ``travel`` (D; under
+        central differences dt (V0 + V1) / 2); on the unknowns ``constraint`` prescribes
+        F(t + dt) . D, which their reaction (``Constraint.work``, from the step's right-hand
+        side) cancels."""
+        n = self.state.count
+        held = None
+        if constraint is not None:
+            held = np.zeros(4 * n, dtype=bool)
+            held[constraint.index[constraint.index < 4 * n]] = True
+            held = held.reshape(n, 4)
+            travel = np.where(held, 0.0, travel)
+        work = 0.0
+        for ents, f, working in loads:
+            work += _total(working * gather(travel, ents))
+            if held is not None:
+                work += _total(f * gather(np.where(held, d, 0.0), ents))
+        return work
 
     def _iterate(self, ctx, base, stats: StepStats, constraint=None) -> np.ndarray:
         """Solve the step, re-judging the contact states until they settle (open-close).

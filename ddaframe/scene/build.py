@@ -221,7 +221,7 @@ def _indefinite_slip(scene: schema.Scene, discs: Discs, materials: Materials) ->
     so the warning is from there (a 3 x 3 block of sliding discs turned indefinite from
     R = 0.54, a hexagonal cluster of 7 from 0.42). Checked for the lightest disc, the
     largest friction and normal stiffness of the scene (its pair values included) and the
-    largest step (an error-controlled run's dt_max, else its output spacing). Not checked:
+    largest step (an error-controlled run's: dt_max or its output spacing, the smaller). Not checked:
     normal laws whose stiffness comes from the materials (hertz), and ``conserving``, whose
     form of the law has no C_ns."""
     c = scene.contact
@@ -238,9 +238,9 @@ def _indefinite_slip(scene: schema.Scene, discs: Discs, materials: Materials) ->
     kn, mu = max(float(k) for k in stiffness), max(float(f) for f in friction)
     t = scene.time
     dt = t.dt
-    if t.tolerance is not None:         # its steps grow up to dt_max, else to the output spacing
+    if t.tolerance is not None:         # its steps grow up to dt_max and land on every output time
         spacings = [t.dt * k for k in (scene.output.every, scene.output.series_every) if k]
-        dt = t.dt_max if t.dt_max is not None else min(spacings + [t.end])
+        dt = min(spacings + [t.end] + ([t.dt_max] if t.dt_max is not None else []))
     mass = float(np.min(materials.density[discs.material] * np.pi * discs.radius ** 2))
     ratio = SLIP_CONTACTS * 3.0 * mu * mu * kn * scheme.beta * dt * dt / (2.0 * (1.0 - scheme.alpha_m) * mass)
     if not ratio > 1.0:

@@ -120,12 +120,14 @@ def test_no_warning_for_the_laws_whose_slip_adds_no_block():
 
 
 def test_an_error_controlled_run_is_checked_at_its_largest_step():
-    """With time.tolerance the steps grow up to dt_max, else up to the output spacing
-    (output.every dt): the warning is for that step, not for the first guess dt."""
+    """With time.tolerance the steps grow up to dt_max and land on every output time
+    (output.every dt): the warning is for the smaller, not for the first guess dt."""
     small = math.sqrt(0.5 / (6 * rate("generalized_alpha")))       # 6 R dt^2 = 0.5: silent
     data = pair(small, "generalized_alpha")
     data["time"] = {"dt": small, "end": 1.0, "tolerance": 1e-3}
     data["output"] = {"every": 10}
     assert any("indefinite" in w for w in Model.from_dict(data).scene.warnings)
     data["time"]["dt_max"] = small
+    assert not any("indefinite" in w for w in Model.from_dict(data).scene.warnings)
+    data["time"]["dt_max"], data["output"]["every"] = 100 * small, 1     # the output spacing bounds it
     assert not any("indefinite" in w for w in Model.from_dict(data).scene.warnings)

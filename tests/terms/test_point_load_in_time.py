@@ -257,7 +257,7 @@ def test_an_error_controlled_run_of_a_ramp_from_rest_keeps_its_steps():
 
 @pytest.mark.parametrize("integrator", ["central_difference", "trapezoidal", "conserving", "shi"])
 def test_the_work_of_a_load_is_the_kinetic_energy_it_gives_a_free_disc(integrator):
-    """A free disc pushed from rest by a ramp, then a table and a sine: the work of the load
+    """A free disc pushed at its centre from rest by a ramp, then a table and a sine: the work of the load
     is the disc's kinetic energy at every step to round-off, so the energy balance is 0.
     Per step: the trapezoidal rule (and ``conserving``) changes V by dt (f(t) + f(t + dt)) /
     (2 m) over D = dt (V0 + V1) / 2, so the work is the mean load . D (it was f(t + dt) . D,
@@ -277,3 +277,45 @@ def test_the_work_of_a_load_is_the_kinetic_energy_it_gives_a_free_disc(integrato
 
     model.run(callback=check)
     assert worst < 1e-12
+
+
+def _total_change(data: dict) -> tuple[float, float]:
+    """(change of energy()["total"] over the run, the kinetic energy at its end)."""
+    model = Model.from_dict(data)
+    e0 = model.energy()["total"]
+    model.run()
+    e = model.energy()
+    return e["total"] - e0, e["kinetic"]
+
+
+@pytest.mark.parametrize("integrator", ["central_difference", "trapezoidal", "conserving"])
+def test_loads_on_prescribed_unknowns_balance_their_reactions(integrator):
+    """A load on a prescribed unknown does the work of the imposed D, f(t + dt) . D, which its
+    reaction (``Constraint.work``, from the step's right-hand side) cancels; the mean load
+    applies to the free unknowns only. Three cases where nothing can change the energy:
+    a disc held still under gravity with an upward load below its weight (beside a free
+    falling disc); a disc moved at a prescribed 1 m/s and pushed by a ramp; a free rigid
+    disc pushed off centre (its strain is prescribed). Booking the mean load on all of them
+    stopped the first two on energy growth (0.92 at step 1 under central differences, 0.505
+    at step 4 under trapezoidal; ``conserving`` also had its prescribed a0 of the loads, now
+    0 as after every step) and drifted the third by 0.2 of its energy. Tolerance: round-off
+    of the sums, 1e-9 of the kinetic energy."""
+    material = {"density": 1.0, "young": 1.0e4, "poisson": 0.2}
+    held = {"time": {"dt": 1e-3, "steps": 200}, "integrator": integrator, "solver": "direct",
+            "gravity": [0.0, -9.81], "materials": {"m": material},
+            "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"},
+                      {"center": [10.0, 0.0], "radius": 0.05, "material": "m"}],
+            "prescribed_motion": [{"disc": 0, "velocity": [0.0, 0.0]}],
+            "point_loads": [{"disc": 0, "force": [0.0, 5.0]}]}
+    moved = {"time": {"dt": 1e-2, "steps": 100}, "integrator": integrator, "solver": "direct",
+             "materials": {"m": material},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "velocity": [1.0, 0.0]}],
+             "prescribed_motion": [{"disc": 0, "velocity": [1.0, 0.0]}],
+             "point_loads": [{"disc": 0, "force": [{"ramp": {"end_time": 10.0, "end_value": 2.0e4}}, 0.0]}]}
+    rigid = {"time": {"dt": 1e-3, "steps": 200}, "integrator": integrator, "solver": "direct",
+             "materials": {"m": dict(material, rigid=True)},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"}],
+             "point_loads": [{"disc": 0, "point": [0.4, 0.0], "force": [50.0, 0.0]}]}
+    for data in (held, moved, rigid):
+        change, kinetic = _total_change(data)
+        assert abs(change) <= 1e-9 * kinetic, (change, kinetic)
