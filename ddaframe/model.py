@@ -488,16 +488,16 @@ class Model:
             stats.slipping = int(np.count_nonzero(slipping)) if slipping is not None else 0
         # the loads that do work, with the load each does it with over the step (at the
         # start positions: before the update moves the discs)
-        loads = [(ents, f, self._working_load(term, ctx, f)) for term, ents, f in loads if term.does_work]
+        working = [(ents, f, self._working_load(term, ctx, f)) for term, ents, f in loads if term.does_work]
         explicit = self.integrator.explicit
-        if loads and not explicit:
-            self.work_of_loads += self._load_work(loads, d, constraint, d)
+        if working and not explicit:
+            self.work_of_loads += self._load_work(working, d, constraint, d)
         if constraint is not None:        # moving walls and discs put work in too
             self.work_of_loads += constraint.work(system, d)
         rate0 = s.rate
         self._update_discs(d, dt, accel)
-        if loads and explicit:
-            self.work_of_loads += self._load_work(loads, d, constraint, 0.5 * dt * (rate0 + s.rate))
+        if working and explicit:
+            self.work_of_loads += self._load_work(working, d, constraint, 0.5 * dt * (rate0 + s.rate))
         if self.kinematics.active:
             self.kinematics.set_rates(s, start_time, start_time + dt)
         if self.scene.health.max_energy_growth is not None:
@@ -516,8 +516,8 @@ class Model:
         (docs/formulation.md §4.2)."""
         return 0.5 * (term.start_force(ctx) + f) if self.integrator.averages_loads else f
 
-    def _load_work(self, loads, d: np.ndarray, constraint, travel: np.ndarray) -> float:
-        """The work of the step's loads ``[(entities, F(t + dt), working load)]``, the
+    def _load_work(self, working, d: np.ndarray, constraint, travel: np.ndarray) -> float:
+        """The work of the step's loads ``working``, [(entities, F(t + dt), working load)], the
         scheme's own: on the free unknowns the working load times ``travel`` (D; under
         central differences dt (V0 + V1) / 2); on the unknowns ``constraint`` prescribes
         F(t + dt) . D, which their reaction (``Constraint.work``, from the step's right-hand
@@ -530,8 +530,8 @@ class Model:
             held = held.reshape(n, 4)
             travel = np.where(held, 0.0, travel)
         work = 0.0
-        for ents, f, working in loads:
-            work += _total(working * gather(travel, ents))
+        for ents, f, load in working:
+            work += _total(load * gather(travel, ents))
             if held is not None:
                 work += _total(f * gather(np.where(held, d, 0.0), ents))
         return work
