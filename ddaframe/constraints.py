@@ -35,11 +35,16 @@ class Constraint:
     value: np.ndarray       # (k,)
 
     @cached_property
+    def held(self) -> np.ndarray:
+        """(n_discs, 4) bool: the disc unknowns this step prescribes."""
+        mask = np.zeros(4 * self.n_discs, dtype=bool)
+        mask[self.index[self.index < 4 * self.n_discs]] = True
+        return mask.reshape(self.n_discs, 4)
+
+    @cached_property
     def free(self) -> np.ndarray:
         """(4 n_discs - k_discs,) flat indices of the unknowns the solver finds."""
-        mask = np.ones(4 * self.n_discs, dtype=bool)
-        mask[self.index[self.index < 4 * self.n_discs]] = False
-        return np.flatnonzero(mask)
+        return np.flatnonzero(~self.held.reshape(-1))
 
     def impose(self, d: np.ndarray) -> np.ndarray:
         """Disc increments d (n, 4) with the prescribed entries set (a copy)."""

@@ -167,8 +167,8 @@ class Model:
                                                     self.state.radius, self.state.length, grid,
                                                     self.kinematics.prescribed, scene.breakpoints())
         if self.integrator.needs_initial_acceleration or self.stepper is not None:
-            self.state.accel = self._initial_acceleration()     # (the error estimate uses a0)
-            self.state.accel.reshape(-1)[self.kinematics.prescribed] = 0.0
+            contacts = self.contact_stage.current if self.contact_stage else None
+            self.state.accel = self._start_acceleration(self.context(contacts))   # (the error estimate uses a0)
         e = self.energy()
         self._energy0 = e["total"]
         self._energy_scale = max(health.energy_scale(e), np.finfo(float).tiny)
@@ -467,8 +467,7 @@ class Model:
         with times.phase("detection"):
             contacts = stage.begin_step(ctx) if stage is not None else None
         if self.integrator.energy_consistent:     # a0: the force of the start state (§5.8)
-            s.accel = self._forces(ctx) * (self.scene.dynamics / s.mass_diagonal())
-            s.accel.reshape(-1)[self.kinematics.prescribed] = 0.0
+            s.accel = self._start_acceleration(ctx, self.scene.dynamics)
         walls = stage.wall_increments if stage is not None else None
         constraint = self.kinematics.step(start_time, start_time + dt, walls)
         if self.integrator.explicit:
@@ -512,9 +511,11 @@ class Model:
     def _working_load(self, term, ctx, f: np.ndarray) -> np.ndarray:
         """The load a term does its work with over the step, of its step load f = F(t + dt):
         the mean (F(t) + F(t + dt)) / 2 where the scheme averages the loads
-        (``averages_loads``: the trapezoidal rule, central differences), else F(t + dt)
-        (docs/formulation.md §4.2)."""
-        return 0.5 * (term.start_force(ctx) + f) if self.integrator.averages_loads else f
+        (``averages_loads``: the trapezoidal rule, central differences) and the load varies
+        in time (``Term.varies_in_time``), else F(t + dt) (docs/formulation.md §4.2)."""
+        if not (self.integrator.averages_loads and term.varies_in_time):
+            return f
+        return 0.5 * (term.start_force(ctx) + f)
 
     def _load_work(self, working, d: np.ndarray, constraint, travel: np.ndarray) -> float:
         """The work of the step's loads ``working``, [(entities, F(t + dt), working load)], the
@@ -522,12 +523,8 @@ class Model:
         central differences dt (V0 + V1) / 2); on the unknowns ``constraint`` prescribes
         F(t + dt) . D, which their reaction (``Constraint.work``, from the step's right-hand
         side) cancels."""
-        n = self.state.count
-        held = None
-        if constraint is not None:
-            held = np.zeros(4 * n, dtype=bool)
-            held[constraint.index[constraint.index < 4 * n]] = True
-            held = held.reshape(n, 4)
+        held = None if constraint is None else constraint.held
+        if held is not None:
             travel = np.where(held, 0.0, travel)
         work = 0.0
         for ents, f, load in working:
@@ -721,10 +718,13 @@ class Model:
         self._last_d = d
         self.time += dt
 
-    def _initial_acceleration(self) -> np.ndarray:
-        """a0 = (M S)^-1 (forces of all non-inertial terms at the initial state)."""
-        contacts = self.contact_stage.current if self.contact_stage else None
-        return self._forces(self.context(contacts)) / self.state.mass_diagonal()
+    def _start_acceleration(self, ctx, scale: float = 1.0) -> np.ndarray:
+        """a0 = scale (M S)^-1 (forces of all non-inertial terms in the start state of the
+        step ``ctx``), 0 on the unknowns the scene prescribes (as ``set_rates`` leaves them
+        after every step: their reaction would otherwise hold M S a0)."""
+        a = self._forces(ctx) * (scale / self.state.mass_diagonal())
+        a.reshape(-1)[self.kinematics.prescribed] = 0.0
+        return a
 
     def _forces(self, ctx) -> np.ndarray:
         """(n, 4) the forces of all non-inertial terms and the contact laws at D = 0 of the

@@ -174,6 +174,8 @@ class Term:
     stored_energy_key: ClassVar[str | None] = None
     #: an external load: Model accumulates its work F . D step by step
     does_work: ClassVar[bool] = False
+    #: its F depends on the step's time (``start_force`` then differs from it)
+    varies_in_time: ClassVar[bool] = False
     #: it takes energy out of the system in every parameter setting (a dashpot); the
     #: energy balance of a scene using it is then not compared with 0 (``ddaframe study``)
     dissipative: ClassVar[bool] = False

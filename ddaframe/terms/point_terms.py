@@ -101,6 +101,10 @@ class PointLoad(_PointTerm):
         t = self.t_matrix(ctx)
         return None, np.einsum("kai,ka->ki", t, self.force(ctx))
 
+    @property
+    def varies_in_time(self) -> bool:
+        return bool(self.functions)
+
     def start_force(self, ctx):
         """T^T f(t) at the step's start t = ctx.time (not the step's f(t + dt)): the force
         of the start state, from which a0 is formed."""
