@@ -168,6 +168,18 @@ def _truncate_history(path: Path, step: int) -> None:
 OUTPUT_NAMES = ("history.csv", "final_state.csv", "contacts.csv", "summary.json", "scene.resolved.json",
                 "manifest.json", "series.pvd", "series", "checkpoints", "plots")
 
+#: the files ddaframe writes in the folders of ``OUTPUT_NAMES`` (glob patterns): the series'
+#: frames and legend, the checkpoints (with an interrupted write's ``.tmp``), the figures of
+#: ``ddaframe plot`` (``plots.run_figures``). Other files there are the user's.
+OUTPUT_FOLDERS = {"series": ("*.vtu", "legend.json"),
+                  "checkpoints": ("step_*.npz", "step_*.json", "step_*.tmp"),
+                  "plots": ("energy.png", "contacts.png", "probes.png", "force_chains.png")}
+
+
+def _folder_outputs(folder: Path) -> set[Path]:
+    """The files ddaframe wrote in ``folder``, one of ``OUTPUT_FOLDERS`` (``OUTPUT_FOLDERS``)."""
+    return {p for pattern in OUTPUT_FOLDERS[folder.name] for p in folder.glob(pattern) if p.is_file()}
+
 
 def writable_problem(folder: Path) -> str | None:
     """Why no file can be made in the existing directory ``folder`` (tried with a temporary
@@ -199,9 +211,10 @@ def folder_problem(out: Path) -> str | None:
 def clear_outputs(out: Path) -> None:
     """Remove a previous run's outputs from ``out`` (``ddaframe run --overwrite``): the
     files its manifest lists (the directory as that run ended, its ``--log-json`` file
-    too) and whatever of ``OUTPUT_NAMES`` is there (a killed run has no manifest). Files
-    put there after it ended are kept."""
-    import shutil
+    too) and the files of ``OUTPUT_NAMES`` there (a killed run has no manifest; in its
+    folders those of ``OUTPUT_FOLDERS``), and the folders left empty. Other files are the
+    user's and are kept: put there after the run ended, or before the first run (a scene
+    folder with its own ``plots/``)."""
     listed = []
     try:
         listed = list(json.loads((out / "manifest.json").read_text()).get("files", {}))
@@ -215,9 +228,11 @@ def clear_outputs(out: Path) -> None:
             folders.update(p for p in path.parents if p != out and p.is_relative_to(out))
     for name in OUTPUT_NAMES:
         path = out / name
-        if path.is_dir():
-            shutil.rmtree(path)
-        elif path.is_file():
+        if path.is_dir() and name in OUTPUT_FOLDERS:
+            for file in _folder_outputs(path):
+                file.unlink()
+                folders.add(path)
+        elif path.is_file() and name not in OUTPUT_FOLDERS:
             path.unlink()
     for path in sorted(folders, key=lambda p: len(p.parts), reverse=True):
         if path.is_dir() and not any(path.iterdir()):     # the folders they leave empty
@@ -225,15 +240,16 @@ def clear_outputs(out: Path) -> None:
 
 
 def run_files(out: Path, also=()) -> list[Path]:
-    """The files a run wrote into ``out``: those of ``OUTPUT_NAMES`` (folders with what they
-    hold) and of ``also`` (its ``--log-json`` file) that are in it, sorted; not the files
-    the user keeps there (the scene, notes), which ``--overwrite`` must leave."""
+    """The files a run wrote into ``out``: those of ``OUTPUT_NAMES`` (in its folders those of
+    ``OUTPUT_FOLDERS``) and of ``also`` (its ``--log-json`` file) that are in it, sorted;
+    not the files the user keeps there (the scene, notes, their own figures in a
+    ``plots/``), which ``--overwrite`` must leave."""
     paths = set()
     for name in OUTPUT_NAMES:
         path = out / name
-        if path.is_dir():
-            paths.update(p for p in path.rglob("*") if p.is_file())
-        elif path.is_file():
+        if path.is_dir() and name in OUTPUT_FOLDERS:
+            paths.update(_folder_outputs(path))
+        elif path.is_file() and name not in OUTPUT_FOLDERS:
             paths.add(path)
     root = out.resolve()
     for extra in also:

@@ -643,6 +643,46 @@ def test_overwrite_keeps_the_files_that_were_there_before_the_first_run(tmp_path
     assert "scene.yaml" not in files and "notes.txt" not in files and "log.jsonl" in files
 
 
+def test_overwrite_keeps_the_users_files_in_folders_named_as_outputs(tmp_path):
+    """A scene folder with the user's own plots/, series/ and checkpoints/ files, run into
+    with --overwrite (a series, checkpoints, then ``ddaframe plot``'s figures) and again:
+    the second run removes every file ddaframe wrote there and none of the user's (they
+    were removed whole: the three folders were treated as ddaframe's), and no manifest
+    lists the user's files."""
+    out = tmp_path / "work"
+    mine = {"plots/figure_for_the_paper.png": "mine\n", "series/notes.txt": "mine\n",
+            "checkpoints/README": "mine\n"}
+    for rel, text in mine.items():
+        (out / rel).parent.mkdir(parents=True, exist_ok=True)
+        (out / rel).write_text(text)
+    first = run_cli("run", ROCKFALL, "--out", out, "--steps", "4", "--quiet", "--overwrite",
+                    "--set", "output.series_every=2", "--checkpoint-every", "2")
+    assert first.returncode == 0, first.stderr
+    listed = json.loads((out / "manifest.json").read_text())["files"]
+    assert any(n.startswith("series/") for n in listed) and any(n.startswith("checkpoints/") for n in listed)
+    assert not set(mine) & set(listed), sorted(listed)
+    plot = run_cli("plot", out)
+    assert plot.returncode == 0 and (out / "plots" / "energy.png").is_file(), plot.stderr
+    second = run_cli("run", ROCKFALL, "--out", out, "--steps", "2", "--quiet", "--overwrite")
+    assert second.returncode == 0, second.stderr
+    left = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
+    assert left == sorted(["contacts.csv", "final_state.csv", "history.csv", "manifest.json",
+                           "scene.resolved.json", "summary.json", *mine]), left
+    assert all((out / rel).read_text() == text for rel, text in mine.items())
+    assert not set(mine) & set(json.loads((out / "manifest.json").read_text())["files"])
+
+
+def test_the_figures_of_ddaframe_plot_are_outputs_of_the_run_folder():
+    """``OUTPUT_FOLDERS['plots']`` names every figure ``plots.run_figures`` can write (so
+    --overwrite removes them): the names in its source."""
+    import inspect
+    import re
+    from ddaframe import plots
+    from ddaframe.output import OUTPUT_FOLDERS
+    named = set(re.findall(r'out / "([a-z_]+\.png)"', inspect.getsource(plots.run_figures)))
+    assert named and named == set(OUTPUT_FOLDERS["plots"]), named
+
+
 @pytest.mark.parametrize("args, needle", [
     (("validate", "--threads", "abc"), "argument --threads: invalid int value: 'abc'; allowed: a whole number "
                                        "(see ddaframe validate --help)"),
