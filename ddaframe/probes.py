@@ -14,6 +14,8 @@ to one number per probe. Kinds (see ``scene.schema.Probe``):
 * ``contact_duration``: time the pair overlaps, overlap = r_i (1 + eps_i) + r_j (1 + eps_j)
   - |x_j - x_i|, its zero crossings interpolated linearly;
 * ``restitution``: -(relative normal velocity at the end) / (at the start);
+  both NaN (null in summary.json) unless the pair touched and was apart again at the end
+  of the run (a run stopped or shortened before the contact ended has neither);
 * ``arrival_speed``: initial distance of the two discs over the time between the peaks
   of |field| at each (times as for time_of_max);
 * ``energy_balance``: (total energy at the end - at the start) / largest energy seen, the
@@ -65,6 +67,14 @@ def positive_time(t: np.ndarray, y: np.ndarray) -> float:
     a, b = y[:-1][cross], y[1:][cross]
     frac = np.where(pos[:-1][cross], a / (a - b), b / (b - a))    # share of the step that is > 0
     return total + float(np.sum(frac * dt[cross]))
+
+
+def parted(overlap: np.ndarray) -> bool:
+    """Whether a pair whose overlap was sampled as ``overlap`` touched (overlap > 0) and
+    was apart again at the last sample: when its contact duration and restitution are
+    known."""
+    touching = overlap > 0
+    return bool(touching.any() and not touching[-1])
 
 
 class ProbeRecorder:
@@ -200,8 +210,11 @@ class ProbeRecorder:
             return distance / (tb - ta) if tb != ta else float("inf")
         gap = xj - xi
         dist = np.linalg.norm(gap, axis=1)
+        overlap = r[:, i] + r[:, j] - dist
+        if not parted(overlap):       # a contact the run did not see end has no duration
+            return float("nan")       # or restitution yet (a shortened or stopped run)
         if p.kind == "contact_duration":
-            return positive_time(t, r[:, i] + r[:, j] - dist)
+            return positive_time(t, overlap)
         if p.kind == "restitution":
             n = gap / dist[:, None]
             vrel = f[:, j, 4:6] - f[:, i, 4:6]

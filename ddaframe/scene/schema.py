@@ -1129,7 +1129,8 @@ class Probe(StrictModel):
     ``component`` of the resultant contact force on the discs of ``group``, or on ``disc``,
     from the other bodies or only from ``from_group`` / ``from_wall``, reduced by
     ``reduce``); 'contact_duration' (time the pair ``discs`` overlaps); 'restitution'
-    (relative normal speed of ``discs`` after over before); 'arrival_speed' (distance
+    (relative normal speed of ``discs`` after over before; these two are null unless the
+    pair touched and is apart at the end of the run); 'arrival_speed' (distance
     between ``discs`` over the time between the peaks of |``field``| at the two discs);
     'energy_balance' (change of the total energy over the largest energy seen).
     """

@@ -112,6 +112,25 @@ def test_history_carries_the_probe_signals_with_units(tmp_path, capsys):
     assert overlap[0] == pytest.approx(0.0, abs=1e-15) and overlap.max() > 0 and overlap[-1] < 0
 
 
+def test_a_contact_the_run_did_not_see_end_has_no_duration_or_restitution(tmp_path, capsys):
+    """Stopped at step 100 of the collision (the discs still overlap: the contact lasts
+    about 300 steps) or before any step, the contact duration and the restitution are null
+    (they were 0.01 s and -0.50, and at 0 steps 0 and -1.0: the overlap and the relative
+    velocity of the last step taken as the contact's end); the whole run gives both."""
+    probes = {}
+    for steps in ("0", "100", None):
+        out = tmp_path / f"out_{steps}"
+        extra = ("--steps", steps) if steps is not None else ()
+        assert run(capsys, "run", COLLISION, "--out", out, "--quiet", *extra)[0] == 0
+        probes[steps] = json.loads((out / "summary.json").read_text())["probes"]
+        history, _ = read_history(out / "history.csv")
+        if steps == "100":
+            assert history["probe.contact_duration.overlap"][-1] > 0      # still in contact
+    for steps in ("0", "100"):
+        assert probes[steps]["contact_duration"] is None and probes[steps]["restitution"] is None
+    assert probes[None]["contact_duration"] > 0 and 0 < probes[None]["restitution"] <= 1
+
+
 def test_plot_draws_the_figures_of_a_run(tmp_path, capsys):
     out = tmp_path / "out"
     assert run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "60",
