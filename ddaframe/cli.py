@@ -657,8 +657,9 @@ def main(argv=None) -> int:
     from .memory import keep_freed_memory
     keep_freed_memory()        # freed arrays stay in the process for the next step (memory.py)
     try:
+        from . import kernels
+        kernels.check_choice()
         if getattr(args, "threads", None) is not None:
-            from . import kernels
             kernels.set_threads(args.threads)
         # a blow-up is reported by the health checks, in one line (NumericalError below);
         # numpy's floating-point warnings on the way there (overflow, invalid) would print
@@ -675,6 +676,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("ddaframe: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:      # the reader of the output left (ddaframe terms --json | head):
+        import os                # quiet, as a program killed by SIGPIPE (128 + 13); the
+        devnull = os.open(os.devnull, os.O_WRONLY)     # flush at exit goes nowhere
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":

@@ -21,12 +21,16 @@ from __future__ import annotations
 
 import os
 
-from ..errors import DdaError
+from ..errors import DdaError, one_line
 from . import numpy_kernels
 
 
 class ThreadsError(DdaError, ValueError):
     """A thread count that cannot be run."""
+
+
+class BackendError(DdaError, ValueError):
+    """A kernel backend (``DDAFRAME_KERNELS``, ``use``) that is unknown or not installed."""
 
 
 BACKENDS = ("numpy", "numba")
@@ -39,7 +43,7 @@ def _load(name: str):
     if name == "numba":
         from . import numba_kernels      # ImportError when numba is missing
         return numba_kernels
-    raise ValueError(f"DDAFRAME_KERNELS: unknown kernel backend {name!r}; allowed: {', '.join(BACKENDS)}")
+    raise BackendError(f"DDAFRAME_KERNELS: unknown kernel backend {name!r}; allowed: {', '.join(BACKENDS)}")
 
 
 def available() -> list[str]:
@@ -50,6 +54,14 @@ def available() -> list[str]:
     except ImportError:
         pass
     return out
+
+
+def check_choice() -> None:
+    """A BackendError now if ``DDAFRAME_KERNELS`` names no backend (the CLI checks it before
+    any work; importing the backend waits for the first kernel)."""
+    wanted = os.environ.get("DDAFRAME_KERNELS", "").strip().lower()
+    if wanted and wanted not in BACKENDS:
+        _load(wanted)
 
 
 def use(name: str) -> None:
@@ -65,7 +77,12 @@ def active():
     if _active is None:
         wanted = os.environ.get("DDAFRAME_KERNELS", "").strip().lower()
         if wanted:
-            _active = _load(wanted)
+            try:
+                _active = _load(wanted)
+            except ImportError as exc:
+                raise BackendError(f"DDAFRAME_KERNELS: {wanted!r} needs numba, which does not import "
+                                   f"({one_line(exc)}); allowed: numpy, or install numba "
+                                   f"(pip install 'ddaframe[fast]')") from None
         else:
             try:
                 _active = _load("numba")

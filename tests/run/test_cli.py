@@ -643,6 +643,34 @@ def test_overwrite_keeps_the_files_that_were_there_before_the_first_run(tmp_path
     assert "scene.yaml" not in files and "notes.txt" not in files and "log.jsonl" in files
 
 
+def test_a_reader_that_leaves_early_gets_no_traceback():
+    """``ddaframe terms --json | head -1``: the pipe's reader closed before the output is
+    written (here before it starts: the same every time) ends the command quietly with the
+    status of a program killed by SIGPIPE (it was a BrokenPipeError traceback, status 1)."""
+    import subprocess
+    import sys
+    proc = subprocess.Popen([sys.executable, "-m", "ddaframe", "terms", "--json"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    proc.stdout.close()
+    err = proc.stderr.read()
+    assert proc.wait(timeout=60) == 141 and err == "", err
+
+
+def test_an_unknown_kernel_backend_is_a_one_line_input_error(tmp_path):
+    """DDAFRAME_KERNELS=bogus: exit 2, one line naming the variable, the value and the
+    backends, nothing written (it was a ValueError traceback, status 1)."""
+    import os
+    import subprocess
+    import sys
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "ddaframe", "run", ROCKFALL, "--out", str(out), "--quiet"],
+                          capture_output=True, text=True, timeout=60,
+                          env={**os.environ, "DDAFRAME_KERNELS": "bogus"})
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "DDAFRAME_KERNELS" in proc.stderr and "'bogus'" in proc.stderr and "numpy, numba" in proc.stderr
+    assert not out.exists()
+
+
 def test_overwrite_keeps_the_users_files_in_folders_named_as_outputs(tmp_path):
     """A scene folder with the user's own plots/, series/ and checkpoints/ files, run into
     with --overwrite (a series, checkpoints, then ``ddaframe plot``'s figures) and again:
