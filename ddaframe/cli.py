@@ -6,6 +6,7 @@ writing nothing; a numerical failure exits 3.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -129,6 +130,10 @@ def cmd_resume(args) -> int:
     from .model import Model
     out = Path(args.dir)
     _check_run_args(args)
+    if _finished_run(out):       # its outputs stay as they are (a run killed after the
+        if not args.quiet:       # checkpoint of its last step has no manifest: resumed, it
+            print(f"{out}: the run finished; nothing to resume")      # writes its outputs)
+        return 0
     found = checkpoint.latest(out / "checkpoints")
     if found is None:
         raise_input(f"resume: no complete checkpoint in {out / 'checkpoints'}; allowed: the output "
@@ -143,6 +148,15 @@ def cmd_resume(args) -> int:
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
     return _execute(model, out, args, scene_path, resumed=True, probes=probes)
+
+
+def _finished_run(out: Path) -> bool:
+    """Whether the manifest in ``out`` says its run finished (written last, so a run
+    interrupted or stopped has none, or one that says otherwise)."""
+    try:
+        return json.loads((out / "manifest.json").read_text()).get("finished") is True
+    except (OSError, ValueError, AttributeError):
+        return False
 
 
 def _check_run_args(args) -> None:
@@ -238,10 +252,10 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
         stop.args = (f"{stop}; its outputs are in {out}",)
         raise stop
     if not args.quiet:
-        steps, wall = model.step_count, outcome.wall_s
-        per = f", {1e3 * wall / steps:.2f} ms/step" if steps else ""
-        print(f"done: {steps} steps, t = {model.time:.6g} s, {model.state.count} discs, "
-              f"wall {wall:.2f} s{per}; outputs in {out}")
+        per_step = outcome.summary["s_per_step"]       # (after a resume: of the steps it took)
+        per = f", {1e3 * per_step:.2f} ms/step" if per_step is not None else ""
+        print(f"done: {model.step_count} steps, t = {model.time:.6g} s, {model.state.count} discs, "
+              f"wall {outcome.wall_s:.2f} s{per}; outputs in {out}")
     return 0
 
 

@@ -86,6 +86,7 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
         from .series import SeriesWriter
         series = SeriesWriter(out, model, _kept_through(model, spec.series_every) if resumed else None)
     checkpoints = out / "checkpoints"
+    first_step = model.step_count          # a resumed run's wall time covers its steps from here
     signals = StopOnSignals(active=handle_signals)
     stop = signalled = None
 
@@ -137,10 +138,11 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
         output.write_final_state(model, out / "final_state.csv")
         output.write_contacts(model, out / "contacts.csv")
     output.write_json(out / "scene.resolved.json", model.scene.raw)
-    steps = model.step_count
+    steps, taken = model.step_count, model.step_count - first_step
     summary = {"scene": str(scene_path), "discs": model.state.count,
                "steps": steps, "time": model.time, "wall_s": wall,
-               "s_per_step": wall / steps if steps else None, "terms": model.active_terms,
+               "s_per_step": wall / taken if taken else None,
+               "resumed_from_step": first_step if resumed else None, "terms": model.active_terms,
                "stepping": model.stepper.counts() if model.stepper is not None else None,
                "phases_s": dict(model.times.seconds), "kernels": kernels.name(), "threads": kernels.threads(),
                "solver": model.scene.solver.name, "energy": model.energy(),

@@ -227,3 +227,36 @@ def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited)
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before     # nothing written
     path.write_text(SCENE_FILES[edited][0])     # as the run read it: the resume goes on
     assert run_cli("resume", out, "--quiet").returncode == 0
+
+
+def test_a_resumed_runs_time_per_step_is_of_the_steps_it_took(tmp_path):
+    """Resumed from its checkpoint of step 200 of 300, a run's summary says so
+    (``resumed_from_step``) and its seconds per step are its wall time over the 100 steps
+    it took (they were over all 300: a third of the real cost per step)."""
+    out = tmp_path / "out"
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", "300", "--quiet", "--checkpoint-every", "100")
+    assert proc.returncode == 0, proc.stderr
+    straight = json.loads((out / "summary.json").read_text())
+    assert straight["resumed_from_step"] is None
+    assert straight["s_per_step"] == straight["wall_s"] / 300
+    for name in ("manifest.json", "summary.json", "checkpoints/step_000000300.json",
+                 "checkpoints/step_000000300.npz"):
+        (out / name).unlink()                  # as if killed before the last checkpoint
+    resumed = run_cli("resume", out, "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["steps"] == 300 and summary["resumed_from_step"] == 200
+    assert summary["s_per_step"] == summary["wall_s"] / 100
+
+
+def test_resuming_a_finished_run_leaves_its_outputs(tmp_path):
+    """A finished run (its manifest says so) resumed: exit 0, one line that there is
+    nothing to resume, and every output as it was (summary.json and the manifest were
+    written again, with the timing of a resume that took no step)."""
+    out = tmp_path / "out"
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", "200", "--checkpoint-every", "100", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    resumed = run_cli("resume", out)
+    assert resumed.returncode == 0 and resumed.stdout == f"{out}: the run finished; nothing to resume\n", resumed
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
