@@ -15,17 +15,53 @@ import yaml
 from ..errors import SceneError
 
 
+def null_is_a_value(path: str) -> bool:
+    """Whether null at the dotted ``path`` is a value of its own, not the key's default:
+    a field of the schema that takes null and has another default (the health limits:
+    null = not checked). There a change to None sets null; elsewhere it deletes the key,
+    so that the default applies (null is no value of theirs)."""
+    import typing
+
+    from pydantic import BaseModel
+
+    from .schema import Scene
+
+    def models(annotation):
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            yield annotation
+        for arg in typing.get_args(annotation):
+            yield from models(arg)
+
+    def takes_none(annotation) -> bool:
+        return annotation is type(None) or any(takes_none(a) for a in typing.get_args(annotation))
+
+    parts, level = path.split("."), [Scene]
+    for k, part in enumerate(parts):
+        found = [m.model_fields[part] for m in level if part in m.model_fields]
+        if not found:              # a list index or a mapping's own key (materials.NAME):
+            continue               # the models below are those of this level
+        field = found[0]
+        if k == len(parts) - 1:
+            return (not field.is_required() and field.default is not None
+                    and takes_none(field.annotation))
+        level = list(models(field.annotation))
+        if not level:
+            return False
+    return False
+
+
 def with_changes(scene: dict, changes: dict) -> dict:
     """A deep copy of ``scene`` with ``changes`` applied; keys are dotted paths
     ("contact.normal.stiffness", "materials.medium.young", "discs.0.radius"), list items
-    by index; a value None deletes the key."""
+    by index; a value None deletes the key (the default applies), or sets null where null
+    is a value of its own (``null_is_a_value``: a health limit not checked)."""
     out = copy.deepcopy(scene)
     for path, value in changes.items():
         *head, last = path.split(".")
         node = out
         for k in head:
             node = node[int(k)] if isinstance(node, list) else node.setdefault(k, {})
-        if value is None:
+        if value is None and not null_is_a_value(path):
             node.pop(last, None)
         elif isinstance(node, list):
             node[int(last)] = value
@@ -38,7 +74,8 @@ def parse_assignment(text: str, option: str = "--set") -> tuple[str, Any]:
     """``"contact.normal.stiffness=1e7"`` -> ``("contact.normal.stiffness", 1e7)``.
 
     The value is read as YAML, as in a scene file (``1e7`` is a number, ``[0, -9.8]`` a
-    list, ``null`` deletes the key, ``'1'`` a string)."""
+    list, ``'1'`` a string; ``null`` deletes the key, so that its default applies, except
+    where null is a value of its own: ``null_is_a_value``)."""
     from .loader import _parse
     path, sep, raw = text.partition("=")
     path = path.strip()
@@ -112,7 +149,7 @@ def apply_assignments(scene: dict, assignments: list[tuple[str, Any]],
                     node = node[int(k)]
             elif isinstance(node, dict):
                 if is_last:
-                    if value is None:
+                    if value is None and not null_is_a_value(path):
                         node.pop(k, None)
                     else:
                         node[k] = value

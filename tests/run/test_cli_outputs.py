@@ -43,6 +43,38 @@ def test_set_changes_the_scene_and_the_resolved_scene_says_so(tmp_path, capsys):
     np.testing.assert_array_equal(final, model.state.position)
 
 
+def test_set_null_turns_a_health_check_off_and_elsewhere_gives_the_default(tmp_path, capsys):
+    """``--set health.max_initial_overlap=null`` is null as in a scene file (not checked):
+    overlapping discs run (it deleted the key, and the default 0.01 refused them); null for
+    a key whose null is no value of its own (output.every) still gives the default."""
+    out = tmp_path / "out"
+    overlap = ("--set", "discs.1.center=[0.5, 0]")
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "2", *overlap)
+    assert code == 2 and "health.max_initial_overlap" in err and not out.exists()
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "2", *overlap,
+                       "--set", "health.max_initial_overlap=null", "--set", "health.max_penetration_ratio=null",
+                       "--set", "output.every=null")
+    assert code == 0, err
+    resolved = json.loads((out / "scene.resolved.json").read_text())
+    assert resolved["health"]["max_initial_overlap"] is None and resolved["health"]["max_penetration_ratio"] is None
+    assert resolved["output"]["every"] == 1
+
+
+def test_only_the_health_limits_take_null_as_a_value_of_their_own():
+    """``null_is_a_value`` read from the schema: the fields that take null and have another
+    default. Any field added with that property gets null from --set and sweeps too."""
+    import typing
+    from ddaframe.scene import schema
+    from ddaframe.scene.overrides import null_is_a_value
+    names = {"health." + n for n, f in schema.Health.model_fields.items()
+             if f.default is not None and type(None) in typing.get_args(f.annotation)}
+    assert names == {"health.max_penetration_ratio", "health.max_energy_growth", "health.max_backward_error",
+                     "health.max_initial_overlap"}
+    assert all(null_is_a_value(n) for n in names)
+    assert not any(null_is_a_value(n) for n in ("health.step_cuts", "output.every", "time.steps",
+                                                 "discs.0.velocity", "materials.sand.young", "health"))
+
+
 @pytest.mark.parametrize("assignment, words", [
     ("contact.normal.stiffness", ["expected key.path=value"]),
     ("contact.normal.stiffness=", ["no value after '='"]),
