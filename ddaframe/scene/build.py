@@ -70,13 +70,28 @@ def build_scene_from_file(path: str | Path, assignments=()) -> ResolvedScene:
     assignments = as_pairs(assignments)
     data, lines = load_yaml(path)
     if assignments:
-        data = apply_assignments(data, assignments)
         changed = [tuple(int(k) if k.isdigit() else k for k in p.split("."))
                    for p, _ in assignments]
+        # the mappings a change makes (materials.new of materials.new.density=1) came from it too
+        made = {c[:end] for c in changed for end in range(1, len(c)) if not _in_data(data, c[:end])}
+        data = apply_assignments(data, assignments)
         lines = {key: line for key, line in lines.items()
                  if not any(key[:len(c)] == c for c in changed)}
-        lines.update({c: "from --set" for c in changed})     # errors there name the option
+        lines.update({c: "from --set" for c in [*changed, *made]})     # errors there name the option
     return build_scene(data, source=Path(path), lines=lines)
+
+
+def _in_data(data, path: tuple) -> bool:
+    """Whether the key path (names and list indices) is in the scene mapping ``data``."""
+    node = data
+    for part in path:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        else:
+            return False
+    return True
 
 
 def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = None) -> ResolvedScene:

@@ -84,6 +84,8 @@ def test_only_the_health_limits_take_null_as_a_value_of_their_own():
     ("time.dt.value=1", ["time.dt is 0.0001", "no key 'value'"]),
     ("contact.normal.stifness=1e4", ["contact.normal.stifness", "stiffness"]),
     ("contact.normal.stiffness=-5", ["contact.normal.stiffness (from --set)", "-5"]),
+    # a key of a mapping the change made (it was named with the line of the scene's materials:)
+    ("materials.new.density=1", ["materials.new.young (from --set)", "required key is missing"]),
     ("discs.0.velocity=[1, ", ["not valid YAML"]),
 ])
 def test_bad_set_is_one_line_and_writes_nothing(tmp_path, capsys, assignment, words):
