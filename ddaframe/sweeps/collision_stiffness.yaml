@@ -1,7 +1,9 @@
 # Two-disc collision over contact stiffness x impact speed (12 runs of 500 steps).
 #   ddaframe sweep ddaframe/sweeps/collision_stiffness.yaml --workers 2
-# The contact of the linear spring lasts about pi sqrt(m_eff / k) whatever the speed
-# (0.043 s at k = 5e3 down to 0.015 s at k = 4e4, all within the 0.05 s simulated), and the
+# The contact of the linear spring lasts the same time whatever the speed: 0.042 s at
+# k = 5e3 down to 0.020 s at k = 4e4 (docs/sweeps.md), all within the 0.05 s simulated, a
+# little longer than pi sqrt(m_eff / k) of rigid discs (0.039 and 0.014 s: the discs'
+# breathing, their strain unknown, takes part, the more so the stiffer the spring), and the
 # restitution (the share of the energy left in the discs' breathing) depends on k only.
 # docs/sweeps.md explains every key.
 
