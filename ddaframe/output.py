@@ -177,7 +177,7 @@ OUTPUT_FOLDERS = {"series": ("*.vtu", "legend.json"),
 
 
 def _folder_outputs(folder: Path) -> set[Path]:
-    """The files ddaframe wrote in ``folder``, one of ``OUTPUT_FOLDERS`` (``OUTPUT_FOLDERS``)."""
+    """The files in ``folder`` (a folder of ``OUTPUT_FOLDERS``) that match its patterns."""
     return {p for pattern in OUTPUT_FOLDERS[folder.name] for p in folder.glob(pattern) if p.is_file()}
 
 
