@@ -22,10 +22,11 @@ from .worker import _finished_before, _jsonable, _lookup
 
 #: first parts of a ``collect`` path: the keys of summary.json (``runner.run_to_directory``)
 SUMMARY_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "energy", "probes", "stopped",
-                "phases_s", "stepping", "terms", "kernels", "threads", "solver", "scene", "unsettled_steps")
+                "phases_s", "stepping", "terms", "kernels", "threads", "solver", "scene", "unsettled_steps",
+                "resumed_from_step")
 #: summary keys holding one value (a path may not go below them; terms: the list of names)
 _SCALAR_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "terms", "kernels", "threads", "solver",
-                "scene", "unsettled_steps")
+                "scene", "unsettled_steps", "resumed_from_step")
 _STOPPED_KEYS = ("message", "step", "check", "value", "limit", "discs", "signal")
 #: the keys below the summary's mappings of fixed names (stepping: empty for fixed steps)
 _NAMED_KEYS = {"stopped": _STOPPED_KEYS, "phases_s": PHASES, "stepping": COUNT_KEYS}

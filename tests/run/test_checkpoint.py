@@ -216,7 +216,7 @@ def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited)
     out = tmp_path / "out"
     proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "20", "--quiet")
     assert proc.returncode == 0, proc.stderr
-    for last in (out / "checkpoints").glob(f"step_{40:09d}.*"):
+    for last in [*(out / "checkpoints").glob(f"step_{40:09d}.*"), out / "manifest.json"]:
         last.unlink()                           # as if killed before the end: resume from step 20
     before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
     path = tmp_path / edited

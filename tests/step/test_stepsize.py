@@ -214,6 +214,7 @@ def test_resume_from_a_checkpoint_writes_the_same_history(tmp_path):
         later.unlink()
         later.with_suffix(".npz").unlink()
     (resumed / "final_state.csv").unlink()
+    (resumed / "manifest.json").unlink()          # (killed: no manifest, which is written last)
     again = run_cli("resume", str(resumed), "--quiet")
     assert again.returncode == 0, again.stderr
     for name in ("history.csv", "final_state.csv"):
