@@ -90,6 +90,20 @@ def loaded(modules: set[str], package: str) -> bool:
     return any(m == package or m.startswith(package + ".") for m in modules)
 
 
+def pool_threads() -> int:
+    """The size of numba's thread pool, for a test that compares thread counts; a skip, with
+    its reason, where the pool has one thread (NUMBA_NUM_THREADS=1, or one core): every
+    count would be 1, and a run compared with itself cannot fail. CI's machines have 2
+    cores, so the comparisons run there."""
+    import pytest
+    from ddaframe.kernels import numba_kernels
+    pool = numba_kernels.pool_size()
+    if pool < 2:
+        pytest.skip("numba's pool has one thread (NUMBA_NUM_THREADS=1 or one core): no second "
+                    "thread count to compare")
+    return pool
+
+
 def run_cli(*args, cwd=None, timeout: float = 60) -> subprocess.CompletedProcess:
     """Run ``python -m ddaframe ARGS`` in a real child process."""
     return subprocess.run([sys.executable, "-m", "ddaframe", *map(str, args)],

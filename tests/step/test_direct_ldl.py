@@ -19,7 +19,7 @@ from ddaframe.solvers import LDL_BACKWARD_ERROR, DirectSolver
 from ddaframe.system import LocalBlocks, StepSystem
 from ddaframe.testing import random_pairs
 
-pytest.importorskip("qdldl")
+import qdldl  # noqa: E402,F401  (in the test extra: a missing one fails, not skips)
 EPS = np.finfo(float).eps
 
 

@@ -55,5 +55,8 @@ def test_it_finishes_the_stiff_impacts_where_trapezoidal_gains_energy(params, dt
         stability.scenes.model(stability.scene("impact", "trapezoidal", dt, **params)).run()
     record = stability.run_case("impact", integrator, dt, diagnose=False, **params)
     assert record["finished"] and record["stable"], record["message"]
-    assert record["max_energy_growth"] <= 1e-6
+    # generalized_alpha dissipates (measured growths -0.17 and -0.37: never above the start);
+    # conserving balances up to Newton's stopping gradient, 1e-8 of the energy (the bound
+    # test_conserving.py derives; measured 4.1e-10 and 1.9e-10)
+    assert record["max_energy_growth"] <= (0.0 if integrator == "generalized_alpha" else 1e-8)
     assert math.isfinite(record["max_penetration_ratio"])

@@ -8,7 +8,7 @@ import pytest
 
 from ddaframe.kernels import numpy_kernels as ref
 
-nb = pytest.importorskip("ddaframe.kernels.numba_kernels")
+from ddaframe.kernels import numba_kernels as nb  # (numba is in the test extra: fails, not skips)
 
 
 @pytest.mark.parametrize("seed", range(5))

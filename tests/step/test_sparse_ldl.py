@@ -23,8 +23,7 @@ from ddaframe.assembly import BlockPattern
 from ddaframe.solvers import LDL_BACKWARD_ERROR, DirectSolver
 from ddaframe.system import Frame, LocalBlocks, StepSystem
 
-pytest.importorskip("numba")
-pytest.importorskip("qdldl")
+import qdldl  # noqa: E402,F401  (the test extra has numba and qdldl: a missing one fails, not skips)
 from ddaframe import sparse_ldl  # noqa: E402  (needs numba)
 
 EPS = np.finfo(float).eps

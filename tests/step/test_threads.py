@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import run_cli, small_scene, write_scene
+from conftest import pool_threads, run_cli, small_scene, write_scene
 from ddaframe import kernels
 from ddaframe.contact.geometry import contact_geometry
 from ddaframe.contact.topology import PairTopology
@@ -121,7 +121,7 @@ def test_block_reductions_are_the_same_for_every_thread_count():
     vecs = [rng.normal(0, 1, n) for _ in range(5)]
     vecs[4] = np.abs(vecs[4])
     out = {}
-    for t in sorted({1, numba_kernels.pool_size()}):
+    for t in (1, pool_threads()):
         kernels.set_threads(t)
         v = [a.copy() for a in vecs]
         rr = numba_kernels.cg_update(v[0], v[1], v[2], v[3], v[4], 0.3)
@@ -149,7 +149,7 @@ def test_the_disc_updates_are_the_same_on_the_pool():
     d, v0, a0 = (rng.normal(0, 1, (n, 4)) for _ in range(3))
     start = (rng.normal(0, 1, (n, 2)), rng.normal(0, 1, n), rng.normal(0, 1, n))
     out = {}
-    for t in sorted({1, numba_kernels.pool_size()}):
+    for t in (1, pool_threads()):
         kernels.set_threads(t)
         discs = tuple(x.copy() for x in start)
         numba_kernels.advance_discs(*discs, d, 0.05)
@@ -172,8 +172,8 @@ def _end_state(threads: int, parts, monkeypatch) -> np.ndarray:
 
 
 def test_a_trajectory_is_the_same_to_the_bit_on_the_pool(monkeypatch):
+    pool = pool_threads()
     one = _end_state(1, None, monkeypatch)
-    pool = numba_kernels.pool_size()
     np.testing.assert_array_equal(_end_state(pool, 3, monkeypatch), one)
 
 
@@ -228,7 +228,10 @@ def test_a_small_scene_does_not_start_the_pool():
             "from ddaframe.model import Model; from ddaframe_validation.bench.scene import rockfall_scene; "
             "kernels.use('numba'); kernels.set_threads(nk.pool_size()); "
             "Model.from_dict(rockfall_scene(300, 5)).run(); print(nk._pool_threads)")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    # (a pool of 2 whatever the machine: with one thread no loop would go to the pool anyway)
+    import os
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "NUMBA_NUM_THREADS": "2"})
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().splitlines()[-1] == "0"
 
@@ -360,7 +363,7 @@ def test_the_disc_passes_on_the_pool_are_numpys():
     n = numba_kernels.PARALLEL_ENTRIES // 4 + 7
     mass, rate, accel = rng.uniform(1, 2, (n, 4)), rng.normal(0, 1, (n, 4)), rng.normal(0, 1, (n, 4))
     kernels.use("numba")
-    for t in sorted({1, numba_kernels.pool_size()}):
+    for t in (1, pool_threads()):
         kernels.set_threads(t)
         for c_accel in (None, 0.75):
             np.testing.assert_array_equal(numba_kernels.inertia_loads(mass, rate, accel, 2e4, c_accel),
