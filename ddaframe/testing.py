@@ -249,8 +249,10 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
         kernels.active().count_changes(c.flips, changed)     # as the contact stage counts
         if issubclass(cls, NormalLaw):
             inputs = term.pass_on(ctx, inputs)
-    else:
-        return          # still changing with every contact's lock: the round cap would end it
+    else:     # every contact changes a bounded number of times once locked (§6.2)
+        raise AssertionError(f"{cls.name}: judge() still changes states after 10 rounds with the "
+                             f"chattering lock (Contacts.LOCK_AFTER); the open-close iteration "
+                             f"would end at its cap")
     term.commit(ctx, d, inputs)
     c.state.commit()
     if issubclass(cls, NormalLaw):

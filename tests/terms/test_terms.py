@@ -149,26 +149,89 @@ def test_a_term_cannot_declare_a_non_symmetric_k():
         register(Declared)
 
 
-def test_harness_rejects_unbalanced_contact():
+def _quadratic_law(name: str, k0: np.ndarray, f0: np.ndarray, loads=None, **flags):
+    """A contact law of energy Pi = -f0.D + 1/2 D.k0.D on every contact (8 local unknowns):
+    its K and F are those of its energy, so the harness's energy checks pass, and the one
+    property ``k0``, ``f0`` or ``loads`` breaks is the only check that can fail."""
     from ddaframe.terms.contact_terms import NormalContact
 
-    class OneSided(NormalContact):
-        """Normal contact whose force acts on the first disc only. Pi K F."""
-        name = "one_sided_for_test"
+    class Quadratic(NormalContact):
+        """Pi = -f0.D + 1/2 D.k0.D. Pi K F."""
 
         def blocks(self, ctx, inputs):
-            k, f = super().blocks(ctx, inputs)
-            f = f.copy()
-            f[:, 4:] = 0.0
-            return k, f
+            m = ctx.contacts.count
+            return np.broadcast_to(k0, (m, 8, 8)).copy(), np.broadcast_to(f0, (m, 8)).copy()
 
         def energy(self, ctx, d, inputs):
-            d = d.copy()
-            d[:, 4:] = 0.0
-            return super().energy(ctx, d, inputs)
+            return -d @ f0 + 0.5 * np.einsum("ni,ij,nj->n", d, k0, d)
 
-    with pytest.raises(AssertionError):
-        check_term(OneSided, 1)
+        def loads(self, ctx, inputs):
+            return np.broadcast_to(f0 if loads is None else loads, (ctx.contacts.count, 8)).copy()
+
+        def commit(self, ctx, d, inputs):
+            super().commit(ctx, d, inputs)
+            self.committed = d
+
+        def stored_energy(self, ctx):             # its energy at the committed increments
+            return self.energy(ctx, self.committed, None)
+
+    Quadratic.name = name
+    Quadratic.objective = False         # (normal_contact's is True)
+    for key, value in flags.items():
+        setattr(Quadratic, key, value)
+    return Quadratic
+
+
+def _unit(*entries):
+    v = np.zeros(8)
+    for index, value in entries:
+        v[index] = value
+    return v
+
+
+@pytest.mark.parametrize("case, k0, f0, loads, flags, message", [
+    # a force on disc i alone (no reaction on j)
+    ("unbalanced", np.zeros((8, 8)), _unit((0, 2.0)), None, {}, "contact forces do not balance"),
+    # a spring from disc i's x translation to the ground
+    ("tethered", np.outer(_unit((0, 1.0)), _unit((0, 1.0))) * 3.0, np.zeros(8), None, {},
+     r"K does not annihilate a uniform translation"),
+    # a spring on disc i's rotation, declared objective
+    ("turning", np.outer(_unit((2, 1.0)), _unit((2, 1.0))) * 3.0, np.zeros(8), None, {"objective": True},
+     "rigid motion changes the energy"),
+    # a negative spring between the discs' x translations, declared positive semidefinite
+    ("negative", -3.0 * np.outer(_unit((0, 1.0), (4, -1.0)), _unit((0, 1.0), (4, -1.0))), np.zeros(8), None,
+     {}, "K is not positive semidefinite"),
+    # balanced forces, but loads() (the stage's start forces) gives none of them
+    ("forgetful", np.zeros((8, 8)), _unit((0, 2.0), (4, -2.0)), np.zeros(8), {},
+     r"loads\(\) differs from the F of blocks\(\)"),
+])
+def test_the_harness_catches_each_broken_property(case, k0, f0, loads, flags, message):
+    """Each law has its K and F from its energy and breaks one property; the harness names
+    that one (an earlier test's one-sided law tripped the energy check instead, so a
+    harness without the balance, translation, objectivity, definiteness or loads checks
+    passed the suite). The same law without the fault passes every check."""
+    law = _quadratic_law(f"{case}_for_test", k0, f0, loads, **flags)
+    with pytest.raises(AssertionError, match=message):
+        check_term(law, 1)
+    fine = _quadratic_law(f"{case}_fixed_for_test", np.zeros((8, 8)), np.zeros(8), **flags)
+    check_term(fine, 1)
+
+
+def test_the_harness_refuses_a_judgement_that_never_settles():
+    """A law whose judge reports a change at every round, lock or not, is refused (the
+    harness returned without checking its commit, so such a law passed)."""
+    from ddaframe.terms.contact_terms import NormalContact
+
+    class Restless(NormalContact):
+        """normal_contact whose judgement never settles. Pi K F as normal_contact."""
+        name = "restless_for_test"
+
+        def judge(self, ctx, d, inputs):
+            super().judge(ctx, d, inputs)
+            return np.ones(ctx.contacts.count, dtype=bool)
+
+    with pytest.raises(AssertionError, match="still changes states after 10 rounds"):
+        check_term(Restless, 1)
 
 
 def test_mass_matrix_is_the_integral_of_TtT():
