@@ -26,6 +26,10 @@ def _gas(seed: int, n: int = 60, skin: float | None = 0.05) -> dict:
 
 
 def test_the_list_holds_every_pair_within_the_search_distance():
+    """The step's list holds every pair within the search distance (from scratch, with the
+    stage's own margin) and, checked without that margin, every pair that overlaps at the
+    end of the step (all n (n - 1) / 2 pairs tested): a margin too small for the step's
+    motion would miss those."""
     for seed in range(3):
         m = Model.from_dict(_gas(seed))
         stage = m.contact_stage
@@ -37,11 +41,32 @@ def test_the_list_holds_every_pair_within_the_search_distance():
             m.step()
             listed = set(stage.current.topology.keys.tolist())
             assert set((i * s.count + j).tolist()) <= listed
+            i, j = _brute_force(s.position, s.current_radius, 0.0)           # overlapping now
+            assert set((i * s.count + j).tolist()) <= listed, "a pair closed that the step did not list"
             touched |= set(stage.current.topology.keys[stage.closed].tolist())
         assert len(touched) >= 20, "the discs must collide"          # measured 30 to 45 pairs
         # measured 29 to 31 builds in 120 steps: the skin (0.05) lasts a few steps at up to
         # 5 m/s (5 mm a step); every step (120) would mean the list is never kept, 1 never rebuilt
         assert 1 < stage.verlet.builds < 120, "the list must be kept between rebuilds, and rebuilt"
+
+
+def test_without_a_skin_the_search_distance_alone_finds_every_pair_that_closes():
+    """Skin 0: the list is rebuilt each step with the search distance alone, which must
+    cover the step's motion; every pair overlapping at the end of a step (all pairs tested)
+    was in its list (with the margin less its 4 dt v_max share, some were not)."""
+    for seed in range(3):
+        m = Model.from_dict(_gas(seed, skin=0.0))
+        stage, closing = m.contact_stage, 0
+        for _ in range(60):
+            s = m.state
+            i0, j0 = _brute_force(s.position, s.current_radius, 0.0)
+            m.step()
+            listed = set(stage.current.topology.keys.tolist())
+            i, j = _brute_force(s.position, s.current_radius, 0.0)
+            now = set((i * s.count + j).tolist())
+            assert now <= listed, sorted(now - listed)
+            closing += len(now - set((i0 * s.count + j0).tolist()))
+        assert closing >= 10, "pairs must close within the steps"        # (the case under test)
 
 
 def test_skin_zero_rebuilds_every_step_and_gives_the_same_contacts():
