@@ -24,6 +24,9 @@ from . import rockfall, scenes, wave
 FILE = Path(__file__).resolve().parent / "convergence.json"
 DT = 1.0e-4
 REDUCED_STEPS = 100          # rockfall Case 2 cut to 10 ms
+#: the observed order above which |q(dt) - q(dt/2)| is of the order of q(dt)'s own error,
+#: so that the fast validation tests may assert q(dt) within it (tests/validation)
+MIN_TESTED_ORDER = 0.5
 
 
 def wave_quantities(dt: float) -> dict:

@@ -84,8 +84,10 @@ def convergence_section() -> str:
     for case, table in study["cases"].items():
         for q, r in table.items():
             order = "-" if r["order"] is None else f"{r['order']:.2f}"
+            tested = r["order"] is not None and r["order"] > convergence.MIN_TESTED_ORDER
             rows.append((f"`{case}`", f"`{q}`", g(r["dt"], 6), g(r["dt/2"], 6), g(r["dt/4"], 6), order,
-                         f"{g(r['tol'], 3)} ({100 * r['tol'] / abs(r['dt']):.2f} %)"))
+                         f"{g(r['tol'], 3)} ({100 * r['tol'] / abs(r['dt']):.2f} %)" if tested else
+                         f"none (the change: {g(r['tol'], 3)})"))
     return md_table(("case", "quantity", "dt = 1e-4", "dt/2", "dt/4", "observed order", "test tolerance"), rows)
 
 
@@ -322,9 +324,11 @@ Reading the tables:
 to 10 ms at dt, dt/2 and dt/4. The fast validation tests (`tests/validation/test_validation.py`)
 assert the dt = 1e-4 numbers within tol = |q(dt) - q(dt/2)|, the change that halving the
 paper's step makes. Most quantities converge at first order, as the paper's scheme
-(Newmark beta = 1/2, gamma = 1) should; the peak strain of the top disc under the rock is
-not yet in the asymptotic range (contact events), so its tolerance is only the measured
-change.
+(Newmark beta = 1/2, gamma = 1) should. The tests assert a quantity only where the observed
+order is above {convergence.MIN_TESTED_ORDER}, so that |q(dt) - q(dt/2)| is of the order of q(dt)'s own error: the peak
+strain of the top disc under the rock is not yet in the asymptotic range (contact events;
+its changes grow as dt halves), so its |q(dt) - q(dt/2)| bounds nothing and no test
+asserts it.
 
 {convergence_section()}
 

@@ -16,8 +16,14 @@ STUDY = convergence.load()
 
 
 def check_against_study(case: str, measured: dict):
-    for q, row in STUDY["cases"][case].items():
-        assert abs(measured[q] - row["dt"]) <= row["tol"], (q, measured[q], row)
+    """Each measured quantity within |q(dt) - q(dt/2)| of the study's q(dt); only for a
+    quantity the study saw converge (order above ``MIN_TESTED_ORDER``: the difference is
+    then of the order of q(dt)'s own error)."""
+    for q, value in measured.items():
+        row = STUDY["cases"][case][q]
+        assert row["order"] > convergence.MIN_TESTED_ORDER, (f"{case} {q}: the study measured order {row['order']:.2f}, so "
+                                    f"|q(dt) - q(dt/2)| is no discretisation error to test against")
+        assert abs(value - row["dt"]) <= row["tol"], (q, value, row)
 
 
 def test_wave_1d_basic_case_reproduces_within_discretisation_error():
@@ -35,9 +41,11 @@ def test_wave_1d_basic_case_reproduces_within_discretisation_error():
 def test_rockfall_case2_first_10ms_reproduces_within_discretisation_error():
     r = rockfall.run(convergence.rockfall_reduced_scene(), 2)
     assert r.steps == convergence.REDUCED_STEPS
+    # (not the top disc's peak strain: it does not converge at these steps, order -0.11 in
+    # the study, -0.0547, -0.0553, -0.0559 at dt, dt/2, dt/4, so its |q(dt) - q(dt/2)| of
+    # 1.1 % bounds nothing; docs/validation.md reports it)
     check_against_study("rockfall_case2_10ms", {"settlement_10ms": r.settlement,
-                                                "rock_force_peak": float(r.rock_force.max()),
-                                                "top_strain_peak": float(r.column_peak_strain[-1])})
+                                                "rock_force_peak": float(r.rock_force.max())})
 
 
 def test_wave_speed_and_strain_grow_with_the_contact_spring():
