@@ -51,7 +51,11 @@ def test_killed_and_resumed_run_equals_the_straight_run(straight, tmp_path):
     while not mark.is_file() and time.time() < deadline:
         time.sleep(0.01)
     assert mark.is_file(), "the checkpoint at step N was not written"
-    time.sleep(random.uniform(0.0, 0.3))          # a random moment after the checkpoint
+    # a moment after the checkpoint within the first half of the run's last N steps, as long
+    # as the straight run took for them (seeded: the same moment every time; a fixed delay
+    # would have outlasted the steps on a faster machine)
+    per_step = json.loads((straight / "summary.json").read_text())["s_per_step"]
+    time.sleep(random.Random(N).uniform(0.0, 0.5) * N * per_step)
     proc.send_signal(signal.SIGKILL)
     proc.communicate(timeout=60)
     assert proc.returncode == -signal.SIGKILL, "the run must be killed before it finishes"
