@@ -455,8 +455,9 @@ def cmd_pack(args) -> int:
         progress.close(model)
     if not result.settled:
         if result.kinetic_fraction > args.kinetic_fraction:
+            held = packing.kinetic_holders(model)
             why = (f"kinetic fraction {result.kinetic_fraction:.3g} > --kinetic-fraction "
-                   f"{args.kinetic_fraction:g}")
+                   f"{args.kinetic_fraction:g}" + (f" ({held})" if held else ""))
         else:       # within the fraction, but too few steps to judge
             why = (f"kinetic fraction {result.kinetic_fraction:.3g} is within --kinetic-fraction "
                    f"{args.kinetic_fraction:g}, but settling is judged from step {packing.SETTLE_MIN_STEPS} "

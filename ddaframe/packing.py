@@ -830,6 +830,33 @@ def deposit(model, kinetic_fraction: float = 1e-3, max_steps: int | None = None,
     return Deposit(steps, kinetic, peak, peak_step, settled, time.perf_counter() - t0)
 
 
+def kinetic_holders(model, share: float = 0.9, most: int = 10) -> str | None:
+    """Where the kinetic energy is when a few discs hold it (for the message of a deposit
+    that did not settle): the smallest set of discs holding ``share`` of it, if it has at
+    most ``most`` discs, with their mode (translation, rotation, strain) when one holds
+    most of theirs; else None. E.g. wall discs held by fixed springs at their centres that
+    keep turning (docs/packings.md)."""
+    s = model.state
+    energy = 0.5 * s.mass_diagonal() * s.rate ** 2                  # (n, 4): u, v, rotation, strain
+    total = float(energy.sum())
+    if not total > 0.0:
+        return None
+    per_disc = energy.sum(axis=1)
+    order = np.argsort(per_disc, kind="stable")[::-1]
+    held = np.cumsum(per_disc[order])
+    k = int(np.searchsorted(held, share * total)) + 1
+    if k > most:
+        return None
+    discs = np.sort(order[:k])
+    modes = energy[discs].sum(axis=0)
+    by_mode = {"translation": modes[0] + modes[1], "rotation": modes[2], "strain": modes[3]}
+    mode = max(by_mode, key=by_mode.get)
+    text = (f"{100 * held[k - 1] / total:.0f} % of it in disc{'s' if k > 1 else ''} "
+            f"{', '.join(map(str, discs.tolist()))}")
+    its = "their" if k > 1 else "its"
+    return text + (f", mostly {its} {mode}" if by_mode[mode] > 0.5 * modes.sum() else "")
+
+
 def packing_regions(scene) -> list[tuple[int, Region]]:
     """(entry index, Region) of the scene's packing entries, from its validated form."""
     from ddaframe.scene import schema

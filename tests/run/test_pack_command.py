@@ -82,13 +82,21 @@ STILL = {"time": {"dt": 1e-3, "steps": 100},
          "discs": [{"center": [0.0, 0.0], "radius": 0.1, "material": "rock"}]}
 
 
+SPINNING = {**STILL, "discs": [*STILL["discs"], {"center": [1.0, 0.0], "radius": 0.1, "material": "rock",
+                                                 "angular_velocity": 10.0, "group": "wall"}],
+            "fixed_springs": [{"group": "wall", "stiffness": 1e6}]}
+
+
 def test_pack_of_one_group_and_the_unsettled_case(tmp_path):
     scene = write_scene(tmp_path, BOX)
     jobs = {"group": ("pack", scene, "--out", tmp_path / "grains.csv", "--group", "grain", "--quiet"),
             "unsettled": ("pack", scene, "--out", tmp_path / "none.csv", "--max-steps", 40, "--quiet"),
             # a disc at rest, 5 steps: too few to judge (packing.SETTLE_MIN_STEPS) though nothing moves
             "too_few": ("pack", write_scene(tmp_path, STILL, "still.yaml"), "--out", tmp_path / "few.csv",
-                        "--max-steps", 5, "--quiet")}
+                        "--max-steps", 5, "--quiet"),
+            # a disc held at its centre that turns for ever: the message says where the energy is
+            "spinning": ("pack", write_scene(tmp_path, SPINNING, "spinning.yaml"), "--out",
+                         tmp_path / "spin.csv", "--max-steps", 40, "--quiet")}
     done = run_cli_many(jobs)
     assert done["group"].returncode == 0 and done["group"].stdout == "", done["group"].stderr
     lines = (tmp_path / "grains.csv").read_text().splitlines()
@@ -103,6 +111,10 @@ def test_pack_of_one_group_and_the_unsettled_case(tmp_path):
     assert "kinetic fraction 0 is within --kinetic-fraction 0.001, but settling is judged from step 10 on" \
         in few.stderr
     assert not (tmp_path / "few.csv").exists()
+    spin = done["spinning"]
+    assert spin.returncode == 3 and spin.stderr.count("\n") == 1, spin.stderr
+    assert "kinetic fraction 1 > --kinetic-fraction 0.001 (100 % of it in disc 1, mostly its rotation)" \
+        in spin.stderr
 
 
 def test_pack_refuses_bad_options_with_one_line_and_writes_nothing(tmp_path):
