@@ -32,6 +32,15 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+# The thread tests (tests/step/test_threads.py, test_kernels.py) compare 1 thread with the
+# pool's; a pool of one thread (a one-core machine, or NUMBA_NUM_THREADS=1) would compare a
+# run with itself. Numba reads the variable once, at its import, which comes after this
+# file: the suite's pool has at least 2 threads on any machine (measured on one core,
+# taskset -c 0: a pool of 2 runs, with the same bits). The tests that need one thread set
+# it themselves (kernels.set_threads, or NUMBA_NUM_THREADS=1 in a child's environment).
+if int(os.environ.get("NUMBA_NUM_THREADS") or 0) < 2:
+    os.environ["NUMBA_NUM_THREADS"] = str(max(2, os.cpu_count() or 1))
+
 REPO = Path(__file__).resolve().parent.parent
 SCENES = REPO / "ddaframe" / "scenes"
 PLUGIN_FILE = REPO / "plugins" / "cundall_strack" / "ddaframe_cundall_strack.py"
@@ -91,16 +100,11 @@ def loaded(modules: set[str], package: str) -> bool:
 
 
 def pool_threads() -> int:
-    """The size of numba's thread pool, for a test that compares thread counts; a skip, with
-    its reason, where the pool has one thread (NUMBA_NUM_THREADS=1, or one core): every
-    count would be 1, and a run compared with itself cannot fail. CI's machines have 2
-    cores, so the comparisons run there."""
-    import pytest
+    """The size of numba's thread pool, for a test that compares thread counts: at least 2
+    (set above, before numba's import), so that the comparison is of two counts."""
     from ddaframe.kernels import numba_kernels
     pool = numba_kernels.pool_size()
-    if pool < 2:
-        pytest.skip("numba's pool has one thread (NUMBA_NUM_THREADS=1 or one core): no second "
-                    "thread count to compare")
+    assert pool >= 2, f"numba's pool has {pool} thread: numba was imported before tests/conftest.py"
     return pool
 
 

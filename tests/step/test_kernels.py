@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import pool_threads
 from ddaframe import kernels
 from ddaframe.contact.geometry import contact_geometry
 from ddaframe.contact.topology import PairTopology
@@ -431,8 +430,6 @@ def test_a_frame_mostly_open_gives_its_products_on_its_closed_contacts_to_the_bi
     m = topo.count
     # (the case: a long list, whose whole passes run on the pool at 2 threads)
     assert m >= max(COMPACT_FROM, PARALLEL_CONTACTS)
-    if threads > 1:
-        pool_threads()
     kernels.use(kern)
     k = kernels.active()
     before = numba_kernels.threads()
@@ -485,7 +482,6 @@ def test_the_energy_sums_are_numpys_on_short_arrays_and_the_same_for_every_threa
     g = np.array([0.3, -9.8])
     sums = []
     before = numba_kernels.threads()
-    pool_threads()                    # (1 and 2 threads are compared)
     try:
         for threads in (1, 2):
             numba_kernels.set_threads(threads)

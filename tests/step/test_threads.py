@@ -228,10 +228,9 @@ def test_a_small_scene_does_not_start_the_pool():
             "from ddaframe.model import Model; from ddaframe_validation.bench.scene import rockfall_scene; "
             "kernels.use('numba'); kernels.set_threads(nk.pool_size()); "
             "Model.from_dict(rockfall_scene(300, 5)).run(); print(nk._pool_threads)")
-    # (a pool of 2 whatever the machine: with one thread no loop would go to the pool anyway)
-    import os
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
-                          env={**os.environ, "NUMBA_NUM_THREADS": "2"})
+    # (the child inherits the suite's pool of at least 2, tests/conftest.py: with one thread
+    # no loop could go to the pool, and the test could not fail)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().splitlines()[-1] == "0"
 
