@@ -6,7 +6,6 @@ writing nothing; a numerical failure exits 3.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -130,7 +129,8 @@ def cmd_resume(args) -> int:
     from .model import Model
     out = Path(args.dir)
     _check_run_args(args)
-    if _finished_run(out):       # its outputs stay as they are (a run killed after the
+    from .output import finished_run
+    if finished_run(out):        # its outputs stay as they are (a run killed after the
         if not args.quiet:       # checkpoint of its last step has no manifest: resumed, it
             print(f"{out}: the run finished; nothing to resume")      # writes its outputs)
         return 0
@@ -148,15 +148,6 @@ def cmd_resume(args) -> int:
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
     return _execute(model, out, args, scene_path, resumed=True, probes=probes)
-
-
-def _finished_run(out: Path) -> bool:
-    """Whether the manifest in ``out`` says its run finished (written last, so a run
-    interrupted or stopped has none, or one that says otherwise)."""
-    try:
-        return json.loads((out / "manifest.json").read_text()).get("finished") is True
-    except (OSError, ValueError, AttributeError):
-        return False
 
 
 def _check_run_args(args) -> None:

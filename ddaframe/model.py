@@ -525,12 +525,12 @@ class Model:
         side) cancels."""
         held = None if constraint is None else constraint.held
         if held is not None:
-            travel = np.where(held, 0.0, travel)
+            travel, imposed = np.where(held, 0.0, travel), np.where(held, d, 0.0)
         work = 0.0
         for ents, f, load in working:
             work += _total(load * gather(travel, ents))
             if held is not None:
-                work += _total(f * gather(np.where(held, d, 0.0), ents))
+                work += _total(f * gather(imposed, ents))
         return work
 
     def _iterate(self, ctx, base, stats: StepStats, constraint=None) -> np.ndarray:

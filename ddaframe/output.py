@@ -208,6 +208,22 @@ def folder_problem(out: Path) -> str | None:
     return writable_problem(base) if base != out else None
 
 
+def read_manifest(out: Path) -> dict | None:
+    """The manifest of the run in ``out`` (``write_manifest``), or None where there is none,
+    or it is not a readable JSON mapping (a run killed before its end has none)."""
+    try:
+        manifest = json.loads((out / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return manifest if isinstance(manifest, dict) else None
+
+
+def finished_run(out: Path) -> bool:
+    """Whether the manifest in ``out`` says its run finished."""
+    manifest = read_manifest(out)
+    return manifest is not None and manifest.get("finished") is True
+
+
 def clear_outputs(out: Path) -> None:
     """Remove a previous run's outputs from ``out`` (``ddaframe run --overwrite``): the
     files its manifest lists (the directory as that run ended, its ``--log-json`` file
@@ -215,11 +231,8 @@ def clear_outputs(out: Path) -> None:
     folders those of ``OUTPUT_FOLDERS``), and the folders left empty. Other files are the
     user's and are kept: put there after the run ended, or before the first run (a scene
     folder with its own ``plots/``)."""
-    listed = []
-    try:
-        listed = list(json.loads((out / "manifest.json").read_text()).get("files", {}))
-    except (OSError, ValueError, AttributeError):
-        pass
+    manifest = read_manifest(out) or {}
+    listed = list(manifest.get("files", {})) if isinstance(manifest.get("files"), dict) else []
     folders = set()
     for rel in listed:
         path = out / rel

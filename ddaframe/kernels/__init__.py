@@ -43,7 +43,17 @@ def _load(name: str):
     if name == "numba":
         from . import numba_kernels      # ImportError when numba is missing
         return numba_kernels
-    raise BackendError(f"DDAFRAME_KERNELS: unknown kernel backend {name!r}; allowed: {', '.join(BACKENDS)}")
+    raise BackendError(f"kernels: unknown kernel backend {name!r}; allowed: {', '.join(BACKENDS)}")
+
+
+def _wanted() -> str:
+    """The backend ``DDAFRAME_KERNELS`` names ('' when it is not set); a BackendError if it
+    names none."""
+    wanted = os.environ.get("DDAFRAME_KERNELS", "").strip().lower()
+    if wanted and wanted not in BACKENDS:
+        raise BackendError(f"DDAFRAME_KERNELS: unknown kernel backend {wanted!r}; allowed: "
+                           f"{', '.join(BACKENDS)}")
+    return wanted
 
 
 def available() -> list[str]:
@@ -59,9 +69,7 @@ def available() -> list[str]:
 def check_choice() -> None:
     """A BackendError now if ``DDAFRAME_KERNELS`` names no backend (the CLI checks it before
     any work; importing the backend waits for the first kernel)."""
-    wanted = os.environ.get("DDAFRAME_KERNELS", "").strip().lower()
-    if wanted and wanted not in BACKENDS:
-        _load(wanted)
+    _wanted()
 
 
 def use(name: str) -> None:
@@ -75,7 +83,7 @@ def active():
     """The kernel module in use."""
     global _active
     if _active is None:
-        wanted = os.environ.get("DDAFRAME_KERNELS", "").strip().lower()
+        wanted = _wanted()
         if wanted:
             try:
                 _active = _load(wanted)

@@ -41,16 +41,18 @@ def _jsonable(data: Any) -> Any:
 def _finished_before(run: Run) -> dict | None:
     """The summary of a finished earlier run with the same changes and scene, whose files
     (disc files, series frames, tables, plugin files) had the contents they have now, or None."""
+    from ..output import read_manifest
     d = run.dir
+    manifest = read_manifest(d)
+    if manifest is None or manifest.get("finished") is not True:
+        return None
     try:
-        manifest = json.loads((d / "manifest.json").read_text())
         record = json.loads((d / RUN_FILE).read_text())
         summary = json.loads((d / "summary.json").read_text())
         resolved = json.loads((d / "scene.resolved.json").read_text())
     except (OSError, ValueError):
         return None
-    same = (isinstance(manifest, dict) and manifest.get("finished") is True
-            and isinstance(record, dict)
+    same = (isinstance(record, dict)
             and record.get("set") == _jsonable([list(a) for a in run.assignments])
             and resolved == run.resolved
             and manifest.get("input_files", {}) == run.input_files)
