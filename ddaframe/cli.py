@@ -14,6 +14,10 @@ from .errors import DdaError, NumericalError
 
 EXIT_INPUT = 2
 EXIT_NUMERICAL = 3
+#: the compile time (summary.json's compile_s) the run's last line names: a first run
+#: after an install compiles for seconds (12 s for the bundled Case 2 on the 2-core
+#: test machine); a cached load takes about 0.05 s
+COMPILE_NOTED_S = 1.0
 
 
 def _load(path: str, assignments=()):
@@ -245,6 +249,9 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
     if not args.quiet:
         per_step = outcome.summary["s_per_step"]       # (after a resume: of the steps it took)
         per = f", {1e3 * per_step:.2f} ms/step" if per_step is not None else ""
+        compiled = outcome.summary["compile_s"]
+        if compiled >= COMPILE_NOTED_S:     # (the ms/step leave it out)
+            per += f", of the wall time {compiled:.1f} s compiling the kernels (once after an install)"
         print(f"done: {model.step_count} steps, t = {model.time:.6g} s, {model.state.count} discs, "
               f"wall {outcome.wall_s:.2f} s{per}; outputs in {out}")
     return 0

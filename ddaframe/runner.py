@@ -108,30 +108,31 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
         signals.check(m)
 
     t0 = time.perf_counter()
-    try:
-        if not resumed:
-            if history:
-                history.write(model)
-            if series:
-                series.write(model)
-        if progress is not None:
-            progress.start(model)
+    with kernels.CompileTime() as compiling:     # (in the wall time, not in the time per step)
         try:
-            with signals:
-                model.run(callback=after_step)     # to the end (or the step cap)
-        except HealthStop as exc:      # the model is at the last good state: write it below
-            stop = exc
-        except Signalled as exc:       # at the end of a step: write the state reached below
-            signalled = exc
-            if history and not model.on_grid(every):
-                history.write(model)   # the history ends at the step the outputs hold
-            if series:
-                series.write(model)
-            save_checkpoint(model)
-    finally:
-        wall = time.perf_counter() - t0
-        if history:
-            history.close()
+            if not resumed:
+                if history:
+                    history.write(model)
+                if series:
+                    series.write(model)
+            if progress is not None:
+                progress.start(model)
+            try:
+                with signals:
+                    model.run(callback=after_step)     # to the end (or the step cap)
+            except HealthStop as exc:      # the model is at the last good state: write it below
+                stop = exc
+            except Signalled as exc:       # at the end of a step: write the state reached below
+                signalled = exc
+                if history and not model.on_grid(every):
+                    history.write(model)   # the history ends at the step the outputs hold
+                if series:
+                    series.write(model)
+                save_checkpoint(model)
+        finally:
+            wall = time.perf_counter() - t0
+            if history:
+                history.close()
     if stop is not None and series:
         series.write(model)            # the last good state, as the final files hold it
     if spec.final_state:
@@ -140,8 +141,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     output.write_json(out / "scene.resolved.json", model.scene.raw)
     steps, taken = model.step_count, model.step_count - first_step
     summary = {"scene": str(scene_path), "discs": model.state.count,
-               "steps": steps, "time": model.time, "wall_s": wall,
-               "s_per_step": wall / taken if taken else None,
+               "steps": steps, "time": model.time, "wall_s": wall, "compile_s": compiling.seconds,
+               "s_per_step": (wall - compiling.seconds) / taken if taken else None,
                "resumed_from_step": first_step if resumed else None, "terms": model.active_terms,
                "stepping": model.stepper.counts() if model.stepper is not None else None,
                "phases_s": dict(model.times.seconds), "kernels": kernels.name(), "threads": kernels.threads(),

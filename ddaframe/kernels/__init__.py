@@ -150,3 +150,31 @@ def _apply_threads() -> None:
 def threads() -> int:
     """The thread count of the kernels in use."""
     return active().threads()
+
+
+class CompileTime:
+    """``with CompileTime() as c: ...`` then ``c.seconds``: the time the block spent in
+    numba's compiler, compiling the kernels or loading them from numba's cache (the time
+    numba's compiler lock was held; 0 under the numpy kernels). The first run after an
+    install compiles (12 s of the bundled Case 2's run on the 2-core test machine, with
+    more before the run starts), later processes load the cached code (about 0.05 s),
+    later runs of the same process neither (0)."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self._listener = self._context = None
+
+    def __enter__(self) -> "CompileTime":
+        if active().NAME == "numba":
+            from numba.core import event
+            self._listener = event.TimingListener()
+            self._context = event.install_listener("numba:compiler_lock", self._listener)
+            self._context.__enter__()
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        if self._context is not None:
+            self._context.__exit__(None, None, None)
+            if self._listener.done:
+                self.seconds = self._listener.duration
+        return False

@@ -21,11 +21,11 @@ from .spec import (_ALLOWED, _NAME_ALLOWED, _NAME_RE, PlotEntry, SweepFile, _loa
 from .worker import _finished_before, _jsonable, _lookup
 
 #: first parts of a ``collect`` path: the keys of summary.json (``runner.run_to_directory``)
-SUMMARY_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "energy", "probes", "stopped",
+SUMMARY_KEYS = ("steps", "time", "wall_s", "compile_s", "s_per_step", "discs", "energy", "probes", "stopped",
                 "phases_s", "stepping", "terms", "kernels", "threads", "solver", "scene", "unsettled_steps",
                 "resumed_from_step")
 #: summary keys holding one value (a path may not go below them; terms: the list of names)
-_SCALAR_KEYS = ("steps", "time", "wall_s", "s_per_step", "discs", "terms", "kernels", "threads", "solver",
+_SCALAR_KEYS = ("steps", "time", "wall_s", "compile_s", "s_per_step", "discs", "terms", "kernels", "threads", "solver",
                 "scene", "unsettled_steps", "resumed_from_step")
 _STOPPED_KEYS = ("message", "step", "check", "value", "limit", "discs", "signal")
 #: the keys below the summary's mappings of fixed names (stepping: empty for fixed steps)

@@ -236,13 +236,14 @@ def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited)
 def test_a_resumed_runs_time_per_step_is_of_the_steps_it_took(tmp_path):
     """Resumed from its checkpoint of step 200 of 300, a run's summary says so
     (``resumed_from_step``) and its seconds per step are its wall time over the 100 steps
-    it took (they were over all 300: a third of the real cost per step)."""
+    it took, less its compile time (they were over all 300: a third of the real cost per
+    step)."""
     out = tmp_path / "out"
     proc = run_cli("run", ROCKFALL, "--out", out, "--steps", "300", "--quiet", "--checkpoint-every", "100")
     assert proc.returncode == 0, proc.stderr
     straight = json.loads((out / "summary.json").read_text())
     assert straight["resumed_from_step"] is None
-    assert straight["s_per_step"] == straight["wall_s"] / 300
+    assert straight["s_per_step"] == (straight["wall_s"] - straight["compile_s"]) / 300
     for name in ("manifest.json", "summary.json", "checkpoints/step_000000300.json",
                  "checkpoints/step_000000300.npz"):
         (out / name).unlink()                  # as if killed before the last checkpoint
@@ -250,7 +251,7 @@ def test_a_resumed_runs_time_per_step_is_of_the_steps_it_took(tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["steps"] == 300 and summary["resumed_from_step"] == 200
-    assert summary["s_per_step"] == summary["wall_s"] / 100
+    assert summary["s_per_step"] == (summary["wall_s"] - summary["compile_s"]) / 100
 
 
 def test_resuming_a_finished_run_leaves_its_outputs(tmp_path):

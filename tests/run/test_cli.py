@@ -381,7 +381,8 @@ def test_run_rockfall_json_outputs(rockfall_run):
     assert {"discs", "steps", "wall_s", "s_per_step"} <= set(summary)
     assert summary["discs"] == 436 and summary["steps"] == 3
     assert summary["wall_s"] > 0
-    assert summary["s_per_step"] == pytest.approx(summary["wall_s"] / 3, rel=1e-12)
+    assert 0 <= summary["compile_s"] <= summary["wall_s"]
+    assert summary["s_per_step"] == pytest.approx((summary["wall_s"] - summary["compile_s"]) / 3, rel=1e-12)
     resolved = json.loads((out / "scene.resolved.json").read_text())
     assert resolved["time"]["dt"] == 1e-4 and resolved["output"]["every"] == 10
     assert resolved["contact"]["shear"]["law"] == "shear_contact"

@@ -4,11 +4,12 @@ Needs matplotlib (``ddaframe plot``), from the ``test`` extra."""
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
 
-from conftest import SCENES
+from conftest import SCENES, SMALL_SCENE_YAML as SMALL_SCENE
 from ddaframe import Model
 from ddaframe.cli import main
 from ddaframe.output import read_history
@@ -263,3 +264,66 @@ def test_plot_into_a_directory_below_a_file_is_one_line(series_run, tmp_path, ca
     code, _, err = run(capsys, "plot", series_run, "--out", tmp_path / "notdir" / "sub")
     assert code == 2 and err.count("\n") == 1, err
     assert f"{tmp_path / 'notdir' / 'sub'} cannot be made: {tmp_path / 'notdir'} is a file" in err
+
+
+def test_compile_time_is_reported_and_kept_out_of_the_time_per_step(tmp_path):
+    """A kernel compiled inside the run (here: a fresh numba function that the progress
+    object's start calls) is in ``wall_s`` and ``compile_s``, and not in ``s_per_step``.
+    The first call's time is its compile (the compiler lock held) plus a run of
+    microseconds, so ``compile_s`` holds at least 90 % of it."""
+    import time
+
+    import numba
+
+    from conftest import small_scene
+    from ddaframe import kernels
+    from ddaframe.runner import run_to_directory
+
+    before = kernels.name()
+    kernels.use("numba")
+    fresh = numba.njit(lambda x: 2.0 * x + 1.0)
+    called = []
+
+    class CompilesAtStart:
+        def start(self, model):
+            t0 = time.perf_counter()
+            fresh(1.0)
+            called.append(time.perf_counter() - t0)
+
+        def step(self, model):
+            pass
+
+        def close(self, model, status, message=None):
+            pass
+
+    try:
+        outcome = run_to_directory(Model.from_dict(small_scene()), tmp_path, scene_path=tmp_path / "scene.yaml",
+                                   progress=CompilesAtStart(), handle_signals=False)
+    finally:
+        kernels.use(before)
+    s = outcome.summary
+    assert s == json.loads((tmp_path / "summary.json").read_text())
+    assert 0.9 * called[0] <= s["compile_s"] <= s["wall_s"]
+    assert s["s_per_step"] == pytest.approx((s["wall_s"] - s["compile_s"]) / s["steps"], rel=1e-12)
+    kernels.use("numba")
+    try:
+        with kernels.CompileTime() as again:       # compiled now: calling it compiles nothing
+            fresh(2.0)
+    finally:
+        kernels.use(before)
+    assert again.seconds == 0.0
+
+
+def test_the_last_line_names_the_compile_time_from_its_threshold(tmp_path, capsys, monkeypatch):
+    """At or above ``cli.COMPILE_NOTED_S`` the run's last line says how much of the wall
+    time the kernels' compile took (here the threshold is lowered to 0)."""
+    from conftest import write_scene
+    from ddaframe import cli
+
+    scene = write_scene(tmp_path, SMALL_SCENE)
+    monkeypatch.setattr(cli, "COMPILE_NOTED_S", 0.0)
+    code, out, _ = run(capsys, "run", scene, "--out", tmp_path / "a")
+    assert code == 0 and re.search(r"ms/step, of the wall time \d+\.\d s compiling the kernels", out)
+    monkeypatch.setattr(cli, "COMPILE_NOTED_S", float("inf"))
+    code, out, _ = run(capsys, "run", scene, "--out", tmp_path / "b")
+    assert code == 0 and "compiling" not in out and "ms/step; outputs in" in out
