@@ -63,16 +63,37 @@ class Constraint:
     def reduce(self, system) -> ReducedSystem:
         return ReducedSystem(system.padded(self.bodies), self)
 
-    def work(self, system, d: np.ndarray) -> float:
-        """Work the constraints do on the discs in a step solved with ``system`` (a
-        ``StepSystem`` or ``ReducedSystem``) and increments d (n, 4): R . D_p with the
-        reactions R = (K D - F)_p at the solution (the force that holds each prescribed
-        unknown at its value; zero for a rigid disc's strain, whose increment is zero)."""
-        if not np.any(self.value):
+    @property
+    def moves(self) -> bool:
+        """Whether a prescribed increment of this step is not zero."""
+        return bool(np.any(self.value))
+
+    def start_reactions(self, forces: np.ndarray) -> np.ndarray:
+        """(k,) the reactions at the start of the step, -F_p, of the non-inertial terms' and
+        the contact laws' forces (bodies, 4) in the start state (``Model._forces``)."""
+        return -forces.reshape(-1)[self.index]
+
+    def work(self, system, d: np.ndarray, inertial: np.ndarray | None = None,
+             start: np.ndarray | None = None) -> float:
+        """Work the constraints do in a step solved with ``system`` (a ``StepSystem`` or
+        ``ReducedSystem``) and increments d (n, 4), less the kinetic energy they give the
+        prescribed unknowns (``Kinematics.kinetic_change``, which the caller adds): R . D_p
+        with the non-inertial reactions R = (K D - F)_p at the solution less ``inertial``
+        (n, 4), the inertia terms' K D - F (None: the system has none), i.e. the force
+        that holds each prescribed unknown against the other terms and the contacts; with
+        ``start`` (k,) the start reactions, the step's mean (R0 + R) / 2 (the schemes that
+        average the loads, docs/formulation.md §4.2). Zero for a rigid disc's strain, whose
+        increment is zero."""
+        if not self.moves:
             return 0.0
         full = getattr(system, "full_system", system).padded(self.bodies)
         x = self.full(d)
         reaction = full.matvec(x)[self.index] - full.rhs.reshape(-1)[self.index]
+        if inertial is not None:
+            mine = self.index < 4 * self.n_discs
+            reaction[mine] -= inertial.reshape(-1)[self.index[mine]]
+        if start is not None:
+            reaction = 0.5 * (start + reaction)
         return float(reaction @ self.value)
 
 
@@ -153,6 +174,7 @@ class Kinematics:
             index += [4 * m.discs, 4 * m.discs + 1, 4 * m.discs + 2]
         # a disc is in at most one prescribed_motion entry (scene/build.py checks it)
         self._disc_index = np.concatenate(index).astype(np.int64)
+        self._moving_index = self._disc_index[self.rigid.shape[0]:]     # (the motions' unknowns)
 
     @property
     def active(self) -> bool:
@@ -178,6 +200,14 @@ class Kinematics:
             index = np.concatenate([index, 4 * self.n + np.arange(4 * walls)])
             value = np.concatenate([value, wall_increments.reshape(-1)])
         return Constraint(self.n, self.n + walls, index, value)
+
+    def kinetic_change(self, mass: np.ndarray, rate0: np.ndarray, rate1: np.ndarray) -> float:
+        """The kinetic energy the prescribed unknowns gained in a step, with the mass
+        diagonal (n, 4) and the rates (n, 4) before and after it (``set_rates``): the part of
+        the constraints' work that ``Constraint.work`` leaves out, exact in every scheme."""
+        i = self._moving_index
+        m, v0, v1 = mass.reshape(-1)[i], rate0.reshape(-1)[i], rate1.reshape(-1)[i]
+        return 0.5 * float(np.sum(m * (v1 - v0) * (v1 + v0)))
 
     def set_rates(self, state, t0: float, t1: float) -> None:
         """After a step: the prescribed discs move with their motion's velocity at t1 and do

@@ -470,6 +470,9 @@ class Model:
             s.accel = self._start_acceleration(ctx, self.scene.dynamics)
         walls = stage.wall_increments if stage is not None else None
         constraint = self.kinematics.step(start_time, start_time + dt, walls)
+        start_reactions = None          # the prescribed unknowns' reactions at the start
+        if constraint is not None and constraint.moves and self.integrator.averages_loads:
+            start_reactions = constraint.start_reactions(self._forces(ctx, constraint.bodies))
         if self.integrator.explicit:
             d, loads, accel, system = self._explicit(ctx, stats, constraint)
         else:
@@ -491,14 +494,17 @@ class Model:
         explicit = self.integrator.explicit
         if working and not explicit:
             self.work_of_loads += self._load_work(working, d, constraint, d)
-        if constraint is not None:        # moving walls and discs put work in too
-            self.work_of_loads += constraint.work(system, d)
+        if constraint is not None and constraint.moves:      # moving walls and discs put work in too
+            inertial = None if explicit else self._inertial_reactions(ctx, d, loads)
+            self.work_of_loads += constraint.work(system, d, inertial, start_reactions)
         rate0 = s.rate
         self._update_discs(d, dt, accel)
         if working and explicit:
             self.work_of_loads += self._load_work(working, d, constraint, 0.5 * dt * (rate0 + s.rate))
         if self.kinematics.active:
             self.kinematics.set_rates(s, start_time, start_time + dt)
+            if self.kinematics.motions:
+                self.work_of_loads += self.kinematics.kinetic_change(s.mass_diagonal(), rate0, s.rate)
         if self.scene.health.max_energy_growth is not None:
             e = self.energy()
             self._energy_scale = max(self._energy_scale, health.energy_scale(e))
@@ -521,8 +527,8 @@ class Model:
         """The work of the step's loads ``working``, [(entities, F(t + dt), working load)], the
         scheme's own: on the free unknowns the working load times ``travel`` (D; under
         central differences dt (V0 + V1) / 2); on the unknowns ``constraint`` prescribes
-        F(t + dt) . D, which their reaction (``Constraint.work``, from the step's right-hand
-        side) cancels."""
+        the working load times D, which their reaction (``Constraint.work``, from the
+        step's right-hand side, averaged as the loads are) cancels."""
         held = None if constraint is None else constraint.held
         if held is not None:
             travel, imposed = np.where(held, 0.0, travel), np.where(held, d, 0.0)
@@ -530,8 +536,18 @@ class Model:
         for ents, f, load in working:
             work += _total(load * gather(travel, ents))
             if held is not None:
-                work += _total(f * gather(imposed, ents))
+                work += _total(load * gather(imposed, ents))
         return work
+
+    def _inertial_reactions(self, ctx, d: np.ndarray, loads) -> np.ndarray:
+        """(n, 4) K D - F of the step's inertia terms at the increments d (their F from
+        ``loads``, [(term, entities, F)] of ``fixed_system``)."""
+        r = np.zeros_like(d)
+        for term, ents, f in loads:
+            if term.inertial:
+                kd, _ = term.diagonal_blocks(ctx)
+                add_vector(r, ents, kd.reshape(f.shape) * gather(d, ents).reshape(f.shape) - f)
+        return r
 
     def _iterate(self, ctx, base, stats: StepStats, constraint=None) -> np.ndarray:
         """Solve the step, re-judging the contact states until they settle (open-close).
@@ -726,13 +742,15 @@ class Model:
         a.reshape(-1)[self.kinematics.prescribed] = 0.0
         return a
 
-    def _forces(self, ctx) -> np.ndarray:
+    def _forces(self, ctx, bodies: int | None = None) -> np.ndarray:
         """(n, 4) the forces of all non-inertial terms and the contact laws at D = 0 of the
         step ``ctx`` (its contacts as begun): at D = 0 the K blocks contribute nothing, so
         the loads F of the other terms (elastic restoring force at eps0, gravity, springs,
         point loads, contacts) are the force; a load varying in time at the step's start
-        time, not at its end as in the step's system (``Term.start_force``)."""
-        f = np.zeros((self.state.count, 4))
+        time, not at its end as in the step's system (``Term.start_force``). With
+        ``bodies`` (> n): (bodies, 4), the wall segments' rows holding the contacts'
+        forces on them."""
+        f = np.zeros((self.state.count if bodies is None else bodies, 4))
         for term in self.step_terms:
             if not term.inertial:
                 add_vector(f, term.entities(ctx), term.start_force(ctx))

@@ -14,9 +14,13 @@ file under ``plugins:`` in a scene:
 A bond is a strip of cement of half-width R_b = lambda min(r_i, r_j) (natural radii) across
 the contact of two discs, centred on the contact point of the shear kinematics (docs/
 formulation.md §4.8): area A = 2 R_b, second moment I = 2 R_b^3 / 3 (unit thickness),
-stiffnesses per area kn_b, ks_b (kN/m^3). It keeps, per contact, the normal, shear and
-relative-rotation displacements accumulated since it was made (un, us, theta; un is an
-approach, positive in compression, like the penetration), frozen at the start of a step.
+stiffnesses per area kn_b, ks_b (kN/m^3). Its normal approach is the contact's, from the
+geometry: un = dn0 - dn_b, with dn0 the normal approach of the step's start (positive in
+compression, like the penetration) and dn_b the one the bond was made at, so a pair that
+turns keeps its bond length (accumulating E.D instead, a rigid turn by dphi would add
+L (1 - cos dphi) per step: a spurious compression of kn_b A L w^2 dt t / 2). The shear
+displacement and the relative rotation are accumulated since the bond was made (us,
+theta), frozen at the start of a step.
 With E.D = dn - dn0 and G.D = ds the step's contact-frame displacements and
 dtheta = (D_i3 - D_j3) / l = dphi_i - dphi_j (the rotation unknown is l dphi):
 
@@ -39,9 +43,10 @@ A bond whose trial stress exceeds a strength (sigma > sigma_c or tau > tau_c) br
 good: ``judge`` sets bonded = False and reports a change, so the step is solved again
 without it. Only trial states solved with the bond count: the kinematic predictor the stage
 judges before the first solve does not break bonds (``shi``'s stiff modes make its velocity
-alternate, which would break bonds that hold). ``commit`` adds the step's E.D, G.D and
-dtheta to un, us and theta, and breaks any bond still over its strength (the explicit
-scheme, which judges before it applies K, and an open-close iteration stopped at its cap).
+alternate, which would break bonds that hold). ``commit`` adds the step's G.D and dtheta to
+us and theta, keeps un + E.D as the committed approach (the report and the stored energy),
+and breaks any bond still over its strength (the explicit scheme, which judges before it
+applies K, and an open-close iteration stopped at its cap).
 
 Bonds are made at the start of the run (``start_step`` at ctx.step == 0 and ctx.time == 0:
 the initial state and the first step, not the second half of a cut first step) between
@@ -72,7 +77,8 @@ class ParallelBond(CohesionLaw):
     r"""Linear parallel bond (Potyondy & Cundall 2004), 2D, unit thickness.
 
     Bond: R_b = lambda min(r_i, r_j), A = 2 R_b, I = 2 R_b^3 / 3; kn_b, ks_b per area.
-    State: bonded, un, us, theta accumulated since bonding (frozen in the step).
+    State: bonded, dn_b (the approach at bonding: un = dn0 - dn_b), us and theta
+    accumulated since bonding (frozen in the step).
     Bonded contacts:
         Pi = A kn_b/2 (un + E.D)^2 + A ks_b/2 (us + G.D)^2 + I kn_b/2 (theta + dtheta)^2,
         dtheta = (D_i3 - D_j3) / l,  r = e_3 - e_7,
@@ -109,9 +115,13 @@ class ParallelBond(CohesionLaw):
     state_fields = {
         "bonded": StateField("bool", False, values=(False, True),
                              description="the bond holds (made at the start, never re-formed)"),
+        "bond_initial_approach": StateField(
+            "float64", 0.0, sample=(-0.01, 0.01),
+            description="dn_b, the contact's normal approach when the bond was made (stress-free there)"),
         "bond_normal_displacement": StateField(
             "float64", 0.0, sample=(-0.01, 0.01),
-            description="un, normal approach accumulated since bonding (compression positive)"),
+            description="un of the committed state, dn0 + E.D - dn_b (compression positive): the "
+                        "report's and the stored energy's"),
         "bond_shear_displacement": StateField(
             "float64", 0.0, sample=(-0.01, 0.01),
             description="us, shear displacement accumulated since bonding"),
@@ -144,12 +154,16 @@ class ParallelBond(CohesionLaw):
         kn, ks = self.param(ctx, "normal_stiffness"), self.param(ctx, "shear_stiffness")
         return kn * area * b, ks * area * b, kn * inertia * b
 
+    def _approach(self, ctx):
+        """(m,) un of the step's start: the contact's normal approach less the bond's."""
+        return ctx.contacts.geometry.dn0 - ctx.contacts.state["bond_initial_approach"]
+
     def _displacements(self, ctx, d):
         """(un + E.d, us + G.d, theta + dtheta) of local increments d (m, 8)."""
         c = ctx.contacts
         st = c.state
         dtheta = (d[:, 2] - d[:, 6]) / ctx.length
-        return (st["bond_normal_displacement"] + c.normal_increment(d),
+        return (self._approach(ctx) + c.normal_increment(d),
                 st["bond_shear_displacement"] + c.shear_increment(d),
                 st["bond_rotation"] + dtheta)
 
@@ -179,6 +193,7 @@ class ParallelBond(CohesionLaw):
             if self.params["bond_walls"] == 0.0:    # wall segments are the bodies n..
                 bonded &= g.j < bodies.n_discs
             c.state["bonded"] = bonded
+            c.state["bond_initial_approach"] = np.where(bonded, g.dn0, 0.0)
             for name in _FIELDS:
                 c.state[name] = 0.0
 
@@ -200,7 +215,7 @@ class ParallelBond(CohesionLaw):
         k[:, 6, 6] += w
         k[:, 2, 6] -= w
         k[:, 6, 2] -= w
-        f = (-(kn * st["bond_normal_displacement"])[:, None] * e
+        f = (-(kn * self._approach(ctx))[:, None] * e
              - (ks * st["bond_shear_displacement"])[:, None] * g)
         moment = kr * st["bond_rotation"] / ctx.length
         f[:, 2] -= moment
@@ -224,6 +239,7 @@ class ParallelBond(CohesionLaw):
         bonded = c.state["bonded"] & ~self._over(ctx, d)
         for name, value in zip(_FIELDS, self._displacements(ctx, d)):
             c.state[name] = np.where(bonded, value, 0.0)
+        c.state["bond_initial_approach"] = np.where(bonded, c.state["bond_initial_approach"], 0.0)
         c.state["bonded"] = bonded
 
     def stored_energy(self, ctx):

@@ -401,3 +401,38 @@ def test_a_bonded_pair_stays_listed_however_far_it_stretches():
     model.run()
     assert model.state.position[1, 0] - model.state.position[0, 0] - 1.0 > 0.015
     assert cf.bond_state(model)["bonded"].any()
+
+
+def test_a_spinning_bonded_pair_keeps_its_bond_length():
+    """Two bonded rigid discs (r 0.5, touching: L0 = 1) spinning about their centre at
+    w = 3 rad/s for 1 s (`shi`, dt 1e-3, which damps the bond's oscillation about its
+    stretched state). The bond must carry the centripetal force m w^2 L / 2 = 7.07 kN, a
+    stretch of 7.07e-4 m at A kn_b = 1e4 kN/m. Measured: 6.88e-4 (the oscillation not
+    quite damped out), within a tenth of the stretch; the bond's force and the pair's
+    distance agree to 0.045 kN, the step's chord term A kn_b L (1 - cos w dt) = 0.045,
+    bounded by twice that. The approach accumulated from E.D (before) compressed the bond
+    by 45 kN while the pair drifted 5.2 mm apart."""
+    w, kb, area, dt = 3.0, 1.0e4, 1.0, 1.0e-3
+    scene = {"plugins": [str(cf.PLUGIN)], "integrator": "shi", "time": {"dt": dt, "end": 1.0},
+             "materials": {"a": {"density": 2.0, "young": 1.0e9, "poisson": 0.3, "rigid": True}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "a", "velocity": [0.0, -0.5 * w],
+                        "angular_velocity": w},
+                       {"center": [1.0, 0.0], "radius": 0.5, "material": "a", "velocity": [0.0, 0.5 * w],
+                        "angular_velocity": w}],
+             "contact": {"normal": {"stiffness": 1.0e4},
+                         "cohesion": {"law": "parallel_bond",
+                                      "parameters": {"normal_stiffness": kb, "shear_stiffness": kb,
+                                                     "tensile_strength": 1e12, "shear_strength": 1e12}}}}
+    model = Model.from_dict(scene)
+    gap = []
+
+    def watch(m):
+        length = float(np.linalg.norm(m.state.position[1] - m.state.position[0]))
+        gap.append(m.contacts.outputs["bond_normal_force"][0] - kb * area * (1.0 - length))
+
+    model.run(callback=watch)
+    length = float(np.linalg.norm(model.state.position[1] - model.state.position[0]))
+    mass = 2.0 * np.pi * 0.25
+    stretch = mass * w * w * 0.5 / (kb * area)
+    assert abs(length - 1.0 - stretch) <= 0.1 * stretch
+    assert np.max(np.abs(gap)) <= 2.0 * kb * area * 1.0 * (1.0 - np.cos(w * dt))
