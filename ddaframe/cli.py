@@ -18,6 +18,8 @@ EXIT_NUMERICAL = 3
 #: after an install compiles for seconds (12 s for the bundled Case 2 on the 2-core
 #: test machine); a cached load takes about 0.05 s
 COMPILE_NOTED_S = 1.0
+#: checkpoints kept by default (--keep)
+KEEP = 3
 
 
 def _load(path: str, assignments=()):
@@ -105,7 +107,7 @@ def cmd_run(args) -> int:
     model = _load(args.scene, assignments)   # everything is validated before anything is written
     if args.steps is not None:
         if args.steps < 0:
-            raise_input(f"--steps: must be >= 0; got {args.steps}")
+            raise_input(f"--steps: {args.steps} is not allowed; allowed: a whole number >= 0")
         model.steps_planned = args.steps
     _check_run_args(args)
     out = Path(args.out)
@@ -143,6 +145,10 @@ def cmd_resume(args) -> int:
         raise_input(f"resume: no complete checkpoint in {out / 'checkpoints'}; allowed: the output "
                     f"directory of a run started with --checkpoint-every")
     meta, arrays = found
+    if args.checkpoint_every is None:         # go on checkpointing as the run did
+        args.checkpoint_every = meta.get("checkpoint_every")
+    if args.keep is None:
+        args.keep = meta.get("keep")
     scene_path = Path(meta["scene_path"])
     model = Model.from_dict(meta["scene"], base_dir=scene_path.parent)
     model.steps_planned = meta["steps_planned"]
@@ -156,11 +162,11 @@ def cmd_resume(args) -> int:
 
 def _check_run_args(args) -> None:
     if args.checkpoint_every is not None and args.checkpoint_every < 1:
-        raise_input(f"--checkpoint-every: must be >= 1; got {args.checkpoint_every}")
-    if args.keep < 1:
-        raise_input(f"--keep: must be >= 1; got {args.keep}")
+        raise_input(f"--checkpoint-every: {args.checkpoint_every} is not allowed; allowed: a whole number >= 1 (steps)")
+    if args.keep is not None and args.keep < 1:
+        raise_input(f"--keep: {args.keep} is not allowed; allowed: a whole number >= 1 (checkpoints kept)")
     if args.log_every is not None and args.log_every < 1:
-        raise_input(f"--log-every: must be >= 1; got {args.log_every}")
+        raise_input(f"--log-every: {args.log_every} is not allowed; allowed: a whole number >= 1 (steps)")
     if args.log_json is not None:
         log = Path(args.log_json)
         if log.is_dir():
@@ -235,9 +241,11 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
                         every=args.log_every or model.scene.output.every)
     outcome = run_to_directory(model, out, scene_path=scene_path, probes=probes, resumed=resumed,
                                progress=progress, checkpoint_every=args.checkpoint_every,
-                               keep=args.keep, handle_signals=True)
+                               keep=KEEP if args.keep is None else args.keep, handle_signals=True)
     if model.unsettled_steps:
         print(f"ddaframe: warning: {_unsettled(model)}", file=sys.stderr)
+    if model.stepper is not None and model.stepper.at_minimum:
+        print(f"ddaframe: warning: {_tolerance_not_met(model)}", file=sys.stderr)
     if outcome.signalled is not None:
         print(f"ddaframe: {outcome.signalled}; its outputs are in {out} "
               f"(continue with: ddaframe resume {out})", file=sys.stderr)
@@ -255,6 +263,16 @@ def _execute(model, out: Path, args, scene_path: Path, resumed: bool, probes=Non
         print(f"done: {model.step_count} steps, t = {model.time:.6g} s, {model.state.count} discs, "
               f"wall {outcome.wall_s:.2f} s{per}; outputs in {out}")
     return 0
+
+
+def _tolerance_not_met(model) -> str:
+    """The warning of an error-controlled run with steps accepted at dt_min above the
+    tolerance (``stepping.at_dt_min`` of summary.json)."""
+    c, t = model.stepper, model.scene.stepping
+    return (f"time.tolerance: {c.at_minimum} of {c.accepted} steps were accepted at time.dt_min = "
+            f"{t.dt_min:g} s with their error above the tolerance {t.tolerance:g} (largest error ratio "
+            f"{c.largest_ratio:.3g}), so the run's error may exceed it; allowed: a smaller dt_min, a "
+            f"larger tolerance, or a fixed dt")
 
 
 def _unsettled(model) -> str:
@@ -352,8 +370,8 @@ def cmd_study(args) -> int:
     if any(t >= 1 for t in tolerances):
         raise_input(f"--tolerance: {max(tolerances):g} is not below 1; allowed: fractions of the "
                     "smallest disc radius in (0, 1)")
-    if args.first_dt is not None and not args.first_dt > 0:
-        raise_input(f"--first-dt: must be > 0; got {args.first_dt}")
+    if args.first_dt is not None and not 0 < args.first_dt < float("inf"):
+        raise_input(f"--first-dt: {args.first_dt:g} is not allowed; allowed: a finite number > 0 (s)")
     integrators = study.parse_list(args.integrator, "--integrator", study.allowed_integrators())
     if tolerances:          # the ladder runs on every line: each needs an error estimate
         from .integrators import with_error_estimate
@@ -363,9 +381,10 @@ def cmd_study(args) -> int:
                         f"--tolerance: {', '.join(with_error_estimate())}")
     solvers = study.parse_list(args.solver, "--solver", study.SOLVERS)
     if args.end is not None and not 0 < args.end < float("inf"):
-        raise_input(f"--end: must be a number > 0 (finite); got {args.end}")
-    if args.reference_dt is not None and not args.reference_dt > 0:
-        raise_input(f"--reference-dt: must be > 0; got {args.reference_dt}")
+        raise_input(f"--end: {args.end:g} is not allowed; allowed: a finite number > 0 (s)")
+    if args.reference_dt is not None and not 0 < args.reference_dt < float("inf"):
+        raise_input(f"--reference-dt: {args.reference_dt:g} is not allowed; allowed: a finite number > 0 (s) "
+                    f"that divides the run time")
     if args.plot is not None and importlib.util.find_spec("matplotlib") is None:
         raise_input("--plot: needs matplotlib, which is not installed; "
                     "allowed: install it with  pip install 'ddaframe[plots]'  or drop --plot")
@@ -424,9 +443,9 @@ def cmd_pack(args) -> int:
     file (ddaframe.packing, docs/packings.md). Not settled within the steps: exit 3, nothing
     written."""
     if not 0 < args.kinetic_fraction < 1:
-        raise_input(f"--kinetic-fraction: must be > 0 and < 1; got {args.kinetic_fraction:g}")
+        raise_input(f"--kinetic-fraction: {args.kinetic_fraction:g} is not allowed; allowed: a number > 0 and < 1")
     if args.max_steps is not None and args.max_steps < 1:
-        raise_input(f"--max-steps: must be >= 1; got {args.max_steps}")
+        raise_input(f"--max-steps: {args.max_steps} is not allowed; allowed: a whole number >= 1")
     out = Path(args.out)
     _check_output_file("--out", out, "e.g. deposit.csv")
     if out.exists() and not args.overwrite:
@@ -461,7 +480,8 @@ def cmd_pack(args) -> int:
                    f"{args.kinetic_fraction:g}, but settling is judged from step {packing.SETTLE_MIN_STEPS} "
                    f"on, over {packing.SETTLE_HOLD_STEPS} steps in a row")
         print(f"ddaframe: pack: not settled after {result.steps} steps (t = {model.time:.6g} s): {why}; "
-              f"nothing written; allowed: more steps (--max-steps, default the scene's) or a larger "
+              f"nothing written; allowed: more steps (--max-steps, default the scene's, or as many as "
+              f"reach its time.end under time.tolerance) or a larger "
               f"--kinetic-fraction", file=sys.stderr)
         return EXIT_NUMERICAL
     s = model.state
@@ -551,8 +571,10 @@ def build_parser() -> argparse.ArgumentParser:
                                        "output directory")
     for parser in (r, rs):
         parser.add_argument("--checkpoint-every", type=int, metavar="N",
-                            help="write a checkpoint every N steps (into OUT/checkpoints)")
-        parser.add_argument("--keep", type=int, default=3, help="checkpoints kept (default 3)")
+                            help="write a checkpoint every N steps (into OUT/checkpoints; resume: "
+                                 "by default the interrupted run's)")
+        parser.add_argument("--keep", type=int, help=f"checkpoints kept (default {KEEP}; resume: the "
+                                                     f"interrupted run's)")
         parser.add_argument("--log-json", metavar="FILE",
                             help="write one JSON line per report (step, time, steps/s, ETA, "
                                  "contacts, iterations) to FILE")
@@ -623,7 +645,8 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--end", type=float, help="simulated time in s (default: the scene's)")
     st.add_argument("--reference-dt", type=float,
                     help="dt of the finer reference run for probes without a closed form "
-                         "(default: smallest dt / 4)")
+                         "(default: the smallest --dt / 4; with --tolerance alone, the runs' smallest "
+                         "mean step / 4)")
     st.add_argument("--json", metavar="FILE", help="write the runs, references and orders as JSON")
     st.add_argument("--plot", metavar="FILE", help="write the work-precision diagram (PNG)")
     st.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -162,7 +162,7 @@ class Model:
                                  f"integrator of second order ({', '.join(implicit)})")
             self.steps_planned = None      # the number follows from the error (a cap if set)
             out = scene.output
-            grid = [self.dt * k for k in (out.every, out.series_every) if k]
+            grid = [k for k in (out.every if out.history else None, out.series_every) if k]   # (rows, frames)
             self.stepper = StepController.for_model(scene.stepping, self.integrator, self.dt,
                                                     self.state.radius, self.state.length, grid,
                                                     self.kinematics.prescribed, scene.breakpoints())

@@ -808,14 +808,15 @@ def deposit(model, kinetic_fraction: float = 1e-3, max_steps: int | None = None,
     kinetic energy, and that of each of the ``hold - 1`` steps before it, is at most
     ``kinetic_fraction`` times the largest kinetic energy of steps 0..k (a model that never
     moves has settled at step ``min_steps``); or until ``max_steps`` (default the scene's
-    steps), unsettled. ``callback(model)`` after every step."""
+    steps; an error-controlled scene's: as many as reach its end time), unsettled.
+    ``callback(model)`` after every step."""
     max_steps = model.steps_planned if max_steps is None else int(max_steps)
     t0 = time.perf_counter()
     kinetic = float(model.energy()["kinetic"])
     peak, peak_step, below = kinetic, model.step_count, 0
     steps = 0
     settled = False
-    while steps < max_steps:
+    while (steps < max_steps) if max_steps is not None else not model.finished:
         model.step()
         steps += 1
         kinetic = float(model.energy()["kinetic"])

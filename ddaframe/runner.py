@@ -91,7 +91,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     stop = signalled = None
 
     def save_checkpoint(m):
-        checkpoint.save(m, checkpoints, probes, keep=keep, extra={"scene_path": str(scene_path)})
+        checkpoint.save(m, checkpoints, probes, keep=keep, extra={"scene_path": str(scene_path),
+                                                                  "checkpoint_every": checkpoint_every, "keep": keep})
 
     def after_step(m):
         last = m.finished
@@ -105,7 +106,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
             save_checkpoint(m)
         if progress is not None:
             progress.step(m)
-        signals.check(m)
+        if not last:                   # (a signal in the last step: the run ends as it would)
+            signals.check(m)
 
     t0 = time.perf_counter()
     with kernels.CompileTime() as compiling:     # (in the wall time, not in the time per step)

@@ -60,15 +60,18 @@ E dt / T, velocity E dt / T^2) is located: the step is redone ending at the even
 estimated time, and the step after it starts again from the step that was tried. Events
 whose errors are each within the share are left where the scheme puts them.
 
-**Output grid.** Steps land on the output times k ``output.every`` dt (and the series'
-k ``output.series_every`` dt, and ``end``): a step that would pass one ends on it, and
-a step that would leave less than a step before it is split in two equal ones. The records
-are then at the same times as in a run with steps of dt.
+**Output grid.** Steps land on the output times (k ``output.every``) dt of the history
+(when it is written) and (k ``output.series_every``) dt of the series, and on ``end``: a
+step that would pass one ends on it, and a step that would leave less than a step before it
+is split in two equal ones, or, where the halves would be below dt_min, taken whole (up to
+twice the step asked for, within dt_max; only two landing times closer than dt_min give a
+step below it). The records are then at the same times, to the bit, as in a run with steps
+of dt (step x dt).
 
 **Stops.** Steps land in the same way on the kinks and jumps of the scene's time functions
-(the points of a table or a ramp of a point load, a prescribed motion or a wall's motion),
-so that no step spans one: a jump inside a step leaves a first-order error the estimate
-does not see (a load switched on mid-step: up to 4 times the tolerance).
+(the points of a table or a ramp, the start of a sine; of a point load, a prescribed motion
+or a wall's motion), so that no step spans one: a jump inside a step leaves a first-order
+error the estimate does not see (a load switched on mid-step: up to 4 times the tolerance).
 
 The controller's state (the next step, the counts) is in ``state_dict``, and so in
 checkpoints: a resumed run takes the same steps.
@@ -113,7 +116,7 @@ class StepController:
     dt_min: float
     dt_max: float
     length: float           # smallest disc radius R
-    grid: tuple[float, ...]     # output spacings in s (landing times k * spacing)
+    grid: tuple[float, ...]     # output spacings in steps of grid_dt (landing times (k spacing) grid_dt)
     rim: np.ndarray             # (n, 4) factors of the unknowns to rim displacements: 1, 1, r/l, r/l;
     #                             0 on the prescribed ones
     coef_d: float
@@ -128,12 +131,14 @@ class StepController:
     largest_ratio: float = 0.0      # of the accepted steps
     located: int = 0        # steps redone to end at a contact event
     resume: float = 0.0     # the step tried before an event shortened it (0: none)
+    grid_dt: float = 1.0    # the scene's dt, of which the output spacings are whole numbers
 
     @classmethod
     def for_model(cls, stepping, integrator, dt: float, radius: np.ndarray, length: float,
                   grid, prescribed: np.ndarray = np.zeros(0, dtype=np.int64),
                   stops=()) -> "StepController":
-        """``radius`` (n,) the discs' radii, ``length`` the characteristic length l,
+        """``grid`` the output spacings in steps of dt (the output times are (k spacing) dt,
+        as a run of steps of dt has them), ``radius`` (n,) the discs' radii, ``length`` the characteristic length l,
         ``prescribed`` the flat indices (4 disc + k) of the prescribed unknowns
         (``constraints.Kinematics.prescribed``), which the norm leaves out, ``stops`` the
         times of the scene's kinks and jumps (``ResolvedScene.breakpoints``)."""
@@ -144,7 +149,7 @@ class StepController:
         return cls(stepping.tolerance, stepping.end, stepping.dt_min, stepping.dt_max,
                    float(radius.min()), tuple(float(g) for g in grid), rim, coef_d, coef_v,
                    min(max(dt, stepping.dt_min), stepping.dt_max),
-                   tuple(float(t) for t in sorted(stops) if 0.0 < t < stepping.end))
+                   tuple(float(t) for t in sorted(stops) if 0.0 < t < stepping.end), grid_dt=dt)
 
     @property
     def order(self) -> int:
@@ -188,24 +193,32 @@ class StepController:
     def next_target(self, time: float) -> tuple[float, bool]:
         """The first output time (or the end) or stop after ``time``, and whether it is an
         output time."""
-        target = self.end
-        for h in self.grid:
-            k = math.floor(time / h * (1.0 + 1e-12) + 1e-9) + 1
-            target = min(target, k * h)
-        k = bisect.bisect_right(self.stops, time + 1e-12 * self.end)
+        target, near = self.end, 1e-12 * self.end     # (times this close are the same)
+        for every in self.grid:
+            k = math.floor(time / (every * self.grid_dt)) + 1
+            if (k * every) * self.grid_dt - time <= near:    # time is on output time k
+                k += 1
+            target = min(target, (k * every) * self.grid_dt)
+        k = bisect.bisect_right(self.stops, time + near)
         if k < len(self.stops) and self.stops[k] < target * (1.0 - 1e-12):
             return self.stops[k], False
         return target, True
 
     def span(self, time: float, dt: float) -> tuple[float, float | None, bool]:
         """(step, landing time or None, whether the landing time is an output time) for a
-        step of about ``dt`` from ``time``."""
+        step of about ``dt`` from ``time``, within [dt_min, dt_max]: the distance to the next
+        output time or stop when it is at most 1.05 dt, else two halves of it when it is below
+        2 dt, or one step of it where the halves would be below dt_min. Only a distance
+        itself below dt_min (two stops closer than that) gives a shorter step."""
         target, output = self.next_target(time)
         left = target - time
-        if left <= 1.05 * dt:
+        if left <= min(1.05 * dt, self.dt_max):
             return left, target, output
-        if left < 2.0 * dt:
-            return 0.5 * left, None, False
+        if left < 2.0 * dt:     # two halves, or one step where halves would be below dt_min
+            if 0.5 * left >= self.dt_min:
+                return 0.5 * left, None, False
+            if left <= self.dt_max:
+                return left, target, output
         return dt, None, False
 
     # --- verdicts --------------------------------------------------------------------------
@@ -215,8 +228,10 @@ class StepController:
         of ``travel`` radii. ``proposal``: the
         step the controller asked for, when the step was shortened to land on an output
         time (the next step then starts again from the proposal, not the short step).
-        ``event``: the step to redo it with so that it ends at a contact event (``locate``)."""
-        minimum = self.at_dt_min(dt)
+        ``event``: the step to redo it with so that it ends at a contact event (``locate``).
+        A step that lands on a time from a proposal at dt_min is at dt_min too (``span``
+        takes up to twice the proposal there rather than two steps below dt_min)."""
+        minimum = self.at_dt_min(dt) or (proposal is not None and self.at_dt_min(proposal))
         if travel > MAX_TRAVEL and not minimum:
             return False, self._clip(dt * max(SHRINK, 0.9 * MAX_TRAVEL / travel))
         if event is not None and not minimum:

@@ -7,7 +7,8 @@ with a reference:
 * the probe's ``reference`` when the scene gives one (a closed form);
 * 0 for the energy balance of a conservative scene (no friction, viscosity or
   increment-mode springs): energy conservation;
-* otherwise a finer run: ``reference_dt`` (default: the smallest dt / 4) with the
+* otherwise a finer run: ``reference_dt`` (default: the smallest dt / 4; with tolerances
+  alone, the runs' smallest mean step / 4) with the
   second-order ``trapezoidal`` integrator and the direct solver.
 
 The explicit ``central_difference`` has no linear solve; it runs once per dt, with the
@@ -29,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import kernels
 from .errors import NumericalError, SceneError
 from .integrators import INTEGRATORS
 from .probes import ProbeRecorder
@@ -115,21 +117,25 @@ def parse_list(text: str, name: str, allowed=None, number=False) -> list:
     return list(dict.fromkeys(items))
 
 
-def conservative(data: dict) -> bool:
-    """No friction, no viscosity, no increment-mode (dashpot-like) springs and no contact
-    law that declares itself ``dissipative`` (its plugins loaded first)."""
+def conservative(scene) -> bool:
+    """No friction (the shear slot's or a material pair's; the slot under either of its
+    names), no viscosity, no dynamic ratio below 1, no increment-mode (dashpot-like) springs and no contact law that
+    declares itself ``dissipative`` (its plugins loaded first), in the built ``scene``
+    (``build_scene``'s)."""
     from .terms import SLOTS, registered_terms
-    contact = data.get("contact") or {}
-    laws = [(contact.get(k) or {}).get("law") for k in SLOTS]
-    terms = registered_terms()
-    if any(law in terms and terms[law].dissipative for law in laws):
+    contact = scene.contact
+    if contact is not None:
+        terms = registered_terms()
+        laws = [getattr(getattr(contact, slot), "law", None) for slot in SLOTS]
+        if any(law in terms and terms[law].dissipative for law in laws):
+            return False
+        frictions = [contact.shear.friction or 0.0] if contact.shear is not None else []
+        frictions += [p.slots.get("shear", {}).get("friction", 0.0) for p in contact.pairs]
+        if any(frictions):
+            return False
+    if np.any(scene.materials.viscosity) or scene.dynamics < 1.0:     # (Shi's dynamic ratio damps)
         return False
-    shear = contact.get("shear")
-    if shear and shear.get("friction", 0):
-        return False
-    if any(m.get("viscosity", 0) for m in data["materials"].values()):
-        return False
-    return not any(s.get("mode") == "increment" for s in data.get("fixed_springs", []))
+    return bool(np.all(scene.fixed_springs.restoring))
 
 
 class Study:
@@ -149,7 +155,7 @@ class Study:
         if not any(p.kind == "energy_balance" for p in probes):
             probes.append(ENERGY_PROBE)
         self.probes = probes
-        self.conservative = conservative(self.data)
+        self.conservative = conservative(base)
 
     def steps(self, dt: float, name: str = "dt") -> int:
         """The number of steps of dt in the study's run time; a SceneError (naming ``name``)
@@ -163,23 +169,37 @@ class Study:
         return k
 
     def model(self, dt: float, integrator: str, solver: str, tolerance: float | None = None):
+        """The scene at a setting: only the step, the integrator's and the solver's names
+        change; the rest of the scene stays (the step bounds dt_min and dt_max of a
+        tolerance run, the integrator's dynamics and rho_infinity, the solver's tolerance
+        and iterations)."""
         from .model import Model
-        changes = {"time": {"dt": dt, "steps": None if tolerance is not None else self.steps(dt)},
-                   "integrator": integrator}
-        if tolerance is not None:       # output grid: the end only, so it does not bound the steps
-            changes["time"] = {"dt": dt, "steps": None, "end": self.end, "tolerance": tolerance}
-            changes["output"] = {"every": max(1, round(self.end / dt)), "series_every": None}
+        if tolerance is None:
+            changes = {"time.dt": dt, "time.steps": self.steps(dt), "time.end": None, "time.tolerance": None,
+                       "time.dt_min": None, "time.dt_max": None}
+        else:                   # output grid: the end only, so it does not bound the steps
+            changes = {"time.dt": dt, "time.steps": None, "time.end": self.end, "time.tolerance": tolerance,
+                       "output.every": max(1, round(self.end / dt)), "output.series_every": None}
+        if isinstance(self.data.get("integrator"), dict):
+            changes["integrator.name"] = integrator
+        else:
+            changes["integrator"] = integrator
         if solver != "none":
-            changes["solver"] = {"name": solver}
+            if isinstance(self.data.get("solver"), dict):
+                changes["solver.name"] = solver
+            else:
+                changes["solver"] = solver
         data = with_changes(self.data, changes)
         scene = build_scene(data, source=self.path)
         return Model(scene)
 
-    def warm_up(self, dt: float, integrator: str, solver: str) -> None:
-        """Two untimed steps, so that the first timed run of a line does not pay for
-        compiling (or loading) its kernels; a numerical stop in them is the runs' to report."""
+    def warm_up(self, dt: float, integrator: str, solver: str, tolerance: float | None = None) -> None:
+        """Two untimed steps (of a ``tolerance`` run when given: its first step need not
+        divide the run time), so that the first timed run of a line does not pay for
+        loading its kernels (what the runs compile later is left out of their wall time:
+        ``run``); a numerical stop in them is the runs' to report."""
         try:
-            self.model(dt, integrator, solver).step(2)
+            self.model(dt, integrator, solver, tolerance).step(2)
         except NumericalError:
             pass
 
@@ -199,11 +219,12 @@ class Study:
 
         stopped = None
         t0 = time.perf_counter()
-        try:
-            model.run(callback=after)
-        except NumericalError as exc:
-            stopped = str(exc)
-        wall = time.perf_counter() - t0
+        with kernels.CompileTime() as compiling:    # (its wall time without the kernels' compile)
+            try:
+                model.run(callback=after)
+            except NumericalError as exc:
+                stopped = str(exc)
+        wall = time.perf_counter() - t0 - compiling.seconds
         values = rec.values() if stopped is None else {p.name: float("nan") for p in self.probes}
         return Run(integrator, solver, dt, model.step_count, wall, totals["contact"],
                    totals["solver"], totals["cuts"], stopped, values, newton_iterations=totals["newton"],
@@ -240,7 +261,7 @@ def run_study(scene_path, dts, integrators=("shi",), solvers=("direct",), end=No
     for integ in integrators:
         explicit = INTEGRATORS[integ].explicit
         for solver in (["none"] if explicit else solvers):   # no linear solve to choose
-            study.warm_up(max(dts) if dts else first, integ, solver)
+            study.warm_up(max(dts) if dts else first, integ, solver, None if dts else tolerances[0])
             for dt in dts:
                 say(f"{integ}/{solver} dt={dt:g}")
                 runs.append(study.run(dt, integ, solver))

@@ -253,6 +253,12 @@ class Sine(TimeFunction):
         half = w * 0.5 * (u1 - u0)
         return _out(self.offset * (t1 - t0) + (2.0 * self.amplitude / w) * np.sin(mid) * np.sin(half))
 
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """Its start when after t = 0: f jumps there by A sin(phase), and its slope by
+        A omega cos(phase)."""
+        return np.array([self.start_time]) if self.start_time > 0.0 else np.zeros(0)
+
     def __repr__(self) -> str:
         return (f"Sine(amplitude={self.amplitude!r}, frequency={self.frequency!r}, phase={self.phase!r}, "
                 f"offset={self.offset!r}, start_time={self.start_time!r})")
@@ -374,7 +380,8 @@ def read_table(file: str | Path, time_column: str = "time", value_column: str = 
     where = ("table", "file")
     csv_file = "a CSV file with a header row naming its columns (relative to the scene file's folder)"
     if not path.is_file():
-        raise TimeFunctionError(f"table file not found ({path.resolve()})", name, csv_file, where)
+        what = "is a folder, not a file" if path.is_dir() else "not found"
+        raise TimeFunctionError(f"table file {what} ({path.resolve()})", name, csv_file, where)
     try:
         text = path.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as exc:

@@ -205,10 +205,12 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
             f"{p.name!r} will have no value (null in summary.json)"
             for k, p in enumerate(scene.probes)
             if p.reduce in ("at", "mean_from") and p.time is not None and p.time > end * (1 + 1e-12)]
-    if t.tolerance is not None and scene.output.history and scene.output.every == 1:
-        out.append(f"time.tolerance with output.every = 1: the steps land on every output time "
-                   f"(k dt = k {t.dt:g} s), so no step exceeds dt; set output.every to the output "
-                   f"spacing in steps of dt (e.g. output.every = 10 for rows every {10 * t.dt:g} s)")
+    for key, every in (("every", scene.output.every if scene.output.history else None),
+                       ("series_every", scene.output.series_every)):
+        if t.tolerance is not None and every == 1:
+            out.append(f"time.tolerance with output.{key} = 1: the steps land on every output time "
+                       f"(k dt = k {t.dt:g} s), so no step exceeds dt; set output.{key} to the output "
+                       f"spacing in steps of dt (e.g. output.{key} = 10 for outputs every {10 * t.dt:g} s)")
     if t.tolerance is not None and scene.integrator.name == "shi" and scene.contact is not None:
         out.append("time.tolerance with integrator shi: its first-order estimate asks for very short steps "
                    "where contacts close, rest or chatter (seven discs falling on a floor: 53,661 steps "
@@ -254,7 +256,8 @@ def _indefinite_slip(scene: schema.Scene, discs: Discs, materials: Materials) ->
     t = scene.time
     dt = t.dt
     if t.tolerance is not None:         # its steps grow up to dt_max and land on every output time
-        spacings = [t.dt * k for k in (scene.output.every, scene.output.series_every) if k]
+        spacings = [t.dt * k for k in (scene.output.every if scene.output.history else None,
+                                       scene.output.series_every) if k]
         dt = min(spacings + [t.end] + ([t.dt_max] if t.dt_max is not None else []))
     mass = float(np.min(materials.density[discs.material] * np.pi * discs.radius ** 2))
     ratio = SLIP_CONTACTS * 3.0 * mu * mu * kn * scheme.beta * dt * dt / (2.0 * (1.0 - scheme.alpha_m) * mass)
@@ -860,7 +863,8 @@ def _plugins(scene: schema.Scene, source: Path | None, report: Reporter) -> tupl
         path = Path(plugin).expanduser()
         path = (path if path.is_absolute() else base / path).resolve()
         if not path.is_file():
-            raise report.error(("plugins", index), f"plugin file not found ({path})", plugin,
+            what = "is a folder, not a file" if path.is_dir() else "not found"
+            raise report.error(("plugins", index), f"plugin file {what} ({path})", plugin,
                                "a module name or an existing .py file (relative to the scene file)")
         resolved.append(str(path))
     return tuple(resolved)

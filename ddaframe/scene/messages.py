@@ -67,11 +67,22 @@ class Reporter:
 
     def _line(self, path: PathKey) -> int | str | None:
         """Line of the longest prefix of ``path`` known in the line map (or where else the
-        value came from, e.g. "from --set")."""
+        value came from, e.g. "from --set"); for an error of a whole mapping (one field
+        against another) with a value below it from elsewhere, that too ("line 1;
+        time.dt_min from --set")."""
+        found = None
         for end in range(len(path), 0, -1):
             if path[:end] in self.lines:
-                return self.lines[path[:end]]
-        return None
+                found = self.lines[path[:end]]
+                break
+        if isinstance(found, str):
+            return found
+        below = [(k, v) for k, v in self.lines.items()
+                 if isinstance(v, str) and len(k) > len(path) and k[:len(path)] == path]
+        if below:
+            key, where = below[0]
+            return ("" if found is None else f"line {found}; ") + f"{format_path(key)} {where}"
+        return found
 
     def _trim_to_data(self, path: PathKey) -> PathKey:
         """Cut ``path`` where the data holds a scalar (``integrator: x`` -> ``integrator``)."""

@@ -91,7 +91,8 @@ def parse_assignment(text: str, option: str = "--set") -> tuple[str, Any]:
         value, _ = _parse(raw, option) if raw.strip() else (None, {})
     except yaml.YAMLError as err:
         first = str(err).strip().splitlines()[0]
-        raise SceneError(f"{option} {path}: the value {raw!r} is not valid YAML ({first})") from None
+        raise SceneError(f"{option} {path}: the value {raw!r} is not valid YAML ({first}); allowed: a "
+                         f"YAML value, e.g. 1e7, [0, -9.81], {{stiffness: 1e6}} or 'text'") from None
     if not raw.strip():
         raise SceneError(f"{option} {path}: no value after '='; allowed: a YAML value, or null to "
                          f"delete the key")
@@ -157,6 +158,7 @@ def apply_assignments(scene: dict, assignments: list[tuple[str, Any]],
                     node = node.setdefault(k, {})
             else:
                 raise SceneError(f"{option} {path}: {at} is {node!r}, not a mapping or a list, so it "
-                                 f"has no key {k!r}")
+                                 f"has no key {k!r}; allowed: {at}=value, or a path through mappings "
+                                 f"and lists (docs/scene-reference.md)")
             walked.append(k)
     return out

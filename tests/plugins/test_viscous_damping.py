@@ -230,5 +230,6 @@ def test_a_restart_mid_impact_is_bitwise(own_registry):
 def test_study_treats_the_damping_law_as_dissipative(own_registry):
     from ddaframe.study import conservative
     load_plugin(str(PLUGIN_FILE))
+    from ddaframe.scene.build import build_scene
     data = yaml.safe_load((PLUGIN_DIR / "example.yaml").read_text())
-    assert not conservative(data)
+    assert not conservative(build_scene(data, source=PLUGIN_DIR / "example.yaml"))

@@ -265,3 +265,53 @@ def test_resuming_a_finished_run_leaves_its_outputs(tmp_path):
     resumed = run_cli("resume", out)
     assert resumed.returncode == 0 and resumed.stdout == f"{out}: the run finished; nothing to resume\n", resumed
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_a_signal_in_the_last_step_ends_the_run_as_it_would(tmp_path):
+    """SIGTERM arriving during the last step: every step is done, so the run ends as the
+    straight run does (finished, the same history; it wrote the last row twice, reported
+    itself stopped by the signal, and a resume kept the doubled row)."""
+    from conftest import small_scene, write_scene
+    from ddaframe import Model
+    from ddaframe.runner import run_to_directory
+
+    scene = small_scene()
+    scene["time"] = {"dt": 1e-4, "steps": 7}
+    scene["output"] = {"every": 3}          # the last step, 7, is off the grid
+    path = write_scene(tmp_path, scene)
+
+    class SignalInTheLastStep:
+        def start(self, model):
+            pass
+
+        def step(self, model):
+            if model.finished:
+                os.kill(os.getpid(), signal.SIGTERM)
+
+        def close(self, *args):
+            pass
+
+    outcomes = {}
+    for name, progress in (("straight", None), ("signalled", SignalInTheLastStep())):
+        (tmp_path / name).mkdir()
+        outcomes[name] = run_to_directory(Model.from_yaml(path), tmp_path / name, scene_path=path,
+                                          progress=progress)
+    assert outcomes["signalled"].status == "finished" and outcomes["signalled"].summary["stopped"] is None
+    history = [(tmp_path / name / "history.csv").read_text() for name in outcomes]
+    assert history[0] == history[1] and len(history[0].splitlines()) == 1 + 4     # steps 0, 3, 6, 7
+
+
+def test_a_resumed_run_goes_on_checkpointing_as_the_interrupted_one(tmp_path):
+    """Without --checkpoint-every, ``ddaframe resume`` writes checkpoints at the interval
+    (and keeps as many) as the interrupted run did (it wrote none, so a second kill lost
+    everything since the first resume)."""
+    out = tmp_path / "out"
+    proc = run_cli("run", ROCKFALL, "--out", out, "--steps", "200", "--quiet", "--checkpoint-every", "50")
+    assert proc.returncode == 0, proc.stderr
+    for name in ("manifest.json", "checkpoints/step_000000200.json", "checkpoints/step_000000200.npz",
+                 "checkpoints/step_000000150.json", "checkpoints/step_000000150.npz"):
+        (out / name).unlink()                  # as if killed after the checkpoint of step 100
+    resumed = run_cli("resume", out, "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    kept = sorted(p.name for p in (out / "checkpoints").glob("*.json"))
+    assert kept == ["step_000000100.json", "step_000000150.json", "step_000000200.json"]

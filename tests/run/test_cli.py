@@ -226,7 +226,12 @@ BAD_ARGUMENTS = {
     "steps-negative": ["run", "SCENE", "--out", "OUT", "--steps", "-1"],
     "missing-scene-file": ["check", "does_not_exist.yaml"],
     "out-is-a-file": ["run", "SCENE", "--out", "A_FILE"],
+    "keep-0": ["run", "SCENE", "--out", "OUT", "--checkpoint-every", "2", "--keep", "0"],
+    "log-every-0": ["run", "SCENE", "--out", "OUT", "--log-json", "OUT.jsonl", "--log-every", "0"],
+    "checkpoint-every-0": ["run", "SCENE", "--out", "OUT", "--checkpoint-every", "0"],
 }
+#: of these, the line also says what is allowed (the others are argparse's usage lines)
+SAYS_ALLOWED = ("steps-negative", "keep-0", "log-every-0", "checkpoint-every-0")
 
 
 @pytest.fixture(scope="module")
@@ -247,6 +252,8 @@ def bad_argument_runs(tmp_path_factory):
 def test_bad_arguments_exit_2_with_one_line(bad_argument_runs, case):
     proc, folder = bad_argument_runs[case]
     assert_one_line_error(proc)
+    if case in SAYS_ALLOWED:
+        assert "is not allowed; allowed: a whole number >= " in proc.stderr, proc.stderr
     assert proc.stdout == ""
     assert not (folder / "out").exists()
     assert (folder / "a_file").read_text() == "x"

@@ -82,12 +82,14 @@ def test_only_the_health_limits_take_null_as_a_value_of_their_own():
     ("contact..stiffness=1", ["empty part"]),
     ("discs.7.radius=1", ["discs is a list of 2 items", "'7'", "0 to 1"]),
     ("discs.x.radius=1", ["discs is a list of 2 items", "'x'"]),
-    ("time.dt.value=1", ["time.dt is 0.0001", "no key 'value'"]),
+    ("time.dt.value=1", ["time.dt is 0.0001", "no key 'value'", "allowed: time.dt=value"]),
     ("contact.normal.stifness=1e4", ["contact.normal.stifness", "stiffness"]),
     ("contact.normal.stiffness=-5", ["contact.normal.stiffness (from --set)", "-5"]),
     # a key of a mapping the change made (it was named with the line of the scene's materials:)
     ("materials.new.density=1", ["materials.new.young (from --set)", "required key is missing"]),
-    ("discs.0.velocity=[1, ", ["not valid YAML"]),
+    ("discs.0.velocity=[1, ", ["not valid YAML", "allowed: a YAML value"]),
+    # a check of one field against another names the changed value (it named the scene's line)
+    ("time.dt_min=1e-5", ["time (line 4; time.dt_min from --set)", "allowed: dt_min only with time.tolerance"]),
 ])
 def test_bad_set_is_one_line_and_writes_nothing(tmp_path, capsys, assignment, words):
     out = tmp_path / "out"

@@ -123,9 +123,9 @@ def test_pack_refuses_bad_options_with_one_line_and_writes_nothing(tmp_path):
     (tmp_path / "adir").mkdir()
     out = tmp_path / "out.csv"
     jobs = {
-        "fraction-0": (["--kinetic-fraction", 0], ["--kinetic-fraction: must be > 0 and < 1; got 0"]),
+        "fraction-0": (["--kinetic-fraction", 0], ["--kinetic-fraction: 0 is not allowed; allowed: a number > 0 and < 1"]),
         "fraction-nan": (["--kinetic-fraction", "nan"], ["--kinetic-fraction"]),
-        "max-steps": (["--max-steps", 0], ["--max-steps: must be >= 1; got 0"]),
+        "max-steps": (["--max-steps", 0], ["--max-steps: 0 is not allowed; allowed: a whole number >= 1"]),
         "group": (["--group", "sand"], ["--group: no disc in group 'sand'", "'grain', 'wall'"]),
     }
     procs = run_cli_many({k: ("pack", scene, "--out", out, *extra) for k, (extra, _) in jobs.items()}
@@ -198,3 +198,21 @@ def test_broken_packing_entries_are_one_line_errors_of_the_command_line(tmp_path
         if ("pack", case) in procs:
             assert_one_line_error(procs[("pack", case)], *fragments)
             assert not (tmp_path / case / "out.csv").exists()
+
+
+def test_deposit_of_an_error_controlled_scene_runs_to_its_end_time():
+    """Under ``time.tolerance`` a scene plans no step count: the deposit runs until the
+    scene's end time (it compared the steps with None, a TypeError traceback of ``ddaframe
+    pack``). One disc dropped 1 cm onto a floor (kn 1e5, ``generalized_alpha`` at
+    rho_infinity 0) for at most 0.3 s."""
+    scene = {"time": {"dt": 1e-3, "end": 0.3, "tolerance": 1e-2}, "gravity": [0.0, -9.81],
+             "materials": {"m": {"density": 2.0, "young": 1e5, "poisson": 0.3, "rigid": True}},
+             "discs": [{"center": [0.0, 0.51], "radius": 0.5, "material": "m"}],
+             "walls": [{"points": [[-2.0, 0.0], [2.0, 0.0]], "material": "m"}],
+             "contact": {"normal": {"stiffness": 1e5}}, "integrator": "generalized_alpha",
+             "output": {"every": 300}}
+    model = Model.from_dict(scene)
+    assert model.steps_planned is None
+    result = deposit(model, kinetic_fraction=1e-3)
+    assert result.steps == model.step_count > 0
+    assert result.settled or model.finished

@@ -156,6 +156,9 @@ BAD = {
     "dt-longer-than-the-run": (["--dt", "1"], ["--dt: 1 does not divide the run time"]),
     "first-dt-without-tolerance": (["--dt", repr(PERIOD / 64), "--first-dt", "1e-3"],
                                    ["--first-dt", "without --tolerance"]),
+    "first-dt-infinite": (["--tolerance", "1e-3", "--first-dt", "inf"], ["--first-dt: inf", "finite number > 0"]),
+    "reference-dt-infinite": (["--dt", repr(PERIOD / 64), "--reference-dt", "inf"],
+                              ["--reference-dt: inf", "finite number > 0"]),
 }
 
 
@@ -220,3 +223,61 @@ def test_a_probe_the_run_did_not_reach_is_null_in_the_summary(tmp_path):
         raise ValueError(f"not JSON: {name}")
     summary = json.loads((out / "summary.json").read_text(), parse_constant=refuse)
     assert summary["probes"] == {"strain": None}
+
+
+def _collision(**extra) -> dict:
+    """The two-disc collision (one moving at 1 m/s), 0.05 s, with a probe of disc 0's
+    velocity at 0.0123 s."""
+    scene = {"time": {"dt": 1e-3, "end": 0.05},
+             "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "velocity": [1.0, 0.0]},
+                       {"center": [1.0, 0.0], "radius": 0.5, "material": "m"}],
+             "contact": {"normal": {"stiffness": 1e4}},
+             "probes": [{"name": "vx", "kind": "disc", "disc": 0, "field": "vx", "reduce": "at", "time": 0.0123}]}
+    scene.update(extra)
+    return scene
+
+
+def test_a_study_keeps_the_scene_beside_the_step_the_integrator_and_the_solver(tmp_path):
+    """A study changes the step, the integrator's name and the solver's name only: the
+    integrator's dynamics and rho_infinity and a tolerance run's dt_max stay the scene's,
+    so each study run is the run of ``ddaframe run`` at that setting (they replaced whole
+    mappings: a dynamics of 0.5 ran at 1, and dt_max was dropped, 8 steps against 42)."""
+    from ddaframe import Model
+    scene = _collision(integrator={"name": "generalized_alpha", "rho_infinity": 1.0, "dynamics": 0.5})
+    scene["time"].update({"tolerance": 1e-2, "dt_max": 1.2e-3})
+    scene["output"] = {"every": 50}        # the end only, as the study's tolerance runs
+    path = write_scene(tmp_path, scene)
+    result = run_study(path, [1e-3], ["generalized_alpha"], ["direct"], tolerances=[1e-2], tolerance_dt=1e-3)
+    fixed, controlled = result.runs
+    straight = Model.from_yaml(path)
+    straight.run()
+    assert controlled.tolerance == 1e-2 and controlled.steps == straight.step_count
+    scene["time"], scene["output"] = {"dt": 1e-3, "end": 0.05}, {}
+    plain = Model.from_dict(scene, base_dir=tmp_path)
+    values = []
+    plain.run(callback=lambda m: values.append((m.time, m.state.rate[0, 0])))
+    assert fixed.steps == 50 and plain.scene.dynamics == 0.5
+    assert fixed.values["vx"] == pytest.approx(np.interp(0.0123, *zip(*values)), rel=1e-12)
+
+
+def test_friction_under_the_slots_other_name_is_not_conservative():
+    """The energy balance's reference is 0 only without dissipation: friction named under
+    ``tangential`` (the shear slot's other name) counts (it was taken as conservative), and
+    so does a dynamic ratio below 1."""
+    from ddaframe.scene.build import build_scene
+    from ddaframe.study import conservative
+    contact = {"normal": {"stiffness": 1e4}, "tangential": {"law": "coulomb_friction", "friction": 0.5}}
+    assert not conservative(build_scene(_collision(contact=contact)))
+    assert conservative(build_scene(_collision()))
+    assert not conservative(build_scene(_collision(integrator={"name": "shi", "dynamics": 0.5})))
+
+
+def test_a_tolerance_study_takes_a_first_step_that_does_not_divide_the_run_time(tmp_path):
+    """The tolerance runs land on the end whatever their first step, and so does their
+    warm-up now (it was a fixed-step run, which refused the step naming ``dt``). Its wall
+    times leave the kernels' compile out (``kernels.CompileTime``)."""
+    path = write_scene(tmp_path, _collision())
+    result = run_study(path, [], ["generalized_alpha"], ["direct"], tolerances=[1e-3], tolerance_dt=3e-3)
+    (run,) = result.runs
+    assert run.tolerance == 1e-3 and run.stopped is None and run.steps > 0 and run.wall_s > 0

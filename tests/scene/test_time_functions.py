@@ -321,6 +321,8 @@ BROKEN = [
      "point_loads[1].force[1].table: time_column: only with a file", ["'time_column': 't'"]),
     ("table file missing", [0, {"table": {"file": "no_such_table.csv"}}],
      "point_loads[1].force[1].table.file: table file not found", ["got 'no_such_table.csv'"]),
+    ("table file a folder", [0, {"table": {"file": "."}}],
+     "point_loads[1].force[1].table.file: table file is a folder, not a file", ["got '.'"]),
 ]
 
 

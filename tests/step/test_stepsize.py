@@ -407,3 +407,90 @@ def test_steps_end_on_the_kinks_of_the_time_functions(integrator):
             assert abs(m.state.position[0, 0] - exact) / r <= 1e-3 * tolerance
         else:
             assert m.step_count <= 20
+
+
+def _steps(scene: dict) -> tuple[list[float], list[float], Model]:
+    """(the steps, the times reached, the model) of a controlled run of ``scene``."""
+    dts, times = [], []
+    m = Model.from_dict(scene)
+    m.run(callback=lambda model: (dts.append(model.last_stats.dt), times.append(model.time)))
+    return dts, times, m
+
+
+def test_the_landing_steps_keep_dt_max_and_dt_min():
+    """A step that lands on an output time was up to 1.05 dt, above dt_max (a free disc
+    under gravity: 1.24e-3 against dt_max 1.2e-3); one that split the distance in halves
+    went below dt_min (an impact held at dt_min 3e-4 by a tolerance it cannot meet, output
+    every 7 ms: 16 steps of down to 2e-4). The halves are taken only at or above dt_min;
+    else one step of the distance, below 2 dt and within dt_max, at dt_min as its proposal."""
+    free = {"time": {"dt": 1e-3, "end": 0.05024, "tolerance": 0.5, "dt_max": 1.2e-3}, "gravity": [0.0, -9.81],
+            "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}}, "integrator": "trapezoidal",
+            "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"}], "output": {"every": 1000}}
+    dts, _, m = _steps(free)
+    assert m.time == 0.05024 and max(dts) <= 1.2e-3 * (1 + 1e-12)
+    held = _impact({"dt": 1e-3, "end": 0.05, "tolerance": 1e-9, "dt_min": 3e-4}, gap=0.0, output={"every": 7})
+    dts, _, m = _steps(held)
+    assert m.time == 0.05 and min(dts) >= 3e-4 * (1 - 1e-9) and m.stepper.at_minimum == m.stepper.accepted
+
+
+def test_output_times_are_those_of_a_run_of_steps_of_dt():
+    """The output times are (k every) dt, as step x dt of a fixed run (they were
+    k (every dt): 0.15000000000000002 and 0.30000000000000004 at every = 50, dt = 1e-3)."""
+    every, dt = 50, 1e-3
+    scene = _impact({"dt": dt, "end": 0.3, "tolerance": 1e-2}, output={"every": every})
+    m = Model.from_dict(scene)
+    landed = []
+    m.run(callback=lambda model: landed.append(model.time) if model.on_grid(every) else None)
+    assert landed == [(k * every) * dt for k in range(1, 7)]
+
+
+def test_a_stop_just_before_an_output_time_keeps_the_output_time():
+    """A table's point at 0.00999999999 s, 1e-11 s before the output time 0.01: the steps
+    land on both (the grid's index was taken with a slack of 1e-9 of the spacing, so from
+    the point the next output time was 0.02 and the row at 0.01 was skipped)."""
+    scene = {"time": {"dt": 1e-3, "end": 0.05, "tolerance": 1e-3}, "integrator": "generalized_alpha",
+             "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "velocity": [1.0, 0.0]}],
+             "point_loads": [{"disc": 0, "force": [{"table": {"times": [0.0, 0.00999999999, 0.03],
+                                                              "values": [0.0, 1.0, 0.0]}}, 0.0]}],
+             "output": {"every": 10}}
+    _, times, _ = _steps(scene)
+    assert 0.00999999999 in times and 0.01 in times and 0.02 in times
+
+
+def test_a_sines_start_is_a_stop():
+    """A sine switched on at 0.0123 s jumps there (phase pi/2: by its amplitude): the steps
+    end on it, as on a table's points (it had no breakpoints)."""
+    sine = {"sine": {"amplitude": 1.0, "frequency": 5.0, "phase": np.pi / 2, "start_time": 0.0123}}
+    scene = {"time": {"dt": 1e-3, "end": 0.05, "tolerance": 1e-5}, "integrator": "trapezoidal",
+             "materials": {"m": {"density": 2.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"}],
+             "point_loads": [{"disc": 0, "force": [sine, 0.0]}], "output": {"every": 1000}}
+    _, times, m = _steps(scene)
+    assert list(m.scene.breakpoints()) == [0.0123] and 0.0123 in times
+
+
+def test_a_tolerance_not_met_at_dt_min_is_warned_about(tmp_path):
+    """Every step accepted at dt_min above the tolerance: the run says so (it exited 0
+    with only summary.json's ``stepping.at_dt_min`` to tell)."""
+    import yaml
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(yaml.safe_dump(_impact({"dt": 1e-3, "end": 0.05, "tolerance": 1e-9, "dt_min": 5e-4},
+                                            gap=0.0, output={"every": 10})))
+    proc = run_cli("run", scene, "--out", tmp_path / "out", "--quiet")
+    assert proc.returncode == 0
+    warning = [line for line in proc.stderr.splitlines() if "time.tolerance" in line]
+    assert len(warning) == 1 and "steps were accepted at time.dt_min = 0.0005 s" in warning[0]
+
+
+def test_only_the_outputs_written_bound_the_steps_and_an_every_step_series_is_warned_about():
+    """Without a history, ``output.every`` (default 1) writes nothing and bounds no step
+    (it held every step at dt, unwarned); ``output.series_every: 1`` does bound them, and
+    is warned about as ``output.every: 1`` is."""
+    base = {"dt": 1e-3, "end": 0.05, "tolerance": 1e-2}
+    dts, _, _ = _steps(_impact(dict(base), output={"history": False}))
+    assert max(dts) > 1.5e-3
+    m = Model.from_dict(_impact(dict(base), output={"every": 50, "series_every": 1}))
+    assert any("output.series_every = 1" in w for w in m.scene.warnings)
+    assert not any("output.every = 1" in w
+                   for w in Model.from_dict(_impact(dict(base), output={"history": False})).scene.warnings)
