@@ -150,7 +150,7 @@ def cmd_resume(args) -> int:
     if args.keep is None:
         args.keep = meta.get("keep")
     scene_path = Path(meta["scene_path"])
-    model = Model.from_dict(meta["scene"], base_dir=scene_path.parent)
+    model = Model.from_dict(meta["scene"], source=scene_path)      # (errors name the scene file)
     model.steps_planned = meta["steps_planned"]
     probes = _probes(model)
     checkpoint.restore(model, meta, arrays, probes)

@@ -187,9 +187,15 @@ class Model:
             raise type(exc)(f"{Path(path).name}: {exc}") from None
 
     @classmethod
-    def from_dict(cls, data: dict, base_dir=None) -> "Model":
+    def from_dict(cls, data: dict, base_dir=None, source=None) -> "Model":
+        """A model of the scene mapping ``data``; files it names are relative to
+        ``base_dir``; ``source``: the scene file it came from (its name prefixes errors; its
+        folder is the base when ``base_dir`` is not given)."""
         from .scene.build import build_scene
-        source = Path(base_dir) / "<dict>" if base_dir is not None else None
+        if source is not None:
+            source = Path(source)
+        elif base_dir is not None:
+            source = Path(base_dir) / "<dict>"
         return cls(build_scene(data, source=source))
 
     @property

@@ -160,7 +160,14 @@ class Study:
     def steps(self, dt: float, name: str = "dt") -> int:
         """The number of steps of dt in the study's run time; a SceneError (naming ``name``)
         when dt does not divide it, since the probes would then be read at another time."""
+        from .scene.schema import MAX_COUNT, SMALLEST_STEP
+        if dt < SMALLEST_STEP:
+            raise SceneError(f"{name}: {dt:g} is below the smallest step; allowed: steps of at least "
+                             f"{SMALLEST_STEP:g} s")
         n = self.end / dt
+        if n > MAX_COUNT:
+            raise SceneError(f"{name}: {dt:g} gives {n:.3g} steps in the run time {self.end:g} s; allowed: "
+                             f"at most {MAX_COUNT:.0e} steps")
         k = round(n)
         if k < 1 or abs(n - k) > 1e-9 * n:
             raise SceneError(f"{name}: {dt:g} does not divide the run time {self.end:g} s ({n:.6g} steps); "

@@ -919,8 +919,12 @@ def _load_plugins(scene: schema.Scene, plugins: tuple[str, ...], report: Reporte
             load_plugin(plugin)
         except PluginError as exc:
             cause = exc.__cause__
-            problem = (f"cannot load it: {type(cause).__name__}: {cause}" if cause is not None
-                       else str(exc).removeprefix("plugins: "))
+            if isinstance(cause, SystemExit):
+                problem = f"cannot load it: it called sys.exit({cause.code!r}) when imported"
+            elif cause is not None:
+                problem = f"cannot load it: {type(cause).__name__}: {cause}"
+            else:
+                problem = str(exc).removeprefix("plugins: ")
             raise report.error(("plugins", index), problem, scene.plugins[index],
                                "a module or .py file that imports and registers its terms "
                                "without error", kind=PluginError) from None

@@ -124,6 +124,9 @@ def load_plugin(spec: str) -> list[str]:
         raise
     except Exception as exc:
         raise PluginError(f"plugins: cannot load {spec!r}: {type(exc).__name__}: {exc}") from exc
+    except SystemExit as exc:           # (sys.exit in the module: not the program's own exit)
+        raise PluginError(f"plugins: cannot load {spec!r}: it called sys.exit({exc.code!r}) when "
+                          f"imported") from exc
     finally:
         _current_origin.pop()
     return sorted(set(_REGISTRY) - before)

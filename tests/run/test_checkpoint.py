@@ -315,3 +315,23 @@ def test_a_resumed_run_goes_on_checkpointing_as_the_interrupted_one(tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     kept = sorted(p.name for p in (out / "checkpoints").glob("*.json"))
     assert kept == ["step_000000100.json", "step_000000150.json", "step_000000200.json"]
+
+
+@pytest.mark.parametrize("deleted", ["force.csv", "my_plugin.py"])
+def test_a_resume_whose_scene_file_is_gone_names_the_scene(tmp_path, deleted):
+    """A table or plugin deleted since the run: one line that names the scene file and the
+    missing one (it named ``<dict>``, the scene's mapping in the checkpoint)."""
+    for name, (text, _) in SCENE_FILES.items():
+        (tmp_path / name).write_text(text)
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(FILE_SCENE)
+    out = tmp_path / "out"
+    proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "20", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    for last in [*(out / "checkpoints").glob(f"step_{40:09d}.*"), out / "manifest.json"]:
+        last.unlink()
+    (tmp_path / deleted).unlink()
+    resumed = run_cli("resume", out, "--quiet")
+    assert resumed.returncode == 2 and resumed.stderr.count("\n") == 1, resumed.stderr
+    assert resumed.stderr.startswith("ddaframe: error: scene.yaml: ") and deleted in resumed.stderr
+    assert "<dict>" not in resumed.stderr

@@ -157,6 +157,9 @@ BAD = {
     "first-dt-without-tolerance": (["--dt", repr(PERIOD / 64), "--first-dt", "1e-3"],
                                    ["--first-dt", "without --tolerance"]),
     "first-dt-infinite": (["--tolerance", "1e-3", "--first-dt", "inf"], ["--first-dt: inf", "finite number > 0"]),
+    # the option named, not the scene key it becomes
+    "dt-below-the-smallest": (["--dt", "1e-20"], ["--dt: 1e-20 is below the smallest step", "1e-12 s"]),
+    "end-too-long": (["--dt", repr(PERIOD / 64), "--end", "1e300"], ["--dt:", "at most 1e+12 steps"]),
     "reference-dt-infinite": (["--dt", repr(PERIOD / 64), "--reference-dt", "inf"],
                               ["--reference-dt: inf", "finite number > 0"]),
 }

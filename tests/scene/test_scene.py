@@ -599,6 +599,8 @@ def test_a_law_that_does_not_take_the_slots_key(tmp_path, own_registry):
 
 @pytest.mark.parametrize("source, problem", [
     ("raise RuntimeError('boom')\n", "cannot load it: RuntimeError: boom"),
+    # (sys.exit at import ended ddaframe with that status and no message)
+    ("import sys\nsys.exit(3)\n", "cannot load it: it called sys.exit(3) when imported"),
     ("from ddaframe.terms import NormalContact, register\n"
      "@register\nclass Clash(NormalContact):\n    name = 'normal_contact'\n",
      "term name 'normal_contact' is already registered by"),
