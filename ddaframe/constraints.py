@@ -82,7 +82,7 @@ class Constraint:
         (n, 4), the inertia terms' K D - F (None: the system has none), i.e. the force
         that holds each prescribed unknown against the other terms and the contacts; with
         ``start`` (k,) the start reactions, the step's mean (R0 + R) / 2 (the schemes that
-        average the loads, docs/formulation.md §4.2). Zero for a rigid disc's strain, whose
+        average the loads, docs/formulation.md §6.7). Zero for a rigid disc's strain, whose
         increment is zero."""
         if not self.moves:
             return 0.0

@@ -209,10 +209,9 @@ SCENE_FILES = {
 }
 
 
-@pytest.mark.parametrize("edited", list(SCENE_FILES))
-def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited):
-    # guards: a resume rebuilt the scene from the edited disc file, table or plugin and
-    # mixed the new contents into the state it reached (exit 0)
+def _killed_file_scene_run(tmp_path: Path) -> Path:
+    """The output directory of a run of FILE_SCENE (its files written into tmp_path), as if
+    killed after its checkpoint of step 20 (the later checkpoint and the manifest deleted)."""
     for name, (text, _) in SCENE_FILES.items():
         (tmp_path / name).write_text(text)
     scene = tmp_path / "scene.yaml"
@@ -221,7 +220,15 @@ def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited)
     proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "20", "--quiet")
     assert proc.returncode == 0, proc.stderr
     for last in [*(out / "checkpoints").glob(f"step_{40:09d}.*"), out / "manifest.json"]:
-        last.unlink()                           # as if killed before the end: resume from step 20
+        last.unlink()
+    return out
+
+
+@pytest.mark.parametrize("edited", list(SCENE_FILES))
+def test_resume_is_refused_when_a_file_the_scene_reads_changed(tmp_path, edited):
+    # guards: a resume rebuilt the scene from the edited disc file, table or plugin and
+    # mixed the new contents into the state it reached (exit 0)
+    out = _killed_file_scene_run(tmp_path)                # resume from step 20
     before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
     path = tmp_path / edited
     path.write_text(path.read_text().replace(*SCENE_FILES[edited][1]))
@@ -321,15 +328,7 @@ def test_a_resumed_run_goes_on_checkpointing_as_the_interrupted_one(tmp_path):
 def test_a_resume_whose_scene_file_is_gone_names_the_scene(tmp_path, deleted):
     """A table or plugin deleted since the run: one line that names the scene file and the
     missing one (it named ``<dict>``, the scene's mapping in the checkpoint)."""
-    for name, (text, _) in SCENE_FILES.items():
-        (tmp_path / name).write_text(text)
-    scene = tmp_path / "scene.yaml"
-    scene.write_text(FILE_SCENE)
-    out = tmp_path / "out"
-    proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "20", "--quiet")
-    assert proc.returncode == 0, proc.stderr
-    for last in [*(out / "checkpoints").glob(f"step_{40:09d}.*"), out / "manifest.json"]:
-        last.unlink()
+    out = _killed_file_scene_run(tmp_path)
     (tmp_path / deleted).unlink()
     resumed = run_cli("resume", out, "--quiet")
     assert resumed.returncode == 2 and resumed.stderr.count("\n") == 1, resumed.stderr
