@@ -467,12 +467,12 @@ def cmd_pack(args) -> int:
     steps = model.steps_planned if args.max_steps is None else args.max_steps
     progress = Progress(steps, bar=not args.quiet)
     try:
-        result = packing.deposit(model, args.kinetic_fraction, steps, callback=progress.step)
+        result = packing.deposit(model, args.kinetic_fraction, steps, callback=progress.step, discs=select)
     finally:
         progress.close(model)
     if not result.settled:
         if result.kinetic_fraction > args.kinetic_fraction:
-            held = packing.kinetic_holders(model)
+            held = packing.kinetic_holders(model, discs=select)
             why = (f"kinetic fraction {result.kinetic_fraction:.3g} > --kinetic-fraction "
                    f"{args.kinetic_fraction:g}" + (f" ({held})" if held else ""))
         else:       # within the fraction, but too few steps to judge

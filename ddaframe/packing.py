@@ -802,24 +802,35 @@ class Deposit:
         return self.kinetic / self.peak_kinetic if self.peak_kinetic > 0 else 0.0
 
 
+def kinetic_energy(model, discs: np.ndarray | None = None) -> float:
+    """The kinetic energy of the discs ``discs`` (indices; None: all, ``model.energy()``'s):
+    translation, rotation and strain rate."""
+    if discs is None:
+        return float(model.energy()["kinetic"])
+    s = model.state
+    return 0.5 * float(np.sum(s.mass_diagonal()[discs] * s.rate[discs] ** 2))
+
+
 def deposit(model, kinetic_fraction: float = 1e-3, max_steps: int | None = None,
-            min_steps: int = SETTLE_MIN_STEPS, hold: int = SETTLE_HOLD_STEPS, callback=None) -> Deposit:
+            min_steps: int = SETTLE_MIN_STEPS, hold: int = SETTLE_HOLD_STEPS, callback=None,
+            discs: np.ndarray | None = None) -> Deposit:
     """Run ``model`` step by step until it has settled: at a step k >= ``min_steps`` whose
     kinetic energy, and that of each of the ``hold - 1`` steps before it, is at most
     ``kinetic_fraction`` times the largest kinetic energy of steps 0..k (a model that never
     moves has settled at step ``min_steps``); or until ``max_steps`` (default the scene's
-    steps; an error-controlled scene's: as many as reach its end time), unsettled.
+    steps; an error-controlled scene's: as many as reach its end time), unsettled. The
+    kinetic energy is of the discs ``discs`` (the ones a deposit writes; None: all of them).
     ``callback(model)`` after every step."""
     max_steps = model.steps_planned if max_steps is None else int(max_steps)
     t0 = time.perf_counter()
-    kinetic = float(model.energy()["kinetic"])
+    kinetic = kinetic_energy(model, discs)
     peak, peak_step, below = kinetic, model.step_count, 0
     steps = 0
     settled = False
     while (steps < max_steps) if max_steps is not None else not model.finished:
         model.step()
         steps += 1
-        kinetic = float(model.energy()["kinetic"])
+        kinetic = kinetic_energy(model, discs)
         if kinetic > peak:
             peak, peak_step = kinetic, model.step_count
         below = below + 1 if kinetic <= kinetic_fraction * peak else 0
@@ -831,14 +842,16 @@ def deposit(model, kinetic_fraction: float = 1e-3, max_steps: int | None = None,
     return Deposit(steps, kinetic, peak, peak_step, settled, time.perf_counter() - t0)
 
 
-def kinetic_holders(model, share: float = 0.9, most: int = 10) -> str | None:
+def kinetic_holders(model, share: float = 0.9, most: int = 10, discs: np.ndarray | None = None) -> str | None:
     """Where the kinetic energy is when a few discs hold it (for the message of a deposit
     that did not settle): the smallest set of discs holding ``share`` of it, if it has at
     most ``most`` discs, with their mode (translation, rotation, strain) when one holds
     most of theirs; else None. E.g. wall discs held by fixed springs at their centres that
-    keep turning (docs/packings.md)."""
+    keep turning (docs/packings.md). ``discs``: among these only (None: all)."""
     s = model.state
     energy = 0.5 * s.mass_diagonal() * s.rate ** 2                  # (n, 4): u, v, rotation, strain
+    if discs is not None:
+        energy[np.setdiff1d(np.arange(s.count), discs)] = 0.0
     total = float(energy.sum())
     if not total > 0.0:
         return None

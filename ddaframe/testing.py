@@ -236,31 +236,36 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
     settle (as the open-close iteration does: a contact that has changed state
     ``Contacts.LOCK_AFTER`` times is locked, as the contact stage locks it), commit it,
     and check
-    * a normal law: its stored energy is its energy at the committed increments;
+    * the committed state is never written in place (its arrays are read-only here, as the
+      contact stage's are once committed: they are shared with state dicts and the next step);
+    * a law that stores energy (``stored_energy_key``), is not ``dissipative`` and is not a
+      shear law (whose energy in slip is the friction's work, not stored): its stored
+      energy is its energy at the committed increments; every law: a finite stored energy;
     * a tangential (shear) law: no committed shear force exceeds the friction limit of
-      the trial normal force (``ShearLaw.limit``), also on a contact the lock ended."""
+      the trial normal force (``ShearLaw.limit``), also on a contact the lock ended;
+    * report(): finite values, one per contact, each with a unit."""
     c = ctx.contacts
     d = rng.normal(0.0, 1e-3, (c.count, 8))
     c.flips[...] = 0
-    for _ in range(10):
-        changed = term.judge(ctx, d, inputs)
-        if not np.any(changed):
-            break
-        kernels.active().count_changes(c.flips, changed)     # as the contact stage counts
-        if issubclass(cls, NormalLaw):
-            inputs = term.pass_on(ctx, inputs)
-    else:     # every contact changes a bounded number of times once locked (§6.2)
-        raise AssertionError(f"{cls.name}: judge() still changes states after 10 rounds with the "
-                             f"chattering lock (Contacts.LOCK_AFTER); the open-close iteration "
-                             f"would end at its cap")
-    term.commit(ctx, d, inputs)
-    c.state.commit()
-    if issubclass(cls, NormalLaw):
-        stored, energy = term.stored_energy(ctx), term.energy(ctx, d, inputs)
-        err = np.max(np.abs(stored - energy), initial=0.0)
-        assert err <= 1e-9 * _scale(stored, energy), (
-            f"{cls.name}: the stored energy after commit is not the energy at the committed "
-            f"state (max difference {err:.3e})")
+    for array in c.state.committed.values():
+        array.flags.writeable = False
+    try:
+        inputs, energy = _judge_and_commit(cls, term, ctx, d, inputs)
+    except ValueError as exc:
+        if "read-only" not in str(exc):
+            raise
+        raise AssertionError(f"{cls.name}: judge() or commit() writes the committed state in place "
+                             f"(ctx.contacts.state.committed); write the trial state "
+                             f"(ctx.contacts.state[name] = ...), which the stage commits") from None
+    if cls.stored_energy_key is not None:
+        stored = np.asarray(term.stored_energy(ctx), dtype=float)
+        assert np.all(np.isfinite(stored)), f"{cls.name}: stored_energy() is not finite after commit"
+        if not cls.dissipative and not isinstance(term, ShearLaw):
+            err = np.max(np.abs(stored - energy), initial=0.0)
+            assert err <= 1e-9 * _scale(stored, energy), (
+                f"{cls.name}: the stored energy after commit is not the energy at the committed "
+                f"state (max difference {err:.3e}); a law whose energy includes a dissipated part "
+                f"(a dashpot) declares dissipative = True")
     if isinstance(term, ShearLaw):
         force = np.abs(c.state.committed["shear_force"])
         limit = term.limit(ctx, d, inputs.normal)
@@ -273,6 +278,30 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
                          f"(contacts.csv names each column's unit)")
     for name, value in outputs.items():
         assert np.shape(value) == (c.count,), f"{cls.name}: report()[{name!r}] is not one value per contact"
+        if np.asarray(value).dtype.kind == "f":
+            assert np.all(np.isfinite(value)), f"{cls.name}: report()[{name!r}] is not finite"
+
+
+def _judge_and_commit(cls, term, ctx, d, inputs) -> tuple[LawInputs, np.ndarray]:
+    """Judge the trial d until nothing changes (under the lock), then commit: (the inputs a
+    normal law passes on at the end, the energy at d of the settled trial state, before the
+    commit: a law that accumulates its state would count d twice after it)."""
+    c = ctx.contacts
+    for _ in range(10):
+        changed = term.judge(ctx, d, inputs)
+        if not np.any(changed):
+            break
+        kernels.active().count_changes(c.flips, changed)     # as the contact stage counts
+        if issubclass(cls, NormalLaw):
+            inputs = term.pass_on(ctx, inputs)
+    else:     # every contact changes a bounded number of times once locked (§6.2)
+        raise AssertionError(f"{cls.name}: judge() still changes states after 10 rounds with the "
+                             f"chattering lock (Contacts.LOCK_AFTER); the open-close iteration "
+                             f"would end at its cap")
+    energy = term.energy(ctx, d, inputs)
+    term.commit(ctx, d, inputs)
+    c.state.commit()
+    return inputs, energy
 
 
 #: the Taylor test's increments h0 / 2^k, k = 0 .. 7 (m, with state of O(0.01) to O(1));

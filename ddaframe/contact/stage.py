@@ -133,7 +133,10 @@ class ContactStage:
         if self.walls is not None:
             start, end = self.walls.segments(ctx.time)
             self.wall_increments = self.walls.increments(ctx.time, ctx.time + ctx.dt)
-            wi, ws, wall_rebuilt = self.wall_list.pairs(discs.position, radius, start, end, margin)
+            # the walls' own travel in the step widens their search (twice it: a margin)
+            travel = float(np.hypot(self.wall_increments[:, 0], self.wall_increments[:, 1]).max(initial=0.0))
+            wi, ws, wall_rebuilt = self.wall_list.pairs(discs.position, radius, start, end,
+                                                        margin + 2.0 * travel)
             bodies += self.walls.count
             if rebuilt or wall_rebuilt:
                 i, j = _merged(i, j, wi, discs.count + ws, bodies)

@@ -42,6 +42,8 @@ class ContactState:
         kernels.active().assign(trial, value)
 
     def commit(self) -> None:
+        for array in self._trial.values():     # committed: shared (state dicts, the next
+            array.flags.writeable = False      # step), so a law that wrote one in place fails
         self.committed, self._trial = {**self.committed, **self._trial}, {}
 
     def revert(self) -> None:

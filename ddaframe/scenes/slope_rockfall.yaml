@@ -16,7 +16,7 @@
 # closed form), flies off the convex break at t = 2.16 s (8.1 m/s), bounces once on the
 # bench at 2.83 s (x = 12.7 m; 12.98 m/s just before, its largest speed), flies over the
 # drop, lands on the cushion at 3.54 s (x = 20.4 m), skips along its surface to the sand
-# heaped against the end wall (x = 23.3-23.5 m at 4-5 s) and sinks into the sand.
+# heaped against the end wall (x = 22.7-23.5 m at 4-5 s) and sinks into the sand.
 # Measured probes: max_speed 12.98 m/s, time_of_max_speed 2.82 s, runout_x 22.47 m,
 # final_y 1.116 m (0.079 m/s at 6 s). The last two are one path through the sand, which
 # round-off-level changes of the solve move (solver: direct gives 23.26 m and 1.319 m;

@@ -40,7 +40,7 @@ def register(cls: type[Term]) -> type[Term]:
         cls.origin = _current_origin[-1]
     old = _REGISTRY.get(cls.name)
     if old is not None and old is not cls:
-        if _source(old) == _source(cls):
+        if _source(old) == _source(cls) and old.__qualname__ == cls.__qualname__:
             return cls          # the same file imported again (entry point and scene path)
         raise PluginError(
             f"term name {cls.name!r} is already registered by {old.__module__} ({old.origin}); "

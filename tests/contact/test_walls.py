@@ -202,3 +202,24 @@ def test_a_disc_starting_inside_a_wall_is_refused():
     s = scene([disc((0.0, 0.3))], [{"points": [[-2, 0], [2, 0]], "material": "steel"}])
     with pytest.raises(SceneError, match="disc 0 overlaps wall segment 0"):
         Model.from_dict(s)
+
+
+def test_a_fast_walls_own_travel_is_searched():
+    """A plate moving at 20 m/s (2 cm a step) towards a disc 0.258 m away: the search
+    margin held the discs' travel only, so the plate passed 2 mm into the disc within a
+    step unlisted and met it 1.9 cm deep the next (the disc left at 40.89 m/s). With the
+    walls' travel in their search the run is the one whose search distance (0.1 m) covers
+    every step: 39.754 m/s."""
+    scene = {"time": {"dt": 1e-3, "steps": 80},
+             "materials": {"rock": {"density": 2.0, "young": 1e9, "poisson": 0.3, "rigid": True},
+                           "steel": {"density": 7.8, "young": 2e8, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "rock"}],
+             "walls": [{"name": "plate", "points": [[-0.758, -2.0], [-0.758, 2.0]], "material": "steel",
+                        "motion": {"velocity": [20.0, 0.0]}}],
+             "contact": {"normal": {"stiffness": 1e6}}, "integrator": "trapezoidal",
+             "health": {"max_penetration_ratio": None}}
+    default = Model.from_dict(scene).run()
+    scene["contact"]["detection"] = {"search_distance": 0.1}
+    covered = Model.from_dict(scene).run()
+    assert default.state.rate[0, 0] == pytest.approx(covered.state.rate[0, 0], rel=1e-12)
+    assert covered.state.rate[0, 0] == pytest.approx(39.754, abs=1e-3)

@@ -82,8 +82,9 @@ STILL = {"time": {"dt": 1e-3, "steps": 100},
          "discs": [{"center": [0.0, 0.0], "radius": 0.1, "material": "rock"}]}
 
 
-SPINNING = {**STILL, "discs": [*STILL["discs"], {"center": [1.0, 0.0], "radius": 0.1, "material": "rock",
-                                                 "angular_velocity": 10.0, "group": "wall"}],
+SPINNING = {**STILL, "discs": [{**STILL["discs"][0], "group": "grain"},
+                               {"center": [1.0, 0.0], "radius": 0.1, "material": "rock", "angular_velocity": 10.0,
+                                "group": "wall"}],
             "fixed_springs": [{"group": "wall", "stiffness": 1e6}]}
 
 
@@ -96,7 +97,10 @@ def test_pack_of_one_group_and_the_unsettled_case(tmp_path):
                         "--max-steps", 5, "--quiet"),
             # a disc held at its centre that turns for ever: the message says where the energy is
             "spinning": ("pack", write_scene(tmp_path, SPINNING, "spinning.yaml"), "--out",
-                         tmp_path / "spin.csv", "--max-steps", 40, "--quiet")}
+                         tmp_path / "spin.csv", "--max-steps", 40, "--quiet"),
+            # ... and of the group written, at rest beside it: settled (the turning disc held it)
+            "spinning_other": ("pack", tmp_path / "spinning.yaml", "--out", tmp_path / "rest.csv",
+                               "--max-steps", 40, "--group", "grain", "--quiet")}
     done = run_cli_many(jobs)
     assert done["group"].returncode == 0 and done["group"].stdout == "", done["group"].stderr
     lines = (tmp_path / "grains.csv").read_text().splitlines()
@@ -115,6 +119,10 @@ def test_pack_of_one_group_and_the_unsettled_case(tmp_path):
     assert spin.returncode == 3 and spin.stderr.count("\n") == 1, spin.stderr
     assert "kinetic fraction 1 > --kinetic-fraction 0.001 (100 % of it in disc 1, mostly its rotation)" \
         in spin.stderr
+    rest = done["spinning_other"]
+    assert rest.returncode == 0, rest.stderr
+    first, *rows = (tmp_path / "rest.csv").read_text().splitlines()
+    assert first.startswith("# ddaframe pack spinning.yaml: 10 steps") and len(rows) == 1 + 1   # header, disc 0
 
 
 def test_pack_refuses_bad_options_with_one_line_and_writes_nothing(tmp_path):

@@ -601,6 +601,11 @@ def test_a_law_that_does_not_take_the_slots_key(tmp_path, own_registry):
     ("raise RuntimeError('boom')\n", "cannot load it: RuntimeError: boom"),
     # (sys.exit at import ended ddaframe with that status and no message)
     ("import sys\nsys.exit(3)\n", "cannot load it: it called sys.exit(3) when imported"),
+    # two classes of one file under one name: the second was dropped without a word
+    ("from ddaframe.terms import NormalContact, register\n"
+     "@register\nclass A(NormalContact):\n    name = 'twice_for_test'\n"
+     "@register\nclass B(NormalContact):\n    name = 'twice_for_test'\n",
+     "term name 'twice_for_test' is already registered by"),
     ("from ddaframe.terms import NormalContact, register\n"
      "@register\nclass Clash(NormalContact):\n    name = 'normal_contact'\n",
      "term name 'normal_contact' is already registered by"),

@@ -284,3 +284,56 @@ def test_contact_vectors_linearise_the_geometry():
     local = np.concatenate([dd[i], dd[j]], axis=1)
     np.testing.assert_allclose(np.einsum("mi,mi->m", g.G, local), exact, rtol=1e-12, atol=1e-18)
     np.testing.assert_allclose(lever.sum(axis=1), g.distance, rtol=1e-14)
+
+
+def _normal_contact_variant(name: str, **methods):
+    """normal_contact with some methods replaced (a law registered for one test)."""
+    from ddaframe.terms.contact_terms import NormalContact
+    return type(name, (NormalContact,), {"__doc__": "normal_contact variant. Pi K F as normal_contact.",
+                                         "name": name, **methods})
+
+
+def test_the_harness_catches_a_commit_that_writes_the_committed_state_in_place():
+    """A law that updates ``state.committed`` in place corrupts the state dicts that share it
+    (a step cut or an in-memory restart then returns to a changed state); it passed."""
+    from ddaframe.terms.contact_terms import NormalContact
+
+    def commit(self, ctx, d, inputs):
+        NormalContact.commit(self, ctx, d, inputs)
+        ctx.contacts.state.committed["normal_force"][:] = 0.0
+
+    with pytest.raises(AssertionError, match="writes the committed state in place"):
+        check_term(_normal_contact_variant("in_place_for_test", commit=commit), 1)
+
+
+def test_the_harness_catches_a_report_that_is_not_finite():
+    from ddaframe.terms.contact_terms import NormalContact
+
+    def report(self, ctx):
+        out = dict(NormalContact.report(self, ctx))
+        out["normal_force"] = np.full(ctx.contacts.count, np.nan)
+        return out
+
+    with pytest.raises(AssertionError, match=r"report\(\)\['normal_force'\] is not finite"):
+        check_term(_normal_contact_variant("nan_report_for_test", report=report), 1)
+
+
+def test_a_dissipative_law_is_not_held_to_stored_energy_equal_to_its_energy():
+    """A dashpot's energy includes a dissipated part, so its stored energy is less: a law
+    that declares ``dissipative`` passes the commit check (every dissipative normal law
+    failed it); without the declaration the harness says what to declare. (Only the commit
+    check is run: this law's extra energy term has no blocks.)"""
+    from ddaframe.terms.contact_terms import NormalContact
+    from ddaframe.testing import _check_judge_and_commit, random_context, random_inputs, random_term
+
+    def energy(self, ctx, d, inputs):
+        return NormalContact.energy(self, ctx, d, inputs) + 0.5 * ctx.contacts.normal_increment(d) ** 2
+
+    def commit_check(law):
+        rng = np.random.default_rng(1)
+        ctx = random_context(rng, law.state_fields)
+        _check_judge_and_commit(law, random_term(law, rng, ctx), ctx, random_inputs(rng, ctx.contacts), rng)
+
+    with pytest.raises(AssertionError, match="declares dissipative = True"):
+        commit_check(_normal_contact_variant("undeclared_dashpot_for_test", energy=energy))
+    commit_check(_normal_contact_variant("declared_dashpot_for_test", energy=energy, dissipative=True))
