@@ -221,9 +221,8 @@ class ContactStage:
             dist[dd], dn0[dd], normal[dd], arms[dd] = g.distance, g.dn0, g.normal, g.arms
         active = np.ones(m, dtype=bool)
         if dw.size:
-            w = self.walls.walls
             out = wall_frame(discs.position, discs.radius, discs.strain, discs.length, topo.i[dw],
-                             topo.j[dw] - n, start, end, w.previous, w.following)
+                             topo.j[dw] - n, start, end)
             dist[dw], dn0[dw], normal[dw], arms[dw], active[dw] = out
         geom = ContactGeometry(i=topo.i, j=topo.j, distance=dist, dn0=dn0, normal=normal, arms=arms,
                                keys=topo.keys)

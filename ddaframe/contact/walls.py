@@ -14,12 +14,13 @@ So arms = [r_i, 0, l_i, 0] / l and every contact law applies unchanged; the segm
 increments (its prescribed translation) enter through E_w and G_w.
 
 Ends and corners: t clamped to a vertex makes a contact with the vertex (the normal points
-from the centre to it: a disc hitting a wall end or a convex corner). A vertex shared by two
-segments of a polyline must count once: the contact of a segment whose t is clamped to a
-shared vertex is *inactive* when the neighbouring segment's t is inside (0, 1) (the
-neighbour's line contact is the contact), and when both are clamped to it the earlier
-segment (whose end it is) keeps it; when the neighbour's nearest point is its other end, the
-vertex is this segment's alone.
+from the centre to it: a disc hitting a wall end or a convex corner). A vertex v must count
+once, and only where it is the nearest point of the ground: the contact of a segment whose t
+is clamped to v is *inactive* when another candidate segment of the disc passes through v
+(a neighbour in the polyline, another wall's end at v, a wall v lies on) and that segment's
+nearest point is elsewhere (its line contact, or a farther vertex of a short segment, is
+the contact) or is v as a line contact, and when both are clamped to v the earlier
+candidate keeps it (``_vertex_held``).
 
 ``WallList`` is the Verlet list of disc-segment candidates, rebuilt when discs and walls
 have moved far enough that a pair outside the list could have come within the margin.
@@ -68,10 +69,10 @@ def wall_candidates(position, radius, start, end, cutoff: float) -> tuple[np.nda
     return disc[order], seg[order]
 
 
-def wall_frame(position, radius, strain, length: float, disc, seg, start, end, previous, following):
+def wall_frame(position, radius, strain, length: float, disc, seg, start, end):
     """Contact frame of disc-segment candidates: (distance, dn0, normal, arms, active), in
-    the layout of ``contact.geometry.ContactGeometry``; ``active`` (k,) is False where a
-    shared vertex belongs to the neighbouring segment (see the module docstring)."""
+    the layout of ``contact.geometry.ContactGeometry``; ``active`` (k,) is False for a vertex
+    contact that another candidate of the disc holds (``_vertex_held``)."""
     c = position[disc]
     t, p = _nearest(c, start[seg], end[seg])
     vec = p - c
@@ -82,19 +83,44 @@ def wall_frame(position, radius, strain, length: float, disc, seg, start, end, p
     arms = np.stack([radius[disc], zero, ri - 0.5 * dn0, zero], axis=1) / length
     with np.errstate(invalid="ignore", divide="ignore"):    # centre on the segment: no normal
         normal = vec / dist[:, None]                       # (NaN; refused as an overlap)
-    active = np.ones(disc.shape[0], dtype=bool)
-    for at_end, neighbours in ((t <= 0.0, previous), (t >= 1.0, following)):
-        other = neighbours[seg]
-        shared = at_end & (other >= 0)
-        if not np.any(shared):
-            continue
-        k = np.flatnonzero(shared)
-        t_other, _ = _nearest(c[k], start[other[k]], end[other[k]])
-        inside = (t_other > 0.0) & (t_other < 1.0)
-        # both clamped to the vertex: the segment whose end it is (the previous one) keeps it
-        drop = inside | ((t_other >= 1.0) if neighbours is previous else False)
-        active[k[drop]] = False
+    active = ~_vertex_held(disc, seg, t, p, start, end, radius)
     return dist, dn0, normal, arms, active
+
+
+#: two points closer than this fraction of the disc's radius are the same point
+SAME_POINT = 1e-9
+
+
+def _vertex_held(disc, seg, t, p, start, end, radius) -> np.ndarray:
+    """(k,) bool: the candidates whose nearest point p is a vertex v (t clamped to 0 or 1)
+    that another candidate of the same disc holds, on a segment S through v (of any wall: a
+    neighbour in the polyline, another wall's end at v, a wall v lies on): S's nearest point
+    is elsewhere (the disc faces S's interior or a farther part of S: v is not the nearest
+    point of the ground there), or S's nearest point is v as well and S's contact is a line
+    contact or an earlier candidate's vertex contact (a vertex counts once)."""
+    k = disc.shape[0]
+    held = np.zeros(k, dtype=bool)
+    vertex = np.flatnonzero((t <= 0.0) | (t >= 1.0))
+    if vertex.size == 0 or k < 2:
+        return held
+    # every other candidate Y of the disc of each vertex candidate X (the candidates are
+    # sorted by disc: each disc's run is [first, first + count))
+    first = np.searchsorted(disc, disc[vertex], side="left")
+    count = np.searchsorted(disc, disc[vertex], side="right") - first
+    x = np.repeat(vertex, count)
+    y = np.repeat(first - np.cumsum(count) + count, count) + np.arange(int(count.sum()))
+    keep = x != y
+    x, y = x[keep], y[keep]
+    if not x.size:
+        return held
+    tol = SAME_POINT * radius[disc[x]]
+    _, on = _nearest(p[x], start[seg[y]], end[seg[y]])             # v's nearest point on S
+    through = np.hypot(*(on - p[x]).T) <= tol
+    elsewhere = np.hypot(*(p[y] - p[x]).T) > tol
+    line = (t[y] > 0.0) & (t[y] < 1.0)
+    drop = through & (elsewhere | line | (y < x))
+    held[x[drop]] = True
+    return held
 
 
 class WallList:

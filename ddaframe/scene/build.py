@@ -407,21 +407,17 @@ def _check_rigid(discs: Discs, materials: Materials, report: Reporter) -> None:
 
 
 def _walls(scene: schema.Scene, materials: Materials, report: Reporter) -> Walls:
-    """Every wall split into its segments, with each segment's neighbours at its vertices."""
+    """Every wall split into its segments (a vertex shared by segments, of one wall or of
+    several, counts once: ``contact.walls``)."""
     if not scene.walls:
         return Walls()
-    start, end, wall, material, previous, following, names = [], [], [], [], [], [], []
-    first, motions = 0, []
+    start, end, wall, material, names = [], [], [], [], []
+    motions = []
     for w, spec in enumerate(scene.walls):
         index = _material_index(spec.material, ("walls", w, "material"), materials, report)
         pts = np.asarray(spec.points + (spec.points[:1] if spec.closed else []), dtype=float)
         k = pts.shape[0] - 1
-        ids = first + np.arange(k)
-        first += k
-        prev, nxt = ids - 1, ids + 1
-        prev[0] = ids[-1] if spec.closed else -1
-        nxt[-1] = ids[0] if spec.closed else -1
-        start.append(pts[:-1]), end.append(pts[1:]), previous.append(prev), following.append(nxt)
+        start.append(pts[:-1]), end.append(pts[1:])
         wall.append(np.full(k, w)), material.append(np.full(k, index))
         names.append(spec.name or f"wall{w}")
         motions.append(_motion(spec.motion, ("walls", w, "motion"), report))
@@ -431,8 +427,7 @@ def _walls(scene: schema.Scene, materials: Materials, report: Reporter) -> Walls
                            "wall name used twice", dup, "a different name for every wall")
     return Walls(names=tuple(names), start=np.concatenate(start), end=np.concatenate(end),
                  wall=np.concatenate(wall).astype(np.int64), material=np.concatenate(material).astype(np.int64),
-                 previous=np.concatenate(previous).astype(np.int64),
-                 following=np.concatenate(following).astype(np.int64), motion=tuple(motions))
+                 motion=tuple(motions))
 
 
 def _motion(spec: schema.MotionInput | None, path: PathKey, report: Reporter) -> MotionSpec | None:

@@ -46,10 +46,6 @@ class Walls:
     end: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))     # (S, 2) at t = 0
     wall: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))      # (S,) wall of each segment
     material: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))  # (S,)
-    #: (S,) the segment whose end is this segment's start vertex (-1: a free end), and the
-    #: one whose start is its end vertex
-    previous: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
-    following: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     #: (n_walls,) each wall's prescribed motion (``MotionSpec``) or None (at rest)
     motion: tuple = ()
 

@@ -223,3 +223,43 @@ def test_a_fast_walls_own_travel_is_searched():
     covered = Model.from_dict(scene).run()
     assert default.state.rate[0, 0] == pytest.approx(covered.state.rate[0, 0], rel=1e-12)
     assert covered.state.rate[0, 0] == pytest.approx(39.754, abs=1e-3)
+
+
+_W = 2.0 * np.pi * 0.25 * 9.81            # weight of a rigid disc r 0.5, density 2 (kN)
+
+
+def _resting(walls: list, kn: float = 1e7, steps: int = 300) -> Model:
+    """A rigid disc at x = 0 at its static overlap W / kn above y = 0, on ``walls``,
+    quasi-static (dynamics 0), frictionless."""
+    return Model.from_dict({
+        "time": {"dt": 1e-3, "steps": steps}, "gravity": [0.0, -9.81],
+        "materials": {"rock": {"density": 2.0, "young": 1e9, "poisson": 0.3, "rigid": True},
+                      "steel": {"density": 7.8, "young": 2e8, "poisson": 0.3}},
+        "discs": [{"center": [0.0, 0.5 - _W / kn], "radius": 0.5, "material": "rock"}],
+        "walls": [{"name": f"w{k}", "points": pts, "material": "steel"} for k, pts in enumerate(walls)],
+        "contact": {"normal": {"stiffness": kn}}, "integrator": {"name": "shi", "dynamics": 0.0},
+        "solver": "direct"}).run()
+
+
+@pytest.mark.parametrize("case, walls", [
+    ("one polyline", [[[-2, 0], [0, 0], [2, 0]]]),
+    ("two walls meeting at the disc", [[[-2, 0], [0, 0]], [[0, 0], [2, 0]]]),
+    ("two walls, one reversed", [[[-2, 0], [0, 0]], [[2, 0], [0, 0]]]),
+    ("a wall ending on another (a T)", [[[-2, 0], [2, 0]], [[0, -1], [0, 0]]]),
+    ("a floor of 1 cm segments", [[[-2 + 0.01 * k, 0.0] for k in range(401)]]),
+])
+def test_a_vertex_counts_once_and_only_where_it_is_the_nearest_point(case, walls):
+    """The disc rests on one contact carrying its weight W at the overlap W / kn, however the
+    ground is cut. A vertex shared by two walls, or a wall's end on another wall, counted
+    once for each (two contacts of W / 2: 7.70 kN each); and a short segment kept its vertex
+    contact when its neighbour's nearest point was its far end (a floor of 1 cm segments at
+    kn 1e5: two contacts holding 0.83 of the overlap). A vertex contact is now dropped when
+    another candidate segment through the vertex has its nearest point elsewhere, and a
+    vertex held by two is kept once."""
+    kn = 1e5 if "1 cm" in case else 1e7
+    m = _resting(walls, kn)
+    c = m.contacts
+    closed = c.state != "open"
+    assert np.count_nonzero(closed) == 1, (case, c.normal_force)
+    assert c.normal_force[closed][0] == pytest.approx(_W, rel=1e-9)
+    assert m.state.position[0, 1] == pytest.approx(0.5 - _W / kn, rel=1e-12)
