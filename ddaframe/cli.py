@@ -87,12 +87,16 @@ def _uses(model) -> list[str]:
 
 def cmd_terms(args) -> int:
     from .terms import registered_terms
+    from .terms.registry import broken_entry_points
+    terms = registered_terms()
+    for line in broken_entry_points():
+        print(f"ddaframe: warning: {line}; its terms are not listed", file=sys.stderr)
     if args.json:
         from .output import json_text       # (the bounds' infinities as null)
-        print(json_text([cls.describe() for cls in registered_terms().values()]))
+        print(json_text([cls.describe() for cls in terms.values()]))
         return 0
     rows = [("name", "support", "phase", "slot", "origin", "parameters")]
-    for name, cls in registered_terms().items():
+    for name, cls in terms.items():
         params = ", ".join(f"{k} ({v.description})" for k, v in cls.parameters.items()) or "-"
         rows.append((name, cls.support.value, cls.phase.value, getattr(cls, "slot", "") or "-", cls.origin,
                      params))

@@ -684,7 +684,10 @@ def _law_class(slot: str, name: str, report: Reporter) -> type:
     cls = terms.get(name)
     path = ("contact", slot, "law")
     if cls is None:
-        raise report.error(path, "unknown contact law", name, _laws_with_role(slot))
+        from ddaframe.terms.registry import broken_entry_points
+        broken = broken_entry_points()
+        raise report.error(path, "unknown contact law" + (f" (an installed plugin did not load: {broken[0]})"
+                                                          if broken else ""), name, _laws_with_role(slot))
     if getattr(cls, "slot", None) != slot:
         what = f"a {cls.slot} law" if getattr(cls, "slot", "") in SLOT_LAWS else f"a {cls.support.value} term"
         raise report.error(path, f"{what}, not {SLOT_LAWS[slot]}", name, _laws_with_role(slot))

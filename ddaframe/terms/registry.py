@@ -14,6 +14,8 @@ import inspect
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import PluginError
 from .base import Phase, Support, Term
 
@@ -21,6 +23,7 @@ ENTRY_POINT_GROUP = "ddaframe.terms"
 
 _REGISTRY: dict[str, type[Term]] = {}
 _entry_points_loaded = False
+_broken_entry_points: dict[str, str] = {}     # entry point -> why it did not load
 _current_origin: list[str] = []
 _PLUGIN_MODULE_PREFIX = "ddaframe_plugin_"      # module names of plugins loaded from files
 
@@ -36,6 +39,7 @@ def register(cls: type[Term]) -> type[Term]:
     if cls.symmetric is not True:
         raise PluginError(f"register: term {cls.name!r} declares symmetric = {cls.symmetric!r}; allowed: True "
                           f"(K is the Hessian of the term's energy, and the step's solvers need it symmetric)")
+    _check_declarations(cls)
     if _current_origin:
         cls.origin = _current_origin[-1]
     old = _REGISTRY.get(cls.name)
@@ -71,6 +75,54 @@ def isolated():
         sys.modules.update(modules)
 
 
+#: the dtypes a contact law's state field may have
+STATE_DTYPES = ("bool", "float64")
+
+
+def _check_declarations(cls) -> None:
+    """A PluginError, one line naming the term and the declaration, for metadata the
+    registry-wide tests and the scene builder would trip over later (a traceback, or a
+    value read in a wrong type): the docstring, the slot of a contact law, the parameters
+    (``Param``: bounds in order, a sample range within them, a default they allow) and the
+    state fields (``StateField`` of a dtype in ``STATE_DTYPES``)."""
+    from .base import Param, StateField
+    from .contact_terms import SLOTS, ContactLaw
+    name = cls.name
+    if not (cls.__doc__ or "").strip():
+        raise PluginError(f"register: term {name!r} has no docstring; allowed: a docstring stating its "
+                          f"energy, K and F (docs/plugin-guide.md)")
+    if issubclass(cls, ContactLaw) and cls.slot not in SLOTS:
+        raise PluginError(f"register: contact law {name!r} declares slot {cls.slot!r}; allowed: "
+                          f"{', '.join(SLOTS)}")
+    if not isinstance(cls.parameters, dict):
+        raise PluginError(f"register: term {name!r}: parameters is a {type(cls.parameters).__name__}; "
+                          f"allowed: a dict of names to Param(...)")
+    for key, param in cls.parameters.items():
+        where = f"register: term {name!r}: parameter {key!r}"
+        if not (isinstance(key, str) and key.isidentifier()):
+            raise PluginError(f"{where} is not an identifier; allowed: a name such as normal_stiffness")
+        if not isinstance(param, Param):
+            raise PluginError(f"{where} is {param!r}; allowed: Param(description, default=..., low=..., high=...)")
+        if not (isinstance(param.shape, tuple) and all(isinstance(n, int) and n > 0 for n in param.shape)):
+            raise PluginError(f"{where}: shape {param.shape!r}; allowed: () or a tuple of sizes, e.g. (2,)")
+        if not param.low <= param.high:
+            raise PluginError(f"{where}: low {param.low!r} is above high {param.high!r}; allowed: low <= high")
+        lo, hi = param.sample_range()
+        if not (np.isfinite(lo) and np.isfinite(hi) and param.low <= lo <= hi <= param.high):
+            raise PluginError(f"{where}: sample range ({lo!r}, {hi!r}) is not within [low, high] = "
+                              f"[{param.low!r}, {param.high!r}] in order; allowed: finite lo <= hi within the bounds")
+        if param.default is not None and param.check(param.default) is not None:
+            problem, allowed = param.check(param.default)
+            raise PluginError(f"{where}: default {param.default!r} {problem}; allowed: {allowed}")
+    for key, state in cls.state_fields.items():
+        where = f"register: term {name!r}: state field {key!r}"
+        if not isinstance(state, StateField):
+            raise PluginError(f"{where} is {state!r}; allowed: StateField(dtype, initial, ...)")
+        if state.dtype not in STATE_DTYPES:
+            raise PluginError(f"{where} has dtype {state.dtype!r}; allowed: {', '.join(STATE_DTYPES)} "
+                              f"(a force or displacement in an integer field would be truncated)")
+
+
 def _source(cls) -> str:
     try:
         return str(Path(inspect.getfile(cls)).resolve())
@@ -92,13 +144,22 @@ def load_entry_points() -> None:
         _current_origin.append(origin)
         try:
             obj = ep.load()
-        except Exception as exc:  # a broken plugin must not hide the others
-            raise PluginError(f"entry point {ep.name!r} = {ep.value!r}: cannot load: {exc}") from exc
+        except (Exception, SystemExit) as exc:  # a broken plugin must not hide the others:
+            _broken_entry_points[ep.name] = (f"entry point {ep.name!r} = {ep.value!r} cannot load: "
+                                             f"{type(exc).__name__}: {exc}")     # (see broken_entry_points)
+            continue
         finally:
             _current_origin.pop()
         if isinstance(obj, type) and issubclass(obj, Term) and obj.name not in _REGISTRY:
             obj.origin = origin
             register(obj)
+
+
+def broken_entry_points() -> list[str]:
+    """One line per installed plugin (entry point) that did not load, after
+    ``load_entry_points``: the scenes that do not use it still run; ``ddaframe terms``
+    warns of it and an unknown law's error names it."""
+    return list(_broken_entry_points.values())
 
 
 def load_plugin(spec: str) -> list[str]:

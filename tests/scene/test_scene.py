@@ -603,11 +603,11 @@ def test_a_law_that_does_not_take_the_slots_key(tmp_path, own_registry):
     ("import sys\nsys.exit(3)\n", "cannot load it: it called sys.exit(3) when imported"),
     # two classes of one file under one name: the second was dropped without a word
     ("from ddaframe.terms import NormalContact, register\n"
-     "@register\nclass A(NormalContact):\n    name = 'twice_for_test'\n"
-     "@register\nclass B(NormalContact):\n    name = 'twice_for_test'\n",
+     "@register\nclass A(NormalContact):\n    \"\"\"Pi K F as normal_contact.\"\"\"\n    name = 'twice_for_test'\n"
+     "@register\nclass B(NormalContact):\n    \"\"\"Pi K F as normal_contact.\"\"\"\n    name = 'twice_for_test'\n",
      "term name 'twice_for_test' is already registered by"),
     ("from ddaframe.terms import NormalContact, register\n"
-     "@register\nclass Clash(NormalContact):\n    name = 'normal_contact'\n",
+     "@register\nclass Clash(NormalContact):\n    \"\"\"Pi K F as normal_contact.\"\"\"\n    name = 'normal_contact'\n",
      "term name 'normal_contact' is already registered by"),
 ])
 def test_a_plugin_that_fails_to_load_names_its_entry(tmp_path, own_registry, source, problem):

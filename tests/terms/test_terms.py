@@ -15,6 +15,7 @@ from conftest import BUILTIN_TERMS, PLUGIN_FILE
 from ddaframe.contact.geometry import contact_geometry
 from ddaframe.state import displacement_matrix
 from ddaframe.terms import Param, Support, get_term, registered_terms
+from ddaframe.terms.base import StateField
 from ddaframe.terms.disc_terms import Elastic
 from ddaframe.testing import check_all, check_term, random_discs
 
@@ -337,3 +338,67 @@ def test_a_dissipative_law_is_not_held_to_stored_energy_equal_to_its_energy():
     with pytest.raises(AssertionError, match="declares dissipative = True"):
         commit_check(_normal_contact_variant("undeclared_dashpot_for_test", energy=energy))
     commit_check(_normal_contact_variant("declared_dashpot_for_test", energy=energy, dissipative=True))
+
+
+_BAD_DECLARATIONS = {
+    # (attributes of a normal_contact subclass, the message): each was registered, then
+    # tripped the harness or a scene with a traceback or a value of the wrong type
+    "no docstring": ({"__doc__": None}, "has no docstring"),
+    "unknown slot": ({"slot": "friction"}, "declares slot 'friction'; allowed: normal, damping"),
+    "parameters a list": ({"parameters": ["k"]}, "parameters is a list"),
+    "a parameter not a Param": ({"parameters": {"k": 1.0}}, "parameter 'k' is 1.0; allowed: Param"),
+    "a parameter name with a space": ({"parameters": {"k k": Param("k", default=1.0, low=0.0)}},
+                                      "parameter 'k k' is not an identifier"),
+    "bounds reversed": ({"parameters": {"k": Param("k", default=1.0, low=5.0, high=1.0)}},
+                        "low 5.0 is above high 1.0"),
+    "a sample outside the bounds": ({"parameters": {"k": Param("k", default=1.0, low=0.0, high=2.0,
+                                                              sample=(1.0, 3.0))}},
+                                    r"sample range \(1.0, 3.0\) is not within"),
+    "a default outside the bounds": ({"parameters": {"k": Param("k", default=5.0, low=0.0, high=2.0)}},
+                                     "default 5.0"),
+    "a shape not a tuple": ({"parameters": {"k": Param("k", default=1.0, shape=2)}}, "shape 2"),
+    "an integer state field": ({"state_fields": {"force_for_test": StateField("int64")}},
+                               "has dtype 'int64'; allowed: bool, float64"),
+    "a state field not a StateField": ({"state_fields": {"f_for_test": "banana"}}, "is 'banana'"),
+}
+
+
+@pytest.mark.parametrize("case", list(_BAD_DECLARATIONS))
+def test_register_refuses_bad_declarations_in_one_line(case):
+    from ddaframe.errors import PluginError
+    from ddaframe.terms import register
+    from ddaframe.terms.contact_terms import NormalContact
+    attributes, message = _BAD_DECLARATIONS[case]
+    body = {"__doc__": "normal_contact variant. Pi K F as normal_contact.", "name": "bad_declaration_for_test",
+            **attributes}
+    with pytest.raises(PluginError, match=message) as info:
+        register(type("Bad", (NormalContact,), body))
+    assert "\n" not in str(info.value) and "bad_declaration_for_test" in str(info.value)
+
+
+def test_a_broken_installed_plugin_stops_only_the_scenes_that_use_it(monkeypatch):
+    """An installed plugin whose import fails: the other terms load, a scene without its
+    laws runs, one that names an unknown law is told of the broken plugin (one broken
+    entry point stopped every scene, the bundled ones too)."""
+    from importlib.metadata import EntryPoint
+
+    import ddaframe.terms.registry as reg
+    from conftest import small_scene
+    from ddaframe import Model
+    from ddaframe.errors import SceneError
+    broken = EntryPoint(name="broken_for_test", value="no_such_module_for_test:Law", group=reg.ENTRY_POINT_GROUP)
+    import importlib.metadata
+    real = importlib.metadata.entry_points
+    monkeypatch.setattr("importlib.metadata.entry_points",
+                        lambda **kw: [broken] if kw.get("group") == reg.ENTRY_POINT_GROUP else real(**kw))
+    monkeypatch.setattr(reg, "_entry_points_loaded", False)
+    monkeypatch.setattr(reg, "_broken_entry_points", {})
+    with reg.isolated():
+        assert "normal_contact" in registered_terms()
+        (line,) = reg.broken_entry_points()
+        assert "entry point 'broken_for_test'" in line and "ModuleNotFoundError" in line
+        Model.from_dict(small_scene()).run()
+        scene = small_scene()
+        scene["contact"]["normal"]["law"] = "law_of_the_broken_plugin"
+        with pytest.raises(SceneError, match="an installed plugin did not load: entry point 'broken_for_test'"):
+            Model.from_dict(scene)
