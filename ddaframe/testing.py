@@ -110,8 +110,14 @@ def random_context(rng: np.random.Generator, fields: dict | None = None, n: int 
     return ctx
 
 
-def random_term(cls: type[Term], rng: np.random.Generator, ctx: StepContext) -> Term:
-    """An instance of ``cls`` with parameters drawn from its declared ranges."""
+#: every this many seeds of ``check_term`` put the parameters at their closed bounds
+BOUND_SEEDS = 4
+
+
+def random_term(cls: type[Term], rng: np.random.Generator, ctx: StepContext, at_bounds: bool = False) -> Term:
+    """An instance of ``cls`` with parameters drawn from its declared sample ranges; with
+    ``at_bounds``, each parameter with a closed finite bound at one of them (an allowed
+    extreme: a law that gives NaN there fails)."""
     n_points = 4
     params = {}
     for key, spec in cls.parameters.items():
@@ -121,6 +127,13 @@ def random_term(cls: type[Term], rng: np.random.Generator, ctx: StepContext) -> 
             params[key] = rng.choice(spec.choices, size=shape) if shape else float(rng.choice(spec.choices))
         else:
             params[key] = rng.uniform(lo, hi, size=shape) if shape else float(rng.uniform(lo, hi))
+    if at_bounds:                          # every closed finite bound is an allowed value
+        for key, spec in cls.parameters.items():
+            bounds = [b for b, closed in ((spec.low, not spec.open_low), (spec.high, True))
+                      if closed and np.isfinite(b)]
+            if bounds and spec.choices is None:
+                value = bounds[int(rng.integers(len(bounds)))]
+                params[key] = np.full(np.shape(params[key]), value) if np.shape(params[key]) else float(value)
     if cls.support is Support.POINT:
         disc = rng.integers(0, ctx.discs.count, n_points)
         rr = ctx.discs.radius[disc] * rng.uniform(0, 1, n_points)
@@ -135,14 +148,15 @@ def _scale(*arrays) -> float:
 
 
 def check_term(cls: type[Term], seed: int = 0) -> None:
-    """Run every property check on ``cls`` for one random scene; AssertionError on failure."""
+    """Run every property check on ``cls`` for one random scene; AssertionError on failure.
+    Every ``BOUND_SEEDS``-th seed (3, 7, ...) has the parameters at their closed bounds."""
     rng = np.random.default_rng(seed)
     nonlinear = bool(getattr(cls, "nonlinear", False))
     # a nonlinear law's energy need not be smooth where discs just touch: keep its random
     # pairs 0.5 % of their radii (>= 2e-3 m) away from touching; its Taylor test moves a
     # contact by at most |E.e| h0 < 1.5 * 5e-4 m
     ctx = random_context(rng, cls.state_fields, apart=0.005 if nonlinear else 0.0)
-    term = random_term(cls, rng, ctx)
+    term = random_term(cls, rng, ctx, at_bounds=seed % BOUND_SEEDS == BOUND_SEEDS - 1)
     if nonlinear:          # linearised at a random trial state
         ctx.contacts.linearised_at = rng.normal(0.0, 1e-4, (ctx.contacts.count, 8))
         if "closed" in ctx.contacts.state.fields:      # an overlapping contact is closed

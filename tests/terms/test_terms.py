@@ -402,3 +402,22 @@ def test_a_broken_installed_plugin_stops_only_the_scenes_that_use_it(monkeypatch
         scene["contact"]["normal"]["law"] = "law_of_the_broken_plugin"
         with pytest.raises(SceneError, match="an installed plugin did not load: entry point 'broken_for_test'"):
             Model.from_dict(scene)
+
+
+def test_the_harness_tries_the_closed_bounds_of_the_parameters():
+    """Every fourth seed (3, 7, ...) puts each parameter at a closed bound, an allowed value
+    the sample range left out: a law that is NaN there fails (a restitution allowed to be 0
+    gave NaN blocks, and the harness passed it). The other seeds draw as before."""
+    from ddaframe.terms.contact_terms import NormalContact
+
+    def energy(self, ctx, d, inputs):
+        p = self.param(ctx, "softness")
+        return NormalContact.energy(self, ctx, d, inputs) * (np.sqrt(p) / np.sqrt(p))     # NaN at p = 0
+
+    law = _normal_contact_variant("nan_at_its_bound_for_test", energy=energy, parameters={
+        **NormalContact.parameters,
+        "softness": Param("a factor, 0 allowed", default=0.5, low=0.0, sample=(0.1, 1.0))})
+    check_term(law, 0)
+    with pytest.raises(AssertionError):
+        with np.errstate(invalid="ignore"):
+            check_term(law, 3)
