@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import kernels
-from .contact.contacts import Contacts
+from .contact.contacts import Contacts, FrameOnly
 from .contact.geometry import contact_geometry
 from .contact.report import ContactReport
 from .contact.state import ContactState
@@ -260,6 +260,8 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
     * report(): finite values, one per contact, each with a unit."""
     c = ctx.contacts
     d = rng.normal(0.0, 1e-3, (c.count, 8))
+    if not getattr(cls, "reads_local_increments", True):      # as the stage gives them then
+        d = FrameOnly(c.frame_increments(d).copy())
     c.flips[...] = 0
     for array in c.state.committed.values():
         array.flags.writeable = False
@@ -271,6 +273,12 @@ def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:
         raise AssertionError(f"{cls.name}: judge() or commit() writes the committed state in place "
                              f"(ctx.contacts.state.committed); write the trial state "
                              f"(ctx.contacts.state[name] = ...), which the stage commits") from None
+    except TypeError as exc:
+        if not isinstance(d, FrameOnly) or not ("were not gathered" in str(exc) or "FrameOnly" in str(exc)):
+            raise
+        raise AssertionError(f"{cls.name}: declares reads_local_increments = False but its judge(), "
+                             f"energy() or commit() reads the local increments d (m, 8) itself; set it "
+                             f"True, or use only ctx.contacts.normal_increment(d) / shear_increment(d)") from None
     if cls.stored_energy_key is not None:
         stored = np.asarray(term.stored_energy(ctx), dtype=float)
         assert np.all(np.isfinite(stored)), f"{cls.name}: stored_energy() is not finite after commit"

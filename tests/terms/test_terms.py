@@ -178,6 +178,7 @@ def _quadratic_law(name: str, k0: np.ndarray, f0: np.ndarray, loads=None, **flag
 
     Quadratic.name = name
     Quadratic.objective = False         # (normal_contact's is True)
+    Quadratic.reads_local_increments = True     # (its energy reads d itself)
     for key, value in flags.items():
         setattr(Quadratic, key, value)
     return Quadratic
@@ -421,3 +422,19 @@ def test_the_harness_tries_the_closed_bounds_of_the_parameters():
     with pytest.raises(AssertionError):
         with np.errstate(invalid="ignore"):
             check_term(law, 3)
+
+
+def test_the_harness_catches_a_law_that_reads_the_increments_it_said_it_does_not():
+    """``reads_local_increments = False`` tells the stage not to gather the (m, 8)
+    increments; a law that reads them anyway passed the harness, which gave it a real
+    array, and then stopped a run with a traceback naming only the flag."""
+    from ddaframe.terms.contact_terms import NormalContact
+
+    def judge(self, ctx, d, inputs):
+        _ = d[:, 2]                                    # a rotation, outside the contact frame
+        return NormalContact.judge(self, ctx, d, inputs)
+
+    law = _normal_contact_variant("reads_d_for_test", judge=judge)
+    assert law.reads_local_increments is False
+    with pytest.raises(AssertionError, match="reads_d_for_test: declares reads_local_increments = False"):
+        check_term(law, 1)
