@@ -923,6 +923,7 @@ def _load_plugins(scene: schema.Scene, plugins: tuple[str, ...], report: Reporte
                 problem = f"cannot load it: {type(cause).__name__}: {cause}"
             else:
                 problem = str(exc).removeprefix("plugins: ")
-            raise report.error(("plugins", index), problem, scene.plugins[index],
-                               "a module or .py file that imports and registers its terms "
-                               "without error", kind=PluginError) from None
+            allowed = ("" if "allowed: " in problem else     # (the registry's own says what is)
+                       "a module or .py file that imports and registers its terms without error")
+            raise report.error(("plugins", index), problem, scene.plugins[index], allowed,
+                               kind=PluginError) from None
