@@ -141,6 +141,7 @@ def test_with_friction_no_step_gains_energy(law, dt):
 def test_a_law_without_its_own_form_is_refused_with_a_one_line_error():
     # a subclass of normal_contact (a Hertz spring, say) does not inherit the conserving form
     class Stiffer(NormalContact):
+        """normal_contact under another name. Pi K F as normal_contact."""
         name = "stiffer_contact_for_the_test"
     assert has_conserving_form(NormalContact) and not has_conserving_form(Stiffer)
     with isolated():
