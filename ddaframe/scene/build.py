@@ -624,10 +624,7 @@ def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInpu
     cls = _law_class(slot, spec.law, report)
     own = cls.slot_keys         # the keys the slot sets itself (``ContactLaw.slot_keys``)
     for key in own:
-        param = cls.parameters.get(key)
-        if param is None:
-            raise report.error(base + ("law",), f"law {spec.law!r} does not declare the parameter "
-                               f"{key!r} that contact.{slot}.{key} gives it", spec.law, _laws_with_role(slot))
+        param = cls.parameters[key]            # (register refuses a slot key without its Param)
         if getattr(spec, key) is not None:
             _parameter_value(param, base + (key,), getattr(spec, key), report)
         elif param.default is None and (slot, key) != ("shear", "stiffness"):   # ks defaults to kp

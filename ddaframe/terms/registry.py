@@ -121,6 +121,12 @@ def _check_declarations(cls) -> None:
         if state.dtype not in STATE_DTYPES:
             raise PluginError(f"{where} has dtype {state.dtype!r}; allowed: {', '.join(STATE_DTYPES)} "
                               f"(a force or displacement in an integer field would be truncated)")
+    for key in getattr(cls, "slot_keys", ()):        # the keys the scene's slot gives the law
+        if key not in cls.parameters:
+            raise PluginError(f"register: contact law {name!r} takes {key!r} from its slot (slot_keys) "
+                              f"but declares no parameter {key!r}; allowed: a Param {key!r} in its "
+                              f"parameters, or slot_keys without it (e.g. slot_keys = () for a law "
+                              f"whose stiffness comes from the materials)")
 
 
 def _source(cls) -> str:

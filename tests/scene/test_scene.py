@@ -591,10 +591,12 @@ def test_a_law_that_does_not_take_the_slots_key(tmp_path, own_registry):
             name = "bare_normal_for_test"
             parameters = {}
     '''))
-    data = contact_scene(normal={"law": "bare_normal_for_test", "stiffness": 1e4})
+    data = contact_scene(normal={"law": "bare_normal_for_test"})
     data["plugins"] = [str(path)]
-    assert scene_error(data).startswith("contact.normal.law: law 'bare_normal_for_test' does not declare "
-                                        "the parameter 'stiffness' that contact.normal.stiffness gives it")
+    # refused where it is registered, whatever the scene gives (the scene's error said
+    # contact.normal.stiffness gives it, also to a scene without that key)
+    assert scene_error(data).startswith("plugins[0]: register: contact law 'bare_normal_for_test' takes "
+                                        "'stiffness' from its slot (slot_keys) but declares no parameter")
 
 
 @pytest.mark.parametrize("source, problem", [

@@ -358,6 +358,7 @@ _BAD_DECLARATIONS = {
     "a default outside the bounds": ({"parameters": {"k": Param("k", default=5.0, low=0.0, high=2.0)}},
                                      "default 5.0"),
     "a shape not a tuple": ({"parameters": {"k": Param("k", default=1.0, shape=2)}}, "shape 2"),
+    "a slot key without its parameter": ({"parameters": {}}, r"takes 'stiffness' from its slot \(slot_keys\)"),
     "an integer state field": ({"state_fields": {"force_for_test": StateField("int64")}},
                                "has dtype 'int64'; allowed: bool, float64"),
     "a state field not a StateField": ({"state_fields": {"f_for_test": "banana"}}, "is 'banana'"),
