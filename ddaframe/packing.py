@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ddaframe import kernels
 from ddaframe.errors import one_line
 
 #: candidate centres tried per disc (on average over the packing) before random placement
@@ -802,13 +803,18 @@ class Deposit:
         return self.kinetic / self.peak_kinetic if self.peak_kinetic > 0 else 0.0
 
 
-def kinetic_energy(model, discs: np.ndarray | None = None) -> float:
-    """The kinetic energy of the discs ``discs`` (indices; None: all, ``model.energy()``'s):
-    translation, rotation and strain rate."""
-    if discs is None:
-        return float(model.energy()["kinetic"])
+def kinetic_terms(model) -> np.ndarray:
+    """(n, 4) each disc's kinetic energy by unknown (u, v, rotation, strain rate), the terms
+    whose sum ``model.energy()`` gives as the kinetic energy."""
     s = model.state
-    return 0.5 * float(np.sum(s.mass_diagonal()[discs] * s.rate[discs] ** 2))
+    return 0.5 * kernels.active().kinetic_terms(s.mass_diagonal(), s.rate)
+
+
+def kinetic_energy(model, discs: np.ndarray | None = None) -> float:
+    """The kinetic energy of the discs ``discs`` (indices; None: all, as ``model.energy()``
+    sums it, without the stored energies it also forms)."""
+    terms = kinetic_terms(model)
+    return float(kernels.active().total(terms if discs is None else terms[discs]))
 
 
 def deposit(model, kinetic_fraction: float = 1e-3, max_steps: int | None = None,
@@ -848,10 +854,9 @@ def kinetic_holders(model, share: float = 0.9, most: int = 10, discs: np.ndarray
     most ``most`` discs, with their mode (translation, rotation, strain) when one holds
     most of theirs; else None. E.g. wall discs held by fixed springs at their centres that
     keep turning (docs/packings.md). ``discs``: among these only (None: all)."""
-    s = model.state
-    energy = 0.5 * s.mass_diagonal() * s.rate ** 2                  # (n, 4): u, v, rotation, strain
+    energy = kinetic_terms(model)                                   # (n, 4): u, v, rotation, strain
     if discs is not None:
-        energy[np.setdiff1d(np.arange(s.count), discs)] = 0.0
+        energy[np.setdiff1d(np.arange(model.state.count), discs)] = 0.0
     total = float(energy.sum())
     if not total > 0.0:
         return None

@@ -116,7 +116,7 @@ class StepController:
     dt_min: float
     dt_max: float
     length: float           # smallest disc radius R
-    grid: tuple[float, ...]     # output spacings in steps of grid_dt (landing times (k spacing) grid_dt)
+    grid: tuple[int, ...]       # output spacings in steps of grid_dt (landing times (k spacing) grid_dt)
     rim: np.ndarray             # (n, 4) factors of the unknowns to rim displacements: 1, 1, r/l, r/l;
     #                             0 on the prescribed ones
     coef_d: float
@@ -147,7 +147,7 @@ class StepController:
         rim[:, 2:] = (radius / length)[:, None]
         rim.reshape(-1)[prescribed] = 0.0
         return cls(stepping.tolerance, stepping.end, stepping.dt_min, stepping.dt_max,
-                   float(radius.min()), tuple(float(g) for g in grid), rim, coef_d, coef_v,
+                   float(radius.min()), tuple(int(g) for g in grid), rim, coef_d, coef_v,
                    min(max(dt, stepping.dt_min), stepping.dt_max),
                    tuple(float(t) for t in sorted(stops) if 0.0 < t < stepping.end), grid_dt=dt)
 

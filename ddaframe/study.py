@@ -144,6 +144,9 @@ class Study:
     def __init__(self, scene_path, end: float | None = None):
         self.path = Path(scene_path)
         self.data, lines = load_yaml(self.path)
+        for key in ("integrator", "solver"):    # `integrator: shi` is {name: shi} (the schema's reading)
+            if isinstance(self.data.get(key), str):
+                self.data[key] = {"name": self.data[key]}
         base = build_scene(self.data, source=self.path, lines=lines)    # validates the scene
         self.end = end if end is not None else base.steps * base.dt
         if not self.end > 0:
@@ -187,15 +190,9 @@ class Study:
         else:                   # output grid: the end only, so it does not bound the steps
             changes = {"time.dt": dt, "time.steps": None, "time.end": self.end, "time.tolerance": tolerance,
                        "output.every": max(1, round(self.end / dt)), "output.series_every": None}
-        if isinstance(self.data.get("integrator"), dict):
-            changes["integrator.name"] = integrator
-        else:
-            changes["integrator"] = integrator
+        changes["integrator.name"] = integrator
         if solver != "none":
-            if isinstance(self.data.get("solver"), dict):
-                changes["solver.name"] = solver
-            else:
-                changes["solver"] = solver
+            changes["solver.name"] = solver
         data = with_changes(self.data, changes)
         scene = build_scene(data, source=self.path)
         return Model(scene)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import PluginError
-from .base import Phase, Support, Term
+from .base import Param, Phase, StateField, Support, Term
 
 ENTRY_POINT_GROUP = "ddaframe.terms"
 
@@ -85,7 +85,6 @@ def _check_declarations(cls) -> None:
     value read in a wrong type): the docstring, the slot of a contact law, the parameters
     (``Param``: bounds in order, a sample range within them, a default they allow) and the
     state fields (``StateField`` of a dtype in ``STATE_DTYPES``)."""
-    from .base import Param, StateField
     from .contact_terms import SLOTS, ContactLaw
     name = cls.name
     if not (cls.__doc__ or "").strip():
