@@ -105,11 +105,30 @@ def check_energy(growth: float, health, state, d: np.ndarray):
                    tuple(int(k) for k in moved))
 
 
+def _refuse_no_normal(distance: np.ndarray, i: np.ndarray, j: np.ndarray, discs: int) -> None:
+    """A SceneError naming the first candidate pair at centre distance 0 (none: nothing)."""
+    zero = np.flatnonzero(distance == 0.0)
+    if zero.size == 0:
+        return
+    k = int(zero[0])
+    a, b = int(i[k]), int(j[k])
+    more = f", and {zero.size - 1} more pairs" if zero.size > 1 else ""
+    what = (f"disc {a} has its centre on wall segment {b - discs}" if b >= discs
+            else f"discs {a} and {b} have the same centre")
+    raise SceneError(f"discs: {what}{more}: their contact has no normal direction; allowed: "
+                     f"centres apart (any overlap when health.max_initial_overlap is null)")
+
+
 def check_initial_overlap(contacts, radius: np.ndarray, limit: float | None) -> None:
-    """Refuse discs that overlap beyond ``health.max_initial_overlap`` at the start."""
-    if limit is None or contacts.count == 0:
+    """Refuse discs that overlap beyond ``health.max_initial_overlap`` at the start, and,
+    whatever that limit (null too), a disc whose centre lies on another's or on a wall
+    segment: such a contact has no normal direction (n = (c_j - c_i) / L with L = 0)."""
+    if contacts.count == 0:
         return
     g, t = contacts.geometry, contacts.topology
+    _refuse_no_normal(g.distance, t.i, t.j, radius.shape[0])
+    if limit is None:
+        return
     r = radius if contacts.bodies is None else contacts.bodies.radius    # walls: inf
     ratio = g.dn0 / np.minimum(r[t.i], r[t.j])
     k = int(np.argmax(ratio))

@@ -65,12 +65,14 @@ class Newmark:
 
     @property
     def averages_loads(self) -> bool:
-        """Whether the work of a load over a step is the step's mean load times D: under
-        the trapezoidal rule (gamma = 1/2, no alpha_m; ``conserving`` too) a free disc's
-        kinetic energy changes by (f(t) + f(t + dt)) / 2 . D, D = dt (V0 + V1) / 2, while
-        under ``shi`` (gamma = 1) by f(t + dt) . D (docs/formulation.md §4.2). The Bossak
-        member's algorithmic acceleration makes neither exact; it takes f(t + dt)."""
-        return self.gamma == 0.5 and self.alpha_m == 0.0
+        """Whether the work of a load over a step is the step's mean load times D, else
+        the end load f(t + dt) . D: under ``shi`` (beta = 1/2, gamma = 1) a free disc's
+        kinetic energy changes by f(t + dt) . D, D = dt (V0 + V1) / 2, and under the
+        trapezoidal rule (gamma = 1/2, no alpha_m; ``conserving`` too) by
+        (f(t) + f(t + dt)) / 2 . D. The Bossak member's algorithmic acceleration makes
+        neither exact; the mean is the quadrature of the work that keeps its order (third
+        per run, measured; the end load is first order), docs/formulation.md §4.2."""
+        return not (self.beta == 0.5 and self.gamma == 1.0)
 
     @property
     def accel_coefficient(self) -> float:

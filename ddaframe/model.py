@@ -523,8 +523,8 @@ class Model:
     def _working_load(self, term, ctx, f: np.ndarray) -> np.ndarray:
         """The load a term does its work with over the step, of its step load f = F(t + dt):
         the mean (F(t) + F(t + dt)) / 2 where the scheme averages the loads
-        (``averages_loads``: the trapezoidal rule, central differences) and the load varies
-        in time (``Term.varies_in_time``), else F(t + dt) (docs/formulation.md §4.2)."""
+        (``averages_loads``: every scheme but ``shi``) and the load varies in time
+        (``Term.varies_in_time``), else F(t + dt) (docs/formulation.md §4.2)."""
         if not (self.integrator.averages_loads and term.varies_in_time):
             return f
         return 0.5 * (term.start_force(ctx) + f)

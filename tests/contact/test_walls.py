@@ -204,6 +204,20 @@ def test_a_disc_starting_inside_a_wall_is_refused():
         Model.from_dict(s)
 
 
+def test_a_contact_without_a_normal_is_refused_whatever_the_overlap_limit():
+    """A disc centred on a wall, or two discs with one centre, have no contact normal
+    (0 / 0): with health.max_initial_overlap null the run stopped at step 1 with 'energy grew
+    by nan'; it is refused at the build, naming the pair."""
+    s = scene([disc((0.0, 0.0))], [{"points": [[-2, 0], [2, 0]], "material": "steel"}])
+    s["health"] = {"max_initial_overlap": None}
+    with pytest.raises(SceneError, match="disc 0 has its centre on wall segment 0: .*no normal"):
+        Model.from_dict(s)
+    s = scene([disc((0.0, 1.0)), disc((0.0, 1.0))], [{"points": [[-2, 0], [2, 0]], "material": "steel"}])
+    s["health"] = {"max_initial_overlap": None}
+    with pytest.raises(SceneError, match="discs 0 and 1 have the same centre: .*no normal"):
+        Model.from_dict(s)
+
+
 def test_a_fast_walls_own_travel_is_searched():
     """A plate moving at 20 m/s (2 cm a step) towards a disc 0.258 m away: the search
     margin held the discs' travel only, so the plate passed 2 mm into the disc within a

@@ -4,8 +4,8 @@ conserves energy.
 
 The constraints' work is the kinetic energy they give the prescribed unknowns (exact in
 every scheme) plus their non-inertial reactions times the prescribed increments, taken as
-the scheme takes its loads: the mean of the step's start and end reactions under the
-trapezoidal rule and central differences, the end one otherwise (docs/formulation.md §4.2).
+the scheme takes its loads: the mean of the step's start and end reactions, but under `shi`, whose end
+load is exact (docs/formulation.md §4.2).
 Under the trapezoidal rule (`trapezoidal`, `conserving`) with linear springs the ledger is
 then exact: what is left is round-off, bounded by steps x 8 eps x the energies' scale (each
 step adds a few rounded terms of that size). Before, the inertia's reaction with the
@@ -79,6 +79,19 @@ def test_a_prescribed_disc_pushing_another_keeps_the_trapezoidal_ledger_exact(in
     drift, scale, m = _drift(piston(integrator, 1e-3))
     assert m.contacts.normal_force[0] > 0 and m.energy()["kinetic"] > 1.5     # pushed all the way
     assert drift <= 100 * 8 * EPS * scale
+
+
+@pytest.mark.parametrize("rho_infinity", [0.0, 0.5])
+def test_a_prescribed_disc_pushing_another_keeps_the_bossak_ledger_second_order(rho_infinity):
+    """Under generalized_alpha the ledger is not exact (the scheme damps the contact's
+    mode), but its error is of the scheme's order, 2, once the constraint's work is the
+    step's mean reaction times D_p, as its loads' work is (the end reaction alone is first
+    order). Measured at dt 1e-3, 5e-4, 2.5e-4: rho 0: 2.0e-3, 5.4e-4, 1.3e-4 (orders 1.88,
+    2.03); rho 0.5: 7.0e-4, 1.7e-4, 4.2e-5 (2.02, 2.03); before: orders 0.78 to 0.99 from
+    6.3e-3. The finer pair is asserted."""
+    integrator = {"name": "generalized_alpha", "rho_infinity": rho_infinity}
+    errors = [_drift(piston(integrator, dt))[0] for dt in (1e-3, 5e-4, 2.5e-4)]
+    assert math.log2(errors[1] / errors[2]) >= 1.9, errors
 
 
 def shaken_floor(integrator: str, dt: float) -> dict:

@@ -319,3 +319,22 @@ def test_loads_on_prescribed_unknowns_balance_their_reactions(integrator):
     for data in (held, moved, rigid):
         change, kinetic = _total_change(data)
         assert abs(change) <= 1e-9 * kinetic, (change, kinetic)
+
+
+@pytest.mark.parametrize("rho_infinity", [0.0, 0.5])
+def test_the_work_of_a_load_under_generalized_alpha_is_of_higher_order(rho_infinity):
+    """The Bossak member changes a free disc's velocity by its algorithmic acceleration, so
+    no load quadrature is exact; its work is the step's mean load . D, the trapezoidal
+    quadrature of the work, whose error is O(dt^3) a step, so the energy balance of a free
+    disc under a sine is at least second order (derived); measured 3.0 (2.4e-5, 3.1e-6,
+    3.9e-7 at dt 1e-2, 5e-3, 2.5e-3 for rho 0), where f(t + dt) . D was first order
+    (3.1e-3, 1.6e-3, 7.9e-4)."""
+    errors = []
+    for dt in (1e-2, 5e-3, 2.5e-3):
+        data = free_ramp_scene({"name": "generalized_alpha", "rho_infinity": rho_infinity},
+                               {"dt": dt, "end": 1.0})
+        data["point_loads"][0]["force"] = [{"sine": {"amplitude": 1.0, "frequency": 1.0}}, 0.0]
+        model = Model.from_dict(data).run()
+        errors.append(abs(model.energy()["total"]))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders >= 1.9), (errors, orders)
