@@ -53,9 +53,11 @@ SAFETY = 1e-12
 
 #: columns of a disc file: required, then optional with their default
 FILE_COLUMNS = ("x", "y", "radius", "material")
-OPTIONAL_COLUMNS = {"group": "", "vx": 0.0, "vy": 0.0, "angular_velocity": 0.0, "strain": 0.0}
+OPTIONAL_COLUMNS = {"group": "", "vx": 0.0, "vy": 0.0, "angular_velocity": 0.0, "strain": 0.0,
+                    "strain_rate": 0.0}
 #: the columns write_disc_file writes, in order
-WRITTEN_COLUMNS = ("x", "y", "radius", "material", "group", "vx", "vy", "angular_velocity", "strain")
+WRITTEN_COLUMNS = ("x", "y", "radius", "material", "group", "vx", "vy", "angular_velocity", "strain",
+                   "strain_rate")
 
 
 class EntryProblem(Exception):
@@ -78,6 +80,7 @@ class EntryDiscs:
     velocity: np.ndarray           # (k, 2)
     angular_velocity: np.ndarray   # (k,)
     strain: np.ndarray             # (k,)
+    strain_rate: np.ndarray        # (k,)
 
 
 def entry_discs(kind: str, spec, folder: Path, material_names: tuple[str, ...]) -> EntryDiscs:
@@ -90,7 +93,7 @@ def entry_discs(kind: str, spec, folder: Path, material_names: tuple[str, ...]) 
         k = radius.shape[0]
         return EntryDiscs(center, radius, np.full(k, material_names.index(spec.material), np.int64),
                           np.repeat(np.array([spec.group], dtype=np.str_), k),
-                          np.tile(np.array(spec.velocity, float), (k, 1)), np.zeros(k), np.zeros(k))
+                          np.tile(np.array(spec.velocity, float), (k, 1)), np.zeros(k), np.zeros(k), np.zeros(k))
     if kind == "file":
         return read_disc_file(_resolve(folder, spec), material_names, shown=spec)
     if kind == "series":
@@ -620,6 +623,7 @@ def read_disc_file(path: Path, material_names: tuple[str, ...], shown: str | Non
         velocity=np.column_stack([numbers("vx"), numbers("vy")]),
         angular_velocity=numbers("angular_velocity"),
         strain=numbers("strain", lambda v: v > -1, "a number > -1"),
+        strain_rate=numbers("strain_rate"),
     )
 
 
@@ -648,14 +652,15 @@ def disc_columns(source, material_names=None, select=None) -> tuple[dict, tuple[
         cols = {"x": source.center[:, 0], "y": source.center[:, 1], "radius": source.radius,
                 "material": source.material, "group": source.group, "vx": source.velocity[:, 0],
                 "vy": source.velocity[:, 1], "angular_velocity": source.angular_velocity,
-                "strain": source.strain}
+                "strain": source.strain, "strain_rate": source.strain_rate}
     else:                                                              # a DiscState
         n = source.count
         group = np.asarray(source.group, dtype=str)
         cols = {"x": source.position[:, 0], "y": source.position[:, 1], "radius": source.radius,
                 "material": source.material, "group": group if group.shape[0] == n else np.full(n, ""),
                 "vx": source.velocity[:, 0], "vy": source.velocity[:, 1],
-                "angular_velocity": source.angular_velocity, "strain": source.strain}
+                "angular_velocity": source.angular_velocity, "strain": source.strain,
+                "strain_rate": source.strain_rate}
     if select is not None:
         cols = {k: np.asarray(v)[select] for k, v in cols.items()}
     return cols, tuple(material_names)
@@ -770,6 +775,9 @@ def read_series_frame(path: Path, frame: int | None, material_names: tuple[str, 
         velocity=velocity.reshape(velocity.shape[0], -1)[:, :2].copy(),
         angular_velocity=np.asarray(data["angular_velocity"], dtype=np.float64).reshape(-1).copy(),
         strain=np.asarray(data["strain"], dtype=np.float64).reshape(-1).copy(),
+        # (frames written before strain_rate was a point field have none: at rest)
+        strain_rate=(np.asarray(data["strain_rate"], dtype=np.float64).reshape(-1).copy()
+                     if "strain_rate" in data else np.zeros(velocity.shape[0])),
     )
 
 

@@ -6,7 +6,7 @@ A frame is up to four VTU files in ``series/``, each a block of the PVD collecti
 * ``discs``: one point (vertex cell) per disc at its centre, z = 0, with point data
   ``id``, ``radius`` (natural radius r, scene units), ``current_radius`` r (1 + eps),
   ``velocity`` (3 components, z = 0), ``angular_velocity``, ``rotation``, ``strain``
-  (the uniform strain eps), ``stress`` (the disc's uniform stress sigma = E eps / (1 - nu),
+  (the uniform strain eps), ``strain_rate`` (d eps / dt), ``stress`` (the disc's uniform stress sigma = E eps / (1 - nu),
   plane stress, tension positive: docs/formulation.md §2), ``material`` and ``group``
   (indices into the names in ``series/legend.json``);
 * ``contacts``: the listed contact pairs as line cells between the two disc centres
@@ -64,6 +64,7 @@ def disc_block(model):
         "angular_velocity": s.angular_velocity.copy(),
         "rotation": s.rotation.copy(),
         "strain": s.strain.copy(),
+        "strain_rate": s.strain_rate.copy(),
         "stress": disc_stress(s),
         "material": np.asarray(s.material, dtype=np.int64).copy(),
         "group": np.unique(_groups(model), return_inverse=True)[1].astype(np.int64).reshape(n),

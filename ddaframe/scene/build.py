@@ -380,10 +380,9 @@ def _packing_block(kind: str, spec: Any, index: int, materials: Materials, repor
         d = packing.entry_discs(kind, spec, folder, materials.names)
     except packing.EntryProblem as p:
         raise report.error(("discs", index, kind) + p.field, p.problem, p.value, p.allowed) from None
-    k = d.radius.shape[0]
     return _Block(center=d.center, radius=d.radius, material=d.material, group=d.group,
                   velocity=d.velocity, angular_velocity=d.angular_velocity, strain=d.strain,
-                  strain_rate=np.zeros(k), per_disc=True)
+                  strain_rate=d.strain_rate, per_disc=True)
 
 
 def _material_index(name: str, path: PathKey, materials: Materials, report: Reporter) -> int:

@@ -473,7 +473,7 @@ class PackingItem(StrictModel):
 
 class DiscFileItem(StrictModel):
     """A `discs` entry ``{file: discs.csv}``: a CSV file with the header x, y, radius,
-    material and optionally group, vx, vy, angular_velocity, strain (in any order; `#`
+    material and optionally group, vx, vy, angular_velocity, strain, strain_rate (in any order; `#`
     lines are comments), one disc per line, as `ddaframe pack` writes it."""
 
     file: str = Field(min_length=1, description="Path of the disc file (relative to the scene file).")

@@ -18,7 +18,7 @@ from ddaframe.runner import run_to_directory
 from ddaframe.series import STATE_CODES, read_pvd
 
 DISC_FIELDS = {"id": (), "radius": (), "current_radius": (), "velocity": (3,),
-               "angular_velocity": (), "rotation": (), "strain": (), "stress": (),
+               "angular_velocity": (), "rotation": (), "strain": (), "strain_rate": (), "stress": (),
                "material": (), "group": ()}
 CONTACT_FIELDS = ("normal_force", "shear_force", "state", "penetration", "disc_i", "disc_j")
 
@@ -89,6 +89,7 @@ def test_the_last_frame_equals_the_model_state(run):
     np.testing.assert_array_equal(pd["angular_velocity"], s.angular_velocity)
     np.testing.assert_array_equal(pd["rotation"], s.rotation)
     np.testing.assert_array_equal(pd["strain"], s.strain)
+    np.testing.assert_array_equal(pd["strain_rate"], s.strain_rate)
     np.testing.assert_array_equal(pd["stress"], s.young * s.strain / (1 - s.poisson))
     np.testing.assert_array_equal(pd["material"], [0, 1, 1])                # rock, soft, soft
     np.testing.assert_array_equal(pd["group"], [2, 0, 1])                   # striker, "", end

@@ -217,7 +217,8 @@ def test_file_scene_file_round_trip_is_bitwise(tmp_path):
     write_disc_file(first, made)
     path = write_scene(tmp_path, scene({"file": "first.csv"}))
     again = build_scene_from_file(path)
-    for name in ("center", "radius", "material", "group", "velocity", "angular_velocity", "strain"):
+    for name in ("center", "radius", "material", "group", "velocity", "angular_velocity", "strain",
+                 "strain_rate"):
         np.testing.assert_array_equal(getattr(again.discs, name), getattr(made.discs, name), name)
     second = write_disc_file(tmp_path / "second.csv", again)
     assert second.read_bytes() == first.read_bytes()
@@ -242,8 +243,8 @@ def test_a_hand_written_file_with_optional_columns(tmp_path):
     np.testing.assert_array_equal(s.discs.velocity, 0.0)
     write_disc_file(tmp_path / "w.csv", s)
     assert (tmp_path / "w.csv").read_text().splitlines() == [
-        "x,y,radius,material,group,vx,vy,angular_velocity,strain",
-        "0.0,0.0,0.5,rock,,0.0,0.0,2.0,0.001", "1.0,0.0,0.25,grain,,0.0,0.0,-1.0,0.0"]
+        "x,y,radius,material,group,vx,vy,angular_velocity,strain,strain_rate",
+        "0.0,0.0,0.5,rock,,0.0,0.0,2.0,0.001,0.0", "1.0,0.0,0.25,grain,,0.0,0.0,-1.0,0.0,0.0"]
 
 
 # ============================================================ series frames
@@ -254,6 +255,7 @@ def test_a_series_frame_starts_a_scene(tmp_path):
     data = scene(packing(count=30, region={"box": [0.0, 0.0, 0.5, 0.5]}, group="sand", velocity=[0.0, -0.5]),
                  {"row": {"start": [0.0, -0.05], "count": 6, "radius": 0.05, "material": "rock",
                           "group": "floor"}},
+                 {"center": [2.0, 2.0], "radius": 0.05, "material": "rock", "strain_rate": 0.3},
                  gravity=[0.0, -9.8], contact={"normal": {"stiffness": 1.0e4}},
                  fixed_springs=[{"group": "floor", "stiffness": 1.0e5}], output={"series_every": 5})
     data["time"]["steps"] = 12
@@ -261,6 +263,11 @@ def test_a_series_frame_starts_a_scene(tmp_path):
     run.mkdir()
     assert run_to_directory(model, run, scene_path=tmp_path / "scene.yaml", handle_signals=False).status == "finished"
     s = model.state
+    assert s.strain_rate[-1] != 0.0                    # the free disc's strain mode rings
+    # a disc file of the state mid-run carries its strain rates too (they were dropped)
+    write_disc_file(tmp_path / "mid.csv", model)
+    mid = build_scene_from_file(write_scene(tmp_path, scene({"file": "mid.csv"}))).discs
+    np.testing.assert_array_equal(mid.strain_rate, s.strain_rate)
     for path in ("run", "run/series", "run/series.pvd"):
         frame = build_scene_from_file(write_scene(tmp_path, scene({"series": {"path": path}}))).discs
         np.testing.assert_array_equal(frame.center, s.position)
@@ -268,6 +275,7 @@ def test_a_series_frame_starts_a_scene(tmp_path):
         np.testing.assert_array_equal(frame.velocity, s.velocity)
         np.testing.assert_array_equal(frame.angular_velocity, s.angular_velocity)
         np.testing.assert_array_equal(frame.strain, s.strain)
+        np.testing.assert_array_equal(frame.strain_rate, s.strain_rate)   # (it was dropped: 0)
         np.testing.assert_array_equal(frame.material, s.material)
         assert frame.group.tolist() == s.group.tolist()
     # frames 0 (the start) and -2 (step 10); the materials are matched by name
@@ -278,7 +286,7 @@ def test_a_series_frame_starts_a_scene(tmp_path):
     np.testing.assert_array_equal(first.center, start.center)
     assert first.material.tolist() == (1 - start.material).tolist()
     step10 = build_scene_from_file(write_scene(tmp_path, scene({"series": {"path": "run", "frame": -2}})))
-    assert step10.discs.count == 36 and not np.array_equal(step10.discs.center, s.position)
+    assert step10.discs.count == 37 and not np.array_equal(step10.discs.center, s.position)
     # errors: a frame that is not there, a material the new scene lacks, no series
     for entry, fragment in (({"path": "run", "frame": 4}, "the series has 4 frames (steps 0, 5, 10, 12)"),
                             ({"path": "run", "frame": -5}, "allowed: an integer in [-4, 3]"),
