@@ -434,7 +434,15 @@ def _motion(spec: schema.MotionInput | None, path: PathKey, report: Reporter) ->
     if spec is None:
         return None
     kind = "velocity" if spec.velocity is not None else "displacement"
-    return MotionSpec(kind, _time_vector(getattr(spec, kind), path + (kind,), report))
+    function = _time_vector(getattr(spec, kind), path + (kind,), report)
+    if kind == "displacement":      # from the initial position: 0 at t = 0, else a jump there
+        start = np.asarray(function.value(0.0), dtype=float)
+        for k in np.flatnonzero(start != 0.0).tolist()[:1]:
+            raise report.error(path + ("displacement", k), "a displacement is from the initial position, "
+                               "so at t = 0 it is 0 (else the body would start away from where the scene "
+                               "puts it)", float(start[k]), "a function that is 0 at t = 0 (a sine's offset, a "
+                               "table from 0), or a velocity")
+    return MotionSpec(kind, function)
 
 
 def _prescribed_motion(scene: schema.Scene, discs: Discs, report: Reporter) -> tuple:

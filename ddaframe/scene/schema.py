@@ -929,8 +929,8 @@ class MotionInput(StrictModel):
         json_schema_extra=unit("m/s"),
     )
     displacement: TimeVector = Field(
-        default=None, description="Displacement [ux, uy] in m from the initial position, each a "
-        "number or a function of time.", json_schema_extra=unit("m"),
+        default=None, description="Displacement [ux, uy] in m from the initial position (so 0 at "
+        "t = 0), each a number or a function of time.", json_schema_extra=unit("m"),
     )
 
     @model_validator(mode="before")

@@ -352,3 +352,29 @@ def test_disc_on_an_accelerating_floor_rolls_at_a_third_of_its_acceleration():
     t = dt * np.arange(1, 601)
     np.testing.assert_allclose((v + w * l)[200:], a * t[200:], rtol=1e-12)
     assert list(m.contacts.state) == ["stick"]
+
+
+@pytest.mark.parametrize("where", ["wall", "disc"])
+@pytest.mark.parametrize("function, value", [(0.1, "0.1"),
+                                             ({"sine": {"amplitude": 0.1, "frequency": 2.0, "phase": math.pi / 2}}, "0.1"),
+                                             ({"table": {"times": [0.0, 0.1], "values": [0.2, 0.3]}}, "0.2")])
+def test_a_displacement_that_is_not_zero_at_the_start_is_refused(where, function, value):
+    """A displacement is from the initial position; one that is f(0) != 0 at t = 0 was taken
+    as f(t) - f(0) (a constant never moved the body, a cosine shook it about x0 - A). It is
+    refused, naming the component and its value at t = 0."""
+    from ddaframe.errors import SceneError
+    motion = {"displacement": [function, 0.0]}
+    data = {"time": {"dt": 1e-2, "steps": 2},
+            "materials": {"a": {"density": 2.0, "young": 1e5, "poisson": 0.3}},
+            "discs": [{"center": [1.0, 1.0], "radius": 0.5, "material": "a"}]}
+    if where == "wall":
+        data["walls"] = [{"points": [[-5.0, 0.0], [5.0, 0.0]], "material": "a", "motion": motion}]
+        data["contact"] = {"normal": {"stiffness": 1e5}}
+        field = "walls[0].motion.displacement[0]"
+    else:
+        data["prescribed_motion"] = [{"disc": 0, **motion}]
+        field = "prescribed_motion[0].displacement[0]"
+    with pytest.raises(SceneError) as err:
+        Model.from_dict(data)
+    text = str(err.value)
+    assert field in text and "at t = 0 it is 0" in text and f"got {value}" in text and "\n" not in text, text
