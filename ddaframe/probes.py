@@ -47,13 +47,20 @@ def disc_fields(model, discs: np.ndarray) -> np.ndarray:
 
 
 def peak_time(t: np.ndarray, y: np.ndarray) -> float:
-    """Time of the largest sample of y, refined by a parabola through it and its neighbours."""
+    """Time of the largest sample of y, refined by the vertex of the parabola through it
+    and its neighbours, at the samples' own times (steps of any length: error-controlled
+    runs sample unevenly). A parabola's slope is linear in t and equals each secant's slope
+    at the middle of its interval: s1 = (y_k - y_(k-1)) / h1 at t_k - h1 / 2 and
+    s2 = (y_(k+1) - y_k) / h2 at t_k + h2 / 2 (h1, h2 the two intervals), so the vertex
+    is at t_k - h1 / 2 + s1 (h1 + h2) / (2 (s1 - s2))."""
     k = int(np.argmax(y))
     if 0 < k < len(y) - 1:
-        a, b, c = y[k - 1], y[k], y[k + 1]
-        den = a - 2 * b + c
-        off = 0.5 * (a - c) / den if den != 0 else 0.0
-        return float(t[k] + off * (t[k + 1] - t[k - 1]) / 2)
+        h1, h2 = float(t[k] - t[k - 1]), float(t[k + 1] - t[k])
+        s1, s2 = (y[k] - y[k - 1]) / h1, (y[k + 1] - y[k]) / h2
+        if s1 == s2:                            # collinear: no vertex
+            return float(t[k])
+        mid1 = t[k] - 0.5 * h1                  # where the parabola's slope is s1
+        return float(mid1 + s1 * 0.5 * (h1 + h2) / (s1 - s2))
     return float(t[k])
 
 
