@@ -124,6 +124,8 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
                     model.run(callback=after_step)     # to the end (or the step cap)
             except HealthStop as exc:      # the model is at the last good state: write it below
                 stop = exc
+                if history and not model.on_grid(every):
+                    history.write(model)   # the history ends at the step the outputs hold
             except Signalled as exc:       # at the end of a step: write the state reached below
                 signalled = exc
                 if history and not model.on_grid(every):

@@ -329,3 +329,20 @@ def test_the_last_line_names_the_compile_time_from_its_threshold(tmp_path, capsy
     monkeypatch.setattr(cli, "COMPILE_NOTED_S", float("inf"))
     code, out, _ = run(capsys, "run", scene, "--out", tmp_path / "b")
     assert code == 0 and "compiling" not in out and "ms/step; outputs in" in out
+
+
+def test_a_health_stop_writes_the_last_good_state_in_the_history(tmp_path, capsys):
+    """A run that stops on a health check ends its history at the last good state, as its
+    series, final state and summary do (the history stopped at the last multiple of
+    output.every before it: here step 4 of 5)."""
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--set", "health.max_penetration_ratio=1e-3",
+                       "--set", "output.series_every=4", "--set", "output.every=4")
+    assert code == 3 and "the model is at the last good state (step 5)" in err, err
+    history = read_history(out / "history.csv")[0]
+    assert history["step"].tolist() == [0, 4, 5]
+    assert json.loads((out / "summary.json").read_text())["steps"] == 5
+    final = np.loadtxt(out / "final_state.csv", delimiter=",", skiprows=1, usecols=(1, 2))
+    model = Model.from_yaml(COLLISION).step(5)
+    np.testing.assert_array_equal(final, model.state.position)
+    assert history["kinetic"][-1] == pytest.approx(model.energy()["kinetic"], rel=1e-15)
