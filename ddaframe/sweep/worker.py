@@ -60,7 +60,11 @@ def _finished_before(run: Run) -> dict | None:
 
 
 def collect(summary: dict, paths: dict[str, str]) -> dict[str, Any]:
-    """``{column: value at the dotted path of summary}``; None where the summary has none."""
+    """``{column: value at the dotted path of summary}``; None where the summary has none,
+    or where its number is not finite: the values of summary.json as written (a NaN probe
+    is null there), so a run collected as it ends and reused later gives the same cell."""
+    from ..output import json_ready
+    summary = json_ready(summary)
     return {column: _lookup(summary, target) for column, target in paths.items()}
 
 

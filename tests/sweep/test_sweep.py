@@ -107,6 +107,19 @@ def test_sweep_on_two_workers_reports_every_run(swept):
     assert (out / "sweep.png").stat().st_size > 10_000
 
 
+def test_a_value_the_summary_holds_as_null_is_an_empty_cell(swept):
+    """The stopped run's contact never ends: its duration is NaN in the model and null in
+    its summary.json; the cell is empty on the first sweep too (it was 'nan', and '' once
+    the run was reused from its summary)."""
+    _, _, out, *_ = swept
+    summary = json.loads((out / "runs" / "04_too-deep" / "summary.json").read_text())
+    assert summary["probes"]["contact_duration"] is None
+    assert _rows(out)["04_too-deep"]["duration"] == ""
+    assert "nan" not in (out / "sweep.csv").read_text()
+    assert sweep.worker.collect({"probes": {"d": float("nan"), "e": 1.5}},
+                                {"d": "probes.d", "e": "probes.e"}) == {"d": None, "e": 1.5}
+
+
 def test_collected_values_equal_serial_runs_bitwise(swept, tmp_path):
     """The same code on the same numbers: one thread per worker process, and the kernel
     backend of the workers (the summary names it) used here too, so every collected number
@@ -130,8 +143,7 @@ def test_collected_values_equal_serial_runs_bitwise(swept, tmp_path):
             row = rows[name]
             assert row["status"] == outcome.status, name
             for column in COLLECTED:
-                assert row[column] == (repr(values[column]) if isinstance(values[column], float)
-                                       else str(values[column])), (name, column)
+                assert row[column] == sweep.table._cell(values[column]), (name, column)
             assert row["message"] == (str(outcome.stop) if outcome.stop else "")
     finally:
         kernels.use(before)
