@@ -338,8 +338,7 @@ def cmd_validate(args) -> int:
         if importlib.util.find_spec("matplotlib") is None:
             raise_input("--plots: needs matplotlib, which is not installed; "
                         "allowed: install it with  pip install 'ddaframe[plots]'  or drop --plots")
-        if Path(args.plots).exists() and not Path(args.plots).is_dir():
-            raise_input(f"--plots: {args.plots} exists and is not a directory")
+        _check_output_dir("--plots", Path(args.plots))
     if args.json is not None:
         _check_output_file("--json", args.json)
     suite = _validation("suite")
@@ -700,7 +699,10 @@ def main(argv=None) -> int:
         from . import kernels
         kernels.check_choice()
         if getattr(args, "threads", None) is not None:
-            kernels.set_threads(args.threads)
+            try:
+                kernels.set_threads(args.threads)
+            except kernels.ThreadsError as exc:      # named as the option it came from
+                raise_input("--" + str(exc))
         # a blow-up is reported by the health checks, in one line (NumericalError below);
         # numpy's floating-point warnings on the way there (overflow, invalid) would print
         # source lines before it. Silenced here only: the API keeps numpy's settings.

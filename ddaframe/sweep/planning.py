@@ -344,7 +344,7 @@ def _check_cluster_args(scheduler: str | None, workers: int | None) -> None:
             raise SceneError(f"--workers {workers}: only for the local cluster; with --scheduler "
                              f"the workers of that cluster run the sweep; allowed: one of the two")
         if workers < 1:
-            raise SceneError(f"--workers: must be >= 1; got {workers}")
+            raise SceneError(f"--workers: {workers} is not allowed; allowed: a whole number >= 1 (worker processes)")
     if scheduler is not None and not scheduler.strip():
         raise SceneError("--scheduler: empty address; allowed: the address a running dask "
                          "scheduler prints, e.g. tcp://192.168.1.5:8786")

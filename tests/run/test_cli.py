@@ -229,9 +229,15 @@ BAD_ARGUMENTS = {
     "keep-0": ["run", "SCENE", "--out", "OUT", "--checkpoint-every", "2", "--keep", "0"],
     "log-every-0": ["run", "SCENE", "--out", "OUT", "--log-json", "OUT.jsonl", "--log-every", "0"],
     "checkpoint-every-0": ["run", "SCENE", "--out", "OUT", "--checkpoint-every", "0"],
+    "threads-0": ["run", "SCENE", "--out", "OUT", "--threads", "0"],
+    # (validate checks --plots before it runs the cases: it wrote the JSON, then raised)
+    "plots-below-a-file": ["validate", "--quick", "--case", "wave_1d", "--json", "OUT.json",
+                           "--plots", "A_FILE/figs"],
 }
 #: of these, the line also says what is allowed (the others are argparse's usage lines)
-SAYS_ALLOWED = ("steps-negative", "keep-0", "log-every-0", "checkpoint-every-0")
+SAYS_ALLOWED = ("steps-negative", "keep-0", "log-every-0", "checkpoint-every-0", "threads-0")
+#: and names the option
+NAMES_OPTION = {"threads-0": "--threads: ", "plots-below-a-file": "--plots: "}
 
 
 @pytest.fixture(scope="module")
@@ -241,7 +247,8 @@ def bad_argument_runs(tmp_path_factory):
         folder = tmp_path_factory.mktemp(case)
         (folder / "a_file").write_text("x")
         subst = {"SCENE": write_scene(folder, SMALL_SCENE_YAML), "OUT": folder / "out",
-                 "A_FILE": folder / "a_file"}
+                 "A_FILE": folder / "a_file", "OUT.json": folder / "out.json",
+                 "A_FILE/figs": folder / "a_file" / "figs"}
         jobs[case] = [subst.get(a, a) for a in args]
         folders[case] = folder
     results = run_cli_many(jobs)
@@ -254,8 +261,10 @@ def test_bad_arguments_exit_2_with_one_line(bad_argument_runs, case):
     assert_one_line_error(proc)
     if case in SAYS_ALLOWED:
         assert "is not allowed; allowed: a whole number >= " in proc.stderr, proc.stderr
+    if case in NAMES_OPTION:
+        assert proc.stderr.startswith("ddaframe: error: " + NAMES_OPTION[case]), proc.stderr
     assert proc.stdout == ""
-    assert not (folder / "out").exists()
+    assert not (folder / "out").exists() and not (folder / "out.json").exists()
     assert (folder / "a_file").read_text() == "x"
 
 

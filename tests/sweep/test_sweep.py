@@ -228,7 +228,7 @@ BAD = {
     "no-runs": ("base: base.yaml\n", [], ["the sweep has no runs"]),
     "duplicate-name": (SWEEP.replace("runs:\n", "runs:\n  - {name: too-deep}\n"), [],
                        ["runs[1].name", "the name of runs[0] too"]),
-    "workers-0": (SWEEP, ["--workers", "0"], ["--workers: must be >= 1; got 0"]),
+    "workers-0": (SWEEP, ["--workers", "0"], ["--workers: 0 is not allowed; allowed: a whole number >= 1"]),
     "workers-and-scheduler": (SWEEP, ["--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
                               ["only for the local cluster"]),
     "unreachable-scheduler": (SWEEP, ["--scheduler", "tcp://127.0.0.1:9"],
