@@ -190,8 +190,8 @@ class ParallelBond(CohesionLaw):
             bodies = self.bodies(ctx)
             r = bodies.radius
             bonded = g.dn0 >= -self.param(ctx, "gap") * np.minimum(r[g.i], r[g.j])
-            if self.params["bond_walls"] == 0.0:    # wall segments are the bodies n..
-                bonded &= g.j < bodies.n_discs
+            # wall segments are the bodies n..; bond_walls per contact (a material pair's own)
+            bonded &= (g.j < bodies.n_discs) | (self.param(ctx, "bond_walls") != 0.0)
             c.state["bonded"] = bonded
             c.state["bond_initial_approach"] = np.where(bonded, g.dn0, 0.0)
             for name in _FIELDS:

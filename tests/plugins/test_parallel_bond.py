@@ -436,3 +436,33 @@ def test_a_spinning_bonded_pair_keeps_its_bond_length():
     stretch = mass * w * w * 0.5 / (kb * area)
     assert abs(length - 1.0 - stretch) <= 0.1 * stretch
     assert np.max(np.abs(gap)) <= 2.0 * kb * area * 1.0 * (1.0 - np.cos(w * dt))
+
+
+@pytest.mark.parametrize("where", ["scene", "pair", "neither"])
+def test_bond_walls_of_a_material_pair_bonds_its_wall_contacts(where):
+    """A disc resting on a floor, pulled up by three times its weight: bonded to the floor
+    (bond_walls 1 for the scene, or for the pair rock-steel only) it stays at rest within
+    the bond's stretch (3 W / (A kn_b) = 4.6e-10 m); unbonded it lifts off (2 g for 0.05 s:
+    2.5 cm). The pair's value was accepted and ignored (the flag was read for the scene)."""
+    r, kn, g, rho = 0.5, 1e7, 9.81, 2.0
+    weight = rho * np.pi * r * r * g
+    params = {"normal_stiffness": 1e10, "shear_stiffness": 1e10, "tensile_strength": 1e12, "shear_strength": 1e12}
+    if where == "scene":
+        params["bond_walls"] = 1
+    rest = r - weight / kn
+    scene = {"plugins": [str(PLUGIN_DIR / "ddaframe_parallel_bond.py")],
+             "time": {"dt": 1e-3, "steps": 50}, "gravity": [0, -g],
+             "materials": {"rock": {"density": rho, "young": 1e9, "poisson": 0.3, "rigid": True},
+                           "steel": {"density": 1, "young": 1e9, "poisson": 0.3}},
+             "discs": [{"center": [0, rest], "radius": r, "material": "rock"}],
+             "walls": [{"name": "floor", "points": [[-5, 0], [5, 0]], "material": "steel"}],
+             "point_loads": [{"disc": 0, "force": [0, 3 * weight]}],
+             "contact": {"normal": {"stiffness": kn}, "cohesion": {"law": "parallel_bond", "parameters": params},
+                         "pairs": ([{"materials": ["rock", "steel"], "cohesion": {"bond_walls": 1}}]
+                                   if where == "pair" else [])},
+             "solver": "direct", "health": {"max_energy_growth": None}}
+    y = Model.from_dict(scene).run().state.position[0, 1]
+    if where == "neither":
+        assert y - rest == pytest.approx(0.5 * 2 * g * 0.05**2, rel=0.05)
+    else:
+        assert abs(y - rest) < 1e-8
