@@ -771,15 +771,20 @@ class Model:
         current positions, the committed contact history). Columns: force x, force y,
         moment / l, strain force / l (the unknowns' work conjugates, l = the disc's length
         scale), so ``np.hypot(f[:, 0], f[:, 1])`` is the out-of-balance force of a
-        quasi-static relaxation. Changes nothing: the state is restored afterwards."""
+        quasi-static relaxation. The unknowns the scene prescribes (a rigid disc's strain, a
+        prescribed motion's translation and rotation) are 0: what acts on them is held by
+        the constraint's reaction, not left unbalanced. Changes nothing: the state is
+        restored afterwards."""
         start = self.state_dict()
         try:
             ctx = self.context(None, self.dt)
             if self.contact_stage is not None:
                 ctx = self.context(self.contact_stage.begin_step(ctx), self.dt)
-            return self._forces(ctx)
+            f = self._forces(ctx)
         finally:
             self.load_state_dict(start)
+        f.reshape(-1)[self.kinematics.prescribed] = 0.0
+        return f
 
     # results -------------------------------------------------------------------------
     def energy(self) -> dict:

@@ -53,6 +53,26 @@ def test_unbalanced_forces_are_the_weight_at_the_start_and_vanish_at_rest():
                                5 * WEIGHT / KN, rtol=1e-9)
 
 
+def test_unbalanced_forces_leave_out_the_prescribed_unknowns():
+    """The rigid discs' strain and a prescribed disc's translation and rotation are held by
+    the constraint: 0, so a criterion on every column converges (it read the contacts'
+    pressure on the rigid discs' strain, about 100 kN, and the held disc's weight and load,
+    and never fell). The free entries are unchanged: the settled column's 1e-6 W."""
+    data = column(0.1, 10)
+    data["prescribed_motion"] = [{"disc": 0, "velocity": [0.0, 0.0]}]    # the bottom disc held
+    m = Model.from_dict(data)
+    m.step(4)
+    f = m.unbalanced_forces()
+    assert np.all(f[:, 3] == 0.0) and np.all(f[0, :3] == 0.0)
+    assert np.abs(f).max() < 1e-6 * WEIGHT
+    # what the constraint holds: the rigid discs' contact pressure on their strain unknown
+    start = m.state_dict()
+    ctx = m.context(m.contact_stage.begin_step(m.context(None, m.dt)), m.dt)
+    held = m._forces(ctx)
+    m.load_state_dict(start)
+    assert np.abs(held[:, 3]).max() > WEIGHT and abs(held[0, 1]) > WEIGHT
+
+
 def test_unbalanced_force_of_a_half_relaxed_column_matches_the_step_motion():
     # Under dynamics 0 a step's inertia term is a spring c = 2 m / dt^2 to the start, so
     # at the end of a step the out-of-balance force on disc i is c d_i to first order in
