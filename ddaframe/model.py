@@ -19,7 +19,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
-from time import perf_counter
 
 import numpy as np
 
@@ -464,7 +463,7 @@ class Model:
     def _substep(self, dt: float, stats: "StepStats") -> None:
         """Contact stage, assembly, solve (or explicit update), checks, commit."""
         s, times, stage = self.state, self.times, self.contact_stage
-        t0, measured0 = perf_counter(), times.measured()
+        mark = times.start()
         if self.scene.dynamics != 1.0:      # Shi's dynamic ratio: 0 = each step from rest
             s.rate = s.rate * self.scene.dynamics
             s.accel = s.accel * self.scene.dynamics
@@ -518,7 +517,7 @@ class Model:
             failure = health.check_energy(stats.energy_growth, self.scene.health, s, d)
             if failure is not None:
                 raise _Failed(failure)
-        times.seconds["update"] += perf_counter() - t0 - (times.measured() - measured0)
+        times.add_rest("update", mark)
 
     def _working_load(self, term, ctx, f: np.ndarray) -> np.ndarray:
         """The load a term does its work with over the step, of its step load f = F(t + dt):

@@ -152,6 +152,38 @@ def threads() -> int:
     return active().threads()
 
 
+_compile_clock = None
+
+
+def compile_seconds() -> float:
+    """Seconds numba's compiler lock has been held (compiling kernels or loading them from
+    numba's cache) since the first call of this function under the numba kernels; 0 under
+    the numpy kernels. Cheap (a number read): ``timing.PhaseTimes`` takes it out of each
+    phase."""
+    global _compile_clock
+    if _compile_clock is None:
+        if active().NAME != "numba":
+            return 0.0
+        from numba.core import event
+
+        class _Clock(event.Listener):           # a TimingListener that is read while installed
+            total, depth, started = 0.0, 0, 0.0
+
+            def on_start(self, ev):
+                if self.depth == 0:
+                    self.started = event.timer()
+                self.depth += 1
+
+            def on_end(self, ev):
+                self.depth -= 1
+                if self.depth == 0:
+                    self.total += event.timer() - self.started
+
+        _compile_clock = _Clock()
+        event.register("numba:compiler_lock", _compile_clock)
+    return _compile_clock.total
+
+
 class CompileTime:
     """``with CompileTime() as c: ...`` then ``c.seconds``: the time the block spent in
     numba's compiler, compiling the kernels or loading them from numba's cache (the time

@@ -346,3 +346,36 @@ def test_a_health_stop_writes_the_last_good_state_in_the_history(tmp_path, capsy
     model = Model.from_yaml(COLLISION).step(5)
     np.testing.assert_array_equal(final, model.state.position)
     assert history["kinetic"][-1] == pytest.approx(model.energy()["kinetic"], rel=1e-15)
+
+
+def test_the_phase_times_leave_out_the_compiling_within_them():
+    """A kernel compiled within a phase (as a first run after an install compiles in
+    whichever phase calls a kernel first) is not that phase's time, nor the rest's
+    (``update``): each holds the microseconds of the call, under 10 % of the compile
+    (measured about 0.1 s for a fresh function; before, the phases held all of it)."""
+    import time
+
+    import numba
+
+    from ddaframe import kernels
+    from ddaframe.timing import PhaseTimes
+
+    before = kernels.name()
+    kernels.use("numba")
+    try:
+        times = PhaseTimes()
+        for name in ("solve", "update"):
+            fresh = numba.njit(lambda x: 3.0 * x - 1.0)
+            t0, c0 = time.perf_counter(), kernels.compile_seconds()
+            if name == "update":
+                mark = times.start()
+                fresh(1.0)
+                times.add_rest("update", mark)
+            else:
+                with times.phase(name):
+                    fresh(1.0)
+            took, compiled = time.perf_counter() - t0, kernels.compile_seconds() - c0
+            assert compiled >= 0.9 * took > 0
+            assert 0.0 <= times.seconds[name] < 0.1 * compiled, (name, times.seconds, compiled)
+    finally:
+        kernels.use(before)
