@@ -315,9 +315,8 @@ def _plot(spec: PlotEntry | None, runs: list[Run], varied: list[str], labels: di
                           "a varied path of numbers (a list item by its index, e.g. "
                           "discs.0.velocity.0) or a collected column")
     group = column(spec.group, "group")
-    if spec.group is None:
-        group = next((p for p in varied if p != x and len({json.dumps(r.columns.get(p), default=str)
-                                                            for r in runs}) > 1), None)
+    if "group" not in spec.model_fields_set:    # (group: null is no group)
+        group = next((p for p in varied if p != x and _makes_lines(p, runs)), None)
     ys = [column(y, "y") for y in spec.y] if spec.y else (list(collect) or ["wall_s"])
     log_x = spec.log_x
     if log_x is None:
@@ -325,6 +324,14 @@ def _plot(spec: PlotEntry | None, runs: list[Run], varied: list[str], labels: di
         log_x = bool(xs) and all(_is_number(v) and v > 0 for v in xs) and max(xs) >= 50 * min(xs)
     return {"x": x, "y": ys, "group": group, "log_x": log_x, "log_y": spec.log_y,
             "title": spec.title, "labels": labels}
+
+
+def _makes_lines(path: str, runs: list[Run]) -> bool:
+    """Whether grouping by ``path`` draws lines: it takes more than one value, and some value
+    more than one run (a path set anew in every run, as a time.end that follows the swept
+    parameter, gives one point per line)."""
+    values = [json.dumps(r.columns.get(path), default=str) for r in runs]
+    return 1 < len(set(values)) < len(values)
 
 
 def _check_out(out: Path) -> None:

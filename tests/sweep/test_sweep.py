@@ -273,7 +273,18 @@ def test_bundled_sweep_files_are_valid(tmp_path):
     paper = sweep.plan(REPO / "validation" / "sweep_files" / "spring_stiffness.yaml",
                        out=tmp_path / "b")
     assert [r.columns["contact.normal.stiffness"] for r in paper.runs] == [2.5e3, 5e3, 1e4, 2e4, 4e4]
+    # its time.end differs in every run: grouping by it drew five one-point lines
+    assert example.plot["group"] == "discs.0.velocity.0" and paper.plot["group"] is None
     assert list(tmp_path.iterdir()) == []
+
+
+def test_plot_group_null_is_one_line(tmp_path):
+    """``plot: {group: null}`` draws no group (it was the default's, the next varied path)."""
+    p = sweep.plan(_write_sweep(tmp_path, SWEEP.replace("group: discs.0.velocity.0", "group: null")),
+                   tmp_path / "out")
+    assert p.plot["group"] is None
+    unset = sweep.plan(_write_sweep(tmp_path, SWEEP.replace(", group: discs.0.velocity.0", "")), tmp_path / "out")
+    assert unset.plot["group"] == "discs.0.velocity.0"
 
 
 def test_collect_takes_every_key_of_the_summary(tmp_path):
