@@ -1,6 +1,6 @@
 """ParaView series: VTU frames written through meshio, collected in a PVD file.
 
-A frame is up to four VTU files in ``series/``, each a block of the PVD collection
+A frame is up to five VTU files in ``series/``, each a block of the PVD collection
 ``series.pvd`` (its ``part`` and ``name``), at the frame's simulated time:
 
 * ``discs``: one point (vertex cell) per disc at its centre, z = 0, with point data

@@ -4,7 +4,8 @@
 # k = 5e3 down to 0.020 s at k = 4e4 (docs/sweeps.md), all within the 0.05 s simulated, a
 # little longer than pi sqrt(m_eff / k) of rigid discs (0.039 and 0.014 s: the discs'
 # breathing, their strain unknown, takes part, the more so the stiffer the spring), and the
-# restitution (the share of the energy left in the discs' breathing) depends on k only.
+# restitution (separation over approach speed; the discs' breathing keeps 1 - e^2 of the
+# energy) depends on k only.
 # docs/sweeps.md explains every key.
 
 base: ../scenes/two_disc_collision.yaml
