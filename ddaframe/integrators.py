@@ -70,8 +70,9 @@ class Newmark:
         kinetic energy changes by f(t + dt) . D, D = dt (V0 + V1) / 2, and under the
         trapezoidal rule (gamma = 1/2, no alpha_m; ``conserving`` too) by
         (f(t) + f(t + dt)) / 2 . D. The Bossak member's algorithmic acceleration makes
-        neither exact; the mean is the quadrature of the work that keeps its order (third
-        per run, measured; the end load is first order), docs/formulation.md §4.2."""
+        neither exact; it takes the mean, the trapezoidal quadrature of the work (measured
+        third order on a free disc, where the end load is first order), docs/formulation.md
+        §4.2."""
         return not (self.beta == 0.5 and self.gamma == 1.0)
 
     @property

@@ -6,8 +6,9 @@ A frame is up to five VTU files in ``series/``, each a block of the PVD collecti
 * ``discs``: one point (vertex cell) per disc at its centre, z = 0, with point data
   ``id``, ``radius`` (natural radius r, scene units), ``current_radius`` r (1 + eps),
   ``velocity`` (3 components, z = 0), ``angular_velocity``, ``rotation``, ``strain``
-  (the uniform strain eps), ``strain_rate`` (d eps / dt), ``stress`` (the disc's uniform stress sigma = E eps / (1 - nu),
-  plane stress, tension positive: docs/formulation.md §2), ``material`` and ``group``
+  (the uniform strain eps), ``strain_rate`` (d eps / dt), ``stress`` (the disc's uniform
+  stress sigma = E eps / (1 - nu), plane stress, tension positive: docs/formulation.md
+  §2), ``material`` and ``group``
   (indices into the names in ``series/legend.json``);
 * ``contacts``: the listed contact pairs as line cells between the two disc centres
   (the force-chain view), cell data ``normal_force`` (compression positive),

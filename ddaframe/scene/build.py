@@ -437,7 +437,9 @@ def _motion(spec: schema.MotionInput | None, path: PathKey, report: Reporter) ->
     function = _time_vector(getattr(spec, kind), path + (kind,), report)
     if kind == "displacement":      # from the initial position: 0 at t = 0, else a jump there
         start = np.asarray(function.value(0.0), dtype=float)
-        for k in np.flatnonzero(start != 0.0).tolist()[:1]:
+        moved = np.flatnonzero(start != 0.0)
+        if moved.size:
+            k = int(moved[0])
             raise report.error(path + ("displacement", k), "a displacement is from the initial position, "
                                "so at t = 0 it is 0 (else the body would start away from where the scene "
                                "puts it)", float(start[k]), "a function that is 0 at t = 0 (a sine's offset, a "
