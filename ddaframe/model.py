@@ -776,6 +776,8 @@ class Model:
         restored afterwards."""
         start = self.state_dict()
         try:
+            if self.scene.dynamics != 1.0:      # as the next step begins (a drag's velocity)
+                self.state.rate = self.state.rate * self.scene.dynamics
             ctx = self.context(None, self.dt)
             if self.contact_stage is not None:
                 ctx = self.context(self.contact_stage.begin_step(ctx), self.dt)

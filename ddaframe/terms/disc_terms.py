@@ -149,9 +149,17 @@ class Elastic(_PerDisc):
 class Viscosity(_PerDisc):
     r"""Velocity-proportional resistance of each disc (eqs. 18-20, corrected).
 
-    Force per unit area f = -(eta / dt) (u, v), eta the material's ``viscosity``:
-        Pi_v = eta / (2 dt) * integral |T D|^2 dA = eta / (2 dt) D^T S D
-    K = (eta / dt) S,  F = 0. (Eq. 19 prints a stray factor r.)
+    Force per unit area f = -eta v, eta the material's ``viscosity``; with C = eta S
+    (S = integral T^T T dA, the inertia's M S over the density):
+    * the paper's scheme (``shi``, beta = 1/2, gamma = 1), on the step's mean velocity D / dt:
+        Pi_v = eta / (2 dt) * integral |T D|^2 dA = D^T C D / (2 dt),  K = C / dt,  F = 0
+      (eq. 19 prints a stray factor r);
+    * the other Newmark schemes, on the end velocity V1 = (gamma / (beta dt)) D
+      + (1 - gamma / beta) V0 + dt (1 - gamma / (2 beta)) a0, as the schemes' own balance
+      M a1 + C V1 + ... = f (the mean velocity lags V1 by dt / 2: first order):
+        K = (gamma / (beta dt)) C,  F = -C ((1 - gamma / beta) V0 + dt (1 - gamma / (2 beta)) a0),
+        Pi_v = D^T K D / 2 - F . D.
+    Its force in the start state is -C V0 (``start_force``: the start acceleration holds it).
     """
 
     name = "viscosity"
@@ -163,18 +171,38 @@ class Viscosity(_PerDisc):
         """Only where a material has a viscosity."""
         return cls() if np.any(state.viscosity > 0) else None
 
-    def _s(self, ctx):
-        s, dt = ctx.discs, ctx.dt
+    @staticmethod
+    def _paper(ctx) -> bool:
+        return ctx.beta == 0.5 and ctx.gamma == 1.0
+
+    def _c(self, ctx):
+        """(n, 4) the diagonal of C = eta S."""
+        s = ctx.discs
         m = s.mass_diagonal()
-        return self._kept("_kept_k", (m, s.density, s.viscosity, dt),
-                          lambda: m / s.density[:, None] * (s.viscosity / dt)[:, None])
+        return self._kept("_kept_c", (m, s.density, s.viscosity), lambda: m / s.density[:, None] * s.viscosity[:, None])
+
+    def _s(self, ctx):
+        c, dt = self._c(ctx), ctx.dt
+        factor = 1.0 / dt if self._paper(ctx) else ctx.gamma / (ctx.beta * dt)
+        return self._kept("_kept_k", (c, factor), lambda: c * factor)
+
+    def _load(self, ctx):
+        s = ctx.discs
+        if self._paper(ctx):
+            return self._kept("_kept_load", (s.mass_diagonal(),), lambda: np.zeros((s.count, 4)))
+        b, g = ctx.beta, ctx.gamma
+        return -self._c(ctx) * ((1.0 - g / b) * s.rate + ctx.dt * (1.0 - g / (2.0 * b)) * s.accel)
 
     def diagonal_blocks(self, ctx):
-        return self._s(ctx), self._kept("_kept_load", (ctx.discs.mass_diagonal(),),
-                                        lambda: np.zeros((ctx.discs.count, 4)))
+        return self._s(ctx), self._load(ctx)
 
     def energy(self, ctx, d):
-        return 0.5 * np.sum(self._s(ctx) * d * d, axis=1)
+        return np.sum(0.5 * self._s(ctx) * d * d - self._load(ctx) * d, axis=1)
+
+    def start_force(self, ctx) -> np.ndarray:
+        """The drag in the start state, -C V0 (where F at D = 0 is the force at D = 0 of
+        the step, not at its start)."""
+        return -self._c(ctx) * ctx.discs.rate
 
 
 @register

@@ -205,6 +205,29 @@ def test_viscous_decay():
     assert abs(v[-1, 0] / cont - 1) < 1.1 * t * eta / dens * x * x / 12
 
 
+@pytest.mark.parametrize("integrator", ["shi", "trapezoidal", "conserving", "generalized_alpha",
+                                        "central_difference"])
+def test_viscous_decay_is_second_order_in_every_scheme(integrator):
+    """v' = -(eta / rho) v of a free disc, v(1 s) against exp(-eta / rho): second order in
+    every scheme (each is on a linear ODE). Measured at dt 1e-2, 5e-3, 2.5e-3: 6.7e-5,
+    1.7e-5, 4.2e-6 (shi, trapezoidal, conserving), 2.7e-4 ... (generalized_alpha), 3.4e-4 ...
+    (central_difference), orders 2.00. Before, the drag of the other schemes acted on the
+    step's mean velocity (first order: 1.0e-2 at dt 1e-2), and ``conserving``'s start
+    acceleration, rebuilt from the start forces, held none of it: half the drag (v(1 s)
+    1.72 times the closed form at every dt)."""
+    eta, dens = 4.0, 2.0
+    errors = []
+    for dt in (1e-2, 5e-3, 2.5e-3):
+        n = round(1.0 / dt)
+        scene = free_disc_scene(n, dt=dt, velocity=[1.0, -2.0], angular_velocity=1.0)
+        scene["materials"]["m"]["viscosity"] = eta
+        scene["integrator"] = integrator
+        m = Model.from_dict(scene).run()
+        errors.append(abs(m.state.velocity[0, 0] / np.exp(-eta / dens) - 1.0))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders >= 1.9) and errors[0] < 1e-3, (errors, orders)
+
+
 def rolling_scene(law, dt, steps, v0=1.0, mu=0.5, ks=1e10):
     # a disc on a fixed support disc of radius 1000 (flat over the 0.1 m travelled: slope
     # < 1e-4), started at its static penetration so it does not bounce.
