@@ -6,7 +6,9 @@ does not need it):
 
 * step terms, part by part in the order of ``STEP_PARTS`` and, within a part, in the order
   of registration (the order fixes the summation order of the step system, so results do
-  not depend on which plugins are installed beside the built-ins);
+  not depend on which plugins are installed beside the built-ins); then the terms the
+  scene names in ``terms:`` (``reads = "terms"``), in its order: a plugin's step term
+  takes part, with its parameters, only where a scene asks for it;
 * contact laws, slot by slot (``ddaframe.terms.contact_terms.SLOTS``): the law the scene
   names in ``contact.<slot>.law``, looked up in the registry (plugins included). They go
   to the contact stage, their one caller.
@@ -53,6 +55,12 @@ def step_terms(scene: ResolvedScene, state: DiscState) -> list:
             term = cls.from_scene(scene, state)
             if term is not None:
                 out.append(term)
+    for name, _ in scene.terms:          # (scene/build.py checked each: registered, reads "terms")
+        cls = get_term(name, f"terms.{name}")
+        if cls.phase is not Phase.STEP:
+            raise SceneError(f"terms.{name}: term {name!r} is not a step-phase term; allowed: a step "
+                             f"term that reads 'terms'")
+        out.append(cls.from_scene(scene, state))
     return out
 
 

@@ -90,8 +90,9 @@ def check_increments(d: np.ndarray, health, state, contacts, stats):
 
 
 def energy_scale(e: dict) -> float:
-    """Size of the energy in play: kinetic + stored + |gravity| + |work|."""
-    return (e["kinetic"] + e["strain"] + e["contact"] + e["spring"] + abs(e["gravity"])
+    """Size of the energy in play: kinetic + |stored| + |gravity| + |work| (a term's stored
+    energy may be a potential below zero, as gravity's is)."""
+    return (e["kinetic"] + abs(e["strain"]) + abs(e["contact"]) + abs(e["spring"]) + abs(e["gravity"])
             + abs(e["work"]))
 
 

@@ -32,6 +32,7 @@ from .integrators import make_integrator, with_error_estimate
 from .scene.resolved import ResolvedScene
 from .solvers import make_solver
 from .system import fixed_system
+from .terms.base import STORED_ENERGY_KEYS
 from .stepsize import MAX_ATTEMPTS
 from .timing import PhaseTimes
 from .terms import load_plugin
@@ -792,7 +793,7 @@ class Model:
         """Energies of the current state (units of force x length)."""
         s, stage = self.state, self.contact_stage
         ctx = self.context(stage.current if stage else None)
-        stored = {"strain": 0.0, "contact": 0.0, "spring": 0.0}
+        stored = dict.fromkeys(STORED_ENERGY_KEYS, 0.0)
         for term in self.step_terms:
             if term.stored_energy_key is not None:
                 stored[term.stored_energy_key] += _total(term.stored_energy(ctx))

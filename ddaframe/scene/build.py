@@ -123,6 +123,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     probes = _probes(scene, discs, walls.names, report)
     plugins = _plugins(scene, source, report)
     _load_plugins(scene, plugins, report)          # their laws are looked up in `contact`
+    terms = _named_terms(scene, report)
     return ResolvedScene(
         dt=scene.time.dt,
         steps=_steps(scene.time),
@@ -153,6 +154,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         health=HealthSpec(**scene.health.model_dump()),
         probes=probes,
         plugins=plugins,
+        terms=terms,
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
         input_files=_input_files(scene, plugins, report),
@@ -670,6 +672,39 @@ def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInpu
                                f"is missing ({param.description})", Given(", ".join(spec.parameters)),
                                f"{name}: {param.allowed()}")
     return out
+
+
+def _named_terms(scene: schema.Scene, report: Reporter) -> tuple[tuple[str, dict], ...]:
+    """The ``terms:`` entries: each a registered term that reads "terms", its parameters
+    checked against the ones it declares (defaults filled in), in the scene's order."""
+    from ddaframe.terms import registered_terms
+    if not scene.terms:
+        return ()
+    known = registered_terms()
+    named = sorted(n for n, c in known.items() if c.reads == "terms")
+    out = []
+    for name, given in scene.terms.items():
+        path = ("terms", name)
+        cls = known.get(name)
+        if cls is None or cls.reads != "terms":
+            what = "unknown term" if cls is None else f"term {name!r} is composed from {cls.reads or 'Python'}, not named"
+            raise report.error(path, what, name, ", ".join(named) + " (the registered terms that read "
+                               "'terms'; a plugin's are loaded with `plugins:`)" if named else
+                               "none registered (a term that declares reads = 'terms', e.g. a plugin's, "
+                               "loaded with `plugins:`)")
+        given = given or {}
+        values = {}
+        for key, value in given.items():
+            if key not in cls.parameters:
+                raise report.error(path + (key,), f"unknown parameter of term {name!r}", value,
+                                   ", ".join(cls.parameters) or "none")
+            values[key] = _parameter_value(cls.parameters[key], path + (key,), value, report)
+        for key, param in cls.parameters.items():
+            if key not in values and param.default is None:
+                raise report.error(path, f"required parameter {key!r} of term {name!r} is missing "
+                                   f"({param.description})", Given(", ".join(given)), f"{key}: {param.allowed()}")
+        out.append((name, values))
+    return tuple(out)
 
 
 def _parameter_value(param, path: PathKey, value: Any, report: Reporter) -> Any:

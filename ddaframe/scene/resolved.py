@@ -218,6 +218,8 @@ class ResolvedScene:
     health: HealthSpec = HealthSpec()
     probes: tuple[ProbeSpec, ...] = ()
     plugins: tuple[str, ...] = ()         # module names or absolute .py paths
+    #: the step terms the scene names (``terms:``), in its order: ((name, {parameter: value}), ...)
+    terms: tuple[tuple[str, dict], ...] = ()
     source: Path | None = None            # the YAML file, when read from one
     raw: dict = field(default_factory=dict)  # the validated scene as a plain dict (with defaults)
     #: the files the scene reads (disc files, series frames, tables, plugin .py files): absolute

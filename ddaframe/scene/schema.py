@@ -1273,6 +1273,13 @@ class Scene(StrictModel):
         default_factory=list,
         description="Plugins to load: module names or .py file paths (relative to the scene file).",
     )
+    terms: dict[str, dict[str, ParameterValue] | None] = Field(
+        default_factory=dict,
+        description="Step terms composed where the scene names them, with their parameters: "
+        "{name: {parameter: value}} (a term that declares reads = 'terms', e.g. a plugin's; "
+        "`ddaframe terms` lists them). Composed after the built-in terms, in this order.",
+        json_schema_extra=unit("per term"),
+    )
 
     @field_validator("integrator", "solver", mode="before")
     @classmethod

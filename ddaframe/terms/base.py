@@ -150,6 +150,12 @@ class StateField:
     description: str = ""
 
 
+#: the buckets of ``Model.energy()`` a term's ``stored_energy`` goes to
+STORED_ENERGY_KEYS = ("strain", "contact", "spring")
+#: the parts of a resolved scene terms are composed from (``Term.reads``; None: from Python)
+SCENE_PARTS = ("discs", "gravity", "fixed_springs", "point_loads", "contact", "terms")
+
+
 class Term:
     """Base class. Subclasses set the metadata below and implement the three methods."""
 
@@ -163,8 +169,9 @@ class Term:
     positive_semidefinite: ClassVar[bool] = True
     objective: ClassVar[bool] = False      # energy unchanged by a rigid motion of its discs
     #: the part of the resolved scene the term is composed from (a ``ResolvedScene``
-    #: attribute: "discs", "gravity", "fixed_springs", "point_loads", "contact"); None: the
-    #: term is only built from Python
+    #: attribute: "discs", "gravity", "fixed_springs", "point_loads", "contact"; or "terms":
+    #: composed only where the scene's ``terms:`` names it, with the parameters given
+    #: there); None: the term is only built from Python
     reads: ClassVar[str | None] = None
     parameters: ClassVar[dict[str, Param]] = {}
     state_fields: ClassVar[dict[str, StateField]] = {}
@@ -214,7 +221,12 @@ class Term:
     @classmethod
     def from_scene(cls, scene, state) -> "Term | None":
         """The term for ``scene`` (a ``ResolvedScene``) and the initial disc ``state``, or
-        None when the scene does not need it. The default: not composed from scenes."""
+        None when the scene does not need it. The default: for a term that reads "terms",
+        the scene's ``terms:`` entry of its name (its parameters checked there), else not
+        composed from scenes."""
+        if cls.reads == "terms":
+            params = dict(scene.terms).get(cls.name)
+            return None if params is None else cls(**params)
         return None
 
     # --- the three methods every term implements ---------------------------------

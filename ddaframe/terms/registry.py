@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import PluginError
-from .base import Param, Phase, StateField, Support, Term
+from .base import SCENE_PARTS, STORED_ENERGY_KEYS, Param, Phase, StateField, Support, Term
 
 ENTRY_POINT_GROUP = "ddaframe.terms"
 
@@ -93,6 +93,16 @@ def _check_declarations(cls) -> None:
     if issubclass(cls, ContactLaw) and cls.slot not in SLOTS:
         raise PluginError(f"register: contact law {name!r} declares slot {cls.slot!r}; allowed: "
                           f"{', '.join(SLOTS)}")
+    if cls.reads is not None and cls.reads not in SCENE_PARTS:
+        raise PluginError(f"register: term {name!r} reads {cls.reads!r}, which no scene has; allowed: "
+                          f"{', '.join(SCENE_PARTS)} (terms: composed where a scene's `terms:` names it), "
+                          f"or None (built from Python only)")
+    if (cls.reads == "contact") != issubclass(cls, ContactLaw) and cls.reads is not None:
+        raise PluginError(f"register: term {name!r} reads {cls.reads!r}; allowed: 'contact' for a contact "
+                          f"law and only for one")
+    if cls.stored_energy_key is not None and cls.stored_energy_key not in STORED_ENERGY_KEYS:
+        raise PluginError(f"register: term {name!r} declares stored_energy_key {cls.stored_energy_key!r}; "
+                          f"allowed: {', '.join(STORED_ENERGY_KEYS)} (the buckets of Model.energy()), or None")
     if not isinstance(cls.parameters, dict):
         raise PluginError(f"register: term {name!r}: parameters is a {type(cls.parameters).__name__}; "
                           f"allowed: a dict of names to Param(...)")
