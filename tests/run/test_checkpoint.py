@@ -133,9 +133,12 @@ def test_a_corrupt_newest_checkpoint_falls_back_to_the_previous_one(straight, tm
     (ckpt / f"step_{3 * N // 2:09d}.json").write_text("{not json")  # and a corrupt one before it
     meta, _ = checkpoint.latest(ckpt)
     assert meta["step"] == N
+    for name in ("manifest.json", "summary.json", "final_state.csv", "contacts.csv"):
+        (out / name).unlink()          # as if killed after the newest checkpoint (a finished run is not resumed)
     resumed = subprocess.run([sys.executable, "-m", "ddaframe", "resume", str(out), "--quiet"],
                              env=ENV, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
+    assert json.loads((out / "summary.json").read_text())["resumed_from_step"] == N
     for name in OUTPUTS:
         assert (out / name).read_bytes() == (straight / name).read_bytes(), name
 
@@ -147,20 +150,26 @@ def test_resume_without_a_checkpoint_is_an_input_error(tmp_path):
 
 def test_resume_restores_the_probe_records(tmp_path):
     """The two-disc collision's probes (contact duration, restitution) read the whole
-    record of the run: resumed from its middle they give the values of the straight run."""
+    record of the run: resumed from its middle, within the contact (steps 100 to 405, the
+    discs 1 cm apart at the start), they give the values of the straight run. Without the
+    records restored the duration is 0.02816 against 0.03050 (the resumed recorder holds
+    the start and the steps from 200)."""
     scene = SCENES / "two_disc_collision.yaml"
     out = tmp_path / "out"
-    proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "100", "--keep", "10", "--quiet")
+    gap = ("--set", "discs.1.center=[1.01, 0.0]")
+    proc = run_cli("run", scene, "--out", out, "--checkpoint-every", "100", "--keep", "10", "--quiet", *gap)
     assert proc.returncode == 0, proc.stderr
     straight = json.loads((out / "summary.json").read_text())["probes"]
     ckpt = sorted((out / "checkpoints").glob("*.json"))
-    assert len(ckpt) >= 3
-    for meta in ckpt[len(ckpt) // 2:]:            # keep the first half: resume from the middle
+    assert len(ckpt) == 5
+    for meta in ckpt[2:]:                          # keep steps 100 and 200: resume from 200
         meta.unlink()
         meta.with_suffix(".npz").unlink()
+    (out / "manifest.json").unlink()               # as if killed (a finished run is not resumed)
     resumed = run_cli("resume", out, "--quiet")
     assert resumed.returncode == 0, resumed.stderr
-    assert json.loads((out / "summary.json").read_text())["probes"] == straight
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["resumed_from_step"] == 200 and summary["probes"] == straight
 
 
 def test_a_run_resumed_from_its_last_step_keeps_its_last_row_and_frame(tmp_path):

@@ -593,6 +593,17 @@ def test_initial_overlap_beyond_the_tolerance_is_refused(tmp_path):
         assert "discs 0 and 1 overlap by 0.05 m (0.1 of the smaller radius)" in proc.stderr
         assert "health.max_initial_overlap = 0.01" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "out").exists()
+    inside = tmp_path / "inside.yaml"         # a disc placed inside a fixed boundary disc
+    inside.write_text("time: {dt: 1.0e-3, steps: 2}\n"
+                      "materials: {m: {density: 1.0, young: 1.0e+4, poisson: 0.3}}\n"
+                      "discs:\n"
+                      "  - {center: [0.0, 0.0], radius: 5.0, material: m, group: boundary}\n"
+                      "  - {center: [1.0, 0.0], radius: 0.5, material: m}\n"
+                      "fixed_springs: [{group: boundary, stiffness: 1.0e+6}]\n"
+                      "contact: {normal: {stiffness: 1.0e+4}}\n")
+    proc = run_cli("check", inside)
+    assert proc.returncode == 2 and "discs 0 and 1 overlap by 4.5 m (9 of the smaller radius)" in proc.stderr, \
+        proc.stderr
     scene.write_text(scene.read_text() + "health: {max_initial_overlap: 0.2}\n")
     assert run_cli("check", scene).returncode == 0
 
@@ -602,9 +613,11 @@ def test_a_poisson_ratio_above_the_physical_range_warns_but_runs(tmp_path):
     scene.write_text("time: {dt: 1.0e-3, steps: 2}\n"
                      "materials: {m: {density: 1.0, young: 1.0e+4, poisson: 0.7}}\n"
                      "discs:\n  - {center: [0.0, 0.0], radius: 0.5, material: m}\n")
-    proc = run_cli("check", scene)
-    assert proc.returncode == 0
-    assert proc.stderr.startswith("ddaframe: warning: nu.yaml: materials.m.poisson = 0.7 is above 0.5")
+    for cmd in (["check", scene], ["run", scene, "--out", tmp_path / "out", "--quiet"]):
+        proc = run_cli(*cmd)
+        assert proc.returncode == 0 and proc.stderr.count("\n") == 1, proc.stderr
+        assert proc.stderr.startswith("ddaframe: warning: nu.yaml: materials.m.poisson = 0.7 is above 0.5")
+    assert (tmp_path / "out" / "summary.json").is_file()
 
 
 def test_check_names_the_terms_of_installed_plugins():

@@ -158,6 +158,41 @@ def test_non_finite_solution_stops_and_names_the_discs(monkeypatch):
     np.testing.assert_array_equal(m.state.position, before)
 
 
+def test_a_failed_linear_solve_stops_at_the_last_good_state(monkeypatch):
+    """A solver that raises a NumericalError (a singular factorisation, no convergence)
+    is the `solver` check's stop: one line naming the step and the solver's message."""
+    m = Model.from_dict(impact(1e6, 1.0, 1e-4, 10))
+    m.step(2)
+    before = m.state.position.copy()
+
+    def broken(a, b, x0=None):
+        raise NumericalError("direct solve gave a non-finite solution (singular system?)")
+
+    monkeypatch.setattr(m.solver, "solve", broken)
+    with pytest.raises(HealthStop) as info:
+        m.step()
+    assert info.value.check == "solver" and "step 3" in str(info.value) and "singular system" in str(info.value)
+    assert "\n" not in str(info.value) and m.step_count == 2
+    np.testing.assert_array_equal(m.state.position, before)
+
+
+def test_the_open_close_cap_stops_the_run_when_asked():
+    """health.stop_at_iteration_cap: true stops at the first step whose open-close
+    iteration ends at contact.detection.max_iterations without settling (here 1 round on
+    Case 2, whose steps take about 1.3), at the last good state; off, such steps are
+    counted instead (tests/run/test_cli.py)."""
+    from conftest import SCENES
+    changes = [("contact.detection.max_iterations", 1), ("health.stop_at_iteration_cap", True)]
+    m = Model.from_yaml(SCENES / "rockfall_case2.yaml", changes)
+    with pytest.raises(HealthStop) as info:
+        m.run(30)
+    assert info.value.check == "iteration_cap" and "did not settle" in str(info.value)
+    assert m.unsettled_steps == 0 and str(m.step_count + 1) in str(info.value)
+    free = Model.from_yaml(SCENES / "rockfall_case2.yaml", changes[:1])
+    free.run(m.step_count + 1)
+    assert free.unsettled_steps == 1
+
+
 def test_backward_error_threshold():
     # cg stopped at a relative residual of 1e-2: its backward error |r| / (|K| |D| + |F|)
     # is of the same order (|F| and |K| |D| are comparable here), far above 1e-6

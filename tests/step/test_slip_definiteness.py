@@ -17,6 +17,7 @@ block stays definite while 6 R dt^2 <= 1, and the warning fires from there.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -130,4 +131,30 @@ def test_an_error_controlled_run_is_checked_at_its_largest_step():
     data["time"]["dt_max"] = small
     assert not any("indefinite" in w for w in Model.from_dict(data).scene.warnings)
     data["time"]["dt_max"], data["output"]["every"] = 100 * small, 1     # the output spacing bounds it
+    assert not any("indefinite" in w for w in Model.from_dict(data).scene.warnings)
+
+
+def test_the_warning_is_for_the_lightest_disc_and_names_the_definite_step():
+    """Beside a disc 100 times heavier, the light pair's ratio decides: at 1.05 of its
+    first warned step the scene warns, naming a definite step of 1/sqrt(1.05) of that one
+    (the heavy disc's ratio is 100 times smaller); with every disc as heavy, silent."""
+    first = math.sqrt(1 / (6 * rate("shi")))
+    data = pair(1.05 * first)
+    data["materials"]["heavy"] = {"density": 100 * DENSITY, "young": 1.0e6, "poisson": 0.3, "rigid": True}
+    data["discs"].append({"center": [5.0, 5.0], "radius": R_DISC, "material": "heavy"})
+    [warning] = [w for w in Model.from_dict(data).scene.warnings if "indefinite" in w]
+    assert "the lightest discs (0.0141 t)" in warning
+    assert f"steps below {first * 1.05 / math.sqrt(1.05 ** 2):.3g} s keep it definite" in warning
+    for d in data["discs"]:
+        d["material"] = "heavy"
+    assert not any("indefinite" in w for w in Model.from_dict(data).scene.warnings)
+
+
+def test_no_warning_for_a_normal_law_whose_stiffness_is_of_the_materials():
+    """hertz (no contact.normal.stiffness) is not checked: far above the linear law's first
+    warned step, silent."""
+    data = pair(10 * math.sqrt(1 / (6 * rate("shi"))))
+    data["contact"]["normal"] = {"law": "hertz"}
+    data["contact"]["shear"]["stiffness"] = KN
+    data["plugins"] = [str(Path(__file__).resolve().parents[2] / "plugins" / "hertz_mindlin" / "ddaframe_hertz_mindlin.py")]
     assert not any("indefinite" in w for w in Model.from_dict(data).scene.warnings)
