@@ -106,16 +106,22 @@ def point_offsets(rotation, strain, disc: np.ndarray, reference_offset: np.ndarr
     return np.stack([scale * (c * ox - s * oy), scale * (s * ox + c * oy)], axis=1)
 
 
-def displacement_matrix(offset: np.ndarray, length: float) -> np.ndarray:
-    """T(x, y) of eq. (1) for points at ``offset`` = (x - x0, y - y0): shape (k, 2, 4)."""
+def displacement_matrix(offset: np.ndarray, length: float, stretch: np.ndarray | None = None) -> np.ndarray:
+    """T(x, y) of eq. (1) for points at ``offset`` = (x - x0, y - y0): shape (k, 2, 4).
+    ``stretch`` (k,): 1 + eps of each point's disc, whose strain column is then
+    offset / ((1 + eps) l): with the strain's additive update (eps += D4 / l) a point at
+    p = c + (1 + eps) R(phi) p_hat moves by R(phi) p_hat D4 / l (docs/formulation.md §2.5);
+    None: 1 (points of the natural disc)."""
     dx, dy = offset[:, 0] / length, offset[:, 1] / length
     k = offset.shape[0]
     t = np.zeros((k, 2, 4))
     t[:, 0, 0] = 1.0
     t[:, 1, 1] = 1.0
     t[:, 0, 2] = -dy
-    t[:, 0, 3] = dx
     t[:, 1, 2] = dx
+    if stretch is not None:
+        dx, dy = dx / stretch, dy / stretch
+    t[:, 0, 3] = dx
     t[:, 1, 3] = dy
     return t
 

@@ -23,6 +23,8 @@ relative) passes.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from . import kernels
@@ -243,6 +245,50 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
 
     if cls.support is Support.PAIR:
         _check_judge_and_commit(cls, term, ctx, inputs, rng)
+    else:
+        _check_state_forces(cls, term, ctx, f, ents, rng)
+
+
+def _moved(ctx: StepContext, d: np.ndarray) -> StepContext:
+    """``ctx`` with its discs moved by the increments d (n, 4): centres, rotations and
+    strains (the scaled unknowns over the length scale), velocities as they were."""
+    s, l = ctx.discs, ctx.discs.length
+    discs = replace(s, position=s.position + d[:, :2], rotation=s.rotation + d[:, 2] / l,
+                    strain=s.strain + d[:, 3] / l)
+    return replace(ctx, discs=discs)
+
+
+def _check_state_forces(cls, term, ctx, f, ents, rng) -> None:
+    """A term on discs or points (not a contact law):
+    * its stored energy (``stored_energy_key``, not ``dissipative``) is the potential of its
+      load: moving the state by +-h D changes it by -2 h F . D, F at D = 0 (central
+      difference, an error of O(h^2) from the geometry's curvature: h = 1e-5 of a unit D
+      leaves 1e-9 relative; bound 1e-6 of the terms' sizes, and the round-off of the
+      stored energy over h). A stored energy that is twice the energy (no 1/2) or of
+      another state fails;
+    * a term that does not declare ``varies_in_time``: its F is the same at another
+      ``ctx.time`` (else the start acceleration and the work of its load take the wrong
+      force)."""
+    n_e, per = ents.shape
+    if cls.stored_energy_key is not None and not cls.dissipative:
+        h = 1e-5
+        d = rng.normal(0.0, 1.0, (ctx.discs.count, 4))
+        local = d[ents].reshape(n_e, 4 * per)
+        up = float(np.sum(term.stored_energy(_moved(ctx, h * d))))
+        down = float(np.sum(term.stored_energy(_moved(ctx, -h * d))))
+        change, expected = up - down, -2.0 * h * float(np.sum(f * local))
+        stored = float(np.sum(np.abs(term.stored_energy(ctx))))
+        bound = 1e-6 * max(abs(expected), 2.0 * h * float(np.sum(np.abs(f * local)))) + 1e3 * EPS * stored
+        assert abs(change - expected) <= bound, (
+            f"{cls.name}: stored_energy is not the potential of its load F (its change along a move D "
+            f"of the state is {change:.6e}, -2 h F.D is {expected:.6e})")
+    if not cls.varies_in_time:
+        later = replace(ctx, time=ctx.time + float(rng.uniform(0.1, 10.0)))
+        f2 = term.blocks(later)[1]
+        err = np.max(np.abs(f2 - f), initial=0.0)
+        assert err <= RTOL * _scale(f), (
+            f"{cls.name}: F changes with ctx.time (max {err:.3e}) but the term does not declare "
+            f"varies_in_time = True")
 
 
 def _check_judge_and_commit(cls, term, ctx, inputs, rng) -> None:

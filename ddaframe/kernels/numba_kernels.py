@@ -573,11 +573,12 @@ def spring_points(position, rotation, strain, disc, reference_offset, anchor, re
 
 
 @_jit
-def _spring_blocks(offset, length, kf, w0, k, f):
+def _spring_blocks(offset, length, kf, w0, stretch, k, f):
     for e in range(offset.shape[0]):
         dx, dy = offset[e, 0] / length, offset[e, 1] / length
-        t0 = (1.0, 0.0, -dy, dx)        # the rows of T (eq. 1)
-        t1 = (0.0, 1.0, dx, dy)
+        sx, sy = dx / stretch[e], dy / stretch[e]
+        t0 = (1.0, 0.0, -dy, sx)        # the rows of T (eq. 1)
+        t1 = (0.0, 1.0, dx, sy)
         for a in range(4):
             # the sums over T's two rows have one addition each: numpy's einsum gives the
             # same numbers (up to the sign of an exact zero)
@@ -586,13 +587,13 @@ def _spring_blocks(offset, length, kf, w0, k, f):
             f[e, a] = -kf[e] * (t0[a] * w0[e, 0] + t1[a] * w0[e, 1])
 
 
-def spring_blocks(offset, length: float, kf, w0):
+def spring_blocks(offset, length: float, kf, w0, stretch):
     # T, T^T T and T^T w0 in one pass: ~2 us against ~12 us of array passes for the ~60
     # springs of a small scene
     m = offset.shape[0]
     k, f = np.empty((m, 4, 4)), np.empty((m, 4))
     _spring_blocks(np.ascontiguousarray(offset), float(length), np.ascontiguousarray(kf, dtype=np.float64),
-                   np.ascontiguousarray(w0), k, f)
+                   np.ascontiguousarray(w0), np.ascontiguousarray(stretch, dtype=np.float64), k, f)
     return k, f
 
 

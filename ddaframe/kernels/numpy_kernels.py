@@ -119,12 +119,13 @@ def spring_points(position, rotation, strain, disc, reference_offset, anchor, re
     return offset, np.where(restoring[:, None], w, 0.0)
 
 
-def spring_blocks(offset, length: float, kf, w0):
+def spring_blocks(offset, length: float, kf, w0, stretch):
     """Fixed springs at points of current offsets (k, 2) from their discs' centres, of
-    stiffness kf (k,) and stretch w0 (k, 2): K = kf T^T T (k, 4, 4), F = -kf T^T w0 (k, 4)
-    with T (k, 2, 4) of eq. (1) (``state.displacement_matrix``)."""
+    stiffness kf (k,) and stretch w0 (k, 2), on discs of 1 + eps ``stretch`` (k,):
+    K = kf T^T T (k, 4, 4), F = -kf T^T w0 (k, 4) with T (k, 2, 4) of eq. (1)
+    (``state.displacement_matrix``)."""
     from ..state import displacement_matrix
-    t = displacement_matrix(offset, length)
+    t = displacement_matrix(offset, length, stretch)
     k = kf[:, None, None] * np.einsum("kai,kaj->kij", t, t)
     f = -kf[:, None] * np.einsum("kai,ka->ki", t, w0)
     return k, f

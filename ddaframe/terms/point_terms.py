@@ -44,7 +44,7 @@ class _PointTerm(Term):
 
     def t_matrix(self, ctx) -> np.ndarray:
         s = ctx.discs
-        return displacement_matrix(s.attached_offset(self.disc, self.offset), s.length)
+        return displacement_matrix(s.attached_offset(self.disc, self.offset), s.length, 1.0 + s.strain[self.disc])
 
 
 @register
@@ -167,11 +167,13 @@ class FixedSpring(_PointTerm):
     def blocks(self, ctx):
         offset, w0 = self.points(ctx)
         # K = kf T^T T, F = -kf T^T w0
-        return kernels.active().spring_blocks(offset, ctx.discs.length, self.params["stiffness"], w0)
+        return kernels.active().spring_blocks(offset, ctx.discs.length, self.params["stiffness"], w0,
+                                              1.0 + ctx.discs.strain[self.disc])
 
     def energy(self, ctx, d):
         offset, w0 = self.points(ctx)
-        w = w0 + np.einsum("kai,ki->ka", displacement_matrix(offset, ctx.discs.length), d)
+        t = displacement_matrix(offset, ctx.discs.length, 1.0 + ctx.discs.strain[self.disc])
+        w = w0 + np.einsum("kai,ki->ka", t, d)
         return 0.5 * self.params["stiffness"] * np.sum(w * w, axis=1)
 
     def stored_energy(self, ctx):

@@ -57,8 +57,9 @@ def test_spring_blocks_are_the_einsum_ones(seed):
     kf = 10.0 ** rng.uniform(0, 7, size=k)
     w0 = rng.standard_normal((k, 2)) * 10.0 ** rng.uniform(-9, 0, size=(k, 2))
     w0[rng.random((k, 2)) < 0.2] = 0.0
-    ka, fa = ref.spring_blocks(offset, 0.3, kf, w0)
-    kb, fb = nb.spring_blocks(offset, 0.3, kf, w0)
+    stretch = 1.0 + rng.uniform(-0.05, 0.05, k)
+    ka, fa = ref.spring_blocks(offset, 0.3, kf, w0, stretch)
+    kb, fb = nb.spring_blocks(offset, 0.3, kf, w0, stretch)
     assert np.array_equal(ka, kb) and np.array_equal(fa, fb)
 
 

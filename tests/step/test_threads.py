@@ -198,7 +198,7 @@ def test_the_cli_takes_a_thread_count_and_refuses_a_bad_one(tmp_path):
     bad = run_cli("run", scene, "--out", tmp_path / "bad", "--threads", "0", "--quiet")
     assert bad.returncode == 2 and not (tmp_path / "bad").exists()
     assert bad.stderr.strip().splitlines() == [
-        "ddaframe: error: threads: 0 is not allowed; allowed: a whole number >= 1"]
+        "ddaframe: error: --threads: 0 is not allowed; allowed: a whole number >= 1"]
     ok = run_cli("run", scene, "--out", tmp_path / "ok", "--threads", "1", "--quiet")
     assert ok.returncode == 0, ok.stderr
     import json

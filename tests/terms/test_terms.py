@@ -14,7 +14,7 @@ from hypothesis import given, settings, strategies as st
 from conftest import BUILTIN_TERMS, PLUGIN_FILE
 from ddaframe.contact.geometry import contact_geometry
 from ddaframe.state import displacement_matrix
-from ddaframe.terms import Param, Support, get_term, registered_terms
+from ddaframe.terms import Param, Support, Term, get_term, registered_terms
 from ddaframe.terms.base import StateField
 from ddaframe.terms.disc_terms import Elastic
 from ddaframe.testing import check_all, check_term, random_discs
@@ -217,6 +217,76 @@ def test_the_harness_catches_each_broken_property(case, k0, f0, loads, flags, me
         check_term(law, 1)
     fine = _quadratic_law(f"{case}_fixed_for_test", np.zeros((8, 8)), np.zeros(8), **flags)
     check_term(fine, 1)
+
+
+class _Tie(Term):
+    """Each disc's centre tied to the origin by a spring k.
+    Pi = k/2 (|x + D_xy|^2 - |x|^2), K = k on (u, v), F = -k x; stored: k/2 |x|^2."""
+    name = "tie_for_harness_test"
+    support = Support.DISC
+    diagonal = True
+    stored_energy_key = "spring"
+    parameters = {"stiffness": Param("spring k", low=0.0, sample=(1.0, 100.0), unit="kN/m")}
+
+    def entities(self, ctx):
+        return ctx.discs.all_discs
+
+    def diagonal_blocks(self, ctx):
+        n, k = ctx.discs.count, self.params["stiffness"]
+        kd, f = np.zeros((n, 4)), np.zeros((n, 4))
+        kd[:, :2] = k
+        f[:, :2] = -k * ctx.discs.position
+        return kd, f
+
+    def energy(self, ctx, d):
+        x = ctx.discs.position
+        return 0.5 * self.params["stiffness"] * np.sum((x + d[:, :2]) ** 2 - x ** 2, axis=1)
+
+    def stored_energy(self, ctx):
+        return 0.5 * self.params["stiffness"] * np.sum(ctx.discs.position ** 2, axis=1)
+
+
+class _TieWithoutHalf(_Tie):
+    """_Tie whose stored energy lacks its 1/2 (as a hand-written stored_energy may): the
+    ledger's total then drifts while the motion is right. Pi K F as _Tie."""
+    name = "tie_without_half_for_test"
+
+    def stored_energy(self, ctx):
+        return 2.0 * super().stored_energy(ctx)
+
+
+class _Ramp(Term):
+    """A body force growing in time, m a t along x, that does not declare varies_in_time:
+    the start acceleration and the work of the load then take its end value.
+    Pi = -m a t D1, K = 0, F = (m a t, 0, 0, 0)."""
+    name = "ramp_undeclared_for_test"
+    support = Support.DISC
+
+    def entities(self, ctx):
+        return ctx.discs.all_discs
+
+    def blocks(self, ctx):
+        f = np.zeros((ctx.discs.count, 4))
+        f[:, 0] = ctx.discs.mass_diagonal()[:, 0] * 2.0 * ctx.time
+        return None, f
+
+    def energy(self, ctx, d):
+        return -np.sum(self.blocks(ctx)[1] * d, axis=1)
+
+
+def test_the_harness_checks_a_disc_terms_stored_energy_and_time_declaration():
+    """A disc term's stored energy must be the potential of its load (its change along a
+    move of the state, -F . D), and a load that changes with ctx.time must say so; both
+    passed the harness before (its checks were of one evaluation only). The correct tie
+    passes every seed; fixed_spring, whose strain column of T used the current offset
+    where the strain's additive update moves a point by its natural one, failed the first
+    (0.5 % off in that column at strains of 1 %) and was fixed with it."""
+    for seed in range(8):
+        check_term(_Tie, seed)
+    with pytest.raises(AssertionError, match="stored_energy is not the potential of its load"):
+        check_term(_TieWithoutHalf, 1)
+    with pytest.raises(AssertionError, match="F changes with ctx.time .* does not declare varies_in_time"):
+        check_term(_Ramp, 1)
 
 
 def test_the_harness_refuses_a_judgement_that_never_settles():
