@@ -152,6 +152,11 @@ def _scale(*arrays) -> float:
 def check_term(cls: type[Term], seed: int = 0) -> None:
     """Run every property check on ``cls`` for one random scene; AssertionError on failure.
     Every ``BOUND_SEEDS``-th seed (3, 7, ...) has the parameters at their closed bounds."""
+    from .terms.contact_terms import ContactLaw
+    if cls.support is Support.PAIR and not (isinstance(cls, type) and issubclass(cls, ContactLaw)):
+        raise TypeError(f"{cls.name}: check_term takes a term on pairs of discs for a contact law "
+                        f"(ContactLaw: judged, committed, given LawInputs); a pair term that is not "
+                        f"one is not checked here (docs/plugin-guide.md, step 10)")
     rng = np.random.default_rng(seed)
     nonlinear = bool(getattr(cls, "nonlinear", False))
     # a nonlinear law's energy need not be smooth where discs just touch: keep its random

@@ -289,6 +289,19 @@ def test_the_harness_checks_a_disc_terms_stored_energy_and_time_declaration():
         check_term(_Ramp, 1)
 
 
+def test_the_harness_names_a_pair_term_it_cannot_check():
+    """A term on pairs of discs that is not a contact law (a spring between two named
+    discs) was run through the contact laws' calls and stopped with a TypeError of its
+    blocks() signature; it is named instead."""
+    class PairSpring(Term):
+        """A spring between discs 0 and 1. Pi = 0, K = 0, F = 0."""
+        name = "pair_spring_for_test"
+        support = Support.PAIR
+
+    with pytest.raises(TypeError, match="pair_spring_for_test: check_term takes a term on pairs of discs for a contact law"):
+        check_term(PairSpring, 0)
+
+
 def test_the_harness_refuses_a_judgement_that_never_settles():
     """A law whose judge reports a change at every round, lock or not, is refused (the
     harness returned without checking its commit, so such a law passed)."""
