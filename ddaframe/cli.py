@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import DdaError, NumericalError
+from .errors import DdaError, NumericalError, one_line
 
 EXIT_INPUT = 2
 EXIT_NUMERICAL = 3
@@ -718,6 +718,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("ddaframe: interrupted", file=sys.stderr)
         return 130
+    except MemoryError as exc:   # (numpy's _ArrayMemoryError names the array it could not make)
+        print(f"ddaframe: out of memory: {one_line(exc) or 'an allocation failed'}; a scene whose discs "
+              f"crowd into a few contact cells (many at one point, or a huge contact.detection.skin) "
+              f"makes a candidate pair of every two of them", file=sys.stderr)
+        return 1
     except BrokenPipeError:      # the reader of the output left (ddaframe terms --json | head):
         import os                # quiet, as a program killed by SIGPIPE (128 + 13); the
         devnull = os.open(os.devnull, os.O_WRONLY)     # flush at exit goes nowhere

@@ -67,6 +67,11 @@ def check_increments(d: np.ndarray, health, state, contacts, stats):
         bad = ~np.all(np.isfinite(d), axis=1)
         return Failure("non_finite", "non-finite increments", float("nan"), None, "",
                        tuple(np.flatnonzero(bad)))
+    strain = state.strain + d[:, 3] / state.length
+    k = int(np.argmin(strain)) if strain.size else 0
+    if strain.size and not strain[k] > -1.0:     # a radius r (1 + eps) of zero or below
+        return Failure("strain", f"strain {strain[k]:.6g}, a radius r (1 + eps) <= 0", float(strain[k]), None,
+                       "", (k,))
     if health.max_backward_error is not None and stats.backward_error > health.max_backward_error:
         return Failure("backward_error", f"linear-solve backward error {stats.backward_error:.3g}",
                        stats.backward_error, health.max_backward_error, "health.max_backward_error")
@@ -106,18 +111,32 @@ def check_energy(growth: float, health, state, d: np.ndarray):
                    tuple(int(k) for k in moved))
 
 
-def _refuse_no_normal(distance: np.ndarray, i: np.ndarray, j: np.ndarray, discs: int) -> None:
-    """A SceneError naming the first candidate pair at centre distance 0 (none: nothing)."""
-    zero = np.flatnonzero(distance == 0.0)
-    if zero.size == 0:
+_NO_NORMAL = ("their contact has no normal direction; allowed: centres apart (any overlap when "
+              "health.max_initial_overlap is null)")
+
+
+def refuse_coincident_centres(position: np.ndarray) -> None:
+    """A SceneError naming two discs with the same centre, found by sorting (before the
+    candidate pairs are made: discs at one point make a pair of every two of them)."""
+    if position.shape[0] < 2:
         return
-    k = int(zero[0])
-    a, b = int(i[k]), int(j[k])
-    more = f", and {zero.size - 1} more pairs" if zero.size > 1 else ""
-    what = (f"disc {a} has its centre on wall segment {b - discs}" if b >= discs
-            else f"discs {a} and {b} have the same centre")
-    raise SceneError(f"discs: {what}{more}: their contact has no normal direction; allowed: "
-                     f"centres apart (any overlap when health.max_initial_overlap is null)")
+    order = np.lexsort((position[:, 1], position[:, 0]))
+    same = np.flatnonzero(np.all(position[order[1:]] == position[order[:-1]], axis=1))
+    if same.size:
+        a, b = sorted((int(order[same[0]]), int(order[same[0] + 1])))
+        more = f", and {same.size - 1} more" if same.size > 1 else ""
+        raise SceneError(f"discs: discs {a} and {b} have the same centre{more}: {_NO_NORMAL}")
+
+
+def _refuse_no_normal(distance: np.ndarray, i: np.ndarray, j: np.ndarray, discs: int) -> None:
+    """A SceneError naming the first disc centred on a wall segment (disc pairs with one
+    centre: ``refuse_coincident_centres``, before the pairs are made)."""
+    zero = np.flatnonzero((distance == 0.0) & (j >= discs))
+    if zero.size:
+        k = int(zero[0])
+        more = f", and {zero.size - 1} more" if zero.size > 1 else ""
+        raise SceneError(f"discs: disc {int(i[k])} has its centre on wall segment {int(j[k]) - discs}{more}: "
+                         f"{_NO_NORMAL}")
 
 
 def check_initial_overlap(contacts, radius: np.ndarray, limit: float | None) -> None:

@@ -4,8 +4,10 @@ D = dt V0 + dt^2 ((1/2 - beta) a0 + beta a1),  V1 = V0 + dt ((1 - gamma) a0 + ga
 The inertia term turns this into K and F; after the solve ``update`` gives V1 and a1.
 
 * ``shi`` (the paper, default): beta = 1/2, gamma = 1; first order, unconditionally
-  stable, dissipative: a linear mode of frequency w keeps 1/(1 + (w dt)^2/2) of its
-  energy each step. V1 = 2 D / dt - V0 (eq. 6, corrected).
+  stable, dissipative while w dt is of order 1: a linear mode of frequency w keeps
+  1/(1 + (w dt)^2/2) of its energy each step while its amplification eigenvalues are
+  complex; for w dt >> 1 they are real and one tends to -1, so a very stiff mode rings
+  with alternating sign (docs/index.md, "Known limits"). V1 = 2 D / dt - V0 (eq. 6, corrected).
 * ``trapezoidal``: beta = 1/4, gamma = 1/2; second order, no numerical dissipation.
 * ``generalized_alpha``: the Bossak member of Chung & Hulbert's generalized-alpha family
   (alpha_f = 0): the inertia at the weighted acceleration (1 - alpha_m) a1 + alpha_m a0,

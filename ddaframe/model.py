@@ -141,6 +141,7 @@ class Model:
                              f"the start velocity and acceleration alone, which dynamics 0 sets to zero (no disc "
                              f"would move); allowed: dynamics > 0, or an implicit integrator for a quasi-static run")
         if self.contact_stage is not None:
+            health.refuse_coincident_centres(self.state.position)
             contacts = self.contact_stage.initial(self.context())
             health.check_initial_overlap(contacts, self.state.radius, scene.health.max_initial_overlap)
         if scene.stepping is not None:
@@ -372,6 +373,11 @@ class Model:
     def _advance(self) -> None:
         """One time step; on a failed health check cut it (if allowed) or stop cleanly."""
         if self.stepper is not None:
+            end = self.scene.stepping.end
+            if self.time >= end * (1.0 - 1e-12):      # (its steps land on time.end: no step is left)
+                raise SceneError(f"time.end: the error-controlled run is at its end, {end:g} s, and takes "
+                                 f"no step past it; allowed: a scene with a later time.end (fixed steps "
+                                 f"go on past their count)")
             return self._advance_controlled()
         start = self.state_dict()
         stats = StepStats()

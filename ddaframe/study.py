@@ -203,7 +203,11 @@ class Study:
         loading its kernels (what the runs compile later is left out of their wall time:
         ``run``); a numerical stop in them is the runs' to report."""
         try:
-            self.model(dt, integrator, solver, tolerance).step(2)
+            model = self.model(dt, integrator, solver, tolerance)
+            for _ in range(2):
+                if model.finished:   # (a first step of the whole run time: an error-controlled
+                    break            # run takes no step past its end)
+                model.step()
         except NumericalError:
             pass
 

@@ -194,7 +194,7 @@ PHYSICAL_POISSON = 0.5
 
 
 def _warnings(scene: schema.Scene) -> tuple[str, ...]:
-    out = [f"materials.{name}.poisson = {m.poisson:g} is above {PHYSICAL_POISSON:g}, the largest "
+    out = [f"materials.{name}.poisson = {m.poisson!r} is above {PHYSICAL_POISSON:g}, the largest "
            f"Poisson's ratio of an isotropic solid; the disc model accepts it (E / (1 - nu) is "
            f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON]
     t = scene.time
@@ -314,6 +314,10 @@ def _discs(scene: schema.Scene, materials: Materials, report: Reporter) -> Discs
         if not size <= schema.LARGEST_LENGTH:     # (a moment of inertia of such a disc overflows)
             raise report.error(("discs", index), f"the entry has a disc of radius {size:.3g} m", size,
                                f"radii up to {schema.LARGEST_LENGTH:g} m")
+        small = float(np.min(b.radius, initial=np.inf))
+        if not small >= schema.SMALLEST_LENGTH:   # (its moment of inertia underflows)
+            raise report.error(("discs", index), f"the entry has a disc of radius {small:.3g} m", small,
+                               f"radii from {schema.SMALLEST_LENGTH:g} m")
     blocks = [b for b in blocks if len(b.center)]
     if not blocks:  # cannot happen with the schema's minimums; kept as a guard
         raise report.error(("discs",), "no disc after expanding the generators", [], "at least one disc")

@@ -90,6 +90,10 @@ MAX_COORDINATE = 1e100
 #: the largest disc radius or length scale, in m (its fourth power, as in a disc's moment of
 #: inertia times its area, stays a finite float)
 LARGEST_LENGTH = 1e50
+#: the smallest disc radius or length scale, in m (a disc's r^4 / l^2, its rotational inertia
+#: per density, stays a normal float at every pair within the bounds: 1e-200 / 1e100; at
+#: l = 1e-154 its square underflowed and the first solve met a singular system)
+SMALLEST_LENGTH = 1e-50
 
 
 class Time(StrictModel):
@@ -119,8 +123,9 @@ class Time(StrictModel):
     )
     end: float | None = Field(
         default=None,
-        gt=0,
-        description="End time in s (give this or `steps`); steps = round(end / dt).",
+        ge=SMALLEST_STEP,
+        description="End time in s, at least 1e-12 s, the smallest step (give this or `steps`); "
+        "steps = round(end / dt).",
         json_schema_extra=unit("s"),
     )
 
@@ -1240,7 +1245,7 @@ class Scene(StrictModel):
         json_schema_extra=unit("m/s^2"),
     )
     characteristic_length: float | None = Field(
-        default=None, gt=0, le=LARGEST_LENGTH, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius.",
+        default=None, ge=SMALLEST_LENGTH, le=LARGEST_LENGTH, description="Characteristic length l in m scaling the rotation and strain unknowns (l dphi, l deps); results do not depend on it; default: the mean disc radius.",
         json_schema_extra=unit("m"),
     )
     materials: dict[str, Material] = Field(

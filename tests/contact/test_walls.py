@@ -218,6 +218,15 @@ def test_a_contact_without_a_normal_is_refused_whatever_the_overlap_limit():
         Model.from_dict(s)
 
 
+def test_many_discs_at_one_point_are_refused_before_their_pairs_are_made():
+    """3,000 discs at one point made 4.5 million candidate pairs before the same-centre check
+    (100,000: a MemoryError traceback); they are refused from a sort of the centres."""
+    s = scene([disc((0.0, 1.0)) for _ in range(3000)], [{"points": [[-2, 0], [2, 0]], "material": "steel"}])
+    s["health"] = {"max_initial_overlap": None}
+    with pytest.raises(SceneError, match=r"discs 0 and 1 have the same centre, and 2998 more: .*no normal"):
+        Model.from_dict(s)
+
+
 def test_a_fast_walls_own_travel_is_searched():
     """A plate moving at 20 m/s (2 cm a step) towards a disc 0.258 m away: the search
     margin held the discs' travel only, so the plate passed 2 mm into the disc within a

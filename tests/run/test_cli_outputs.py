@@ -379,3 +379,17 @@ def test_the_phase_times_leave_out_the_compiling_within_them():
             assert 0.0 <= times.seconds[name] < 0.1 * compiled, (name, times.seconds, compiled)
     finally:
         kernels.use(before)
+
+
+def test_out_of_memory_is_one_line(capsys, monkeypatch, tmp_path):
+    """A MemoryError (numpy's, or numba's 'Allocation failed') is one line, exit 1, with no
+    traceback (it printed one)."""
+    from ddaframe import model as model_module
+
+    def crowded(*args, **kwargs):
+        raise MemoryError("Unable to allocate 1.2 TiB for an array with shape (80000000000,)")
+
+    monkeypatch.setattr(model_module.Model, "from_yaml", crowded)
+    code, out, err = run(capsys, "run", COLLISION, "--out", tmp_path / "out", "--quiet")
+    assert code == 1 and err.count("\n") == 1 and err.startswith("ddaframe: out of memory: Unable to allocate"), err
+    assert not (tmp_path / "out").exists()

@@ -369,6 +369,12 @@ BROKEN = [
     ("bad integrator", _set(["integrator"], "euler"), "integrator", "'euler'"),
     ("bad solver", _set(["solver"], {"name": "lu"}), "solver.name", "'lu'"),
     ("zero output every", _set(["output"], {"every": 0}), "output.every", "0"),
+    # (below 1e-50 m a disc's r^4 / l^2 underflows: the first solve met a singular system)
+    ("radius too small", _set(["discs", 0, "radius"], 1e-100), "discs[0]", "1e-100"),
+    ("length scale too small", _set(["characteristic_length"], 1e-160), "characteristic_length", "1e-160"),
+    # (an end of 1e-300 s under a tolerance made the first step's dt^2 zero: ZeroDivisionError)
+    ("end below the smallest step", _set(["time"], {"dt": 1e-3, "end": 1e-300, "tolerance": 0.1}),
+     "time.end", "1e-300"),
     ("disc entry not a mapping", _set(["discs", 0], 3), "discs[0]", "3"),
     ("misspelled generator", _set(["discs", 1], {"hexagnal": {"rows": 2}}), "discs[1]", "keys [hexagnal]"),
     ("zero direction", _set(["discs", 1], {"row": {"start": [0, 0], "count": 2, "radius": 1,

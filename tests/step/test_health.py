@@ -285,3 +285,21 @@ def test_cli_numerical_stop_exits_3_and_writes_the_last_good_state(tmp_path):
     assert x0 == good.state.position[0, 0]
     history = (out / "history.csv").read_text().splitlines()
     assert len(history) == 1 + 7          # header, step 0 and steps 1..6
+
+
+def test_a_strain_that_makes_a_radius_negative_stops_the_run():
+    """Soft discs (E = 1 kN/m^2) stacked on a floor under gravity: the lower one's strain
+    passes -1 at step 164 (its radius r (1 + eps) <= 0) and it fell through the floor while
+    the run went on to exit 0 (the penetration is over the natural radius, and the energy
+    balanced); now a health stop names the disc, at the last good state."""
+    scene = {"time": {"dt": 1e-3, "steps": 1000}, "gravity": [0.0, -9.8],
+             "materials": {"m": {"density": 2.0, "young": 1.0, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.05], "radius": 0.05, "material": "m"},
+                       {"center": [0.0, 0.15], "radius": 0.05, "material": "m"}],
+             "walls": [{"points": [[-1.0, 0.0], [1.0, 0.0]], "material": "m"}],
+             "contact": {"normal": {"stiffness": 1e4}}}
+    m = Model.from_dict(scene)
+    with pytest.raises(HealthStop) as info:
+        m.run()
+    assert info.value.check == "strain" and info.value.discs == (0,) and info.value.value <= -1.0
+    assert m.state.strain.min() > -1.0 and m.state.position[:, 1].min() > 0.0      # above the floor

@@ -494,3 +494,20 @@ def test_only_the_outputs_written_bound_the_steps_and_an_every_step_series_is_wa
     assert any("output.series_every = 1" in w for w in m.scene.warnings)
     assert not any("output.every = 1" in w
                    for w in Model.from_dict(_impact(dict(base), output={"history": False})).scene.warnings)
+
+
+def test_no_step_past_the_end_of_an_error_controlled_run(tmp_path):
+    """Its steps land on time.end; one more step (Model.step after the run) was a step of 0
+    and a ZeroDivisionError; it is a one-line SceneError now. `study` with a first step of
+    the whole run time (its warm-up took two steps) runs."""
+    scene = {"time": {"dt": 1e-3, "end": 0.005, "tolerance": 0.5}, "integrator": "generalized_alpha",
+             "materials": {"m": {"density": 1.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m", "velocity": [1.0, 0.0]}]}
+    m = Model.from_dict(scene).run()
+    assert m.finished and m.time == 0.005
+    with pytest.raises(SceneError, match=r"time.end: the error-controlled run is at its end, 0.005 s"):
+        m.step()
+    from conftest import write_scene
+    path = write_scene(tmp_path, scene)
+    proc = run_cli("study", path, "--tolerance", "0.5", "--first-dt", "0.05", "--integrator", "generalized_alpha")
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
