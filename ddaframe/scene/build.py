@@ -219,6 +219,12 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
                    "of about 3e-6 s at tolerance 0.1, against 250 with generalized_alpha); a second-order "
                    "integrator (generalized_alpha, trapezoidal) suits error-controlled granular runs "
                    "(docs/accuracy.md)")
+    if t.tolerance is not None and scene.integrator.name == "central_difference" and t.dt_max is None:
+        out.append("time.tolerance with integrator central_difference and no time.dt_max: the error "
+                   "estimate does not bound the steps by the explicit limit 2 / omega_max, and a step "
+                   "above it gains energy (a bed struck by a disc at tolerance 0.999: +80 %, below the "
+                   "energy monitor's threshold); set time.dt_max below the limit `ddaframe check "
+                   "--explicit-limit` gives")
     return tuple(out)
 
 

@@ -511,3 +511,15 @@ def test_no_step_past_the_end_of_an_error_controlled_run(tmp_path):
     path = write_scene(tmp_path, scene)
     proc = run_cli("study", path, "--tolerance", "0.5", "--first-dt", "0.05", "--integrator", "generalized_alpha")
     assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_central_differences_under_a_tolerance_warn_without_dt_max():
+    """The error estimate does not see the explicit limit: without time.dt_max the scene
+    warns (a bed struck at tolerance 0.999 gained 80 % energy and exited 0); with it, not."""
+    scene = {"time": {"dt": 1e-3, "end": 0.01, "tolerance": 0.5}, "integrator": "central_difference",
+             "materials": {"m": {"density": 1.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "m"}]}
+    warned = [w for w in Model.from_dict(scene).scene.warnings if "explicit limit" in w]
+    assert len(warned) == 1 and "time.dt_max" in warned[0]
+    scene["time"]["dt_max"] = 1e-3
+    assert not any("explicit limit" in w for w in Model.from_dict(scene).scene.warnings)
