@@ -158,7 +158,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
         source=source.resolve() if source is not None else None,
         raw=scene.model_dump(mode="python"),
         input_files=_input_files(scene, plugins, report),
-        warnings=_warnings(scene) + _indefinite_slip(scene, discs, materials),
+        warnings=_warnings(scene) + _indefinite_slip(scene, discs, materials) + _far_from_origin(discs),
     )
 
 
@@ -226,6 +226,27 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
                    "energy monitor's threshold); set time.dt_max below the limit `ddaframe check "
                    "--explicit-limit` gives")
     return tuple(out)
+
+
+#: the float spacing at the discs' coordinates, over the smallest radius, above which the
+#: scene warns: a step's motion of a millionth of that radius is then lost to rounding
+FAR_SPACING = 1e-6
+
+
+def _far_from_origin(discs: Discs) -> tuple[str, ...]:
+    """A warning where the centres are so far from the origin that the float spacing there
+    is above FAR_SPACING of the smallest radius (a disc at x = 1e16 m, where the spacing is
+    2 m, did not move at 1 m/s)."""
+    if not discs.count:
+        return ()
+    reach = float(np.max(np.abs(discs.center)))
+    small = float(np.min(discs.radius))
+    spacing = float(np.spacing(reach))
+    if not spacing > FAR_SPACING * small:
+        return ()
+    return (f"discs: centres up to {reach:.3g} m from the origin, where floats are {spacing:.3g} m apart "
+            f"({spacing / small:.3g} of the smallest radius, {small:.3g} m): motions below that are lost "
+            f"to rounding; move the scene's origin near the discs",)
 
 
 #: the most contacts a disc of a packing of equal discs has in 2D (hexagonal): their slip

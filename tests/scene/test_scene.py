@@ -945,3 +945,20 @@ def test_a_resolved_scene_is_a_valid_scene(name, tmp_path):
     data["prescribed_motion"] = [{"disc": 0, "velocity": [table, 0.0]}]
     raw = json.loads(json.dumps(build_scene(data).raw))
     assert json.loads(json.dumps(build_scene(raw).raw)) == raw
+
+
+def test_centres_far_from_the_origin_warn():
+    """A disc at x = 1e16 m, where floats are 2 m apart, did not move at 1 m/s, and nothing
+    said so; the scene warns from a float spacing of 1e-6 of the smallest radius (at
+    x = 1e5 m it is 1.5e-11 m: silent)."""
+    from ddaframe import Model
+    scene = {"time": {"dt": 1e-2, "steps": 100},
+             "materials": {"m": {"density": 1.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": [1e16, 0.0], "radius": 0.5, "material": "m", "velocity": [1.0, 0.0]}]}
+    m = Model.from_dict(scene)
+    [warning] = [w for w in m.scene.warnings if "from the origin" in w]
+    assert "floats are 2 m apart (4 of the smallest radius, 0.5 m)" in warning
+    m.run()
+    assert m.state.position[0, 0] == 1e16                         # what the warning is about
+    scene["discs"][0]["center"] = [1e5, 0.0]
+    assert not any("from the origin" in w for w in Model.from_dict(scene).scene.warnings)
