@@ -94,6 +94,20 @@ def _in_data(data, path: tuple) -> bool:
     return True
 
 
+def _plain(value: Any) -> Any:
+    """``value`` with numpy's numbers and arrays as Python's (a scene built in Python from
+    numpy values: np.int64 steps, an array centre), through mappings and lists."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
 def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = None) -> ResolvedScene:
     """Validate a scene mapping and turn it into a ``ResolvedScene``.
 
@@ -102,6 +116,7 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     ``load_yaml``) adds line numbers to error messages.
     """
     source = Path(source) if source is not None else None
+    data = _plain(data)
     report = Reporter(source, lines or {}, data)
     if not isinstance(data, dict):
         raise report.error((), "the top level must be a mapping of scene keys", data,

@@ -962,3 +962,15 @@ def test_centres_far_from_the_origin_warn():
     assert m.state.position[0, 0] == 1e16                         # what the warning is about
     scene["discs"][0]["center"] = [1e5, 0.0]
     assert not any("from the origin" in w for w in Model.from_dict(scene).scene.warnings)
+
+
+def test_a_scene_of_numpy_values_builds():
+    """A scene built in Python from numpy values (np.int64 steps, an array centre, a float32
+    radius) was refused as 'wrong type (int64)'; numpy's numbers and arrays are taken as
+    Python's."""
+    from ddaframe import Model
+    scene = {"time": {"dt": np.float64(1e-3), "steps": np.int64(10)},
+             "materials": {"m": {"density": 1.0, "young": 1e4, "poisson": 0.3}},
+             "discs": [{"center": np.array([0.0, 1.0]), "radius": np.float32(0.5), "material": "m"}]}
+    m = Model.from_dict(scene)
+    assert m.scene.steps == 10 and m.state.position.tolist() == [[0.0, 1.0]] and m.state.radius[0] == 0.5
