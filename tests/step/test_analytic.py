@@ -214,7 +214,7 @@ def test_viscous_decay_is_second_order_in_every_scheme(integrator):
     (central_difference), orders 2.00. Before, the drag of the other schemes acted on the
     step's mean velocity (first order: 1.0e-2 at dt 1e-2), and ``conserving``'s start
     acceleration, rebuilt from the start forces, held none of it: half the drag (v(1 s)
-    1.72 times the closed form at every dt)."""
+    = e^-1 against e^-2: 2.72 times the closed form, at every dt)."""
     eta, dens = 4.0, 2.0
     errors = []
     for dt in (1e-2, 5e-3, 2.5e-3):
