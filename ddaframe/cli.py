@@ -373,8 +373,10 @@ def cmd_study(args) -> int:
     if any(t >= 1 for t in tolerances):
         raise_input(f"--tolerance: {max(tolerances):g} is not below 1; allowed: fractions of the "
                     "smallest disc radius in (0, 1)")
-    if args.first_dt is not None and not 0 < args.first_dt < float("inf"):
-        raise_input(f"--first-dt: {args.first_dt:g} is not allowed; allowed: a finite number > 0 (s)")
+    from .scene.schema import SMALLEST_STEP
+    if args.first_dt is not None and not SMALLEST_STEP <= args.first_dt < float("inf"):
+        raise_input(f"--first-dt: {args.first_dt:g} is not allowed; allowed: a finite number >= "
+                    f"{SMALLEST_STEP:g} (s, the smallest step)")
     integrators = study.parse_list(args.integrator, "--integrator", study.allowed_integrators())
     if tolerances:          # the ladder runs on every line: each needs an error estimate
         from .integrators import with_error_estimate

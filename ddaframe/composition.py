@@ -24,9 +24,8 @@ from .motion import WallSet
 from .scene.resolved import ResolvedScene
 from .state import DiscState
 from .terms import SLOTS, ContactLaw, Phase, get_term, terms_reading
+from .terms.base import STEP_PARTS
 
-#: the parts of a resolved scene that step terms read, in assembly order
-STEP_PARTS = ("discs", "gravity", "fixed_springs", "point_loads")
 
 
 def initial_state(scene: ResolvedScene) -> DiscState:

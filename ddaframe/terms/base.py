@@ -152,8 +152,11 @@ class StateField:
 
 #: the buckets of ``Model.energy()`` a term's ``stored_energy`` goes to
 STORED_ENERGY_KEYS = ("strain", "contact", "spring")
-#: the parts of a resolved scene terms are composed from (``Term.reads``; None: from Python)
-SCENE_PARTS = ("discs", "gravity", "fixed_springs", "point_loads", "contact", "terms")
+#: the parts of a resolved scene that step terms read, in assembly order (``composition``)
+STEP_PARTS = ("discs", "gravity", "fixed_springs", "point_loads")
+#: every part of a resolved scene terms are composed from (``Term.reads``; None: from
+#: Python): the step parts, the contact laws' and the terms a scene names
+SCENE_PARTS = STEP_PARTS + ("contact", "terms")
 
 
 class Term:

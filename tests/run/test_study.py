@@ -156,7 +156,10 @@ BAD = {
     "dt-longer-than-the-run": (["--dt", "1"], ["--dt: 1 does not divide the run time"]),
     "first-dt-without-tolerance": (["--dt", repr(PERIOD / 64), "--first-dt", "1e-3"],
                                    ["--first-dt", "without --tolerance"]),
-    "first-dt-infinite": (["--tolerance", "1e-3", "--first-dt", "inf"], ["--first-dt: inf", "finite number > 0"]),
+    "first-dt-infinite": (["--tolerance", "1e-3", "--first-dt", "inf"], ["--first-dt: inf", "finite number >= 1e-12"]),
+    # (it passed, and the scene's time.dt was blamed for it)
+    "first-dt-below-the-smallest-step": (["--tolerance", "1e-3", "--first-dt", "1e-300"],
+                                         ["--first-dt: 1e-300 is not allowed", "finite number >= 1e-12"]),
     # the option named, not the scene key it becomes
     "dt-below-the-smallest": (["--dt", "1e-20"], ["--dt: 1e-20 is below the smallest step", "1e-12 s"]),
     "end-too-long": (["--dt", repr(PERIOD / 64), "--end", "1e300"], ["--dt:", "at most 1e+12 steps"]),
