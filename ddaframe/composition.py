@@ -54,12 +54,8 @@ def step_terms(scene: ResolvedScene, state: DiscState) -> list:
             term = cls.from_scene(scene, state)
             if term is not None:
                 out.append(term)
-    for name, _ in scene.terms:          # (scene/build.py checked each: registered, reads "terms")
-        cls = get_term(name, f"terms.{name}")
-        if cls.phase is not Phase.STEP:
-            raise SceneError(f"terms.{name}: term {name!r} is not a step-phase term; allowed: a step "
-                             f"term that reads 'terms'")
-        out.append(cls.from_scene(scene, state))
+    for name, _ in scene.terms:   # (scene/build.py checked each: a registered step term reading "terms")
+        out.append(get_term(name, f"terms.{name}").from_scene(scene, state))
     return out
 
 

@@ -336,7 +336,11 @@ class Model:
         if self.stepper is None:
             return self.step_count >= self.steps_planned
         capped = self.steps_planned is not None and self.step_count >= self.steps_planned
-        return capped or self.time >= self.scene.stepping.end * (1.0 - 1e-12)
+        return capped or self._at_end()
+
+    def _at_end(self) -> bool:
+        """An error-controlled run's time is at time.end (its steps land on it)."""
+        return self.time >= self.scene.stepping.end * (1.0 - 1e-12)
 
     def on_grid(self, every: int) -> bool:
         """The time reached is a multiple of ``every`` steps of dt (the output grid): for
@@ -373,11 +377,10 @@ class Model:
     def _advance(self) -> None:
         """One time step; on a failed health check cut it (if allowed) or stop cleanly."""
         if self.stepper is not None:
-            end = self.scene.stepping.end
-            if self.time >= end * (1.0 - 1e-12):      # (its steps land on time.end: no step is left)
-                raise SceneError(f"time.end: the error-controlled run is at its end, {end:g} s, and takes "
-                                 f"no step past it; allowed: a scene with a later time.end (fixed steps "
-                                 f"go on past their count)")
+            if self._at_end():
+                raise SceneError(f"time.end: the error-controlled run is at its end, {self.scene.stepping.end:g} s, "
+                                 f"and takes no step past it; allowed: a scene with a later time.end (fixed "
+                                 f"steps go on past their count)")
             return self._advance_controlled()
         start = self.state_dict()
         stats = StepStats()
@@ -467,13 +470,19 @@ class Model:
         else:
             stats.merge(attempt)
 
+    def _carry_dynamics(self) -> None:
+        """Shi's dynamic ratio on what a step carries over (0: each step from rest): the
+        velocities and accelerations times ``dynamics``, at the start of every solved step."""
+        if self.scene.dynamics != 1.0:
+            s = self.state
+            s.rate = s.rate * self.scene.dynamics
+            s.accel = s.accel * self.scene.dynamics
+
     def _substep(self, dt: float, stats: "StepStats") -> None:
         """Contact stage, assembly, solve (or explicit update), checks, commit."""
         s, times, stage = self.state, self.times, self.contact_stage
         mark = times.start()
-        if self.scene.dynamics != 1.0:      # Shi's dynamic ratio: 0 = each step from rest
-            s.rate = s.rate * self.scene.dynamics
-            s.accel = s.accel * self.scene.dynamics
+        self._carry_dynamics()
         ctx = self.context(None, dt)
         start_time = self.time
         with times.phase("detection"):
@@ -783,8 +792,7 @@ class Model:
         restored afterwards."""
         start = self.state_dict()
         try:
-            if self.scene.dynamics != 1.0:      # as the next step begins (a drag's velocity)
-                self.state.rate = self.state.rate * self.scene.dynamics
+            self._carry_dynamics()              # as the next step begins (a drag's velocity)
             ctx = self.context(None, self.dt)
             if self.contact_stage is not None:
                 ctx = self.context(self.contact_stage.begin_step(ctx), self.dt)

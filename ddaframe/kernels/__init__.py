@@ -194,19 +194,12 @@ class CompileTime:
 
     def __init__(self):
         self.seconds = 0.0
-        self._listener = self._context = None
+        self._start = 0.0
 
     def __enter__(self) -> "CompileTime":
-        if active().NAME == "numba":
-            from numba.core import event
-            self._listener = event.TimingListener()
-            self._context = event.install_listener("numba:compiler_lock", self._listener)
-            self._context.__enter__()
+        self._start = compile_seconds()          # (the clock of the phase times)
         return self
 
     def __exit__(self, *exc) -> bool:
-        if self._context is not None:
-            self._context.__exit__(None, None, None)
-            if self._listener.done:
-                self.seconds = self._listener.duration
+        self.seconds = compile_seconds() - self._start
         return False

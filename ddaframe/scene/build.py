@@ -47,6 +47,7 @@ from ddaframe.scene.resolved import (
 )
 from ddaframe.scene.loader import LineMap, PathKey, load_yaml
 from ddaframe.scene.messages import Given, Reporter, validation_error
+from ddaframe.terms.base import Phase
 from ddaframe.terms.contact_terms import SLOT_LAWS
 from ddaframe.timefunctions import (TimeFunction, TimeFunctionError, VectorFunction, table_path, time_function,
                                    vector_function)
@@ -695,7 +696,6 @@ def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInpu
                                getattr(spec, key), f"omit it ({cls.__doc__.strip().splitlines()[0]})"
                                if cls.__doc__ else "omit it")
     others = [name for name in cls.parameters if name not in own]
-    out = {}
     for name, value in spec.parameters.items():
         path = base + ("parameters", name)
         if name in own:
@@ -705,18 +705,27 @@ def _law_parameters(slot: str, spec: schema.NormalLawInput | schema.ShearLawInpu
                                f"contact.{slot}.{name} alone" + (
                                    f"; in parameters: {', '.join(others)}" if others
                                    else f" (law {spec.law!r} has no other parameters)"))
-        if name not in cls.parameters:
-            raise report.error(path, f"unknown parameter of law {spec.law!r}", value,
-                               ", ".join(others) if others else
-                               f"none (law {spec.law!r} takes only " + " and ".join(
-                                   f"contact.{slot}.{key}" for key in own) + ")")
-        out[name] = _parameter_value(cls.parameters[name], path, value, report)
-    for name in others:
-        param = cls.parameters[name]
+    unknown = ", ".join(others) if others else f"none (law {spec.law!r} takes only " + " and ".join(
+        f"contact.{slot}.{key}" for key in own) + ")"
+    return _declared_values(spec.parameters, {n: cls.parameters[n] for n in others}, base + ("parameters",),
+                            f"law {spec.law!r}", unknown, report)
+
+
+def _declared_values(given: dict, params: dict, path: PathKey, owner: str, unknown: str,
+                     report: Reporter) -> dict[str, Any]:
+    """``given`` {name: value} checked against the declared ``params`` {name: Param} of
+    ``owner`` (a law, a named term): each a declared one within its range, every required
+    one there; the values as the term will hold them. ``unknown``: what is allowed instead of
+    an undeclared name."""
+    out = {}
+    for name, value in given.items():
+        if name not in params:
+            raise report.error(path + (name,), f"unknown parameter of {owner}", value, unknown)
+        out[name] = _parameter_value(params[name], path + (name,), value, report)
+    for name, param in params.items():
         if name not in out and param.default is None:
-            raise report.error(base + ("parameters",), f"required parameter {name!r} of law {spec.law!r} "
-                               f"is missing ({param.description})", Given(", ".join(spec.parameters)),
-                               f"{name}: {param.allowed()}")
+            raise report.error(path, f"required parameter {name!r} of {owner} is missing ({param.description})",
+                               Given(", ".join(given)), f"{name}: {param.allowed()}")
     return out
 
 
@@ -727,28 +736,20 @@ def _named_terms(scene: schema.Scene, report: Reporter) -> tuple[tuple[str, dict
     if not scene.terms:
         return ()
     known = registered_terms()
-    named = sorted(n for n, c in known.items() if c.reads == "terms")
+    named = sorted(n for n, c in known.items() if c.reads == "terms" and c.phase is Phase.STEP)
     out = []
     for name, given in scene.terms.items():
         path = ("terms", name)
         cls = known.get(name)
-        if cls is None or cls.reads != "terms":
-            what = "unknown term" if cls is None else f"term {name!r} is composed from {cls.reads or 'Python'}, not named"
-            raise report.error(path, what, name, ", ".join(named) + " (the registered terms that read "
+        if cls is None or cls.reads != "terms" or cls.phase is not Phase.STEP:
+            what = ("unknown term" if cls is None else f"term {name!r} is composed from {cls.reads or 'Python'}, "
+                    f"not named" if cls.reads != "terms" else f"term {name!r} is not a step-phase term")
+            raise report.error(path, what, name, ", ".join(named) + " (the registered step terms that read "
                                "'terms'; a plugin's are loaded with `plugins:`)" if named else
                                "none registered (a term that declares reads = 'terms', e.g. a plugin's, "
                                "loaded with `plugins:`)")
-        given = given or {}
-        values = {}
-        for key, value in given.items():
-            if key not in cls.parameters:
-                raise report.error(path + (key,), f"unknown parameter of term {name!r}", value,
-                                   ", ".join(cls.parameters) or "none")
-            values[key] = _parameter_value(cls.parameters[key], path + (key,), value, report)
-        for key, param in cls.parameters.items():
-            if key not in values and param.default is None:
-                raise report.error(path, f"required parameter {key!r} of term {name!r} is missing "
-                                   f"({param.description})", Given(", ".join(given)), f"{key}: {param.allowed()}")
+        values = _declared_values(given or {}, cls.parameters, path, f"term {name!r}",
+                                  ", ".join(cls.parameters) or "none", report)
         out.append((name, values))
     return tuple(out)
 

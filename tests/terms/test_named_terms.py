@@ -106,3 +106,14 @@ def test_the_energy_scale_counts_a_negative_stored_energy_by_its_size():
     negative, and the growth of a correct run was read as e.g. 4.9e288 at step 1."""
     e = {"kinetic": 1.0, "strain": 0.5, "contact": 0.0, "spring": -2.0, "gravity": -0.25, "work": 0.0}
     assert energy_scale(e) == 3.75
+
+
+def test_a_named_term_that_is_not_a_step_term_is_a_line_naming_it(plugin):
+    """A term that reads 'terms' in the iteration phase is refused where the scene names it,
+    with its line (it was refused later, at composition, without one)."""
+    iteration = type("Later", (Term,), {"__doc__": "Pi = 0, K = 0, F = 0.", "name": "later_for_test",
+                                        "support": Support.DISC, "phase": Phase.ITERATION, "reads": "terms"})
+    register(iteration)
+    with pytest.raises(SceneError) as err:
+        Model.from_dict(scene(plugin, {"later_for_test": {}}))
+    assert str(err.value).startswith("terms.later_for_test: term 'later_for_test' is not a step-phase term"), err.value
