@@ -118,6 +118,30 @@ def test_log_json_has_one_line_per_report(tmp_path, capsys):
     assert [x["contacts"] for x in lines[1:4]] == [1, 1, 1]                 # the discs are in contact
 
 
+def test_an_error_controlled_run_reports_its_eta_by_simulated_time_and_warns_at_dt_min_at_once(tmp_path, capsys):
+    """Under time.tolerance the number of steps is unknown: the ETA is the wall time left at
+    the simulated time's pace so far, and the first step accepted at dt_min above the
+    tolerance is reported when it is taken (a tolerance the steps cannot meet ran for hours
+    and said so only at the end). Tolerance 1e-8 of the radius under ``shi`` (first order)
+    with dt_min = dt / 10: every step is at dt_min, from the first."""
+    out, log = tmp_path / "out", tmp_path / "log.jsonl"
+    code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--log-json", log,
+                       "--log-every", "100", "--set", "time={dt: 1.0e-4, end: 0.01, tolerance: 1.0e-8, "
+                       "dt_min: 1.0e-5}", "--set", "output.every=10")
+    assert code == 0, err
+    lines = [json.loads(x) for x in log.read_text().splitlines()]
+    warnings = [x for x in lines if x["event"] == "warning"]
+    assert len(warnings) == 1 and warnings[0]["step"] == 1, warnings
+    assert "time.dt_min = 1e-05 s" in warnings[0]["message"] and "allowed:" in warnings[0]["message"]
+    assert err.count("was accepted at time.dt_min") == 1        # once, when it happened,
+    assert re.search(r"time.tolerance: (\d+) of \1 steps were accepted at time.dt_min", err)   # and at the end
+    reports = [x for x in lines if x["event"] == "report"]
+    assert len(reports) >= 5
+    for x in reports[:-1]:      # steps of 1e-5 s at an even pace: eta = wall (end - t) / t
+        assert x["eta_s"] == pytest.approx(x["wall_s"] * (0.01 - x["time"]) / x["time"], rel=1e-9)
+    assert reports[-1]["eta_s"] == 0
+
+
 def test_log_json_may_go_into_the_output_directory(tmp_path, capsys):
     out = tmp_path / "out"
     code, _, err = run(capsys, "run", COLLISION, "--out", out, "--quiet", "--steps", "20",
