@@ -1722,10 +1722,14 @@ def _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, y):
 
 
 @_jit
-def _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, y, full_x, full_y):
+def _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, reduced, free, x, y, full_x, full_y):
     """y = K x of the free unknowns (``constraints.ReducedSystem.matvec``): x into the
-    free entries of a zero vector of every unknown, K of it, its free entries."""
-    if free.shape[0] == 0:           # no constraint: x and y are every unknown
+    free entries of a zero vector of every unknown, K of it, its free entries. Not
+    ``reduced``: no constraint, x and y are every unknown (``free`` unused). A reduced
+    system may have no free unknown at all (every unknown prescribed): x and y are empty
+    then, and an empty ``free`` must not be read as "no constraint" (K of every unknown
+    was written into an empty y: a heap corruption)."""
+    if not reduced:
         _small_product(kdiag, fdofs, normal, arms, C, ldofs, lk, x, y)
         return
     full_x[:] = 0.0
@@ -1744,13 +1748,13 @@ def _largest_abs(v):
 
 
 @_jit
-def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, labs, free, b, x0, inv_diag, tolerance,
+def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, labs, reduced, free, b, x0, inv_diag, tolerance,
                max_iterations):
     n = b.shape[0]
     full_x, full_y = np.empty(kdiag.shape[0]), np.empty(kdiag.shape[0])
     x = x0.copy()
     q = np.empty(n)
-    _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, q, full_x, full_y)
+    _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, reduced, free, x, q, full_x, full_y)
     r = b - q
     bb = np.dot(b, b)
     goal = tolerance * tolerance * bb
@@ -1760,7 +1764,7 @@ def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, labs, free, b, x0, inv_
         rz = np.dot(r, p)
         its = max_iterations
         for it in range(1, max_iterations + 1):
-            _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, p, q, full_x, full_y)
+            _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, reduced, free, p, q, full_x, full_y)
             pq = np.dot(p, q)
             if not pq > 0.0:
                 its = it
@@ -1772,7 +1776,7 @@ def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, labs, free, b, x0, inv_
             _cg_direction_loop(p, r, inv_diag, rz_new / rz)
             rz = rz_new
     residual = np.empty(n)          # the true residual K x - b
-    _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, free, x, residual, full_x, full_y)
+    _free_product(kdiag, fdofs, normal, arms, C, ldofs, lk, reduced, free, x, residual, full_x, full_y)
     for k in range(n):
         residual[k] -= b[k]
     # what solvers._measure needs: the norms, the largest entries, the bound of ||K||_inf
@@ -1790,7 +1794,7 @@ def _small_pcg(kdiag, fdofs, normal, arms, C, ldofs, lk, labs, free, b, x0, inv_
                                   _largest_abs(residual), _largest_abs(rows), finite)
 
 
-_ALL_FREE = np.zeros(0, dtype=np.int64)
+_NO_FREE = np.zeros(0, dtype=np.int64)      # (unused where not reduced)
 
 
 def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int, free=None):
@@ -1806,5 +1810,5 @@ def small_pcg(operator, b, x0, inv_diag, tolerance: float, max_iterations: int, 
     pieces = operator()
     if pieces is None or pieces[0].shape[0] >= PARALLEL_ENTRIES or pieces[1].shape[0] >= PARALLEL_CONTACTS:
         return None
-    return _small_pcg(*pieces, _ALL_FREE if free is None else free, b, x0, inv_diag,
+    return _small_pcg(*pieces, free is not None, _NO_FREE if free is None else free, b, x0, inv_diag,
                       tolerance, max_iterations)

@@ -411,6 +411,47 @@ def test_the_one_call_conjugate_gradients_are_pcg_bit_for_bit(parts, cap, reduce
     assert numpy_kernels.small_pcg(system.kernel_operator, b, x0, inv, 1e-12, cap, free) is None
 
 
+def test_a_reduced_system_without_free_unknowns_writes_nothing_past_its_empty_vectors():
+    """Every unknown prescribed leaves a reduced system of size 0. Its product read the
+    empty list of free unknowns as "no constraint" and wrote K x of every unknown into the
+    empty y: past the end of the array (glibc aborted 3 runs of 4 of two rigid discs both
+    under prescribed motion). Here y is an empty view at the start of a buffer, so a write
+    past its end shows in the buffer."""
+    from ddaframe.constraints import Constraint
+    _, system = _small_system(2, 2)
+    n = system.n
+    reduced = Constraint(n, n, np.arange(4 * n), np.zeros(4 * n)).reduce(system)
+    assert reduced.free.shape == (0,)
+    pieces = reduced.kernel_operator()
+    buffer = np.full(4 * n + 8, 7.0)
+    x, y = np.zeros(0), buffer[:0]
+    full_x, full_y = np.empty(4 * n), np.empty(4 * n)
+    numba_kernels._free_product(*pieces[:7], True, reduced.free, x, y, full_x, full_y)
+    assert np.all(buffer == 7.0)
+
+
+def test_two_rigid_discs_whose_every_unknown_is_prescribed_run_as_under_numpy():
+    """The scene of the test above: two rigid discs in contact, both moved (their rotation
+    held), so that no unknown is left free; under the compiled kernels as under numpy's."""
+    scene = {"time": {"dt": 1e-4, "steps": 50}, "integrator": "trapezoidal",
+             "materials": {"A": {"density": 2.0, "young": 1e6, "poisson": 0.3, "rigid": True}},
+             "discs": [{"center": [10.0, 5.0], "radius": 0.5, "material": "A"},
+                       {"center": [10.996, 5.0], "radius": 0.5, "material": "A"}],
+             "prescribed_motion": [{"disc": 0, "velocity": [0.0, 0.01]}, {"disc": 1, "velocity": [0.0, 0.0]}],
+             "health": {"max_initial_overlap": 0.02},
+             "contact": {"normal": {"stiffness": 1e4}, "shear": {"friction": 10.0}}}
+    ends = []
+    for kern in ("numba", "numpy"):
+        kernels.use(kern)
+        model = Model.from_dict(scene)
+        model.run()
+        ends.append((model.state.position.copy(), model.contacts.shear_force.copy()))
+    assert np.array_equal(ends[0][0], ends[1][0])
+    assert ends[0][0][0, 1] == pytest.approx(5.0 + 50 * 1e-4 * 0.01, rel=1e-12)
+    assert np.array_equal(ends[0][1], ends[1][1])
+    assert ends[0][1][0] < 0.0          # the moved disc drags the other along
+
+
 @pytest.mark.parametrize("kern, threads", [("numba", 1), ("numba", 2), ("numpy", 1)])
 def test_a_frame_mostly_open_gives_its_products_on_its_closed_contacts_to_the_bit(kern, threads):
     """``Frame.products``: a long list (``COMPACT_FROM`` contacts or more) with at most a
