@@ -242,7 +242,8 @@ class Model:
               "initial_position": self._initial_position, "last_d": self._last_d,
               "time": self.time, "step": self.step_count, "work_of_loads": self.work_of_loads,
               "energy0": self._energy0, "energy_scale": self._energy_scale,
-              "unsettled_steps": self.unsettled_steps}
+              "unsettled_steps": self.unsettled_steps,
+              "last_stats": dict(vars(self.last_stats))}   # (the history row of a stop after a resume)
         if self.contact_stage is not None:
             sd["contacts"] = self.contact_stage.state_dict()
         if self.stepper is not None:
@@ -276,6 +277,8 @@ class Model:
         self.work_of_loads, self._energy0 = float(sd["work_of_loads"]), float(sd["energy0"])
         self._energy_scale = float(sd["energy_scale"])
         self.unsettled_steps = int(sd.get("unsettled_steps", 0))      # (older checkpoints lack it)
+        if "last_stats" in sd:                                         # (older checkpoints lack it)
+            self.last_stats = StepStats(**sd["last_stats"])
         if self.contact_stage is not None:
             self.contact_stage.load_state_dict(sd["contacts"], s.count)
         if self.stepper is not None:
@@ -297,6 +300,9 @@ class Model:
         for k in self._STATE_NUMBERS:
             if isinstance(sd[k], bool) or not isinstance(sd[k], (int, float, np.integer, np.floating)):
                 return f"{k} is {sd[k]!r}, not a number"
+        stats = sd.get("last_stats", {})
+        if not isinstance(stats, dict) or not set(stats) <= set(StepStats.__dataclass_fields__):
+            return f"last_stats is {stats!r}, not the counts of a step (StepStats)"
         unsettled = sd.get("unsettled_steps", 0)
         if isinstance(unsettled, bool) or not isinstance(unsettled, (int, np.integer)) or unsettled < 0:
             return f"unsettled_steps is {unsettled!r}, not a count"

@@ -22,6 +22,7 @@ from conftest import SCENES, run_cli
 from ddaframe.series import read_pvd
 
 ROCKFALL = SCENES / "rockfall_case2.yaml"
+COLLISION = SCENES / "two_disc_collision.yaml"
 N = 600
 ENV = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", NUMBA_NUM_THREADS="1")
 OUTPUTS = ("final_state.csv", "contacts.csv", "history.csv")
@@ -343,3 +344,18 @@ def test_a_resume_whose_scene_file_is_gone_names_the_scene(tmp_path, deleted):
     assert resumed.returncode == 2 and resumed.stderr.count("\n") == 1, resumed.stderr
     assert resumed.stderr.startswith("ddaframe: error: scene.yaml: ") and deleted in resumed.stderr
     assert "<dict>" not in resumed.stderr
+
+
+def test_a_checkpoint_keeps_the_counts_of_the_last_step(tmp_path):
+    """The last step's counts (contacts, iterations, health ratios) are the history row a
+    health stop writes for the last good state: a stop in the first step after a resume
+    wrote that row as zeros (a fresh model's counts), where the straight run had them."""
+    from ddaframe import Model, checkpoint
+    model = Model.from_yaml(COLLISION)
+    model.run(steps=37)
+    assert model.last_stats.closed == 1 and model.last_stats.contact_iterations >= 1
+    checkpoint.save(model, tmp_path)
+    fresh = Model.from_yaml(COLLISION)
+    meta, arrays = checkpoint.latest(tmp_path)
+    checkpoint.restore(fresh, meta, arrays)
+    assert vars(fresh.last_stats) == vars(model.last_stats)
