@@ -104,11 +104,33 @@ def save(model, directory: Path, probes=None, keep: int = 3, extra: dict | None 
     return directory / f"{stem}.json"
 
 
+#: what the metadata of a checkpoint holds, by type (``save``; ``extra`` adds the command's)
+META_FIELDS = {"format": int, "step": int, "time": float, "state": dict, "scene": dict,
+               "input_files": dict, "sha256": str}
+
+
+def _meta_problem(meta) -> str | None:
+    """Why ``meta`` is not a checkpoint's metadata, or None."""
+    if not isinstance(meta, dict):
+        return f"of type {type(meta).__name__}, not a mapping"
+    for key, kind in META_FIELDS.items():
+        value = meta.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float) if kind is float else kind):
+            return f"{key} is {value!r}"
+    steps = meta.get("steps_planned")
+    if steps is not None and (isinstance(steps, bool) or not isinstance(steps, int)):
+        return f"steps_planned is {steps!r}"
+    return None
+
+
 def latest(directory: Path):
-    """(metadata, arrays) of the newest complete checkpoint with a matching checksum, or None."""
+    """(metadata, arrays) of the newest complete checkpoint with a matching checksum and
+    whole metadata (``META_FIELDS``), or None."""
     for meta_path in sorted(directory.glob("step_*.json"), reverse=True):
         try:
             meta = json.loads(meta_path.read_text())
+            if _meta_problem(meta) is not None:
+                continue
             data = meta_path.with_suffix(".npz").read_bytes()
             if hashlib.sha256(data).hexdigest() != meta["sha256"] or meta.get("format") != FORMAT:
                 continue

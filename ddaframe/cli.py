@@ -149,10 +149,15 @@ def cmd_resume(args) -> int:
         raise_input(f"resume: no complete checkpoint in {out / 'checkpoints'}; allowed: the output "
                     f"directory of a run started with --checkpoint-every")
     meta, arrays = found
+    _check_same_run(out, meta)
     if args.checkpoint_every is None:         # go on checkpointing as the run did
         args.checkpoint_every = meta.get("checkpoint_every")
     if args.keep is None:
         args.keep = meta.get("keep")
+    if not isinstance(meta.get("scene_path"), str):
+        raise_input(f"resume: the newest checkpoint in {out / 'checkpoints'} (step {meta['step']}) was "
+                    f"not written by ddaframe run (it names no scene file); allowed: the output "
+                    f"directory of a run started with --checkpoint-every")
     scene_path = Path(meta["scene_path"])
     model = Model.from_dict(meta["scene"], source=scene_path)      # (errors name the scene file)
     model.steps_planned = meta["steps_planned"]
@@ -162,6 +167,31 @@ def cmd_resume(args) -> int:
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
     return _execute(model, out, args, scene_path, resumed=True, probes=probes)
+
+
+def _check_same_run(out: Path, meta: dict) -> None:
+    """An input error when the checkpoint is of another scene than the run in ``out`` (its
+    scene.resolved.json, written by a run stopped by a signal or a health check): a
+    checkpoint copied from another run resumed silently into this run's outputs. A warning
+    when it was written by another version of ddaframe: the resumed outputs are then not
+    guaranteed to be those of a run not interrupted."""
+    import json
+    from . import __version__
+    from .output import json_text
+    resolved = out / "scene.resolved.json"
+    if resolved.is_file():
+        try:
+            run_scene = json.loads(resolved.read_text())
+        except (OSError, ValueError):
+            run_scene = None
+        if run_scene is not None and run_scene != json.loads(json_text(meta["scene"])):
+            raise_input(f"resume: the newest checkpoint in {out / 'checkpoints'} (step {meta['step']}) is of "
+                        f"another scene than the run in {out} ({resolved.name}); allowed: the checkpoints "
+                        f"this run wrote")
+    if meta.get("ddaframe") != __version__:
+        print(f"ddaframe: warning: resume: the checkpoint was written by ddaframe {meta.get('ddaframe')}, "
+              f"this is {__version__}: the resumed outputs may differ from those of a run not "
+              f"interrupted", file=sys.stderr)
 
 
 def _check_run_args(args) -> None:

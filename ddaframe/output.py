@@ -155,10 +155,22 @@ def write_json(path: Path, data) -> None:
     Path(path).write_text(json_text(data) + "\n")
 
 
+def _whole_row_step(line: bytes, fields: int) -> int | None:
+    """The step of a whole history row (ended by its newline, the header's number of
+    fields, a step number first), or None: what a crash or a full disk leaves at the end
+    of the file (a torn row, zeros) is not a row."""
+    if not line.endswith(b"\n") or line.count(b",") != fields - 1:
+        return None
+    first = line.split(b",", 1)[0]
+    return int(first) if first.isdigit() else None
+
+
 def _truncate_history(path: Path, step: int) -> None:
-    """Keep the header and the rows up to ``step``."""
+    """Keep the header and the whole rows up to ``step`` (``_whole_row_step``)."""
     lines = path.read_bytes().splitlines(keepends=True)      # the csv rows end in \r\n
-    kept = lines[:1] + [ln for ln in lines[1:] if ln.strip() and int(ln.split(b",", 1)[0]) <= step]
+    fields = lines[0].count(b",") + 1 if lines else 0
+    steps = [_whole_row_step(ln, fields) for ln in lines[1:]]
+    kept = lines[:1] + [ln for ln, k in zip(lines[1:], steps) if k is not None and k <= step]
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_bytes(b"".join(kept))
     tmp.replace(path)

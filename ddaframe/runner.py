@@ -113,6 +113,9 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     with kernels.CompileTime() as compiling:     # (in the wall time, not in the time per step)
         try:
             if not resumed:
+                # the scene of the run from its start: a run killed before its end says
+                # what ran, and ``ddaframe resume`` refuses another run's checkpoint by it
+                output.write_json(out / "scene.resolved.json", model.scene.raw)
                 if history:
                     history.write(model)
                 if series:

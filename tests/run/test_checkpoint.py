@@ -359,3 +359,67 @@ def test_a_checkpoint_keeps_the_counts_of_the_last_step(tmp_path):
     meta, arrays = checkpoint.latest(tmp_path)
     checkpoint.restore(fresh, meta, arrays)
     assert vars(fresh.last_stats) == vars(model.last_stats)
+
+
+def _interrupted_collision(tmp_path: Path, name: str, *extra) -> tuple[Path, bytes]:
+    """A 40-step run of the two-disc collision with a checkpoint every 10 steps, made into
+    one killed after its step 25: no manifest, the checkpoints after step 20 gone, the
+    history cut after row 25. Also the history of the run not interrupted."""
+    out = tmp_path / name
+    proc = run_cli("run", COLLISION, "--out", out, "--steps", "40", "--checkpoint-every", "10",
+                   "--keep", "5", "--quiet", *extra)
+    assert proc.returncode == 0, proc.stderr
+    straight = (out / "history.csv").read_bytes()
+    (out / "manifest.json").unlink()
+    for step in (30, 40):
+        for suffix in (".json", ".npz"):
+            (out / "checkpoints" / f"step_{step:09d}{suffix}").unlink()
+    rows = straight.splitlines(keepends=True)
+    (out / "history.csv").write_bytes(b"".join(rows[:27]))      # the header, rows 0 to 25
+    return out, straight
+
+
+@pytest.mark.parametrize("tail", [b"2", b"\0" * 300], ids=["torn row", "zeros"])
+def test_a_resume_drops_a_torn_or_zeroed_end_of_the_history(tmp_path, tail):
+    """What a crash or a full disk leaves at the end of history.csv: a torn row (here
+    the "2" of row 26, which was read as row 2 and kept, glued to the next row) or a
+    block of zeros (a traceback). The resumed history is the straight run's."""
+    out, straight = _interrupted_collision(tmp_path, "out")
+    with open(out / "history.csv", "ab") as f:
+        f.write(tail)
+    proc = run_cli("resume", out, "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert (out / "history.csv").read_bytes() == straight
+
+
+def test_a_checkpoint_of_another_scene_is_not_resumed(tmp_path):
+    """The checkpoints of a run of another scene (a spring twice as stiff) copied into an
+    interrupted run's directory: one line naming the run's scene.resolved.json, exit 2,
+    nothing written (it resumed, and the history held the first run's rows, then the
+    other's)."""
+    out, _ = _interrupted_collision(tmp_path, "out")
+    other, _ = _interrupted_collision(tmp_path, "other", "--set", "contact.normal.stiffness=2e4")
+    for path in (other / "checkpoints").iterdir():
+        (out / "checkpoints" / path.name).write_bytes(path.read_bytes())
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    proc = run_cli("resume", out)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.count("\n") == 1 and "of another scene than the run in" in proc.stderr
+    assert "scene.resolved.json" in proc.stderr and "Traceback" not in proc.stderr
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+@pytest.mark.parametrize("broken", ["a list", "no scene"])
+def test_a_newest_checkpoint_whose_metadata_is_not_a_checkpoints_is_skipped(tmp_path, broken):
+    """Metadata that parses but is not a checkpoint's (a list; step 20's without its
+    scene, beside a copy of its arrays) is skipped for the checkpoint before, as a torn one
+    is (a TypeError or KeyError traceback)."""
+    out, straight = _interrupted_collision(tmp_path, "out")
+    folder = out / "checkpoints"
+    meta = json.loads((folder / "step_000000020.json").read_text())
+    meta.pop("scene")
+    (folder / "step_000000030.json").write_text("[1, 2]" if broken == "a list" else json.dumps(meta))
+    (folder / "step_000000030.npz").write_bytes((folder / "step_000000020.npz").read_bytes())
+    proc = run_cli("resume", out, "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert (out / "history.csv").read_bytes() == straight
