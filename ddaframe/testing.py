@@ -234,6 +234,12 @@ def check_term(cls: type[Term], seed: int = 0) -> None:
         assert err <= RTOL * _scale(f), f"{cls.name}: loads() differs from the F of blocks() (max {err:.3e})"
         net = f[:, 0:2] + f[:, 4:6]
         assert np.max(np.abs(net)) <= RTOL * _scale(f), f"{cls.name}: contact forces do not balance"
+        starts = term.start_loads(ctx, inputs)      # the start state's forces (a0)
+        assert np.shape(starts) == f.shape and np.all(np.isfinite(starts)), (
+            f"{cls.name}: start_loads() has shape {np.shape(starts)} or is not finite; allowed: a finite "
+            f"(m, 8) array, the forces on the two discs in the start state")
+        assert np.max(np.abs(starts[:, 0:2] + starts[:, 4:6]), initial=0.0) <= RTOL * _scale(starts), (
+            f"{cls.name}: the start forces (start_loads()) do not balance")
         t = np.zeros((n_e, m))
         t[:, [0, 4]] = 1.0
         t2 = np.zeros((n_e, m))

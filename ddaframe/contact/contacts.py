@@ -113,6 +113,17 @@ class Contacts:
             return d
         return np.concatenate([np.ascontiguousarray(d).reshape(-1), self.prescribed.reshape(-1)])
 
+    def frame_rates(self, x: np.ndarray, dt: float | None = None) -> np.ndarray:
+        """(m, 2) (E . x, G . x) of every contact of the discs' (n, 4) rates or
+        accelerations x: the relative normal and shear rate of its two sides, a wall side
+        moving at its step's mean velocity (its prescribed increment / ``dt``) or, with
+        ``dt`` None, at rest (a wall's acceleration is not known: 0)."""
+        x = np.ascontiguousarray(x).reshape(-1)
+        if self.prescribed is not None:
+            walls = self.prescribed.reshape(-1)
+            x = np.concatenate([x, walls / dt if dt is not None else np.zeros_like(walls)])
+        return kernels.active().frame_displacements(self.topology, self.geometry, x)
+
     def forget_increments(self) -> None:
         """Drop the kept local increments (after commit; they are not needed again)."""
         self._local_cache = self._frame_cache = (None, None)

@@ -172,7 +172,7 @@ class ContactStage:
             local = np.zeros((self.current.count, 8))
             for law, inputs in zip(self.laws, self._given):
                 if not law.acts_open:
-                    local += law.loads(ctx, inputs)
+                    local += law.start_loads(ctx, inputs)
             self._start = (self.inputs.normal.closed.copy(), local)
         else:
             self._start = None
@@ -343,7 +343,7 @@ class ContactStage:
             if contacts.conserving:     # the physical force of the start state (§5.8)
                 local = np.einsum("mai,ma->mi", contacts.geometry.U, law.start_frame_force(ctx, inputs))
             else:
-                local = law.loads(ctx, inputs)
+                local = law.start_loads(ctx, inputs)
             add_vector(out, contacts.pairs, local)
         if out is not f:
             f += out[:f.shape[0]]          # the walls' reactions are not forces on discs
@@ -356,16 +356,9 @@ class ContactStage:
         contacts = ctx.contacts
         if contacts is None or not contacts.count:
             return ContactEvents.none()
-        topo, geom, dt = contacts.topology, contacts.geometry, ctx.dt
-        walls = None if contacts.prescribed is None else contacts.prescribed.reshape(-1) / dt
-
-        def frame(x, wall):
-            x = np.ascontiguousarray(x).reshape(-1)
-            if walls is not None:
-                x = np.concatenate([x, walls if wall else np.zeros_like(walls)])
-            return kernels.active().frame_displacements(topo, geom, x)
-
-        motion = FrameMotion(frame, rate0, accel0, rate1)
+        dt = ctx.dt
+        motion = FrameMotion(lambda x, wall: contacts.frame_rates(x, dt if wall else None),
+                             rate0, accel0, rate1)
         return ContactEvents.merged(law.events(ctx, self._start_fields, motion, dt, inputs)
                                     for law, inputs in zip(self.laws, self._given))
 

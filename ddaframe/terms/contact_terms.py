@@ -265,6 +265,14 @@ class ContactLaw(Term):
         _, f = self.frame_blocks(ctx, inputs)
         return np.einsum("mai,ma->mi", ctx.contacts.geometry.U, f)
 
+    def start_loads(self, ctx, inputs: LawInputs = LawInputs()) -> np.ndarray:
+        """(m, 8) the law's force on the discs in the start state of the step, from which
+        the start acceleration a0 is formed (``Model._forces``; the ``conserving``
+        integrator asks ``start_frame_force`` instead). By default ``loads``, the F at
+        D = 0; a law whose F holds terms of its integrator (a dashpot on the end velocity
+        of the Newmark relations holds V0 and a0 in it) gives its start force here."""
+        return self.loads(ctx, inputs)
+
     def energy(self, ctx, d: np.ndarray, inputs: LawInputs = LawInputs()) -> np.ndarray:
         raise NotImplementedError
 

@@ -62,8 +62,8 @@ def test_harness_passes_on_200_seeds(own_registry):
 
 
 def test_harness_fails_on_the_sign_flipped_dashpot(tmp_path, own_registry):
-    path, name = broken_copy(tmp_path, "cf[:, 0, 0] = self.dashpot_rate(ctx, inputs.normal)",
-                             "cf[:, 0, 0] = -self.dashpot_rate(ctx, inputs.normal)", "flipped")
+    path, name = broken_copy(tmp_path, "cf[:, 0, 0], f[:, 0] = rate, force",
+                             "cf[:, 0, 0], f[:, 0] = -rate, force", "flipped")
     load_plugin(path)
     with pytest.raises(AssertionError, match=re.escape(f"{name}: Pi(D) != Pi(0) - F.D + 1/2 D.K.D")):
         check_term(get_term(name), 0)
@@ -71,20 +71,27 @@ def test_harness_fails_on_the_sign_flipped_dashpot(tmp_path, own_registry):
 
 # ============================================================ collisions: closed forms
 
-#: C in |relative error| <= 1.5 C dt, per (case, integrator, quantity): the largest
-#: |error| / dt (1/s) of the measured dt-convergence study (dt = 4e-4, 2e-4, 1e-4, 5e-5,
-#: 2.5e-5 s; ``python plugins/viscous_damping/closed_forms.py --all``). Both integrators
-#: are first order here (the dashpot's force jumps when the contact opens at the end of a
-#: step; fitted orders 0.92 to 1.51), and where in a step the contact opens makes the
-#: error of one dt scatter about C dt, hence the margin of 1.5. The rigid discs' strain
-#: moves their closed form by at most 4e-7 relative (closed_forms.RIGID_YOUNG), below a
-#: hundredth of every error measured.
+#: C in |relative error| <= 1.5 C dt^p, per (case, integrator, quantity): the largest
+#: |error| / dt^p of the measured dt-convergence study (dt = 4e-4, 2e-4, 1e-4, 5e-5,
+#: 2.5e-5 s; ``python plugins/viscous_damping/closed_forms.py --all``), p = 1 but for the
+#: ``trapezoidal`` contact duration of the rigid discs, p = 2 (``SECOND_ORDER``). The
+#: restitution and the energy balance are first order under both integrators (the
+#: dashpot's force jumps when the contact opens at the end of a step; fitted orders 0.78
+#: to 1.38), and where in a step the contact opens makes the error of one dt scatter about
+#: C dt, hence the margin of 1.5. ``shi``'s contact duration is first order (its scheme);
+#: ``trapezoidal``'s is second order for rigid discs (the dashpot on the Newmark end
+#: velocity; fitted 1.94 to 2.00) and first order for the example's elastic ones (1.24:
+#: their strain mode takes part in the opening). The rigid discs' strain moves their
+#: closed form by at most 4e-7 relative (closed_forms.RIGID_YOUNG), below a hundredth of
+#: every error measured but the second-order durations' at the smallest dt (9e-7 > 4e-7:
+#: that row is bounded by its C dt^2 plus 4e-7).
 MEASURED_C = {      # (restitution, contact_duration, energy_balance), rounded up
-    "rigid e=0.3": {"shi": (72.9, 11.8, 14.4), "trapezoidal": (38.0, 17.3, 7.53)},
-    "rigid e=0.5": {"shi": (80.2, 6.83, 53.3), "trapezoidal": (40.0, 11.6, 26.9)},
-    "rigid e=0.9": {"shi": (87.3, 1.50, 742.0), "trapezoidal": (5.21, 1.86, 44.5)},
-    "elastic e=0.5": {"shi": (76.7, 2.08, 151.0), "trapezoidal": (26.3, 5.63, 30.8)},
+    "rigid e=0.3": {"shi": (72.9, 11.8, 14.4), "trapezoidal": (52.5, 1276.0, 10.4)},
+    "rigid e=0.5": {"shi": (80.2, 6.83, 53.3), "trapezoidal": (28.0, 1453.0, 18.7)},
+    "rigid e=0.9": {"shi": (87.3, 1.50, 742.0), "trapezoidal": (5.63, 1314.0, 48.0)},
+    "elastic e=0.5": {"shi": (76.7, 2.08, 151.0), "trapezoidal": (35.8, 1.14, 37.1)},
 }
+SECOND_ORDER = {(case, "trapezoidal", "contact_duration") for case in MEASURED_C if case.startswith("rigid")}
 
 
 @pytest.fixture(scope="module")
@@ -101,15 +108,67 @@ def test_the_closed_forms_of_the_example_are_its_references():
         assert cf.elastic_collision(e, young=cf.RIGID_YOUNG) == pytest.approx(cf.rigid_collision(e), rel=4e-7)
 
 
-def test_collisions_converge_to_their_closed_forms_at_first_order(study_rows):
+def test_collisions_converge_to_their_closed_forms_at_their_order(study_rows):
     assert len(study_rows) == 4 * 2 * 3
     for row in study_rows:
         c = MEASURED_C[row["case"]][row["integrator"]][cf.QUANTITIES.index(row["quantity"])]
         label = (row["case"], row["integrator"], row["quantity"])
+        second = label in SECOND_ORDER
         for dt, error in row["errors"].items():
-            assert abs(error) <= 1.5 * c * dt, (label, dt, error)
-        # first order: the fitted slope of log |error| over the five dt (measured 0.92 to 1.51)
-        assert 0.5 <= row["order"] <= 2.0, (label, row["order"])
+            assert abs(error) <= 1.5 * c * dt ** (2 if second else 1) + (4e-7 if second else 0.0), (label, dt, error)
+        # the fitted slope of log |error| over the five dt (measured 0.78 to 1.38; 1.94 to 2.00)
+        low, high = (1.9, 2.1) if second else (0.5, 2.0)
+        assert low <= row["order"] <= high, (label, row["order"])
+
+
+def _settling(dt: float, integrator: str) -> float:
+    """x(T) / its closed form - 1 of a rigid disc released at rest touching a floor under
+    gravity with the dashpot (e = 0.5): a contact that never opens (zeta = 0.2155, the
+    overshoot stays below the static overlap), m x'' + c x' + kp x = m g, x(0) = x'(0) = 0,
+    x = x_eq (1 - e^(-zeta w t) (cos wd t + zeta / sqrt(1 - zeta^2) sin wd t)) at T = 0.05 s."""
+    r, rho, kp, g, e, end = 0.5, 2.0, 1.0e4, 10.0, 0.5, 0.05
+    m = rho * math.pi * r * r
+    zeta = cf.damping_ratio(e)
+    w = math.sqrt(kp / m)
+    wd = w * math.sqrt(1.0 - zeta**2)
+    exact = m * g / kp * (1 - math.exp(-zeta * w * end) * (math.cos(wd * end) + zeta / math.sqrt(1 - zeta**2)
+                                                            * math.sin(wd * end)))
+    data = {"plugins": [str(PLUGIN_FILE)], "time": {"dt": dt, "steps": int(round(end / dt))},
+            "integrator": integrator, "gravity": [0.0, -g],
+            "materials": {"disc": {"density": rho, "young": 1e6, "poisson": 0.3, "rigid": True}},
+            "discs": [{"center": [0.0, r], "radius": r, "material": "disc"}],
+            "walls": [{"name": "floor", "points": [[-5.0, 0.0], [5.0, 0.0]], "material": "disc"}],
+            "contact": {"normal": {"stiffness": kp},
+                        "damping": {"law": NAME, "parameters": {"restitution": e}}}}
+    with registry.isolated():
+        model = Model.from_dict(data)
+        model.run()
+    return (r - float(model.state.position[0, 1])) / exact - 1.0
+
+
+#: |error| <= 1.5 C dt^2 with C the largest |error| / dt^2 measured at dt = 4e-4 to 5e-5
+#: (orders 1.99 to 2.02), rounded up
+SETTLING_C = {"trapezoidal": 621.0, "generalized_alpha": 3629.0, "central_difference": 541.0}
+
+
+@pytest.mark.parametrize("integrator", sorted(SETTLING_C))
+def test_a_lasting_damped_contact_is_second_order_under_the_second_order_schemes(integrator):
+    """The dashpot takes the approach speed at the time the scheme balances its forces, the
+    end velocity of its Newmark relations: on the step's mean speed it lagged by dt / 2 and
+    a contact that never opens was first order under every scheme (trapezoidal: -3.4e-3,
+    -1.7e-3, -8.7e-4 at dt 4e-4, 2e-4, 1e-4)."""
+    errors = [_settling(dt, integrator) for dt in (2e-4, 1e-4, 5e-5)]
+    for dt, error in zip((2e-4, 1e-4, 5e-5), errors):
+        assert abs(error) <= 1.5 * SETTLING_C[integrator] * dt**2, (dt, error)
+    for coarse, fine in zip(errors, errors[1:]):
+        assert math.log2(abs(coarse / fine)) >= 1.9, errors
+
+
+def test_a_lasting_damped_contact_under_shi_is_first_order_as_its_scheme():
+    """``shi`` keeps the paper's form (the mean speed, eq. 20) and its own first order."""
+    errors = [_settling(dt, "shi") for dt in (2e-4, 1e-4, 5e-5)]
+    for coarse, fine in zip(errors, errors[1:]):
+        assert 0.9 <= math.log2(abs(coarse / fine)) <= 1.1, errors
 
 
 def test_trapezoidal_rigid_restitution_within_one_step_of_dashpot_impulse(study_rows):
@@ -144,7 +203,7 @@ def test_the_guide_prints_this_table(study_rows):
 def test_a_wrong_dashpot_coefficient_fails_the_rigid_restitution(tmp_path, own_registry):
     # the factor 2 of c = 2 zeta sqrt(kn m*) dropped: half the damping, a restitution
     # near 0.7 instead of 0.5, far outside the first-order bound of the test above
-    path, name = broken_copy(tmp_path, "c = 2.0 * zeta * np.sqrt(", "c = zeta * np.sqrt(", "half")
+    path, name = broken_copy(tmp_path, "2.0 * zeta * np.sqrt(km)", "zeta * np.sqrt(km)", "half")
     data = cf.scene(0.5, cf.RIGID_YOUNG, 5e-5)
     data["plugins"], data["contact"]["damping"]["law"] = [path], name
     error = cf.measure(data)["restitution"] / 0.5 - 1
@@ -192,8 +251,8 @@ def test_friction_sees_spring_and_dashpot():
 
 
 def test_a_pass_on_that_forgets_the_dashpot_fails_the_friction_test(tmp_path, own_registry):
-    path, name = broken_copy(tmp_path, "tangent = normal.tangent + self.dashpot_rate(ctx, normal)",
-                             "tangent = normal.tangent", "forgetful")
+    path, name = broken_copy(tmp_path, "normal, tangent=normal.tangent + rate, force0=normal.force0 - force))",
+                             "normal))", "forgetful")
     load_plugin(path)
     for seed in range(20):              # the harness does not see it ...
         check_term(get_term(name), seed)
@@ -233,3 +292,21 @@ def test_study_treats_the_damping_law_as_dissipative(own_registry):
     from ddaframe.scene.build import build_scene
     data = yaml.safe_load((PLUGIN_DIR / "example.yaml").read_text())
     assert not conservative(build_scene(data, source=PLUGIN_DIR / "example.yaml"))
+
+
+def test_the_start_acceleration_holds_the_dashpots_start_force(own_registry):
+    """The step's F holds the scheme's V0 and a0 terms, not the dashpot's force in the start
+    state; ``start_loads`` gives -c E.V0. The example's discs overlapping by 1e-4 m (closed
+    from the start) and approaching at 1 m/s: the start acceleration along x is
+    -(kp dn + c v0) / m on the left disc and the opposite on the right one (with the F of
+    the step's system in its place, the dashpot's share would have had the wrong sign under
+    trapezoidal: (1 - gamma / beta) E.V0 = -E.V0)."""
+    data = cf.scene(0.5, cf.RIGID_YOUNG, 1e-4, "trapezoidal")
+    data["plugins"] = [str(PLUGIN_FILE)]
+    overlap = 1e-4
+    data["discs"][1]["center"][0] -= overlap
+    model = Model.from_dict(data)
+    c = 2 * cf.damping_ratio(0.5) * math.sqrt(cf.KP * cf.mass() / 2)
+    push = (cf.KP * overlap + c * cf.V0) / cf.mass()
+    assert model.state.accel[:, 0] == pytest.approx([-push, push], rel=1e-9)
+    assert np.abs(model.state.accel[:, 1:3]).max() == 0.0

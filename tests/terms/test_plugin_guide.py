@@ -100,8 +100,8 @@ def test_harness_snippet_passes_and_fails_on_a_broken_copy(tmp_path, own_registr
 
     # the guide's failure: the dashpot's sign flipped in frame_blocks (K != d2Pi/dD2)
     source = (tmp_path / MODULE).read_text()
-    good = "cf[:, 0, 0] = self.dashpot_rate(ctx, inputs.normal)"
-    bad = "cf[:, 0, 0] = -self.dashpot_rate(ctx, inputs.normal)"
+    good = "cf[:, 0, 0], f[:, 0] = rate, force"
+    bad = "cf[:, 0, 0], f[:, 0] = -rate, force"
     assert f"`{bad}`" in GUIDE.read_text(encoding="utf-8")      # the change the guide names
     assert source.count(good) == 1
     broken = tmp_path / "broken_law.py"

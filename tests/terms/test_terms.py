@@ -219,6 +219,18 @@ def test_the_harness_catches_each_broken_property(case, k0, f0, loads, flags, me
     check_term(fine, 1)
 
 
+def test_the_harness_catches_unbalanced_start_forces():
+    """``start_loads`` (a law's force in the start state, from which a0 is formed; by
+    default its F) must be an (m, 8) pair of opposite forces: a law whose start force
+    pushes one disc only is named."""
+    def one_sided(self, ctx, inputs):
+        return np.broadcast_to(_unit((0, 1.0)), (ctx.contacts.count, 8)).copy()
+
+    law = _quadratic_law("one_sided_start_for_test", np.zeros((8, 8)), np.zeros(8), start_loads=one_sided)
+    with pytest.raises(AssertionError, match=r"start forces \(start_loads\(\)\) do not balance"):
+        check_term(law, 1)
+
+
 class _Tie(Term):
     """Each disc's centre tied to the origin by a spring k.
     Pi = k/2 (|x + D_xy|^2 - |x|^2), K = k on (u, v), F = -k x; stored: k/2 |x|^2."""
