@@ -154,6 +154,14 @@ def cmd_resume(args) -> int:
         args.checkpoint_every = meta.get("checkpoint_every")
     if args.keep is None:
         args.keep = meta.get("keep")
+    logged = meta.get("log_json")
+    if args.log_json is None and isinstance(logged, str):      # go on writing the run's log
+        args.log_json = logged
+        if args.log_every is None:
+            args.log_every = meta.get("log_every")
+    if args.log_json is not None and isinstance(logged, str) and Path(args.log_json).resolve() == Path(logged):
+        from .progress import truncate_log
+        truncate_log(Path(logged), meta["step"])      # its lines after the checkpoint are redone
     if not isinstance(meta.get("scene_path"), str):
         raise_input(f"resume: the newest checkpoint in {out / 'checkpoints'} (step {meta['step']}) was "
                     f"not written by ddaframe run (it names no scene file); allowed: the output "

@@ -91,7 +91,10 @@ def run_to_directory(model, out: Path, *, scene_path: Path, probes=None, resumed
     stop = signalled = None
 
     def save_checkpoint(m):
+        log = getattr(progress, "log_path", None)       # (a resume goes on writing it)
         checkpoint.save(m, checkpoints, probes, keep=keep, extra={"scene_path": str(scene_path),
+                                                                  "log_json": None if log is None else str(Path(log).resolve()),
+                                                                  "log_every": None if log is None else progress.every,
                                                                   "checkpoint_every": checkpoint_every, "keep": keep})
 
     def after_step(m):

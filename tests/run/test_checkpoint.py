@@ -423,3 +423,22 @@ def test_a_newest_checkpoint_whose_metadata_is_not_a_checkpoints_is_skipped(tmp_
     proc = run_cli("resume", out, "--quiet")
     assert proc.returncode == 0, proc.stderr
     assert (out / "history.csv").read_bytes() == straight
+
+
+def test_a_resume_goes_on_writing_the_runs_log_and_lists_it(tmp_path):
+    """The run's --log-json file: a resume goes on writing it without being told (it
+    stopped logging), from the checkpoint's step (the lines a kill left after it are
+    redone, not doubled), and its manifest lists it, so --overwrite removes it (it was
+    left behind to mix with the next run's)."""
+    log = tmp_path / "out" / "log.jsonl"
+    out, _ = _interrupted_collision(tmp_path, "out", "--log-json", log, "--log-every", "5")
+    proc = run_cli("resume", out, "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    lines = [json.loads(x) for x in log.read_text().splitlines()]
+    reports = [x["step"] for x in lines if x["event"] == "report"]
+    assert reports == [5, 10, 15, 20, 25, 30, 35, 40]
+    assert [x["event"] for x in lines].count("start") == 2 and lines[-1]["event"] == "end"
+    assert "log.jsonl" in json.loads((out / "manifest.json").read_text())["files"]
+    again = run_cli("run", COLLISION, "--out", out, "--steps", "10", "--quiet", "--overwrite")
+    assert again.returncode == 0, again.stderr
+    assert not log.exists()

@@ -472,7 +472,8 @@ def test_a_sines_start_is_a_stop():
 
 def test_a_tolerance_not_met_at_dt_min_is_warned_about(tmp_path):
     """Every step accepted at dt_min above the tolerance: the run says so (it exited 0
-    with only summary.json's ``stepping.at_dt_min`` to tell)."""
+    with only summary.json's ``stepping.at_dt_min`` to tell), at its end with the count and
+    when the first such step is taken (``progress.Progress``)."""
     import yaml
     scene = tmp_path / "scene.yaml"
     scene.write_text(yaml.safe_dump(_impact({"dt": 1e-3, "end": 0.05, "tolerance": 1e-9, "dt_min": 5e-4},
@@ -480,7 +481,8 @@ def test_a_tolerance_not_met_at_dt_min_is_warned_about(tmp_path):
     proc = run_cli("run", scene, "--out", tmp_path / "out", "--quiet")
     assert proc.returncode == 0
     warning = [line for line in proc.stderr.splitlines() if "time.tolerance" in line]
-    assert len(warning) == 1 and "steps were accepted at time.dt_min = 0.0005 s" in warning[0]
+    assert len(warning) == 2 and "steps were accepted at time.dt_min = 0.0005 s" in warning[1]
+    assert "step 1 (t = 0.0005 s) was accepted at time.dt_min = 0.0005 s" in warning[0]
 
 
 def test_only_the_outputs_written_bound_the_steps_and_an_every_step_series_is_warned_about():
