@@ -116,6 +116,7 @@ def cmd_run(args) -> int:
     _check_run_args(args)
     out = Path(args.out)
     _check_output_dir("--out", out)
+    _check_log_is_not_an_input(args, model, Path(args.scene), out)
     if out.is_dir() and any(out.iterdir()) and not args.overwrite:
         raise_input(f"--out: {out} exists and is not empty; allowed: a new or empty directory, "
                     f"or --overwrite to write over its outputs")
@@ -175,6 +176,22 @@ def cmd_resume(args) -> int:
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
     return _execute(model, out, args, scene_path, resumed=True, probes=probes)
+
+
+def _check_log_is_not_an_input(args, model, scene: Path, out: Path) -> None:
+    """An input error when the --log-json file, which a run replaces, is the scene or a
+    file it reads (it was deleted and written over with the log), or another existing file
+    outside the output directory without --overwrite."""
+    if args.log_json is None:
+        return
+    log = Path(args.log_json).resolve()
+    inputs = {scene.resolve(), *(Path(f).resolve() for f in model.scene.input_files)}
+    if log in inputs:
+        raise_input(f"--log-json: {args.log_json} is a file the scene reads (the run would write its "
+                    f"log over it); allowed: another file")
+    if log.is_file() and not args.overwrite and not log.is_relative_to(out.resolve()):
+        raise_input(f"--log-json: {args.log_json} exists; allowed: a new file, or --overwrite to "
+                    f"replace it")
 
 
 def _check_same_run(out: Path, meta: dict) -> None:

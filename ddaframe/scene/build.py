@@ -95,13 +95,26 @@ def _in_data(data, path: tuple) -> bool:
     return True
 
 
-def _plain(value: Any) -> Any:
+class _Cycle(Exception):
+    """A mapping or list of the scene that contains itself, at ``path``."""
+
+    def __init__(self, path: tuple):
+        super().__init__(path)
+        self.path = path
+
+
+def _plain(value: Any, path: tuple = (), within: frozenset = frozenset()) -> Any:
     """``value`` with numpy's numbers and arrays as Python's (a scene built in Python from
-    numpy values: np.int64 steps, an array centre), through mappings and lists."""
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+    numpy values: np.int64 steps, an array centre), through mappings and lists. A mapping
+    or list that contains itself (a YAML alias inside its own anchor, ``probes: &p [*p]``,
+    or a dict put into itself) raises ``_Cycle`` at its path (it was a RecursionError)."""
+    if isinstance(value, (dict, list, tuple)):
+        if id(value) in within:
+            raise _Cycle(path)
+        within = within | {id(value)}
+        if isinstance(value, dict):
+            return {k: _plain(v, path + (k,), within) for k, v in value.items()}
+        return [_plain(v, path + (i,), within) for i, v in enumerate(value)]
     if isinstance(value, np.ndarray):
         return value.tolist()
     if isinstance(value, np.generic):
@@ -117,7 +130,12 @@ def build_scene(data: dict, source: Path | None = None, lines: LineMap | None = 
     ``load_yaml``) adds line numbers to error messages.
     """
     source = Path(source) if source is not None else None
-    data = _plain(data)
+    try:
+        data = _plain(data)
+    except _Cycle as cycle:
+        raise Reporter(source, lines or {}, data).error(
+            cycle.path, "the value contains itself (an alias inside its own anchor, or a mapping "
+            "or list put into itself)", "a cycle", "a value that does not contain itself") from None
     report = Reporter(source, lines or {}, data)
     if not isinstance(data, dict):
         raise report.error((), "the top level must be a mapping of scene keys", data,

@@ -151,6 +151,25 @@ def test_log_json_may_go_into_the_output_directory(tmp_path, capsys):
     assert "logs/run.jsonl" in json.loads((out / "manifest.json").read_text())["files"]
 
 
+def test_a_log_json_that_is_an_input_or_an_existing_file_is_refused(tmp_path, capsys):
+    """The --log-json file is replaced by the run: given the scene itself, the scene was
+    deleted and written over with the log (exit 0); another existing file outside the
+    output directory needs --overwrite. One line each, exit 2, nothing written."""
+    scene = tmp_path / "scene.yaml"
+    scene.write_bytes(COLLISION.read_bytes())
+    notes = tmp_path / "notes.txt"
+    notes.write_text("mine\n")
+    for log, expected in ((scene, "is a file the scene reads"), (notes, "exists; allowed: a new file, or --overwrite")):
+        code, out_text, err = run(capsys, "run", scene, "--out", tmp_path / "out", "--quiet", "--log-json", log)
+        assert code == 2 and expected in err and err.count("\n") == 1, err
+        assert not (tmp_path / "out").exists()
+    assert scene.read_bytes() == COLLISION.read_bytes() and notes.read_text() == "mine\n"
+    code, _, err = run(capsys, "run", scene, "--out", tmp_path / "out", "--quiet", "--steps", "5",
+                       "--log-json", notes, "--overwrite")
+    assert code == 0, err
+    assert notes.read_text().startswith('{"event": "start"')
+
+
 def test_bad_log_json_is_an_input_error(tmp_path, capsys):
     code, _, err = run(capsys, "run", COLLISION, "--out", tmp_path / "out", "--quiet",
                        "--log-json", tmp_path / "missing" / "log.jsonl")

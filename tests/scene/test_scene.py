@@ -974,3 +974,25 @@ def test_a_scene_of_numpy_values_builds():
              "discs": [{"center": np.array([0.0, 1.0]), "radius": np.float32(0.5), "material": "m"}]}
     m = Model.from_dict(scene)
     assert m.scene.steps == 10 and m.state.position.tolist() == [[0.0, 1.0]] and m.state.radius[0] == 0.5
+
+
+def test_a_value_that_contains_itself_is_one_line_naming_it(tmp_path):
+    """A YAML alias inside its own anchor (``probes: &p [*p]``) or a dict put into itself
+    gave a RecursionError traceback; it is now a one-line SceneError at its path. The same
+    anchor used twice, side by side, is no cycle and builds."""
+    from conftest import SMALL_SCENE_YAML, run_cli, small_scene
+    scene = tmp_path / "cyclic.yaml"
+    scene.write_text(SMALL_SCENE_YAML + "probes: &p [*p]\n")
+    proc = run_cli("check", scene)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+    assert "cyclic.yaml: probes[0] (line 9): the value contains itself" in proc.stderr
+    data = small_scene()
+    data["materials"]["rock"]["self"] = data["materials"]["rock"]
+    with pytest.raises(SceneError, match=r"^materials\.rock\.self: the value contains itself"):
+        build_scene(data)
+    shared = tmp_path / "shared.yaml"
+    shared.write_text(SMALL_SCENE_YAML.replace("material: rock, velocity: [1.0, 0.0]}",
+                                               "material: rock, velocity: &v [1.0, 0.0]}")
+                      .replace("{center: [1.0, 0.0], radius: 0.5, material: rock}",
+                               "{center: [1.0, 0.0], radius: 0.5, material: rock, velocity: *v}"))
+    assert run_cli("check", shared).returncode == 0
