@@ -210,11 +210,14 @@ def folder_problem(out: Path) -> str | None:
     written), or None: it is a file, or the nearest of it and its parents that exists is a
     file or a directory no file can be made in."""
     out = Path(out)
-    if out.exists() and not out.is_dir():
-        return f"{out} exists and is not a directory"
-    base = out
-    while not base.exists() and base != base.parent:
-        base = base.parent
+    try:
+        if out.exists() and not out.is_dir():
+            return f"{out} exists and is not a directory"
+        base = out
+        while not base.exists() and base != base.parent:
+            base = base.parent
+    except OSError as exc:      # a name the file system refuses (longer than it allows)
+        return f"{out} cannot be used ({exc.strerror or exc})"
     if not base.is_dir():
         return f"{out} cannot be made: {base} is a file, not a directory"
     return writable_problem(base) if base != out else None

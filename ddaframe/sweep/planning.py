@@ -335,6 +335,11 @@ def _makes_lines(path: str, runs: list[Run]) -> bool:
 
 
 def _check_out(out: Path) -> None:
+    try:
+        out.exists()
+    except OSError as exc:          # a name the file system refuses (longer than it allows)
+        raise SceneError(f"--out: {out} cannot be used ({exc.strerror or exc}); allowed: a new or "
+                         f"empty directory, or the output directory of an earlier run of the sweep") from None
     if out.exists() and not out.is_dir():
         raise SceneError(f"--out: {out} exists and is not a directory; allowed: a new or empty "
                          f"directory, or the output directory of an earlier run of the sweep")

@@ -10,8 +10,11 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import SceneError
 
-_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._=,+-]*$")
-_NAME_ALLOWED = "letters, digits and . _ = , + - (starting with a letter or digit)"
+#: a run name is a folder name (``runs/NN_<name>``): file systems allow 255 bytes
+NAME_LENGTH = 200
+_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._=,+-]{0,%d}$" % (NAME_LENGTH - 1))
+_NAME_ALLOWED = (f"letters, digits and . _ = , + - (starting with a letter or digit), at most "
+                 f"{NAME_LENGTH} characters")
 
 
 class _Strict(BaseModel):

@@ -765,7 +765,8 @@ SWEEP = REPO / "ddaframe" / "sweeps" / "collision_stiffness.yaml"
 
 
 @pytest.mark.parametrize("case", ["run below a file", "log below a file", "run in /proc", "log in /proc",
-                                  "sweep below a file", "pack in /proc"])
+                                  "sweep below a file", "pack in /proc", "run name too long",
+                                  "sweep name too long"])
 def test_an_output_path_that_cannot_be_written_is_one_line_and_nothing_is_written(case, tmp_path):
     """Output paths that the file system refuses: below a regular file, or in /proc (a
     directory no file can be made in, even by root; a Linux machine, as CI's). Each is
@@ -781,7 +782,22 @@ def test_an_output_path_that_cannot_be_written_is_one_line_and_nothing_is_writte
             "log in /proc": ("run", scene, "--out", out, "--log-json", "/proc/ddaframe-log.jsonl"),
             "sweep below a file": ("sweep", SWEEP, "--out", tmp_path / "afile" / "sub"),
             "pack in /proc": ("pack", REPO / "ddaframe" / "scenes" / "two_disc_collision.yaml",
-                              "--out", "/proc/ddaframe-deposit.csv")}[case]
+                              "--out", "/proc/ddaframe-deposit.csv"),
+            # a folder name longer than the file system's 255 bytes (OSError tracebacks)
+            "run name too long": ("run", scene, "--out", tmp_path / ("a" * 300)),
+            "sweep name too long": ("sweep", SWEEP, "--out", tmp_path / ("a" * 300))}[case]
     proc = run_cli(*args, "--quiet")
     assert_one_line_error(proc, "--out" if "log" not in case else "--log-json")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]      # nothing written
+
+
+def test_a_sweep_run_name_too_long_for_a_folder_is_refused_before_anything_is_written(tmp_path):
+    """A run's folder is runs/NN_<name>: a 300-character name passed, every run failed on
+    'File name too long' and the sweep wrote its tables and figure (exit 3)."""
+    sweep_file = tmp_path / "sweep.yaml"
+    sweep_file.write_text(f"base: {SCENES / 'two_disc_collision.yaml'}\nruns:\n  - name: {'a' * 300}\n"
+                          f"    set: {{time.steps: 5}}\n")
+    proc = run_cli("sweep", sweep_file, "--out", tmp_path / "out", "--workers", "1")
+    assert_one_line_error(proc, "runs[0].name", "at most 200 characters")
+    assert not (tmp_path / "out").exists()
+
