@@ -110,8 +110,10 @@ def cmd_run(args) -> int:
     assignments = [_assignment(a) for a in args.set or []]
     model = _load(args.scene, assignments)   # everything is validated before anything is written
     if args.steps is not None:
-        if args.steps < 0:
-            raise_input(f"--steps: {args.steps} is not allowed; allowed: a whole number >= 0")
+        from .scene.schema import MAX_COUNT
+        if not 0 <= args.steps <= MAX_COUNT:
+            raise_input(f"--steps: {args.steps} is not allowed; allowed: a whole number >= 0 and <= {MAX_COUNT:.0e} "
+                        f"(as time.steps)")
         model.steps_planned = args.steps
     _check_run_args(args)
     out = Path(args.out)

@@ -100,8 +100,10 @@ def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
 
 
 def _count(name: str, value) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise SceneError(f"{name}: must be a whole number >= 0; got {value!r}")
+    """A count of steps: a whole number from 0 to the scene's ``time.steps`` bound."""
+    from .scene.schema import MAX_COUNT
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= MAX_COUNT:
+        raise SceneError(f"{name}: must be a whole number >= 0 and <= {MAX_COUNT:.0e}; got {value!r}")
     return int(value)
 
 

@@ -224,6 +224,7 @@ BAD_ARGUMENTS = {
     "run-without-out": ["run", "SCENE"],
     "steps-not-an-integer": ["run", "SCENE", "--out", "OUT", "--steps", "three"],
     "steps-negative": ["run", "SCENE", "--out", "OUT", "--steps", "-1"],
+    "steps-beyond-time-steps-bound": ["run", "SCENE", "--out", "OUT", "--steps", "99999999999999999999999"],
     "missing-scene-file": ["check", "does_not_exist.yaml"],
     "out-is-a-file": ["run", "SCENE", "--out", "A_FILE"],
     "keep-0": ["run", "SCENE", "--out", "OUT", "--checkpoint-every", "2", "--keep", "0"],
@@ -235,7 +236,7 @@ BAD_ARGUMENTS = {
                            "--plots", "A_FILE/figs"],
 }
 #: of these, the line also says what is allowed (the others are argparse's usage lines)
-SAYS_ALLOWED = ("steps-negative", "keep-0", "log-every-0", "checkpoint-every-0", "threads-0")
+SAYS_ALLOWED = ("steps-negative", "steps-beyond-time-steps-bound", "keep-0", "log-every-0", "checkpoint-every-0", "threads-0")
 #: and names the option
 NAMES_OPTION = {"threads-0": "--threads: ", "plots-below-a-file": "--plots: "}
 

@@ -117,6 +117,15 @@ def test_on_grid_refuses_a_grid_of_no_whole_steps(collision, every):
     assert f"on_grid: every must be a whole number >= 1 (steps of dt); got {every!r}" == _one_line(err)
 
 
+@pytest.mark.parametrize("call", ["step", "run"])
+def test_a_count_of_steps_beyond_the_scenes_bound_is_refused(collision, call):
+    # guards: step(10**30) was taken as a count (time.steps is at most 1e12)
+    with pytest.raises(SceneError) as err:
+        getattr(collision, call)(10**30)
+    assert "must be a whole number >= 0 and <= 1e+12; got 1000000000000000000000000000000" in _one_line(err)
+    assert collision.step_count == 0
+
+
 def test_run_refuses_a_callback_that_is_not_callable_before_any_step():
     # guards: run(callback=3) raised TypeError after taking a step
     model = Model.from_yaml(COLLISION)
