@@ -120,6 +120,13 @@ def _meta_problem(meta) -> str | None:
     steps = meta.get("steps_planned")
     if steps is not None and (isinstance(steps, bool) or not isinstance(steps, int)):
         return f"steps_planned is {steps!r}"
+    for key in ("checkpoint_every", "keep", "log_every"):      # (the command's, taken over on resume)
+        value = meta.get(key)
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
+            return f"{key} is {value!r}"
+    for key in ("scene_path", "log_json"):
+        if meta.get(key) is not None and not isinstance(meta[key], str):
+            return f"{key} is {meta[key]!r}"
     return None
 
 

@@ -409,15 +409,20 @@ def test_a_checkpoint_of_another_scene_is_not_resumed(tmp_path):
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
 
 
-@pytest.mark.parametrize("broken", ["a list", "no scene"])
+@pytest.mark.parametrize("broken", ["a list", "no scene", "checkpoint_every x", "keep -3"])
 def test_a_newest_checkpoint_whose_metadata_is_not_a_checkpoints_is_skipped(tmp_path, broken):
     """Metadata that parses but is not a checkpoint's (a list; step 20's without its
-    scene, beside a copy of its arrays) is skipped for the checkpoint before, as a torn one
-    is (a TypeError or KeyError traceback)."""
+    scene, or with a --checkpoint-every or --keep no command takes, beside a copy of its
+    arrays) is skipped for the checkpoint before, as a torn one is (a TypeError or
+    KeyError traceback; 'x' appended to the history, then crashed)."""
     out, straight = _interrupted_collision(tmp_path, "out")
     folder = out / "checkpoints"
     meta = json.loads((folder / "step_000000020.json").read_text())
-    meta.pop("scene")
+    if broken == "no scene":
+        meta.pop("scene")
+    elif broken != "a list":        # the command's values, which a resume takes over
+        key, value = broken.split()
+        meta[key] = int(value) if value.lstrip("-").isdigit() else value
     (folder / "step_000000030.json").write_text("[1, 2]" if broken == "a list" else json.dumps(meta))
     (folder / "step_000000030.npz").write_bytes((folder / "step_000000020.npz").read_bytes())
     proc = run_cli("resume", out, "--quiet")
