@@ -279,8 +279,11 @@ def _describe(annotation: Any, constraints: tuple = ()) -> str:
     elif isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return "mapping with keys " + ", ".join(annotation.model_fields)
     elif origin in (typing.Union, types.UnionType):
-        if schema.ConstantFunctionItem in {_unwrap(a)[0] for a in typing.get_args(annotation)}:
+        members = typing.get_args(annotation)
+        if schema.ConstantFunctionItem in {_unwrap(a)[0] for a in members}:
             return schema.TIME_FUNCTION_ALLOWED
+        if set(members) <= {float, int, str}:       # schema.ParameterValue (a string is refused later)
+            return "finite number"
         return "a disc mapping or {square_lattice | hexagonal | row | packing: {...}}, " \
             "{file: discs.csv} or {series: {path, frame}}"
     else:

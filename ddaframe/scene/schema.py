@@ -62,9 +62,9 @@ Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
 def _check_parameter(value: Any) -> Any:
     """Accept a finite number or a string as a free law parameter."""
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise rule_error("must be a number or a string", "finite number or string")
+        raise rule_error("must be a number", "a finite number (in the range its law or term declares)")
     if isinstance(value, float) and not math.isfinite(value):
-        raise rule_error("must be a finite number", "finite number or string")
+        raise rule_error("must be a finite number", "a finite number (in the range its law or term declares)")
     return value
 
 

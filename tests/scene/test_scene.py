@@ -996,3 +996,22 @@ def test_a_value_that_contains_itself_is_one_line_naming_it(tmp_path):
                       .replace("{center: [1.0, 0.0], radius: 0.5, material: rock}",
                                "{center: [1.0, 0.0], radius: 0.5, material: rock, velocity: *v}"))
     assert run_cli("check", shared).returncode == 0
+
+
+def test_the_allowed_text_of_terms_and_of_law_parameters_is_theirs():
+    """A wrong type for ``terms:`` said what the discs allow (the schema's only other union);
+    a law parameter of a wrong type said 'finite number or string', and a string is refused
+    (with the law's range) a step later."""
+    from conftest import small_scene
+    data = small_scene()
+    data["terms"] = ["a", "b"]
+    with pytest.raises(SceneError) as err:
+        build_scene(data)
+    assert str(err.value).endswith("allowed: mapping (at least 0 entries) of names to: mapping (at "
+                                   "least 0 entries) of names to: finite number"), str(err.value)
+    data = small_scene()
+    data["contact"]["normal"]["parameters"] = {"stiffness": True}
+    with pytest.raises(SceneError) as err:
+        build_scene(data)
+    assert "allowed: a finite number (in the range its law or term declares)" in str(err.value)
+    assert "string" not in str(err.value)
