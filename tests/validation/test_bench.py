@@ -118,6 +118,7 @@ def test_committed_page_matches_the_committed_measurements():
 @pytest.mark.parametrize("args,field", [
     (["--sizes", "abc"], "--sizes"),
     (["--sizes", "5"], "--sizes"),
+    (["--sizes", "99999999999999"], "--sizes: '99999999999999' is too large"),     # (a traceback)
     (["--repeats", "0"], "--repeats"),
     (["--json", "no/such/dir/b.json"], "--json"),
     (["--from-json", "missing.json"], "--from-json"),
@@ -134,3 +135,34 @@ def test_bad_arguments_give_one_line_and_write_nothing(args, field, tmp_path, ca
     err = capsys.readouterr().err.strip()
     assert err.startswith("ddaframe bench: error: " + field) and "\n" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("case", ["empty", "not utf-8", "a list", "no machine", "json a directory",
+                                  "plot a directory", "nothing to write"])
+def test_bad_measurement_files_and_outputs_give_one_line_and_write_nothing(case, tmp_path, capsys, monkeypatch):
+    """--from-json of a file that is not a bench JSON gave tracebacks (JSONDecodeError,
+    TypeError, KeyError, UnicodeDecodeError); --json or --plot naming a directory failed
+    after the benchmark ran (--plot wrote adir.png); --from-json alone did nothing, exit 0."""
+    monkeypatch.chdir(tmp_path)
+    inputs = tmp_path / "inputs"
+    inputs.mkdir()
+    (inputs / "adir").mkdir()
+    committed = str(ROOT / "docs" / "performance.json")
+    files = {"empty": b"", "not utf-8": b"\xe9", "a list": b"[1]", "no machine": b'{"kernels": "numba"}'}
+    if case in files:
+        (inputs / "m.json").write_bytes(files[case])
+    args, expected = {
+        "empty": (["--from-json", "inputs/m.json", "--doc", "p.md"], "--from-json: 'inputs/m.json' is not a JSON file"),
+        "not utf-8": (["--from-json", "inputs/m.json", "--doc", "p.md"], "--from-json: 'inputs/m.json' is not a JSON file"),
+        "a list": (["--from-json", "inputs/m.json", "--doc", "p.md"], "--from-json: 'inputs/m.json' has no 'machine'"),
+        "no machine": (["--from-json", "inputs/m.json", "--doc", "p.md"], "--from-json: 'inputs/m.json' has no 'machine'"),
+        "json a directory": (["--from-json", committed, "--json", "inputs/adir"], "--json: 'inputs/adir' is a directory"),
+        "plot a directory": (["--from-json", committed, "--plot", "inputs/adir"], "--plot: 'inputs/adir' is a directory"),
+        "nothing to write": (["--from-json", committed], "--from-json: nothing to write"),
+    }[case]
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    assert cli(["bench", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("ddaframe bench: error: " + expected) and "\n" not in err, err
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
+

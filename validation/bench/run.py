@@ -25,6 +25,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from ddaframe.errors import one_line
+
 from .scene import SIZES
 from .targets import CASE4_STEPS, evaluate
 from .worker import THREAD_VARIABLES
@@ -46,6 +48,10 @@ def parse_sizes(text: str, name: str) -> list[int]:
                              f"disc count >= 20") from None
         if value < 20:
             raise BenchError(f"{name}: {part!r} is too small; allowed: a disc count >= 20")
+        from ddaframe.scene.build import MAX_DISCS
+        if value > MAX_DISCS:
+            raise BenchError(f"{name}: {part!r} is too large; allowed: a disc count <= {MAX_DISCS:,} "
+                             f"(the most a scene holds)")
         out.append(value)
     if not out and name == "--sizes":
         raise BenchError(f"{name}: empty; allowed: comma-separated sizes such as 400,4k,40k")
@@ -259,6 +265,26 @@ def _lammps(sizes, log) -> list:
     return out
 
 
+#: the keys of a bench JSON (``--json``) that the page and the figure read
+MEASUREMENT_KEYS = ("machine", "kernels", "baseline_kernels", "runs", "lammps")
+
+
+def _read_measurements(path: str) -> dict:
+    """The measurements of a ``--json`` file, or a BenchError naming what is wrong with it."""
+    if not Path(path).is_file():
+        raise BenchError(f"--from-json: no such file {path!r}")
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise BenchError(f"--from-json: {path!r} is not a JSON file ({one_line(exc)}); allowed: the "
+                         f"--json file of a ddaframe bench run") from None
+    missing = [k for k in MEASUREMENT_KEYS if k not in data] if isinstance(data, dict) else list(MEASUREMENT_KEYS)
+    if missing:
+        raise BenchError(f"--from-json: {path!r} has no {missing[0]!r}; allowed: the --json file of a "
+                         f"ddaframe bench run")
+    return data
+
+
 def main(argv=None) -> int:
     from ddaframe.cli import Parser      # (one-line errors, as the other commands)
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -311,6 +337,8 @@ def main(argv=None) -> int:
         if a.stiff_steps < 0:
             raise BenchError(f"--stiff-steps: must be >= 0; got {a.stiff_steps}")
         for opt, path in (("--json", a.json), ("--doc", a.doc), ("--plot", a.plot)):
+            if path and Path(path).is_dir():
+                raise BenchError(f"{opt}: {path!r} is a directory; allowed: a file path")
             if path and not Path(path).resolve().parent.is_dir():
                 raise BenchError(f"{opt}: directory of {path!r} does not exist")
         if a.plot:
@@ -318,15 +346,15 @@ def main(argv=None) -> int:
                 import matplotlib  # noqa: F401
             except ImportError:
                 raise BenchError("--plot: needs matplotlib (pip install 'ddaframe[plots]')") from None
-        if a.from_json and not Path(a.from_json).is_file():
-            raise BenchError(f"--from-json: no such file {a.from_json!r}")
+        if a.from_json:
+            data = _read_measurements(a.from_json)
+            if not (a.json or a.doc or a.plot):
+                raise BenchError("--from-json: nothing to write; allowed: with --doc, --plot or --json")
     except BenchError as exc:
         print(f"ddaframe bench: error: {exc}", file=sys.stderr)
         return 2
     from . import report
-    if a.from_json:
-        data = json.loads(Path(a.from_json).read_text())
-    else:
+    if not a.from_json:
         print(f"benchmark: one thread ({a.threads} for --thread-sizes), {a.repeats} repeats, median")
         data = measure_all(sizes, baseline, a.repeats, not a.no_case4, lammps_sizes, laws=a.laws,
                            rigid=a.rigid, loaded_sizes=loaded_sizes, stiff_steps=a.stiff_steps,
