@@ -99,6 +99,16 @@ def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     return (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
 
 
+def _path_argument(name: str, value) -> Path:
+    """A path argument of the API as a Path, or a one-line SceneError naming it (a raw
+    TypeError of pathlib's before)."""
+    import os
+    if not isinstance(value, (str, os.PathLike)) or value == "":
+        raise SceneError(f"{name}: {value!r} is not a path; allowed: a str or pathlib.Path naming a file "
+                         f"or folder")
+    return Path(value)
+
+
 def _count(name: str, value) -> int:
     """A count of steps: a whole number from 0 to the scene's ``time.steps`` bound."""
     from .scene.schema import MAX_COUNT
@@ -183,7 +193,8 @@ class Model:
         value)`` pairs or ``"path=value"`` strings as ``ddaframe run --set`` takes them (see
         ``ddaframe.scene.overrides.as_pairs``)."""
         from .scene.build import build_scene_from_file
-        scene = build_scene_from_file(Path(path), assignments)
+        path = _path_argument("from_yaml: path", path)
+        scene = build_scene_from_file(path, assignments)
         try:
             return cls(scene)
         except SceneError as exc:       # errors found while composing the terms
@@ -196,9 +207,9 @@ class Model:
         folder is the base when ``base_dir`` is not given)."""
         from .scene.build import build_scene
         if source is not None:
-            source = Path(source)
+            source = _path_argument("from_dict: source", source)
         elif base_dir is not None:
-            source = Path(base_dir) / "<dict>"
+            source = _path_argument("from_dict: base_dir", base_dir) / "<dict>"
         return cls(build_scene(data, source=source))
 
     @property

@@ -117,6 +117,19 @@ def test_on_grid_refuses_a_grid_of_no_whole_steps(collision, every):
     assert f"on_grid: every must be a whole number >= 1 (steps of dt); got {every!r}" == _one_line(err)
 
 
+@pytest.mark.parametrize("call", ["from_yaml None", "from_yaml 5", "from_dict base_dir", "from_dict source"])
+def test_a_path_argument_that_is_not_a_path_is_one_line_naming_it(call):
+    # guards: pathlib's TypeError "expected str, bytes or os.PathLike object, not int"
+    from conftest import small_scene
+    run = {"from_yaml None": lambda: Model.from_yaml(None), "from_yaml 5": lambda: Model.from_yaml(5),
+           "from_dict base_dir": lambda: Model.from_dict(small_scene(), base_dir=5),
+           "from_dict source": lambda: Model.from_dict(small_scene(), source=5)}[call]
+    with pytest.raises(SceneError) as err:
+        run()
+    name = call.replace(" None", ": path").replace(" 5", ": path").replace("from_dict ", "from_dict: ")
+    assert _one_line(err).startswith(f"{name}: ") and "allowed: a str or pathlib.Path" in _one_line(err)
+
+
 @pytest.mark.parametrize("call", ["step", "run"])
 def test_a_count_of_steps_beyond_the_scenes_bound_is_refused(collision, call):
     # guards: step(10**30) was taken as a count (time.steps is at most 1e12)
