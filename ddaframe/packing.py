@@ -400,6 +400,11 @@ def random_packing(spec) -> Packing:
         raise EntryProblem(("radius",), f"a radius of {radii[0]:g} m does not fit in the region "
                            f"({region.describe()})", _shown(spec.radius),
                            "radii below half the region's width and height")
+    covered = float(np.sum(np.pi * radii**2)) / region.area
+    if spec.count is not None and covered >= 1.0:      # (refused at once: placement ran for minutes)
+        raise EntryProblem(("count",), f"{n:,} discs cover {covered:.3g} times the region's area "
+                           f"({region.describe()}): no placement fits them", spec.count,
+                           f"fewer or smaller discs or a larger region ({JAMMING})")
     center = np.full((n, 2), np.nan)
     placed = np.zeros(n, dtype=bool)
     pending = np.arange(n)

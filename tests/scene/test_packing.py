@@ -335,7 +335,10 @@ BROKEN = {
     "unreachable-fraction": (packing(solid_fraction=0.8),
                              ["discs[0].packing.solid_fraction", "reached 0.", "got 0.8",
                               "placement stalls", "ddaframe pack"]),
-    "unreachable-count": (packing(count=5000), ["discs[0].packing.count", "of 5,000 discs", "got 5000"]),
+    "unreachable-count": (packing(count=1200), ["discs[0].packing.count", "of 1,200 discs", "got 1200"]),
+    # more disc area than the region has: refused before placement (it ran 14 s for 200,000)
+    "count-beyond-the-area": (packing(count=200000), ["discs[0].packing.count", "discs cover",
+                                                      "times the region's area", "no placement fits them"]),
     "polygon-two-vertices": (packing(region={"polygon": [[0, 0], [1, 0]]}),
                              ["discs[0].packing.region.polygon", "wrong number of items (2)", "at least 3"]),
     "polygon-crossing": (packing(region={"polygon": [[0, 0], [1, 0], [0, 1], [1, 1]]}),
