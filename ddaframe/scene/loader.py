@@ -18,12 +18,23 @@ PathKey = tuple[Any, ...]
 LineMap = dict[PathKey, int | str]   # 1-based line, or where the value came from ("from --set")
 
 
+#: YAML 1.1's base-60 numbers (``1:30`` is 90, ``1:30.5`` 90.5), which YAML 1.2 dropped
+_SEXAGESIMAL = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
+
+
 class _SceneLoader(yaml.SafeLoader):
-    """SafeLoader that also reads ``1e4`` / ``1.0e4`` as floats (as YAML 1.2 does).
+    """SafeLoader that also reads ``1e4`` / ``1.0e4`` as floats (as YAML 1.2 does), and
+    ``1:30`` as the string it is (as YAML 1.2 does; YAML 1.1 read it as 90, so
+    ``steps: 1:30`` ran 90 steps without a word).
 
     Plain YAML 1.1 (and so PyYAML) reads exponents without a sign or without
     a dot as strings, which would make ``young: 1.0e4`` a string.
     """
+
+    def resolve(self, kind, value, implicit):
+        if kind is yaml.ScalarNode and implicit[0] and _SEXAGESIMAL.match(value):
+            return "tag:yaml.org,2002:str"
+        return super().resolve(kind, value, implicit)
 
 
 _SceneLoader.add_implicit_resolver(

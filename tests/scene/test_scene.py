@@ -1015,3 +1015,15 @@ def test_the_allowed_text_of_terms_and_of_law_parameters_is_theirs():
         build_scene(data)
     assert "allowed: a finite number (in the range its law or term declares)" in str(err.value)
     assert "string" not in str(err.value)
+
+
+def test_a_base_60_number_of_yaml_1_1_is_the_string_it_is(tmp_path):
+    """YAML 1.1 reads ``1:30`` as 90 (base 60): ``steps: 1:30`` ran 90 steps without a
+    word. It is a string, as in YAML 1.2, so a count refuses it, and a name keeps it."""
+    from conftest import SMALL_SCENE_YAML
+    scene = tmp_path / "s.yaml"
+    scene.write_text(SMALL_SCENE_YAML.replace("steps: 5", "steps: 1:30"))
+    with pytest.raises(SceneError, match=r"time\.steps \(line 1\): wrong type \(str\); got '1:30'"):
+        build_scene_from_file(scene)
+    scene.write_text(SMALL_SCENE_YAML.replace("material: rock}", "material: rock, group: 1:30}"))
+    assert build_scene_from_file(scene).discs.group[1] == "1:30"
