@@ -171,6 +171,10 @@ def cmd_resume(args) -> int:
                     f"directory of a run started with --checkpoint-every")
     scene_path = Path(meta["scene_path"])
     model = Model.from_dict(meta["scene"], source=scene_path)      # (errors name the scene file)
+    if model.scene.output.history and not (out / "history.csv").is_file():
+        raise_input(f"resume: {out / 'history.csv'} is missing: the resumed history would have no rows "
+                    f"before step {meta['step']}; allowed: the output directory of the interrupted run, "
+                    f"its history.csv in it")
     model.steps_planned = meta["steps_planned"]
     probes = _probes(model)
     checkpoint.restore(model, meta, arrays, probes)

@@ -447,3 +447,16 @@ def test_a_resume_goes_on_writing_the_runs_log_and_lists_it(tmp_path):
     again = run_cli("run", COLLISION, "--out", out, "--steps", "10", "--quiet", "--overwrite")
     assert again.returncode == 0, again.stderr
     assert not log.exists()
+
+
+def test_a_resume_without_the_runs_history_is_refused(tmp_path):
+    """history.csv deleted: the resume wrote a history without the rows before the
+    checkpoint, and its manifest said finished. One line, exit 2, nothing written."""
+    out, _ = _interrupted_collision(tmp_path, "out")
+    (out / "history.csv").unlink()
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    proc = run_cli("resume", out)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "history.csv is missing" in proc.stderr and "before step 20" in proc.stderr
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
