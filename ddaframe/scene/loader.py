@@ -71,7 +71,8 @@ def load_yaml(path: str | Path, kind: str = "scene",
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
-        raise SceneError(f"{name}: cannot read the {kind} file: {one_line(str(err))}") from None
+        raise SceneError(f"{name}: cannot read the {kind} file: {one_line(str(err))}; allowed: a readable "
+                         f"UTF-8 text file (YAML)") from None
 
     try:
         data, lines = _parse(text, name)

@@ -143,7 +143,7 @@ def _explain(error: dict, loc: tuple) -> tuple[str, Any, str]:
         if ctx.get("show") == "keys" and isinstance(value, dict):
             value = Given(", ".join(map(str, value)))
         return error["msg"], value, str(ctx.get("allowed", ""))
-    if "[key]" in loc:
+    if "[key]" in loc or kind == "invalid_key":
         return "a key must be a string", value, "string keys"
     if kind == "extra_forbidden":
         return "unknown key", value, "keys " + ", ".join(_keys_at(loc[:-1]))

@@ -1027,3 +1027,16 @@ def test_a_base_60_number_of_yaml_1_1_is_the_string_it_is(tmp_path):
         build_scene_from_file(scene)
     scene.write_text(SMALL_SCENE_YAML.replace("material: rock}", "material: rock, group: 1:30}"))
     assert build_scene_from_file(scene).discs.group[1] == "1:30"
+
+
+def test_a_key_that_is_not_a_string_and_a_file_that_is_not_utf8_say_what_is_allowed(tmp_path):
+    """The two said what was wrong, not what is allowed."""
+    from conftest import small_scene
+    data = small_scene()
+    data[5] = 1
+    with pytest.raises(SceneError, match=r"^\[5\]: a key must be a string; got 5; allowed: string keys$"):
+        build_scene(data)
+    scene = tmp_path / "latin.yaml"
+    scene.write_bytes(b"time: {dt: 1.0e-4, steps: 3}\n# caf\xe9\n")
+    with pytest.raises(SceneError, match=r"cannot read the scene file: .*; allowed: a readable UTF-8 text file"):
+        build_scene_from_file(scene)
