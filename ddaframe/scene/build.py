@@ -231,6 +231,11 @@ def _warnings(scene: schema.Scene) -> tuple[str, ...]:
     out = [f"materials.{name}.poisson = {m.poisson!r} is above {PHYSICAL_POISSON:g}, the largest "
            f"Poisson's ratio of an isotropic solid; the disc model accepts it (E / (1 - nu) is "
            f"finite below 1)" for name, m in scene.materials.items() if m.poisson > PHYSICAL_POISSON]
+    integ = scene.integrator
+    if "rho_infinity" in integ.model_fields_set and integ.name != "generalized_alpha":
+        out.append(f"integrator.rho_infinity = {integ.rho_infinity:g} does nothing under {integ.name}: only "
+                   f"generalized_alpha uses it (integrator: {{name: generalized_alpha, rho_infinity: "
+                   f"{integ.rho_infinity:g}}})")
     t = scene.time
     end = t.end if t.end is not None else t.dt * _steps(t)
     if t.tolerance is None and t.end is not None and abs(t.end / t.dt - _steps(t)) > 1e-9 * t.end / t.dt:

@@ -1040,3 +1040,16 @@ def test_a_key_that_is_not_a_string_and_a_file_that_is_not_utf8_say_what_is_allo
     scene.write_bytes(b"time: {dt: 1.0e-4, steps: 3}\n# caf\xe9\n")
     with pytest.raises(SceneError, match=r"cannot read the scene file: .*; allowed: a readable UTF-8 text file"):
         build_scene_from_file(scene)
+
+
+def test_a_rho_infinity_that_its_integrator_does_not_use_warns():
+    """integrator.rho_infinity under an integrator that does not use it did nothing, and
+    nothing said so (probes refuse keys that would do nothing)."""
+    from conftest import small_scene
+    data = small_scene()
+    data["integrator"] = {"name": "trapezoidal", "rho_infinity": 0.5}
+    assert any("integrator.rho_infinity = 0.5 does nothing under trapezoidal" in w
+               for w in build_scene(data).warnings)
+    for integrator in ({"name": "generalized_alpha", "rho_infinity": 0.5}, {"name": "trapezoidal"}):
+        data["integrator"] = integrator
+        assert not any("rho_infinity" in w for w in build_scene(data).warnings)
