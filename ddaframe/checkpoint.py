@@ -105,8 +105,7 @@ def save(model, directory: Path, probes=None, keep: int = 3, extra: dict | None 
 
 
 #: what the metadata of a checkpoint holds, by type (``save``; ``extra`` adds the command's)
-META_FIELDS = {"format": int, "step": int, "time": float, "state": dict, "scene": dict,
-               "input_files": dict, "sha256": str}
+META_FIELDS = {"format": int, "step": int, "time": float, "state": dict, "scene": dict, "sha256": str}
 
 
 def _meta_problem(meta) -> str | None:
@@ -127,6 +126,8 @@ def _meta_problem(meta) -> str | None:
     for key in ("scene_path", "log_json"):
         if meta.get(key) is not None and not isinstance(meta[key], str):
             return f"{key} is {meta[key]!r}"
+    if not isinstance(meta.get("input_files", {}), dict):       # (older checkpoints lack it)
+        return f"input_files is {meta['input_files']!r}"
     return None
 
 
