@@ -149,6 +149,12 @@ def cmd_resume(args) -> int:
         return 0
     found = checkpoint.latest(out / "checkpoints")
     if found is None:
+        written = sorted((out / "checkpoints").glob("step_*.json")) if (out / "checkpoints").is_dir() else []
+        if written:         # (there are checkpoints: none can be used)
+            raise_input(f"resume: none of the {len(written)} checkpoints in {out / 'checkpoints'} is complete "
+                        f"(each is torn, corrupt, of another checkpoint format, or its metadata is not a "
+                        f"checkpoint's); allowed: a checkpoint written by ddaframe run --checkpoint-every of "
+                        f"this version")
         raise_input(f"resume: no complete checkpoint in {out / 'checkpoints'}; allowed: the output "
                     f"directory of a run started with --checkpoint-every")
     meta, arrays = found

@@ -460,3 +460,14 @@ def test_a_resume_without_the_runs_history_is_refused(tmp_path):
     assert "history.csv is missing" in proc.stderr and "before step 20" in proc.stderr
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
 
+
+def test_a_run_whose_every_checkpoint_is_broken_says_so(tmp_path):
+    """Every checkpoint torn: the message said there was none ('the output directory of a
+    run started with --checkpoint-every'), which the run was."""
+    out, _ = _interrupted_collision(tmp_path, "out")
+    for path in (out / "checkpoints").glob("step_*.npz"):
+        path.write_bytes(b"")
+    proc = run_cli("resume", out)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "none of the 2 checkpoints in" in proc.stderr and "is complete" in proc.stderr
+
