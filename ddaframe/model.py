@@ -332,6 +332,8 @@ class Model:
             if np.shape(given) != own.shape:
                 return (f"{name} has shape {np.shape(given)}, this model's {own.shape} (it has "
                         f"{self.state.count} discs)")
+            if not np.all(np.isfinite(given)):
+                return f"{name} holds a value that is not finite"
         if ("contacts" in sd) != (self.contact_stage is not None):
             return ("the state has a contact state ('contacts'), this model has no contact laws"
                     if "contacts" in sd else

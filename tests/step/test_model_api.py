@@ -117,6 +117,17 @@ def test_on_grid_refuses_a_grid_of_no_whole_steps(collision, every):
     assert f"on_grid: every must be a whole number >= 1 (steps of dt); got {every!r}" == _one_line(err)
 
 
+def test_a_state_with_a_value_that_is_not_finite_is_refused(collision):
+    # guards: a NaN position was loaded, and the next step failed on it
+    import copy
+    state = copy.deepcopy(collision.state_dict())
+    state["discs"]["position"][0, 0] = np.nan
+    with pytest.raises(SceneError) as err:
+        collision.load_state_dict(state)
+    assert "discs.position holds a value that is not finite" in _one_line(err)
+    assert np.all(np.isfinite(collision.state.position))
+
+
 @pytest.mark.parametrize("call", ["from_yaml None", "from_yaml 5", "from_dict base_dir", "from_dict source"])
 def test_a_path_argument_that_is_not_a_path_is_one_line_naming_it(call):
     # guards: pathlib's TypeError "expected str, bytes or os.PathLike object, not int"
