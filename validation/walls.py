@@ -137,7 +137,9 @@ def rows() -> list[tuple]:
     arm = R - 0.5 * WEIGHT / 1e6           # rolling without slip: a_c = a I / (I + m l^2)
     out.append(("disc on a floor accelerating at 10 m/s^2 for 0.1 s to 1 m/s (rolls)", "disc speed [m/s]",
                 0.5 * R * R / (0.5 * R * R + arm * arm), float(m.state.velocity[0, 0])))
-    for law in ("cundall_strack", "coulomb_friction"):
+    # shear_contact, the paper's law, misses the sliding closed forms: its slip energy
+    # f0 dn ds repels the surfaces by (mu / 2) kp |ds| (docs/formulation.md §4.9)
+    for law in ("cundall_strack", "coulomb_friction", "shear_contact"):
         for theta, mu in ((20, 0.5), (55, 0.5), (60, 0.5), (70, 0.3)):
             a, state, d = incline(theta, mu, law)
             rolling, sliding, rolls = lever_corrected(theta, mu, d)
