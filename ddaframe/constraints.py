@@ -217,7 +217,7 @@ class Kinematics:
         for m in self.motions:
             state.rate[m.discs, :2] = end_velocity(m.motion, t0, t1)
             state.rate[m.discs, 2] = 0.0
-            state.accel[m.discs] = 0.0
+            state.accel[m.discs, :3] = 0.0     # (the strain of an elastic disc is free)
         if self.rigid.size:
             state.rate[self.rigid, 3] = 0.0
             state.accel[self.rigid, 3] = 0.0

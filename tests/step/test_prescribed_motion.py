@@ -378,3 +378,33 @@ def test_a_displacement_that_is_not_zero_at_the_start_is_refused(where, function
         Model.from_dict(data)
     text = str(err.value)
     assert field in text and "at t = 0 it is 0" in text and f"got {value}" in text and "\n" not in text, text
+
+
+def _struck(integrator: str, dt: float) -> tuple[float, float]:
+    """(x, strain of the striker) at 0.06 s: an elastic disc moved at a prescribed 1.5 m/s
+    strikes one at rest across a gap of 0.02 m (kn 1e4)."""
+    data = {"time": {"dt": dt, "end": 0.06}, "integrator": integrator,
+            "materials": {"elastic": {"density": 2.0, "young": 1.0e4, "poisson": 0.3}},
+            "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "elastic"},
+                      {"center": [1.02, 0.0], "radius": 0.5, "material": "elastic"}],
+            "prescribed_motion": [{"disc": 0, "velocity": [1.5, 0.0]}],
+            "contact": {"normal": {"stiffness": 1.0e4}}}
+    model = Model.from_dict(data)
+    model.run()
+    return float(model.state.position[1, 0]), float(model.state.strain[0])
+
+
+def test_the_free_strain_of_a_moved_disc_keeps_its_acceleration_in_every_scheme():
+    """A prescribed motion holds a disc's translation and rotation; its strain is free. The
+    step after it zeroed all four accelerations, the strain's too, so the schemes that
+    carry a0 converged to other limits than shi's, apart by 6e-5 m at every dt (trapezoidal
+    1.094273, generalized_alpha 1.094333 at dt 1e-5 and 2e-6; the striker's strain of the
+    wrong sign under generalized_alpha). At dt 1e-5 they now agree to 2e-8 m (measured;
+    1.8e-6 at 1e-4: second order), bounded here by 1e-7 m, and shi, first order, is within
+    its step's error of them."""
+    fine = {name: _struck(name, 1e-5) for name in ("trapezoidal", "generalized_alpha", "central_difference")}
+    xs = [x for x, _ in fine.values()]
+    assert max(xs) - min(xs) <= 1e-7, fine
+    assert all(strain < 0.0 for _, strain in fine.values()), fine      # the striker is compressed
+    shi, _ = _struck("shi", 1e-5)
+    assert abs(shi - xs[0]) <= 1e-5, (shi, xs[0])       # (first order: 6.6e-7 at dt 2e-6, measured)
