@@ -289,9 +289,16 @@ def _reduce(t: np.ndarray, y: np.ndarray, how: str, at: float | None) -> float:
         keep = t >= at * (1 - 1e-12)
         if not keep.any():
             return float("nan")
-        # the mean over time of the samples from the first at or after ``at`` (the trapezoidal
-        # rule: error-controlled steps of varying length weigh as the time they cover)
-        t, y = t[keep], y[keep]
+        # the mean over time from ``at`` on (the trapezoidal rule: error-controlled steps of
+        # varying length weigh as the time they cover), from the value interpolated at ``at``
+        # where it falls between two samples (the first sample after it is up to a step
+        # late: +1.6e-3 under error control where the exact start gives 4.7e-6)
+        first = int(np.argmax(keep))
+        if first > 0 and t[first] > at:
+            start = float(np.interp(at, t[first - 1:first + 1], y[first - 1:first + 1]))
+            t, y = np.concatenate([[at], t[keep]]), np.concatenate([[start], y[keep]])
+        else:
+            t, y = t[keep], y[keep]
         if len(t) == 1:
             return float(y[0])
         return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)) / (t[-1] - t[0]))

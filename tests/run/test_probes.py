@@ -30,3 +30,15 @@ def test_the_peak_time_of_even_samples_and_at_the_ends():
     assert peak_time(t, y) == pytest.approx(classic, abs=1e-15)
     assert peak_time(t, t) == 1.0 and peak_time(t, -t) == 0.0
     assert peak_time(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 1.0])) == 1.5   # a flat top
+
+
+def test_a_mean_from_a_time_between_two_samples_starts_at_that_time():
+    """mean_from averaged from the first sample at or after its time, up to a step late under
+    error-controlled steps (+1.6e-3 against the exact start's 4.7e-6 in an audit). Of
+    y = t sampled unevenly, the mean from 0.35 is exactly (0.35 + 1) / 2 (the trapezoidal
+    rule is exact on a line); from a sample's time, or before the first, it starts there."""
+    from ddaframe.probes import _reduce
+    t = np.array([0.0, 0.1, 0.4, 0.45, 0.7, 1.0])
+    assert _reduce(t, t, "mean_from", 0.35) == pytest.approx(0.675, abs=1e-15)
+    assert _reduce(t, t, "mean_from", 0.4) == pytest.approx(0.7, abs=1e-15)
+    assert _reduce(t + 0.2, t + 0.2, "mean_from", 0.1) == pytest.approx(0.7, abs=1e-15)
