@@ -112,11 +112,11 @@ class Time(StrictModel):
         "`end`. None: every step is dt.", json_schema_extra=unit("-"))
     dt_min: float | None = Field(
         default=None, ge=SMALLEST_STEP, description="Smallest step of an error-controlled run in s (a "
-        "step at dt_min is accepted whatever its error estimate, and counted). Default "
+        "step at dt_min is accepted whatever its error estimate, and counted), at most dt. Default "
         "1e-6 dt, and at least 1e-12 s.", json_schema_extra=unit("s"))
     dt_max: float | None = Field(
-        default=None, gt=0, description="Largest step of an error-controlled run in s. Default: "
-        "no bound but the output grid.", json_schema_extra=unit("s"))
+        default=None, gt=0, description="Largest step of an error-controlled run in s, at least dt "
+        "and dt_min. Default: no bound but the output grid.", json_schema_extra=unit("s"))
     steps: int | None = Field(
         default=None, ge=0, le=MAX_COUNT, description="Number of steps (give this or `end`).",
         json_schema_extra=unit("steps"),
