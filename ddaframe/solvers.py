@@ -8,7 +8,8 @@
   makes K strongly diagonally dominant at the paper's time steps, so it converges in a
   handful of iterations.
 * ``auto`` (default): cg with at most ``AUTO_CG_ITERATIONS`` iterations when its forward
-  error bound tol * (1 + stiffness ratio) is at most ``AUTO_FORWARD_ERROR``; a stiffer
+  error bound tol * (1 + stiffness ratio) * (heaviest / lightest disc's mass) is at most
+  ``AUTO_FORWARD_ERROR``; a stiffer
   system (stiff contacts, large dt), or one cg does not solve in those iterations to
   its tolerance (true residual), is solved directly.
 
@@ -43,8 +44,12 @@ from .errors import NumericalError, SceneError
 #: cg iteration cap of the ``auto`` solver before it falls back to a direct solve
 AUTO_CG_ITERATIONS = 100
 #: largest forward error ``auto`` accepts from cg: cg stops at a relative residual tol, so
-#: its relative error is up to tol * cond(K); with the inertia dominating the diagonal,
-#: cond(K) is about 1 + the system's stiffness ratio (see StepSystem.stiffness_ratio)
+#: its relative error is up to tol * cond(K); with the inertia dominating the diagonal, the
+#: inertia-scaled M^-1/2 K M^-1/2 has a condition of about 1 + the system's stiffness
+#: ratio (see StepSystem.stiffness_ratio), and K's is up to that times the ratio of the
+#: heaviest disc's mass to the lightest's (``AutoSolver.mass_ratio``): a disc 1e4 times
+#: heavier than the one it strikes made the light disc's velocity 1.3e-3 off under cg at a
+#: relative residual of 1e-10 (1e3 times: 7.4e-7)
 AUTO_FORWARD_ERROR = 1e-6
 #: largest backward error the L D L^T solve (no pivoting) may leave before the direct solver
 #: redoes the system with SuperLU's pivoted LU: 1e4 x machine epsilon (a stable
@@ -346,6 +351,9 @@ class AutoSolver(Counted):
         self.cap = min(max_iterations, AUTO_CG_ITERATIONS)
         self.skip = 0       # solves left that go straight to the direct solve
         self.backoff = 0    # length of the last skip (0: cg did not fail since its last success)
+        #: the heaviest disc's mass over the lightest's (a constant of the scene, set by the
+        #: Model): it multiplies the condition of K beyond the stiffness ratio's
+        self.mass_ratio = 1.0
 
     def state_dict(self) -> dict:
         return {"skip": self.skip, "backoff": self.backoff}
@@ -356,7 +364,7 @@ class AutoSolver(Counted):
     def solve(self, system, b: np.ndarray, x0=None) -> tuple[np.ndarray, SolveInfo]:
         self.solves += 1
         its = 0
-        if self.cg.tolerance * (1.0 + system.stiffness_ratio()) <= AUTO_FORWARD_ERROR:
+        if self.cg.tolerance * (1.0 + system.stiffness_ratio()) * self.mass_ratio <= AUTO_FORWARD_ERROR:
             if self.skip > 0:
                 self.skip -= 1
             else:

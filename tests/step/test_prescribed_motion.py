@@ -408,3 +408,27 @@ def test_the_free_strain_of_a_moved_disc_keeps_its_acceleration_in_every_scheme(
     assert all(strain < 0.0 for _, strain in fine.values()), fine      # the striker is compressed
     shi, _ = _struck("shi", 1e-5)
     assert abs(shi - xs[0]) <= 1e-5, (shi, xs[0])       # (first order: 6.6e-7 at dt 2e-6, measured)
+
+
+def _heavy_strike(solver: str) -> float:
+    """The struck disc's velocity at 0.06 s when the striker of the scene above is free
+    and 1e4 times heavier (trapezoidal, dt 1e-5)."""
+    data = {"time": {"dt": 1e-5, "end": 0.06}, "integrator": "trapezoidal", "solver": solver,
+            "materials": {"elastic": {"density": 2.0, "young": 1.0e4, "poisson": 0.3},
+                          "heavy": {"density": 2.0e4, "young": 1.0e4, "poisson": 0.3}},
+            "discs": [{"center": [0.0, 0.0], "radius": 0.5, "material": "heavy", "velocity": [1.5, 0.0]},
+                      {"center": [1.02, 0.0], "radius": 0.5, "material": "elastic"}],
+            "contact": {"normal": {"stiffness": 1.0e4}}}
+    model = Model.from_dict(data)
+    model.run()
+    return float(model.state.velocity[1, 0])
+
+
+def test_auto_solves_a_scene_of_a_large_mass_ratio_as_the_direct_solver_does():
+    """cg stops at a relative residual of 1e-10 of the whole system, which the heavy disc
+    dominates: the light disc's velocity was 1.3e-3 off (3.00052 against 2.99664; 1.4e-2 at
+    a ratio of 1e5) with no warning. ``auto``'s forward-error bound now counts the mass
+    ratio in K's condition (solvers.AUTO_FORWARD_ERROR), so it solves this one directly;
+    the bound asks for 1e-6 of the direct solve's answer."""
+    direct = _heavy_strike("direct")
+    assert _heavy_strike("auto") == pytest.approx(direct, rel=1e-6)
