@@ -168,9 +168,6 @@ def cmd_resume(args) -> int:
         args.log_json = logged
         if args.log_every is None:
             args.log_every = meta.get("log_every")
-    if args.log_json is not None and isinstance(logged, str) and Path(args.log_json).resolve() == Path(logged):
-        from .progress import truncate_log
-        truncate_log(Path(logged), meta["step"])      # its lines after the checkpoint are redone
     if not isinstance(meta.get("scene_path"), str):
         raise_input(f"resume: the newest checkpoint in {out / 'checkpoints'} (step {meta['step']}) was "
                     f"not written by ddaframe run (it names no scene file); allowed: the output "
@@ -184,6 +181,9 @@ def cmd_resume(args) -> int:
     model.steps_planned = meta["steps_planned"]
     probes = _probes(model)
     checkpoint.restore(model, meta, arrays, probes)
+    if args.log_json is not None and isinstance(logged, str) and Path(args.log_json).resolve() == Path(logged):
+        from .progress import truncate_log     # (after every refusal: nothing is written before)
+        truncate_log(Path(logged), meta["step"])      # its lines after the checkpoint are redone
     (out / "manifest.json").unlink(missing_ok=True)     # the directory is a run in progress again
     if not args.quiet:
         print(f"resuming {out} from step {meta['step']} (t = {meta['time']:.6g} s)")
@@ -492,7 +492,6 @@ def cmd_sweep(args) -> int:
     the CSV and the plot are written all the same)."""
     from . import sweep
     plan = sweep.plan(args.sweep, out=args.out, scheduler=args.scheduler, workers=args.workers)
-    _check_output_dir("--out", plan.out)
     for line in plan.warnings:
         print(f"ddaframe: warning: {line}", file=sys.stderr)
     say = None if args.quiet else (lambda msg: print(msg, flush=True))

@@ -129,11 +129,9 @@ class Model:
         self._grid_index: int | None = 0    # output-grid index of the time reached, if on it
         self._a0_used = None           # the start acceleration of the last step's update
         self._fixed_kept = {}          # what fixed_system reuses between steps (solver-like cache)
-        self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations)
         self.state = composition.initial_state(scene)
-        if hasattr(self.solver, "mass_ratio") and self.state.count:
-            mass = self.state.mass
-            self.solver.mass_ratio = float(np.max(mass) / np.min(mass)) if np.min(mass) > 0 else np.inf
+        self.solver = make_solver(scene.solver.name, scene.solver.tolerance, scene.solver.max_iterations,
+                                  self.state.mass)
         self.time = 0.0
         self.step_count = 0
         self.work_of_loads = 0.0

@@ -165,15 +165,23 @@ def _whole_row_step(line: bytes, fields: int) -> int | None:
     return int(first) if first.isdigit() else None
 
 
-def _truncate_history(path: Path, step: int) -> None:
-    """Keep the header and the whole rows up to ``step`` (``_whole_row_step``)."""
-    lines = path.read_bytes().splitlines(keepends=True)      # the csv rows end in \r\n
-    fields = lines[0].count(b",") + 1 if lines else 0
-    steps = [_whole_row_step(ln, fields) for ln in lines[1:]]
-    kept = lines[:1] + [ln for ln, k in zip(lines[1:], steps) if k is not None and k <= step]
+def rewrite_lines(path: Path, select) -> None:
+    """Rewrite ``path`` with ``select(lines)`` of its lines (bytes, each with its line end),
+    through a temporary file renamed over it: what a resume cuts back (the history, the
+    --log-json file)."""
+    kept = select(path.read_bytes().splitlines(keepends=True))
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_bytes(b"".join(kept))
     tmp.replace(path)
+
+
+def _truncate_history(path: Path, step: int) -> None:
+    """Keep the header and the whole rows up to ``step`` (``_whole_row_step``)."""
+    def select(lines):          # (the csv rows end in \r\n)
+        fields = lines[0].count(b",") + 1 if lines else 0
+        steps = [_whole_row_step(ln, fields) for ln in lines[1:]]
+        return lines[:1] + [ln for ln, k in zip(lines[1:], steps) if k is not None and k <= step]
+    rewrite_lines(path, select)
 
 
 #: what ddaframe writes into an output directory (``ddaframe plot``: plots/ by default)

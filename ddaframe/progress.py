@@ -124,18 +124,14 @@ def truncate_log(path: Path, step: int) -> None:
     """Keep the lines of a ``--log-json`` file up to ``step`` (``ddaframe resume`` from a
     checkpoint of that step appends to it): whole JSON lines of a step <= ``step``; what a
     kill left after them (lines of later steps, a torn line) goes. No file: nothing."""
-    try:
-        lines = path.read_bytes().splitlines(keepends=True)
-    except OSError:
-        return
-    kept = []
-    for line in lines:
+    from .output import rewrite_lines
+
+    def kept(line: bytes) -> bool:
         try:
             record = json.loads(line) if line.endswith(b"\n") else None
         except ValueError:
-            record = None
-        if isinstance(record, dict) and isinstance(record.get("step"), int) and record["step"] <= step:
-            kept.append(line)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(b"".join(kept))
-    tmp.replace(path)
+            return False
+        return isinstance(record, dict) and isinstance(record.get("step"), int) and record["step"] <= step
+
+    if path.is_file():
+        rewrite_lines(path, lambda lines: [ln for ln in lines if kept(ln)])

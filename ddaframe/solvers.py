@@ -344,16 +344,16 @@ class AutoSolver(Counted):
 
     name = "auto"
 
-    def __init__(self, tolerance: float = 1e-10, max_iterations: int = 1000):
+    def __init__(self, tolerance: float = 1e-10, max_iterations: int = 1000, mass_ratio: float = 1.0):
         super().__init__()
         self.cg = CGSolver(tolerance, max_iterations)
         self.direct = DirectSolver()
         self.cap = min(max_iterations, AUTO_CG_ITERATIONS)
         self.skip = 0       # solves left that go straight to the direct solve
         self.backoff = 0    # length of the last skip (0: cg did not fail since its last success)
-        #: the heaviest disc's mass over the lightest's (a constant of the scene, set by the
-        #: Model): it multiplies the condition of K beyond the stiffness ratio's
-        self.mass_ratio = 1.0
+        #: the heaviest disc's mass over the lightest's (a constant of the scene): it
+        #: multiplies the condition of K beyond the stiffness ratio's
+        self.mass_ratio = mass_ratio
 
     def state_dict(self) -> dict:
         return {"skip": self.skip, "backoff": self.backoff}
@@ -386,9 +386,15 @@ class AutoSolver(Counted):
 SOLVERS = {"auto": AutoSolver, "direct": DirectSolver, "cg": CGSolver}
 
 
-def make_solver(name: str, tolerance: float = 1e-10, max_iterations: int = 1000):
+def make_solver(name: str, tolerance: float = 1e-10, max_iterations: int = 1000, mass=None):
+    """The solver of a scene; ``mass``: the discs' masses, whose spread ``auto`` counts in
+    its forward-error bound (``AUTO_FORWARD_ERROR``)."""
     if name == "direct":
         return DirectSolver()
+    if name == "auto":
+        mass = np.asarray(mass if mass is not None and len(mass) else [1.0], dtype=float)
+        low = float(np.min(mass))
+        return AutoSolver(tolerance, max_iterations, float(np.max(mass)) / low if low > 0.0 else np.inf)
     if name in SOLVERS:
         return SOLVERS[name](tolerance, max_iterations)
     raise SceneError(f"solver: unknown solver {name!r}; allowed: {', '.join(SOLVERS)}")

@@ -335,14 +335,11 @@ def _makes_lines(path: str, runs: list[Run]) -> bool:
 
 
 def _check_out(out: Path) -> None:
-    try:
-        out.exists()
-    except OSError as exc:          # a name the file system refuses (longer than it allows)
-        raise SceneError(f"--out: {out} cannot be used ({exc.strerror or exc}); allowed: a new or "
-                         f"empty directory, or the output directory of an earlier run of the sweep") from None
-    if out.exists() and not out.is_dir():
-        raise SceneError(f"--out: {out} exists and is not a directory; allowed: a new or empty "
-                         f"directory, or the output directory of an earlier run of the sweep")
+    from ..output import folder_problem
+    problem = folder_problem(out)      # (a file, a name the file system refuses, no write access)
+    if problem is not None:
+        raise SceneError(f"--out: {problem}; allowed: a new or empty directory, or the output "
+                         f"directory of an earlier run of the sweep")
     if out.is_dir() and any(out.iterdir()) and not ((out / "sweep.json").is_file()
                                                     or (out / "runs").is_dir()):
         raise SceneError(f"--out: {out} holds files and is not the output of a sweep (no "
